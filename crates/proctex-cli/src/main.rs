@@ -1,0 +1,4 @@
+//! The `proctex` command.
+fn main() {
+    println!("proctex");
+}

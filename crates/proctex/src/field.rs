@@ -1,0 +1,351 @@
+//! The field model: scalar and colour functions over 2D and 3D points.
+//!
+//! Every texture in proctex is a *field*: a pure, deterministic function of a
+//! point. Scalar fields ([`Field2`], [`Field3`]) return `f32`; colour fields
+//! ([`ColorField2`], [`ColorField3`]) return linear RGB as [`Vec3`].
+//!
+//! The required surface is tiny (one `sample` method). Everything else has a
+//! default that fast implementations override:
+//! - `sample64` takes `f64` coordinates; lattice noises override it to split
+//!   the point into an integer cell and an f32 fraction in double precision
+//!   (full detail at `|x| ~ 1e9`).
+//! - `sample_grad` returns the value with its gradient. The default is a
+//!   central finite difference; noises override it with the analytic gradient
+//!   and report so through `has_analytic_gradient`.
+//! - `fill_row` / `fill_grid` evaluate a regular row or grid; SIMD kernels
+//!   override these without changing any caller.
+//!
+//! Fields are `Send + Sync` so a bake can run on any number of threads; since
+//! a field is a pure function of its point, the output never depends on the
+//! thread count.
+
+use glam::{DVec2, DVec3, Vec2, Vec3};
+use std::sync::Arc;
+
+/// Step of the default central finite difference, in field units.
+pub const FD_STEP: f64 = 1e-3;
+
+/// A value with its gradient in 2D.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Grad2 {
+    /// Field value.
+    pub value: f32,
+    /// Partial derivatives (d/dx, d/dy).
+    pub grad: Vec2,
+}
+
+/// A value with its gradient in 3D.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Grad3 {
+    /// Field value.
+    pub value: f32,
+    /// Partial derivatives (d/dx, d/dy, d/dz).
+    pub grad: Vec3,
+}
+
+impl Grad2 {
+    /// A value with the given gradient.
+    #[must_use]
+    pub const fn new(value: f32, grad: Vec2) -> Self {
+        Grad2 { value, grad }
+    }
+    /// A value with zero gradient.
+    #[must_use]
+    pub const fn constant(value: f32) -> Self {
+        Grad2 { value, grad: Vec2::ZERO }
+    }
+}
+
+impl Grad3 {
+    /// A value with the given gradient.
+    #[must_use]
+    pub const fn new(value: f32, grad: Vec3) -> Self {
+        Grad3 { value, grad }
+    }
+    /// A value with zero gradient.
+    #[must_use]
+    pub const fn constant(value: f32) -> Self {
+        Grad3 { value, grad: Vec3::ZERO }
+    }
+}
+
+/// A scalar field over the plane.
+pub trait Field2: Send + Sync {
+    /// The value at `p`. See each implementation for its output range.
+    fn sample(&self, p: Vec2) -> f32;
+
+    /// The value at an `f64` point. Defaults to rounding `p` to f32; lattice
+    /// noises override it to keep full detail at large coordinates.
+    fn sample64(&self, p: DVec2) -> f32 {
+        self.sample(p.as_vec2())
+    }
+
+    /// The value and its gradient at `p`. Defaults to a central finite
+    /// difference of [`Field2::sample64`] with step [`FD_STEP`].
+    fn sample_grad(&self, p: Vec2) -> Grad2 {
+        self.sample_grad64(p.as_dvec2())
+    }
+
+    /// The value and its gradient at an `f64` point.
+    fn sample_grad64(&self, p: DVec2) -> Grad2 {
+        let h = FD_STEP;
+        let gx = (self.sample64(p + DVec2::new(h, 0.0)) - self.sample64(p - DVec2::new(h, 0.0)))
+            as f64
+            / (2.0 * h);
+        let gy = (self.sample64(p + DVec2::new(0.0, h)) - self.sample64(p - DVec2::new(0.0, h)))
+            as f64
+            / (2.0 * h);
+        Grad2::new(self.sample64(p), Vec2::new(gx as f32, gy as f32))
+    }
+
+    /// True when `sample_grad` is analytic rather than a finite difference.
+    fn has_analytic_gradient(&self) -> bool {
+        false
+    }
+
+    /// Fills `out[i] = sample64(origin + i * (dx, 0))`.
+    fn fill_row(&self, origin: DVec2, dx: f64, out: &mut [f32]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.sample64(DVec2::new(origin.x + i as f64 * dx, origin.y));
+        }
+    }
+
+    /// Fills a row-major `width x (out.len() / width)` grid:
+    /// `out[y * width + x] = sample64(origin + (x * step.x, y * step.y))`.
+    fn fill_grid(&self, origin: DVec2, step: DVec2, width: usize, out: &mut [f32]) {
+        if width == 0 {
+            return;
+        }
+        for (y, row) in out.chunks_mut(width).enumerate() {
+            self.fill_row(DVec2::new(origin.x, origin.y + y as f64 * step.y), step.x, row);
+        }
+    }
+}
+
+/// A scalar field over space (a solid texture, a 3D noise).
+pub trait Field3: Send + Sync {
+    /// The value at `p`. See each implementation for its output range.
+    fn sample(&self, p: Vec3) -> f32;
+
+    /// The value at an `f64` point; see [`Field2::sample64`].
+    fn sample64(&self, p: DVec3) -> f32 {
+        self.sample(p.as_vec3())
+    }
+
+    /// The value and its gradient at `p` (default: central finite difference).
+    fn sample_grad(&self, p: Vec3) -> Grad3 {
+        self.sample_grad64(p.as_dvec3())
+    }
+
+    /// The value and its gradient at an `f64` point.
+    fn sample_grad64(&self, p: DVec3) -> Grad3 {
+        let h = FD_STEP;
+        let d = |e: DVec3| {
+            ((self.sample64(p + e * h) - self.sample64(p - e * h)) as f64 / (2.0 * h)) as f32
+        };
+        Grad3::new(self.sample64(p), Vec3::new(d(DVec3::X), d(DVec3::Y), d(DVec3::Z)))
+    }
+
+    /// True when `sample_grad` is analytic rather than a finite difference.
+    fn has_analytic_gradient(&self) -> bool {
+        false
+    }
+
+    /// Fills `out[i] = sample64(origin + i * step)` (a row along any direction).
+    fn fill_row(&self, origin: DVec3, step: DVec3, out: &mut [f32]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.sample64(origin + step * i as f64);
+        }
+    }
+
+    /// Fills a row-major planar slice: `out[y * width + x] = sample64(origin +
+    /// x * du + y * dv)`.
+    fn fill_grid(&self, origin: DVec3, du: DVec3, dv: DVec3, width: usize, out: &mut [f32]) {
+        if width == 0 {
+            return;
+        }
+        for (y, row) in out.chunks_mut(width).enumerate() {
+            self.fill_row(origin + dv * y as f64, du, row);
+        }
+    }
+}
+
+/// A colour field over the plane: linear RGB, nominally in `[0, 1]` per
+/// channel (HDR values are allowed; output stages clamp).
+pub trait ColorField2: Send + Sync {
+    /// Linear RGB at `p`.
+    fn color(&self, p: DVec2) -> Vec3;
+
+    /// Fills `out[i] = color(origin + i * (dx, 0))`.
+    fn fill_row_rgb(&self, origin: DVec2, dx: f64, out: &mut [Vec3]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.color(DVec2::new(origin.x + i as f64 * dx, origin.y));
+        }
+    }
+}
+
+/// A colour field over space (e.g. wood, marble): linear RGB.
+pub trait ColorField3: Send + Sync {
+    /// Linear RGB at `p`.
+    fn color(&self, p: DVec3) -> Vec3;
+
+    /// Fills `out[i] = color(origin + i * step)`.
+    fn fill_row_rgb(&self, origin: DVec3, step: DVec3, out: &mut [Vec3]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.color(origin + step * i as f64);
+        }
+    }
+}
+
+macro_rules! forward_field {
+    ($tr:ident, $v:ty, $dv:ty, $g:ty, $($wrapper:ty),*) => {$(
+        impl<T: $tr + ?Sized> $tr for $wrapper {
+            #[inline]
+            fn sample(&self, p: $v) -> f32 { (**self).sample(p) }
+            #[inline]
+            fn sample64(&self, p: $dv) -> f32 { (**self).sample64(p) }
+            #[inline]
+            fn sample_grad(&self, p: $v) -> $g { (**self).sample_grad(p) }
+            #[inline]
+            fn sample_grad64(&self, p: $dv) -> $g { (**self).sample_grad64(p) }
+            fn has_analytic_gradient(&self) -> bool { (**self).has_analytic_gradient() }
+        }
+    )*};
+}
+forward_field!(Field2, Vec2, DVec2, Grad2, &T, Box<T>, Arc<T>);
+forward_field!(Field3, Vec3, DVec3, Grad3, &T, Box<T>, Arc<T>);
+
+macro_rules! forward_color {
+    ($tr:ident, $dv:ty, $($wrapper:ty),*) => {$(
+        impl<T: $tr + ?Sized> $tr for $wrapper {
+            #[inline]
+            fn color(&self, p: $dv) -> Vec3 { (**self).color(p) }
+        }
+    )*};
+}
+forward_color!(ColorField2, DVec2, &T, Box<T>, Arc<T>);
+forward_color!(ColorField3, DVec3, &T, Box<T>, Arc<T>);
+
+/// A scalar field from a closure (handy in tests and examples).
+///
+/// ```
+/// use proctex::field::{Field2, FnField2};
+/// let f = FnField2(|p: glam::DVec2| (p.x * p.y) as f32);
+/// assert_eq!(f.sample(glam::Vec2::new(2.0, 3.0)), 6.0);
+/// ```
+pub struct FnField2<F>(pub F);
+
+impl<F: Fn(DVec2) -> f32 + Send + Sync> Field2 for FnField2<F> {
+    fn sample(&self, p: Vec2) -> f32 {
+        (self.0)(p.as_dvec2())
+    }
+    fn sample64(&self, p: DVec2) -> f32 {
+        (self.0)(p)
+    }
+}
+
+/// A 3D scalar field from a closure.
+pub struct FnField3<F>(pub F);
+
+impl<F: Fn(DVec3) -> f32 + Send + Sync> Field3 for FnField3<F> {
+    fn sample(&self, p: Vec3) -> f32 {
+        (self.0)(p.as_dvec3())
+    }
+    fn sample64(&self, p: DVec3) -> f32 {
+        (self.0)(p)
+    }
+}
+
+/// A 2D view of a 3D field: the plane `z = z0` (how `-3d` presets and solid
+/// textures are shown as images).
+#[derive(Clone, Debug)]
+pub struct Slice<F> {
+    /// The solid field.
+    pub field: F,
+    /// The height of the slicing plane.
+    pub z: f64,
+}
+
+impl<F: Field3> Field2 for Slice<F> {
+    fn sample(&self, p: Vec2) -> f32 {
+        self.field.sample64(DVec3::new(p.x as f64, p.y as f64, self.z))
+    }
+    fn sample64(&self, p: DVec2) -> f32 {
+        self.field.sample64(p.extend(self.z))
+    }
+    fn sample_grad64(&self, p: DVec2) -> Grad2 {
+        let g = self.field.sample_grad64(p.extend(self.z));
+        Grad2::new(g.value, g.grad.truncate())
+    }
+    fn has_analytic_gradient(&self) -> bool {
+        self.field.has_analytic_gradient()
+    }
+    fn fill_row(&self, origin: DVec2, dx: f64, out: &mut [f32]) {
+        self.field.fill_row(origin.extend(self.z), DVec3::new(dx, 0.0, 0.0), out);
+    }
+}
+
+impl<F: ColorField3> ColorField2 for Slice<F> {
+    fn color(&self, p: DVec2) -> Vec3 {
+        self.field.color(p.extend(self.z))
+    }
+}
+
+/// A scalar field shown as grey: `rgb = (v, v, v)` after the affine remap
+/// `v = value * scale + offset` (e.g. `scale = 0.5, offset = 0.5` maps a
+/// signed noise in `[-1, 1]` to `[0, 1]`).
+#[derive(Clone, Debug)]
+pub struct Grey<F> {
+    /// The scalar field.
+    pub field: F,
+    /// Multiplier applied to the value.
+    pub scale: f32,
+    /// Offset added after scaling.
+    pub offset: f32,
+}
+
+impl<F: Field2> ColorField2 for Grey<F> {
+    fn color(&self, p: DVec2) -> Vec3 {
+        Vec3::splat(self.field.sample64(p) * self.scale + self.offset)
+    }
+}
+
+impl<F: Field3> ColorField3 for Grey<F> {
+    fn color(&self, p: DVec3) -> Vec3 {
+        Vec3::splat(self.field.sample64(p) * self.scale + self.offset)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_gradient_is_a_central_difference() {
+        let f = FnField2(|p: DVec2| (p.x * p.x + 3.0 * p.y) as f32);
+        let g = f.sample_grad(Vec2::new(2.0, 1.0));
+        assert!((g.grad.x - 4.0).abs() < 1e-2, "{g:?}");
+        assert!((g.grad.y - 3.0).abs() < 1e-2, "{g:?}");
+        assert!(!f.has_analytic_gradient());
+    }
+
+    #[test]
+    fn grid_matches_pointwise() {
+        let f = FnField2(|p: DVec2| (p.x * 10.0 + p.y) as f32);
+        let mut out = vec![0.0; 12];
+        f.fill_grid(DVec2::new(1.0, 2.0), DVec2::new(0.5, 0.25), 4, &mut out);
+        for y in 0..3 {
+            for x in 0..4 {
+                let p = DVec2::new(1.0 + x as f64 * 0.5, 2.0 + y as f64 * 0.25);
+                assert_eq!(out[y * 4 + x], f.sample64(p));
+            }
+        }
+    }
+
+    #[test]
+    fn slice_reads_the_plane() {
+        let f = FnField3(|p: DVec3| p.z as f32);
+        let s = Slice { field: f, z: 0.25 };
+        assert_eq!(s.sample(Vec2::new(5.0, 7.0)), 0.25);
+    }
+}

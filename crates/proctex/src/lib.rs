@@ -1,0 +1,31 @@
+//! # proctex: procedural, solid and table textures
+//!
+//! The core library of the proctex texturing system. Everything is a *field*
+//! (see [`field`]): a pure, deterministic function from a 2D or 3D point to a
+//! scalar or a linear-RGB colour.
+//!
+//! ```
+//! use proctex::field::{Field2, FnField2};
+//! let f = FnField2(|p: glam::DVec2| (p.x + p.y) as f32);
+//! assert_eq!(f.sample(glam::Vec2::new(1.0, 2.0)), 3.0);
+//! ```
+//!
+//! Module map (one concept a file, a folder a stage):
+//! - [`seed`], [`hash`], [`lattice`]: randomness and the integer lattice;
+//! - [`field`]: the scalar/colour field traits and their batch paths;
+//! - [`color`]: sRGB and colour ramps;
+//! - [`raster`]: parallel, deterministic rasterisation into pixel buffers.
+
+#![warn(missing_docs)]
+
+pub mod color;
+pub mod field;
+pub mod hash;
+pub mod lattice;
+pub mod raster;
+pub mod seed;
+
+pub use field::{ColorField2, ColorField3, Field2, Field3, Grad2, Grad3};
+pub use glam;
+pub use lattice::{Cell2, Cell3, Period};
+pub use seed::Seed;
