@@ -19,6 +19,7 @@
 //! a field is a pure function of its point, the output never depends on the
 //! thread count.
 
+use crate::seed::Seed;
 use glam::{DVec2, DVec3, Vec2, Vec3};
 use std::sync::Arc;
 
@@ -52,7 +53,10 @@ impl Grad2 {
     /// A value with zero gradient.
     #[must_use]
     pub const fn constant(value: f32) -> Self {
-        Grad2 { value, grad: Vec2::ZERO }
+        Grad2 {
+            value,
+            grad: Vec2::ZERO,
+        }
     }
 }
 
@@ -65,8 +69,21 @@ impl Grad3 {
     /// A value with zero gradient.
     #[must_use]
     pub const fn constant(value: f32) -> Self {
-        Grad3 { value, grad: Vec3::ZERO }
+        Grad3 {
+            value,
+            grad: Vec3::ZERO,
+        }
     }
+}
+
+/// A field that can be rebuilt with another seed but otherwise identical
+/// parameters. Fractal sums use it to give every octave its own seed
+/// (`seed.derive(octave)`), so octaves are decorrelated without offsets and
+/// periodic variants stay exactly periodic.
+pub trait Reseed: Sized {
+    /// A copy of `self` drawing its randomness from `seed`.
+    #[must_use]
+    fn reseed(&self, seed: Seed) -> Self;
 }
 
 /// A scalar field over the plane.
@@ -117,7 +134,11 @@ pub trait Field2: Send + Sync {
             return;
         }
         for (y, row) in out.chunks_mut(width).enumerate() {
-            self.fill_row(DVec2::new(origin.x, origin.y + y as f64 * step.y), step.x, row);
+            self.fill_row(
+                DVec2::new(origin.x, origin.y + y as f64 * step.y),
+                step.x,
+                row,
+            );
         }
     }
 }
@@ -143,7 +164,10 @@ pub trait Field3: Send + Sync {
         let d = |e: DVec3| {
             ((self.sample64(p + e * h) - self.sample64(p - e * h)) as f64 / (2.0 * h)) as f32
         };
-        Grad3::new(self.sample64(p), Vec3::new(d(DVec3::X), d(DVec3::Y), d(DVec3::Z)))
+        Grad3::new(
+            self.sample64(p),
+            Vec3::new(d(DVec3::X), d(DVec3::Y), d(DVec3::Z)),
+        )
     }
 
     /// True when `sample_grad` is analytic rather than a finite difference.
@@ -268,7 +292,8 @@ pub struct Slice<F> {
 
 impl<F: Field3> Field2 for Slice<F> {
     fn sample(&self, p: Vec2) -> f32 {
-        self.field.sample64(DVec3::new(p.x as f64, p.y as f64, self.z))
+        self.field
+            .sample64(DVec3::new(p.x as f64, p.y as f64, self.z))
     }
     fn sample64(&self, p: DVec2) -> f32 {
         self.field.sample64(p.extend(self.z))
@@ -281,7 +306,8 @@ impl<F: Field3> Field2 for Slice<F> {
         self.field.has_analytic_gradient()
     }
     fn fill_row(&self, origin: DVec2, dx: f64, out: &mut [f32]) {
-        self.field.fill_row(origin.extend(self.z), DVec3::new(dx, 0.0, 0.0), out);
+        self.field
+            .fill_row(origin.extend(self.z), DVec3::new(dx, 0.0, 0.0), out);
     }
 }
 

@@ -46,7 +46,9 @@ pub const fn hash2(seed: u32, x: i32, y: i32) -> u32 {
 #[must_use]
 pub const fn hash3(seed: u32, x: i32, y: i32, z: i32) -> u32 {
     lowbias32(
-        seed ^ (x as u32).wrapping_mul(PX) ^ (y as u32).wrapping_mul(PY) ^ (z as u32).wrapping_mul(PZ),
+        seed ^ (x as u32).wrapping_mul(PX)
+            ^ (y as u32).wrapping_mul(PY)
+            ^ (z as u32).wrapping_mul(PZ),
     )
 }
 

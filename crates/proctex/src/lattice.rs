@@ -70,7 +70,10 @@ impl Cell2 {
     pub fn from_f32(p: Vec2) -> Self {
         let (cx, fx) = split32(p.x);
         let (cy, fy) = split32(p.y);
-        Cell2 { cell: IVec2::new(cx, cy), frac: Vec2::new(fx, fy) }
+        Cell2 {
+            cell: IVec2::new(cx, cy),
+            frac: Vec2::new(fx, fy),
+        }
     }
 
     /// Splits an f64 point (full precision of the fraction at large `|p|`).
@@ -79,7 +82,10 @@ impl Cell2 {
     pub fn from_f64(p: DVec2) -> Self {
         let (cx, fx) = split64(p.x);
         let (cy, fy) = split64(p.y);
-        Cell2 { cell: IVec2::new(cx, cy), frac: Vec2::new(fx, fy) }
+        Cell2 {
+            cell: IVec2::new(cx, cy),
+            frac: Vec2::new(fx, fy),
+        }
     }
 }
 
@@ -91,7 +97,10 @@ impl Cell3 {
         let (cx, fx) = split32(p.x);
         let (cy, fy) = split32(p.y);
         let (cz, fz) = split32(p.z);
-        Cell3 { cell: IVec3::new(cx, cy, cz), frac: Vec3::new(fx, fy, fz) }
+        Cell3 {
+            cell: IVec3::new(cx, cy, cz),
+            frac: Vec3::new(fx, fy, fz),
+        }
     }
 
     /// Splits an f64 point.
@@ -101,7 +110,10 @@ impl Cell3 {
         let (cx, fx) = split64(p.x);
         let (cy, fy) = split64(p.y);
         let (cz, fz) = split64(p.z);
-        Cell3 { cell: IVec3::new(cx, cy, cz), frac: Vec3::new(fx, fy, fz) }
+        Cell3 {
+            cell: IVec3::new(cx, cy, cz),
+            frac: Vec3::new(fx, fy, fz),
+        }
     }
 }
 
@@ -161,7 +173,11 @@ pub fn wrap2(period: &Period<2>, c: IVec2) -> IVec2 {
 #[inline(always)]
 #[must_use]
 pub fn wrap3(period: &Period<3>, c: IVec3) -> IVec3 {
-    IVec3::new(period.wrap(0, c.x), period.wrap(1, c.y), period.wrap(2, c.z))
+    IVec3::new(
+        period.wrap(0, c.x),
+        period.wrap(1, c.y),
+        period.wrap(2, c.z),
+    )
 }
 
 #[cfg(test)]

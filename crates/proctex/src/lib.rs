@@ -25,7 +25,7 @@ pub mod lattice;
 pub mod raster;
 pub mod seed;
 
-pub use field::{ColorField2, ColorField3, Field2, Field3, Grad2, Grad3};
+pub use field::{ColorField2, ColorField3, Field2, Field3, Grad2, Grad3, Reseed};
 pub use glam;
 pub use lattice::{Cell2, Cell3, Period};
 pub use seed::Seed;

@@ -27,7 +27,10 @@ impl Frame {
     /// The unit square `[0, 1]^2` scaled by `scale`.
     #[must_use]
     pub fn unit(scale: f64) -> Self {
-        Frame { origin: DVec2::ZERO, size: DVec2::splat(scale) }
+        Frame {
+            origin: DVec2::ZERO,
+            size: DVec2::splat(scale),
+        }
     }
 
     /// The domain point sampled by the centre of pixel `(i, j)`.
@@ -40,13 +43,21 @@ impl Frame {
     /// Domain distance between neighbouring pixel centres.
     #[must_use]
     pub fn step(&self, width: usize, height: usize) -> DVec2 {
-        DVec2::new(self.size.x / width.max(1) as f64, self.size.y / height.max(1) as f64)
+        DVec2::new(
+            self.size.x / width.max(1) as f64,
+            self.size.y / height.max(1) as f64,
+        )
     }
 }
 
 /// Renders a scalar field into a row-major `width x height` buffer.
 #[must_use]
-pub fn render_scalar<F: Field2 + ?Sized>(field: &F, width: usize, height: usize, frame: Frame) -> Vec<f32> {
+pub fn render_scalar<F: Field2 + ?Sized>(
+    field: &F,
+    width: usize,
+    height: usize,
+    frame: Frame,
+) -> Vec<f32> {
     let mut out = vec![0.0f32; width * height];
     if width == 0 {
         return out;
@@ -61,7 +72,12 @@ pub fn render_scalar<F: Field2 + ?Sized>(field: &F, width: usize, height: usize,
 
 /// Renders a colour field into a row-major `width x height` linear-RGB buffer.
 #[must_use]
-pub fn render_color<F: ColorField2 + ?Sized>(field: &F, width: usize, height: usize, frame: Frame) -> Vec<Vec3> {
+pub fn render_color<F: ColorField2 + ?Sized>(
+    field: &F,
+    width: usize,
+    height: usize,
+    frame: Frame,
+) -> Vec<Vec3> {
     let mut out = vec![Vec3::ZERO; width * height];
     if width == 0 {
         return out;
@@ -89,10 +105,19 @@ mod tests {
     #[test]
     fn same_output_for_any_thread_count() {
         let f = FnField2(|p: DVec2| (p.x.sin() * p.y.cos()) as f32);
-        let a = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
-        let b = rayon::ThreadPoolBuilder::new().num_threads(3).build().unwrap();
+        let a = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let b = rayon::ThreadPoolBuilder::new()
+            .num_threads(3)
+            .build()
+            .unwrap();
         let ra = a.install(|| render_scalar(&f, 37, 23, Frame::unit(5.0)));
         let rb = b.install(|| render_scalar(&f, 37, 23, Frame::unit(5.0)));
-        assert_eq!(ra.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), rb.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+        assert_eq!(
+            ra.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            rb.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+        );
     }
 }

@@ -22,7 +22,9 @@ impl Seed {
     /// `derive(0)`, `derive(1)`, ... are independent of each other and of `self`.
     #[must_use]
     pub const fn derive(self, salt: u64) -> Self {
-        Seed(splitmix64(self.0 ^ splitmix64(salt.wrapping_add(0x632B_E59B_D9B4_E019))))
+        Seed(splitmix64(
+            self.0 ^ splitmix64(salt.wrapping_add(0x632B_E59B_D9B4_E019)),
+        ))
     }
 
     /// The 32-bit value mixed into lattice hashes. Nearby seeds (1, 2, 3) give
