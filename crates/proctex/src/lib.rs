@@ -14,16 +14,36 @@
 //! - [`seed`], [`hash`], [`lattice`]: randomness and the integer lattice;
 //! - [`field`]: the scalar/colour field traits and their batch paths;
 //! - [`color`]: sRGB and colour ramps;
-//! - [`raster`]: parallel, deterministic rasterisation into pixel buffers.
+//! - [`raster`]: parallel, deterministic rasterisation into pixel buffers;
+//! - [`interp`]: 1D interpolation kernels shared by lattice noise and tables;
+//! - [`noise`]: white, value, Perlin, improved Perlin, sparse convolution, Gabor;
+//! - [`fractal`]: fractal sums (fBm, turbulence, ridged) and escape-time sets;
+//! - [`pattern`]: checkerboard, stripes;
+//! - [`solid`]: wood, marble, clouds;
+//! - [`spectral`]: Fourier synthesis and the spectrum analyser;
+//! - [`table`]: image (table) textures, wrap modes, interpolation, mipmaps;
+//! - [`mapping`]: inverse mapping functions;
+//! - [`reaction`]: reaction-diffusion tables;
+//! - [`bump`]: Blinn's bump mapping.
 
 #![warn(missing_docs)]
 
+pub mod bump;
 pub mod color;
 pub mod field;
+pub mod fractal;
 pub mod hash;
+pub mod interp;
 pub mod lattice;
+pub mod mapping;
+pub mod noise;
+pub mod pattern;
 pub mod raster;
+pub mod reaction;
 pub mod seed;
+pub mod solid;
+pub mod spectral;
+pub mod table;
 
 pub use field::{ColorField2, ColorField3, Field2, Field3, Grad2, Grad3, Reseed};
 pub use glam;

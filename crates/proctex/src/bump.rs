@@ -1,0 +1,1 @@
+//! Bump mapping: Blinn's normal perturbation (lecture 7). (Being written.)

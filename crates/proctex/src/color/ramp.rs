@@ -1,0 +1,1 @@
+//! Colour ramps B(r). (Being written.)

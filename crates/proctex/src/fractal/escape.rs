@@ -1,0 +1,1 @@
+//! Mandelbrot and Julia sets with smooth colouring. (Being written.)

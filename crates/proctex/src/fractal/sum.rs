@@ -1,0 +1,1 @@
+//! Fractal sums of noise: fBm, turbulence, ridged (lecture 8.6). (Being written.)

@@ -1,0 +1,1 @@
+//! Inverse mapping functions [x,y,z] -> [u,v] (lecture 2). (Being written.)

@@ -1,0 +1,1 @@
+//! Gabor noise (Lagae et al. 2009). (Being written.)

@@ -1,0 +1,1 @@
+//! Improved Perlin noise (Perlin 2002). (Being written.)

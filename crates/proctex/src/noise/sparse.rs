@@ -1,0 +1,1 @@
+//! Sparse convolution noise (Lewis 1989, lecture 8.5). (Being written.)

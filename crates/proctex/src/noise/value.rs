@@ -1,0 +1,1 @@
+//! Lattice value noise (lecture 8.3). (Being written.)

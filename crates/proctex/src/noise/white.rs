@@ -1,0 +1,1 @@
+//! White noise (lecture 8.1). (Being written.)

@@ -1,0 +1,1 @@
+//! Checkerboard in 2D and 3D. (Being written.)

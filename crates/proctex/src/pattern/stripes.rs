@@ -1,0 +1,1 @@
+//! Regular stripes in 2D and 3D. (Being written.)

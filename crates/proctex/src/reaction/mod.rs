@@ -1,0 +1,1 @@
+//! Reaction-diffusion tables (lecture 4, 6). (Being written.)

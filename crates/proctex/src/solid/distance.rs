@@ -1,0 +1,1 @@
+//! Distance to a trunk axis / a layer plane. (Being written.)

@@ -1,0 +1,1 @@
+//! Marble (lecture 10). (Being written.)

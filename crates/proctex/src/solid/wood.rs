@@ -1,0 +1,1 @@
+//! Wood (lecture 9). (Being written.)

@@ -1,0 +1,1 @@
+//! Fourier (spectral) synthesis. (Being written.)

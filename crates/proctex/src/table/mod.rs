@@ -1,0 +1,1 @@
+//! Table (bitmap) textures (lecture 5). (Being written.)
