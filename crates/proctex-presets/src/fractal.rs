@@ -1,0 +1,7 @@
+//! Presets of the fractal family.
+
+use crate::Preset;
+
+pub(crate) fn presets() -> Vec<Preset> {
+    Vec::new()
+}

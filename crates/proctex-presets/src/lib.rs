@@ -1,0 +1,172 @@
+//! The catalogue of built-in textures ("presets") that `proctex list`,
+//! `proctex bake` and `proctex gallery` show.
+//!
+//! A preset is a name, a one-line summary, the default domain it shows, and a
+//! builder that turns a [`BuildCtx`] (seed, tileable flag) into a colour field
+//! (and, for scalar textures, the underlying scalar field, used by the
+//! spectrum analyser and height-map outputs).
+//!
+//! Each family lives in its own file and contributes its list to [`all`].
+
+#![warn(missing_docs)]
+
+use proctex::{ColorField2, Field2, Seed};
+
+mod fractal;
+mod noise;
+mod pattern;
+mod reaction;
+mod solid;
+mod spectral;
+mod table;
+
+/// What a preset builder gets.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct BuildCtx {
+    /// The seed (CLI `--seed`, default 0).
+    pub seed: Seed,
+}
+
+/// Why a preset could not be built.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum PresetError {
+    /// No preset has this name.
+    #[error("unknown preset '{name}'{}", suggestion.as_ref().map(|s| format!(" (did you mean '{s}'?)")).unwrap_or_default())]
+    Unknown {
+        /// The requested name.
+        name: String,
+        /// The closest existing name, if any is close.
+        suggestion: Option<String>,
+    },
+    /// The builder failed (bad parameters, missing data).
+    #[error("preset '{name}': {message}")]
+    Build {
+        /// The preset.
+        name: String,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+/// A built preset: its colour output and, when it has one, its scalar field.
+pub struct Built {
+    /// The colour texture (linear RGB).
+    pub color: Box<dyn ColorField2>,
+    /// The scalar field behind it (noise value, height), when the preset is
+    /// a scalar texture shown through a grey or colour ramp.
+    pub scalar: Option<Box<dyn Field2>>,
+}
+
+/// A built-in texture.
+pub struct Preset {
+    /// Unique name, lowercase with dashes (`improved-perlin-3d`).
+    pub name: &'static str,
+    /// One-line description for `proctex list`.
+    pub summary: &'static str,
+    /// The image covers the domain square `[0, scale]^2` by default
+    /// (CLI `--scale` overrides).
+    pub scale: f64,
+    /// Builds the texture.
+    pub build: fn(&BuildCtx) -> Result<Built, String>,
+}
+
+/// Every preset, in catalogue order (the order of `proctex list`).
+#[must_use]
+pub fn all() -> Vec<Preset> {
+    let mut v = Vec::new();
+    v.extend(pattern::presets());
+    v.extend(noise::presets());
+    v.extend(fractal::presets());
+    v.extend(solid::presets());
+    v.extend(spectral::presets());
+    v.extend(table::presets());
+    v.extend(reaction::presets());
+    v
+}
+
+/// Finds a preset by name.
+///
+/// # Errors
+/// [`PresetError::Unknown`] with the closest name when there is a near miss.
+pub fn find(name: &str) -> Result<Preset, PresetError> {
+    let presets = all();
+    let names: Vec<&str> = presets.iter().map(|p| p.name).collect();
+    let suggestion = closest(name, &names).map(str::to_owned);
+    presets
+        .into_iter()
+        .find(|p| p.name == name)
+        .ok_or_else(|| PresetError::Unknown {
+            name: name.to_owned(),
+            suggestion,
+        })
+}
+
+impl Preset {
+    /// Builds this preset.
+    ///
+    /// # Errors
+    /// [`PresetError::Build`] when the builder rejects its parameters.
+    pub fn instantiate(&self, ctx: &BuildCtx) -> Result<Built, PresetError> {
+        (self.build)(ctx).map_err(|message| PresetError::Build {
+            name: self.name.to_owned(),
+            message,
+        })
+    }
+}
+
+/// The candidate with the smallest edit distance to `name`, if it is within
+/// a third of the name's length (at least 2 edits).
+#[must_use]
+pub fn closest<'a>(name: &str, candidates: &[&'a str]) -> Option<&'a str> {
+    let limit = (name.len() / 3).max(2);
+    candidates
+        .iter()
+        .map(|c| (levenshtein(name, c), *c))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+fn levenshtein(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            cur[j + 1] = (prev[j] + usize::from(ca != *cb))
+                .min(prev[j + 1] + 1)
+                .min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_and_well_formed() {
+        let p = all();
+        let mut names: Vec<&str> = p.iter().map(|p| p.name).collect();
+        for n in &names {
+            assert!(
+                n.chars()
+                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-'),
+                "{n}"
+            );
+        }
+        let len = names.len();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), len, "duplicate preset names");
+    }
+
+    #[test]
+    fn suggestion_for_near_miss() {
+        assert_eq!(closest("marbel", &["marble", "wood"]), Some("marble"));
+        assert_eq!(closest("zzzzzzzz", &["marble", "wood"]), None);
+    }
+}
