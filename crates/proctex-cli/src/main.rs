@@ -1,4 +1,47 @@
-//! The `proctex` command.
-fn main() {
-    println!("proctex");
+//! The `proctex` command: list, bake and compare procedural textures.
+//!
+//! Exit codes: 0 success, 2 bad input (unknown preset, bad size, unwritable
+//! output, ...), with a one-line message on stderr. Output files are written
+//! to a temporary file beside the target and renamed into place, so an
+//! interrupted or failed run never leaves a truncated image.
+
+mod cmd;
+mod error;
+mod output;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Procedural, solid and table textures.
+#[derive(Parser, Debug)]
+#[command(name = "proctex", version, about, long_about = None, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Print the built-in presets, one a line, with a one-line description.
+    List(cmd::list::Args),
+    /// Render a preset into an image file.
+    Bake(cmd::bake::Args),
+    /// Bake every preset into a folder with an index.html contact sheet.
+    Gallery(cmd::gallery::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::List(a) => cmd::list::run(a),
+        Command::Bake(a) => cmd::bake::run(a),
+        Command::Gallery(a) => cmd::gallery::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", e.chain_message());
+            ExitCode::from(2)
+        }
+    }
 }

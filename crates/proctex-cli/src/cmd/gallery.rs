@@ -1,0 +1,63 @@
+//! `proctex gallery`: every preset baked into a folder, with a contact sheet.
+
+use super::{render_preset, with_threads};
+use crate::error::CliError;
+use crate::output::{encode_png_rgb8, parse_size, to_srgb8, AtomicFile};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// Arguments of `proctex gallery`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Output folder (created if missing).
+    #[arg(short, long, default_value = "gallery")]
+    pub output: PathBuf,
+    /// Size of each picture, WxH or N.
+    #[arg(long, default_value = "256x256")]
+    pub size: String,
+    /// Seed for every preset.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Worker threads (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+}
+
+/// Bakes every preset and writes `index.html`.
+pub fn run(args: Args) -> Result<(), CliError> {
+    let (w, h) = parse_size(&args.size)?;
+    std::fs::create_dir_all(&args.output).map_err(|source| CliError::Write {
+        path: args.output.clone(),
+        source,
+    })?;
+    let mut html = String::from(
+        "<!doctype html>\n<meta charset=\"utf-8\">\n<title>proctex gallery</title>\n<style>\
+         body{font-family:sans-serif;background:#222;color:#eee}\
+         .g{display:flex;flex-wrap:wrap;gap:16px}figure{margin:0;width:min-content}\
+         code{font-size:11px;color:#9cf;display:block;white-space:pre-wrap;word-break:break-all}</style>\n\
+         <h1>proctex gallery</h1>\n<div class=\"g\">\n",
+    );
+    let presets = proctex_presets::all();
+    let total = presets.len();
+    for (i, p) in presets.iter().enumerate() {
+        let file = format!("{}.png", p.name);
+        let path = args.output.join(&file);
+        eprintln!("[{}/{}] {}", i + 1, total, p.name);
+        let out = AtomicFile::new(&path)?;
+        let pixels = with_threads(args.threads, || render_preset(p, args.seed, w, h, None))??;
+        out.commit(&encode_png_rgb8(&path, w, h, &to_srgb8(&pixels))?)?;
+        let _ = writeln!(
+            html,
+            "<figure><img src=\"{file}\" width=\"{w}\" height=\"{h}\" alt=\"{name}\"><figcaption><b>{name}</b>: {summary}\
+             <code>proctex bake {name} -o {file} --size {w}x{h} --seed {seed}</code></figcaption></figure>",
+            name = p.name,
+            summary = p.summary,
+            seed = args.seed
+        );
+    }
+    html.push_str("</div>\n");
+    let index = args.output.join("index.html");
+    AtomicFile::new(&index)?.commit(html.as_bytes())?;
+    eprintln!("wrote {} pictures and {}", total, index.display());
+    Ok(())
+}

@@ -1,0 +1,25 @@
+//! `proctex list`: the built-in presets.
+
+use crate::error::CliError;
+
+/// Arguments of `proctex list`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Print only the names, one a line.
+    #[arg(long)]
+    names: bool,
+}
+
+/// Prints `name  summary` per preset.
+pub fn run(args: Args) -> Result<(), CliError> {
+    let presets = proctex_presets::all();
+    let width = presets.iter().map(|p| p.name.len()).max().unwrap_or(0);
+    for p in presets {
+        if args.names {
+            println!("{}", p.name);
+        } else {
+            println!("{:width$}  {}", p.name, p.summary);
+        }
+    }
+    Ok(())
+}
