@@ -1,1 +1,1053 @@
-//! Fractal sums of noise: fBm, turbulence, ridged (lecture 8.6). (Being written.)
+//! Fractal sums of noise: fBm, turbulence and ridged multifractal (lecture 8.6).
+//!
+//! The lecture combines several copies of a noise at growing frequencies
+//! `f_i` with shrinking amplitudes `a_i`, each shifted by its own vector:
+//!
+//! ```text
+//! sum_i a_i * Noise_i(f_i * p + offset_i),   f_i = f_0 * F^i,   a_i = A^-i = gain^i
+//! ```
+//!
+//! [`Fractal`] implements that sum over any scalar noise `N` ([`Field2`] or
+//! [`Field3`]) with three shapes ([`FractalKind`]):
+//! - **fBm**: the signed sum above, divided by `sum_i a_i`. If the base noise
+//!   is in `[-1, 1]`, the result is in `[-1, 1]`.
+//! - **turbulence** (Perlin's): the sum of `a_i * |Noise_i|`, divided by
+//!   `sum_i a_i`: in `[0, 1]` for a base noise in `[-1, 1]`.
+//! - **ridged multifractal** (Musgrave, *Texturing and Modeling*, 3rd ed.,
+//!   ch. 16): with `s_i = w_i * (o - |Noise_i|)^2`, `w_0 = 1`,
+//!   `w_i = clamp(g * s_{i-1}, 0, 1)` (`o` = [`FractalParams::ridge_offset`],
+//!   `g` = [`FractalParams::ridge_weight`]), the value is
+//!   `sum_i a_i s_i / (o^2 * sum_i a_i)`: sharp ridges where the noise
+//!   crosses zero, with detail concentrated on the ridges. In `[0, 1]` for a
+//!   base noise in `[-1, 1]` and `o` in `[0.5, 2]`.
+//!
+//! Every octave gets its own seed (`seed.derive(i)`, through [`Reseed`]), so
+//! octaves are decorrelated even with zero offsets. Octave coordinates
+//! `f_i * p + offset_i` are computed in `f64` and handed to the noise's `f64`
+//! path, so large coordinates keep full detail.
+//!
+//! # Gradients
+//! The analytic gradient propagates through the sum: `grad = sum_i a_i f_i
+//! grad Noise_i` for fBm, `sign(Noise_i)` times that for turbulence (the kink
+//! at `Noise_i = 0` gets gradient 0), and the chain rule through the weights
+//! for ridged. It is analytic when the base noise's is.
+//!
+//! # Periodicity
+//! If the base noise is periodic with integer period `P` on an axis, the base
+//! frequency is an integer and the lacunarity is an integer, the sum is
+//! periodic with period `P` too: octave `i` sees `f_i (x + P) + o_i =
+//! (f_i x + o_i) + f_i P`, an integer multiple of the noise's period. With
+//! zero offsets or [`Offsets::Random`] (multiples of 1/256) the octave
+//! coordinates are exact in `f64` on lattice-aligned grids, so the identity
+//! holds bit for bit.
+//!
+//! # Antialiasing
+//! [`Fractal::sample_filtered2`] and friends take a filter width (the domain
+//! distance between neighbouring samples) and drop the octaves whose frequency
+//! exceeds the Nyquist limit `1 / (2 width)`, fading the last one in, as pbrt's
+//! `FBm`/`Turbulence` do; dropped octaves are replaced by their mean
+//! contribution so the average brightness does not change with distance.
+//!
+//! # Non-finite input
+//! A NaN or infinite coordinate gives 0 with a zero gradient.
+
+use crate::field::{Field2, Field3, Grad2, Grad3, Reseed};
+use crate::hash::lowbias32 as hash32;
+use crate::seed::Seed;
+use glam::{DVec2, DVec3, Vec2, Vec3};
+use std::ops::{Add, Mul};
+use std::sync::OnceLock;
+
+/// The largest number of octaves a [`Fractal`] accepts.
+pub const MAX_OCTAVES: u32 = 16;
+
+/// The shape of the fractal sum (see the [module docs](self)).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum FractalKind {
+    /// Signed sum (fractional Brownian motion). Range `[-1, 1]`.
+    #[default]
+    Fbm,
+    /// Sum of absolute values (Perlin's turbulence). Range `[0, 1]`.
+    Turbulence,
+    /// Musgrave's ridged multifractal. Range `[0, 1]`.
+    Ridged,
+}
+
+/// Per-octave shifts of the octave coordinates.
+#[derive(Clone, Debug, PartialEq, Default)]
+#[non_exhaustive]
+pub enum Offsets {
+    /// No shifts. Gradient noises are then 0 at every point where all octave
+    /// lattices meet (integer points for lacunarity 2), which can show.
+    Zero,
+    /// Pseudo-random shifts derived from the seed, per axis in `[0, 256)` and
+    /// multiples of 1/256 (exact in `f64`, so periodic sums stay bit-exact).
+    /// Octave 0 is never shifted, so the sum's lattice stays aligned with the
+    /// base noise's.
+    #[default]
+    Random,
+    /// Explicit shifts, one per octave (at least [`FractalParams::octaves`]
+    /// entries; a 2D field uses `x, y`). Finite values only.
+    Custom(Vec<DVec3>),
+}
+
+/// Parameters of a fractal sum.
+///
+/// Defaults: fBm, 6 octaves, base frequency 1, lacunarity 2, gain 0.5,
+/// random offsets, ridge offset 1, ridge weight 2.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FractalParams {
+    /// fBm, turbulence or ridged.
+    pub kind: FractalKind,
+    /// Number of octaves, `1..=16` ([`MAX_OCTAVES`]).
+    pub octaves: u32,
+    /// Frequency of octave 0 (`f_0`), finite and `> 0`. Integer values keep
+    /// periodic base noises periodic.
+    pub frequency: f64,
+    /// Lacunarity `F`: frequency ratio between octaves, in `(1, 16]`.
+    /// Sensible: 2 (or about 1.9-2.1 to hide lattice alignment; integers keep
+    /// periodic base noises periodic).
+    pub lacunarity: f64,
+    /// Gain `1/A`: amplitude ratio between octaves, in `(0, 1]`. 0.5 gives
+    /// classic 1/f noise; larger is rougher.
+    pub gain: f32,
+    /// Per-octave coordinate shifts.
+    pub offsets: Offsets,
+    /// Ridged only: the offset `o` in `o - |n|`, in `[0.5, 2]`; 1 gives the
+    /// sharpest ridges.
+    pub ridge_offset: f32,
+    /// Ridged only: Musgrave's gain `g` feeding each octave's signal into the
+    /// next octave's weight, in `[0, 8]`; 2 is his suggestion.
+    pub ridge_weight: f32,
+}
+
+impl Default for FractalParams {
+    fn default() -> Self {
+        FractalParams {
+            kind: FractalKind::Fbm,
+            octaves: 6,
+            frequency: 1.0,
+            lacunarity: 2.0,
+            gain: 0.5,
+            offsets: Offsets::Random,
+            ridge_offset: 1.0,
+            ridge_weight: 2.0,
+        }
+    }
+}
+
+impl FractalParams {
+    /// Default parameters for `kind` with `octaves` octaves.
+    #[must_use]
+    pub fn new(kind: FractalKind, octaves: u32) -> Self {
+        FractalParams {
+            kind,
+            octaves,
+            ..Default::default()
+        }
+    }
+
+    /// fBm with `octaves` octaves and the other defaults.
+    #[must_use]
+    pub fn fbm(octaves: u32) -> Self {
+        Self::new(FractalKind::Fbm, octaves)
+    }
+
+    /// Turbulence with `octaves` octaves and the other defaults.
+    #[must_use]
+    pub fn turbulence(octaves: u32) -> Self {
+        Self::new(FractalKind::Turbulence, octaves)
+    }
+
+    /// Ridged multifractal with `octaves` octaves and the other defaults.
+    #[must_use]
+    pub fn ridged(octaves: u32) -> Self {
+        Self::new(FractalKind::Ridged, octaves)
+    }
+
+    /// The same parameters with another base frequency.
+    #[must_use]
+    pub fn with_frequency(mut self, frequency: f64) -> Self {
+        self.frequency = frequency;
+        self
+    }
+
+    /// The same parameters with other offsets.
+    #[must_use]
+    pub fn with_offsets(mut self, offsets: Offsets) -> Self {
+        self.offsets = offsets;
+        self
+    }
+
+    /// The same parameters with another lacunarity.
+    #[must_use]
+    pub fn with_lacunarity(mut self, lacunarity: f64) -> Self {
+        self.lacunarity = lacunarity;
+        self
+    }
+
+    /// The same parameters with another gain.
+    #[must_use]
+    pub fn with_gain(mut self, gain: f32) -> Self {
+        self.gain = gain;
+        self
+    }
+
+    /// Checks every parameter against its documented range.
+    ///
+    /// # Errors
+    /// The first parameter out of range, as a [`FractalError`].
+    pub fn validate(&self) -> Result<(), FractalError> {
+        if !(1..=MAX_OCTAVES).contains(&self.octaves) {
+            return Err(FractalError::Octaves(self.octaves));
+        }
+        if !(self.frequency.is_finite() && self.frequency > 0.0) {
+            return Err(FractalError::Frequency(self.frequency));
+        }
+        if !(self.lacunarity > 1.0 && self.lacunarity <= 16.0) {
+            return Err(FractalError::Lacunarity(self.lacunarity));
+        }
+        if !(self.gain > 0.0 && self.gain <= 1.0) {
+            return Err(FractalError::Gain(self.gain));
+        }
+        if !(0.5..=2.0).contains(&self.ridge_offset) {
+            return Err(FractalError::RidgeOffset(self.ridge_offset));
+        }
+        if !(0.0..=8.0).contains(&self.ridge_weight) {
+            return Err(FractalError::RidgeWeight(self.ridge_weight));
+        }
+        if let Offsets::Custom(v) = &self.offsets {
+            if v.len() < self.octaves as usize {
+                return Err(FractalError::TooFewOffsets {
+                    given: v.len(),
+                    octaves: self.octaves,
+                });
+            }
+            if let Some(i) = v.iter().position(|o| !o.is_finite()) {
+                return Err(FractalError::NonFiniteOffset(i));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A fractal-sum parameter outside its allowed range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FractalError {
+    /// `octaves` must be in `1..=16`.
+    #[error("octaves = {0}: must be in 1..=16")]
+    Octaves(u32),
+    /// `frequency` must be finite and positive.
+    #[error("frequency = {0}: must be finite and > 0")]
+    Frequency(f64),
+    /// `lacunarity` must be in `(1, 16]`.
+    #[error("lacunarity = {0}: must be in (1, 16]")]
+    Lacunarity(f64),
+    /// `gain` must be in `(0, 1]`.
+    #[error("gain = {0}: must be in (0, 1]")]
+    Gain(f32),
+    /// `ridge_offset` must be in `[0.5, 2]`.
+    #[error("ridge_offset = {0}: must be in [0.5, 2]")]
+    RidgeOffset(f32),
+    /// `ridge_weight` must be in `[0, 8]`.
+    #[error("ridge_weight = {0}: must be in [0, 8]")]
+    RidgeWeight(f32),
+    /// Custom offsets need one entry per octave.
+    #[error("offsets: {given} given, need one per octave ({octaves})")]
+    TooFewOffsets {
+        /// Number of offsets given.
+        given: usize,
+        /// Number of octaves.
+        octaves: u32,
+    },
+    /// A custom offset is NaN or infinite.
+    #[error("offsets[{0}] is not finite")]
+    NonFiniteOffset(usize),
+}
+
+#[derive(Clone, Debug)]
+struct Octave<N> {
+    noise: N,
+    freq: f64,
+    amp: f32,
+    offset: DVec3,
+}
+
+/// A fractal sum of a noise (fBm, turbulence or ridged multifractal).
+///
+/// Implements [`Field2`] when `N: Field2` and [`Field3`] when `N: Field3`.
+/// Output range: see [`FractalKind`] (assuming the base noise is in
+/// `[-1, 1]`; in general fBm is bounded by the base noise's bound `B`,
+/// turbulence by `[0, B]`).
+///
+/// ```
+/// use proctex::fractal::sum::{Fractal, FractalParams};
+/// use proctex::field::{Field2, Reseed};
+/// use proctex::Seed;
+/// # #[derive(Clone)] struct Sine(f64);
+/// # impl Reseed for Sine { fn reseed(&self, s: Seed) -> Self { Sine((s.0 % 7) as f64) } }
+/// # impl Field2 for Sine { fn sample(&self, p: glam::Vec2) -> f32 { (p.x as f64 + self.0).sin() as f32 } }
+/// let fbm = Fractal::new(Sine(0.0), Seed(1), FractalParams::fbm(5)).unwrap();
+/// let v = fbm.sample(glam::Vec2::new(0.3, 0.7));
+/// assert!((-1.0..=1.0).contains(&v));
+/// ```
+#[derive(Clone, Debug)]
+pub struct Fractal<N> {
+    octaves: Vec<Octave<N>>,
+    params: FractalParams,
+    seed: Seed,
+    /// `1 / sum a_i` (times `1 / o^2` for ridged).
+    norm: f32,
+    /// Mean of the per-octave term (`|n|` or `(o - |n|)^2`) of the base noise,
+    /// used for octaves dropped by the filtered path; estimated on first use.
+    mean_term: OnceLock<f32>,
+}
+
+/// Anything a gradient can be: `Vec2` or `Vec3`.
+trait GradVec: Copy + Default + Add<Output = Self> + Mul<f32, Output = Self> {}
+impl GradVec for Vec2 {}
+impl GradVec for Vec3 {}
+
+#[inline]
+fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
+    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+impl<N: Reseed> Fractal<N> {
+    /// A fractal sum of `noise`; octave `i` uses `noise.reseed(seed.derive(i))`.
+    ///
+    /// # Errors
+    /// A [`FractalError`] naming the first parameter out of range.
+    pub fn new(noise: N, seed: Seed, params: FractalParams) -> Result<Self, FractalError> {
+        params.validate()?;
+        let mut octaves = Vec::with_capacity(params.octaves as usize);
+        let mut freq = params.frequency;
+        let mut amp = 1.0f32;
+        let mut amp_sum = 0.0f32;
+        for i in 0..params.octaves {
+            let offset = match &params.offsets {
+                Offsets::Zero => DVec3::ZERO,
+                Offsets::Random if i == 0 => DVec3::ZERO,
+                Offsets::Random => {
+                    let s = seed.derive(1000 + u64::from(i)).hash32();
+                    let c =
+                        |k: u32| f64::from(hash32(s ^ k.wrapping_mul(0x9E37_79B9)) >> 16) / 256.0;
+                    DVec3::new(c(1), c(2), c(3))
+                }
+                Offsets::Custom(v) => v[i as usize],
+            };
+            octaves.push(Octave {
+                noise: noise.reseed(seed.derive(u64::from(i))),
+                freq,
+                amp,
+                offset,
+            });
+            amp_sum += amp;
+            freq *= params.lacunarity;
+            amp *= params.gain;
+        }
+        let mut norm = 1.0 / amp_sum;
+        if params.kind == FractalKind::Ridged {
+            norm /= params.ridge_offset * params.ridge_offset;
+        }
+        Ok(Fractal {
+            octaves,
+            params,
+            seed,
+            norm,
+            mean_term: OnceLock::new(),
+        })
+    }
+}
+
+impl<N> Fractal<N> {
+    /// The parameters this sum was built with.
+    #[must_use]
+    pub fn params(&self) -> &FractalParams {
+        &self.params
+    }
+
+    /// The seed this sum was built with.
+    #[must_use]
+    pub fn seed(&self) -> Seed {
+        self.seed
+    }
+
+    /// The base noise of octave `i` (`None` past the last octave).
+    #[must_use]
+    pub fn octave_noise(&self, i: usize) -> Option<&N> {
+        self.octaves.get(i).map(|o| &o.noise)
+    }
+
+    /// How many octaves (fractional: the last one partly) a filter of
+    /// `width` domain units keeps: octaves with frequency below the Nyquist
+    /// limit `1 / (2 width)`. `width <= 0` (or NaN) keeps all octaves.
+    #[must_use]
+    pub fn octaves_for_width(&self, width: f64) -> f64 {
+        let all = f64::from(self.params.octaves);
+        if width.is_nan() || width <= 0.0 {
+            return all;
+        }
+        // f_0 F^n = 1 / (2 width)  =>  n = log_F(1 / (2 width f_0)); octave i
+        // counts fully when i + 1 <= n.
+        let n = (1.0 / (2.0 * width * self.params.frequency)).ln() / self.params.lacunarity.ln();
+        n.clamp(0.0, all)
+    }
+
+    /// The core of every evaluation: combines per-octave values and
+    /// gradients. `keep` is the (fractional) number of octaves to evaluate;
+    /// `octave(i)` returns octave `i`'s noise value and its gradient with
+    /// respect to `p` (already multiplied by `f_i`).
+    #[inline]
+    fn combine<G: GradVec>(
+        &self,
+        keep: f64,
+        mean_term: f32,
+        mut octave: impl FnMut(&Octave<N>) -> (f32, G),
+    ) -> (f32, G) {
+        let kind = self.params.kind;
+        let o = self.params.ridge_offset;
+        let g = self.params.ridge_weight;
+        let full = keep.floor() as usize;
+        let fade = smoothstep(0.3, 0.7, (keep - keep.floor()) as f32);
+        let mut sum = 0.0f32;
+        let mut grad = G::default();
+        // Ridged state: previous signal and its gradient.
+        let mut prev_s = 0.0f32;
+        let mut prev_ds = G::default();
+        for (i, oct) in self.octaves.iter().enumerate() {
+            // Weight of the real noise in this octave: 1, the fade, or 0
+            // (replaced by its mean).
+            let w_real = if i < full {
+                1.0
+            } else if i == full {
+                fade
+            } else {
+                0.0
+            };
+            let (n, dn) = if w_real > 0.0 {
+                octave(oct)
+            } else {
+                (0.0, G::default())
+            };
+            match kind {
+                FractalKind::Fbm => {
+                    sum += oct.amp * w_real * n;
+                    grad = grad + dn * (oct.amp * w_real);
+                }
+                FractalKind::Turbulence => {
+                    let sgn = if n > 0.0 {
+                        1.0
+                    } else if n < 0.0 {
+                        -1.0
+                    } else {
+                        0.0
+                    };
+                    let t = w_real * n.abs() + (1.0 - w_real) * mean_term;
+                    sum += oct.amp * t;
+                    grad = grad + dn * (oct.amp * w_real * sgn);
+                }
+                FractalKind::Ridged => {
+                    let sgn = if n > 0.0 {
+                        1.0
+                    } else if n < 0.0 {
+                        -1.0
+                    } else {
+                        0.0
+                    };
+                    let r = o - n.abs();
+                    let term = w_real * r * r + (1.0 - w_real) * mean_term;
+                    let dterm = dn * (-2.0 * r * sgn * w_real);
+                    let (w, dw) = if i == 0 {
+                        (1.0, G::default())
+                    } else {
+                        let x = g * prev_s;
+                        if x <= 0.0 {
+                            (0.0, G::default())
+                        } else if x >= 1.0 {
+                            (1.0, G::default())
+                        } else {
+                            (x, prev_ds * g)
+                        }
+                    };
+                    let s = w * term;
+                    let ds = dterm * w + dw * term;
+                    sum += oct.amp * s;
+                    grad = grad + ds * oct.amp;
+                    prev_s = s;
+                    prev_ds = ds;
+                }
+            }
+        }
+        (sum * self.norm, grad * self.norm)
+    }
+}
+
+impl<N: Reseed> Reseed for Fractal<N> {
+    fn reseed(&self, seed: Seed) -> Self {
+        Fractal::new(
+            self.octaves[0].noise.reseed(seed),
+            seed,
+            self.params.clone(),
+        )
+        .expect("parameters were validated when self was built")
+    }
+}
+
+/// Fixed, irrational-ish sample positions for estimating the mean octave term.
+fn mean_probe(k: u32) -> DVec3 {
+    let h =
+        |s: u32| f64::from(hash32(k.wrapping_mul(3).wrapping_add(s)) >> 8) / f64::from(1u32 << 24);
+    DVec3::new(h(0), h(1), h(2)) * 64.0
+}
+
+const MEAN_PROBES: u32 = 512;
+
+impl<N: Field2 + Reseed> Fractal<N> {
+    /// The value at `p`, keeping only the octaves a filter of `width` domain
+    /// units can represent (see [`Fractal::octaves_for_width`]); same range as
+    /// [`Field2::sample64`].
+    #[must_use]
+    pub fn sample_filtered2(&self, p: DVec2, width: f64) -> f32 {
+        self.eval2(p, self.octaves_for_width(width), false).value
+    }
+
+    /// Value and gradient at `p` with the octave limit of
+    /// [`Fractal::sample_filtered2`].
+    #[must_use]
+    pub fn sample_grad_filtered2(&self, p: DVec2, width: f64) -> Grad2 {
+        self.eval2(p, self.octaves_for_width(width), true)
+    }
+
+    fn eval2(&self, p: DVec2, keep: f64, want_grad: bool) -> Grad2 {
+        if !p.is_finite() {
+            return Grad2::constant(0.0);
+        }
+        let mean = if keep < f64::from(self.params.octaves) {
+            *self
+                .mean_term
+                .get_or_init(|| self.estimate_mean(|n, q| n.sample64(q.truncate())))
+        } else {
+            0.0
+        };
+        let (v, g) = self.combine(keep, mean, |o| {
+            let q = p * o.freq + o.offset.truncate();
+            if want_grad {
+                let r = o.noise.sample_grad64(q);
+                (r.value, r.grad * o.freq as f32)
+            } else {
+                (o.noise.sample64(q), Vec2::ZERO)
+            }
+        });
+        Grad2::new(v, g)
+    }
+}
+
+impl<N> Fractal<N> {
+    fn estimate_mean(&self, sample: impl Fn(&N, DVec3) -> f32) -> f32 {
+        let o = self.params.ridge_offset;
+        let noise = &self.octaves[0].noise;
+        let mut acc = 0.0f64;
+        for k in 0..MEAN_PROBES {
+            let n = sample(noise, mean_probe(k));
+            let n = if n.is_finite() { n.abs() } else { 0.0 };
+            acc += f64::from(match self.params.kind {
+                FractalKind::Ridged => (o - n) * (o - n),
+                _ => n,
+            });
+        }
+        (acc / f64::from(MEAN_PROBES)) as f32
+    }
+}
+
+impl<N: Field3 + Reseed> Fractal<N> {
+    /// The value at `p`, keeping only the octaves a filter of `width` domain
+    /// units can represent (see [`Fractal::octaves_for_width`]).
+    #[must_use]
+    pub fn sample_filtered3(&self, p: DVec3, width: f64) -> f32 {
+        self.eval3(p, self.octaves_for_width(width), false).value
+    }
+
+    /// Value and gradient at `p` with the octave limit of
+    /// [`Fractal::sample_filtered3`].
+    #[must_use]
+    pub fn sample_grad_filtered3(&self, p: DVec3, width: f64) -> Grad3 {
+        self.eval3(p, self.octaves_for_width(width), true)
+    }
+
+    fn eval3(&self, p: DVec3, keep: f64, want_grad: bool) -> Grad3 {
+        if !p.is_finite() {
+            return Grad3::constant(0.0);
+        }
+        let mean = if keep < f64::from(self.params.octaves) {
+            *self
+                .mean_term
+                .get_or_init(|| self.estimate_mean(|n, q| n.sample64(q)))
+        } else {
+            0.0
+        };
+        let (v, g) = self.combine(keep, mean, |o| {
+            let q = p * o.freq + o.offset;
+            if want_grad {
+                let r = o.noise.sample_grad64(q);
+                (r.value, r.grad * o.freq as f32)
+            } else {
+                (o.noise.sample64(q), Vec3::ZERO)
+            }
+        });
+        Grad3::new(v, g)
+    }
+}
+
+impl<N: Field2 + Reseed> Field2 for Fractal<N> {
+    fn sample(&self, p: Vec2) -> f32 {
+        self.sample64(p.as_dvec2())
+    }
+    fn sample64(&self, p: DVec2) -> f32 {
+        self.eval2(p, f64::from(self.params.octaves), false).value
+    }
+    fn sample_grad(&self, p: Vec2) -> Grad2 {
+        self.sample_grad64(p.as_dvec2())
+    }
+    fn sample_grad64(&self, p: DVec2) -> Grad2 {
+        self.eval2(p, f64::from(self.params.octaves), true)
+    }
+    fn has_analytic_gradient(&self) -> bool {
+        self.octaves[0].noise.has_analytic_gradient()
+    }
+}
+
+impl<N: Field3 + Reseed> Field3 for Fractal<N> {
+    fn sample(&self, p: Vec3) -> f32 {
+        self.sample64(p.as_dvec3())
+    }
+    fn sample64(&self, p: DVec3) -> f32 {
+        self.eval3(p, f64::from(self.params.octaves), false).value
+    }
+    fn sample_grad(&self, p: Vec3) -> Grad3 {
+        self.sample_grad64(p.as_dvec3())
+    }
+    fn sample_grad64(&self, p: DVec3) -> Grad3 {
+        self.eval3(p, f64::from(self.params.octaves), true)
+    }
+    fn has_analytic_gradient(&self) -> bool {
+        self.octaves[0].noise.has_analytic_gradient()
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod test_field {
+    //! A smooth, seedable, optionally periodic test noise in `[-1, 1]`:
+    //! a mean of sines of the lattice-wrapped coordinate.
+    use super::*;
+    use crate::lattice::{Cell2, Cell3};
+    use std::f64::consts::TAU;
+
+    /// `(sin(kx X + a) + sin(ky Y + b) + sin(kx Y + kz X + c)) / 3` with
+    /// `X = wrap(cell) + frac` (period `P` when `period > 0`).
+    #[derive(Clone, Debug)]
+    pub struct Sines {
+        pub seed: Seed,
+        pub period: u32,
+    }
+
+    impl Sines {
+        fn params(&self) -> ([f64; 3], [f64; 3]) {
+            let h = |k: u64| (self.seed.derive(k).0 >> 11) as f64 / (1u64 << 53) as f64;
+            // With a period, wave numbers are multiples of TAU / P.
+            let base = if self.period > 0 {
+                TAU / f64::from(self.period)
+            } else {
+                1.7
+            };
+            let k = [
+                base * (1.0 + (h(1) * 2.0).floor()),
+                base * (1.0 + (h(2) * 2.0).floor()),
+                base * (1.0 + (h(3) * 2.0).floor()),
+            ];
+            (k, [h(4) * TAU, h(5) * TAU, h(6) * TAU])
+        }
+        fn wrap(&self, c: i32, f: f32) -> f64 {
+            let c = if self.period > 0 {
+                (i64::from(c)).rem_euclid(i64::from(self.period))
+            } else {
+                i64::from(c)
+            };
+            c as f64 + f64::from(f)
+        }
+        pub fn eval(&self, x: f64, y: f64, z: f64) -> (f32, DVec3) {
+            let (k, ph) = self.params();
+            let a = k[0] * x + ph[0];
+            let b = k[1] * y + ph[1];
+            let c = k[0] * y + k[1] * x + k[2] * z + ph[2];
+            let v = (a.sin() + b.sin() + c.sin()) / 3.0;
+            let g = DVec3::new(
+                k[0] * a.cos() + k[1] * c.cos(),
+                k[1] * b.cos() + k[0] * c.cos(),
+                k[2] * c.cos(),
+            ) / 3.0;
+            (v as f32, g)
+        }
+    }
+
+    impl Reseed for Sines {
+        fn reseed(&self, seed: Seed) -> Self {
+            Sines {
+                seed,
+                period: self.period,
+            }
+        }
+    }
+
+    impl Field2 for Sines {
+        fn sample(&self, p: Vec2) -> f32 {
+            Field2::sample64(self, p.as_dvec2())
+        }
+        fn sample64(&self, p: DVec2) -> f32 {
+            Field2::sample_grad64(self, p).value
+        }
+        fn sample_grad64(&self, p: DVec2) -> Grad2 {
+            let c = Cell2::from_f64(p);
+            let (v, g) = self.eval(
+                self.wrap(c.cell.x, c.frac.x),
+                self.wrap(c.cell.y, c.frac.y),
+                0.0,
+            );
+            Grad2::new(v, g.truncate().as_vec2())
+        }
+        fn has_analytic_gradient(&self) -> bool {
+            true
+        }
+    }
+
+    impl Field3 for Sines {
+        fn sample(&self, p: Vec3) -> f32 {
+            Field3::sample64(self, p.as_dvec3())
+        }
+        fn sample64(&self, p: DVec3) -> f32 {
+            Field3::sample_grad64(self, p).value
+        }
+        fn sample_grad64(&self, p: DVec3) -> Grad3 {
+            let c = Cell3::from_f64(p);
+            let (v, g) = self.eval(
+                self.wrap(c.cell.x, c.frac.x),
+                self.wrap(c.cell.y, c.frac.y),
+                self.wrap(c.cell.z, c.frac.z),
+            );
+            Grad3::new(v, g.as_vec3())
+        }
+        fn has_analytic_gradient(&self) -> bool {
+            true
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::test_field::Sines;
+    use super::*;
+
+    fn sines(period: u32) -> Sines {
+        Sines {
+            seed: Seed(0),
+            period,
+        }
+    }
+
+    fn points2(n: usize, scale: f64) -> impl Iterator<Item = DVec2> {
+        (0..n).map(move |k| {
+            let h = |s: u32| f64::from(hash32(k as u32 * 2 + s)) / f64::from(u32::MAX);
+            DVec2::new(h(0) - 0.5, h(1) - 0.5) * scale
+        })
+    }
+
+    fn points3(n: usize, scale: f64) -> impl Iterator<Item = DVec3> {
+        (0..n).map(move |k| {
+            let h = |s: u32| f64::from(hash32(k as u32 * 3 + s)) / f64::from(u32::MAX);
+            DVec3::new(h(0) - 0.5, h(1) - 0.5, h(2) - 0.5) * scale
+        })
+    }
+
+    const KINDS: [FractalKind; 3] = [
+        FractalKind::Fbm,
+        FractalKind::Turbulence,
+        FractalKind::Ridged,
+    ];
+
+    #[test]
+    fn bad_params_are_named() {
+        let e = |p: FractalParams| Fractal::new(sines(0), Seed(0), p).unwrap_err();
+        assert_eq!(e(FractalParams::fbm(0)), FractalError::Octaves(0));
+        assert_eq!(e(FractalParams::fbm(17)), FractalError::Octaves(17));
+        assert!(matches!(
+            e(FractalParams::fbm(3).with_lacunarity(1.0)),
+            FractalError::Lacunarity(_)
+        ));
+        assert!(matches!(
+            e(FractalParams::fbm(3).with_lacunarity(f64::NAN)),
+            FractalError::Lacunarity(_)
+        ));
+        assert!(matches!(
+            e(FractalParams::fbm(3).with_gain(0.0)),
+            FractalError::Gain(_)
+        ));
+        assert!(matches!(
+            e(FractalParams::fbm(3).with_gain(f32::NAN)),
+            FractalError::Gain(_)
+        ));
+        assert!(matches!(
+            e(FractalParams::fbm(3).with_frequency(-1.0)),
+            FractalError::Frequency(_)
+        ));
+        assert_eq!(
+            e(FractalParams::fbm(3).with_offsets(Offsets::Custom(vec![DVec3::ZERO; 2]))),
+            FractalError::TooFewOffsets {
+                given: 2,
+                octaves: 3
+            }
+        );
+        assert_eq!(
+            e(FractalParams::fbm(2).with_offsets(Offsets::Custom(vec![DVec3::ZERO, DVec3::NAN]))),
+            FractalError::NonFiniteOffset(1)
+        );
+        let msg = FractalError::Gain(2.0).to_string();
+        assert!(msg.contains("gain") && msg.contains("(0, 1]"), "{msg}");
+    }
+
+    #[test]
+    fn one_octave_fbm_is_the_base_noise() {
+        let f = Fractal::new(sines(0), Seed(5), FractalParams::fbm(1)).unwrap();
+        let base = sines(0).reseed(Seed(5).derive(0));
+        for p in points2(200, 20.0) {
+            assert_eq!(Field2::sample64(&f, p), Field2::sample64(&base, p));
+        }
+    }
+
+    #[test]
+    fn fbm_is_the_documented_sum() {
+        let params = FractalParams::fbm(4).with_lacunarity(2.5).with_gain(0.6);
+        let f = Fractal::new(sines(0), Seed(9), params.clone()).unwrap();
+        for p in points3(100, 10.0) {
+            let mut want = 0.0f64;
+            let mut amp_sum = 0.0f64;
+            for i in 0..4 {
+                let oct = &f.octaves[i];
+                let n = sines(0).reseed(Seed(9).derive(i as u64));
+                let a = 0.6f64.powi(i as i32);
+                assert!((f64::from(oct.amp) - a).abs() < 1e-6);
+                want += a * f64::from(Field3::sample64(&n, p * 2.5f64.powi(i as i32) + oct.offset));
+                amp_sum += a;
+            }
+            let got = Field3::sample64(&f, p);
+            assert!(
+                (f64::from(got) - want / amp_sum).abs() < 1e-5,
+                "{got} vs {}",
+                want / amp_sum
+            );
+        }
+    }
+
+    #[test]
+    fn ranges_hold_and_are_tight() {
+        for kind in KINDS {
+            let f = Fractal::new(
+                sines(0),
+                Seed(3),
+                FractalParams::new(kind, 5).with_gain(0.7),
+            )
+            .unwrap();
+            let (mut lo, mut hi) = (f32::MAX, f32::MIN);
+            for p in points2(20_000, 200.0) {
+                let v = Field2::sample64(&f, p);
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+            match kind {
+                FractalKind::Fbm => assert!(
+                    lo >= -1.0 && hi <= 1.0 && hi > 0.5 && lo < -0.5,
+                    "{kind:?} {lo} {hi}"
+                ),
+                _ => assert!(lo >= 0.0 && hi <= 1.0 && hi > 0.6, "{kind:?} {lo} {hi}"),
+            }
+        }
+    }
+
+    fn check_grad2<F: Field2>(f: &F, tol: f32) {
+        let h = 1e-4;
+        for p in points2(300, 8.0) {
+            let g = f.sample_grad64(p);
+            let fx =
+                (f.sample64(p + DVec2::X * h) - f.sample64(p - DVec2::X * h)) as f64 / (2.0 * h);
+            let fy =
+                (f.sample64(p + DVec2::Y * h) - f.sample64(p - DVec2::Y * h)) as f64 / (2.0 * h);
+            let fd = Vec2::new(fx as f32, fy as f32);
+            // Skip the rare points at a turbulence/ridge kink.
+            if (fd - g.grad).length() > tol * (1.0 + fd.length()) {
+                let gp = f.sample_grad64(p + DVec2::splat(2.0 * h)).grad;
+                assert!(
+                    (gp - g.grad).length() > tol,
+                    "at {p}: analytic {} vs fd {fd}",
+                    g.grad
+                );
+            }
+            assert_eq!(g.value, f.sample64(p));
+        }
+    }
+
+    #[test]
+    fn gradients_match_finite_differences_2d() {
+        for kind in KINDS {
+            let f = Fractal::new(sines(0), Seed(4), FractalParams::new(kind, 4)).unwrap();
+            assert!(Field2::has_analytic_gradient(&f));
+            check_grad2(&f, 2e-2);
+        }
+    }
+
+    #[test]
+    fn gradients_match_finite_differences_3d() {
+        let h = 1e-4;
+        for kind in KINDS {
+            let f = Fractal::new(sines(0), Seed(4), FractalParams::new(kind, 4)).unwrap();
+            let mut bad = 0;
+            for p in points3(300, 8.0) {
+                let g = Field3::sample_grad64(&f, p);
+                let d = |e: DVec3| {
+                    ((Field3::sample64(&f, p + e * h) - Field3::sample64(&f, p - e * h)) as f64
+                        / (2.0 * h)) as f32
+                };
+                let fd = Vec3::new(d(DVec3::X), d(DVec3::Y), d(DVec3::Z));
+                if (fd - g.grad).length() > 2e-2 * (1.0 + fd.length()) {
+                    bad += 1;
+                }
+            }
+            // Kinks of |n| and of the ridged weight clamp are measure zero;
+            // a handful of samples may straddle one.
+            assert!(bad <= 3, "{kind:?}: {bad} of 300 gradients disagree");
+        }
+    }
+
+    #[test]
+    fn periodic_base_gives_bit_exact_periodic_sum() {
+        for kind in KINDS {
+            for offsets in [Offsets::Zero, Offsets::Random] {
+                let params = FractalParams::new(kind, 6).with_offsets(offsets.clone());
+                let f = Fractal::new(sines(4), Seed(11), params).unwrap();
+                for j in 0..16 {
+                    for i in 0..16 {
+                        // Pixel centres of a 16x16 image of one period.
+                        let p = DVec2::new((i as f64 + 0.5) / 4.0, (j as f64 + 0.5) / 4.0);
+                        for shift in [
+                            DVec2::new(4.0, 0.0),
+                            DVec2::new(0.0, -8.0),
+                            DVec2::new(12.0, 4.0),
+                        ] {
+                            let a = Field2::sample_grad64(&f, p);
+                            let b = Field2::sample_grad64(&f, p + shift);
+                            assert_eq!(
+                                a.value.to_bits(),
+                                b.value.to_bits(),
+                                "{kind:?} {offsets:?} {p}"
+                            );
+                            assert_eq!(a.grad, b.grad);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn determinism_and_seed_sensitivity() {
+        let a = Fractal::new(sines(0), Seed(1), FractalParams::fbm(5)).unwrap();
+        let b = Fractal::new(sines(0), Seed(1), FractalParams::fbm(5)).unwrap();
+        let c = Fractal::new(sines(0), Seed(2), FractalParams::fbm(5)).unwrap();
+        let mut differ = 0;
+        for p in points2(100, 50.0) {
+            assert_eq!(
+                Field2::sample64(&a, p).to_bits(),
+                Field2::sample64(&b, p).to_bits()
+            );
+            if Field2::sample64(&a, p) != Field2::sample64(&c, p) {
+                differ += 1;
+            }
+        }
+        assert!(differ > 95);
+        // Reseed gives the same field as building with that seed.
+        let r = a.reseed(Seed(2));
+        for p in points2(50, 50.0) {
+            assert_eq!(Field2::sample64(&r, p), Field2::sample64(&c, p));
+        }
+    }
+
+    #[test]
+    fn non_finite_input_gives_zero() {
+        for kind in KINDS {
+            let f = Fractal::new(sines(0), Seed(1), FractalParams::new(kind, 3)).unwrap();
+            for p in [
+                DVec2::NAN,
+                DVec2::new(f64::INFINITY, 0.0),
+                DVec2::new(0.0, f64::NEG_INFINITY),
+            ] {
+                assert_eq!(Field2::sample64(&f, p), 0.0);
+                assert_eq!(Field2::sample_grad64(&f, p), Grad2::constant(0.0));
+                assert_eq!(f.sample_filtered2(p, 0.1), 0.0);
+            }
+            assert_eq!(Field3::sample64(&f, DVec3::NAN), 0.0);
+        }
+    }
+
+    #[test]
+    fn large_coordinates_stay_finite_and_in_range() {
+        let f = Fractal::new(sines(0), Seed(1), FractalParams::fbm(8)).unwrap();
+        for k in 0..100 {
+            let v = Field2::sample64(&f, DVec2::new(1e9 + k as f64 * 0.013, -3e8));
+            assert!(v.is_finite() && v.abs() <= 1.0);
+        }
+    }
+
+    #[test]
+    fn footprint_limits_octaves() {
+        let f = Fractal::new(sines(0), Seed(1), FractalParams::fbm(8)).unwrap();
+        // Width 0 keeps everything; frequency 2^i passes Nyquist while
+        // 2^i < 1 / (2 w): w = 1/64 keeps 5 octaves (1..16 < 32).
+        assert_eq!(f.octaves_for_width(0.0), 8.0);
+        assert_eq!(f.octaves_for_width(f64::NAN), 8.0);
+        assert!((f.octaves_for_width(1.0 / 64.0) - 5.0).abs() < 1e-12);
+        assert_eq!(f.octaves_for_width(10.0), 0.0);
+        for p in points2(100, 10.0) {
+            // A tiny footprint is the unfiltered sum; a huge one is the mean (0 for fBm).
+            assert_eq!(f.sample_filtered2(p, 1e-9), Field2::sample64(&f, p));
+            assert_eq!(f.sample_filtered2(p, 1e3), 0.0);
+            // Exactly 5 octaves = the sum of octaves 0..5 (fade of octave 5 is 0).
+            let want: f32 = (0..5)
+                .map(|i| {
+                    let o = &f.octaves[i];
+                    o.amp * Field2::sample64(&o.noise, p * o.freq + o.offset.truncate())
+                })
+                .sum::<f32>()
+                * f.norm;
+            assert!((f.sample_filtered2(p, 1.0 / 64.0) - want).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn footprint_keeps_turbulence_mean() {
+        let f = Fractal::new(sines(0), Seed(1), FractalParams::turbulence(8)).unwrap();
+        let n = 4000;
+        let mean = |w: f64| {
+            points2(n, 100.0)
+                .map(|p| f64::from(f.sample_filtered2(p, w)))
+                .sum::<f64>()
+                / n as f64
+        };
+        let (m_all, m_blur, m_flat) = (mean(0.0), mean(0.05), mean(100.0));
+        assert!((m_all - m_blur).abs() < 0.03, "{m_all} {m_blur}");
+        assert!((m_all - m_flat).abs() < 0.03, "{m_all} {m_flat}");
+        // The fully filtered value is constant (the mean term).
+        let p = DVec2::new(0.3, 0.4);
+        assert!((f.sample_filtered2(p, 100.0) - f.mean_term.get().unwrap()).abs() < 1e-6);
+    }
+}

@@ -1,1 +1,212 @@
-//! Checkerboard in 2D and 3D. (Being written.)
+//! Checkerboard in 2D and 3D (lecture 6).
+
+use super::stripes::SquareWave;
+use super::PatternError;
+use crate::field::{Field2, Field3, Grad2, Grad3};
+use glam::{DVec2, DVec3, Vec2, Vec3};
+
+/// A checkerboard of cubes (3D) or squares (2D, the plane `z = 0` of the 3D
+/// one is *not* used: the 2D field has its own two-axis parity).
+///
+/// Cell `(i, j[, k]) = floor(p / size)`; the value is 1 when `i + j (+ k)` is
+/// even and 0 when it is odd, so the cell at the origin is 1. Output in
+/// `[0, 1]`. With a positive edge width each axis' parity becomes a smooth
+/// square wave `b` and the cells are combined with the smooth exclusive-or
+/// `a + b - 2ab` (exact XOR on `{0, 1}`), giving an analytic gradient; with
+/// hard edges the gradient is 0.
+///
+/// ```
+/// use proctex::pattern::Checker;
+/// use proctex::field::Field2;
+/// let c = Checker::new(1.0, 0.0).unwrap();
+/// assert_eq!(c.sample(glam::Vec2::new(0.5, 0.5)), 1.0);
+/// assert_eq!(c.sample(glam::Vec2::new(1.5, 0.5)), 0.0);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Checker {
+    size: f64,
+    wave: SquareWave,
+}
+
+impl Checker {
+    /// Cells of side `size` (domain units, `> 0`), with smooth edges `edge`
+    /// cells wide (`[0, 1]`; `0` = hard edges).
+    ///
+    /// # Errors
+    /// [`PatternError::Size`] for a bad size, [`PatternError::Edge`] for a bad
+    /// edge width.
+    pub fn new(size: f64, edge: f64) -> Result<Self, PatternError> {
+        if !(size.is_finite() && size > 0.0) {
+            return Err(PatternError::Size {
+                name: "size",
+                value: size,
+            });
+        }
+        if !(0.0..=1.0).contains(&edge) {
+            return Err(PatternError::Edge {
+                name: "edge",
+                value: edge,
+                max: 1.0,
+            });
+        }
+        // One wave period covers two cells.
+        let wave = SquareWave::new(0.5, edge * 0.5)?;
+        Ok(Checker { size, wave })
+    }
+
+    /// Unit cells with hard edges.
+    #[must_use]
+    pub fn classic() -> Self {
+        Checker::new(1.0, 0.0).expect("valid constants")
+    }
+
+    /// Parity of one axis: 1 on odd cells, 0 on even, with its derivative.
+    #[inline]
+    fn odd(&self, x: f64) -> (f64, f64) {
+        let (v, d) = self.wave.eval(x / (2.0 * self.size));
+        (1.0 - f64::from(v), -f64::from(d) / (2.0 * self.size))
+    }
+}
+
+#[inline]
+fn xor(a: (f64, f64), b: (f64, f64)) -> (f64, f64, f64) {
+    // value, d/da, d/db
+    (
+        a.0 + b.0 - 2.0 * a.0 * b.0,
+        1.0 - 2.0 * b.0,
+        1.0 - 2.0 * a.0,
+    )
+}
+
+impl Field2 for Checker {
+    fn sample(&self, p: Vec2) -> f32 {
+        Field2::sample_grad64(self, p.as_dvec2()).value
+    }
+    fn sample64(&self, p: DVec2) -> f32 {
+        Field2::sample_grad64(self, p).value
+    }
+    fn sample_grad(&self, p: Vec2) -> Grad2 {
+        Field2::sample_grad64(self, p.as_dvec2())
+    }
+    fn sample_grad64(&self, p: DVec2) -> Grad2 {
+        if !p.is_finite() {
+            return Grad2::constant(0.0);
+        }
+        let (a, b) = (self.odd(p.x), self.odd(p.y));
+        let (v, da, db) = xor(a, b);
+        Grad2::new((1.0 - v) as f32, -DVec2::new(da * a.1, db * b.1).as_vec2())
+    }
+    fn has_analytic_gradient(&self) -> bool {
+        true
+    }
+}
+
+impl Field3 for Checker {
+    fn sample(&self, p: Vec3) -> f32 {
+        Field3::sample_grad64(self, p.as_dvec3()).value
+    }
+    fn sample64(&self, p: DVec3) -> f32 {
+        Field3::sample_grad64(self, p).value
+    }
+    fn sample_grad(&self, p: Vec3) -> Grad3 {
+        Field3::sample_grad64(self, p.as_dvec3())
+    }
+    fn sample_grad64(&self, p: DVec3) -> Grad3 {
+        if !p.is_finite() {
+            return Grad3::constant(0.0);
+        }
+        let (a, b, c) = (self.odd(p.x), self.odd(p.y), self.odd(p.z));
+        let (ab, dab_a, dab_b) = xor(a, b);
+        let (v, dv_ab, dv_c) = xor((ab, 0.0), c);
+        let g = DVec3::new(dv_ab * dab_a * a.1, dv_ab * dab_b * b.1, dv_c * c.1);
+        Grad3::new((1.0 - v) as f32, (-g).as_vec3())
+    }
+    fn has_analytic_gradient(&self) -> bool {
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cell_parity_2d_and_3d() {
+        let c = Checker::new(0.5, 0.0).unwrap();
+        for j in -6..6 {
+            for i in -6..6 {
+                let p = DVec2::new((i as f64 + 0.3) * 0.5, (j as f64 + 0.8) * 0.5);
+                let want = if (i + j) % 2 == 0 { 1.0 } else { 0.0 };
+                assert_eq!(Field2::sample64(&c, p), want, "{i} {j}");
+                assert_eq!(Field2::sample_grad64(&c, p).grad, Vec2::ZERO);
+                for k in -3..3 {
+                    let q = p.extend((k as f64 + 0.5) * 0.5);
+                    let want = if (i + j + k) % 2 == 0 { 1.0 } else { 0.0 };
+                    assert_eq!(Field3::sample64(&c, q), want, "{i} {j} {k}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn edges_nan_and_errors() {
+        let c = Checker::classic();
+        // Cells are half-open: [0, 1) belongs to cell 0.
+        assert_eq!(Field2::sample64(&c, DVec2::new(0.0, 0.0)), 1.0);
+        assert_eq!(Field2::sample64(&c, DVec2::new(1.0, 0.0)), 0.0);
+        assert_eq!(Field2::sample64(&c, DVec2::new(-1e-9, 0.5)), 0.0);
+        assert_eq!(Field2::sample64(&c, DVec2::new(f64::NAN, 0.5)), 0.0);
+        assert_eq!(Field3::sample64(&c, DVec3::INFINITY), 0.0);
+        assert!(matches!(
+            Checker::new(0.0, 0.0),
+            Err(PatternError::Size { .. })
+        ));
+        assert!(matches!(
+            Checker::new(1.0, 1.5),
+            Err(PatternError::Edge { .. })
+        ));
+        // Large coordinates: cells still alternate.
+        let x = 1e9;
+        assert_ne!(
+            Field2::sample64(&c, DVec2::new(x + 0.5, 0.5)),
+            Field2::sample64(&c, DVec2::new(x + 1.5, 0.5))
+        );
+    }
+
+    #[test]
+    fn smooth_checker_is_in_range_symmetric_and_has_fd_gradient() {
+        let c = Checker::new(1.0, 0.3).unwrap();
+        // At a corner all four cells meet: value 1/2.
+        assert!((Field2::sample64(&c, DVec2::ZERO) - 0.5).abs() < 1e-6);
+        assert_eq!(Field2::sample64(&c, DVec2::new(0.5, 0.5)), 1.0);
+        assert_eq!(Field2::sample64(&c, DVec2::new(1.5, 0.5)), 0.0);
+        let h = 1e-4;
+        for k in 0..300 {
+            let p = DVec3::new(
+                k as f64 * 0.0173 - 2.0,
+                (k as f64 * 0.61).sin() * 2.0,
+                (k as f64 * 0.29).cos(),
+            );
+            let g = Field3::sample_grad64(&c, p);
+            assert!((0.0..=1.0).contains(&g.value));
+            for (e, gi) in [
+                (DVec3::X, g.grad.x),
+                (DVec3::Y, g.grad.y),
+                (DVec3::Z, g.grad.z),
+            ] {
+                let fd = (f64::from(Field3::sample64(&c, p + e * h))
+                    - f64::from(Field3::sample64(&c, p - e * h)))
+                    / (2.0 * h);
+                assert!(
+                    (fd - f64::from(gi)).abs() < 1e-2 * (1.0 + fd.abs()),
+                    "{p} {fd} {gi}"
+                );
+            }
+            let g2 = Field2::sample_grad64(&c, p.truncate());
+            let fd = (f64::from(Field2::sample64(&c, p.truncate() + DVec2::X * h))
+                - f64::from(Field2::sample64(&c, p.truncate() - DVec2::X * h)))
+                / (2.0 * h);
+            assert!((fd - f64::from(g2.grad.x)).abs() < 1e-2 * (1.0 + fd.abs()));
+        }
+    }
+}
