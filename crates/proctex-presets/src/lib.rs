@@ -10,7 +10,10 @@
 
 #![warn(missing_docs)]
 
+use glam::{DVec2, Vec3};
+use proctex::color::ramp::Ramp;
 use proctex::{ColorField2, Field2, Seed};
+use std::sync::Arc;
 
 mod fractal;
 mod noise;
@@ -69,6 +72,39 @@ pub struct Preset {
     pub scale: f64,
     /// Builds the texture.
     pub build: fn(&BuildCtx) -> Result<Built, String>,
+}
+
+/// A scalar field shown through a colour ramp: `color(p) = ramp(field(p))`.
+struct Ramped<F> {
+    field: Arc<F>,
+    ramp: Ramp,
+}
+
+impl<F: Field2> ColorField2 for Ramped<F> {
+    fn color(&self, p: DVec2) -> Vec3 {
+        self.ramp.eval(self.field.sample64(p))
+    }
+    fn fill_row_rgb(&self, origin: DVec2, dx: f64, out: &mut [Vec3]) {
+        // Evaluate the scalar row through the (possibly SIMD) batch path.
+        let mut row = vec![0.0f32; out.len()];
+        self.field.fill_row(origin, dx, &mut row);
+        for (o, v) in out.iter_mut().zip(row) {
+            *o = self.ramp.eval(v);
+        }
+    }
+}
+
+/// A scalar preset: `field` through `ramp`, with the scalar kept for
+/// analysis.
+fn ramped<F: Field2 + 'static>(field: F, ramp: Ramp) -> Built {
+    let field = Arc::new(field);
+    Built {
+        color: Box::new(Ramped {
+            field: field.clone(),
+            ramp,
+        }),
+        scalar: Some(Box::new(field)),
+    }
 }
 
 /// Every preset, in catalogue order (the order of `proctex list`).
