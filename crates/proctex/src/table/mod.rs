@@ -1,1 +1,36 @@
-//! Table (bitmap) textures (lecture 5). (Being written.)
+//! Table (bitmap) textures (lecture 4.1, 5): a prepared array of texels,
+//! sampled at arbitrary points with a chosen interpolation.
+//!
+//! - [`texture`]: the texel table and the texel-centre convention (texel `i`
+//!   covers `[i, i + 1)`, centre `i + 0.5`, `u` in `[0, 1)` -> `[0, width)`);
+//! - [`wrap`]: repeat, clamp, mirror, border;
+//! - [`filter`]: nearest, bilinear, bicubic (Keys, `a = -0.5`), interpolating
+//!   cubic B-spline, approximating cubic B-spline;
+//! - [`prefilter`]: Unser's recursive B-spline prefilter;
+//! - [`sampler`]: [`TableTexture`], the sampler with analytic derivatives;
+//! - [`mipmap`]: the pyramid and trilinear filtering with pbrt-style
+//!   footprint derivatives;
+//! - [`load`] / [`save`]: PNG (8/16 bit), JPEG, OpenEXR in and out, linear or
+//!   sRGB;
+//! - [`resample`]: magnify or minify a whole table.
+//!
+//! ```
+//! use proctex::table::{Filter, TableTexture, Texture, WrapMode};
+//! let t = Texture::from_grey(2, 1, vec![0.0, 1.0]).unwrap();
+//! let tt = TableTexture::new(t, Filter::Bilinear, WrapMode::default());
+//! // Halfway between the two texel centres (0.5 and 1.5).
+//! assert_eq!(tt.interpolate(1.0, 0.5).x, 0.5);
+//! ```
+
+pub mod error;
+pub mod filter;
+pub mod prefilter;
+pub mod sampler;
+pub mod texture;
+pub mod wrap;
+
+pub use error::TableError;
+pub use filter::{Filter, FILTER_NAMES};
+pub use sampler::{TableTexture, TexelGrad};
+pub use texture::Texture;
+pub use wrap::{Wrap, WrapMode, WRAP_NAMES};
