@@ -1,0 +1,212 @@
+//! Glue shared by the lattice noises (white, value, Perlin, improved Perlin):
+//! the D-dimensional cell hash, cell wrapping for periodic variants,
+//! parameter validation, the `Field2`/`Field3` entry points, and the test
+//! helpers every noise runs.
+//!
+//! # Entry points (the same for every lattice noise)
+//! `sample(p)` scales `p` by the frequency in f32, `sample64(p)` in f64; the
+//! scaled point `q` is split into a wrapping `i32` cell and an f32 fraction
+//! ([`crate::lattice`]) and the noise kernel works on `(cell, frac)` only. If
+//! any component of `q` is NaN or infinite the result is exactly `0` with a
+//! zero gradient. Gradients are analytic, in field units (chain rule: the
+//! lattice gradient times the frequency).
+
+use crate::hash::{lowbias32, PX, PY, PZ};
+use crate::lattice::Period;
+
+/// An invalid noise parameter.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum NoiseError {
+    /// A numeric parameter is outside its allowed range.
+    #[error("noise parameter `{name}` = {value} is out of range: allowed {allowed}")]
+    OutOfRange {
+        /// The parameter's field name.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+}
+
+/// Smallest and largest accepted frequency: the range of positive normal f32
+/// values, so the f32 entry point's scale is neither 0 nor infinite.
+pub(crate) const FREQ_RANGE: (f64, f64) = (f32::MIN_POSITIVE as f64, f32::MAX as f64);
+
+/// Checks a frequency (domain scale, lattice cells per field unit).
+pub(crate) fn check_frequency(frequency: f64) -> Result<(), NoiseError> {
+    if (FREQ_RANGE.0..=FREQ_RANGE.1).contains(&frequency) {
+        Ok(())
+    } else {
+        Err(NoiseError::OutOfRange {
+            name: "frequency",
+            value: frequency,
+            allowed: "finite, 1.2e-38 <= frequency <= 3.4e38",
+        })
+    }
+}
+
+/// Hash of a D-dimensional cell: `lowbias32(seed ^ x*PX ^ y*PY ^ z*PZ)`,
+/// identical to [`crate::hash::hash2`] / [`crate::hash::hash3`].
+#[inline(always)]
+pub(crate) fn hash_cell<const D: usize>(seed: u32, c: [i32; D]) -> u32 {
+    const P: [u32; 3] = [PX, PY, PZ];
+    let mut h = seed;
+    for i in 0..D {
+        h ^= (c[i] as u32).wrapping_mul(P[i]);
+    }
+    lowbias32(h)
+}
+
+/// The node `cell + offset` (wrapping), reduced by the period on each
+/// periodic axis.
+#[inline(always)]
+pub(crate) fn node<const D: usize>(period: &Period<D>, cell: [i32; D], off: [i32; D]) -> [i32; D] {
+    std::array::from_fn(|i| period.wrap(i, cell[i].wrapping_add(off[i])))
+}
+
+/// Implements `Field2` for `$t<2>` and `Field3` for `$t<3>` from the inherent
+/// methods `eval_grad(&self, [i32; D], [f32; D]) -> (f32, [f32; D])` (value
+/// and gradient in lattice units) and the fields `freq: f64`, `freq32: f32`.
+macro_rules! lattice_field {
+    ($t:ident) => {
+        $crate::noise::common::lattice_field!(
+            @one $t, 2, Field2, Vec2, DVec2, Cell2, Grad2
+        );
+        $crate::noise::common::lattice_field!(
+            @one $t, 3, Field3, Vec3, DVec3, Cell3, Grad3
+        );
+    };
+    (@one $t:ident, $d:literal, $field:ident, $v:ident, $dv:ident, $cell:ident, $grad:ident) => {
+        impl $crate::field::$field for $t<$d> {
+            #[inline]
+            fn sample(&self, p: ::glam::$v) -> f32 {
+                let q = p * self.freq32;
+                if !q.is_finite() {
+                    return 0.0;
+                }
+                let c = $crate::lattice::$cell::from_f32(q);
+                self.eval_grad(c.cell.to_array(), c.frac.to_array()).0
+            }
+
+            #[inline]
+            fn sample64(&self, p: ::glam::$dv) -> f32 {
+                let q = p * self.freq;
+                if !q.is_finite() {
+                    return 0.0;
+                }
+                let c = $crate::lattice::$cell::from_f64(q);
+                self.eval_grad(c.cell.to_array(), c.frac.to_array()).0
+            }
+
+            #[inline]
+            fn sample_grad(&self, p: ::glam::$v) -> $crate::field::$grad {
+                let q = p * self.freq32;
+                if !q.is_finite() {
+                    return $crate::field::$grad::default();
+                }
+                let c = $crate::lattice::$cell::from_f32(q);
+                let (v, g) = self.eval_grad(c.cell.to_array(), c.frac.to_array());
+                $crate::field::$grad::new(v, ::glam::$v::from_array(g) * self.freq32)
+            }
+
+            #[inline]
+            fn sample_grad64(&self, p: ::glam::$dv) -> $crate::field::$grad {
+                let q = p * self.freq;
+                if !q.is_finite() {
+                    return $crate::field::$grad::default();
+                }
+                let c = $crate::lattice::$cell::from_f64(q);
+                let (v, g) = self.eval_grad(c.cell.to_array(), c.frac.to_array());
+                $crate::field::$grad::new(v, ::glam::$v::from_array(g) * self.freq32)
+            }
+
+            fn has_analytic_gradient(&self) -> bool {
+                true
+            }
+        }
+    };
+}
+pub(crate) use lattice_field;
+
+/// Test helpers shared by the noises' unit tests.
+#[cfg(test)]
+pub(crate) mod testutil {
+    use crate::field::{Field2, Field3};
+    use glam::{DVec2, DVec3};
+
+    /// Pearson correlation of two equally long samples.
+    pub fn pearson(a: &[f32], b: &[f32]) -> f64 {
+        let n = a.len() as f64;
+        let ma = a.iter().map(|&x| x as f64).sum::<f64>() / n;
+        let mb = b.iter().map(|&x| x as f64).sum::<f64>() / n;
+        let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+        for (&x, &y) in a.iter().zip(b) {
+            let (x, y) = (x as f64 - ma, y as f64 - mb);
+            sab += x * y;
+            saa += x * x;
+            sbb += y * y;
+        }
+        sab / (saa * sbb).sqrt()
+    }
+
+    /// `n x n` samples of a 2D field on a grid with spacing `step`.
+    pub fn grid2(f: &impl Field2, n: usize, step: f64) -> Vec<f32> {
+        let mut out = vec![0.0; n * n];
+        f.fill_grid(DVec2::splat(0.123), DVec2::splat(step), n, &mut out);
+        out
+    }
+
+    /// `n x n` samples of a 3D field on an oblique plane (all axes vary).
+    pub fn grid3(f: &impl Field3, n: usize, step: f64) -> Vec<f32> {
+        let mut out = vec![0.0; n * n];
+        f.fill_grid(
+            DVec3::new(0.123, 0.456, 0.789),
+            DVec3::new(step, 0.0, 0.37 * step),
+            DVec3::new(0.0, step, 0.61 * step),
+            n,
+            &mut out,
+        );
+        out
+    }
+
+    /// Max |v| of a sample, asserting every value lies in `[-bound, bound]`.
+    pub fn check_range(vals: &[f32], bound: f32, what: &str) -> f32 {
+        let mut max = 0.0f32;
+        for &v in vals {
+            assert!(
+                v.is_finite() && v.abs() <= bound,
+                "{what}: {v} outside ±{bound}"
+            );
+            max = max.max(v.abs());
+        }
+        max
+    }
+
+    /// Values along x at `x0 + k * 0.01` (f64 path) vary continuously: no NaN,
+    /// steps no larger than `max_step`, and at most 5% of steps exactly flat.
+    pub fn check_continuous_run(vals: &[f32], max_step: f32, what: &str) {
+        let mut flat = 0;
+        for w in vals.windows(2) {
+            assert!(w[0].is_finite() && w[1].is_finite(), "{what}: NaN");
+            let d = (w[1] - w[0]).abs();
+            assert!(d <= max_step, "{what}: jump {d}");
+            flat += usize::from(d == 0.0);
+        }
+        assert!(
+            flat * 20 < vals.len(),
+            "{what}: {flat} flat steps of {}",
+            vals.len()
+        );
+    }
+
+    /// Asserts an analytic gradient matches a central difference of `sample64`.
+    pub fn close(analytic: f32, fd: f64, scale: f64, what: &str) {
+        let err = (analytic as f64 - fd).abs();
+        assert!(
+            err <= 2e-3 * (1.0 + scale),
+            "{what}: analytic {analytic} vs fd {fd}"
+        );
+    }
+}
