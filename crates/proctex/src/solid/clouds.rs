@@ -1,1 +1,219 @@
-//! Clouds. (Being written.)
+//! Clouds (lecture 8.7: "turbulence: fog, clouds"): a fractal sum mapped
+//! through a sky ramp.
+//!
+//! The noise value `n(f p)` (typically fBm) becomes a cloud density with a
+//! soft threshold,
+//!
+//! ```text
+//! density = smoothstep(threshold, threshold + softness, n(f p))
+//! colour  = B(density)
+//! ```
+//!
+//! so `threshold` sets the coverage (lower = more cloud) and `softness` how
+//! wispy the edges are; `B` runs from sky blue (density 0) to white.
+
+use super::SolidError;
+use crate::color::ramp::{Interpolation, Ramp};
+use crate::field::{ColorField2, ColorField3, Field2, Field3};
+use glam::{DVec2, DVec3, Vec3};
+
+/// Parameters of [`Clouds`] (in the units of the noise's value).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CloudParams {
+    /// Noise value where clouds begin, finite (about `-0.1` for a Perlin
+    /// fBm in `[-1, 1]`: roughly half cover).
+    pub threshold: f32,
+    /// Width of the soft edge, `(0, 16]`.
+    pub softness: f32,
+    /// Frequency applied to the point before sampling, `(0, 1e6]`.
+    pub frequency: f64,
+}
+
+impl Default for CloudParams {
+    fn default() -> Self {
+        CloudParams {
+            threshold: -0.05,
+            softness: 0.45,
+            frequency: 1.0,
+        }
+    }
+}
+
+impl CloudParams {
+    /// Checks every parameter against its documented range.
+    ///
+    /// # Errors
+    /// [`SolidError::Range`] naming the first bad parameter.
+    pub fn validate(&self) -> Result<(), SolidError> {
+        if !self.threshold.is_finite() {
+            return Err(SolidError::Range {
+                name: "threshold",
+                value: f64::from(self.threshold),
+                range: "finite",
+            });
+        }
+        if !(self.softness > 0.0 && self.softness <= 16.0) {
+            return Err(SolidError::Range {
+                name: "softness",
+                value: f64::from(self.softness),
+                range: "(0, 16]",
+            });
+        }
+        if !(self.frequency.is_finite() && self.frequency > 0.0 && self.frequency <= 1e6) {
+            return Err(SolidError::Range {
+                name: "frequency",
+                value: self.frequency,
+                range: "(0, 1e6]",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The default sky ramp over density: deep sky blue, a pale haze, grey-white
+/// cloud bodies, white tops (linear RGB).
+#[must_use]
+pub fn sky_ramp() -> Ramp {
+    Ramp::from_srgb8(
+        [
+            (0.0, [58, 116, 200]),
+            (0.35, [150, 185, 228]),
+            (0.7, [228, 234, 242]),
+            (1.0, [255, 255, 255]),
+        ],
+        Interpolation::Smooth,
+    )
+    .expect("valid constant stops")
+}
+
+/// Clouds over the plane (`N: Field2`) or in space (`N: Field3`).
+///
+/// Output: linear RGB within the ramp's colours. NaN input gives the noise's
+/// NaN value mapped like any other.
+#[derive(Clone, Debug)]
+pub struct Clouds<N> {
+    params: CloudParams,
+    noise: N,
+    ramp: Ramp,
+}
+
+impl<N> Clouds<N> {
+    /// Clouds from a noise (e.g. an fBm), parameters and a ramp over
+    /// density `[0, 1]` (e.g. [`sky_ramp`]).
+    ///
+    /// # Errors
+    /// [`SolidError::Range`] naming the first bad parameter.
+    pub fn new(params: CloudParams, noise: N, ramp: Ramp) -> Result<Self, SolidError> {
+        params.validate()?;
+        Ok(Clouds {
+            params,
+            noise,
+            ramp,
+        })
+    }
+
+    /// Cloud density in `[0, 1]` for a noise value.
+    #[must_use]
+    pub fn density(&self, n: f32) -> f32 {
+        let t = ((n - self.params.threshold) / self.params.softness).clamp(0.0, 1.0);
+        if t.is_nan() {
+            return 0.0;
+        }
+        t * t * (3.0 - 2.0 * t)
+    }
+
+    /// The parameters.
+    #[must_use]
+    pub fn params(&self) -> &CloudParams {
+        &self.params
+    }
+}
+
+impl<N: Field2> ColorField2 for Clouds<N> {
+    fn color(&self, p: DVec2) -> Vec3 {
+        self.ramp
+            .eval(self.density(self.noise.sample64(p * self.params.frequency)))
+    }
+}
+
+impl<N: Field3> ColorField3 for Clouds<N> {
+    fn color(&self, p: DVec3) -> Vec3 {
+        self.ramp
+            .eval(self.density(self.noise.sample64(p * self.params.frequency)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fractal::sum::test_field::Sines;
+    use crate::seed::Seed;
+
+    fn clouds(threshold: f32) -> Clouds<Sines> {
+        let p = CloudParams {
+            threshold,
+            ..Default::default()
+        };
+        Clouds::new(
+            p,
+            Sines {
+                seed: Seed(3),
+                period: 0,
+            },
+            sky_ramp(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn density_is_a_soft_threshold() {
+        let c = clouds(0.0);
+        assert_eq!(c.density(-0.1), 0.0);
+        assert_eq!(c.density(0.0), 0.0);
+        assert!((c.density(0.225) - 0.5).abs() < 1e-6);
+        assert_eq!(c.density(0.45), 1.0);
+        assert_eq!(c.density(f32::NAN), 0.0);
+    }
+
+    #[test]
+    fn threshold_sets_coverage() {
+        let cover = |t: f32| {
+            let c = clouds(t);
+            let sky = sky_ramp().eval(0.0);
+            (0..1000)
+                .filter(|&k| {
+                    let p = DVec2::new(f64::from(k % 40) * 0.3, f64::from(k / 40) * 0.3);
+                    ColorField2::color(&c, p) != sky
+                })
+                .count()
+        };
+        assert_eq!(cover(2.0), 0); // noise never exceeds 1: clear sky
+        assert_eq!(cover(-1.5), 1000); // all cloud
+        let (a, b) = (cover(0.3), cover(-0.3));
+        assert!(a < b && a > 0 && b < 1000, "{a} {b}");
+    }
+
+    #[test]
+    fn sky_is_blue_clouds_are_white() {
+        let r = sky_ramp();
+        let s = r.eval(0.0);
+        assert!(s.z > s.x + 0.3);
+        assert_eq!(r.eval(1.0), Vec3::ONE);
+        let e = Clouds::new(
+            CloudParams {
+                softness: 0.0,
+                ..Default::default()
+            },
+            (),
+            r,
+        )
+        .unwrap_err();
+        assert!(matches!(
+            e,
+            SolidError::Range {
+                name: "softness",
+                ..
+            }
+        ));
+    }
+}

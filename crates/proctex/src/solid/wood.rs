@@ -1,1 +1,320 @@
-//! Wood (lecture 9). (Being written.)
+//! Wood (lecture 9): rings around a trunk axis, perturbed by noise.
+//!
+//! `D(p)` is the distance of `p` from the ideal trunk axis
+//! ([`AxisDistance`]) and `B` a periodic ring ramp. The lecture gives
+//! `B(D + Noise)` and the refined `B(D (1 + Noise1) + Noise2)`; [`Wood`]
+//! evaluates the parameterised form
+//!
+//! ```text
+//! r(p) = rings * D(p) * (1 + k1 * Noise1(f1 p)) + k2 * Noise2(f2 p)
+//! colour(p) = B(r(p) mod 1) * (1 - grain * g(p))
+//! ```
+//!
+//! With `k1 = 0` this is the lecture's first form (`B(D + Noise)` with the
+//! noise in ring units). `Noise1` stretches rings unevenly (wide and narrow
+//! years), `Noise2` wobbles them. `g(p)` is an optional fine *grain*: a noise
+//! stretched along the trunk axis (long thin fibres), remapped to `[0, 1]`
+//! and sharpened, that darkens the colour a little.
+
+use super::distance::AxisDistance;
+use super::SolidError;
+use crate::color::ramp::{Interpolation, Ramp};
+use crate::field::{ColorField3, Field3};
+use glam::{DVec3, Vec3};
+
+/// Parameters of [`Wood`]. Units: domain units unless stated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WoodParams {
+    /// The trunk axis.
+    pub axis: AxisDistance,
+    /// Rings per domain unit of distance from the axis, `(0, 1e6]`.
+    pub rings: f64,
+    /// `k1`: relative ring-width distortion, `[0, 4]` (0.1 - 0.4 looks natural).
+    pub k1: f32,
+    /// Frequency `f1` of `Noise1`, `(0, 1e6]`.
+    pub f1: f64,
+    /// `k2`: additive ring wobble, in rings, `[0, 16]` (0.3 - 1.5).
+    pub k2: f32,
+    /// Frequency `f2` of `Noise2`, `(0, 1e6]`.
+    pub f2: f64,
+    /// Grain darkening, `[0, 1]` (0 = no grain).
+    pub grain: f32,
+    /// Grain frequency across the fibres, `(0, 1e6]`.
+    pub grain_frequency: f64,
+    /// How much longer than wide the fibres are, `[1, 1e3]`.
+    pub grain_stretch: f64,
+}
+
+impl Default for WoodParams {
+    /// A trunk along `y`, slightly tilted, 1.7 units behind the `z = 0`
+    /// plane and to the left of the unit square: a slice `z = 0` shows
+    /// flat-sawn arches. 6 rings per unit, `k1 = 0.25`, `k2 = 0.8`, grain 0.25.
+    fn default() -> Self {
+        WoodParams {
+            axis: AxisDistance::new(DVec3::new(-0.4, 0.0, -1.7), DVec3::new(0.08, 1.0, 0.18))
+                .expect("valid constants"),
+            rings: 6.0,
+            k1: 0.25,
+            f1: 0.9,
+            k2: 0.8,
+            f2: 2.2,
+            grain: 0.25,
+            grain_frequency: 40.0,
+            grain_stretch: 25.0,
+        }
+    }
+}
+
+impl WoodParams {
+    /// Checks every parameter against its documented range.
+    ///
+    /// # Errors
+    /// [`SolidError::Range`] naming the first bad parameter.
+    pub fn validate(&self) -> Result<(), SolidError> {
+        let check =
+            |name: &'static str, v: f64, lo: f64, hi: f64, lo_open: bool, range: &'static str| {
+                let ok = v.is_finite() && v <= hi && if lo_open { v > lo } else { v >= lo };
+                if ok {
+                    Ok(())
+                } else {
+                    Err(SolidError::Range {
+                        name,
+                        value: v,
+                        range,
+                    })
+                }
+            };
+        check("rings", self.rings, 0.0, 1e6, true, "(0, 1e6]")?;
+        check("k1", f64::from(self.k1), 0.0, 4.0, false, "[0, 4]")?;
+        check("f1", self.f1, 0.0, 1e6, true, "(0, 1e6]")?;
+        check("k2", f64::from(self.k2), 0.0, 16.0, false, "[0, 16]")?;
+        check("f2", self.f2, 0.0, 1e6, true, "(0, 1e6]")?;
+        check("grain", f64::from(self.grain), 0.0, 1.0, false, "[0, 1]")?;
+        check(
+            "grain_frequency",
+            self.grain_frequency,
+            0.0,
+            1e6,
+            true,
+            "(0, 1e6]",
+        )?;
+        check(
+            "grain_stretch",
+            self.grain_stretch,
+            1.0,
+            1e3,
+            false,
+            "[1, 1e3]",
+        )?;
+        Ok(())
+    }
+}
+
+/// The default periodic ring ramp: pale earlywood darkening through the
+/// year into a narrow dark latewood band, then a sharp return (linear RGB).
+#[must_use]
+pub fn ring_ramp() -> Ramp {
+    Ramp::from_srgb8(
+        [
+            (0.0, [226, 178, 124]),
+            (0.45, [214, 162, 106]),
+            (0.72, [186, 128, 76]),
+            (0.86, [140, 86, 44]),
+            (0.93, [128, 76, 38]),
+            (1.0, [226, 178, 124]),
+        ],
+        Interpolation::Smooth,
+    )
+    .and_then(Ramp::into_periodic)
+    .expect("valid constant stops")
+}
+
+/// Wood as a colour field over space (see the [module docs](self)).
+///
+/// Generic over the noise type `N` (any [`Field3`], typically in `[-1, 1]`:
+/// a noise or a fractal sum). Output: linear RGB within the ramp's colours,
+/// darkened by at most `grain`. NaN input gives the ramp colour at 0.
+#[derive(Clone, Debug)]
+pub struct Wood<N> {
+    params: WoodParams,
+    noise1: N,
+    noise2: N,
+    grain: N,
+    ramp: Ramp,
+}
+
+impl<N: Field3> Wood<N> {
+    /// Wood from its parameters, three noises (`Noise1`, `Noise2`, the grain
+    /// noise; give them different seeds) and a ring ramp (make it periodic,
+    /// e.g. [`ring_ramp`], for repeating rings).
+    ///
+    /// # Errors
+    /// [`SolidError::Range`] naming the first bad parameter.
+    pub fn new(
+        params: WoodParams,
+        noise1: N,
+        noise2: N,
+        grain: N,
+        ramp: Ramp,
+    ) -> Result<Self, SolidError> {
+        params.validate()?;
+        Ok(Wood {
+            params,
+            noise1,
+            noise2,
+            grain,
+            ramp,
+        })
+    }
+
+    /// The parameters.
+    #[must_use]
+    pub fn params(&self) -> &WoodParams {
+        &self.params
+    }
+
+    /// The ring coordinate `r(p)` (in rings; the ramp sees `r mod 1`).
+    #[must_use]
+    pub fn rings_at(&self, p: DVec3) -> f32 {
+        if !p.is_finite() {
+            return 0.0;
+        }
+        let w = &self.params;
+        let d = w.axis.eval(p).0;
+        let n1 = f64::from(self.noise1.sample64(p * w.f1));
+        let n2 = f64::from(self.noise2.sample64(p * w.f2));
+        (w.rings * d * (1.0 + f64::from(w.k1) * n1) + f64::from(w.k2) * n2) as f32
+    }
+
+    /// The grain term `g(p)` in `[0, 1]` (1 = darkest fibre).
+    #[must_use]
+    pub fn grain_at(&self, p: DVec3) -> f32 {
+        let w = &self.params;
+        if w.grain == 0.0 || !p.is_finite() {
+            return 0.0;
+        }
+        let q = p - w.axis.point();
+        let dir = w.axis.direction();
+        let along = q.dot(dir);
+        let across = q - dir * along;
+        let g = self
+            .grain
+            .sample64((across + dir * (along / w.grain_stretch)) * w.grain_frequency);
+        // Keep only the upper part of the noise: sparse dark fibres.
+        let t = ((g - 0.1) / 0.4).clamp(0.0, 1.0);
+        t * t
+    }
+}
+
+impl<N: Field3> ColorField3 for Wood<N> {
+    fn color(&self, p: DVec3) -> Vec3 {
+        let c = self.ramp.eval(self.rings_at(p));
+        c * (1.0 - self.params.grain * self.grain_at(p))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fractal::sum::test_field::Sines;
+    use crate::seed::Seed;
+
+    fn wood(params: WoodParams) -> Wood<Sines> {
+        let n = |s| Sines {
+            seed: Seed(s),
+            period: 0,
+        };
+        Wood::new(params, n(1), n(2), n(3), ring_ramp()).unwrap()
+    }
+
+    #[test]
+    fn noiseless_rings_repeat_with_the_ring_spacing() {
+        let params = WoodParams {
+            axis: AxisDistance::new(DVec3::ZERO, DVec3::Z).unwrap(),
+            rings: 4.0,
+            k1: 0.0,
+            k2: 0.0,
+            grain: 0.0,
+            ..Default::default()
+        };
+        let w = wood(params);
+        // On the axis: the ramp at 0.
+        assert_eq!(w.color(DVec3::new(0.0, 0.0, 3.0)), ring_ramp().eval(0.0));
+        for k in 0..50 {
+            let r = 0.05 + 0.013 * f64::from(k);
+            let a = w.color(DVec3::new(r, 0.0, 0.0));
+            // One ring further out, and around the axis, and along it.
+            let b = w.color(DVec3::new(0.0, r + 0.25, 7.0));
+            assert!((a - b).abs().max_element() < 1e-4, "{r}");
+        }
+    }
+
+    #[test]
+    fn refined_form_is_the_documented_formula() {
+        let p0 = WoodParams::default();
+        let w = wood(p0);
+        let n = |s| Sines {
+            seed: Seed(s),
+            period: 0,
+        };
+        for k in 0..100 {
+            let p = DVec3::new(f64::from(k) * 0.031, (f64::from(k) * 0.7).sin(), 0.2);
+            let d = p0.axis.eval(p).0;
+            let want = p0.rings
+                * d
+                * (1.0 + f64::from(p0.k1) * f64::from(Field3::sample64(&n(1), p * p0.f1)))
+                + f64::from(p0.k2) * f64::from(Field3::sample64(&n(2), p * p0.f2));
+            assert!((f64::from(w.rings_at(p)) - want).abs() < 1e-4);
+        }
+    }
+
+    #[test]
+    fn looks_like_wood_colours() {
+        let w = wood(WoodParams::default());
+        for k in 0..500 {
+            let p = DVec3::new(f64::from(k % 23) / 23.0, f64::from(k / 23) / 22.0, 0.0);
+            let c = w.color(p);
+            // Warm browns: red > green > blue, never black or white.
+            assert!(c.x > c.y && c.y > c.z, "{c}");
+            assert!(c.x > 0.1 && c.x < 0.85, "{c}");
+        }
+        assert!(w.color(DVec3::NAN).is_finite());
+    }
+
+    #[test]
+    fn bad_params_are_named() {
+        let e = |p: WoodParams| {
+            let n = |s| Sines {
+                seed: Seed(s),
+                period: 0,
+            };
+            Wood::new(p, n(1), n(2), n(3), ring_ramp()).unwrap_err()
+        };
+        let d = WoodParams::default();
+        assert!(matches!(
+            e(WoodParams { rings: 0.0, ..d }),
+            SolidError::Range { name: "rings", .. }
+        ));
+        assert!(matches!(
+            e(WoodParams { k1: -1.0, ..d }),
+            SolidError::Range { name: "k1", .. }
+        ));
+        assert!(matches!(
+            e(WoodParams {
+                grain: f32::NAN,
+                ..d
+            }),
+            SolidError::Range { name: "grain", .. }
+        ));
+        assert!(matches!(
+            e(WoodParams {
+                grain_stretch: 0.5,
+                ..d
+            }),
+            SolidError::Range {
+                name: "grain_stretch",
+                ..
+            }
+        ));
+    }
+}
