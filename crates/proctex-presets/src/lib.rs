@@ -12,6 +12,7 @@
 
 use glam::{DVec2, Vec3};
 use proctex::color::ramp::Ramp;
+use proctex::color::srgb_to_linear;
 use proctex::{ColorField2, Field2, Seed};
 use std::sync::Arc;
 
@@ -106,6 +107,52 @@ fn ramped<F: Field2 + 'static>(field: F, ramp: Ramp) -> Built {
         scalar: Some(Box::new(field)),
     }
 }
+
+/// A scalar field shown as grey whose *displayed* (sRGB-encoded) level is
+/// `value * scale + offset`, so a noise in `[-1, 1]` with `scale = offset =
+/// 0.5` spans black to white perceptually evenly.
+struct Grey<F> {
+    field: Arc<F>,
+    scale: f32,
+    offset: f32,
+}
+
+impl<F: Field2> ColorField2 for Grey<F> {
+    fn color(&self, p: DVec2) -> Vec3 {
+        Vec3::splat(srgb_to_linear(
+            self.field.sample64(p) * self.scale + self.offset,
+        ))
+    }
+    fn fill_row_rgb(&self, origin: DVec2, dx: f64, out: &mut [Vec3]) {
+        let mut row = vec![0.0f32; out.len()];
+        self.field.fill_row(origin, dx, &mut row);
+        for (o, v) in out.iter_mut().zip(row) {
+            *o = Vec3::splat(srgb_to_linear(v * self.scale + self.offset));
+        }
+    }
+}
+
+/// A signed scalar preset in `[-1, 1]` shown as grey (see [`Grey`]).
+fn grey<F: Field2 + 'static>(field: F) -> Built {
+    grey_affine(field, 0.5, 0.5)
+}
+
+/// A scalar preset shown as grey with `level = value * scale + offset`.
+fn grey_affine<F: Field2 + 'static>(field: F, scale: f32, offset: f32) -> Built {
+    let field = Arc::new(field);
+    Built {
+        color: Box::new(Grey {
+            field: field.clone(),
+            scale,
+            offset,
+        }),
+        scalar: Some(Box::new(field)),
+    }
+}
+
+/// The slicing plane `z` of 3D presets shown as images: off the integer
+/// lattice planes, so gradient noise shows no zero plane.
+pub const SLICE_Z: f64 = 0.37;
 
 /// Every preset, in catalogue order (the order of `proctex list`).
 #[must_use]
