@@ -201,12 +201,35 @@ pub(crate) mod testutil {
         );
     }
 
-    /// Asserts an analytic gradient matches a central difference of `sample64`.
-    pub fn close(analytic: f32, fd: f64, scale: f64, what: &str) {
-        let err = (analytic as f64 - fd).abs();
+    /// Step of [`check_derivative`], in field units.
+    pub const FD_H: f64 = 1e-2;
+
+    /// True when the whole stencil `p ± 2 FD_H` (every axis) stays inside one
+    /// lattice cell of `q = p * freq`, at least `1e-3` from its faces (and
+    /// from the midpoint when `avoid_mid`, for the nearest kernel): there
+    /// every noise is a polynomial, so the finite difference is exact to
+    /// O(h^4). Across faces C1 noises have second-derivative kinks.
+    pub fn stencil_inside(p: &[f64], freq: f64, avoid_mid: bool) -> bool {
+        let m = 2.0 * FD_H * freq + 1e-3;
+        p.iter().all(|&x| {
+            let f = x * freq - (x * freq).floor();
+            f > m && f < 1.0 - m && (!avoid_mid || (f - 0.5).abs() > m)
+        })
+    }
+
+    /// Asserts the analytic directional derivative `g(0)` of `f(s)` along a
+    /// line matches the fourth-order central difference
+    /// `(8 (f(h) - f(-h)) - (f(2h) - f(-2h))) / 12h` (`h = FD_H`; use
+    /// [`stencil_inside`] to pick points). Its truncation error is O(h^4) and
+    /// the f32 rounding of the values contributes about `1.5e-6 / h`.
+    pub fn check_derivative(f: impl Fn(f64) -> (f32, f32), what: &str) {
+        let h = FD_H;
+        let v = |s: f64| f(s).0 as f64;
+        let fd = (8.0 * (v(h) - v(-h)) - (v(2.0 * h) - v(-2.0 * h))) / (12.0 * h);
+        let g0 = f(0.0).1;
         assert!(
-            err <= 2e-3 * (1.0 + scale),
-            "{what}: analytic {analytic} vs fd {fd}"
+            (g0 as f64 - fd).abs() <= 5e-4 * (1.0 + g0.abs() as f64),
+            "{what}: analytic {g0} vs fd {fd}"
         );
     }
 }

@@ -312,21 +312,31 @@ pub(crate) mod gradient_tests {
     }
 
     /// Analytic gradient vs a central difference (f64 path) at `p`, in 2D
-    /// and 3D, plus value/gradient consistency between entry points.
+    /// and 3D, plus value/gradient consistency between entry points. The
+    /// caller picks `p` with [`stencil_inside`].
     pub fn gradient_matches(f2: &impl Field2, f3: &impl Field3, p: DVec3) {
-        let h = 1e-3;
         let g = f3.sample_grad64(p);
         assert_eq!(g.value, f3.sample64(p));
         for (a, e) in [DVec3::X, DVec3::Y, DVec3::Z].into_iter().enumerate() {
-            let fd = (f3.sample64(p + e * h) as f64 - f3.sample64(p - e * h) as f64) / (2.0 * h);
-            close(g.grad[a], fd, g.grad.abs().max_element() as f64, "3D");
+            check_derivative(
+                |s| {
+                    let g = f3.sample_grad64(p + e * s);
+                    (g.value, g.grad[a])
+                },
+                "3D",
+            );
         }
         let p2 = p.truncate();
         let g = f2.sample_grad64(p2);
         assert_eq!(g.value, f2.sample64(p2));
         for (a, e) in [DVec2::X, DVec2::Y].into_iter().enumerate() {
-            let fd = (f2.sample64(p2 + e * h) as f64 - f2.sample64(p2 - e * h) as f64) / (2.0 * h);
-            close(g.grad[a], fd, g.grad.abs().max_element() as f64, "2D");
+            check_derivative(
+                |s| {
+                    let g = f2.sample_grad64(p2 + e * s);
+                    (g.value, g.grad[a])
+                },
+                "2D",
+            );
         }
         let g32 = f3.sample_grad(p.as_vec3());
         assert!((g32.value - f3.sample64(p.as_vec3().as_dvec3())).abs() < 2e-4);
@@ -394,6 +404,7 @@ pub(crate) mod gradient_tests {
 
 #[cfg(test)]
 mod tests {
+    use super::super::common::testutil::stencil_inside;
     use super::gradient_tests::*;
     use super::*;
     use crate::field::{Field2, Field3};
@@ -577,6 +588,7 @@ mod tests {
             seed in 0u64..1000, amp in 0.0f32..2.0,
             x in -50.0f64..50.0, y in -50.0f64..50.0, z in -50.0f64..50.0,
         ) {
+            prop_assume!(stencil_inside(&[x, y, z], 1.7, false));
             let (a, b) = (mk::<2>(seed, amp, 1.7), mk::<3>(seed, amp, 1.7));
             gradient_matches(&a, &b, DVec3::new(x, y, z));
         }

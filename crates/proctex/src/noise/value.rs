@@ -460,28 +460,24 @@ mod tests {
             x in -50.0f64..50.0, y in -50.0f64..50.0, z in -50.0f64..50.0,
         ) {
             let freq = 1.7;
-            let h = 1e-3;
-            // The nearest kernel is discontinuous and linear is only C0: test
-            // them away from cell faces (where the FD stencil stays in a cell).
-            let q = DVec3::new(x, y, z) * freq;
-            let fr = q - q.floor();
-            let inner = fr.min_element() > 0.01 && fr.max_element() < 0.99
-                && (fr - DVec3::splat(0.5)).abs().min_element() > 0.01;
-            prop_assume!(k.continuity().is_some_and(|c| c >= 1) || inner);
+            prop_assume!(stencil_inside(&[x, y, z], freq, k == Interp::Nearest));
             let b = n3(seed, k, freq);
             let p = DVec3::new(x, y, z);
             let g = b.sample_grad64(p);
             prop_assert_eq!(g.value, b.sample64(p));
             for (a, e) in [DVec3::X, DVec3::Y, DVec3::Z].into_iter().enumerate() {
-                let fd = (b.sample64(p + e * h) as f64 - b.sample64(p - e * h) as f64) / (2.0 * h);
-                close(g.grad[a], fd, g.grad.abs().max_element() as f64, k.name());
+                check_derivative(|s| {
+                    let g = b.sample_grad64(p + e * s);
+                    (g.value, g.grad[a])
+                }, k.name());
             }
             let a2 = n2(seed, k, freq);
             let p2 = p.truncate();
-            let g = a2.sample_grad64(p2);
             for (a, e) in [DVec2::X, DVec2::Y].into_iter().enumerate() {
-                let fd = (a2.sample64(p2 + e * h) as f64 - a2.sample64(p2 - e * h) as f64) / (2.0 * h);
-                close(g.grad[a], fd, g.grad.abs().max_element() as f64, k.name());
+                check_derivative(|s| {
+                    let g = a2.sample_grad64(p2 + e * s);
+                    (g.value, g.grad[a])
+                }, k.name());
             }
             // The f32 entry point agrees with the f64 one at moderate |p|.
             let g32 = b.sample_grad(p.as_vec3());
