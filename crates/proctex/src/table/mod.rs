@@ -24,13 +24,21 @@
 
 pub mod error;
 pub mod filter;
+pub mod load;
+pub mod mipmap;
 pub mod prefilter;
+pub mod resample;
 pub mod sampler;
+pub mod save;
 pub mod texture;
 pub mod wrap;
 
 pub use error::TableError;
 pub use filter::{Filter, FILTER_NAMES};
+pub use load::{load, BitDepth, ColorSpace, ImageFormat, LoadedImage};
+pub use mipmap::MipMap;
+pub use resample::resample;
 pub use sampler::{TableTexture, TexelGrad};
+pub use save::{encode, save, SaveOptions};
 pub use texture::Texture;
 pub use wrap::{Wrap, WrapMode, WRAP_NAMES};

@@ -1,0 +1,183 @@
+//! Resampling a whole table to another size (`proctex resample`).
+//!
+//! - An axis that **shrinks** is reduced with the area (box) filter: output
+//!   texel `j` of `m` is the exact area-weighted mean of the input over
+//!   `[j * n / m, (j + 1) * n / m)` (fractional texels weighted by
+//!   coverage). This is the antialiasing prefilter a mipmap level uses
+//!   ([`box_downsample`]); point-sampling with a small kernel would alias.
+//! - An axis that **grows** (or keeps its size) is sampled with the chosen
+//!   [`Filter`] and wrap mode at the output texel centres: output texel `i`
+//!   of `m` reads texel coordinate `(i + 0.5) * n / m`, so the image keeps
+//!   its extent (texel-centre convention, see [`super::texture`]).
+//!
+//! An axis that keeps its size therefore reproduces the input exactly for
+//! every interpolating filter.
+
+use super::error::TableError;
+use super::filter::Filter;
+use super::sampler::TableTexture;
+use super::texture::{check_size, Texture};
+use super::wrap::WrapMode;
+use rayon::prelude::*;
+
+/// Area-weighted box reduction to `new_w x new_h` (each no larger than the
+/// input's side). Preserves the mean of every channel exactly (up to
+/// rounding).
+///
+/// # Errors
+/// [`TableError::ZeroSize`] for a zero target side.
+///
+/// # Panics
+/// If a target side is larger than the input's.
+pub fn box_downsample(tex: &Texture, new_w: usize, new_h: usize) -> Result<Texture, TableError> {
+    check_size("box_downsample target", new_w, new_h)?;
+    assert!(
+        new_w <= tex.width() && new_h <= tex.height(),
+        "box_downsample only shrinks"
+    );
+    let ch = tex.channels();
+    // Along x.
+    let wx = weights(tex.width(), new_w);
+    let mut tmp = vec![0.0f32; new_w * tex.height() * ch];
+    tmp.par_chunks_mut(new_w * ch)
+        .enumerate()
+        .for_each(|(y, row)| {
+            let src = &tex.data()[y * tex.width() * ch..(y + 1) * tex.width() * ch];
+            for (j, taps) in wx.iter().enumerate() {
+                for &(i, w) in taps {
+                    for c in 0..ch {
+                        row[j * ch + c] += w * src[i * ch + c];
+                    }
+                }
+            }
+        });
+    // Along y.
+    let wy = weights(tex.height(), new_h);
+    let mut out = vec![0.0f32; new_w * new_h * ch];
+    out.par_chunks_mut(new_w * ch)
+        .enumerate()
+        .for_each(|(j, row)| {
+            for &(i, w) in &wy[j] {
+                let src = &tmp[i * new_w * ch..(i + 1) * new_w * ch];
+                for (o, s) in row.iter_mut().zip(src) {
+                    *o += w * s;
+                }
+            }
+        });
+    Texture::new(new_w, new_h, ch, out)
+}
+
+/// For each of `m` output texels, the input texels of `n` it covers and
+/// their normalised coverage weights.
+fn weights(n: usize, m: usize) -> Vec<Vec<(usize, f32)>> {
+    let s = n as f64 / m as f64;
+    (0..m)
+        .map(|j| {
+            let (a, b) = (j as f64 * s, (j + 1) as f64 * s);
+            let (i0, i1) = (a.floor() as usize, (b.ceil() as usize).min(n));
+            (i0..i1)
+                .filter_map(|i| {
+                    let cover = (b.min(i as f64 + 1.0) - a.max(i as f64)) / s;
+                    (cover > 1e-12).then_some((i, cover as f32))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Resamples `tex` to `new_w x new_h`: box reduction on shrinking axes,
+/// `filter` (with `wrap`) on growing ones. See the module docs.
+///
+/// # Errors
+/// [`TableError::ZeroSize`] / [`TableError::TooLarge`] for a bad target size.
+pub fn resample(
+    tex: &Texture,
+    new_w: usize,
+    new_h: usize,
+    filter: Filter,
+    wrap: WrapMode,
+) -> Result<Texture, TableError> {
+    check_size("resample target", new_w, new_h)?;
+    let (bw, bh) = (new_w.min(tex.width()), new_h.min(tex.height()));
+    let reduced = if (bw, bh) == (tex.width(), tex.height()) {
+        tex.clone()
+    } else {
+        box_downsample(tex, bw, bh)?
+    };
+    if (bw, bh) == (new_w, new_h) {
+        return Ok(reduced);
+    }
+    let ch = reduced.channels();
+    let (sx, sy) = (bw as f64 / new_w as f64, bh as f64 / new_h as f64);
+    let tt = TableTexture::new(reduced, filter, wrap);
+    let mut out = vec![0.0f32; new_w * new_h * ch];
+    out.par_chunks_mut(new_w * ch)
+        .enumerate()
+        .for_each(|(j, row)| {
+            let y = (j as f64 + 0.5) * sy;
+            for (i, px) in row.chunks_exact_mut(ch).enumerate() {
+                let v = tt.interpolate((i as f64 + 0.5) * sx, y).to_array();
+                px.copy_from_slice(&v[..ch]);
+            }
+        });
+    Texture::new(new_w, new_h, ch, out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec4;
+
+    fn ramp(w: usize, h: usize) -> Texture {
+        Texture::from_fn(w, h, 2, |x, y| {
+            Vec4::new(x as f32, (x * y % 7) as f32, 0.0, 0.0)
+        })
+        .unwrap()
+    }
+
+    fn mean(t: &Texture, c: usize) -> f64 {
+        let ch = t.channels();
+        t.data()
+            .iter()
+            .skip(c)
+            .step_by(ch)
+            .map(|&v| v as f64)
+            .sum::<f64>()
+            / (t.width() * t.height()) as f64
+    }
+
+    #[test]
+    fn box_preserves_the_mean_for_any_ratio() {
+        let t = ramp(13, 9);
+        for (w, h) in [(6, 4), (5, 9), (1, 1), (13, 2), (7, 7)] {
+            let d = box_downsample(&t, w, h).unwrap();
+            for c in 0..2 {
+                assert!((mean(&d, c) - mean(&t, c)).abs() < 1e-4, "{w}x{h} c{c}");
+            }
+        }
+        // 2:1 is the plain average of pairs.
+        let d = box_downsample(&ramp(4, 1), 2, 1).unwrap();
+        assert_eq!(d.texel(0, 0).x, 0.5);
+        assert_eq!(d.texel(1, 0).x, 2.5);
+    }
+
+    #[test]
+    fn same_size_is_identity_and_magnify_keeps_centres() {
+        let t = ramp(6, 5);
+        for f in Filter::ALL.into_iter().filter(|f| f.interpolates()) {
+            assert_eq!(resample(&t, 6, 5, f, WrapMode::default()).unwrap(), t);
+            // 3x magnification: output texel 3i+1 has centre (3i+1.5)/3 = i + 0.5.
+            let m = resample(&t, 18, 15, f, WrapMode::default()).unwrap();
+            for y in 0..5 {
+                for x in 0..6 {
+                    let d = (m.texel(3 * x + 1, 3 * y + 1) - t.texel(x, y))
+                        .abs()
+                        .max_element();
+                    assert!(d < 1e-4, "{f} ({x},{y}) {d}");
+                }
+            }
+        }
+        assert!(resample(&t, 0, 5, Filter::Bilinear, WrapMode::default()).is_err());
+        assert!(resample(&t, 100_000, 5, Filter::Bilinear, WrapMode::default()).is_err());
+    }
+}
