@@ -9,6 +9,9 @@ pub enum CliError {
     /// A preset lookup or build failed.
     #[error(transparent)]
     Preset(#[from] proctex_presets::PresetError),
+    /// Loading, resampling or encoding a table texture failed.
+    #[error(transparent)]
+    Table(#[from] proctex::table::TableError),
     /// A command-line value is out of range or malformed.
     #[error("invalid value for {option}: {message}")]
     Invalid {

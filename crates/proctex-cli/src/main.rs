@@ -28,6 +28,8 @@ enum Command {
     Bake(cmd::bake::Args),
     /// Bake every preset into a folder with an index.html contact sheet.
     Gallery(cmd::gallery::Args),
+    /// Magnify or minify an image with a chosen interpolation filter.
+    Resample(cmd::resample::Args),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +38,7 @@ fn main() -> ExitCode {
         Command::List(a) => cmd::list::run(a),
         Command::Bake(a) => cmd::bake::run(a),
         Command::Gallery(a) => cmd::gallery::run(a),
+        Command::Resample(a) => cmd::resample::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -3,6 +3,7 @@
 pub mod bake;
 pub mod gallery;
 pub mod list;
+pub mod resample;
 
 use crate::error::CliError;
 use glam::{DVec2, Vec3};
