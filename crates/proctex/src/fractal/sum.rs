@@ -14,12 +14,15 @@
 //! - **turbulence** (Perlin's): the sum of `a_i * |Noise_i|`, divided by
 //!   `sum_i a_i`: in `[0, 1]` for a base noise in `[-1, 1]`.
 //! - **ridged multifractal** (Musgrave, *Texturing and Modeling*, 3rd ed.,
-//!   ch. 16): with `s_i = w_i * (o - |Noise_i|)^2`, `w_0 = 1`,
+//!   ch. 16): with `s_i = w_i * max(o - |Noise_i|, 0)^2`, `w_0 = 1`,
 //!   `w_i = clamp(g * s_{i-1}, 0, 1)` (`o` = [`FractalParams::ridge_offset`],
 //!   `g` = [`FractalParams::ridge_weight`]), the value is
 //!   `sum_i a_i s_i / (o^2 * sum_i a_i)`: sharp ridges where the noise
-//!   crosses zero, with detail concentrated on the ridges. In `[0, 1]` for a
-//!   base noise in `[-1, 1]` and `o` in `[0.5, 2]`.
+//!   crosses zero, with detail concentrated on the ridges. In `[0, 1]` for
+//!   any base noise. (Musgrave does not clamp `o - |n|`; the clamp only
+//!   matters where `|n| > o` and keeps valleys flat instead of growing
+//!   secondary ridges there, so offsets below 1 can be used to sharpen
+//!   ridges of a low-amplitude noise.)
 //!
 //! Every octave gets its own seed (`seed.derive(i)`, through [`Reseed`]), so
 //! octaves are decorrelated even with zero offsets. Octave coordinates
@@ -114,8 +117,9 @@ pub struct FractalParams {
     pub gain: f32,
     /// Per-octave coordinate shifts.
     pub offsets: Offsets,
-    /// Ridged only: the offset `o` in `o - |n|`, in `[0.5, 2]`; 1 gives the
-    /// sharpest ridges.
+    /// Ridged only: the offset `o` in `max(o - |n|, 0)`, in `[0.1, 2]`; the
+    /// ridges are sharpest when `o` is about the base noise's typical peak
+    /// `|n|` (1 for a noise spread over `[-1, 1]`, ~0.7 for Perlin noise).
     pub ridge_offset: f32,
     /// Ridged only: Musgrave's gain `g` feeding each octave's signal into the
     /// next octave's weight, in `[0, 8]`; 2 is his suggestion.
@@ -211,7 +215,7 @@ impl FractalParams {
         if !(self.gain > 0.0 && self.gain <= 1.0) {
             return Err(FractalError::Gain(self.gain));
         }
-        if !(0.5..=2.0).contains(&self.ridge_offset) {
+        if !(0.1..=2.0).contains(&self.ridge_offset) {
             return Err(FractalError::RidgeOffset(self.ridge_offset));
         }
         if !(0.0..=8.0).contains(&self.ridge_weight) {
@@ -248,8 +252,8 @@ pub enum FractalError {
     /// `gain` must be in `(0, 1]`.
     #[error("gain = {0}: must be in (0, 1]")]
     Gain(f32),
-    /// `ridge_offset` must be in `[0.5, 2]`.
-    #[error("ridge_offset = {0}: must be in [0.5, 2]")]
+    /// `ridge_offset` must be in `[0.1, 2]`.
+    #[error("ridge_offset = {0}: must be in [0.1, 2]")]
     RidgeOffset(f32),
     /// `ridge_weight` must be in `[0, 8]`.
     #[error("ridge_weight = {0}: must be in [0, 8]")]
@@ -458,7 +462,9 @@ impl<N> Fractal<N> {
                     } else {
                         0.0
                     };
-                    let r = o - n.abs();
+                    // Clamped at 0: valleys stay flat instead of growing
+                    // secondary ridges where |n| > o.
+                    let r = (o - n.abs()).max(0.0);
                     let term = w_real * r * r + (1.0 - w_real) * mean_term;
                     let dterm = dn * (-2.0 * r * sgn * w_real);
                     let (w, dw) = if i == 0 {
@@ -555,7 +561,7 @@ impl<N> Fractal<N> {
             let n = sample(noise, mean_probe(k));
             let n = if n.is_finite() { n.abs() } else { 0.0 };
             acc += f64::from(match self.params.kind {
-                FractalKind::Ridged => (o - n) * (o - n),
+                FractalKind::Ridged => (o - n).max(0.0).powi(2),
                 _ => n,
             });
         }
@@ -635,6 +641,107 @@ impl<N: Field3 + Reseed> Field3 for Fractal<N> {
     }
     fn has_analytic_gradient(&self) -> bool {
         self.octaves[0].noise.has_analytic_gradient()
+    }
+}
+
+/// Ready-made fractal sums of the lecture's Perlin noise, for presets.
+///
+/// All use Perlin gradient noise ([`Perlin2`]/[`Perlin3`], frequency 1,
+/// classic `d = 0`), lacunarity 2, gain 0.5 and random per-octave offsets.
+/// Features are about one domain unit wide at octave 0: show about `[0, 4]^2`.
+///
+/// [`Perlin2`]: crate::noise::perlin::Perlin2
+/// [`Perlin3`]: crate::noise::perlin::Perlin3
+pub mod presets {
+    use super::{Fractal, FractalKind, FractalParams, Offsets};
+    use crate::lattice::Period;
+    use crate::noise::perlin::{Perlin, PerlinParams};
+    use crate::seed::Seed;
+
+    fn perlin<const D: usize>(period: Period<D>) -> Perlin<D> {
+        Perlin::new(PerlinParams {
+            period,
+            ..Default::default()
+        })
+        .expect("valid constant parameters")
+    }
+
+    /// A fractal sum of 2D Perlin noise with `params`.
+    ///
+    /// # Errors
+    /// [`super::FractalError`] for bad parameters.
+    pub fn perlin2(
+        seed: Seed,
+        params: FractalParams,
+    ) -> Result<Fractal<Perlin<2>>, super::FractalError> {
+        Fractal::new(perlin(Period::NONE), seed, params)
+    }
+
+    /// A fractal sum of 3D Perlin noise with `params`.
+    ///
+    /// # Errors
+    /// [`super::FractalError`] for bad parameters.
+    pub fn perlin3(
+        seed: Seed,
+        params: FractalParams,
+    ) -> Result<Fractal<Perlin<3>>, super::FractalError> {
+        Fractal::new(perlin(Period::NONE), seed, params)
+    }
+
+    fn kind2(kind: FractalKind, octaves: u32, seed: Seed) -> Fractal<Perlin<2>> {
+        perlin2(seed, FractalParams::new(kind, octaves)).expect("valid constant parameters")
+    }
+
+    /// 2D fBm, 6 octaves, in `[-1, 1]` (typically within `[-0.6, 0.6]`).
+    #[must_use]
+    pub fn fbm2(seed: Seed) -> Fractal<Perlin<2>> {
+        kind2(FractalKind::Fbm, 6, seed)
+    }
+
+    /// 2D turbulence, 6 octaves, in `[0, 1]` (typically below 0.6).
+    #[must_use]
+    pub fn turbulence2(seed: Seed) -> Fractal<Perlin<2>> {
+        kind2(FractalKind::Turbulence, 6, seed)
+    }
+
+    /// 2D ridged multifractal, 6 octaves, ridge offset 0.7 (matched to
+    /// Perlin noise's typical peak), in `[0, 1]`.
+    #[must_use]
+    pub fn ridged2(seed: Seed) -> Fractal<Perlin<2>> {
+        let mut params = FractalParams::ridged(6);
+        params.ridge_offset = 0.7;
+        perlin2(seed, params).expect("valid constant parameters")
+    }
+
+    /// 2D fBm, 6 octaves, exactly tileable with period `period` domain units
+    /// (integer, `>= 1`; 0 is taken as 1) on both axes: show `[0, period]^2`
+    /// with an image size that is a multiple of `period`... or any size: the
+    /// tile repeats bit for bit on lattice-aligned grids.
+    #[must_use]
+    pub fn fbm2_tileable(seed: Seed, period: u32) -> Fractal<Perlin<2>> {
+        let params = FractalParams::fbm(6).with_offsets(Offsets::Random);
+        Fractal::new(perlin(Period::splat(period.max(1))), seed, params)
+            .expect("valid constant parameters")
+    }
+
+    /// 3D fBm, `octaves` octaves (clamped to `1..=16`).
+    #[must_use]
+    pub fn fbm3(seed: Seed, octaves: u32) -> Fractal<Perlin<3>> {
+        perlin3(
+            seed,
+            FractalParams::fbm(octaves.clamp(1, super::MAX_OCTAVES)),
+        )
+        .expect("valid parameters")
+    }
+
+    /// 3D turbulence, `octaves` octaves (clamped to `1..=16`).
+    #[must_use]
+    pub fn turbulence3(seed: Seed, octaves: u32) -> Fractal<Perlin<3>> {
+        perlin3(
+            seed,
+            FractalParams::turbulence(octaves.clamp(1, super::MAX_OCTAVES)),
+        )
+        .expect("valid parameters")
     }
 }
 

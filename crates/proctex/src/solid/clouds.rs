@@ -15,6 +15,9 @@
 use super::SolidError;
 use crate::color::ramp::{Interpolation, Ramp};
 use crate::field::{ColorField2, ColorField3, Field2, Field3};
+use crate::fractal::sum::{presets, Fractal, FractalParams};
+use crate::noise::perlin::Perlin2;
+use crate::seed::Seed;
 use glam::{DVec2, DVec3, Vec3};
 
 /// Parameters of [`Clouds`] (in the units of the noise's value).
@@ -129,6 +132,16 @@ impl<N> Clouds<N> {
     }
 }
 
+impl Clouds<Fractal<Perlin2>> {
+    /// Ready-made 2D clouds: [`CloudParams::default`], [`sky_ramp`] and a
+    /// 7-octave Perlin fBm seeded by `seed`. Shows well over `[0, 4]^2`.
+    #[must_use]
+    pub fn classic(seed: Seed) -> Self {
+        let fbm = presets::perlin2(seed, FractalParams::fbm(7)).expect("valid constant parameters");
+        Clouds::new(CloudParams::default(), fbm, sky_ramp()).expect("valid constant parameters")
+    }
+}
+
 impl<N: Field2> ColorField2 for Clouds<N> {
     fn color(&self, p: DVec2) -> Vec3 {
         self.ramp
@@ -147,7 +160,6 @@ impl<N: Field3> ColorField3 for Clouds<N> {
 mod tests {
     use super::*;
     use crate::fractal::sum::test_field::Sines;
-    use crate::seed::Seed;
 
     fn clouds(threshold: f32) -> Clouds<Sines> {
         let p = CloudParams {

@@ -17,6 +17,9 @@ use super::distance::PlaneDistance;
 use super::SolidError;
 use crate::color::ramp::{Interpolation, Ramp};
 use crate::field::{ColorField3, Field3};
+use crate::fractal::sum::{presets, Fractal};
+use crate::noise::perlin::Perlin3;
+use crate::seed::Seed;
 use glam::{DVec3, Vec3};
 
 /// Parameters of [`Marble`].
@@ -33,15 +36,16 @@ pub struct MarbleParams {
 }
 
 impl Default for MarbleParams {
-    /// Layers tilted in the `xy` plane, 1.2 veins per unit, `k = 3.5`,
-    /// turbulence frequency 1.5.
+    /// Layers tilted in the `xy` plane, 1.1 veins per unit, `k = 2`,
+    /// turbulence frequency 0.7: the slice `z = 0` over `[0, 4]^2` shows
+    /// about five bent veins.
     fn default() -> Self {
         MarbleParams {
             plane: PlaneDistance::new(DVec3::ZERO, DVec3::new(1.0, 0.6, 0.3))
                 .expect("valid constants"),
-            veins: 1.2,
-            k: 3.5,
-            frequency: 1.5,
+            veins: 1.1,
+            k: 2.0,
+            frequency: 0.7,
         }
     }
 }
@@ -140,6 +144,21 @@ impl<N: Field3> Marble<N> {
     }
 }
 
+impl Marble<Fractal<Perlin3>> {
+    /// Ready-made marble: [`MarbleParams::default`], [`vein_ramp`] and a
+    /// 6-octave Perlin turbulence seeded by `seed`. Shows well on the slice
+    /// `z = 0` over `[0, 4]^2`.
+    #[must_use]
+    pub fn classic(seed: Seed) -> Self {
+        Marble::new(
+            MarbleParams::default(),
+            presets::turbulence3(seed, 6),
+            vein_ramp(),
+        )
+        .expect("valid constant parameters")
+    }
+}
+
 impl<N: Field3> ColorField3 for Marble<N> {
     fn color(&self, p: DVec3) -> Vec3 {
         self.ramp.eval(self.vein_at(p))
@@ -150,7 +169,6 @@ impl<N: Field3> ColorField3 for Marble<N> {
 mod tests {
     use super::*;
     use crate::fractal::sum::test_field::Sines;
-    use crate::seed::Seed;
 
     fn marble(params: MarbleParams) -> Marble<Sines> {
         Marble::new(

@@ -20,6 +20,9 @@ use super::distance::AxisDistance;
 use super::SolidError;
 use crate::color::ramp::{Interpolation, Ramp};
 use crate::field::{ColorField3, Field3};
+use crate::fractal::sum::{presets, Fractal};
+use crate::noise::perlin::Perlin3;
+use crate::seed::Seed;
 use glam::{DVec3, Vec3};
 
 /// Parameters of [`Wood`]. Units: domain units unless stated.
@@ -46,18 +49,19 @@ pub struct WoodParams {
 }
 
 impl Default for WoodParams {
-    /// A trunk along `y`, slightly tilted, 1.7 units behind the `z = 0`
-    /// plane and to the left of the unit square: a slice `z = 0` shows
-    /// flat-sawn arches. 6 rings per unit, `k1 = 0.25`, `k2 = 0.8`, grain 0.25.
+    /// A trunk along `y`, tilted 14 degrees out of the `z = 0` plane, passing
+    /// 0.35 units behind it at `x = 0.5`: the slice `z = 0` over `[0, 1]^2`
+    /// shows a flat-sawn board with cathedral arches. 12 rings per unit,
+    /// `k1 = 0.3` (f1 = 1), `k2 = 0.15` (f2 = 3), grain 0.25.
     fn default() -> Self {
         WoodParams {
-            axis: AxisDistance::new(DVec3::new(-0.4, 0.0, -1.7), DVec3::new(0.08, 1.0, 0.18))
+            axis: AxisDistance::new(DVec3::new(0.5, 0.0, -0.35), DVec3::new(0.0, 1.0, 0.25))
                 .expect("valid constants"),
-            rings: 6.0,
-            k1: 0.25,
-            f1: 0.9,
-            k2: 0.8,
-            f2: 2.2,
+            rings: 12.0,
+            k1: 0.3,
+            f1: 1.0,
+            k2: 0.15,
+            f2: 3.0,
             grain: 0.25,
             grain_frequency: 40.0,
             grain_stretch: 25.0,
@@ -116,14 +120,14 @@ impl WoodParams {
 pub fn ring_ramp() -> Ramp {
     Ramp::from_srgb8(
         [
-            (0.0, [226, 178, 124]),
-            (0.45, [214, 162, 106]),
-            (0.72, [186, 128, 76]),
-            (0.86, [140, 86, 44]),
-            (0.93, [128, 76, 38]),
-            (1.0, [226, 178, 124]),
+            (0.0, [230, 184, 130]),
+            (0.55, [219, 168, 112]),
+            (0.76, [200, 145, 90]),
+            (0.86, [156, 100, 56]),
+            (0.92, [146, 92, 50]),
+            (1.0, [230, 184, 130]),
         ],
-        Interpolation::Smooth,
+        Interpolation::Linear,
     )
     .and_then(Ramp::into_periodic)
     .expect("valid constant stops")
@@ -206,6 +210,25 @@ impl<N: Field3> Wood<N> {
     }
 }
 
+impl Wood<Fractal<Perlin3>> {
+    /// Ready-made wood: [`WoodParams::default`], [`ring_ramp`], `Noise1` and
+    /// `Noise2` 3-octave Perlin fBm, a 2-octave grain; seeds derived from
+    /// `seed`. Shows well on the slice `z = 0` over `[0, 1]^2` (a flat-sawn
+    /// board with cathedral arches).
+    #[must_use]
+    pub fn classic(seed: Seed) -> Self {
+        let fbm = |salt: u64, octaves: u32| presets::fbm3(seed.derive(salt), octaves);
+        Wood::new(
+            WoodParams::default(),
+            fbm(1, 3),
+            fbm(2, 3),
+            fbm(3, 2),
+            ring_ramp(),
+        )
+        .expect("valid constant parameters")
+    }
+}
+
 impl<N: Field3> ColorField3 for Wood<N> {
     fn color(&self, p: DVec3) -> Vec3 {
         let c = self.ramp.eval(self.rings_at(p));
@@ -217,7 +240,6 @@ impl<N: Field3> ColorField3 for Wood<N> {
 mod tests {
     use super::*;
     use crate::fractal::sum::test_field::Sines;
-    use crate::seed::Seed;
 
     fn wood(params: WoodParams) -> Wood<Sines> {
         let n = |s| Sines {
