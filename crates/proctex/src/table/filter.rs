@@ -25,9 +25,12 @@
 //! `x` is shifted to `t = x - 0.5`, split into `i0 = floor(t)` and
 //! `f = t - i0` in `[0, 1)`; the taps are the texels `i0 + k` for `k` in
 //! `0..2` (tent) or `-1..3` (cubics). `nearest` reads texel `floor(x)`.
-//! Weights always sum to 1.
+//! Weights always sum to 1. The 1D kernels are those of [`crate::interp`]
+//! (`linear`, `catmull_rom` = Keys with `a = -0.5`, `bspline`), shared with
+//! lattice noise; this file adds the texel-centre shift and the tap range.
 
 use super::error::TableError;
+use crate::interp;
 use std::fmt;
 use std::str::FromStr;
 
@@ -107,16 +110,17 @@ impl Filter {
             },
             Filter::Bilinear => {
                 let (i0, f) = split(x - 0.5);
+                let (w, dw) = interp::linear(f);
                 Taps {
                     first: i0,
                     count: 2,
-                    w: [1.0 - f, f, 0.0, 0.0],
-                    dw: [-1.0, 1.0, 0.0, 0.0],
+                    w: [w[0], w[1], 0.0, 0.0],
+                    dw: [dw[0], dw[1], 0.0, 0.0],
                 }
             }
             Filter::Bicubic => {
                 let (i0, f) = split(x - 0.5);
-                let (w, dw) = keys_weights(f);
+                let (w, dw) = interp::catmull_rom(f);
                 Taps {
                     first: i0 - 1,
                     count: 4,
@@ -126,7 +130,7 @@ impl Filter {
             }
             Filter::BSpline | Filter::BSplineApprox => {
                 let (i0, f) = split(x - 0.5);
-                let (w, dw) = bspline_weights(f);
+                let (w, dw) = interp::bspline(f);
                 Taps {
                     first: i0 - 1,
                     count: 4,
@@ -163,54 +167,6 @@ fn split(t: f64) -> (i64, f32) {
     } else {
         (i as i64, f)
     }
-}
-
-/// Keys (1981) cubic convolution weights with `a = -0.5` for the taps at
-/// offsets -1, 0, 1, 2 from the texel left of the point, fraction `f` in
-/// `[0, 1)`, and their derivatives in `f`.
-#[inline]
-#[must_use]
-pub fn keys_weights(f: f32) -> ([f32; 4], [f32; 4]) {
-    let f2 = f * f;
-    let f3 = f2 * f;
-    (
-        [
-            0.5 * (-f3 + 2.0 * f2 - f),
-            0.5 * (3.0 * f3 - 5.0 * f2 + 2.0),
-            0.5 * (-3.0 * f3 + 4.0 * f2 + f),
-            0.5 * (f3 - f2),
-        ],
-        [
-            0.5 * (-3.0 * f2 + 4.0 * f - 1.0),
-            0.5 * (9.0 * f2 - 10.0 * f),
-            0.5 * (-9.0 * f2 + 8.0 * f + 1.0),
-            0.5 * (3.0 * f2 - 2.0 * f),
-        ],
-    )
-}
-
-/// Uniform cubic B-spline weights for the taps at offsets -1, 0, 1, 2,
-/// fraction `f` in `[0, 1)`, and their derivatives in `f`.
-#[inline]
-#[must_use]
-pub fn bspline_weights(f: f32) -> ([f32; 4], [f32; 4]) {
-    let g = 1.0 - f;
-    let f2 = f * f;
-    let f3 = f2 * f;
-    (
-        [
-            g * g * g / 6.0,
-            (3.0 * f3 - 6.0 * f2 + 4.0) / 6.0,
-            (-3.0 * f3 + 3.0 * f2 + 3.0 * f + 1.0) / 6.0,
-            f3 / 6.0,
-        ],
-        [
-            -0.5 * g * g,
-            0.5 * (3.0 * f2 - 4.0 * f),
-            0.5 * (-3.0 * f2 + 2.0 * f + 1.0),
-            0.5 * f2,
-        ],
-    )
 }
 
 impl fmt::Display for Filter {
@@ -257,7 +213,7 @@ mod tests {
     fn derivative_weights_match_finite_differences() {
         let h = 1e-3f32;
         for f in [0.1f32, 0.37, 0.5, 0.83] {
-            for kern in [keys_weights, bspline_weights] {
+            for kern in [interp::catmull_rom, interp::bspline] {
                 let (_, dw) = kern(f);
                 let (wp, _) = kern(f + h);
                 let (wm, _) = kern(f - h);
@@ -272,10 +228,12 @@ mod tests {
     #[test]
     fn kernels_at_texel_centres() {
         // At f = 0 Keys is (0, 1, 0, 0) and the B-spline (1/6, 2/3, 1/6, 0).
-        let (k, _) = keys_weights(0.0);
+        let (k, _) = interp::catmull_rom(0.0);
         assert_eq!(k, [0.0, 1.0, 0.0, 0.0]);
-        let (b, _) = bspline_weights(0.0);
-        assert_eq!(b, [1.0 / 6.0, 4.0 / 6.0, 1.0 / 6.0, 0.0]);
+        let (b, _) = interp::bspline(0.0);
+        for (g, e) in b.iter().zip([1.0 / 6.0, 4.0 / 6.0, 1.0 / 6.0, 0.0]) {
+            assert!((g - e).abs() < 1e-7, "{b:?}");
+        }
     }
 
     #[test]
@@ -286,7 +244,7 @@ mod tests {
         assert_eq!((t.first, t.w[0], t.w[1]), (2, 1.0, 0.0));
         let t = Filter::Bicubic.taps(2.75);
         assert_eq!(t.first, 1);
-        assert!((t.w[1] - keys_weights(0.25).0[1]).abs() < 1e-7);
+        assert!((t.w[1] - interp::catmull_rom(0.25).0[1]).abs() < 1e-7);
     }
 
     #[test]
