@@ -29,9 +29,14 @@
 //! `a = value_amplitude`, and this is attained (gradients pointing along
 //! `q - n`, `d = ±1`). The maximum of `sum_n W_n |q - n|` is at the cell
 //! centre, `sqrt(D) / 2` (found by a grid search plus local refinement; see
-//! the tests), so `C = 1 / (a + sqrt(D) / 2)`. A random field reaches 0.9 of
-//! the bound only when 2^D independent gradients line up: 2D classic noise
-//! does over ~10^5 cells, 3D noise essentially never (observed max about 0.6).
+//! the tests), so `C = 1 / (a + sqrt(D) / 2)`. A random field gets near the
+//! bound only where all 2^D independent gradients line up (and, for `a > 0`,
+//! the node values agree): 2D classic noise does within 10^5 cells (tested),
+//! but for 3D the mean of 8 independent direction cosines must exceed 0.9, a
+//! chance of about 10^-8 per cell, so no practical sample shows it. Observed
+//! max over 10^6 grid samples of seed 1: 0.987 (2D) and 0.785 (3D) with
+//! `a = 0`; 0.883 and 0.683 with `a = 0.5`. The bound itself is attained
+//! exactly by the extreme configuration (tested).
 //!
 //! Non-finite input (after scaling) returns `0` with zero gradient.
 //!

@@ -18,12 +18,14 @@
 //! - nearest, linear, smoothstep, quintic: `[-1, 1]`; tight (they interpolate,
 //!   so every node value, uniform in `[-1, 1]`, is attained).
 //! - B-spline: `[-1, 1]` (convex weights); the bound is a supremum, attained
-//!   only where all 4^D nodes are near the same extreme, so a sample of a
-//!   single seed stays well inside (about ±0.7 in 2D, ±0.55 in 3D).
+//!   only where all 4^D nodes are near the same extreme, so a sample stays
+//!   inside (observed max over 10^6 samples of seed 1: 0.904 in 2D, 0.728
+//!   in 3D).
 //! - Catmull-Rom: `[-1.25^D, 1.25^D]` (±1.5625 in 2D, ±1.953 in 3D): its
 //!   weights are partly negative with `sum |w| <= 1.25` per axis, attained at
 //!   `frac = 0.5` with node values `sign(w)`. Not normalised, so node values
-//!   are kept exactly; typical samples stay within about ±1.1.
+//!   are kept exactly (observed max over 10^6 samples: 1.287 in 2D, 1.357
+//!   in 3D).
 //!
 //! [`ValueNoise::bound`] returns the documented bound. Non-finite input
 //! (after scaling) returns `0` with zero gradient.
