@@ -28,6 +28,17 @@ pub enum CliError {
         /// The cause.
         source: std::io::Error,
     },
+    /// A description file has problems (printed as a miette report).
+    #[error(transparent)]
+    Graph(Box<proctex_graph::GraphError>),
+    /// Reading an input file failed.
+    #[error("cannot read '{}': {source}", path.display())]
+    Read {
+        /// The input path.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
     /// Image encoding failed.
     #[error("cannot encode '{}': {message}", path.display())]
     Encode {

@@ -8,6 +8,8 @@
 mod cmd;
 mod error;
 mod output;
+mod stream;
+mod texture;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -24,8 +26,14 @@ struct Cli {
 enum Command {
     /// Print the built-in presets, one a line, with a one-line description.
     List(cmd::list::Args),
-    /// Render a preset into an image file.
+    /// Render a description file (FILE.toml) or a preset into an image file.
     Bake(cmd::bake::Args),
+    /// Print every node type of the description format with its parameters.
+    Nodes(cmd::nodes::Args),
+    /// Print a preset's description file (TOML), ready to copy and edit.
+    Show(cmd::show::Args),
+    /// Bake the tangent-space normal map of a height output.
+    Normalmap(cmd::normalmap::Args),
     /// Bake every preset into a folder with an index.html contact sheet.
     Gallery(cmd::gallery::Args),
     /// Magnify or minify an image with a chosen interpolation filter.
@@ -37,11 +45,19 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::List(a) => cmd::list::run(a),
         Command::Bake(a) => cmd::bake::run(a),
+        Command::Nodes(a) => cmd::nodes::run(a),
+        Command::Show(a) => cmd::show::run(a),
+        Command::Normalmap(a) => cmd::normalmap::run(a),
         Command::Gallery(a) => cmd::gallery::run(a),
         Command::Resample(a) => cmd::resample::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(error::CliError::Graph(e)) => {
+            use std::io::IsTerminal;
+            eprint!("{}", e.report(std::io::stderr().is_terminal()));
+            ExitCode::from(2)
+        }
         Err(e) => {
             eprintln!("error: {}", e.chain_message());
             ExitCode::from(2)

@@ -138,6 +138,7 @@ pub fn encode_png_rgb8(
 }
 
 /// Checks that `path` names a supported image format.
+#[allow(dead_code)] // superseded by stream::Format::of (bake accepts .exr/.npy too)
 pub fn check_png_path(path: &Path) -> Result<(), CliError> {
     match path
         .extension()

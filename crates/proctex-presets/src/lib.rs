@@ -21,6 +21,7 @@ mod noise;
 mod pattern;
 mod reaction;
 mod solid;
+mod sources;
 mod spectral;
 mod table;
 
@@ -153,6 +154,16 @@ fn grey_affine<F: Field2 + 'static>(field: F, scale: f32, offset: f32) -> Built 
 /// The slicing plane `z` of 3D presets shown as images: off the integer
 /// lattice planes, so gradient noise shows no zero plane.
 pub const SLICE_Z: f64 = 0.37;
+
+/// The description file (TOML) of preset `name`, when it has one: what
+/// `proctex show` prints. Baking it gives exactly the preset's pixels.
+#[must_use]
+pub fn source(name: &str) -> Option<&'static str> {
+    sources::SOURCES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, s)| *s)
+}
 
 /// Every preset, in catalogue order (the order of `proctex list`).
 #[must_use]

@@ -1,8 +1,12 @@
-//! `proctex bake`: render a preset into an image.
+//! `proctex bake`: render a description file or a preset into an image.
 
-use super::{render_preset, with_threads};
+use super::{check_scale, with_threads};
 use crate::error::CliError;
-use crate::output::{check_png_path, encode_png_rgb8, parse_size, to_srgb8, AtomicFile};
+use crate::stream::{self, BandSource, Encoding, Format, StreamFile};
+use crate::texture;
+use glam::DVec2;
+use proctex_presets::BuildCtx;
+use std::io::IsTerminal;
 use std::path::PathBuf;
 
 /// Arguments of `proctex bake`.
@@ -10,14 +14,19 @@ use std::path::PathBuf;
 /// A 2D preset samples the plane; a 3D preset (names ending in `-3d`, and the
 /// solid textures wood and marble) samples the slice z = 0.37 through its
 /// block (off the lattice planes, so gradient noise shows no zero-plane).
+/// A description file samples the plane `z` of its `z` key (default 0).
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Preset name (see `proctex list`).
+    /// A description file (FILE.toml, see docs/format.md) or a preset name
+    /// (see `proctex list`).
     pub name: String,
-    /// Output image (.png, 8-bit sRGB).
-    #[arg(short, long)]
-    pub output: PathBuf,
-    /// Image size as WxH (or N for NxN); each side 1..=16384, at most 2^27 pixels.
+    /// Output file: .png (8-bit sRGB colour; 16-bit for scalar and data
+    /// outputs), .exr (32-bit float, linear) or .npy (f32, shape (H, W) or
+    /// (H, W, 3), linear).
+    #[arg(short = 'o', long = "out")]
+    pub out: PathBuf,
+    /// Image size as WxH (or N for NxN). PNG and NPY stream in row bands:
+    /// each side 1..=65536, at most 2^32 pixels; EXR at most 2^27 pixels.
     #[arg(long, default_value = "512x512")]
     pub size: String,
     /// Seed: the same seed gives bit-identical output.
@@ -26,21 +35,125 @@ pub struct Args {
     /// Worker threads (0 = all cores). The output does not depend on it.
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
-    /// Domain extent shown by the image height (default: the preset's own).
+    /// Domain extent shown by the image height (default: the texture's own).
     #[arg(long)]
     pub scale: Option<f64>,
+    /// Make the image tile exactly when repeated (periodic variants of every
+    /// node; fails naming a node that cannot be periodic).
+    #[arg(long)]
+    pub tileable: bool,
+    /// Override a parameter: --set node.key=value (TOML value; repeatable).
+    #[arg(long = "set", value_name = "NODE.KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Which named output to bake (default: `color`, else the first).
+    #[arg(long = "output", value_name = "NAME")]
+    pub output: Option<String>,
+    /// PNG bit depth, 8 or 16 (default: 8 for colour, 16 for scalar/data).
+    #[arg(long, value_parser = ["8", "16"])]
+    pub depth: Option<String>,
+    /// No progress bar.
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
-/// Bakes one preset.
+/// A progress bar over image rows (hidden when stderr is not a terminal).
+pub fn progress(rows: u64, quiet: bool) -> indicatif::ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(rows),
+        indicatif::ProgressDrawTarget::stderr_with_hz(4),
+    );
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} rows {elapsed}/{duration}")
+    {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// Writes `src` to `out` in `format`.
+pub fn write(
+    src: &dyn BandSource,
+    enc: Encoding,
+    format: Format,
+    depth: Option<u8>,
+    out: StreamFile,
+    quiet: bool,
+) -> Result<(), CliError> {
+    let mut out = out;
+    let bar = progress(src.height() as u64, quiet);
+    let tick = |n: usize| bar.inc(n as u64);
+    match format {
+        Format::Png => {
+            let depth = depth.unwrap_or(if enc == Encoding::Color { 8 } else { 16 });
+            stream::write_png(src, enc, depth, &mut out, &tick)?;
+        }
+        Format::Npy => stream::write_npy(src, enc, &mut out, &tick)?,
+        Format::Exr => stream::write_exr(src, enc, &mut out, &tick)?,
+    }
+    bar.finish_and_clear();
+    out.commit()
+}
+
+/// Bakes one texture.
 pub fn run(args: Args) -> Result<(), CliError> {
-    let (w, h) = parse_size(&args.size)?;
-    check_png_path(&args.output)?;
+    let format = Format::of(&args.out)?;
+    let (w, h) = stream::parse_size(&args.size, format)?;
+    let depth = args
+        .depth
+        .as_deref()
+        .map(|d| if d == "16" { 16 } else { 8 });
+    if depth.is_some() && format != Format::Png {
+        return Err(CliError::Invalid {
+            option: "--depth",
+            message: "only PNG output has a bit depth (EXR and NPY are 32-bit float)".into(),
+        });
+    }
+    if texture::is_file(&args.name) {
+        let graph = texture::load_file(&args.name, &args.set)?;
+        let scale = check_scale(args.scale.unwrap_or(graph.scale))?;
+        let frame = texture::frame(scale, w, h);
+        let tile = args.tileable.then_some(frame.size);
+        let program = texture::compile(&graph, args.output.as_deref(), args.seed, tile)?;
+        let out = StreamFile::create(&args.out)?;
+        let bake = proctex_graph::bake::Bake::new(&program, w, h, frame);
+        let enc = texture::encoding(&program);
+        return with_threads(args.threads, || {
+            write(&bake, enc, format, depth, out, args.quiet)
+        })?;
+    }
     let preset = proctex_presets::find(&args.name)?;
-    // Create (and so validate) the output path before the expensive work.
-    let file = AtomicFile::new(&args.output)?;
-    let pixels = with_threads(args.threads, || {
-        render_preset(&preset, args.seed, w, h, args.scale)
-    })??;
-    let png = encode_png_rgb8(&args.output, w, h, &to_srgb8(&pixels))?;
-    file.commit(&png)
+    for (used, opt) in [
+        (args.tileable, "--tileable"),
+        (!args.set.is_empty(), "--set"),
+        (args.output.is_some(), "--output"),
+    ] {
+        if used {
+            return Err(CliError::Invalid {
+                option: opt,
+                message: format!(
+                    "preset '{}' has no description file yet; this option needs one",
+                    preset.name
+                ),
+            });
+        }
+    }
+    let built = preset.instantiate(&BuildCtx {
+        seed: proctex::Seed(args.seed),
+    })?;
+    let scale = check_scale(args.scale.unwrap_or(preset.scale))?;
+    let frame = texture::frame(scale, w, h);
+    let out = StreamFile::create(&args.out)?;
+    let src = texture::PresetBands {
+        built,
+        frame,
+        width: w as usize,
+        height: h as usize,
+    };
+    let _ = DVec2::ZERO;
+    with_threads(args.threads, || {
+        write(&src, Encoding::Color, format, depth, out, args.quiet)
+    })?
 }

@@ -4,6 +4,9 @@ pub mod bake;
 pub mod gallery;
 pub mod list;
 pub mod resample;
+pub mod nodes;
+pub mod normalmap;
+pub mod show;
 
 use crate::error::CliError;
 use glam::{DVec2, Vec3};

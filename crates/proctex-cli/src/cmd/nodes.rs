@@ -1,0 +1,40 @@
+//! `proctex nodes`: the node types of the description format.
+
+use crate::error::CliError;
+
+/// Arguments of `proctex nodes`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Show only this node type.
+    pub name: Option<String>,
+    /// Print the Markdown reference (docs/nodes.md) instead.
+    #[arg(long)]
+    pub markdown: bool,
+}
+
+/// Prints the node reference.
+pub fn run(args: Args) -> Result<(), CliError> {
+    if args.markdown {
+        print!("{}", proctex_graph::reference::markdown());
+        return Ok(());
+    }
+    match args.name {
+        None => print!("{}", proctex_graph::reference::text()),
+        Some(n) => match proctex_graph::registry::find(&n) {
+            Some(spec) => print!("{}", proctex_graph::reference::text_one(spec)),
+            None => {
+                let hint = proctex_graph::error::did_you_mean(
+                    &n,
+                    proctex_graph::registry::all().iter().map(|s| s.name),
+                )
+                .map(|s| format!(" (did you mean '{s}'?)"))
+                .unwrap_or_default();
+                return Err(CliError::Invalid {
+                    option: "NAME",
+                    message: format!("unknown node type '{n}'{hint}"),
+                });
+            }
+        },
+    }
+    Ok(())
+}

@@ -1,0 +1,103 @@
+//! `proctex normalmap`: the tangent-space normal map of a height output.
+
+use super::{check_scale, with_threads};
+use crate::error::CliError;
+use crate::stream::{self, Format, StreamFile};
+use crate::texture;
+use std::path::PathBuf;
+
+/// Arguments of `proctex normalmap`.
+///
+/// The normal is `normalize(-strength * dh/dx, ±strength * dh/dy, 1)` with
+/// x right, y down the image, in domain units; stored as `0.5 * n + 0.5`,
+/// linearly (not sRGB). Gradients are analytic where every node under the
+/// height supports it, else central differences.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// A description file (FILE.toml) or a preset with a scalar output.
+    pub name: String,
+    /// Output file (.png, .exr or .npy).
+    #[arg(short = 'o', long = "out")]
+    pub out: PathBuf,
+    /// The height output (default: `height`, else the first scalar output).
+    #[arg(long = "output", value_name = "NAME")]
+    pub output: Option<String>,
+    /// Bump strength (multiplies the slope).
+    #[arg(long, default_value_t = 1.0)]
+    pub strength: f64,
+    /// Green-channel convention: opengl (+Y up) or directx (-Y).
+    #[arg(long, default_value = "opengl", value_parser = ["opengl", "directx"])]
+    pub convention: String,
+    /// Image size as WxH or N.
+    #[arg(long, default_value = "512x512")]
+    pub size: String,
+    /// Seed.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Worker threads (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// Domain extent shown by the image height (default: the texture's own).
+    #[arg(long)]
+    pub scale: Option<f64>,
+    /// Make the normal map tile exactly.
+    #[arg(long)]
+    pub tileable: bool,
+    /// Override a parameter: --set node.key=value (repeatable).
+    #[arg(long = "set", value_name = "NODE.KEY=VALUE")]
+    pub set: Vec<String>,
+    /// PNG bit depth, 8 or 16 (default 16).
+    #[arg(long, value_parser = ["8", "16"])]
+    pub depth: Option<String>,
+    /// No progress bar.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// Bakes the normal map.
+pub fn run(args: Args) -> Result<(), CliError> {
+    let format = Format::of(&args.out)?;
+    let (w, h) = stream::parse_size(&args.size, format)?;
+    let mut graph = if texture::is_file(&args.name) {
+        texture::load_file(&args.name, &args.set)?
+    } else {
+        let preset = proctex_presets::find(&args.name)?;
+        let src = proctex_presets::source(preset.name).ok_or_else(|| CliError::Invalid {
+            option: "NAME",
+            message: format!("preset '{}' has no description file yet", preset.name),
+        })?;
+        proctex_graph::Graph::parse(&format!("{}.toml", preset.name), src, &args.set)
+            .map_err(|e| CliError::Graph(Box::new(e)))?
+    };
+    let name = graph
+        .add_normal_map(
+            args.output.as_deref(),
+            args.strength,
+            args.convention == "opengl",
+        )
+        .map_err(|e| CliError::Graph(Box::new(e)))?;
+    let scale = check_scale(args.scale.unwrap_or(graph.scale))?;
+    let frame = texture::frame(scale, w, h);
+    let program = texture::compile(
+        &graph,
+        Some(&name),
+        args.seed,
+        args.tileable.then_some(frame.size),
+    )?;
+    let out = StreamFile::create(&args.out)?;
+    let bake = proctex_graph::bake::Bake::new(&program, w, h, frame);
+    let depth = args
+        .depth
+        .as_deref()
+        .map(|d| if d == "16" { 16 } else { 8 });
+    with_threads(args.threads, || {
+        super::bake::write(
+            &bake,
+            texture::encoding(&program),
+            format,
+            depth,
+            out,
+            args.quiet,
+        )
+    })?
+}

@@ -1,0 +1,403 @@
+//! Streaming image writers: evaluate and encode in row bands, so a bake's
+//! memory does not grow with the image height (PNG 8/16-bit and NPY stream;
+//! EXR is encoded from a whole in-memory image and so has a smaller size
+//! limit).
+//!
+//! Files are written to a temporary file beside the target and renamed into
+//! place on success; a failed or interrupted bake leaves nothing under the
+//! requested name.
+
+use crate::error::CliError;
+use glam::Vec3;
+use proctex::color::{linear_to_srgb, linear_to_srgb8};
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// Largest side of a streamed (PNG, NPY) bake.
+pub const MAX_STREAM_SIDE: u32 = 65_536;
+/// Largest pixel count of a streamed bake (2^32: a 65536 x 65536 image).
+pub const MAX_STREAM_PIXELS: u64 = 1 << 32;
+/// Largest pixel count of an EXR bake (held in memory as f32 RGB: 1.5 GiB).
+pub const MAX_EXR_PIXELS: u64 = 1 << 27;
+/// Pixels evaluated per band (about 12 MiB of linear RGB).
+pub const BAND_PIXELS: usize = 1 << 20;
+
+/// Output file formats, from the extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// PNG, 8 or 16 bits per channel.
+    Png,
+    /// OpenEXR, 32-bit float.
+    Exr,
+    /// NumPy `.npy`, little-endian f32.
+    Npy,
+}
+
+impl Format {
+    /// The format of `path`.
+    pub fn of(path: &Path) -> Result<Format, CliError> {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
+            Some("png") => Ok(Format::Png),
+            Some("exr") => Ok(Format::Exr),
+            Some("npy") => Ok(Format::Npy),
+            other => Err(CliError::Invalid {
+                option: "-o",
+                message: format!(
+                    "'{}': unsupported output format {}; allowed: .png, .exr, .npy",
+                    path.display(),
+                    other
+                        .map(|e| format!("'.{e}'"))
+                        .unwrap_or_else(|| "(no extension)".into())
+                ),
+            }),
+        }
+    }
+}
+
+/// Parses `WxH` or `N` with the limits of `format`; oversized requests are
+/// refused with the memory they would need.
+pub fn parse_size(s: &str, format: Format) -> Result<(u32, u32), CliError> {
+    let bad = |m: String| CliError::Invalid {
+        option: "--size",
+        message: m,
+    };
+    let (w, h) = s.split_once(['x', 'X']).unwrap_or((s, s));
+    let parse = |t: &str| -> Result<u32, CliError> {
+        t.trim().parse::<u32>().map_err(|_| {
+            bad(format!(
+                "'{s}' is not WxH with positive integers (e.g. 512x512)"
+            ))
+        })
+    };
+    let (w, h) = (parse(w)?, parse(h)?);
+    if w == 0 || h == 0 {
+        return Err(bad(format!("'{s}': width and height must be at least 1")));
+    }
+    let px = u64::from(w) * u64::from(h);
+    let gib = |b: u64| b as f64 / f64::from(1u32 << 30);
+    match format {
+        Format::Exr if px > MAX_EXR_PIXELS || w > MAX_STREAM_SIDE || h > MAX_STREAM_SIDE => Err(bad(format!(
+            "'{s}' is too large for EXR: it is encoded in memory and would need {:.1} GiB; at most {MAX_EXR_PIXELS} pixels (use .png or .npy, which stream)",
+            gib(px * 12 * 2)
+        ))),
+        _ if w > MAX_STREAM_SIDE || h > MAX_STREAM_SIDE || px > MAX_STREAM_PIXELS => Err(bad(format!(
+            "'{s}' is too large: each side at most {MAX_STREAM_SIDE} and at most {MAX_STREAM_PIXELS} pixels (the file alone would be {:.1} GiB uncompressed)",
+            gib(px * 6)
+        ))),
+        _ => Ok((w, h)),
+    }
+}
+
+/// A file written through a temporary beside it and renamed on commit.
+pub struct StreamFile {
+    target: PathBuf,
+    tmp: PathBuf,
+    file: Option<BufWriter<std::fs::File>>,
+}
+
+impl StreamFile {
+    /// Creates the temporary file (failing now if the folder is not writable).
+    pub fn create(target: &Path) -> Result<Self, CliError> {
+        let dir = match target.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let name = target.file_name().ok_or_else(|| CliError::Write {
+            path: target.to_path_buf(),
+            source: std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file name"),
+        })?;
+        let tmp = dir.join(format!(
+            ".{}.{}.tmp",
+            name.to_string_lossy(),
+            std::process::id()
+        ));
+        let f = std::fs::File::create(&tmp).map_err(|source| CliError::Write {
+            path: target.to_path_buf(),
+            source,
+        })?;
+        Ok(StreamFile {
+            target: target.to_path_buf(),
+            tmp,
+            file: Some(BufWriter::with_capacity(1 << 20, f)),
+        })
+    }
+
+    /// The final path.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
+    /// The writer.
+    pub fn writer(&mut self) -> &mut BufWriter<std::fs::File> {
+        self.file.as_mut().expect("writer used after commit")
+    }
+
+    /// A write error for this target.
+    pub fn err(&self, source: std::io::Error) -> CliError {
+        CliError::Write {
+            path: self.target.clone(),
+            source,
+        }
+    }
+
+    /// Flushes, syncs and renames into place.
+    pub fn commit(mut self) -> Result<(), CliError> {
+        if let Some(f) = self.file.take() {
+            let f = f.into_inner().map_err(|e| CliError::Write {
+                path: self.target.clone(),
+                source: e.into_error(),
+            })?;
+            f.sync_all().map_err(|e| self.err(e))?;
+        }
+        std::fs::rename(&self.tmp, &self.target).map_err(|e| self.err(e))?;
+        self.tmp = PathBuf::new();
+        Ok(())
+    }
+}
+
+impl Drop for StreamFile {
+    fn drop(&mut self) {
+        if !self.tmp.as_os_str().is_empty() {
+            self.file = None;
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}
+
+/// How pixel values become stored samples.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Encoding {
+    /// Colour: linear RGB stored as sRGB (PNG) or linear (EXR, NPY).
+    Color,
+    /// Colour data (normal maps): stored linearly everywhere.
+    Data,
+    /// A scalar (height, mask): one channel, stored linearly.
+    Scalar,
+}
+
+/// Something that renders bands of rows.
+pub trait BandSource: Sync {
+    /// Image width.
+    fn width(&self) -> usize;
+    /// Image height.
+    fn height(&self) -> usize;
+    /// Linear RGB of rows `y0..y0 + out.len() / width`.
+    fn band_rgb(&self, y0: usize, out: &mut [Vec3]);
+    /// Scalar value of rows `y0..`.
+    fn band_scalar(&self, y0: usize, out: &mut [f32]);
+}
+
+impl BandSource for proctex_graph::bake::Bake<'_> {
+    fn width(&self) -> usize {
+        proctex_graph::bake::Bake::width(self)
+    }
+    fn height(&self) -> usize {
+        proctex_graph::bake::Bake::height(self)
+    }
+    fn band_rgb(&self, y0: usize, out: &mut [Vec3]) {
+        proctex_graph::bake::Bake::band_rgb(self, y0, out);
+    }
+    fn band_scalar(&self, y0: usize, out: &mut [f32]) {
+        proctex_graph::bake::Bake::band_scalar(self, y0, out);
+    }
+}
+
+fn bands(width: usize, height: usize) -> impl Iterator<Item = (usize, usize)> {
+    let rows = (BAND_PIXELS / width.max(1)).clamp(1, height.max(1));
+    (0..height)
+        .step_by(rows)
+        .map(move |y| (y, rows.min(height - y)))
+}
+
+#[inline]
+fn unorm8(v: f32) -> u8 {
+    (v.clamp(0.0, 1.0) * 255.0).round() as u8
+}
+
+#[inline]
+fn unorm16(v: f32) -> u16 {
+    (v.clamp(0.0, 1.0) * 65535.0).round() as u16
+}
+
+/// Streams a PNG of `depth` 8 or 16 bits.
+pub fn write_png(
+    src: &dyn BandSource,
+    enc: Encoding,
+    depth: u8,
+    out: &mut StreamFile,
+    progress: &dyn Fn(usize),
+) -> Result<(), CliError> {
+    let (w, h) = (src.width(), src.height());
+    let path = out.target().to_path_buf();
+    let encode_err = |e: png::EncodingError| match e {
+        png::EncodingError::IoError(e) => CliError::Write {
+            path: path.clone(),
+            source: e,
+        },
+        other => CliError::Encode {
+            path: path.clone(),
+            message: other.to_string(),
+        },
+    };
+    let chans = if enc == Encoding::Scalar { 1 } else { 3 };
+    let mut e = png::Encoder::new(out.writer(), w as u32, h as u32);
+    e.set_color(if chans == 1 {
+        png::ColorType::Grayscale
+    } else {
+        png::ColorType::Rgb
+    });
+    e.set_depth(if depth == 16 {
+        png::BitDepth::Sixteen
+    } else {
+        png::BitDepth::Eight
+    });
+    e.set_compression(png::Compression::Fast);
+    if enc == Encoding::Color {
+        e.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+    }
+    let mut writer = e.write_header().map_err(encode_err)?;
+    {
+        let mut stream = writer
+            .stream_writer_with_size(1 << 20)
+            .map_err(encode_err)?;
+        let mut rgb = Vec::new();
+        let mut grey = Vec::new();
+        let mut bytes = Vec::new();
+        for (y0, n) in bands(w, h) {
+            bytes.clear();
+            if chans == 1 {
+                grey.resize(n * w, 0.0);
+                src.band_scalar(y0, &mut grey);
+                if depth == 16 {
+                    bytes.extend(grey.iter().flat_map(|v| unorm16(*v).to_be_bytes()));
+                } else {
+                    bytes.extend(grey.iter().map(|v| unorm8(*v)));
+                }
+            } else {
+                rgb.resize(n * w, Vec3::ZERO);
+                src.band_rgb(y0, &mut rgb);
+                let flat = rgb.iter().flat_map(|c| [c.x, c.y, c.z]);
+                match (enc, depth) {
+                    (Encoding::Color, 16) => {
+                        bytes.extend(flat.flat_map(|v| unorm16(linear_to_srgb(v)).to_be_bytes()))
+                    }
+                    (Encoding::Color, _) => bytes.extend(flat.map(linear_to_srgb8)),
+                    (_, 16) => bytes.extend(flat.flat_map(|v| unorm16(v).to_be_bytes())),
+                    _ => bytes.extend(flat.map(unorm8)),
+                }
+            }
+            stream.write_all(&bytes).map_err(|e| CliError::Write {
+                path: path.clone(),
+                source: e,
+            })?;
+            progress(n);
+        }
+        stream.finish().map_err(encode_err)?;
+    }
+    writer.finish().map_err(encode_err)?;
+    Ok(())
+}
+
+/// Streams a NumPy `.npy` (version 1.0, `<f4`, C order): shape `(H, W)` for
+/// scalars, `(H, W, 3)` for colours (linear values, unclamped).
+pub fn write_npy(
+    src: &dyn BandSource,
+    enc: Encoding,
+    out: &mut StreamFile,
+    progress: &dyn Fn(usize),
+) -> Result<(), CliError> {
+    let (w, h) = (src.width(), src.height());
+    let shape = if enc == Encoding::Scalar {
+        format!("({h}, {w})")
+    } else {
+        format!("({h}, {w}, 3)")
+    };
+    let mut header = format!("{{'descr': '<f4', 'fortran_order': False, 'shape': {shape}, }}");
+    // Magic (6) + version (2) + length (2) + header + '\n' is a multiple of 64.
+    let total = 10 + header.len() + 1;
+    header.push_str(&" ".repeat(total.next_multiple_of(64) - total));
+    header.push('\n');
+    let path = out.target().to_path_buf();
+    let io = |e| CliError::Write {
+        path: path.clone(),
+        source: e,
+    };
+    let wr = out.writer();
+    wr.write_all(b"\x93NUMPY\x01\x00").map_err(io)?;
+    wr.write_all(&(header.len() as u16).to_le_bytes())
+        .map_err(io)?;
+    wr.write_all(header.as_bytes()).map_err(io)?;
+    let mut rgb = Vec::new();
+    let mut grey = Vec::new();
+    let mut bytes = Vec::new();
+    for (y0, n) in bands(w, h) {
+        bytes.clear();
+        if enc == Encoding::Scalar {
+            grey.resize(n * w, 0.0);
+            src.band_scalar(y0, &mut grey);
+            bytes.extend(grey.iter().flat_map(|v| v.to_le_bytes()));
+        } else {
+            rgb.resize(n * w, Vec3::ZERO);
+            src.band_rgb(y0, &mut rgb);
+            bytes.extend(
+                rgb.iter()
+                    .flat_map(|c| [c.x, c.y, c.z])
+                    .flat_map(f32::to_le_bytes),
+            );
+        }
+        out.writer().write_all(&bytes).map_err(io)?;
+        progress(n);
+    }
+    Ok(())
+}
+
+/// Writes a 32-bit float OpenEXR (RGB, or one `Y` channel for scalars),
+/// linear values, from the whole image in memory.
+pub fn write_exr(
+    src: &dyn BandSource,
+    enc: Encoding,
+    out: &mut StreamFile,
+    progress: &dyn Fn(usize),
+) -> Result<(), CliError> {
+    use exr::prelude::{Image, SpecificChannels, Vec2, WritableImage};
+    let (w, h) = (src.width(), src.height());
+    let path = out.target().to_path_buf();
+    let fail = |e: exr::error::Error| CliError::Encode {
+        path: path.clone(),
+        message: e.to_string(),
+    };
+    if enc == Encoding::Scalar {
+        let mut v = vec![0.0f32; w * h];
+        for (y0, n) in bands(w, h) {
+            src.band_scalar(y0, &mut v[y0 * w..(y0 + n) * w]);
+            progress(n);
+        }
+        let ch = SpecificChannels::build()
+            .with_channel("Y")
+            .with_pixel_fn(|p: Vec2<usize>| (v[p.1 * w + p.0],));
+        Image::from_channels((w, h), ch)
+            .write()
+            .to_buffered(out.writer())
+            .map_err(fail)?;
+    } else {
+        let mut v = vec![Vec3::ZERO; w * h];
+        for (y0, n) in bands(w, h) {
+            src.band_rgb(y0, &mut v[y0 * w..(y0 + n) * w]);
+            progress(n);
+        }
+        let ch = SpecificChannels::rgb(|p: Vec2<usize>| {
+            let c = v[p.1 * w + p.0];
+            (c.x, c.y, c.z)
+        });
+        Image::from_channels((w, h), ch)
+            .write()
+            .to_buffered(out.writer())
+            .map_err(fail)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,864 @@
+//! Compiling a [`Graph`] into a [`Program`]: a flat list of ops over typed
+//! slot indices, evaluated one image row at a time into scratch buffers
+//! ([`Rows`]). No map look-ups or strings happen per sample; constants live
+//! in slots filled once per scratch.
+//!
+//! Gradients (with respect to the image-plane domain coordinates x, y) are
+//! compiled on request: a node's *grad variant* runs every op's analytic
+//! `run_grad`; when any op on the path has no analytic gradient, the value
+//! is compiled four more times on shifted coordinates and a central
+//! difference (step [`proctex::field::FD_STEP`]) is used instead.
+
+use crate::error::{Diags, ErrorKind, GraphError};
+use crate::parse::{Arg, Graph, Node};
+use crate::spec::ValueType;
+use glam::{DVec2, DVec3, Vec2, Vec3};
+use proctex::{Period, Seed};
+use std::collections::HashMap;
+
+/// A typed slot: index into the scalar, colour or point pool.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Slot {
+    /// Value type.
+    pub ty: ValueType,
+    /// Index into that type's pool.
+    pub idx: usize,
+}
+
+/// Scratch buffers for one row: every slot's values (and gradients where
+/// compiled), plus the row's geometry.
+#[derive(Clone, Debug)]
+pub struct Rows {
+    /// Samples in the row.
+    pub len: usize,
+    /// Scalar slots.
+    pub s: Vec<Vec<f32>>,
+    /// Colour slots (linear RGB).
+    pub c: Vec<Vec<Vec3>>,
+    /// Point slots.
+    pub p: Vec<Vec<DVec3>>,
+    /// Scalar gradients d/dx, d/dy (empty for slots without gradients).
+    pub sg: Vec<Vec<Vec2>>,
+    /// Point Jacobians [dp/dx, dp/dy] (empty for slots without gradients).
+    pub pj: Vec<Vec<[DVec3; 2]>>,
+    /// Domain x of the first sample.
+    pub x0: f64,
+    /// Domain step between samples.
+    pub dx: f64,
+    /// Domain y of the row.
+    pub y: f64,
+}
+
+impl Rows {
+    /// Takes scalar slot `i` out (to write it while reading others).
+    #[inline]
+    pub fn take_s(&mut self, i: usize) -> Vec<f32> {
+        std::mem::take(&mut self.s[i])
+    }
+    /// Takes colour slot `i` out.
+    #[inline]
+    pub fn take_c(&mut self, i: usize) -> Vec<Vec3> {
+        std::mem::take(&mut self.c[i])
+    }
+    /// Takes point slot `i` out.
+    #[inline]
+    pub fn take_p(&mut self, i: usize) -> Vec<DVec3> {
+        std::mem::take(&mut self.p[i])
+    }
+    /// Takes scalar gradient slot `i` out.
+    #[inline]
+    pub fn take_sg(&mut self, i: usize) -> Vec<Vec2> {
+        std::mem::take(&mut self.sg[i])
+    }
+    /// Takes point Jacobian slot `i` out.
+    #[inline]
+    pub fn take_pj(&mut self, i: usize) -> Vec<[DVec3; 2]> {
+        std::mem::take(&mut self.pj[i])
+    }
+}
+
+/// One step of a program: reads some slots, writes one.
+pub trait Op: Send + Sync {
+    /// Computes values for the whole row.
+    fn run(&self, r: &mut Rows);
+    /// Computes values and analytic gradients (only called when
+    /// [`Op::analytic`] is true).
+    fn run_grad(&self, r: &mut Rows) {
+        self.run(r);
+    }
+    /// Whether `run_grad` is analytic.
+    fn analytic(&self) -> bool {
+        false
+    }
+}
+
+/// Options of a compilation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    /// The bake's `--seed`; each node's own `seed` is derived from it.
+    pub seed: Seed,
+    /// `Some(extent)` for `--tileable`: the domain rectangle
+    /// `[0, extent.x] x [0, extent.y]` must tile.
+    pub tile: Option<DVec2>,
+}
+
+impl std::default::Default for Options {
+    fn default() -> Self {
+        Options {
+            seed: Seed(0),
+            tile: None,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum Variant {
+    Plain,
+    Grad,
+    Offset(u8),
+}
+
+const OFFSETS: [DVec2; 4] = [
+    DVec2::new(proctex::field::FD_STEP, 0.0),
+    DVec2::new(-proctex::field::FD_STEP, 0.0),
+    DVec2::new(0.0, proctex::field::FD_STEP),
+    DVec2::new(0.0, -proctex::field::FD_STEP),
+];
+
+/// A resolved argument, as build functions see it.
+#[derive(Clone, Debug)]
+enum Resolved {
+    Slot(Slot),
+    Plain,
+}
+
+/// The arguments of the node being built.
+pub struct Args<'a> {
+    node: &'a Node,
+    resolved: Vec<Resolved>,
+    /// Per-node seed (bake seed derived with the node's `seed`).
+    seed: Seed,
+}
+
+impl Args<'_> {
+    fn idx(&self, name: &str) -> usize {
+        self.node.spec.param(name).map_or(usize::MAX, |(i, _)| i)
+    }
+    fn arg(&self, name: &str) -> Option<&Arg> {
+        self.node.args.get(self.idx(name))
+    }
+    /// The node's name.
+    #[must_use]
+    pub fn name(&self) -> &str {
+        &self.node.name
+    }
+    /// Whether a parameter was left absent.
+    #[must_use]
+    pub fn is_absent(&self, name: &str) -> bool {
+        matches!(self.arg(name), Some(Arg::Absent) | None)
+    }
+    /// The slot of a scalar/colour/domain parameter (constants get a slot
+    /// filled once).
+    ///
+    /// # Errors
+    /// When the parameter is not a slot (a bug in a node's spec).
+    pub fn slot(&self, name: &str) -> Result<usize, String> {
+        match self.resolved.get(self.idx(name)) {
+            Some(Resolved::Slot(s)) => Ok(s.idx),
+            _ => Err(format!("internal: parameter `{name}` has no slot")),
+        }
+    }
+    /// The constant value of a number parameter (None when a node drives it).
+    #[must_use]
+    pub fn constant(&self, name: &str) -> Option<f64> {
+        match self.arg(name) {
+            Some(Arg::Num(x)) => Some(*x),
+            Some(Arg::Int(x)) => Some(*x as f64),
+            _ => None,
+        }
+    }
+    /// A constant number parameter.
+    ///
+    /// # Errors
+    /// When a node drives it.
+    pub fn num(&self, name: &str) -> Result<f64, String> {
+        self.constant(name)
+            .ok_or_else(|| format!("`{name}` must be a constant here"))
+    }
+    /// An integer parameter.
+    #[must_use]
+    pub fn int(&self, name: &str) -> i64 {
+        match self.arg(name) {
+            Some(Arg::Int(x)) => *x,
+            Some(Arg::Num(x)) => *x as i64,
+            _ => 0,
+        }
+    }
+    /// A boolean parameter.
+    #[must_use]
+    pub fn flag(&self, name: &str) -> bool {
+        matches!(self.arg(name), Some(Arg::Bool(true)))
+    }
+    /// A choice or text parameter.
+    #[must_use]
+    pub fn text(&self, name: &str) -> &str {
+        match self.arg(name) {
+            Some(Arg::Text(s)) => s,
+            _ => "",
+        }
+    }
+    /// A constant colour parameter (None when a node drives it).
+    #[must_use]
+    pub fn color_const(&self, name: &str) -> Option<Vec3> {
+        match self.arg(name) {
+            Some(Arg::Color(c)) => Some(Vec3::from_array(*c)),
+            _ => None,
+        }
+    }
+    /// A vector parameter.
+    #[must_use]
+    pub fn vec3(&self, name: &str) -> DVec3 {
+        match self.arg(name) {
+            Some(Arg::Vec3(v)) => DVec3::from_array(*v),
+            _ => DVec3::ZERO,
+        }
+    }
+    /// A matrix parameter (row-major).
+    #[must_use]
+    pub fn mat3(&self, name: &str) -> [f64; 9] {
+        match self.arg(name) {
+            Some(Arg::Mat3(m)) => *m,
+            _ => [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+        }
+    }
+    /// Ramp stops.
+    #[must_use]
+    pub fn stops(&self, name: &str) -> Vec<[f32; 4]> {
+        match self.arg(name) {
+            Some(Arg::Stops(s)) => s.clone(),
+            _ => Vec::new(),
+        }
+    }
+    /// The node's seed: the bake seed derived with the node's `seed` key.
+    #[must_use]
+    pub fn seed(&self) -> Seed {
+        self.seed
+    }
+}
+
+/// Builds a [`Program`]; node build functions push ops through it.
+pub struct Builder<'g> {
+    graph: &'g Graph,
+    opts: Options,
+    ops: Vec<(Box<dyn Op>, bool)>,
+    n_s: usize,
+    n_c: usize,
+    n_p: usize,
+    s_grad: Vec<usize>,
+    p_grad: Vec<usize>,
+    consts: Vec<(usize, f32)>,
+    const_colors: Vec<(usize, Vec3)>,
+    memo: HashMap<(usize, Variant), Slot>,
+    base: HashMap<Variant, usize>,
+    variant: Variant,
+    depth: usize,
+    /// Tile extent of each point slot (None: not periodic).
+    p_extent: Vec<Option<DVec2>>,
+    errors: Vec<(usize, ErrorKind, String)>,
+    current: usize,
+}
+
+/// Inputs that their node compiles itself (via [`Builder::gradient_of`]).
+const LAZY: &[(&str, &str)] = &[("normal_map", "height")];
+
+/// Deepest reference chain accepted.
+const MAX_DEPTH: usize = 512;
+
+impl<'g> Builder<'g> {
+    /// The compilation options.
+    #[must_use]
+    pub fn options(&self) -> Options {
+        self.opts
+    }
+
+    /// Whether the node being built must produce analytic gradients.
+    #[must_use]
+    pub fn grad_mode(&self) -> bool {
+        self.variant == Variant::Grad
+    }
+
+    /// A new scalar slot.
+    pub fn scalar(&mut self) -> usize {
+        self.n_s += 1;
+        if self.grad_mode() {
+            self.s_grad.push(self.n_s - 1);
+        }
+        self.n_s - 1
+    }
+    /// A new colour slot.
+    pub fn color(&mut self) -> usize {
+        self.n_c += 1;
+        self.n_c - 1
+    }
+    /// A new point slot with the given tile extent.
+    pub fn points(&mut self, extent: Option<DVec2>) -> usize {
+        self.n_p += 1;
+        self.p_extent.push(extent);
+        if self.grad_mode() {
+            self.p_grad.push(self.n_p - 1);
+        }
+        self.n_p - 1
+    }
+    /// A scalar slot holding `v` everywhere (zero gradient).
+    pub fn constant(&mut self, v: f32) -> usize {
+        let s = self.scalar();
+        self.consts.push((s, v));
+        s
+    }
+    /// A colour slot holding `c` everywhere.
+    pub fn constant_color(&mut self, c: Vec3) -> usize {
+        let s = self.color();
+        self.const_colors.push((s, c));
+        s
+    }
+    /// Appends an op (run in this build's variant).
+    pub fn push(&mut self, op: impl Op + 'static) {
+        let g = self.grad_mode();
+        self.ops.push((Box::new(op), g));
+    }
+    /// The tile extent of point slot `p` under `--tileable` (None when not
+    /// tiling or when the domain is not periodic).
+    #[must_use]
+    pub fn extent(&self, p: usize) -> Option<DVec2> {
+        self.p_extent.get(p).copied().flatten()
+    }
+    /// Whether this compilation is for `--tileable`.
+    #[must_use]
+    pub fn tiling(&self) -> bool {
+        self.opts.tile.is_some()
+    }
+
+    /// The lattice period for a sampling node reading domain `p` at constant
+    /// frequency `freq` under `--tileable` (`Period::NONE` otherwise).
+    ///
+    /// # Errors
+    /// When the domain is not periodic, the frequency varies, or
+    /// `frequency * extent` is not an integer.
+    pub fn period2(&self, args: &Args, p: usize) -> Result<Period<2>, String> {
+        if !self.tiling() {
+            return Ok(Period::NONE);
+        }
+        let Some(ext) = self.extent(p) else {
+            return Err("--tileable: its domain is not periodic (a rotation, matrix or non-periodic warp feeds it)".into());
+        };
+        let Some(f) = args.constant("frequency") else {
+            return Err(
+                "--tileable: its frequency varies in space, so it cannot be periodic".into(),
+            );
+        };
+        let mut out = [0u32; 2];
+        for (k, e) in [ext.x, ext.y].into_iter().enumerate() {
+            let cells = f * e;
+            let r = cells.round();
+            if (cells - r).abs() > 1e-6 * r.max(1.0) || !(1.0..=f64::from(u32::MAX)).contains(&r) {
+                return Err(format!(
+                    "--tileable: frequency {f} x domain extent {e} = {cells} lattice cells is not a whole number; choose a frequency that makes it one"
+                ));
+            }
+            out[k] = r as u32;
+        }
+        Ok(Period(out))
+    }
+
+    /// Like [`Builder::period2`] for 3D lattices (z is not periodic: the
+    /// image is the plane z = const).
+    ///
+    /// # Errors
+    /// As [`Builder::period2`].
+    pub fn period3(&self, args: &Args, p: usize) -> Result<Period<3>, String> {
+        let p2 = self.period2(args, p)?;
+        Ok(Period([p2.0[0], p2.0[1], 0]))
+    }
+
+    /// Fails under `--tileable` (for nodes that have no periodic form).
+    ///
+    /// # Errors
+    /// Under `--tileable`.
+    pub fn not_tileable(&self, why: &str) -> Result<(), String> {
+        if self.tiling() {
+            Err(format!("--tileable: this node cannot be periodic ({why})"))
+        } else {
+            Ok(())
+        }
+    }
+
+    /// The base coordinates of the current variant.
+    fn coordinates(&mut self) -> usize {
+        if let Some(&p) = self.base.get(&self.variant) {
+            return p;
+        }
+        let off = match self.variant {
+            Variant::Offset(k) => OFFSETS[k as usize],
+            _ => DVec2::ZERO,
+        };
+        let p = self.points(self.opts.tile);
+        self.push(BaseOp {
+            out: p,
+            off,
+            z: self.graph.z,
+        });
+        self.base.insert(self.variant, p);
+        p
+    }
+
+    fn node(&mut self, n: usize) -> Result<Slot, ()> {
+        if let Some(&s) = self.memo.get(&(n, self.variant)) {
+            return Ok(s);
+        }
+        self.depth += 1;
+        if self.depth > MAX_DEPTH {
+            self.errors.push((
+                n,
+                ErrorKind::Build,
+                format!("references nest deeper than {MAX_DEPTH} nodes"),
+            ));
+            self.depth -= 1;
+            return Err(());
+        }
+        let r = self.node_inner(n);
+        self.depth -= 1;
+        let s = r?;
+        self.memo.insert((n, self.variant), s);
+        Ok(s)
+    }
+
+    fn node_inner(&mut self, n: usize) -> Result<Slot, ()> {
+        let graph = self.graph;
+        let node = &graph.nodes[n];
+        let mut resolved = Vec::with_capacity(node.args.len());
+        let mut failed = false;
+        for (a, ps) in node.args.iter().zip(node.spec.params) {
+            // Inputs a node compiles itself with gradients are not resolved here.
+            if LAZY.contains(&(node.spec.name, ps.name)) {
+                resolved.push(Resolved::Plain);
+                continue;
+            }
+            let r = match a {
+                Arg::Ref(t) => match self.node(*t) {
+                    Ok(s) => Resolved::Slot(s),
+                    Err(()) => {
+                        failed = true;
+                        Resolved::Plain
+                    }
+                },
+                Arg::Coordinates => Resolved::Slot(Slot {
+                    ty: ValueType::Points,
+                    idx: self.coordinates(),
+                }),
+                Arg::Num(x) if matches!(ps.kind, crate::spec::ParamKind::Number { .. }) => {
+                    Resolved::Slot(Slot {
+                        ty: ValueType::Scalar,
+                        idx: self.constant(*x as f32),
+                    })
+                }
+                Arg::Color(c) => Resolved::Slot(Slot {
+                    ty: ValueType::Color,
+                    idx: self.constant_color(Vec3::from_array(*c)),
+                }),
+                _ => Resolved::Plain,
+            };
+            resolved.push(r);
+        }
+        if failed {
+            return Err(());
+        }
+        let node_seed = node
+            .spec
+            .param("seed")
+            .map_or(0, |(i, _)| match node.args[i] {
+                Arg::Int(s) => s as u64,
+                _ => 0,
+            });
+        let args = Args {
+            node,
+            resolved,
+            seed: self.opts.seed.derive(node_seed),
+        };
+        let prev = self.current;
+        self.current = n;
+        let r = (node.spec.build)(self, &args);
+        self.current = prev;
+        match r {
+            Ok(idx) => Ok(Slot {
+                ty: node.spec.output,
+                idx,
+            }),
+            Err(m) => {
+                let kind = if m.starts_with("--tileable") {
+                    ErrorKind::NotTileable
+                } else {
+                    ErrorKind::Build
+                };
+                self.errors.push((n, kind, m));
+                Err(())
+            }
+        }
+    }
+
+    /// Compiles `n` with gradients: analytic when every op supports it,
+    /// else central differences. Returns a scalar slot whose `sg` is filled.
+    fn node_with_gradient(&mut self, n: usize) -> Result<(usize, bool), ()> {
+        // Try the analytic variant, rolling back if any op is not analytic.
+        let snap = (
+            self.ops.len(),
+            self.n_s,
+            self.n_c,
+            self.n_p,
+            self.s_grad.len(),
+            self.p_grad.len(),
+            self.consts.len(),
+            self.const_colors.len(),
+            self.p_extent.len(),
+            self.errors.len(),
+        );
+        let memo = self.memo.clone();
+        let base = self.base.clone();
+        let prev = self.variant;
+        self.variant = Variant::Grad;
+        let r = self.node(n);
+        self.variant = prev;
+        if let Ok(s) = r {
+            if self.ops[snap.0..]
+                .iter()
+                .all(|(op, g)| !*g || op.analytic())
+                && s.ty == ValueType::Scalar
+            {
+                return Ok((s.idx, true));
+            }
+        }
+        self.ops.truncate(snap.0);
+        self.n_s = snap.1;
+        self.n_c = snap.2;
+        self.n_p = snap.3;
+        self.s_grad.truncate(snap.4);
+        self.p_grad.truncate(snap.5);
+        self.consts.truncate(snap.6);
+        self.const_colors.truncate(snap.7);
+        self.p_extent.truncate(snap.8);
+        self.errors.truncate(snap.9);
+        self.memo = memo;
+        self.base = base;
+        // Central differences over four shifted copies.
+        let v = self.node(n)?;
+        let mut sh = [0usize; 4];
+        for (k, s) in sh.iter_mut().enumerate() {
+            self.variant = Variant::Offset(k as u8);
+            let r = self.node(n);
+            self.variant = prev;
+            *s = r?.idx;
+        }
+        self.variant = Variant::Grad;
+        let out = self.scalar();
+        self.variant = prev;
+        self.ops.push((
+            Box::new(FdOp {
+                v: v.idx,
+                sh,
+                out,
+                h: proctex::field::FD_STEP,
+            }),
+            true,
+        ));
+        Ok((out, false))
+    }
+
+    /// The slot of a scalar input with its gradient (`rows.sg[slot]`):
+    /// analytic when the whole path supports it, else central differences.
+    /// The flag tells which.
+    ///
+    /// # Errors
+    /// When the input fails to build (reported against its node).
+    pub fn gradient_of(&mut self, args: &Args, name: &str) -> Result<(usize, bool), String> {
+        let i = args.idx(name);
+        match args.node.args.get(i) {
+            Some(Arg::Ref(t)) => self
+                .node_with_gradient(*t)
+                .map_err(|()| String::from("\u{0}")),
+            Some(Arg::Num(x)) => {
+                let prev = self.variant;
+                self.variant = Variant::Grad;
+                let s = self.constant(*x as f32);
+                self.variant = prev;
+                Ok((s, true))
+            }
+            _ => Err(format!("internal: `{name}` is not a scalar input")),
+        }
+    }
+}
+
+struct BaseOp {
+    out: usize,
+    off: DVec2,
+    z: f64,
+}
+
+impl Op for BaseOp {
+    fn run(&self, r: &mut Rows) {
+        let mut o = r.take_p(self.out);
+        let y = r.y + self.off.y;
+        for (i, p) in o.iter_mut().enumerate() {
+            *p = DVec3::new(r.x0 + i as f64 * r.dx + self.off.x, y, self.z);
+        }
+        r.p[self.out] = o;
+    }
+    fn run_grad(&self, r: &mut Rows) {
+        self.run(r);
+        for j in &mut r.pj[self.out] {
+            *j = [DVec3::X, DVec3::Y];
+        }
+    }
+    fn analytic(&self) -> bool {
+        true
+    }
+}
+
+struct FdOp {
+    v: usize,
+    sh: [usize; 4],
+    out: usize,
+    h: f64,
+}
+
+impl Op for FdOp {
+    fn run(&self, r: &mut Rows) {
+        let mut o = r.take_s(self.out);
+        o.copy_from_slice(&r.s[self.v]);
+        r.s[self.out] = o;
+        let mut g = r.take_sg(self.out);
+        let inv = (0.5 / self.h) as f32;
+        let [xp, xm, yp, ym] = self.sh.map(|k| &r.s[k]);
+        for (i, gi) in g.iter_mut().enumerate() {
+            *gi = Vec2::new((xp[i] - xm[i]) * inv, (yp[i] - ym[i]) * inv);
+        }
+        r.sg[self.out] = g;
+    }
+    fn run_grad(&self, r: &mut Rows) {
+        self.run(r);
+    }
+    fn analytic(&self) -> bool {
+        true
+    }
+}
+
+/// A compiled graph: evaluates rows of outputs.
+pub struct Program {
+    ops: Vec<(Box<dyn Op>, bool)>,
+    n_s: usize,
+    n_c: usize,
+    n_p: usize,
+    s_grad: Vec<usize>,
+    p_grad: Vec<usize>,
+    consts: Vec<(usize, f32)>,
+    const_colors: Vec<(usize, Vec3)>,
+    /// The output's slot.
+    pub output: Slot,
+    /// The output's name.
+    pub output_name: String,
+    /// Domain extent shown by the image height.
+    pub scale: f64,
+    data: bool,
+}
+
+impl Program {
+    /// Compiles output `output` (None: `color` if present, else the first)
+    /// of `graph`.
+    ///
+    /// # Errors
+    /// [`GraphError`] with every node that failed to build (library
+    /// parameter errors, `--tileable` on a node with no periodic form, an
+    /// unknown output name).
+    pub fn compile(
+        graph: &Graph,
+        output: Option<&str>,
+        opts: Options,
+    ) -> Result<Program, GraphError> {
+        let mut d = Diags::new(&graph.file, &graph.src);
+        let out = match output {
+            Some(name) => graph.outputs.iter().find(|o| o.name == name),
+            None => graph
+                .outputs
+                .iter()
+                .find(|o| o.name == "color")
+                .or_else(|| graph.outputs.first()),
+        };
+        let Some(out) = out else {
+            let names: Vec<&str> = graph.outputs.iter().map(|o| o.name.as_str()).collect();
+            d.push(
+                ErrorKind::NoOutput,
+                0..0,
+                format!("no output named `{}`", output.unwrap_or("")),
+                "outputs are declared under [output]",
+                Some(format!("this file's outputs: {}", names.join(", "))),
+            );
+            return Err(d.into_error());
+        };
+        let mut b = Builder {
+            graph,
+            opts,
+            ops: Vec::new(),
+            n_s: 0,
+            n_c: 0,
+            n_p: 0,
+            s_grad: Vec::new(),
+            p_grad: Vec::new(),
+            consts: Vec::new(),
+            const_colors: Vec::new(),
+            memo: HashMap::new(),
+            base: HashMap::new(),
+            variant: Variant::Plain,
+            depth: 0,
+            p_extent: Vec::new(),
+            errors: Vec::new(),
+            current: usize::MAX,
+        };
+        let r = b.node(out.node);
+        if r.is_err() || !b.errors.is_empty() {
+            for (n, kind, m) in std::mem::take(&mut b.errors) {
+                if m == "\u{0}" {
+                    continue;
+                }
+                let node = &graph.nodes[n];
+                d.push(
+                    kind,
+                    node.span.clone(),
+                    format!("node `{}` ({}): {m}", node.name, node.spec.name),
+                    "this node",
+                    None,
+                );
+            }
+            if d.is_empty() {
+                d.push(
+                    ErrorKind::Build,
+                    out.span.clone(),
+                    "the output could not be built",
+                    "this output",
+                    None,
+                );
+            }
+            return Err(d.into_error());
+        }
+        let slot = r.unwrap_or(Slot {
+            ty: ValueType::Scalar,
+            idx: 0,
+        });
+        Ok(Program {
+            ops: b.ops,
+            n_s: b.n_s,
+            n_c: b.n_c,
+            n_p: b.n_p,
+            s_grad: b.s_grad,
+            p_grad: b.p_grad,
+            consts: b.consts,
+            const_colors: b.const_colors,
+            output: slot,
+            output_name: out.name.clone(),
+            scale: graph.scale,
+            data: graph.nodes[out.node].spec.name == "normal_map",
+        })
+    }
+
+    /// Scratch buffers for rows of `len` samples.
+    #[must_use]
+    pub fn scratch(&self, len: usize) -> Rows {
+        let mut r = Rows {
+            len,
+            s: vec![vec![0.0; len]; self.n_s],
+            c: vec![vec![Vec3::ZERO; len]; self.n_c],
+            p: vec![vec![DVec3::ZERO; len]; self.n_p],
+            sg: vec![Vec::new(); self.n_s],
+            pj: vec![Vec::new(); self.n_p],
+            x0: 0.0,
+            dx: 0.0,
+            y: 0.0,
+        };
+        for &i in &self.s_grad {
+            r.sg[i] = vec![Vec2::ZERO; len];
+        }
+        for &i in &self.p_grad {
+            r.pj[i] = vec![[DVec3::ZERO; 2]; len];
+        }
+        for &(i, v) in &self.consts {
+            r.s[i].fill(v);
+        }
+        for &(i, v) in &self.const_colors {
+            r.c[i].fill(v);
+        }
+        r
+    }
+
+    /// Evaluates one row: samples at `(x0 + i * dx, y)`, `i < rows.len`.
+    /// Read the result from `rows.s[output.idx]` or `rows.c[output.idx]`.
+    pub fn run_row(&self, rows: &mut Rows, x0: f64, dx: f64, y: f64) {
+        rows.x0 = x0;
+        rows.dx = dx;
+        rows.y = y;
+        for (op, g) in &self.ops {
+            if *g {
+                op.run_grad(rows);
+            } else {
+                op.run(rows);
+            }
+        }
+    }
+
+    /// Evaluates one row and writes linear RGB (scalars as grey) into `out`.
+    pub fn row_rgb(&self, rows: &mut Rows, x0: f64, dx: f64, y: f64, out: &mut [Vec3]) {
+        self.run_row(rows, x0, dx, y);
+        match self.output.ty {
+            ValueType::Color => out.copy_from_slice(&rows.c[self.output.idx][..out.len()]),
+            _ => {
+                for (o, v) in out.iter_mut().zip(&rows.s[self.output.idx]) {
+                    *o = Vec3::splat(*v);
+                }
+            }
+        }
+    }
+
+    /// Evaluates one row of a scalar output (colours give their luminance).
+    pub fn row_scalar(&self, rows: &mut Rows, x0: f64, dx: f64, y: f64, out: &mut [f32]) {
+        self.run_row(rows, x0, dx, y);
+        match self.output.ty {
+            ValueType::Color => {
+                for (o, c) in out.iter_mut().zip(&rows.c[self.output.idx]) {
+                    *o = crate::nodes::color::luminance(*c);
+                }
+            }
+            _ => out.copy_from_slice(&rows.s[self.output.idx][..out.len()]),
+        }
+    }
+
+    /// Whether the output is colour *data* (a normal map), stored linearly
+    /// rather than as sRGB.
+    #[must_use]
+    pub fn is_data(&self) -> bool {
+        self.data
+    }
+
+    /// Whether the output is a colour (else a scalar).
+    #[must_use]
+    pub fn is_color(&self) -> bool {
+        self.output.ty == ValueType::Color
+    }
+
+    /// Number of ops (for diagnostics and tests).
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.ops.len()
+    }
+
+    /// Whether the program has no ops.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.ops.is_empty()
+    }
+}

@@ -1,0 +1,47 @@
+//! # proctex-graph: the texture description format
+//!
+//! A description file is TOML: a `version`, optional framing keys, a table
+//! of named nodes (each with a `type` and parameters) and one or several
+//! named outputs. [`Graph::parse`] checks the whole file in one pass
+//! (every unknown type or key, wrong type, range, missing reference, cycle
+//! and missing output, each with file, line, column and span);
+//! [`Program::compile`] turns one output into a flat list of ops over slots
+//! evaluated a row at a time.
+//!
+//! ```
+//! use proctex_graph::{Graph, Program, Options, bake::{Bake, frame}};
+//! let src = r#"
+//! version = 1
+//! output = "g"
+//! [nodes.x]
+//! type = "coordinate"
+//! [nodes.g]
+//! type = "grey"
+//! input = "x"
+//! "#;
+//! let graph = Graph::parse("ramp.toml", src, &[]).unwrap();
+//! let program = Program::compile(&graph, None, Options::default()).unwrap();
+//! let px = Bake::new(&program, 4, 4, frame(graph.scale, 4, 4)).image_rgb();
+//! assert_eq!(px[0].x, 0.125); // pixel centre x = 0.5 / 4
+//! ```
+//!
+//! Module map: [`spec`] (node descriptions), [`registry`] (all node types),
+//! [`parse`] (TOML to a checked [`Graph`]), [`compile`] (the evaluator),
+//! [`nodes`] (one file per node category), [`bake`] (parallel row bands),
+//! [`reference`] (the generated node reference), [`error`].
+
+#![warn(missing_docs)]
+
+pub mod bake;
+pub mod compile;
+pub mod error;
+pub mod nodes;
+pub mod parse;
+pub mod reference;
+pub mod registry;
+pub mod spec;
+
+pub use compile::{Options, Program};
+pub use error::{ErrorKind, GraphError, Problem};
+pub use parse::Graph;
+pub use spec::{NodeSpec, ParamKind, ParamSpec, ValueType};
