@@ -7,6 +7,7 @@
 use crate::{grey, Preset, SLICE_Z};
 use proctex::field::Slice;
 use proctex::interp::Interp;
+use proctex::noise::improved::{ImprovedParams, ImprovedPerlin2, ImprovedPerlin3};
 use proctex::noise::perlin::{Perlin2, Perlin3, PerlinParams};
 use proctex::noise::value::{ValueNoise2, ValueParams};
 use proctex::noise::white::{TableWhiteNoise2, WhiteNoise2, WhiteParams};
@@ -76,6 +77,23 @@ pub(crate) fn presets() -> Vec<Preset> {
             scale: 8.0,
             build: |c| {
                 let n = Perlin3::new(PerlinParams { seed: c.seed, ..Default::default() }).map_err(err)?;
+                Ok(grey(Slice { field: n, z: SLICE_Z }))
+            },
+        },
+        Preset {
+            name: "improved-perlin",
+            summary: "Perlin's improved noise (2002): quintic fade, a fixed set of 8 gradients in 2D",
+            scale: 8.0,
+            build: |c| {
+                Ok(grey(ImprovedPerlin2::new(ImprovedParams { seed: c.seed, ..Default::default() }).map_err(err)?))
+            },
+        },
+        Preset {
+            name: "improved-perlin-3d",
+            summary: "Perlin's improved noise (2002) in 3D: 12 cube-edge gradients, slice z = 0.37",
+            scale: 8.0,
+            build: |c| {
+                let n = ImprovedPerlin3::new(ImprovedParams { seed: c.seed, ..Default::default() }).map_err(err)?;
                 Ok(grey(Slice { field: n, z: SLICE_Z }))
             },
         },
