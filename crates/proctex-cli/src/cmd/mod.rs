@@ -3,9 +3,9 @@
 pub mod bake;
 pub mod gallery;
 pub mod list;
-pub mod resample;
 pub mod nodes;
 pub mod normalmap;
+pub mod resample;
 pub mod show;
 
 use crate::error::CliError;
