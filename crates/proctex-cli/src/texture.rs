@@ -23,6 +23,18 @@ pub fn load_file(path: &str, sets: &[String]) -> Result<Graph, CliError> {
     Graph::parse(path, &src, sets).map_err(|e| CliError::Graph(Box::new(e)))
 }
 
+/// The description file of a preset, parsed with `sets` applied (None:
+/// the preset has no description file).
+pub fn load_preset(name: &str, sets: &[String]) -> Result<Option<Graph>, CliError> {
+    let preset = proctex_presets::find(name)?;
+    match proctex_presets::source(preset.name) {
+        Some(src) => Graph::parse(&format!("{}.toml", preset.name), src, sets)
+            .map(Some)
+            .map_err(|e| CliError::Graph(Box::new(e))),
+        None => Ok(None),
+    }
+}
+
 /// The domain frame of a `width x height` image of extent `scale`.
 pub fn frame(scale: f64, width: u32, height: u32) -> Frame {
     proctex_graph::bake::frame(scale, width, height)

@@ -482,7 +482,7 @@ impl<'g> Builder<'g> {
         let args = Args {
             node,
             resolved,
-            seed: self.opts.seed.derive(node_seed),
+            seed: Seed(self.opts.seed.0.wrapping_add(node_seed)),
         };
         let prev = self.current;
         self.current = n;
@@ -860,5 +860,37 @@ impl Program {
     #[must_use]
     pub fn is_empty(&self) -> bool {
         self.ops.is_empty()
+    }
+}
+
+/// A compiled program is a colour field (scalar outputs as grey): rows are
+/// evaluated through the op list, single points through a one-sample row.
+impl proctex::ColorField2 for Program {
+    fn color(&self, p: DVec2) -> Vec3 {
+        let mut r = self.scratch(1);
+        let mut out = [Vec3::ZERO];
+        self.row_rgb(&mut r, p.x, 0.0, p.y, &mut out);
+        out[0]
+    }
+    fn fill_row_rgb(&self, origin: DVec2, dx: f64, out: &mut [Vec3]) {
+        let mut r = self.scratch(out.len());
+        self.row_rgb(&mut r, origin.x, dx, origin.y, out);
+    }
+}
+
+/// A compiled program is a scalar field (colour outputs give luminance).
+impl proctex::Field2 for Program {
+    fn sample(&self, p: glam::Vec2) -> f32 {
+        self.sample64(p.as_dvec2())
+    }
+    fn sample64(&self, p: DVec2) -> f32 {
+        let mut r = self.scratch(1);
+        let mut out = [0.0];
+        self.row_scalar(&mut r, p.x, 0.0, p.y, &mut out);
+        out[0]
+    }
+    fn fill_row(&self, origin: DVec2, dx: f64, out: &mut [f32]) {
+        let mut r = self.scratch(out.len());
+        self.row_scalar(&mut r, origin.x, dx, origin.y, out);
     }
 }

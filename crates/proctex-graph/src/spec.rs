@@ -267,7 +267,7 @@ pub(crate) mod p {
             max: u32::MAX as i64,
         },
         default: Default::Int(0),
-        doc: "per-node seed, mixed with the bake's --seed",
+        doc: "per-node seed, added to the bake's --seed (0: the bake seed itself)",
     };
     /// The `frequency` every sampling node has.
     pub const FREQUENCY: ParamSpec = ParamSpec {

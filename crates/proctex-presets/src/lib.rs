@@ -166,8 +166,25 @@ pub fn source(name: &str) -> Option<&'static str> {
 }
 
 /// Every preset, in catalogue order (the order of `proctex list`).
+///
+/// A preset with a description file (`presets/NAME.toml`, see [`source`])
+/// is built through the graph from that file, so baking the file that
+/// `proctex show NAME` prints gives exactly the preset's pixels.
 #[must_use]
 pub fn all() -> Vec<Preset> {
+    let mut v = rust_presets();
+    for p in &mut v {
+        if let Some(b) = sources::builder(p.name) {
+            p.build = b;
+        }
+    }
+    v
+}
+
+/// The presets with their hand-written Rust builders (the reference the
+/// description files are tested against).
+#[must_use]
+fn rust_presets() -> Vec<Preset> {
     let mut v = Vec::new();
     v.extend(pattern::presets());
     v.extend(noise::presets());
@@ -177,6 +194,33 @@ pub fn all() -> Vec<Preset> {
     v.extend(table::presets());
     v.extend(reaction::presets());
     v
+}
+
+/// Builds preset `name` from its embedded description file: the colour
+/// output (default output) and the first scalar output.
+fn graph_build(name: &str, ctx: &BuildCtx) -> Result<Built, String> {
+    let src = source(name).ok_or_else(|| format!("no description file for '{name}'"))?;
+    let file = format!("{name}.toml");
+    let graph = proctex_graph::Graph::parse(&file, src, &[]).map_err(|e| e.plain())?;
+    let opts = proctex_graph::Options {
+        seed: ctx.seed,
+        tile: None,
+    };
+    let color = proctex_graph::Program::compile(&graph, None, opts).map_err(|e| e.plain())?;
+    let scalar = match graph
+        .outputs
+        .iter()
+        .find(|o| o.ty == proctex_graph::ValueType::Scalar)
+    {
+        Some(o) => Some(Box::new(
+            proctex_graph::Program::compile(&graph, Some(&o.name), opts).map_err(|e| e.plain())?,
+        ) as Box<dyn Field2>),
+        None => None,
+    };
+    Ok(Built {
+        color: Box::new(color),
+        scalar,
+    })
 }
 
 /// Finds a preset by name.

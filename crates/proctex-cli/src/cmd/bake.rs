@@ -111,8 +111,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
             message: "only PNG output has a bit depth (EXR and NPY are 32-bit float)".into(),
         });
     }
-    if texture::is_file(&args.name) {
-        let graph = texture::load_file(&args.name, &args.set)?;
+    let graph = if texture::is_file(&args.name) {
+        Some(texture::load_file(&args.name, &args.set)?)
+    } else {
+        texture::load_preset(&args.name, &args.set)?
+    };
+    if let Some(graph) = graph {
         let scale = check_scale(args.scale.unwrap_or(graph.scale))?;
         let frame = texture::frame(scale, w, h);
         let tile = args.tileable.then_some(frame.size);

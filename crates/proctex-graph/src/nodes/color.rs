@@ -4,6 +4,7 @@
 use crate::compile::{Args, Builder, Op, Rows};
 use crate::spec::{p, Default, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
 use glam::Vec3;
+use proctex::color::srgb_to_linear;
 
 /// Rec. 709 luminance of linear RGB.
 #[inline]
@@ -33,6 +34,7 @@ struct Grey {
     scale: usize,
     offset: usize,
     out: usize,
+    srgb: bool,
 }
 
 impl Op for Grey {
@@ -40,7 +42,12 @@ impl Op for Grey {
         let mut o = r.take_c(self.out);
         let (x, s, f) = (&r.s[self.input], &r.s[self.scale], &r.s[self.offset]);
         for (i, v) in o.iter_mut().enumerate() {
-            *v = Vec3::splat(x[i] * s[i] + f[i]);
+            let level = x[i] * s[i] + f[i];
+            *v = Vec3::splat(if self.srgb {
+                srgb_to_linear(level)
+            } else {
+                level
+            });
         }
         r.c[self.out] = o;
     }
@@ -102,11 +109,13 @@ fn build_rgb(b: &mut Builder, a: &Args) -> Result<usize, String> {
 fn build_grey(b: &mut Builder, a: &Args) -> Result<usize, String> {
     let (input, scale, offset) = (a.slot("input")?, a.slot("scale")?, a.slot("offset")?);
     let out = b.color();
+    let srgb = a.text("space") == "srgb";
     b.push(Grey {
         input,
         scale,
         offset,
         out,
+        srgb,
     });
     Ok(out)
 }
@@ -166,6 +175,12 @@ pub const SPECS: &[NodeSpec] = &[
             p::num_req("input", "the scalar"),
             p::num("scale", -1e6, 1e6, 1.0, "multiplier"),
             p::num("offset", -1e6, 1e6, 0.0, "added after scaling"),
+            p::choice(
+                "space",
+                &["linear", "srgb"],
+                "linear",
+                "linear: the level is linear light; srgb: the level is the displayed (sRGB-encoded) grey, clamped to [0, 1]",
+            ),
         ],
         tiling: Tiling::Transparent,
         build: build_grey,

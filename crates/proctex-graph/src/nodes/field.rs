@@ -3,7 +3,7 @@
 //! library texture node compiles to one of these.
 
 use crate::compile::{Args, Builder, Op, Rows};
-use glam::{DVec2, DVec3, Vec2, Vec3};
+use glam::{DVec3, Vec2};
 use proctex::{ColorField2, ColorField3, Field2, Field3};
 
 /// Samples a 2D field at `(p.x, p.y) * frequency`.
@@ -12,8 +12,8 @@ pub struct Sample2 {
     pub field: Box<dyn Field2>,
     /// Domain points.
     pub pts: usize,
-    /// Frequency slot.
-    pub freq: usize,
+    /// Frequency slot (None: the field applies its own frequency).
+    pub freq: Option<usize>,
     /// Output scalar.
     pub out: usize,
 }
@@ -24,8 +24,8 @@ pub struct Sample3 {
     pub field: Box<dyn Field3>,
     /// Domain points.
     pub pts: usize,
-    /// Frequency slot.
-    pub freq: usize,
+    /// Frequency slot (None: the field applies its own frequency).
+    pub freq: Option<usize>,
     /// Output scalar.
     pub out: usize,
 }
@@ -36,8 +36,8 @@ pub struct SampleColor3 {
     pub field: Box<dyn ColorField3>,
     /// Domain points.
     pub pts: usize,
-    /// Frequency slot.
-    pub freq: usize,
+    /// Frequency slot (None: no scaling).
+    pub freq: Option<usize>,
     /// Output colour.
     pub out: usize,
 }
@@ -48,8 +48,8 @@ pub struct SampleColor2 {
     pub field: Box<dyn ColorField2>,
     /// Domain points.
     pub pts: usize,
-    /// Frequency slot.
-    pub freq: usize,
+    /// Frequency slot (None: no scaling).
+    pub freq: Option<usize>,
     /// Output colour.
     pub out: usize,
 }
@@ -68,26 +68,34 @@ fn chain(g: DVec3, s: f64, p: DVec3, j: &[DVec3; 2], ds: Vec2) -> Vec2 {
 impl Op for Sample2 {
     fn run(&self, r: &mut Rows) {
         let mut o = r.take_s(self.out);
-        let (p, f) = (&r.p[self.pts], &r.s[self.freq]);
-        for (i, v) in o.iter_mut().enumerate() {
-            *v = self.field.sample64(p[i].truncate() * f64::from(f[i]));
+        let p = &r.p[self.pts];
+        match self.freq {
+            None => {
+                for (v, q) in o.iter_mut().zip(p) {
+                    *v = self.field.sample64(q.truncate());
+                }
+            }
+            Some(f) => {
+                let f = &r.s[f];
+                for (i, v) in o.iter_mut().enumerate() {
+                    *v = self.field.sample64(p[i].truncate() * f64::from(f[i]));
+                }
+            }
         }
         r.s[self.out] = o;
     }
     fn run_grad(&self, r: &mut Rows) {
         let mut o = r.take_s(self.out);
         let mut go = r.take_sg(self.out);
-        let (p, f, j, gf) = (
-            &r.p[self.pts],
-            &r.s[self.freq],
-            &r.pj[self.pts],
-            &r.sg[self.freq],
-        );
+        let (p, j) = (&r.p[self.pts], &r.pj[self.pts]);
         for i in 0..o.len() {
-            let s = f64::from(f[i]);
+            let (s, ds) = match self.freq {
+                None => (1.0, Vec2::ZERO),
+                Some(f) => (f64::from(r.s[f][i]), r.sg[f][i]),
+            };
             let g = self.field.sample_grad64(p[i].truncate() * s);
             o[i] = g.value;
-            go[i] = chain(g.grad.as_dvec2().extend(0.0), s, p[i], &j[i], gf[i]);
+            go[i] = chain(g.grad.as_dvec2().extend(0.0), s, p[i], &j[i], ds);
         }
         r.s[self.out] = o;
         r.sg[self.out] = go;
@@ -100,26 +108,34 @@ impl Op for Sample2 {
 impl Op for Sample3 {
     fn run(&self, r: &mut Rows) {
         let mut o = r.take_s(self.out);
-        let (p, f) = (&r.p[self.pts], &r.s[self.freq]);
-        for (i, v) in o.iter_mut().enumerate() {
-            *v = self.field.sample64(p[i] * f64::from(f[i]));
+        let p = &r.p[self.pts];
+        match self.freq {
+            None => {
+                for (v, q) in o.iter_mut().zip(p) {
+                    *v = self.field.sample64(*q);
+                }
+            }
+            Some(f) => {
+                let f = &r.s[f];
+                for (i, v) in o.iter_mut().enumerate() {
+                    *v = self.field.sample64(p[i] * f64::from(f[i]));
+                }
+            }
         }
         r.s[self.out] = o;
     }
     fn run_grad(&self, r: &mut Rows) {
         let mut o = r.take_s(self.out);
         let mut go = r.take_sg(self.out);
-        let (p, f, j, gf) = (
-            &r.p[self.pts],
-            &r.s[self.freq],
-            &r.pj[self.pts],
-            &r.sg[self.freq],
-        );
+        let (p, j) = (&r.p[self.pts], &r.pj[self.pts]);
         for i in 0..o.len() {
-            let s = f64::from(f[i]);
+            let (s, ds) = match self.freq {
+                None => (1.0, Vec2::ZERO),
+                Some(f) => (f64::from(r.s[f][i]), r.sg[f][i]),
+            };
             let g = self.field.sample_grad64(p[i] * s);
             o[i] = g.value;
-            go[i] = chain(g.grad.as_dvec3(), s, p[i], &j[i], gf[i]);
+            go[i] = chain(g.grad.as_dvec3(), s, p[i], &j[i], ds);
         }
         r.s[self.out] = o;
         r.sg[self.out] = go;
@@ -132,9 +148,19 @@ impl Op for Sample3 {
 impl Op for SampleColor3 {
     fn run(&self, r: &mut Rows) {
         let mut o = r.take_c(self.out);
-        let (p, f) = (&r.p[self.pts], &r.s[self.freq]);
-        for (i, v) in o.iter_mut().enumerate() {
-            *v = self.field.color(p[i] * f64::from(f[i]));
+        let p = &r.p[self.pts];
+        match self.freq {
+            None => {
+                for (v, q) in o.iter_mut().zip(p) {
+                    *v = self.field.color(*q);
+                }
+            }
+            Some(f) => {
+                let f = &r.s[f];
+                for (i, v) in o.iter_mut().enumerate() {
+                    *v = self.field.color(p[i] * f64::from(f[i]));
+                }
+            }
         }
         r.c[self.out] = o;
     }
@@ -143,86 +169,92 @@ impl Op for SampleColor3 {
 impl Op for SampleColor2 {
     fn run(&self, r: &mut Rows) {
         let mut o = r.take_c(self.out);
-        let (p, f) = (&r.p[self.pts], &r.s[self.freq]);
-        for (i, v) in o.iter_mut().enumerate() {
-            *v = self.field.color(p[i].truncate() * f64::from(f[i]));
+        let p = &r.p[self.pts];
+        match self.freq {
+            None => {
+                for (v, q) in o.iter_mut().zip(p) {
+                    *v = self.field.color(q.truncate());
+                }
+            }
+            Some(f) => {
+                let f = &r.s[f];
+                for (i, v) in o.iter_mut().enumerate() {
+                    *v = self.field.color(p[i].truncate() * f64::from(f[i]));
+                }
+            }
         }
         r.c[self.out] = o;
     }
 }
 
-/// Pushes a [`Sample2`] of `field` reading the node's `domain` and
-/// `frequency`.
+/// Pushes a [`Sample2`] of `field` at the node's `domain` (no frequency).
 ///
 /// # Errors
-/// When the node lacks those parameters.
+/// When the node has no `domain`.
 pub fn sample2(b: &mut Builder, a: &Args, field: Box<dyn Field2>) -> Result<usize, String> {
-    let (pts, freq) = (a.slot("domain")?, a.slot("frequency")?);
+    let pts = a.slot("domain")?;
     let out = b.scalar();
     b.push(Sample2 {
         field,
         pts,
-        freq,
+        freq: None,
         out,
     });
     Ok(out)
 }
 
-/// Pushes a [`Sample3`].
+/// Pushes a [`Sample3`] at the node's `domain`.
 ///
 /// # Errors
-/// When the node lacks `domain` / `frequency`.
+/// When the node has no `domain`.
 pub fn sample3(b: &mut Builder, a: &Args, field: Box<dyn Field3>) -> Result<usize, String> {
-    let (pts, freq) = (a.slot("domain")?, a.slot("frequency")?);
+    let pts = a.slot("domain")?;
     let out = b.scalar();
     b.push(Sample3 {
         field,
         pts,
-        freq,
+        freq: None,
         out,
     });
     Ok(out)
 }
 
-/// Pushes a [`SampleColor3`].
+/// Pushes a [`SampleColor3`] at the node's `domain`.
 ///
 /// # Errors
-/// When the node lacks `domain` / `frequency`.
+/// When the node has no `domain`.
 pub fn sample_color3(
     b: &mut Builder,
     a: &Args,
     field: Box<dyn ColorField3>,
 ) -> Result<usize, String> {
-    let (pts, freq) = (a.slot("domain")?, a.slot("frequency")?);
+    let pts = a.slot("domain")?;
     let out = b.color();
     b.push(SampleColor3 {
         field,
         pts,
-        freq,
+        freq: None,
         out,
     });
     Ok(out)
 }
 
-/// Pushes a [`SampleColor2`].
+/// Pushes a [`SampleColor2`] at the node's `domain`.
 ///
 /// # Errors
-/// When the node lacks `domain` / `frequency`.
+/// When the node has no `domain`.
 pub fn sample_color2(
     b: &mut Builder,
     a: &Args,
     field: Box<dyn ColorField2>,
 ) -> Result<usize, String> {
-    let (pts, freq) = (a.slot("domain")?, a.slot("frequency")?);
+    let pts = a.slot("domain")?;
     let out = b.color();
     b.push(SampleColor2 {
         field,
         pts,
-        freq,
+        freq: None,
         out,
     });
     Ok(out)
 }
-
-#[allow(dead_code)]
-fn _unused(_: DVec2, _: Vec3) {}

@@ -151,6 +151,8 @@ kernel!(
 kernel!(Remap, 5, |x| remap(x), dremap(x));
 kernel!(Select, 5, |x| select(x), dselect(x));
 kernel!(Copy1, 1, |x| x[0], [1.0]);
+kernel!(Sin, 1, |x| x[0].sin(), [x[0].cos()]);
+kernel!(Neg, 1, |x| -x[0], [-1.0]);
 
 /// `|a|^b` carrying the sign of `a` (so odd powers of signed noise stay
 /// signed); 0 where `a = 0`. Non-finite results become 0.
@@ -288,6 +290,24 @@ pub const SPECS: &[NodeSpec] = &[
         build: |b, a| nary::<Abs, 1>(b, a, ["input"]),
     },
     NodeSpec {
+        name: "sin",
+        category: "math",
+        summary: "sin(input), input in radians",
+        output: ValueType::Scalar,
+        params: &[X],
+        tiling: Tiling::Transparent,
+        build: |b, a| nary::<Sin, 1>(b, a, ["input"]),
+    },
+    NodeSpec {
+        name: "neg",
+        category: "math",
+        summary: "-input",
+        output: ValueType::Scalar,
+        params: &[X],
+        tiling: Tiling::Transparent,
+        build: |b, a| nary::<Neg, 1>(b, a, ["input"]),
+    },
+    NodeSpec {
         name: "clamp",
         category: "math",
         summary: "input limited to [min, max]",
@@ -366,6 +386,8 @@ mod tests {
         fd::<Min, 2>([0.3, -1.2]);
         fd::<Max, 2>([0.3, -1.2]);
         fd::<Abs, 1>([-0.7]);
+        fd::<Sin, 1>([0.7]);
+        fd::<Neg, 1>([0.7]);
         fd::<Pow, 2>([0.6, 2.5]);
         fd::<Pow, 2>([-0.6, 3.0]);
         fd::<Clamp, 3>([0.5, 0.0, 1.0]);

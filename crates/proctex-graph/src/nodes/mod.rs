@@ -5,10 +5,21 @@ pub mod color;
 pub mod domain;
 pub mod field;
 pub mod math;
+pub mod noise;
 pub mod normal;
+pub mod pattern;
+pub mod solid;
 
 use crate::spec::NodeSpec;
 
 /// Every category's specs, in reference order.
-pub(crate) const GROUPS: &[&[NodeSpec]] =
-    &[domain::SPECS, math::SPECS, color::SPECS, normal::SPECS];
+pub(crate) const GROUPS: &[&[NodeSpec]] = &[
+    noise::SPECS,
+    noise::FRACTAL_SPECS,
+    pattern::SPECS,
+    solid::SPECS,
+    domain::SPECS,
+    math::SPECS,
+    color::SPECS,
+    normal::SPECS,
+];

@@ -1,0 +1,427 @@
+//! Noise nodes (lecture 8.1-8.4) and fractal sums over them (lecture 8.6).
+//!
+//! Every noise node samples its `domain` (default: the image coordinates)
+//! times `frequency`. A constant frequency is handed to the library noise
+//! (bit-identical to calling it directly); a frequency driven by a node
+//! scales the points instead (chain rule for the gradient). `dims = 3`
+//! samples the solid noise at `(x, y, z)`; `dims = 2` ignores `z`. Under
+//! `--tileable` the lattice gets the period `frequency x image extent`,
+//! which must be a whole number of cells.
+
+use super::field::{Sample2, Sample3};
+use crate::compile::{Args, Builder};
+use crate::spec::{p, NodeSpec, ParamSpec, Tiling, ValueType};
+use proctex::fractal::sum::{Fractal, FractalKind, FractalParams, Offsets};
+use proctex::interp::Interp;
+use proctex::noise::improved::{ImprovedParams, ImprovedPerlin};
+use proctex::noise::perlin::{Perlin, PerlinParams};
+use proctex::noise::value::{ValueNoise, ValueParams};
+use proctex::noise::white::{TableWhiteNoise, WhiteNoise, WhiteParams};
+use proctex::{Field2, Field3, Grad2, Grad3, Period, Reseed, Seed};
+
+/// Any lattice noise of dimension `D` (so fractal sums can take any basis).
+#[derive(Clone, Debug)]
+pub enum Basis<const D: usize> {
+    /// The lecture's Perlin noise.
+    Perlin(Perlin<D>),
+    /// Improved Perlin noise (2002).
+    Improved(ImprovedPerlin<D>),
+    /// Lattice value noise.
+    Value(ValueNoise<D>),
+    /// Hash white noise.
+    White(WhiteNoise<D>),
+    /// The lecture's table white noise.
+    Table(TableWhiteNoise<D>),
+}
+
+macro_rules! each {
+    ($s:expr, $n:ident => $e:expr) => {
+        match $s {
+            Basis::Perlin($n) => $e,
+            Basis::Improved($n) => $e,
+            Basis::Value($n) => $e,
+            Basis::White($n) => $e,
+            Basis::Table($n) => $e,
+        }
+    };
+}
+
+impl<const D: usize> Reseed for Basis<D> {
+    fn reseed(&self, seed: Seed) -> Self {
+        match self {
+            Basis::Perlin(n) => Basis::Perlin(n.reseed(seed)),
+            Basis::Improved(n) => Basis::Improved(n.reseed(seed)),
+            Basis::Value(n) => Basis::Value(n.reseed(seed)),
+            Basis::White(n) => Basis::White(n.reseed(seed)),
+            Basis::Table(n) => Basis::Table(n.reseed(seed)),
+        }
+    }
+}
+
+impl Field2 for Basis<2> {
+    fn sample(&self, p: glam::Vec2) -> f32 {
+        each!(self, n => n.sample(p))
+    }
+    fn sample64(&self, p: glam::DVec2) -> f32 {
+        each!(self, n => n.sample64(p))
+    }
+    fn sample_grad(&self, p: glam::Vec2) -> Grad2 {
+        each!(self, n => n.sample_grad(p))
+    }
+    fn sample_grad64(&self, p: glam::DVec2) -> Grad2 {
+        each!(self, n => n.sample_grad64(p))
+    }
+    fn has_analytic_gradient(&self) -> bool {
+        each!(self, n => Field2::has_analytic_gradient(n))
+    }
+    fn fill_row(&self, origin: glam::DVec2, dx: f64, out: &mut [f32]) {
+        each!(self, n => n.fill_row(origin, dx, out))
+    }
+}
+
+impl Field3 for Basis<3> {
+    fn sample(&self, p: glam::Vec3) -> f32 {
+        each!(self, n => n.sample(p))
+    }
+    fn sample64(&self, p: glam::DVec3) -> f32 {
+        each!(self, n => n.sample64(p))
+    }
+    fn sample_grad(&self, p: glam::Vec3) -> Grad3 {
+        each!(self, n => n.sample_grad(p))
+    }
+    fn sample_grad64(&self, p: glam::DVec3) -> Grad3 {
+        each!(self, n => n.sample_grad64(p))
+    }
+    fn has_analytic_gradient(&self) -> bool {
+        each!(self, n => Field3::has_analytic_gradient(n))
+    }
+}
+
+/// The interpolation names accepted by `value` noise.
+pub const INTERPS: &[&str] = &[
+    "nearest",
+    "linear",
+    "smoothstep",
+    "quintic",
+    "catmull_rom",
+    "bspline",
+];
+/// The basis names accepted by fractal sums.
+pub const BASES: &[&str] = &["perlin", "improved", "value", "white", "white_table"];
+
+fn interp(s: &str) -> Interp {
+    match s {
+        "nearest" => Interp::Nearest,
+        "linear" => Interp::Linear,
+        "smoothstep" => Interp::Smoothstep,
+        "catmull_rom" => Interp::CatmullRom,
+        "bspline" => Interp::BSpline,
+        _ => Interp::Quintic,
+    }
+}
+
+/// Builds the basis named `kind` with `seed`, `frequency` and `period`.
+fn basis<const D: usize>(
+    kind: &str,
+    a: &Args,
+    seed: Seed,
+    frequency: f64,
+    period: Period<D>,
+) -> Result<Basis<D>, String> {
+    let e = |e: proctex::noise::NoiseError| e.to_string();
+    Ok(match kind {
+        "perlin" => Basis::Perlin(
+            Perlin::new(PerlinParams {
+                seed,
+                frequency,
+                period,
+                value_amplitude: a.constant("value_amplitude").unwrap_or(0.0) as f32,
+            })
+            .map_err(e)?,
+        ),
+        "improved" => Basis::Improved(
+            ImprovedPerlin::new(ImprovedParams {
+                seed,
+                frequency,
+                period,
+            })
+            .map_err(e)?,
+        ),
+        "value" => Basis::Value(
+            ValueNoise::new(ValueParams {
+                seed,
+                frequency,
+                period,
+                interp: interp(a.text("interp")),
+            })
+            .map_err(e)?,
+        ),
+        "white" => Basis::White(
+            WhiteNoise::new(WhiteParams {
+                seed,
+                frequency,
+                period,
+            })
+            .map_err(e)?,
+        ),
+        _ => Basis::Table(
+            TableWhiteNoise::new(WhiteParams {
+                seed,
+                frequency,
+                period,
+            })
+            .map_err(e)?,
+        ),
+    })
+}
+
+/// Common build of a noise or fractal node: a constant frequency goes to
+/// the library, a varying one scales the points.
+fn sampled(
+    b: &mut Builder,
+    a: &Args,
+    make2: &dyn Fn(f64, Period<2>) -> Result<Box<dyn Field2>, String>,
+    make3: &dyn Fn(f64, Period<3>) -> Result<Box<dyn Field3>, String>,
+) -> Result<usize, String> {
+    let pts = a.slot("domain")?;
+    let (freq, scale_slot) = match a.constant("frequency") {
+        Some(f) => (f, None),
+        None => (1.0, Some(a.slot("frequency")?)),
+    };
+    let out = b.scalar();
+    let fixed = a.int("period");
+    let fixed = u32::try_from(fixed).unwrap_or(0);
+    if fixed != 0 && b.tiling() {
+        return Err("--tileable: this node has a fixed `period`; remove it (--tileable chooses the period) or bake without --tileable".into());
+    }
+    if a.int("dims") == 3 {
+        let per = if fixed != 0 {
+            Period::splat(fixed)
+        } else {
+            b.period3(a, pts)?
+        };
+        let field = make3(freq, per)?;
+        b.push(Sample3 {
+            field,
+            pts,
+            freq: scale_slot,
+            out,
+        });
+    } else {
+        let per = if fixed != 0 {
+            Period::splat(fixed)
+        } else {
+            b.period2(a, pts)?
+        };
+        let field = make2(freq, per)?;
+        b.push(Sample2 {
+            field,
+            pts,
+            freq: scale_slot,
+            out,
+        });
+    }
+    Ok(out)
+}
+
+fn build_noise(kind: &'static str) -> impl Fn(&mut Builder, &Args) -> Result<usize, String> {
+    move |b, a| {
+        let seed = a.seed();
+        sampled(
+            b,
+            a,
+            &|f, per| Ok(Box::new(basis::<2>(kind, a, seed, f, per)?)),
+            &|f, per| Ok(Box::new(basis::<3>(kind, a, seed, f, per)?)),
+        )
+    }
+}
+
+fn fractal_params(kind: FractalKind, a: &Args, frequency: f64) -> FractalParams {
+    let mut fp = FractalParams::new(kind, a.int("octaves") as u32);
+    fp.frequency = frequency;
+    fp.lacunarity = a.constant("lacunarity").unwrap_or(2.0);
+    fp.gain = a.constant("gain").unwrap_or(0.5) as f32;
+    fp.offsets = if a.flag("offsets") {
+        Offsets::Random
+    } else {
+        Offsets::Zero
+    };
+    if let Some(o) = a.constant("ridge_offset") {
+        fp.ridge_offset = o as f32;
+    }
+    if let Some(w) = a.constant("ridge_weight") {
+        fp.ridge_weight = w as f32;
+    }
+    fp
+}
+
+fn build_fractal(kind: FractalKind) -> impl Fn(&mut Builder, &Args) -> Result<usize, String> {
+    move |b, a| {
+        let seed = a.seed();
+        let lac = a.constant("lacunarity").unwrap_or(2.0);
+        if b.tiling() && lac.fract() != 0.0 {
+            return Err(format!("--tileable: lacunarity {lac} is not a whole number, so the octaves cannot share a period"));
+        }
+        let name = a.text("basis").to_owned();
+        let e = |e: proctex::fractal::sum::FractalError| e.to_string();
+        sampled(
+            b,
+            a,
+            &|f, per| {
+                Ok(Box::new(
+                    Fractal::new(
+                        basis::<2>(&name, a, seed, 1.0, per)?,
+                        seed,
+                        fractal_params(kind, a, f),
+                    )
+                    .map_err(e)?,
+                ))
+            },
+            &|f, per| {
+                Ok(Box::new(
+                    Fractal::new(
+                        basis::<3>(&name, a, seed, 1.0, per)?,
+                        seed,
+                        fractal_params(kind, a, f),
+                    )
+                    .map_err(e)?,
+                ))
+            },
+        )
+    }
+}
+
+const PERIOD: ParamSpec = p::int(
+    "period",
+    0,
+    1 << 30,
+    0,
+    "lattice period in cells on every axis (0: none); the field repeats every period / frequency domain units",
+);
+const DIMS: ParamSpec = p::int(
+    "dims",
+    2,
+    3,
+    2,
+    "2 samples (x, y); 3 samples the solid noise at (x, y, z)",
+);
+const VALUE_AMPLITUDE: ParamSpec = p::cnum(
+    "value_amplitude",
+    0.0,
+    1e6,
+    0.0,
+    "perlin basis: scale a of the node values d in [-a, a]; 0 is classic gradient noise (zero at the nodes)",
+);
+const INTERP: ParamSpec = p::choice(
+    "interp",
+    INTERPS,
+    "quintic",
+    "value basis: the separable interpolation kernel",
+);
+
+macro_rules! noise_spec {
+    ($name:literal, $summary:literal, [$($extra:expr),*]) => {
+        NodeSpec {
+            name: $name,
+            category: "noise",
+            summary: $summary,
+            output: ValueType::Scalar,
+            params: &[p::DOMAIN, p::FREQUENCY, p::SEED, DIMS, PERIOD, $($extra),*],
+            tiling: Tiling::Variant,
+            build: |b, a| build_noise($name)(b, a),
+        }
+    };
+}
+
+macro_rules! fractal_spec {
+    ($name:literal, $summary:literal, $kind:expr) => {
+        NodeSpec {
+            name: $name,
+            category: "fractal",
+            summary: $summary,
+            output: ValueType::Scalar,
+            params: &[
+                p::DOMAIN,
+                p::FREQUENCY,
+                p::SEED,
+                DIMS,
+                PERIOD,
+                p::choice("basis", BASES, "perlin", "the noise summed over octaves"),
+                p::int("octaves", 1, 16, 6, "number of octaves"),
+                p::cnum(
+                    "lacunarity",
+                    1.000001,
+                    16.0,
+                    2.0,
+                    "frequency ratio F between octaves (whole numbers keep --tileable possible)",
+                ),
+                p::cnum(
+                    "gain",
+                    1e-6,
+                    1.0,
+                    0.5,
+                    "amplitude ratio 1/A between octaves (0.5: classic 1/f)",
+                ),
+                p::flag(
+                    "offsets",
+                    true,
+                    "pseudo-random per-octave shifts (hide the lattice alignment)",
+                ),
+                p::cnum(
+                    "ridge_offset",
+                    0.1,
+                    2.0,
+                    1.0,
+                    "ridged only: o in max(o - |n|, 0); about 0.7 for Perlin noise",
+                ),
+                p::cnum(
+                    "ridge_weight",
+                    0.0,
+                    8.0,
+                    2.0,
+                    "ridged only: Musgrave's signal feedback gain",
+                ),
+                VALUE_AMPLITUDE,
+                INTERP,
+            ],
+            tiling: Tiling::Variant,
+            build: |b, a| build_fractal($kind)(b, a),
+        }
+    };
+}
+
+/// The noise and fractal-sum node types.
+pub const SPECS: &[NodeSpec] = &[
+    noise_spec!("white", "white noise from the integer lattice hash: one uncorrelated value per cell, in [-1, 1]", []),
+    noise_spec!(
+        "white_table",
+        "the lecture's table white noise (RandomTab, Indx/Indy, LOWBITS, HASH), in [-1, 1]; repeats every 256 cells",
+        []
+    ),
+    noise_spec!("value", "lattice value noise: random node values interpolated by `interp`, in [-1, 1]", [INTERP]),
+    noise_spec!(
+        "perlin",
+        "the lecture's Perlin noise: unit gradients plus node values d (value_amplitude), normalised to [-1, 1]",
+        [VALUE_AMPLITUDE]
+    ),
+    noise_spec!("improved", "improved Perlin noise (Perlin 2002: quintic fade, 12 edge gradients), in [-1, 1]", []),
+];
+
+/// The fractal-sum node types.
+pub const FRACTAL_SPECS: &[NodeSpec] = &[
+    fractal_spec!(
+        "fbm",
+        "fractional Brownian motion: signed sum of octaves, in [-1, 1]",
+        FractalKind::Fbm
+    ),
+    fractal_spec!(
+        "turbulence",
+        "Perlin's turbulence: sum of |noise| over octaves, in [0, 1]",
+        FractalKind::Turbulence
+    ),
+    fractal_spec!(
+        "ridged",
+        "Musgrave's ridged multifractal, in [0, 1]",
+        FractalKind::Ridged
+    ),
+];

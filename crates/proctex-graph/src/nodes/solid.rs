@@ -1,0 +1,431 @@
+//! Solid textures and their building blocks (lecture 9, 10), clouds,
+//! colour ramps, and escape-time fractals (lecture 1).
+//!
+//! `ramp` is the colour ramp `B(r)`; `axis_distance` / `plane_distance`
+//! give `D(x, y, z)`; `wood`, `marble` and `clouds` are the library's
+//! ready-made solids with every parameter exposed (their `stops` default to
+//! the library's own ramps).
+
+use super::field::{sample3, sample_color2, sample_color3};
+use crate::compile::{Args, Builder, Op, Rows};
+use crate::spec::{p, Default, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
+use glam::{DVec2, DVec3, Vec3};
+use proctex::color::ramp::{Interpolation, Ramp};
+use proctex::color::{srgb8_to_linear, srgb_to_linear};
+use proctex::fractal::escape::{classic_palette, EscapeColor, EscapeParams, Julia, Mandelbrot};
+use proctex::fractal::sum::presets as fp;
+use proctex::fractal::sum::FractalParams;
+use proctex::solid::clouds::{sky_ramp, CloudParams, Clouds};
+use proctex::solid::marble::{vein_ramp, Marble, MarbleParams};
+use proctex::solid::wood::{ring_ramp, Wood, WoodParams};
+use proctex::solid::{AxisDistance, PlaneDistance};
+
+const STOPS: ParamSpec = ParamSpec {
+    name: "stops",
+    kind: ParamKind::Stops,
+    default: Default::Absent,
+    doc: "ramp stops [[position, r, g, b], ...]; absent: the library's classic ramp",
+};
+const SPACE: ParamSpec = p::choice(
+    "space",
+    &["linear", "srgb", "srgb8"],
+    "linear",
+    "how stop colours are written: linear [0, 1], sRGB-encoded [0, 1], or sRGB 0-255",
+);
+const INTERPOLATION: ParamSpec = p::choice(
+    "interpolation",
+    &["linear", "smooth", "catmull_rom", "constant"],
+    "linear",
+    "blend between stops",
+);
+
+/// The ramp described by `stops`/`space`/`interpolation`/`periodic`, or
+/// `classic` when `stops` is absent.
+fn ramp(a: &Args, classic: fn() -> Ramp) -> Result<Ramp, String> {
+    if a.is_absent("stops") {
+        return Ok(classic());
+    }
+    let space = a.text("space").to_owned();
+    let conv = |c: f32| match space.as_str() {
+        "srgb" => srgb_to_linear(c),
+        "srgb8" if c.fract() == 0.0 && (0.0..=255.0).contains(&c) => srgb8_to_linear(c as u8),
+        "srgb8" => srgb_to_linear(c / 255.0),
+        _ => c,
+    };
+    let stops: Vec<(f32, Vec3)> = a
+        .stops("stops")
+        .iter()
+        .map(|s| (s[0], Vec3::new(conv(s[1]), conv(s[2]), conv(s[3]))))
+        .collect();
+    let interp = match a.text("interpolation") {
+        "smooth" => Interpolation::Smooth,
+        "catmull_rom" => Interpolation::CatmullRom,
+        "constant" => Interpolation::Constant,
+        _ => Interpolation::Linear,
+    };
+    let r = if a.flag("periodic") {
+        Ramp::periodic(stops, interp)
+    } else {
+        Ramp::new(stops, interp)
+    };
+    r.map_err(|e| e.to_string())
+}
+
+struct RampOp {
+    ramp: Ramp,
+    input: usize,
+    out: usize,
+}
+
+impl Op for RampOp {
+    fn run(&self, r: &mut Rows) {
+        let mut o = r.take_c(self.out);
+        for (c, v) in o.iter_mut().zip(&r.s[self.input]) {
+            *c = self.ramp.eval(*v);
+        }
+        r.c[self.out] = o;
+    }
+}
+
+fn no_classic() -> Ramp {
+    Ramp::new([(0.0, Vec3::ZERO), (1.0, Vec3::ONE)], Interpolation::Linear)
+        .unwrap_or_else(|_| classic_palette())
+}
+
+fn build_ramp(b: &mut Builder, a: &Args) -> Result<usize, String> {
+    if a.is_absent("stops") {
+        return Err("`stops` is required, e.g. stops = [[0, 0, 0, 0], [1, 1, 1, 1]]".into());
+    }
+    let ramp = ramp(a, no_classic)?;
+    let input = a.slot("input")?;
+    let out = b.color();
+    b.push(RampOp { ramp, input, out });
+    Ok(out)
+}
+
+fn build_axis(b: &mut Builder, a: &Args) -> Result<usize, String> {
+    b.not_tileable("a distance grows without bound")?;
+    let d = AxisDistance::new(a.vec3("point"), a.vec3("direction")).map_err(|e| e.to_string())?;
+    sample3(b, a, Box::new(d))
+}
+
+fn build_plane(b: &mut Builder, a: &Args) -> Result<usize, String> {
+    b.not_tileable("a distance grows without bound")?;
+    let d = PlaneDistance::new(a.vec3("point"), a.vec3("normal")).map_err(|e| e.to_string())?;
+    sample3(b, a, Box::new(d))
+}
+
+fn err(e: impl std::fmt::Display) -> String {
+    e.to_string()
+}
+
+fn octaves(a: &Args, key: &str) -> u32 {
+    a.int(key).clamp(1, 16) as u32
+}
+
+fn build_wood(b: &mut Builder, a: &Args) -> Result<usize, String> {
+    b.not_tileable("the rings grow with the distance to the trunk")?;
+    let seed = a.seed();
+    let params = WoodParams {
+        axis: AxisDistance::new(a.vec3("axis_point"), a.vec3("axis_direction")).map_err(err)?,
+        rings: a.num("rings")?,
+        k1: a.num("k1")? as f32,
+        f1: a.num("f1")?,
+        k2: a.num("k2")? as f32,
+        f2: a.num("f2")?,
+        grain: a.num("grain")? as f32,
+        grain_frequency: a.num("grain_frequency")?,
+        grain_stretch: a.num("grain_stretch")?,
+    };
+    let fbm = |salt: u64, o: u32| fp::fbm3(seed.derive(salt), o);
+    let w = Wood::new(
+        params,
+        fbm(1, octaves(a, "octaves1")),
+        fbm(2, octaves(a, "octaves2")),
+        fbm(3, octaves(a, "grain_octaves")),
+        ramp(a, ring_ramp)?,
+    )
+    .map_err(err)?;
+    sample_color3(b, a, Box::new(w))
+}
+
+fn build_marble(b: &mut Builder, a: &Args) -> Result<usize, String> {
+    b.not_tileable("the layers grow with the distance to the plane")?;
+    let params = MarbleParams {
+        plane: PlaneDistance::new(a.vec3("plane_point"), a.vec3("plane_normal")).map_err(err)?,
+        veins: a.num("veins")?,
+        k: a.num("k")? as f32,
+        frequency: a.num("frequency")?,
+    };
+    let m = Marble::new(
+        params,
+        fp::turbulence3(a.seed(), octaves(a, "octaves")),
+        ramp(a, vein_ramp)?,
+    )
+    .map_err(err)?;
+    sample_color3(b, a, Box::new(m))
+}
+
+fn build_clouds(b: &mut Builder, a: &Args) -> Result<usize, String> {
+    let params = CloudParams {
+        threshold: a.num("threshold")? as f32,
+        softness: a.num("softness")? as f32,
+        frequency: a.num("frequency")?,
+    };
+    let mut fpar = FractalParams::fbm(octaves(a, "octaves"));
+    fpar.lacunarity = a.num("lacunarity")?;
+    fpar.gain = a.num("gain")? as f32;
+    let pts = a.slot("domain")?;
+    if b.tiling() {
+        // Periodic base noise: the fractal sum at frequency f over extent e.
+        return Err(format!(
+            "--tileable: clouds have no periodic variant here; build them from a tileable `fbm` and a `ramp` instead (domain slot {pts})"
+        ));
+    }
+    let fbm = fp::perlin2(a.seed(), fpar).map_err(err)?;
+    let c = Clouds::new(params, fbm, ramp(a, sky_ramp)?).map_err(err)?;
+    sample_color2(b, a, Box::new(c))
+}
+
+fn escape_params(a: &Args) -> Result<EscapeParams, String> {
+    let c = a.vec3("center");
+    Ok(EscapeParams {
+        max_iter: a.int("max_iter") as u32,
+        bailout: a.num("bailout")?,
+        plane_from_domain: EscapeParams::unit_square_view(DVec2::new(c.x, c.y), a.num("span")?),
+    })
+}
+
+fn build_mandelbrot(b: &mut Builder, a: &Args) -> Result<usize, String> {
+    b.not_tileable("an escape-time fractal is not periodic")?;
+    let set = Mandelbrot::new(escape_params(a)?).map_err(err)?;
+    let interior = a.color_const("interior").unwrap_or(Vec3::ZERO);
+    let c =
+        EscapeColor::new(set, ramp(a, classic_palette)?, interior, a.num("cycle")?).map_err(err)?;
+    sample_color2(b, a, Box::new(c))
+}
+
+fn build_julia(b: &mut Builder, a: &Args) -> Result<usize, String> {
+    b.not_tileable("an escape-time fractal is not periodic")?;
+    let k = a.vec3("c");
+    let set = Julia::new(DVec2::new(k.x, k.y), escape_params(a)?).map_err(err)?;
+    let interior = a.color_const("interior").unwrap_or(Vec3::ZERO);
+    let c =
+        EscapeColor::new(set, ramp(a, classic_palette)?, interior, a.num("cycle")?).map_err(err)?;
+    sample_color2(b, a, Box::new(c))
+}
+
+const PERIODIC: ParamSpec = p::flag(
+    "periodic",
+    false,
+    "repeat the ramp with period 1 (positions must lie in [0, 1])",
+);
+const INTERIOR: ParamSpec = ParamSpec {
+    name: "interior",
+    kind: ParamKind::Vec3,
+    default: Default::Vec3([0.0; 3]),
+    doc: "linear colour of points that never escape",
+};
+
+macro_rules! escape_common {
+    () => {
+        [
+            p::int("max_iter", 1, 1_000_000, 256, "iteration limit"),
+            p::cnum(
+                "bailout",
+                2.0,
+                1e300,
+                256.0,
+                "escape radius (256 gives smooth colouring)",
+            ),
+            p::cnum(
+                "span",
+                1e-300,
+                1e300,
+                3.0,
+                "side of the complex-plane square shown by the unit square of the domain",
+            ),
+            p::cnum("cycle", 1e-9, 1e9, 32.0, "iterations per ramp cycle"),
+            STOPS,
+            SPACE,
+            INTERPOLATION,
+            p::flag("periodic", true, "repeat the ramp every `cycle` iterations"),
+        ]
+    };
+}
+
+const MANDEL_PARAMS: &[ParamSpec] = &{
+    let e = escape_common!();
+    [
+        p::DOMAIN,
+        p::vec3(
+            "center",
+            [-0.6, 0.0, 0.0],
+            "centre of the view in the complex plane [re, im, 0]",
+        ),
+        e[0],
+        e[1],
+        e[2],
+        e[3],
+        e[4],
+        e[5],
+        e[6],
+        e[7],
+        INTERIOR,
+    ]
+};
+const JULIA_PARAMS: &[ParamSpec] = &{
+    let e = escape_common!();
+    [
+        p::DOMAIN,
+        p::vec3(
+            "center",
+            [0.0, 0.0, 0.0],
+            "centre of the view in the complex plane [re, im, 0]",
+        ),
+        p::vec3("c", [-0.8, 0.156, 0.0], "the Julia constant [re, im, 0]"),
+        ParamSpec {
+            name: "span",
+            kind: ParamKind::Number {
+                min: 1e-300,
+                max: 1e300,
+                varying: false,
+            },
+            default: Default::Num(3.2),
+            doc: "side of the complex-plane square shown by the unit square of the domain",
+        },
+        e[0],
+        e[1],
+        e[3],
+        e[4],
+        e[5],
+        e[6],
+        e[7],
+        INTERIOR,
+    ]
+};
+
+/// The solid, ramp and escape-time node types.
+pub const SPECS: &[NodeSpec] = &[
+    NodeSpec {
+        name: "ramp",
+        category: "solid",
+        summary: "colour ramp B(r): a scalar mapped through colour stops",
+        output: ValueType::Color,
+        params: &[p::num_req("input", "the ramp position r"), STOPS, SPACE, INTERPOLATION, PERIODIC],
+        tiling: Tiling::Transparent,
+        build: build_ramp,
+    },
+    NodeSpec {
+        name: "axis_distance",
+        category: "solid",
+        summary: "distance D from a line (a trunk axis), in domain units",
+        output: ValueType::Scalar,
+        params: &[p::DOMAIN, p::vec3("point", [0.0; 3], "a point on the axis"), p::vec3("direction", [0.0, 1.0, 0.0], "the axis direction")],
+        tiling: Tiling::Never,
+        build: build_axis,
+    },
+    NodeSpec {
+        name: "plane_distance",
+        category: "solid",
+        summary: "signed distance D from a plane (a geological layer), in domain units",
+        output: ValueType::Scalar,
+        params: &[p::DOMAIN, p::vec3("point", [0.0; 3], "a point on the plane"), p::vec3("normal", [1.0, 0.0, 0.0], "the plane normal")],
+        tiling: Tiling::Never,
+        build: build_plane,
+    },
+    NodeSpec {
+        name: "wood",
+        category: "solid",
+        summary: "wood: ring ramp B(rings D (1 + k1 Noise1(f1 p)) + k2 Noise2(f2 p)) with grain; Noise1/2 and grain are 3D Perlin fBm",
+        output: ValueType::Color,
+        params: &[
+            p::DOMAIN,
+            p::SEED,
+            p::vec3("axis_point", [0.5, 0.0, -0.35], "a point on the trunk axis"),
+            p::vec3("axis_direction", [0.0, 1.0, 0.25], "the trunk direction"),
+            p::cnum("rings", 1e-9, 1e6, 12.0, "rings per domain unit"),
+            p::cnum("k1", 0.0, 1e3, 0.3, "relative distortion of the distance by Noise1"),
+            p::cnum("f1", 1e-9, 1e6, 1.0, "frequency of Noise1"),
+            p::cnum("k2", 0.0, 1e3, 0.15, "additive distortion by Noise2 (in rings)"),
+            p::cnum("f2", 1e-9, 1e6, 3.0, "frequency of Noise2"),
+            p::cnum("grain", 0.0, 1.0, 0.25, "darkening by the fibre grain (0: none)"),
+            p::cnum("grain_frequency", 1e-9, 1e6, 40.0, "grain frequency"),
+            p::cnum("grain_stretch", 1e-9, 1e6, 25.0, "grain elongation along the axis"),
+            p::int("octaves1", 1, 16, 3, "octaves of Noise1"),
+            p::int("octaves2", 1, 16, 3, "octaves of Noise2"),
+            p::int("grain_octaves", 1, 16, 2, "octaves of the grain noise"),
+            STOPS,
+            SPACE,
+            INTERPOLATION,
+            p::flag("periodic", true, "repeat the ramp (rings)"),
+        ],
+        tiling: Tiling::Never,
+        build: build_wood,
+    },
+    NodeSpec {
+        name: "marble",
+        category: "solid",
+        summary: "marble: vein ramp B(|sin(pi (veins D + k Turb(frequency p)))|) across a layer plane; Turb is 3D Perlin turbulence",
+        output: ValueType::Color,
+        params: &[
+            p::DOMAIN,
+            p::SEED,
+            p::vec3("plane_point", [0.0; 3], "a point on the layer plane"),
+            p::vec3("plane_normal", [1.0, 0.6, 0.3], "the layer plane normal"),
+            p::cnum("veins", 1e-9, 1e6, 1.1, "layers per domain unit"),
+            p::cnum("k", 0.0, 64.0, 2.0, "turbulence strength"),
+            p::cnum("frequency", 1e-9, 1e6, 0.7, "turbulence frequency"),
+            p::int("octaves", 1, 16, 6, "turbulence octaves"),
+            STOPS,
+            SPACE,
+            INTERPOLATION,
+            PERIODIC,
+        ],
+        tiling: Tiling::Never,
+        build: build_marble,
+    },
+    NodeSpec {
+        name: "clouds",
+        category: "solid",
+        summary: "clouds: 2D Perlin fBm through a soft coverage threshold and a sky ramp",
+        output: ValueType::Color,
+        params: &[
+            p::DOMAIN,
+            p::SEED,
+            p::cnum("threshold", -1e6, 1e6, -0.05, "noise value where clouds begin"),
+            p::cnum("softness", 1e-6, 16.0, 0.45, "width of the soft edge"),
+            p::cnum("frequency", 1e-9, 1e6, 1.0, "noise frequency"),
+            p::int("octaves", 1, 16, 7, "fBm octaves"),
+            p::cnum("lacunarity", 1.000001, 16.0, 2.0, "fBm lacunarity"),
+            p::cnum("gain", 1e-6, 1.0, 0.5, "fBm gain"),
+            STOPS,
+            SPACE,
+            INTERPOLATION,
+            PERIODIC,
+        ],
+        tiling: Tiling::Never,
+        build: build_clouds,
+    },
+    NodeSpec {
+        name: "mandelbrot",
+        category: "fractal",
+        summary: "the Mandelbrot set with smooth escape-time colouring (the unit square of the domain shows `span` of the plane)",
+        output: ValueType::Color,
+        params: MANDEL_PARAMS,
+        tiling: Tiling::Never,
+        build: build_mandelbrot,
+    },
+    NodeSpec {
+        name: "julia",
+        category: "fractal",
+        summary: "a Julia set with smooth escape-time colouring",
+        output: ValueType::Color,
+        params: JULIA_PARAMS,
+        tiling: Tiling::Never,
+        build: build_julia,
+    },
+];
+
+#[allow(dead_code)]
+fn _unused(_: DVec3) {}
