@@ -25,6 +25,8 @@ sources!(
     "clouds",
     "fbm",
     "fbm-tileable",
+    "improved-perlin",
+    "improved-perlin-3d",
     "julia",
     "mandelbrot",
     "marble",
