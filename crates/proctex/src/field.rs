@@ -127,6 +127,14 @@ pub trait Field2: Send + Sync {
         }
     }
 
+    /// Fills `out[i] = sample_grad64(origin + i * (dx, 0))`: the batch form
+    /// of [`Field2::sample_grad64`] (SIMD kernels override it).
+    fn fill_row_grad(&self, origin: DVec2, dx: f64, out: &mut [Grad2]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.sample_grad64(DVec2::new(origin.x + i as f64 * dx, origin.y));
+        }
+    }
+
     /// Fills a row-major `width x (out.len() / width)` grid:
     /// `out[y * width + x] = sample64(origin + (x * step.x, y * step.y))`.
     fn fill_grid(&self, origin: DVec2, step: DVec2, width: usize, out: &mut [f32]) {
@@ -182,6 +190,14 @@ pub trait Field3: Send + Sync {
         }
     }
 
+    /// Fills `out[i] = sample_grad64(origin + i * step)`: the batch form of
+    /// [`Field3::sample_grad64`] (SIMD kernels override it).
+    fn fill_row_grad(&self, origin: DVec3, step: DVec3, out: &mut [Grad3]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.sample_grad64(origin + step * i as f64);
+        }
+    }
+
     /// Fills a row-major planar slice: `out[y * width + x] = sample64(origin +
     /// x * du + y * dv)`.
     fn fill_grid(&self, origin: DVec3, du: DVec3, dv: DVec3, width: usize, out: &mut [f32]) {
@@ -222,7 +238,7 @@ pub trait ColorField3: Send + Sync {
 }
 
 macro_rules! forward_field {
-    ($tr:ident, $v:ty, $dv:ty, $g:ty, $($wrapper:ty),*) => {$(
+    ($tr:ident, $v:ty, $dv:ty, $step:ty, $g:ty, $($wrapper:ty),*) => {$(
         impl<T: $tr + ?Sized> $tr for $wrapper {
             #[inline]
             fn sample(&self, p: $v) -> f32 { (**self).sample(p) }
@@ -233,11 +249,19 @@ macro_rules! forward_field {
             #[inline]
             fn sample_grad64(&self, p: $dv) -> $g { (**self).sample_grad64(p) }
             fn has_analytic_gradient(&self) -> bool { (**self).has_analytic_gradient() }
+            #[inline]
+            fn fill_row(&self, origin: $dv, step: $step, out: &mut [f32]) {
+                (**self).fill_row(origin, step, out)
+            }
+            #[inline]
+            fn fill_row_grad(&self, origin: $dv, step: $step, out: &mut [$g]) {
+                (**self).fill_row_grad(origin, step, out)
+            }
         }
     )*};
 }
-forward_field!(Field2, Vec2, DVec2, Grad2, &T, Box<T>, Arc<T>);
-forward_field!(Field3, Vec3, DVec3, Grad3, &T, Box<T>, Arc<T>);
+forward_field!(Field2, Vec2, DVec2, f64, Grad2, &T, Box<T>, Arc<T>);
+forward_field!(Field3, Vec3, DVec3, DVec3, Grad3, &T, Box<T>, Arc<T>);
 
 macro_rules! forward_color {
     ($tr:ident, $dv:ty, $($wrapper:ty),*) => {$(

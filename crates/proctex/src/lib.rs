@@ -41,6 +41,7 @@ pub mod pattern;
 pub mod raster;
 pub mod reaction;
 pub mod seed;
+pub mod simd;
 pub mod solid;
 pub mod spectral;
 pub mod table;

@@ -67,7 +67,8 @@ pub(crate) fn node<const D: usize>(period: &Period<D>, cell: [i32; D], off: [i32
 }
 
 /// Implements `Field2` for `$t<2>` and `Field3` for `$t<3>` from the inherent
-/// methods `eval_grad(&self, [i32; D], [f32; D]) -> (f32, [f32; D])` (value
+/// methods (`lattice_field!($t, rows)` also routes the batch methods through
+/// the SIMD row kernels of [`crate::simd::glue`]) `eval_grad(&self, [i32; D], [f32; D]) -> (f32, [f32; D])` (value
 /// and gradient in lattice units) and the fields `freq: f64`, `freq32: f32`.
 macro_rules! lattice_field {
     ($t:ident) => {
@@ -78,8 +79,65 @@ macro_rules! lattice_field {
             @one $t, 3, Field3, Vec3, DVec3, Cell3, Grad3
         );
     };
+    ($t:ident, rows) => {
+        $crate::noise::common::lattice_field!(
+            @one $t, 2, Field2, Vec2, DVec2, Cell2, Grad2, {
+                fn fill_row(&self, origin: ::glam::DVec2, dx: f64, out: &mut [f32]) {
+                    $crate::simd::glue::fill_row2(self, origin, dx, out)
+                }
+                fn fill_row_grad(
+                    &self,
+                    origin: ::glam::DVec2,
+                    dx: f64,
+                    out: &mut [$crate::field::Grad2],
+                ) {
+                    $crate::simd::glue::fill_row_grad2(self, origin, dx, out)
+                }
+                fn fill_grid(
+                    &self,
+                    origin: ::glam::DVec2,
+                    step: ::glam::DVec2,
+                    width: usize,
+                    out: &mut [f32],
+                ) {
+                    $crate::simd::glue::fill_grid2(self, origin, step, width, out)
+                }
+            }
+        );
+        $crate::noise::common::lattice_field!(
+            @one $t, 3, Field3, Vec3, DVec3, Cell3, Grad3, {
+                fn fill_row(&self, origin: ::glam::DVec3, step: ::glam::DVec3, out: &mut [f32]) {
+                    $crate::simd::glue::fill_row3(self, origin, step, out)
+                }
+                fn fill_row_grad(
+                    &self,
+                    origin: ::glam::DVec3,
+                    step: ::glam::DVec3,
+                    out: &mut [$crate::field::Grad3],
+                ) {
+                    $crate::simd::glue::fill_row_grad3(self, origin, step, out)
+                }
+                fn fill_grid(
+                    &self,
+                    origin: ::glam::DVec3,
+                    du: ::glam::DVec3,
+                    dv: ::glam::DVec3,
+                    width: usize,
+                    out: &mut [f32],
+                ) {
+                    $crate::simd::glue::fill_grid3(self, origin, du, dv, width, out)
+                }
+            }
+        );
+    };
     (@one $t:ident, $d:literal, $field:ident, $v:ident, $dv:ident, $cell:ident, $grad:ident) => {
+        $crate::noise::common::lattice_field!(@one $t, $d, $field, $v, $dv, $cell, $grad, {});
+    };
+    (@one $t:ident, $d:literal, $field:ident, $v:ident, $dv:ident, $cell:ident, $grad:ident,
+     { $($extra:item)* }) => {
         impl $crate::field::$field for $t<$d> {
+            $($extra)*
+
             #[inline]
             fn sample(&self, p: ::glam::$v) -> f32 {
                 let q = p * self.freq32;

@@ -91,10 +91,10 @@ impl<const D: usize> Default for PerlinParams<D> {
 #[derive(Clone, Debug)]
 pub struct Perlin<const D: usize> {
     params: PerlinParams<D>,
-    seed32: u32,
-    freq: f64,
-    freq32: f32,
-    norm: f32,
+    pub(crate) seed32: u32,
+    pub(crate) freq: f64,
+    pub(crate) freq32: f32,
+    pub(crate) norm: f32,
 }
 
 /// 2D lecture Perlin noise.
@@ -266,7 +266,7 @@ impl<const D: usize> Reseed for Perlin<D> {
     }
 }
 
-lattice_field!(Perlin);
+lattice_field!(Perlin, rows);
 
 /// Shared tests of the two gradient noises (used by `improved` too).
 #[cfg(test)]

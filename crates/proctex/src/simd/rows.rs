@@ -1,0 +1,105 @@
+//! The row driver shared by the lattice kernels: the row's cell range, the
+//! chunk loop with its per-chunk fast-path checks, and the fallbacks.
+//!
+//! A row is `q_i = (x0 + i * dx) * freq`, `i in 0..n` (f64, each step
+//! rounded), split into cells `c_i` and fractions. `q_i` and `c_i` are
+//! monotone in `i` (rounding and floor are monotone), so the cells of the
+//! first and last sample bound the whole row.
+
+#![allow(unsafe_op_in_unsafe_fn)]
+
+use super::vector::{split_one, Backend, Lane1, SPLIT_LIMIT};
+
+/// The lattice cells a row of `n` samples touches.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct RowRange {
+    /// The smallest cell, wrapped to i32 as the scalar path wraps it.
+    pub cmin: i32,
+    /// `cmax - cmin` (exact, computed in i64).
+    pub span: usize,
+}
+
+fn cell64(x0: f64, dx: f64, freq: f64, i: usize) -> Option<i64> {
+    let q = (x0 + i as f64 * dx) * freq;
+    if q.is_nan() || q.abs() >= SPLIT_LIMIT {
+        return None;
+    }
+    let f = q.floor();
+    let fr = (q - f) as f32;
+    Some(f as i64 + i64::from(fr >= 1.0))
+}
+
+impl RowRange {
+    /// The range of a row, or `None` when the fast path does not apply: a
+    /// non-finite or huge coordinate, or more cells than `n + 2` (a row
+    /// stepping more than a cell per sample, where tables do not pay).
+    pub(crate) fn new(x0: f64, dx: f64, freq: f64, n: usize) -> Option<RowRange> {
+        if n == 0 {
+            return None;
+        }
+        let a = cell64(x0, dx, freq, 0)?;
+        let b = cell64(x0, dx, freq, n - 1)?;
+        let (lo, hi) = (a.min(b), a.max(b));
+        let span = usize::try_from(hi - lo).ok()?;
+        if span > n + 2 {
+            return None;
+        }
+        Some(RowRange {
+            cmin: lo as i32,
+            span,
+        })
+    }
+
+    /// Table length per component: nodes `cmin - 1 ..= cmax + 2` plus a
+    /// vector of padding for the windowed loads.
+    pub(crate) fn table_len(&self) -> usize {
+        self.span + 4 + 16
+    }
+}
+
+/// Runs `chunk::<B>(i0, base, kl, frac)` over the row in chunks of
+/// `B::LANES`, where `k = cell - cmin`, `base = min k` over the chunk and
+/// `kl = k - base` in `0..LANES`. Chunks where that fails (a coordinate out of
+/// the split range, more than `LANES` cells in one chunk) and the tail run the
+/// one-lane kernel sample by sample.
+#[inline(always)]
+pub(crate) unsafe fn for_chunks<B: Backend>(
+    x0: f64,
+    dx: f64,
+    freq: f64,
+    n: usize,
+    range: RowRange,
+    mut chunk: impl FnMut(usize, usize, B::I, B::F),
+    mut one: impl FnMut(usize, usize, i32, f32),
+) {
+    let lanes = B::LANES;
+    let cmin = B::isplat(range.cmin);
+    let mut i0 = 0;
+    let slow = |i0: usize, m: usize, one: &mut dyn FnMut(usize, usize, i32, f32)| {
+        for i in i0..i0 + m {
+            // Inside the row's range, so the split succeeds (monotone row).
+            let (c, f) = split_one(x0, dx, freq, i).unwrap_or((range.cmin, 0.0));
+            let k = c.wrapping_sub(range.cmin);
+            one(i, k as usize, 0, f);
+        }
+    };
+    while i0 + lanes <= n {
+        if let Some((c, f)) = B::split_row(x0, dx, freq, i0) {
+            let k = B::isub(c, cmin);
+            let (a, b) = B::first_last(k);
+            let base = a.min(b);
+            if a.abs_diff(b) < lanes as u32 {
+                let kl = B::isub(k, B::isplat(base));
+                chunk(i0, base as usize, kl, f);
+                i0 += lanes;
+                continue;
+            }
+        }
+        slow(i0, lanes, &mut one);
+        i0 += lanes;
+    }
+    slow(i0, n - i0, &mut one);
+}
+
+/// `Lane1` re-exported for the kernels' one-sample paths.
+pub(crate) type One = Lane1;
