@@ -27,7 +27,7 @@ pub struct Args {
     pub out: PathBuf,
     /// Image size as WxH (or N for NxN). PNG and NPY stream in row bands:
     /// each side 1..=65536, at most 2^32 pixels; EXR at most 2^27 pixels.
-    #[arg(long, default_value = "512x512")]
+    #[arg(long, default_value = "512x512", allow_hyphen_values = true)]
     pub size: String,
     /// Seed: the same seed gives bit-identical output.
     #[arg(long, default_value_t = 0)]
@@ -36,7 +36,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
     /// Domain extent shown by the image height (default: the texture's own).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub scale: Option<f64>,
     /// Make the image tile exactly when repeated (periodic variants of every
     /// node; fails naming a node that cannot be periodic).

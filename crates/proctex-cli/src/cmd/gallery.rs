@@ -13,7 +13,7 @@ pub struct Args {
     #[arg(short, long, default_value = "gallery")]
     pub output: PathBuf,
     /// Size of each picture, WxH or N.
-    #[arg(long, default_value = "256x256")]
+    #[arg(long, default_value = "256x256", allow_hyphen_values = true)]
     pub size: String,
     /// Seed for every preset.
     #[arg(long, default_value_t = 0)]
