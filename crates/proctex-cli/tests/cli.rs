@@ -169,7 +169,8 @@ fn bad_sizes_are_exit_2_and_name_the_option() {
         "12xq",
         "-5x5",
         "100000x2",
-        "16384x16384",
+        "65537x10",
+        "70000x70000",
         "",
     ] {
         proctex()
