@@ -713,10 +713,11 @@ pub mod presets {
         perlin2(seed, params).expect("valid constant parameters")
     }
 
-    /// 2D fBm, 6 octaves, exactly tileable with period `period` domain units
-    /// (integer, `>= 1`; 0 is taken as 1) on both axes: show `[0, period]^2`
-    /// with an image size that is a multiple of `period`... or any size: the
-    /// tile repeats bit for bit on lattice-aligned grids.
+    /// 2D fBm, 6 octaves, tileable with period `period` domain units on both
+    /// axes (integer, `>= 1`; 0 is taken as 1): an image of `[0, period]^2`
+    /// tiles seamlessly, and `f(p + period) == f(p)` bit for bit wherever the
+    /// octave coordinates are exact in `f64` (e.g. pixel centres of a
+    /// power-of-two image).
     #[must_use]
     pub fn fbm2_tileable(seed: Seed, period: u32) -> Fractal<Perlin<2>> {
         let params = FractalParams::fbm(6).with_offsets(Offsets::Random);
@@ -1156,5 +1157,111 @@ mod tests {
         // The fully filtered value is constant (the mean term).
         let p = DVec2::new(0.3, 0.4);
         assert!((f.sample_filtered2(p, 100.0) - f.mean_term.get().unwrap()).abs() < 1e-6);
+    }
+
+    // The same properties on the real lattice noise (lecture Perlin).
+    mod with_perlin {
+        use super::super::presets;
+        use super::*;
+
+        #[test]
+        fn perlin_sums_have_fd_gradients() {
+            for kind in KINDS {
+                let f = presets::perlin2(Seed(8), FractalParams::new(kind, 4)).unwrap();
+                let f3 = presets::perlin3(Seed(8), FractalParams::new(kind, 4)).unwrap();
+                assert!(Field2::has_analytic_gradient(&f));
+                let h = 1e-5;
+                let mut bad = 0;
+                for (p2, p3) in points2(300, 6.0).zip(points3(300, 6.0)) {
+                    let g = Field2::sample_grad64(&f, p2).grad;
+                    let d2 = |e: DVec2| {
+                        ((Field2::sample64(&f, p2 + e * h) - Field2::sample64(&f, p2 - e * h))
+                            as f64
+                            / (2.0 * h)) as f32
+                    };
+                    let fd = Vec2::new(d2(DVec2::X), d2(DVec2::Y));
+                    let g3 = Field3::sample_grad64(&f3, p3).grad;
+                    let d3 = |e: DVec3| {
+                        ((Field3::sample64(&f3, p3 + e * h) - Field3::sample64(&f3, p3 - e * h))
+                            as f64
+                            / (2.0 * h)) as f32
+                    };
+                    let fd3 = Vec3::new(d3(DVec3::X), d3(DVec3::Y), d3(DVec3::Z));
+                    if (fd - g).length() > 2e-2 * (1.0 + fd.length()) {
+                        bad += 1;
+                    }
+                    if (fd3 - g3).length() > 2e-2 * (1.0 + fd3.length()) {
+                        bad += 1;
+                    }
+                }
+                // Kinks of |n|, of the ridge clamp and of the weight clamp
+                // are measure zero; allow a few straddling samples.
+                assert!(bad <= 4, "{kind:?}: {bad} of 600 gradients disagree");
+            }
+        }
+
+        #[test]
+        fn perlin_sum_ranges() {
+            for kind in KINDS {
+                let f = presets::perlin2(Seed(2), FractalParams::new(kind, 5)).unwrap();
+                let (mut lo, mut hi) = (f32::MAX, f32::MIN);
+                for p in points2(20_000, 300.0) {
+                    let v = Field2::sample64(&f, p);
+                    lo = lo.min(v);
+                    hi = hi.max(v);
+                }
+                match kind {
+                    FractalKind::Fbm => {
+                        assert!(lo >= -1.0 && hi <= 1.0 && hi - lo > 0.8, "{lo} {hi}")
+                    }
+                    _ => assert!(lo >= 0.0 && hi <= 1.0 && hi > 0.5, "{kind:?} {lo} {hi}"),
+                }
+            }
+        }
+
+        #[test]
+        fn tileable_perlin_fbm_is_bit_exact_periodic() {
+            let f = presets::fbm2_tileable(Seed(5), 4);
+            for j in 0..32 {
+                for i in 0..32 {
+                    let p = DVec2::new((f64::from(i) + 0.5) / 8.0, (f64::from(j) + 0.5) / 8.0);
+                    let a = Field2::sample_grad64(&f, p);
+                    for shift in [DVec2::new(4.0, 0.0), DVec2::new(-8.0, 4.0)] {
+                        let b = Field2::sample_grad64(&f, p + shift);
+                        assert_eq!(a.value.to_bits(), b.value.to_bits(), "{p}");
+                        assert_eq!(a.grad, b.grad);
+                    }
+                }
+            }
+        }
+
+        #[test]
+        fn perlin_sums_are_deterministic_and_seeded() {
+            let a = presets::fbm2(Seed(1));
+            let b = presets::fbm2(Seed(1));
+            let c = presets::fbm2(Seed(2));
+            let (mut sa, mut sc, mut sac, mut sc2, mut sa2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+            let n = 64 * 64;
+            for k in 0..n {
+                let p = DVec2::new(f64::from(k % 64) * 0.37, f64::from(k / 64) * 0.37);
+                let (va, vb, vc) = (
+                    Field2::sample64(&a, p),
+                    Field2::sample64(&b, p),
+                    Field2::sample64(&c, p),
+                );
+                assert_eq!(va.to_bits(), vb.to_bits());
+                let (va, vc) = (f64::from(va), f64::from(vc));
+                sa += va;
+                sc += vc;
+                sac += va * vc;
+                sa2 += va * va;
+                sc2 += vc * vc;
+            }
+            let n = f64::from(n);
+            let cov = sac / n - sa / n * sc / n;
+            let r =
+                cov / ((sa2 / n - (sa / n).powi(2)).sqrt() * (sc2 / n - (sc / n).powi(2)).sqrt());
+            assert!(r.abs() < 0.1, "seed correlation {r}");
+        }
     }
 }
