@@ -38,6 +38,8 @@ enum Command {
     Gallery(cmd::gallery::Args),
     /// Magnify or minify an image with a chosen interpolation filter.
     Resample(cmd::resample::Args),
+    /// Ray-trace a scene (TOML file or built-in scene) into an image file.
+    Render(cmd::render::Args),
 }
 
 fn main() -> ExitCode {
@@ -50,6 +52,7 @@ fn main() -> ExitCode {
         Command::Normalmap(a) => cmd::normalmap::run(a),
         Command::Gallery(a) => cmd::gallery::run(a),
         Command::Resample(a) => cmd::resample::run(a),
+        Command::Render(a) => cmd::render::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

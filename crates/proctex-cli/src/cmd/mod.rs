@@ -7,6 +7,7 @@ pub mod nodes;
 pub mod normalmap;
 pub mod resample;
 pub mod show;
+pub mod render;
 
 use crate::error::CliError;
 use glam::{DVec2, Vec3};

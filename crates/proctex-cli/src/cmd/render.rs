@@ -1,0 +1,95 @@
+//! `proctex render`: ray-trace a scene (a TOML file or a built-in scene) to
+//! a PNG.
+
+use super::with_threads;
+use crate::error::CliError;
+use crate::output::{check_png_path, encode_png_rgb8, parse_size, to_srgb8, AtomicFile};
+use proctex_render::{render, RenderError, RenderOptions};
+use std::path::PathBuf;
+
+/// Arguments of `proctex render`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// A scene file (.toml) or a built-in scene: basic, lecture, mappings, aliasing.
+    pub scene: String,
+    /// Output image (.png, 8-bit sRGB).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Image size as WxH (or N for NxN); default: the scene's own.
+    #[arg(long)]
+    pub size: Option<String>,
+    /// Samples per pixel (stratified), 1..=4096; default: the scene's own.
+    #[arg(long)]
+    pub spp: Option<u32>,
+    /// Seed for the built-in scenes' textures and the sample jitter.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Worker threads (0 = all cores). The output does not depend on it.
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// Do not draw a progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+fn scene_error(e: RenderError) -> CliError {
+    // Show the offending part of a scene file before the one-line message.
+    if let RenderError::Scene(d) = &e {
+        let mut s = String::new();
+        if miette::GraphicalReportHandler::new()
+            .render_report(&mut s, d.as_ref())
+            .is_ok()
+        {
+            eprint!("{s}");
+        }
+    }
+    CliError::Invalid {
+        option: "SCENE",
+        message: e.to_string(),
+    }
+}
+
+/// Renders one scene.
+pub fn run(args: Args) -> Result<(), CliError> {
+    let size = args.size.as_deref().map(parse_size).transpose()?;
+    check_png_path(&args.output)?;
+    let scene =
+        proctex_render::load_scene(&args.scene, proctex::Seed(args.seed)).map_err(scene_error)?;
+    let (w, h) = size.unwrap_or(scene.size);
+    let opts = RenderOptions {
+        width: w,
+        height: h,
+        spp: args.spp.unwrap_or(scene.spp),
+        seed: args.seed,
+    };
+    // Validate the options and the output path before the expensive work.
+    if opts.spp == 0 || opts.spp > proctex_render::render::MAX_SPP {
+        return Err(CliError::Invalid {
+            option: "--spp",
+            message: format!(
+                "{} is not in 1..={}",
+                opts.spp,
+                proctex_render::render::MAX_SPP
+            ),
+        });
+    }
+    let file = AtomicFile::new(&args.output)?;
+    let bar = if args.quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(h as u64)
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} rendering [{bar:40}] {pos}/{len} rows, {elapsed} (eta {eta})",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    let inc = |n: u64| bar.inc(n);
+    let img =
+        with_threads(args.threads, || render(&scene, &opts, Some(&inc)))?.map_err(scene_error)?;
+    bar.finish_and_clear();
+    let png = encode_png_rgb8(&args.output, w, h, &to_srgb8(&img.pixels))?;
+    file.commit(&png)
+}

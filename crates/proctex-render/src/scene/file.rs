@@ -1,0 +1,1133 @@
+//! Scene files in TOML, validated with file/line/column errors and
+//! did-you-mean suggestions.
+//!
+//! ```toml
+//! [camera]
+//! position = [0, 1.5, 6]     # world units
+//! look_at = [0, 0.5, 0]
+//! up = [0, 1, 0]             # optional, default +y
+//! fov = 40                   # vertical field of view, degrees, (0, 179]
+//!
+//! [render]                   # optional
+//! size = [640, 360]          # default image size (the CLI's --size wins)
+//! spp = 4                    # default samples per pixel (--spp wins)
+//! seed = 0                   # seed for textures and sample jitter
+//! ambient = 0.1              # ambient light: number or [r, g, b]
+//! background = { top = [0.5, 0.6, 0.9], bottom = [0.8, 0.8, 0.8] }  # or a colour
+//!
+//! [[light]]
+//! type = "point"             # or "directional"
+//! position = [3, 5, 4]       # point lights
+//! # direction = [-1, -2, -1] # directional lights: the direction light travels
+//! intensity = 40             # number or [r, g, b]; point: W/sr, falls off as 1/d^2
+//!
+//! [[object]]
+//! name = "ball"
+//! shape = { type = "sphere", radius = 1 }
+//! #   { type = "plane" } | { type = "box", min = [..], max = [..] }
+//! #   { type = "cylinder", radius = 1, height = [0, 2], caps = true }
+//! #   { type = "mesh", file = "bunny.obj" }   (relative to the scene file)
+//! transform = { translate = [0, 1, 0], rotate = [0, 30, 0], scale = 1 }
+//! material = { color = [0.8, 0.2, 0.1], kd = 0.8, ks = 0.3, shininess = 60 }
+//! ```
+//!
+//! Material parameters (`color`, `kd`, `ks`, `shininess`, `mirror`) take a
+//! constant or a texture table:
+//! - `{ texture = "uv-grid", mapping = "uv", scale = [4, 2] }`: a 2D texture
+//!   (see [`crate::texture::library`]) through a mapping: `uv` (`scale`,
+//!   `offset` in uv), or `planar`, `cylindrical`, `spherical`, `box` (`axis`
+//!   = `"x"|"y"|"z"` for planar/cylindrical/spherical, `scale` (number or
+//!   3-vector: texture repeats per object unit), `rotate` (degrees),
+//!   `translate`);
+//! - `{ solid = "marble", scale = 2 }`: a solid texture at the object-space
+//!   point (`scale`, `rotate`, `translate` as above);
+//! - scalar parameters also take `range = [lo, hi]` (texture 0 -> lo,
+//!   1 -> hi).
+//!
+//! `bump = { texture = "perlin", mapping = "spherical", scale = 8, strength = 0.02 }`
+//! (or `solid = ...`) adds a bump map; `normal_map = { texture = ..., mapping
+//! = "uv", strength = 1 }` a tangent-space normal map.
+//!
+//! An optional `[fog]` table: `min`, `max` (the world-space box), `density`
+//! (a solid texture name), `scale`, `sigma` (extinction at density 1),
+//! `color`, `steps`.
+//!
+//! Every key is checked: a misspelt key, shape type, mapping or texture name
+//! is an error pointing at it, with the closest valid name.
+
+use super::{Background, Fog, Object, Scene};
+use crate::camera::Camera;
+use crate::error::RenderError;
+use crate::geom::{Aabb, Transform};
+use crate::light::Light;
+use crate::material::Material;
+use crate::shape::{Cuboid, Cylinder, Mesh, Plane, Shape, Sphere};
+use crate::texture::library::{lookup_2d, lookup_3d, LookupError};
+use crate::texture::{Bump, ColorParam, Mapping, NormalMap, ScalarParam};
+use glam::{DAffine3, DMat3, DQuat, DVec2, DVec3, EulerRot, Vec3};
+use miette::{NamedSource, SourceSpan};
+use proctex::Seed;
+use serde::Deserialize;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use toml::Spanned;
+
+/// A scene-file error at a place in the file.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+#[error("{location}: {message}")]
+pub struct SceneDiagnostic {
+    /// What is wrong (with a did-you-mean suggestion when there is one).
+    pub message: String,
+    /// `file:line:column` (1-based).
+    pub location: String,
+    #[source_code]
+    src: NamedSource<String>,
+    #[label("here")]
+    span: SourceSpan,
+    /// The allowed values, when the error is about a name.
+    #[help]
+    pub help: Option<String>,
+}
+
+/// Line and column (1-based, columns in characters) of byte `offset`.
+fn line_col(src: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(src.len());
+    let before = &src[..offset];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+struct Ctx<'a> {
+    name: &'a str,
+    src: &'a str,
+    base: PathBuf,
+    seed: Seed,
+}
+
+type Res<T> = Result<T, RenderError>;
+
+impl Ctx<'_> {
+    fn err(
+        &self,
+        span: Range<usize>,
+        message: impl Into<String>,
+        help: Option<String>,
+    ) -> RenderError {
+        let (line, col) = line_col(self.src, span.start);
+        RenderError::Scene(Box::new(SceneDiagnostic {
+            message: message.into(),
+            location: format!("{}:{line}:{col}", self.name),
+            src: NamedSource::new(self.name, self.src.to_owned()),
+            span: (span.start, span.end.saturating_sub(span.start)).into(),
+            help,
+        }))
+    }
+
+    /// Wraps a library error (bad radius, degenerate camera) at `span`.
+    fn at(&self, span: Range<usize>, e: RenderError) -> RenderError {
+        match e {
+            RenderError::Scene(_) => e,
+            other => self.err(span, other.to_string(), None),
+        }
+    }
+
+    fn lookup(
+        &self,
+        span: Range<usize>,
+        r: Result<crate::texture::library::Tex2, LookupError>,
+    ) -> Res<crate::texture::library::Tex2> {
+        r.map_err(|e| self.lookup_err(span, e))
+    }
+
+    fn lookup_err(&self, span: Range<usize>, e: LookupError) -> RenderError {
+        let msg = match &e.suggestion {
+            Some(s) => format!("{} (did you mean '{s}'?)", e.message),
+            None => e.message.clone(),
+        };
+        self.err(
+            span,
+            msg,
+            Some("`proctex list` shows the 2D textures".into()),
+        )
+    }
+}
+
+/// Adds "did you mean" to toml's "unknown field `x`, expected one of `a`,
+/// `b`" and "unknown variant" messages.
+fn with_suggestion(message: &str) -> String {
+    let msg = message.trim_end().to_owned();
+    let Some(rest) = msg
+        .strip_prefix("unknown field `")
+        .or_else(|| msg.strip_prefix("unknown variant `"))
+    else {
+        return msg;
+    };
+    let Some((bad, tail)) = rest.split_once('`') else {
+        return msg;
+    };
+    let cands: Vec<&str> = tail.split('`').skip(1).step_by(2).collect();
+    match proctex_presets::closest(bad, &cands) {
+        Some(s) => format!("{msg} (did you mean `{s}`?)"),
+        None => msg,
+    }
+}
+
+// ---- raw file structure -------------------------------------------------
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScene {
+    camera: Spanned<RawCamera>,
+    #[serde(default)]
+    render: RawRender,
+    #[serde(default)]
+    light: Vec<Spanned<RawLight>>,
+    #[serde(default)]
+    object: Vec<Spanned<RawObject>>,
+    fog: Option<Spanned<RawFog>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCamera {
+    position: Spanned<[f64; 3]>,
+    look_at: Spanned<[f64; 3]>,
+    up: Option<Spanned<[f64; 3]>>,
+    fov: Spanned<f64>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawRender {
+    size: Option<Spanned<[u32; 2]>>,
+    spp: Option<Spanned<u32>>,
+    seed: Option<u64>,
+    ambient: Option<Spanned<toml::Value>>,
+    background: Option<Spanned<toml::Value>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLight {
+    #[serde(rename = "type")]
+    kind: Spanned<String>,
+    position: Option<Spanned<[f64; 3]>>,
+    direction: Option<Spanned<[f64; 3]>>,
+    intensity: Spanned<toml::Value>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawObject {
+    name: Option<String>,
+    shape: Spanned<RawShape>,
+    transform: Option<Spanned<RawTransform>>,
+    material: Option<Spanned<RawMaterial>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawShape {
+    #[serde(rename = "type")]
+    kind: Spanned<String>,
+    radius: Option<Spanned<f64>>,
+    min: Option<Spanned<[f64; 3]>>,
+    max: Option<Spanned<[f64; 3]>>,
+    height: Option<Spanned<[f64; 2]>>,
+    caps: Option<Spanned<bool>>,
+    file: Option<Spanned<String>>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawTransform {
+    translate: Option<[f64; 3]>,
+    rotate: Option<[f64; 3]>,
+    scale: Option<toml::Value>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawMaterial {
+    color: Option<Spanned<toml::Value>>,
+    kd: Option<Spanned<toml::Value>>,
+    ks: Option<Spanned<toml::Value>>,
+    shininess: Option<Spanned<toml::Value>>,
+    mirror: Option<Spanned<toml::Value>>,
+    ambient: Option<Spanned<f32>>,
+    emission: Option<Spanned<f32>>,
+    bump: Option<Spanned<toml::Value>>,
+    normal_map: Option<Spanned<toml::Value>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFog {
+    min: [f64; 3],
+    max: [f64; 3],
+    density: Spanned<String>,
+    scale: Option<f64>,
+    sigma: Option<Spanned<f32>>,
+    color: Option<Spanned<toml::Value>>,
+    steps: Option<Spanned<u32>>,
+}
+
+// ---- entry points -------------------------------------------------------
+
+/// Loads a scene file. Mesh paths are relative to the file's folder.
+///
+/// # Errors
+/// [`RenderError::Io`] if the file cannot be read; [`RenderError::Scene`]
+/// (with file, line, column) for anything malformed or invalid, including
+/// missing mesh files and unknown textures.
+pub fn load(path: &Path) -> Result<Scene, RenderError> {
+    let src = std::fs::read_to_string(path).map_err(|source| RenderError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    parse(&src, &path.display().to_string(), &base)
+}
+
+/// Parses scene TOML `src`; `name` is shown in messages, `base` resolves
+/// relative mesh paths.
+///
+/// # Errors
+/// As [`load`].
+pub fn parse(src: &str, name: &str, base: &Path) -> Result<Scene, RenderError> {
+    let mut cx = Ctx {
+        name,
+        src,
+        base: base.to_path_buf(),
+        seed: Seed(0),
+    };
+    let raw: RawScene = toml::from_str(src).map_err(|e| {
+        let span = e.span().unwrap_or(0..0);
+        cx.err(span, with_suggestion(e.message()), None)
+    })?;
+    cx.seed = Seed(raw.render.seed.unwrap_or(0));
+    let cam = raw.camera.get_ref();
+    let camera = Camera::try_new(
+        DVec3::from_array(*cam.position.get_ref()),
+        DVec3::from_array(*cam.look_at.get_ref()),
+        cam.up
+            .as_ref()
+            .map_or(DVec3::Y, |u| DVec3::from_array(*u.get_ref())),
+        *cam.fov.get_ref(),
+    )
+    .map_err(|e| cx.at(raw.camera.span(), e))?;
+    let r = &raw.render;
+    let size = match &r.size {
+        Some(s) => {
+            let [w, h] = *s.get_ref();
+            if w == 0 || h == 0 || w > 16384 || h > 16384 {
+                return Err(cx.err(
+                    s.span(),
+                    format!("size must be in 1..=16384 per side, got {w}x{h}"),
+                    None,
+                ));
+            }
+            (w, h)
+        }
+        None => (640, 480),
+    };
+    let spp = match &r.spp {
+        Some(s) if *s.get_ref() == 0 || *s.get_ref() > crate::render::MAX_SPP => {
+            return Err(cx.err(
+                s.span(),
+                format!("spp must be in 1..={}", crate::render::MAX_SPP),
+                None,
+            ))
+        }
+        Some(s) => *s.get_ref(),
+        None => 4,
+    };
+    let ambient = match &r.ambient {
+        Some(a) => cx.color(a)?,
+        None => Vec3::splat(0.08),
+    };
+    let background = match &r.background {
+        None => Background {
+            top: Vec3::new(0.35, 0.5, 0.85),
+            bottom: Vec3::new(0.8, 0.82, 0.85),
+        },
+        Some(b) => cx.background(b)?,
+    };
+    let lights = raw
+        .light
+        .iter()
+        .map(|l| cx.light(l))
+        .collect::<Res<Vec<_>>>()?;
+    let objects = raw
+        .object
+        .iter()
+        .enumerate()
+        .map(|(i, o)| cx.object(i, o))
+        .collect::<Res<Vec<_>>>()?;
+    let fog = raw.fog.as_ref().map(|f| cx.fog(f)).transpose()?;
+    Ok(Scene {
+        camera,
+        lights,
+        objects,
+        ambient,
+        background,
+        fog,
+        size,
+        spp,
+    })
+}
+
+// ---- pieces -------------------------------------------------------------
+
+fn as_f64(v: &toml::Value) -> Option<f64> {
+    match v {
+        toml::Value::Float(f) => Some(*f),
+        toml::Value::Integer(i) => Some(*i as f64),
+        _ => None,
+    }
+}
+
+fn as_vec(v: &toml::Value, n: usize) -> Option<Vec<f64>> {
+    let a = v.as_array()?;
+    (a.len() == n).then(|| a.iter().map(as_f64).collect::<Option<Vec<_>>>())?
+}
+
+fn as_vec3(v: &toml::Value) -> Option<DVec3> {
+    as_vec(v, 3).map(|a| DVec3::new(a[0], a[1], a[2]))
+}
+
+/// A number or a 3-vector.
+fn as_scale3(v: &toml::Value) -> Option<DVec3> {
+    as_f64(v).map(DVec3::splat).or_else(|| as_vec3(v))
+}
+
+const MAPPINGS: [&str; 5] = ["uv", "planar", "cylindrical", "spherical", "box"];
+const SHAPES: [&str; 5] = ["sphere", "plane", "box", "cylinder", "mesh"];
+
+/// The rotation taking `axis` (`x`, `y`, `z`) of object space to the
+/// texture-space axis a mapping projects along.
+fn axis_frame(axis: &str, planar: bool) -> Option<DMat3> {
+    // Columns: where object x, y, z go in texture space.
+    Some(match (axis, planar) {
+        // Planar projects onto texture z = 0 (st = (x, -y)).
+        ("z", true) => DMat3::IDENTITY,
+        // Floor: st = (x, z).
+        ("y", true) => DMat3::from_cols(DVec3::X, DVec3::Z, DVec3::NEG_Y),
+        // Wall facing +x: st = (-z, -y).
+        ("x", true) => DMat3::from_cols(DVec3::Z, DVec3::Y, DVec3::NEG_X),
+        // Cylindrical / spherical run around texture y.
+        ("y", false) => DMat3::IDENTITY,
+        ("z", false) => DMat3::from_cols(DVec3::X, DVec3::NEG_Z, DVec3::Y),
+        ("x", false) => DMat3::from_cols(DVec3::Y, DVec3::NEG_X, DVec3::Z),
+        _ => return None,
+    })
+}
+
+impl Ctx<'_> {
+    fn color(&self, v: &Spanned<toml::Value>) -> Res<Vec3> {
+        let c = as_f64(v.get_ref())
+            .map(DVec3::splat)
+            .or_else(|| as_vec3(v.get_ref()))
+            .ok_or_else(|| self.err(v.span(), "expected a number or [r, g, b]", None))?
+            .as_vec3();
+        crate::light::check_color("colour", c).map_err(|e| self.at(v.span(), e))?;
+        Ok(c)
+    }
+
+    fn background(&self, v: &Spanned<toml::Value>) -> Res<Background> {
+        if let Some(t) = v.get_ref().as_table() {
+            self.check_keys(v.span(), t, &["top", "bottom"])?;
+            let get = |k: &str| -> Res<Vec3> {
+                let x = t
+                    .get(k)
+                    .ok_or_else(|| self.err(v.span(), format!("background needs `{k}`"), None))?;
+                self.color(&Spanned::new(v.span(), x.clone()))
+            };
+            Ok(Background {
+                top: get("top")?,
+                bottom: get("bottom")?,
+            })
+        } else {
+            let c = self.color(v)?;
+            Ok(Background { top: c, bottom: c })
+        }
+    }
+
+    fn check_keys(&self, span: Range<usize>, t: &toml::Table, allowed: &[&str]) -> Res<()> {
+        for k in t.keys() {
+            if !allowed.contains(&k.as_str()) {
+                let sugg = proctex_presets::closest(k, allowed)
+                    .map(|s| format!(" (did you mean `{s}`?)"))
+                    .unwrap_or_default();
+                return Err(self.err(
+                    self.key_span(span.clone(), k),
+                    format!("unknown key `{k}`{sugg}"),
+                    Some(format!("allowed keys: {}", allowed.join(", "))),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The span of key `k` inside the table spanning `span`, or `span`.
+    fn key_span(&self, span: Range<usize>, k: &str) -> Range<usize> {
+        let s = &self.src[span.clone()];
+        s.find(k)
+            .map_or(span.clone(), |i| span.start + i..span.start + i + k.len())
+    }
+
+    fn light(&self, l: &Spanned<RawLight>) -> Res<Light> {
+        let r = l.get_ref();
+        let intensity = self.color(&r.intensity)?;
+        match r.kind.get_ref().as_str() {
+            "point" => {
+                let p = r
+                    .position
+                    .as_ref()
+                    .ok_or_else(|| self.err(l.span(), "a point light needs `position`", None))?;
+                Light::try_point(DVec3::from_array(*p.get_ref()), intensity)
+                    .map_err(|e| self.at(p.span(), e))
+            }
+            "directional" => {
+                let d = r.direction.as_ref().ok_or_else(|| {
+                    self.err(l.span(), "a directional light needs `direction`", None)
+                })?;
+                Light::try_directional(DVec3::from_array(*d.get_ref()), intensity)
+                    .map_err(|e| self.at(d.span(), e))
+            }
+            other => Err(self.name_err(
+                r.kind.span(),
+                "light type",
+                other,
+                &["point", "directional"],
+            )),
+        }
+    }
+
+    fn name_err(&self, span: Range<usize>, what: &str, got: &str, allowed: &[&str]) -> RenderError {
+        let sugg = proctex_presets::closest(got, allowed)
+            .map(|s| format!(" (did you mean '{s}'?)"))
+            .unwrap_or_default();
+        self.err(
+            span,
+            format!("unknown {what} '{got}'{sugg}"),
+            Some(format!("allowed: {}", allowed.join(", "))),
+        )
+    }
+
+    fn object(&self, index: usize, o: &Spanned<RawObject>) -> Res<Object> {
+        let r = o.get_ref();
+        let name = r
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("object {}", index + 1));
+        let shape = self.shape(&r.shape)?;
+        let transform = match &r.transform {
+            Some(t) => self.transform(t)?,
+            None => Transform::IDENTITY,
+        };
+        let material = match &r.material {
+            Some(m) => self.material(m)?,
+            None => Material::default(),
+        };
+        Ok(Object::new(name, shape, transform, material))
+    }
+
+    fn shape(&self, s: &Spanned<RawShape>) -> Res<Shape> {
+        let r = s.get_ref();
+        let kind = r.kind.get_ref().as_str();
+        // Which optional keys each type takes.
+        let allowed: &[&str] = match kind {
+            "sphere" => &["radius"],
+            "plane" => &[],
+            "box" => &["min", "max"],
+            "cylinder" => &["radius", "height", "caps"],
+            "mesh" => &["file"],
+            other => return Err(self.name_err(r.kind.span(), "shape type", other, &SHAPES)),
+        };
+        let present: [(&str, Option<Range<usize>>); 6] = [
+            ("radius", r.radius.as_ref().map(Spanned::span)),
+            ("min", r.min.as_ref().map(Spanned::span)),
+            ("max", r.max.as_ref().map(Spanned::span)),
+            ("height", r.height.as_ref().map(Spanned::span)),
+            ("caps", r.caps.as_ref().map(Spanned::span)),
+            ("file", r.file.as_ref().map(Spanned::span)),
+        ];
+        for (k, sp) in present {
+            if let Some(sp) = sp {
+                if !allowed.contains(&k) {
+                    return Err(self.err(
+                        sp,
+                        format!("`{k}` does not apply to a {kind}"),
+                        Some(format!(
+                            "a {kind} takes: {}",
+                            if allowed.is_empty() {
+                                "no parameters".to_owned()
+                            } else {
+                                allowed.join(", ")
+                            }
+                        )),
+                    ));
+                }
+            }
+        }
+        let need = |k: &str| self.err(s.span(), format!("a {kind} needs `{k}`"), None);
+        Ok(match kind {
+            "sphere" => {
+                let rad = r.radius.as_ref().ok_or_else(|| need("radius"))?;
+                Shape::Sphere(Sphere::try_new(*rad.get_ref()).map_err(|e| self.at(rad.span(), e))?)
+            }
+            "plane" => Shape::Plane(Plane),
+            "box" => {
+                let (lo, hi) = (
+                    r.min.as_ref().ok_or_else(|| need("min"))?,
+                    r.max.as_ref().ok_or_else(|| need("max"))?,
+                );
+                Shape::Cuboid(
+                    Cuboid::try_new(
+                        DVec3::from_array(*lo.get_ref()),
+                        DVec3::from_array(*hi.get_ref()),
+                    )
+                    .map_err(|e| self.at(lo.span().start..hi.span().end, e))?,
+                )
+            }
+            "cylinder" => {
+                let rad = r.radius.as_ref().ok_or_else(|| need("radius"))?;
+                let [y0, y1] = r.height.as_ref().map_or([0.0, 1.0], |h| *h.get_ref());
+                Shape::Cylinder(
+                    Cylinder::try_new(
+                        *rad.get_ref(),
+                        y0,
+                        y1,
+                        r.caps.as_ref().is_none_or(|c| *c.get_ref()),
+                    )
+                    .map_err(|e| self.at(s.span(), e))?,
+                )
+            }
+            _ => {
+                let f = r.file.as_ref().ok_or_else(|| need("file"))?;
+                let path = self.base.join(f.get_ref());
+                let mesh = Mesh::load_obj(&path).map_err(|e| {
+                    self.err(
+                        f.span(),
+                        format!("cannot load mesh '{}': {e}", path.display()),
+                        None,
+                    )
+                })?;
+                Shape::Mesh(Arc::new(mesh))
+            }
+        })
+    }
+
+    fn transform(&self, t: &Spanned<RawTransform>) -> Res<Transform> {
+        let r = t.get_ref();
+        let scale = match &r.scale {
+            None => DVec3::ONE,
+            Some(v) => as_scale3(v)
+                .ok_or_else(|| self.err(t.span(), "`scale` must be a number or [x, y, z]", None))?,
+        };
+        Transform::try_from_srt(
+            scale,
+            r.rotate.map_or(DVec3::ZERO, DVec3::from_array),
+            r.translate.map_or(DVec3::ZERO, DVec3::from_array),
+        )
+        .map_err(|e| self.at(t.span(), e))
+    }
+
+    fn material(&self, m: &Spanned<RawMaterial>) -> Res<Material> {
+        let r = m.get_ref();
+        let mut out = Material::default();
+        if let Some(c) = &r.color {
+            out.color = self.color_param(c)?;
+        }
+        if let Some(v) = &r.kd {
+            out.kd = self.scalar_param(v, (0.0, 1.0))?;
+        }
+        if let Some(v) = &r.ks {
+            out.ks = self.scalar_param(v, (0.0, 1.0))?;
+        }
+        if let Some(v) = &r.shininess {
+            out.shininess = self.scalar_param(v, (1.0, 200.0))?;
+        }
+        if let Some(v) = &r.mirror {
+            out.mirror = self.scalar_param(v, (0.0, 1.0))?;
+        }
+        for (k, v, dst) in [
+            ("ambient", &r.ambient, &mut out.ambient),
+            ("emission", &r.emission, &mut out.emission),
+        ] {
+            if let Some(v) = v {
+                let x = *v.get_ref();
+                if !(x.is_finite() && x >= 0.0) {
+                    return Err(self.err(v.span(), format!("`{k}` must be finite and >= 0"), None));
+                }
+                *dst = x;
+            }
+        }
+        if let Some(b) = &r.bump {
+            out.bump = Some(self.bump(b)?);
+        }
+        if let Some(n) = &r.normal_map {
+            out.normal_map = Some(self.normal_map(n)?);
+        }
+        Ok(out)
+    }
+
+    fn color_param(&self, v: &Spanned<toml::Value>) -> Res<ColorParam> {
+        if v.get_ref().is_table() {
+            let (src, _) = self.tex_source(v, &[])?;
+            Ok(match src {
+                Source::Mapped(mapping, t) => ColorParam::Mapped {
+                    mapping,
+                    tex: t.color,
+                },
+                Source::Solid(m, t) => ColorParam::Solid {
+                    texture_from_object: m,
+                    tex: t.color,
+                },
+            })
+        } else {
+            Ok(ColorParam::Const(self.color(v)?))
+        }
+    }
+
+    fn scalar_param(
+        &self,
+        v: &Spanned<toml::Value>,
+        default_range: (f32, f32),
+    ) -> Res<ScalarParam> {
+        if let Some(x) = as_f64(v.get_ref()) {
+            if !x.is_finite() {
+                return Err(self.err(v.span(), "must be finite", None));
+            }
+            return Ok(ScalarParam::Const(x as f32));
+        }
+        if !v.get_ref().is_table() {
+            return Err(self.err(v.span(), "expected a number or a texture table", None));
+        }
+        let (src, t) = self.tex_source(v, &["range"])?;
+        let range = match t.get("range") {
+            Some(r) => {
+                let a = as_vec(r, 2)
+                    .ok_or_else(|| self.err(v.span(), "`range` must be [lo, hi]", None))?;
+                if !a.iter().all(|x| x.is_finite()) {
+                    return Err(self.err(v.span(), "`range` must be finite", None));
+                }
+                (a[0] as f32, a[1] as f32)
+            }
+            None => default_range,
+        };
+        Ok(match src {
+            Source::Mapped(mapping, t) => ScalarParam::Mapped {
+                mapping,
+                tex: t.scalar,
+                range,
+            },
+            Source::Solid(m, t) => ScalarParam::Solid {
+                texture_from_object: m,
+                tex: t.scalar,
+                range,
+            },
+        })
+    }
+
+    fn bump(&self, v: &Spanned<toml::Value>) -> Res<Bump> {
+        if !v.get_ref().is_table() {
+            return Err(self.err(
+                v.span(),
+                "`bump` must be a texture table with `strength`",
+                None,
+            ));
+        }
+        let t = v.get_ref().as_table().expect("checked");
+        let strength = match t.get("strength") {
+            Some(s) => as_f64(s)
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| self.err(v.span(), "`strength` must be a finite number", None))?,
+            None => 0.05,
+        };
+        let mut stripped = v.get_ref().clone();
+        stripped.as_table_mut().expect("table").remove("strength");
+        let height = self.scalar_param(&Spanned::new(v.span(), stripped), (0.0, 1.0))?;
+        Ok(Bump { height, strength })
+    }
+
+    fn normal_map(&self, v: &Spanned<toml::Value>) -> Res<NormalMap> {
+        let (src, t) = self.tex_source(v, &["strength"])?;
+        let strength = match t.get("strength") {
+            Some(s) => as_f64(s)
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| self.err(v.span(), "`strength` must be a finite number", None))?,
+            None => 1.0,
+        };
+        match src {
+            Source::Mapped(mapping, t) => Ok(NormalMap {
+                mapping,
+                tex: t.color,
+                strength,
+            }),
+            Source::Solid(..) => Err(self.err(
+                v.span(),
+                "a normal map needs a 2D `texture`, not a `solid`",
+                None,
+            )),
+        }
+    }
+
+    /// Interprets a texture table: `texture` + mapping keys, or `solid` +
+    /// placement keys. `extra` lists the caller's own keys.
+    fn tex_source<'t>(
+        &self,
+        v: &'t Spanned<toml::Value>,
+        extra: &[&str],
+    ) -> Res<(Source, &'t toml::Table)> {
+        let span = v.span();
+        let t = v
+            .get_ref()
+            .as_table()
+            .ok_or_else(|| self.err(span.clone(), "expected a texture table", None))?;
+        let str_of = |k: &str| -> Res<Option<&str>> {
+            match t.get(k) {
+                None => Ok(None),
+                Some(toml::Value::String(s)) => Ok(Some(s.as_str())),
+                Some(_) => Err(self.err(
+                    self.key_span(span.clone(), k),
+                    format!("`{k}` must be a string"),
+                    None,
+                )),
+            }
+        };
+        let placement = |planar_axis: Option<&str>, planar: bool| -> Res<DAffine3> {
+            let scale = match t.get("scale") {
+                None => DVec3::ONE,
+                Some(s) => as_scale3(s)
+                    .filter(|s| s.is_finite() && s.cmpne(DVec3::ZERO).all())
+                    .ok_or_else(|| {
+                        self.err(
+                            self.key_span(span.clone(), "scale"),
+                            "`scale` must be a non-zero number or [x, y, z]",
+                            None,
+                        )
+                    })?,
+            };
+            let rot = match t.get("rotate") {
+                None => DVec3::ZERO,
+                Some(r) => as_vec3(r).ok_or_else(|| {
+                    self.err(span.clone(), "`rotate` must be [x, y, z] degrees", None)
+                })?,
+            };
+            let tr = match t.get("translate") {
+                None => DVec3::ZERO,
+                Some(r) => as_vec3(r)
+                    .ok_or_else(|| self.err(span.clone(), "`translate` must be [x, y, z]", None))?,
+            };
+            if !(rot.is_finite() && tr.is_finite()) {
+                return Err(self.err(
+                    span.clone(),
+                    "texture placement has a NaN or infinite entry",
+                    None,
+                ));
+            }
+            let r = rot * (std::f64::consts::PI / 180.0);
+            let q = DQuat::from_euler(EulerRot::ZYX, r.z, r.y, r.x);
+            let frame = match planar_axis {
+                Some(a) => axis_frame(a, planar).ok_or_else(|| {
+                    self.err(
+                        self.key_span(span.clone(), "axis"),
+                        format!("`axis` must be \"x\", \"y\" or \"z\", got '{a}'"),
+                        None,
+                    )
+                })?,
+                None => DMat3::IDENTITY,
+            };
+            Ok(DAffine3::from_translation(tr)
+                * DAffine3::from_mat3(frame * DMat3::from_diagonal(scale) * DMat3::from_quat(q)))
+        };
+        match (str_of("texture")?, str_of("solid")?) {
+            (Some(_), Some(_)) => Err(self.err(
+                span,
+                "give either `texture` (2D) or `solid` (3D), not both",
+                None,
+            )),
+            (None, None) => Err(self.err(
+                span,
+                "a texture table needs `texture = NAME` (2D) or `solid = NAME` (3D)",
+                None,
+            )),
+            (Some(name), None) => {
+                let mapping_name = str_of("mapping")?.unwrap_or("uv");
+                let is_uv = mapping_name == "uv";
+                let mut allowed: Vec<&str> = vec!["texture", "mapping", "scale", "offset"];
+                if !is_uv {
+                    allowed.extend(["rotate", "translate", "axis"]);
+                }
+                allowed.extend_from_slice(extra);
+                self.check_keys(span.clone(), t, &allowed)?;
+                let axis = str_of("axis")?;
+                let mapping = match mapping_name {
+                    "uv" => {
+                        let scale = match t.get("scale") {
+                            None => DVec2::ONE,
+                            Some(s) => as_f64(s)
+                                .map(DVec2::splat)
+                                .or_else(|| as_vec(s, 2).map(|a| DVec2::new(a[0], a[1])))
+                                .filter(|s| s.is_finite())
+                                .ok_or_else(|| {
+                                    self.err(
+                                        span.clone(),
+                                        "uv `scale` must be a number or [su, sv]",
+                                        None,
+                                    )
+                                })?,
+                        };
+                        let offset = match t.get("offset") {
+                            None => DVec2::ZERO,
+                            Some(s) => as_vec(s, 2)
+                                .map(|a| DVec2::new(a[0], a[1]))
+                                .filter(|s| s.is_finite())
+                                .ok_or_else(|| {
+                                    self.err(span.clone(), "uv `offset` must be [du, dv]", None)
+                                })?,
+                        };
+                        Mapping::Uv { scale, offset }
+                    }
+                    "planar" => Mapping::Planar {
+                        texture_from_object: placement(Some(axis.unwrap_or("z")), true)?,
+                    },
+                    "cylindrical" => Mapping::Cylindrical {
+                        texture_from_object: placement(Some(axis.unwrap_or("y")), false)?,
+                    },
+                    "spherical" => Mapping::Spherical {
+                        texture_from_object: placement(Some(axis.unwrap_or("y")), false)?,
+                    },
+                    "box" => Mapping::Box {
+                        texture_from_object: placement(None, false)?,
+                    },
+                    other => {
+                        return Err(self.name_err(
+                            self.key_span(span.clone(), "mapping"),
+                            "mapping",
+                            other,
+                            &MAPPINGS,
+                        ))
+                    }
+                };
+                if t.contains_key("offset") && !is_uv {
+                    return Err(self.err(
+                        span,
+                        "`offset` applies to the uv mapping; use `translate` for 3D mappings",
+                        None,
+                    ));
+                }
+                let tex = self.lookup(
+                    self.value_span(span.clone(), name),
+                    lookup_2d(name, self.seed),
+                )?;
+                Ok((Source::Mapped(mapping, tex), t))
+            }
+            (None, Some(name)) => {
+                let mut allowed = vec!["solid", "scale", "rotate", "translate"];
+                allowed.extend_from_slice(extra);
+                self.check_keys(span.clone(), t, &allowed)?;
+                let m = placement(None, false)?;
+                let tex = lookup_3d(name, self.seed)
+                    .map_err(|e| self.lookup_err(self.value_span(span.clone(), name), e))?;
+                Ok((Source::Solid(m, tex), t))
+            }
+        }
+    }
+
+    /// The span of the string value `"name"` inside `span`, or `span`.
+    fn value_span(&self, span: Range<usize>, name: &str) -> Range<usize> {
+        let s = &self.src[span.clone()];
+        let quoted = format!("\"{name}\"");
+        s.find(&quoted).map_or(span.clone(), |i| {
+            span.start + i..span.start + i + quoted.len()
+        })
+    }
+
+    fn fog(&self, f: &Spanned<RawFog>) -> Res<Fog> {
+        let r = f.get_ref();
+        let (lo, hi) = (DVec3::from_array(r.min), DVec3::from_array(r.max));
+        if !(lo.is_finite() && hi.is_finite() && lo.cmplt(hi).all()) {
+            return Err(self.err(
+                f.span(),
+                "fog needs finite `min` < `max` on every axis",
+                None,
+            ));
+        }
+        let name = r.density.get_ref();
+        let tex = lookup_3d(name, self.seed).map_err(|e| self.lookup_err(r.density.span(), e))?;
+        let scale = r.scale.unwrap_or(1.0);
+        if !(scale.is_finite() && scale > 0.0) {
+            return Err(self.err(f.span(), "fog `scale` must be finite and > 0", None));
+        }
+        let sigma = r.sigma.as_ref().map_or(Ok(1.0), |s| {
+            let x = *s.get_ref();
+            if x.is_finite() && x >= 0.0 {
+                Ok(x)
+            } else {
+                Err(self.err(s.span(), "`sigma` must be finite and >= 0", None))
+            }
+        })?;
+        let steps = r.steps.as_ref().map_or(Ok(48), |s| {
+            let x = *s.get_ref();
+            if (1..=1024).contains(&x) {
+                Ok(x)
+            } else {
+                Err(self.err(s.span(), "`steps` must be in 1..=1024", None))
+            }
+        })?;
+        let color = r
+            .color
+            .as_ref()
+            .map_or(Ok(Vec3::splat(0.8)), |c| self.color(c))?;
+        Ok(Fog {
+            region: Aabb { min: lo, max: hi },
+            density: Arc::new(ScalarAsField(tex.scalar)),
+            texture_from_world: DAffine3::from_scale(DVec3::splat(scale)),
+            sigma,
+            color,
+            steps,
+        })
+    }
+}
+
+enum Source {
+    Mapped(Mapping, crate::texture::library::Tex2),
+    Solid(DAffine3, crate::texture::library::Tex3),
+}
+
+/// A solid scalar texture read as a plain field (no footprint), for fog.
+struct ScalarAsField(Arc<dyn crate::texture::ScalarTex3>);
+
+impl proctex::field::Field3 for ScalarAsField {
+    fn sample(&self, p: glam::Vec3) -> f32 {
+        self.sample64(p.as_dvec3())
+    }
+    fn sample64(&self, p: DVec3) -> f32 {
+        self.0.value(&crate::texture::TexCoord3 {
+            p,
+            ..Default::default()
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = r#"
+[camera]
+position = [0, 1, 5]
+look_at = [0, 0.5, 0]
+fov = 40
+
+[render]
+size = [64, 48]
+spp = 2
+ambient = 0.1
+
+[[light]]
+type = "point"
+position = [2, 4, 3]
+intensity = [30, 30, 30]
+
+[[object]]
+name = "floor"
+shape = { type = "plane" }
+material = { color = { texture = "checker", mapping = "planar", axis = "y" }, kd = 0.9 }
+
+[[object]]
+name = "ball"
+shape = { type = "sphere", radius = 0.5 }
+transform = { translate = [0, 0.5, 0] }
+material = { color = { texture = "uv-grid", mapping = "uv", scale = [2, 1] }, ks = { texture = "checker", range = [0.1, 0.9] }, bump = { texture = "checker", strength = 0.01 } }
+"#;
+
+    fn parse_str(s: &str) -> Result<Scene, RenderError> {
+        parse(s, "test.toml", Path::new("."))
+    }
+
+    fn message(s: &str) -> String {
+        match parse_str(s) {
+            Ok(_) => panic!("expected an error"),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    #[test]
+    fn a_good_scene_parses() {
+        let s = parse_str(GOOD).unwrap();
+        assert_eq!(s.objects.len(), 2);
+        assert_eq!(s.size, (64, 48));
+        assert_eq!(s.spp, 2);
+        assert_eq!(s.objects[1].name, "ball");
+    }
+
+    #[test]
+    fn locations_and_suggestions() {
+        let m = message(&GOOD.replace("radius = 0.5", "radus = 0.5"));
+        assert!(m.starts_with("test.toml:24:"), "{m}");
+        assert!(m.contains("did you mean `radius`?"), "{m}");
+        let m = message(&GOOD.replace("\"uv-grid\"", "\"uv-gird\""));
+        assert!(
+            m.contains("did you mean 'uv-grid'?") && m.starts_with("test.toml:26:"),
+            "{m}"
+        );
+        let m = message(&GOOD.replace("type = \"sphere\"", "type = \"sphear\""));
+        assert!(m.contains("did you mean 'sphere'?"), "{m}");
+        let m = message(&GOOD.replace("mapping = \"planar\"", "mapping = \"plnar\""));
+        assert!(m.contains("did you mean 'planar'?"), "{m}");
+        let m = message(&GOOD.replace("[camera]", "[camra]"));
+        assert!(
+            m.contains("did you mean `camera`?") || m.contains("missing field"),
+            "{m}"
+        );
+    }
+
+    #[test]
+    fn invalid_values_are_errors_at_their_place() {
+        let m = message(&GOOD.replace("radius = 0.5", "radius = 0"));
+        assert!(
+            m.contains("sphere.radius") && m.starts_with("test.toml:24:"),
+            "{m}"
+        );
+        let m = message(&GOOD.replace("look_at = [0, 0.5, 0]", "look_at = [0, 1, 5]"));
+        assert!(m.contains("degenerate"), "{m}");
+        let m = message(&GOOD.replace("translate = [0, 0.5, 0]", "translate = [0, nan, 0]"));
+        assert!(m.contains("NaN"), "{m}");
+        let m = message(&GOOD.replace(
+            "type = \"plane\"",
+            "type = \"mesh\", file = \"missing.obj\"",
+        ));
+        assert!(
+            m.contains("cannot load mesh") && m.contains("missing.obj"),
+            "{m}"
+        );
+        let m = message(&GOOD.replace("type = \"plane\"", "type = \"plane\", radius = 2"));
+        assert!(m.contains("does not apply to a plane"), "{m}");
+        let m = message(&GOOD.replace("scale = [2, 1] }", "scale = [2, 1], rotate = [0, 0, 0] }"));
+        assert!(m.contains("unknown key `rotate`"), "{m}");
+        let m = message(&GOOD.replace("position = [2, 4, 3]", "position = [2, 4]"));
+        assert!(m.starts_with("test.toml:"), "{m}");
+    }
+
+    #[test]
+    fn line_columns() {
+        assert_eq!(line_col("ab\ncd\nef", 0), (1, 1));
+        assert_eq!(line_col("ab\ncd\nef", 4), (2, 2));
+        assert_eq!(line_col("ab\ncd\nef", 100), (3, 3));
+    }
+
+    #[test]
+    fn suggestions_from_toml_messages() {
+        assert_eq!(
+            with_suggestion("unknown field `radus`, expected one of `type`, `radius`, `min`"),
+            "unknown field `radus`, expected one of `type`, `radius`, `min` (did you mean `radius`?)"
+        );
+        assert_eq!(with_suggestion("invalid type"), "invalid type");
+    }
+}

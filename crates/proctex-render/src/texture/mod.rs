@@ -1,0 +1,237 @@
+//! Textures on surfaces: what a texture sees of a shading point, inverse
+//! mappings to texture space, and adapters from proctex fields.
+//!
+//! Evaluation runs in typed stages, as in pbrt: a [`TexCtx`] (object-space
+//! point, normal, `(u, v)`, tangents, and the pixel footprint `dP/dx`,
+//! `dP/dy`) goes through a [`Mapping`] to a [`TexCoord2`] (texture
+//! coordinates with their screen and surface derivatives), then into a 2D
+//! texture; solid textures take a [`TexCoord3`] (the point in texture space
+//! and its footprint) directly, with no mapping (lecture 3).
+//!
+//! The texture traits here ([`ColorTex2`], [`ColorTex3`], [`ScalarTex2`],
+//! [`ScalarTex3`]) take the footprint, so filtered textures (mipmapped tables,
+//! fractal sums that drop octaves finer than the footprint, the analytic
+//! box-filtered [`FilteredChecker`]) can use it. Any plain proctex field
+//! becomes such a texture through [`PointSampled`], which ignores the
+//! footprint (supersampling is then the only anti-aliasing).
+
+mod checker;
+pub mod library;
+mod mapping;
+mod param;
+mod solids;
+mod uvgrid;
+
+pub use checker::FilteredChecker;
+pub use mapping::Mapping;
+pub use param::{Bump, ColorParam, NormalMap, ScalarParam};
+pub use uvgrid::UvGrid;
+
+use glam::{DAffine3, DVec2, DVec3, Vec3};
+use proctex::field::{ColorField2, ColorField3, Field2, Field3, Grad2, Grad3};
+
+/// What a texture sees of a shading point, all in object space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TexCtx {
+    /// Surface point.
+    pub p: DVec3,
+    /// Unit geometric normal (outward).
+    pub n: DVec3,
+    /// Surface parameters.
+    pub uv: DVec2,
+    /// Tangent `dP/du`.
+    pub dpdu: DVec3,
+    /// Tangent `dP/dv`.
+    pub dpdv: DVec3,
+    /// Change of the surface point from one pixel (sample spacing) to the
+    /// next in x; zero when unknown.
+    pub dpdx: DVec3,
+    /// The same in y.
+    pub dpdy: DVec3,
+    /// `(du/dx, dv/dx)`.
+    pub duvdx: DVec2,
+    /// `(du/dy, dv/dy)`.
+    pub duvdy: DVec2,
+}
+
+impl TexCtx {
+    /// A context with no footprint (zero screen derivatives), for tests and
+    /// for rays without differentials.
+    #[must_use]
+    pub fn point(p: DVec3, n: DVec3, uv: DVec2, dpdu: DVec3, dpdv: DVec3) -> Self {
+        TexCtx {
+            p,
+            n,
+            uv,
+            dpdu,
+            dpdv,
+            dpdx: DVec3::ZERO,
+            dpdy: DVec3::ZERO,
+            duvdx: DVec2::ZERO,
+            duvdy: DVec2::ZERO,
+        }
+    }
+}
+
+/// 2D texture coordinates `st` and their derivatives: with respect to the
+/// screen (`dx`, `dy`, the footprint) and to the surface parameters (`du`,
+/// `dv`, for bump mapping).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TexCoord2 {
+    /// Texture coordinates.
+    pub st: DVec2,
+    /// `d(s, t)/dx`.
+    pub dstdx: DVec2,
+    /// `d(s, t)/dy`.
+    pub dstdy: DVec2,
+    /// `d(s, t)/du`.
+    pub dstdu: DVec2,
+    /// `d(s, t)/dv`.
+    pub dstdv: DVec2,
+}
+
+impl TexCoord2 {
+    /// The footprint's extent along s and t: the larger of the x and y
+    /// screen derivatives per axis (texture units, >= 0).
+    #[must_use]
+    pub fn width(&self) -> DVec2 {
+        self.dstdx.abs().max(self.dstdy.abs())
+    }
+}
+
+/// A point in a solid texture's space with its footprint.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TexCoord3 {
+    /// The point.
+    pub p: DVec3,
+    /// `dp/dx`.
+    pub dpdx: DVec3,
+    /// `dp/dy`.
+    pub dpdy: DVec3,
+}
+
+impl TexCoord3 {
+    /// The footprint's diameter: the larger screen derivative's length.
+    #[must_use]
+    pub fn width(&self) -> f64 {
+        self.dpdx.length().max(self.dpdy.length())
+    }
+}
+
+/// A 2D colour texture that may use the footprint.
+pub trait ColorTex2: Send + Sync {
+    /// Linear RGB at `tc`.
+    fn color(&self, tc: &TexCoord2) -> Vec3;
+}
+
+/// A solid colour texture that may use the footprint.
+pub trait ColorTex3: Send + Sync {
+    /// Linear RGB at `tc`.
+    fn color(&self, tc: &TexCoord3) -> Vec3;
+}
+
+/// A 2D scalar texture (a height, a reflectance) that may use the footprint.
+pub trait ScalarTex2: Send + Sync {
+    /// The value at `tc`.
+    fn value(&self, tc: &TexCoord2) -> f32;
+    /// The value and its gradient with respect to `st` (analytic when the
+    /// underlying field has one, else a finite difference).
+    fn grad(&self, tc: &TexCoord2) -> Grad2;
+}
+
+/// A solid scalar texture.
+pub trait ScalarTex3: Send + Sync {
+    /// The value at `tc`.
+    fn value(&self, tc: &TexCoord3) -> f32;
+    /// The value and its gradient with respect to the point.
+    fn grad(&self, tc: &TexCoord3) -> Grad3;
+}
+
+/// A plain proctex field used as a surface texture, sampled at the centre of
+/// the footprint (no filtering).
+#[derive(Clone, Debug)]
+pub struct PointSampled<F>(pub F);
+
+impl<F: ColorField2> ColorTex2 for PointSampled<F> {
+    fn color(&self, tc: &TexCoord2) -> Vec3 {
+        self.0.color(tc.st)
+    }
+}
+
+impl<F: ColorField3> ColorTex3 for PointSampled<F> {
+    fn color(&self, tc: &TexCoord3) -> Vec3 {
+        self.0.color(tc.p)
+    }
+}
+
+impl<F: Field2> ScalarTex2 for PointSampled<F> {
+    fn value(&self, tc: &TexCoord2) -> f32 {
+        self.0.sample64(tc.st)
+    }
+    fn grad(&self, tc: &TexCoord2) -> Grad2 {
+        self.0.sample_grad64(tc.st)
+    }
+}
+
+impl<F: Field3> ScalarTex3 for PointSampled<F> {
+    fn value(&self, tc: &TexCoord3) -> f32 {
+        self.0.sample64(tc.p)
+    }
+    fn grad(&self, tc: &TexCoord3) -> Grad3 {
+        self.0.sample_grad64(tc.p)
+    }
+}
+
+/// A colour texture read as a scalar: its Rec. 709 luminance.
+#[derive(Clone, Debug)]
+pub struct Luminance<T>(pub T);
+
+fn luminance(c: Vec3) -> f32 {
+    0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
+}
+
+impl<T: ColorTex2> ScalarTex2 for Luminance<T> {
+    fn value(&self, tc: &TexCoord2) -> f32 {
+        luminance(self.0.color(tc))
+    }
+    fn grad(&self, tc: &TexCoord2) -> Grad2 {
+        let h = proctex::field::FD_STEP;
+        let at = |d: DVec2| {
+            let mut c = *tc;
+            c.st += d;
+            luminance(self.0.color(&c)) as f64
+        };
+        let gx = (at(DVec2::new(h, 0.0)) - at(DVec2::new(-h, 0.0))) / (2.0 * h);
+        let gy = (at(DVec2::new(0.0, h)) - at(DVec2::new(0.0, -h))) / (2.0 * h);
+        Grad2::new(self.value(tc), glam::Vec2::new(gx as f32, gy as f32))
+    }
+}
+
+/// The solid-texture coordinates of a shading point: `texture_from_object`
+/// applied to the point and its footprint.
+#[must_use]
+pub fn solid_coord(texture_from_object: &DAffine3, ctx: &TexCtx) -> TexCoord3 {
+    TexCoord3 {
+        p: texture_from_object.transform_point3(ctx.p),
+        dpdx: texture_from_object.transform_vector3(ctx.dpdx),
+        dpdy: texture_from_object.transform_vector3(ctx.dpdy),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proctex::field::FnField2;
+
+    #[test]
+    fn point_sampling_reads_the_field_at_st() {
+        let f = PointSampled(FnField2(|p: DVec2| (p.x * 2.0 + p.y) as f32));
+        let tc = TexCoord2 {
+            st: DVec2::new(1.0, 3.0),
+            ..TexCoord2::default()
+        };
+        assert_eq!(f.value(&tc), 5.0);
+        let g = f.grad(&tc);
+        assert!((g.grad.x - 2.0).abs() < 1e-3 && (g.grad.y - 1.0).abs() < 1e-3);
+    }
+}
