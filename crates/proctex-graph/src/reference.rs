@@ -128,7 +128,7 @@ pub fn markdown() -> String {
         }
         let _ = write!(
             s,
-            "\n### `{}`\n\n{} Output: {}; {}.\n\n",
+            "\n### `{}`\n\n{}. Output: {}; {}.\n\n",
             spec.name,
             spec.summary[..1].to_uppercase() + &spec.summary[1..],
             spec.output,
@@ -151,4 +151,31 @@ pub fn markdown() -> String {
         }
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    /// `docs/nodes.md` is generated from the specs; this keeps it current.
+    /// Set `PROCTEX_UPDATE_DOCS=1` to rewrite it.
+    #[test]
+    fn docs_nodes_md_is_up_to_date() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/nodes.md");
+        let want = super::markdown();
+        if std::env::var_os("PROCTEX_UPDATE_DOCS").is_some() {
+            std::fs::write(path, &want).unwrap();
+        }
+        let have = std::fs::read_to_string(path).unwrap_or_default();
+        assert!(have == want, "docs/nodes.md is stale: run `PROCTEX_UPDATE_DOCS=1 cargo test -p proctex-graph docs_nodes` or `proctex nodes --markdown > docs/nodes.md`");
+    }
+
+    #[test]
+    fn text_lists_every_node_and_key() {
+        let t = super::text();
+        for s in crate::registry::all() {
+            assert!(t.contains(&format!("{} (", s.name)), "{}", s.name);
+            for p in s.params {
+                assert!(t.contains(p.name), "{}.{}", s.name, p.name);
+            }
+        }
+    }
 }

@@ -1,0 +1,355 @@
+//! Round trip of every node type: parse a small description, evaluate it,
+//! and compare with the library (or the formula) called directly at the
+//! same points. A final check makes sure no node type is left out.
+
+use glam::{DMat3, DVec2, DVec3, Vec3};
+use proctex::color::ramp::{Interpolation, Ramp};
+use proctex::fractal::escape::{EscapeColor, Julia, Mandelbrot};
+use proctex::fractal::sum::{Fractal, FractalParams};
+use proctex::interp::Interp;
+use proctex::noise::improved::{ImprovedParams, ImprovedPerlin};
+use proctex::noise::perlin::{Perlin, PerlinParams};
+use proctex::noise::value::{ValueNoise, ValueParams};
+use proctex::noise::white::{TableWhiteNoise, WhiteNoise, WhiteParams};
+use proctex::pattern::{Bricks, Checker, Stripes};
+use proctex::solid::clouds::Clouds;
+use proctex::solid::marble::Marble;
+use proctex::solid::wood::Wood;
+use proctex::solid::{AxisDistance, PlaneDistance};
+use proctex::{ColorField2, ColorField3, Field2, Field3, Seed};
+use proctex_graph::bake::{frame, Bake};
+use proctex_graph::{Graph, Options, Program};
+use std::collections::BTreeSet;
+
+const N: u32 = 8;
+const SCALE: f64 = 3.0;
+const Z: f64 = 0.3;
+
+type Reference = Box<dyn Fn(DVec3) -> Vec3>;
+
+/// Evaluates `body` (the nodes; output node `out`) on an N x N grid and
+/// compares it with `reference` at the pixel centres.
+fn check(what: &str, body: &str, reference: Reference, tol: f32) {
+    let src = format!("version = 1\nscale = {SCALE}\nz = {Z}\noutput = \"out\"\n{body}\n");
+    let g = Graph::parse(what, &src, &[]).unwrap_or_else(|e| panic!("{what}: {}", e.plain()));
+    let p = Program::compile(
+        &g,
+        None,
+        Options {
+            seed: Seed(0),
+            tile: None,
+        },
+    )
+    .unwrap_or_else(|e| panic!("{what}: {}", e.plain()));
+    let fr = frame(SCALE, N, N);
+    let img = Bake::new(&p, N, N, fr).image_rgb();
+    for j in 0..N as usize {
+        for i in 0..N as usize {
+            let c = fr.pixel_center(i, j, N as usize, N as usize);
+            let want = reference(c.extend(Z));
+            let got = img[j * N as usize + i];
+            let err = (got - want).abs().max_element();
+            assert!(
+                err <= tol * (1.0 + want.abs().max_element()),
+                "{what} at {c:?}: graph {got:?} vs direct {want:?}"
+            );
+        }
+    }
+}
+
+fn s(v: f32) -> Vec3 {
+    Vec3::splat(v)
+}
+
+fn xy(p: DVec3) -> DVec2 {
+    p.truncate()
+}
+
+fn cases() -> Vec<(&'static str, String, Reference, f32)> {
+    let seed = Seed(5);
+    let mut v: Vec<(&'static str, String, Reference, f32)> = Vec::new();
+    // Noises in 2D and 3D, frequency 3, node seed 5.
+    let wp2 = WhiteParams::<2> {
+        seed,
+        frequency: 3.0,
+        ..Default::default()
+    };
+    let wp3 = WhiteParams::<3> {
+        seed,
+        frequency: 3.0,
+        ..Default::default()
+    };
+    let w2 = WhiteNoise::new(wp2).unwrap();
+    let w3 = WhiteNoise::new(wp3).unwrap();
+    v.push((
+        "white",
+        "[nodes.out]\ntype = \"grey\"\ninput = { type = \"white\", frequency = 3, seed = 5 }"
+            .into(),
+        Box::new(move |p| s(w2.sample64(xy(p)))),
+        0.0,
+    ));
+    v.push(("white", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"white\", frequency = 3, seed = 5, dims = 3 }".into(), Box::new(move |p| s(w3.sample64(p))), 0.0));
+    let t2 = TableWhiteNoise::new(wp2).unwrap();
+    v.push((
+        "white_table",
+        "[nodes.out]\ntype = \"grey\"\ninput = { type = \"white_table\", frequency = 3, seed = 5 }"
+            .into(),
+        Box::new(move |p| s(t2.sample64(xy(p)))),
+        0.0,
+    ));
+    let vn = ValueNoise::new(ValueParams::<3> {
+        seed,
+        frequency: 3.0,
+        interp: Interp::CatmullRom,
+        ..Default::default()
+    })
+    .unwrap();
+    v.push(("value", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"value\", frequency = 3, seed = 5, dims = 3, interp = \"catmull_rom\" }".into(), Box::new(move |p| s(vn.sample64(p))), 0.0));
+    let pn = Perlin::new(PerlinParams::<2> {
+        seed,
+        frequency: 3.0,
+        value_amplitude: 0.5,
+        ..Default::default()
+    })
+    .unwrap();
+    v.push(("perlin", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"perlin\", frequency = 3, seed = 5, value_amplitude = 0.5 }".into(), Box::new(move |p| s(pn.sample64(xy(p)))), 0.0));
+    let im = ImprovedPerlin::new(ImprovedParams::<3> {
+        seed,
+        frequency: 3.0,
+        ..Default::default()
+    })
+    .unwrap();
+    v.push(("improved", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"improved\", frequency = 3, seed = 5, dims = 3 }".into(), Box::new(move |p| s(im.sample64(p))), 0.0));
+    // Fractal sums.
+    for (name, kind) in [
+        ("fbm", FractalParams::fbm(4)),
+        ("turbulence", FractalParams::turbulence(4)),
+        ("ridged", FractalParams::ridged(4)),
+    ] {
+        let f = Fractal::new(
+            Perlin::<2>::new(PerlinParams::default()).unwrap(),
+            seed,
+            kind.with_frequency(2.0),
+        )
+        .unwrap();
+        v.push((name, format!("[nodes.out]\ntype = \"grey\"\ninput = {{ type = \"{name}\", frequency = 2, seed = 5, octaves = 4 }}"), Box::new(move |p| s(f.sample64(xy(p)))), 0.0));
+    }
+    // Patterns.
+    let c = Checker::new(0.5, 0.1).unwrap();
+    v.push(("checker", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"checker\", size = 0.5, edge = 0.1, dims = 3 }".into(), Box::new(move |p| s(Field3::sample64(&c, p))), 0.0));
+    let st = Stripes::new(DVec3::new(1.0, 0.5, 0.0), 0.7, 0.3, 0.1)
+        .unwrap()
+        .with_phase(0.2);
+    v.push(("stripes", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"stripes\", direction = [1, 0.5, 0], period = 0.7, duty = 0.3, edge = 0.1, phase = 0.2 }".into(), Box::new(move |p| s(Field2::sample64(&st, xy(p)))), 0.0));
+    let b = Bricks::new(DVec2::new(0.8, 0.3), 0.05, 0.5, 0.01).unwrap();
+    v.push(("bricks", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"bricks\", width = 0.8, height = 0.3, mortar = 0.05, edge = 0.01 }".into(), Box::new(move |p| s(b.sample64(xy(p)))), 0.0));
+    // Solid building blocks and solids.
+    let ad = AxisDistance::new(DVec3::new(1.0, 0.0, 0.0), DVec3::new(0.0, 1.0, 1.0)).unwrap();
+    v.push(("axis_distance", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"axis_distance\", point = [1, 0, 0], direction = [0, 1, 1] }".into(), Box::new(move |p| s(ad.sample64(p))), 0.0));
+    let pd = PlaneDistance::new(DVec3::ZERO, DVec3::new(1.0, 2.0, 0.0)).unwrap();
+    v.push((
+        "plane_distance",
+        "[nodes.out]\ntype = \"grey\"\ninput = { type = \"plane_distance\", normal = [1, 2, 0] }"
+            .into(),
+        Box::new(move |p| s(pd.sample64(p))),
+        0.0,
+    ));
+    let wood = Wood::classic(Seed(0));
+    v.push((
+        "wood",
+        "[nodes.out]\ntype = \"wood\"".into(),
+        Box::new(move |p| wood.color(p)),
+        0.0,
+    ));
+    let marble = Marble::classic(Seed(0));
+    v.push((
+        "marble",
+        "[nodes.out]\ntype = \"marble\"".into(),
+        Box::new(move |p| marble.color(p)),
+        0.0,
+    ));
+    let clouds = Clouds::classic(Seed(0));
+    v.push((
+        "clouds",
+        "[nodes.out]\ntype = \"clouds\"".into(),
+        Box::new(move |p| ColorField2::color(&clouds, xy(p))),
+        0.0,
+    ));
+    let m = EscapeColor::<Mandelbrot>::mandelbrot_classic();
+    v.push((
+        "mandelbrot",
+        "[nodes.out]\ntype = \"mandelbrot\"".into(),
+        Box::new(move |p| m.color(xy(p))),
+        0.0,
+    ));
+    let jl = EscapeColor::<Julia>::julia_classic();
+    v.push((
+        "julia",
+        "[nodes.out]\ntype = \"julia\"".into(),
+        Box::new(move |p| jl.color(xy(p))),
+        0.0,
+    ));
+    let ramp = Ramp::new(
+        [
+            (0.0, Vec3::new(1.0, 0.0, 0.0)),
+            (3.0, Vec3::new(0.0, 0.0, 1.0)),
+        ],
+        Interpolation::Smooth,
+    )
+    .unwrap();
+    v.push(("ramp", "[nodes.out]\ntype = \"ramp\"\ninput = { type = \"coordinate\" }\ninterpolation = \"smooth\"\nstops = [[0, 1, 0, 0], [3, 0, 0, 1]]".into(), Box::new(move |p| ramp.eval(p.x as f32)), 0.0));
+    // Domain nodes, read back through coordinates.
+    let coords = |dom: &str| {
+        format!("[nodes.out]\ntype = \"rgb\"\nr = {{ type = \"coordinate\", axis = \"x\", domain = \"d\" }}\ng = {{ type = \"coordinate\", axis = \"y\", domain = \"d\" }}\nb = {{ type = \"coordinate\", axis = \"z\", domain = \"d\" }}\n[nodes.d]\n{dom}")
+    };
+    let f = |q: DVec3| q.as_vec3();
+    v.push((
+        "coordinate",
+        coords("type = \"translate\""),
+        Box::new(f),
+        0.0,
+    ));
+    v.push((
+        "translate",
+        coords("type = \"translate\"\noffset = [1, -2, 0.5]"),
+        Box::new(move |p| f(p + DVec3::new(1.0, -2.0, 0.5))),
+        1e-6,
+    ));
+    v.push((
+        "scale",
+        coords("type = \"scale\"\nfactor = 2\naxes = [1, 3, 1]"),
+        Box::new(move |p| f(p * DVec3::new(2.0, 6.0, 2.0))),
+        1e-6,
+    ));
+    let rot = DMat3::from_axis_angle(DVec3::new(1.0, 1.0, 0.0).normalize(), 30f64.to_radians());
+    v.push((
+        "rotate",
+        coords("type = \"rotate\"\ndegrees = 30\naxis = [1, 1, 0]"),
+        Box::new(move |p| f(rot * p)),
+        1e-6,
+    ));
+    let m3 = DMat3::from_cols_array(&[1.0, 2.0, 0.0, 0.5, 1.0, 0.0, 0.0, 0.0, 1.0]).transpose();
+    v.push((
+        "matrix",
+        coords("type = \"matrix\"\nrows = [1, 2, 0, 0.5, 1, 0, 0, 0, 1]\noffset = [0, 0, 1]"),
+        Box::new(move |p| f(m3 * p + DVec3::Z)),
+        1e-6,
+    ));
+    v.push((
+        "warp",
+        coords("type = \"warp\"\nx = { type = \"coordinate\", axis = \"y\" }\ny = 0.5\namount = 2"),
+        Box::new(move |p| f(p + 2.0 * DVec3::new(p.y as f32 as f64, 0.5, 0.0))),
+        1e-6,
+    ));
+    // Math on x and y.
+    let x = |p: DVec3| p.x as f32;
+    let y = |p: DVec3| p.y as f32;
+    let bin = |t: &str| {
+        format!("[nodes.out]\ntype = \"rgb\"\nr = {{ type = \"{t}\", a = \"x\", b = \"y\" }}\n[nodes.x]\ntype = \"coordinate\"\n[nodes.y]\ntype = \"coordinate\"\naxis = \"y\"")
+    };
+    let r = |v: f32| Vec3::new(v, 0.0, 0.0);
+    v.push(("add", bin("add"), Box::new(move |p| r(x(p) + y(p))), 0.0));
+    v.push(("sub", bin("sub"), Box::new(move |p| r(x(p) - y(p))), 0.0));
+    v.push(("mul", bin("mul"), Box::new(move |p| r(x(p) * y(p))), 0.0));
+    v.push(("div", bin("div"), Box::new(move |p| r(x(p) / y(p))), 0.0));
+    v.push(("min", bin("min"), Box::new(move |p| r(x(p).min(y(p)))), 0.0));
+    v.push(("max", bin("max"), Box::new(move |p| r(x(p).max(y(p)))), 0.0));
+    v.push((
+        "pow",
+        bin("pow"),
+        Box::new(move |p| r(x(p).powf(y(p)))),
+        1e-6,
+    ));
+    let un = |t: &str, extra: &str| {
+        format!("[nodes.out]\ntype = \"rgb\"\nr = {{ type = \"{t}\", input = {{ type = \"coordinate\" }} {extra} }}")
+    };
+    v.push(("abs", "[nodes.out]\ntype = \"rgb\"\nr = { type = \"abs\", input = { type = \"sub\", a = { type = \"coordinate\" }, b = 1.5 } }".into(), Box::new(move |p| r((x(p) - 1.5).abs())), 1e-6));
+    v.push(("sin", un("sin", ""), Box::new(move |p| r(x(p).sin())), 0.0));
+    v.push(("neg", un("neg", ""), Box::new(move |p| r(-x(p))), 0.0));
+    v.push((
+        "clamp",
+        un("clamp", ", min = 0.5, max = 2"),
+        Box::new(move |p| r(x(p).clamp(0.5, 2.0))),
+        0.0,
+    ));
+    v.push((
+        "remap",
+        un(
+            "remap",
+            ", from_min = 0, from_max = 3, to_min = 1, to_max = -1",
+        ),
+        Box::new(move |p| r(1.0 - 2.0 * x(p) / 3.0)),
+        1e-6,
+    ));
+    v.push((
+        "select",
+        un(
+            "select",
+            ", threshold = 1.5, edge = 0.5, below = 2, above = 4",
+        ),
+        Box::new(move |p| {
+            let u = ((x(p) - 1.0) / 1.0).clamp(0.0, 1.0);
+            r(2.0 + 2.0 * u * u * (3.0 - 2.0 * u))
+        }),
+        1e-6,
+    ));
+    v.push(("mix", "[nodes.out]\ntype = \"rgb\"\nr = { type = \"mix\", a = 1, b = 3, t = { type = \"coordinate\" } }".into(), Box::new(move |p| r(1.0 + 2.0 * x(p))), 1e-6));
+    v.push((
+        "constant",
+        "[nodes.out]\ntype = \"rgb\"\nr = { type = \"constant\", value = 0.25 }\ng = 0.5".into(),
+        Box::new(|_| Vec3::new(0.25, 0.5, 0.0)),
+        0.0,
+    ));
+    // Colour nodes.
+    let col = "[nodes.c]\ntype = \"rgb\"\nr = { type = \"coordinate\" }\ng = 0.5\nb = { type = \"coordinate\", axis = \"y\" }";
+    let cref = |p: DVec3| Vec3::new(p.x as f32, 0.5, p.y as f32);
+    v.push((
+        "rgb",
+        format!("[nodes.out]\ntype = \"color_mix\"\na = \"c\"\nb = [0, 0, 0]\nt = 0\n{col}"),
+        Box::new(cref),
+        0.0,
+    ));
+    v.push((
+        "color_mix",
+        format!("[nodes.out]\ntype = \"color_mix\"\na = \"c\"\nb = [1, 1, 1]\nt = 0.25\n{col}"),
+        Box::new(move |p| cref(p) + (Vec3::ONE - cref(p)) * 0.25),
+        1e-6,
+    ));
+    v.push(("channel", format!("[nodes.out]\ntype = \"grey\"\ninput = {{ type = \"channel\", input = \"c\", channel = \"b\" }}\n{col}"), Box::new(move |p| s(p.y as f32)), 0.0));
+    v.push(("luminance", format!("[nodes.out]\ntype = \"grey\"\ninput = {{ type = \"luminance\", input = \"c\" }}\n{col}"), Box::new(move |p| {
+        let c = cref(p);
+        s(0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z)
+    }), 1e-6));
+    v.push(("grey", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"coordinate\" }\nscale = 0.25\noffset = 0.1\nspace = \"srgb\"".into(), Box::new(move |p| s(proctex::color::srgb_to_linear(x(p) * 0.25 + 0.1))), 0.0));
+    // Normal map of Perlin noise, from the analytic gradient.
+    let pn = Perlin::new(PerlinParams::<2> {
+        seed,
+        frequency: 2.0,
+        ..Default::default()
+    })
+    .unwrap();
+    v.push(("normal_map", "[nodes.out]\ntype = \"normal_map\"\nheight = { type = \"perlin\", frequency = 2, seed = 5 }\nstrength = 0.5\nconvention = \"directx\"".into(), Box::new(move |p| {
+        let g = pn.sample_grad64(xy(p));
+        let n = Vec3::new(-0.5 * g.grad.x, -0.5 * g.grad.y, 1.0).normalize();
+        n * 0.5 + Vec3::splat(0.5)
+    }), 1e-5));
+    v
+}
+
+#[test]
+fn every_node_type_matches_the_library() {
+    let mut covered = BTreeSet::new();
+    for (name, body, reference, tol) in cases() {
+        check(name, &body, reference, tol);
+        covered.insert(name);
+    }
+    let missing: Vec<&str> = proctex_graph::registry::all()
+        .iter()
+        .map(|s| s.name)
+        .filter(|n| !covered.contains(n))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "node types without a round-trip case: {missing:?}"
+    );
+}
