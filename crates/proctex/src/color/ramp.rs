@@ -403,4 +403,22 @@ mod tests {
         assert!((c.y - 0.5).abs() < 0.003);
         assert_eq!(c.z, 0.0);
     }
+
+    proptest::proptest! {
+        #[test]
+        fn linear_and_smooth_stay_within_the_stops(
+            mut pos in proptest::collection::vec(-10.0f32..10.0, 1..8),
+            vals in proptest::collection::vec(0.0f32..1.0, 8),
+            r in -20.0f32..20.0,
+        ) {
+            pos.sort_by(f32::total_cmp);
+            let stops: Vec<(f32, Vec3)> = pos.iter().zip(&vals).map(|(&p, &v)| (p, Vec3::new(v, 1.0 - v, 0.5))).collect();
+            let lo = stops.iter().map(|s| s.1.x).fold(f32::MAX, f32::min);
+            let hi = stops.iter().map(|s| s.1.x).fold(f32::MIN, f32::max);
+            for interp in [Interpolation::Linear, Interpolation::Smooth, Interpolation::Constant] {
+                let c = Ramp::new(stops.clone(), interp).unwrap().eval(r);
+                proptest::prop_assert!(c.x >= lo - 1e-6 && c.x <= hi + 1e-6, "{interp:?} {c}");
+            }
+        }
+    }
 }

@@ -1159,6 +1159,33 @@ mod tests {
         assert!((f.sample_filtered2(p, 100.0) - f.mean_term.get().unwrap()).abs() < 1e-6);
     }
 
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        #[test]
+        fn ranges_hold_for_any_parameters(
+            octaves in 1u32..=10,
+            lacunarity in 1.2f64..4.0,
+            gain in 0.05f32..=1.0,
+            ridge_offset in 0.1f32..=2.0,
+            ridge_weight in 0.0f32..=8.0,
+            x in -1e4f64..1e4,
+            y in -1e4f64..1e4,
+            width in 0.0f64..2.0,
+        ) {
+            for kind in KINDS {
+                let params = FractalParams { kind, octaves, lacunarity, gain, ridge_offset, ridge_weight, ..Default::default() };
+                let f = Fractal::new(sines(0), Seed(7), params).unwrap();
+                let p = DVec2::new(x, y);
+                for v in [Field2::sample64(&f, p), f.sample_filtered2(p, width)] {
+                    match kind {
+                        FractalKind::Fbm => proptest::prop_assert!((-1.0..=1.0).contains(&v), "{kind:?} {v}"),
+                        _ => proptest::prop_assert!((0.0..=1.0 + 1e-6).contains(&v), "{kind:?} {v}"),
+                    }
+                }
+            }
+        }
+    }
+
     // The same properties on the real lattice noise (lecture Perlin).
     mod with_perlin {
         use super::super::presets;
