@@ -1,0 +1,189 @@
+//! The periodic simulation grid: the isotropic 9-point Laplacian with
+//! wrap-around neighbours and a parallel explicit-Euler stepper for
+//! two-species systems.
+//!
+//! The Laplacian at texel `(x, y)` (unit spacing, indices mod the size):
+//!
+//! ```text
+//!   L c = ( 4 (N + S + E + W) + (NE + NW + SE + SW) - 20 C ) / 6
+//! ```
+//!
+//! second-order accurate and more isotropic than the 5-point stencil (spot
+//! patterns show no preferred axis). Its eigenvalues lie in
+//! `[-16/3, 0]` ([`LAPLACIAN_MIN_EIGENVALUE`]), giving the diffusion bound
+//! `dt * D <= 3/8` of [`super`].
+
+use super::ReactionError;
+use rayon::prelude::*;
+
+/// The most negative eigenvalue of the 9-point Laplacian (checkerboard
+/// mode): `(-20 - 16 + 4) / 6 = -16/3`.
+pub const LAPLACIAN_MIN_EIGENVALUE: f64 = -16.0 / 3.0;
+
+/// The diffusion stability limit `dt * max(D) <= 2 / |lambda_min| = 3/8`.
+pub const DIFFUSION_LIMIT: f64 = 2.0 / (16.0 / 3.0);
+
+/// Steps between divergence checks (and progress reports).
+pub const CHECK_EVERY: u32 = 256;
+
+/// Largest grid side.
+pub const MAX_SIDE: usize = 4096;
+
+/// The 9-point Laplacian at column `x` of the middle row, given the three
+/// rows (above, same, below; already wrapped) and the wrapped columns.
+#[inline(always)]
+fn lap(rows: [&[f32]; 3], xm: usize, x: usize, xp: usize) -> f32 {
+    let [n, c, s] = rows;
+    let edge = n[x] + s[x] + c[xm] + c[xp];
+    let corner = n[xm] + n[xp] + s[xm] + s[xp];
+    (4.0 * edge + corner - 20.0 * c[x]) * (1.0 / 6.0)
+}
+
+/// The three rows around `y` of a periodic row-major grid.
+#[inline(always)]
+fn rows_of(c: &[f32], w: usize, h: usize, y: usize) -> [&[f32]; 3] {
+    let row = |r: usize| &c[r * w..(r + 1) * w];
+    [row((y + h - 1) % h), row(y), row((y + 1) % h)]
+}
+
+/// Two species on a periodic `width x height` grid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct State {
+    /// Grid width.
+    pub width: usize,
+    /// Grid height.
+    pub height: usize,
+    /// First species, row-major.
+    pub a: Vec<f32>,
+    /// Second species, row-major.
+    pub b: Vec<f32>,
+}
+
+impl State {
+    /// Runs `steps` explicit-Euler steps. `f(a, b, lap_a, lap_b, x, y)`
+    /// returns the new `(a, b)` of one cell. Rows are updated in parallel
+    /// from the previous state only, so the result does not depend on the
+    /// thread count. `progress(done)` is called every [`CHECK_EVERY`] steps
+    /// and at the end.
+    ///
+    /// # Errors
+    /// [`ReactionError::Diverged`] when a value leaves `[-1e6, 1e6]` (or is
+    /// NaN) at a check.
+    pub fn run<F>(
+        &mut self,
+        steps: u32,
+        f: F,
+        progress: &(dyn Fn(u32) + Sync),
+    ) -> Result<(), ReactionError>
+    where
+        F: Fn(f32, f32, f32, f32, usize, usize) -> (f32, f32) + Sync,
+    {
+        let (w, h) = (self.width, self.height);
+        let mut na = vec![0.0f32; w * h];
+        let mut nb = vec![0.0f32; w * h];
+        for step in 0..steps {
+            let (a, b) = (&self.a, &self.b);
+            na.par_chunks_mut(w)
+                .zip(nb.par_chunks_mut(w))
+                .enumerate()
+                .for_each(|(y, (ra, rb))| {
+                    let (pa, pb) = (rows_of(a, w, h, y), rows_of(b, w, h, y));
+                    for x in 0..w {
+                        let xm = if x == 0 { w - 1 } else { x - 1 };
+                        let xp = if x + 1 == w { 0 } else { x + 1 };
+                        let (va, vb) = f(
+                            pa[1][x],
+                            pb[1][x],
+                            lap(pa, xm, x, xp),
+                            lap(pb, xm, x, xp),
+                            x,
+                            y,
+                        );
+                        ra[x] = va;
+                        rb[x] = vb;
+                    }
+                });
+            std::mem::swap(&mut self.a, &mut na);
+            std::mem::swap(&mut self.b, &mut nb);
+            let done = step + 1;
+            if done % CHECK_EVERY == 0 || done == steps {
+                let ok = |v: &Vec<f32>| v.par_iter().all(|x| x.abs() <= 1e6);
+                if !(ok(&self.a) && ok(&self.b)) {
+                    return Err(ReactionError::Diverged { step: done });
+                }
+                progress(done);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Validates a grid size.
+pub(crate) fn check_size(width: usize, height: usize) -> Result<(), ReactionError> {
+    let allowed = "3 ..= 4096";
+    super::check_range("width", width as f64, 3.0, MAX_SIDE as f64, allowed)?;
+    super::check_range("height", height as f64, 3.0, MAX_SIDE as f64, allowed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lap_at(c: &[f32], w: usize, h: usize, x: usize, y: usize) -> f32 {
+        lap(rows_of(c, w, h, y), (x + w - 1) % w, x, (x + 1) % w)
+    }
+
+    #[test]
+    fn laplacian_of_quadratic_and_checkerboard() {
+        // x^2 + y^2 has Laplacian 4 (away from the wrap).
+        let (w, h) = (9usize, 9usize);
+        let c: Vec<f32> = (0..w * h)
+            .map(|i| ((i % w).pow(2) + (i / w).pow(2)) as f32)
+            .collect();
+        assert_eq!(lap_at(&c, w, h, 4, 4), 4.0);
+        // The checkerboard is the eigenvector of the most negative eigenvalue.
+        let (w, h) = (8, 8);
+        let c: Vec<f32> = (0..w * h)
+            .map(|i| if (i % w + i / w) % 2 == 0 { 1.0 } else { -1.0 })
+            .collect();
+        let l = lap_at(&c, w, h, 3, 5) / c[5 * w + 3];
+        assert!((l as f64 - LAPLACIAN_MIN_EIGENVALUE).abs() < 1e-6, "{l}");
+        // Periodic: a constant has zero Laplacian at the corners too.
+        assert_eq!(lap_at(&vec![2.5; 64], 8, 8, 0, 7), 0.0);
+    }
+
+    #[test]
+    fn pure_diffusion_conserves_mass_and_stays_bounded_at_the_limit() {
+        let (w, h) = (16, 12);
+        let a: Vec<f32> = (0..w * h)
+            .map(|i| if (i % w + i / w) % 2 == 0 { 1.0 } else { 0.0 })
+            .collect();
+        let mut s = State {
+            width: w,
+            height: h,
+            a: a.clone(),
+            b: a,
+        };
+        let d = DIFFUSION_LIMIT as f32;
+        s.run(50, |a, b, la, lb, _, _| (a + d * la, b + 0.1 * lb), &|_| {})
+            .unwrap();
+        let mass: f64 = s.a.iter().map(|&v| v as f64).sum();
+        assert!((mass - (w * h / 2) as f64).abs() < 1e-2, "{mass}");
+        assert!(s.a.iter().all(|v| (-1e-3..=1.001).contains(v)));
+        // Beyond the limit the checkerboard mode grows and the guard trips.
+        let a: Vec<f32> = (0..w * h)
+            .map(|i| if (i % w + i / w) % 2 == 0 { 1.0 } else { -1.0 })
+            .collect();
+        let mut s = State {
+            width: w,
+            height: h,
+            a: a.clone(),
+            b: a,
+        };
+        let d = 1.5 * DIFFUSION_LIMIT as f32;
+        let e = s
+            .run(2000, |a, b, la, _, _, _| (a + d * la, b), &|_| {})
+            .unwrap_err();
+        assert!(matches!(e, ReactionError::Diverged { .. }), "{e}");
+    }
+}
