@@ -5,9 +5,9 @@ pub mod gallery;
 pub mod list;
 pub mod nodes;
 pub mod normalmap;
+pub mod render;
 pub mod resample;
 pub mod show;
-pub mod render;
 
 use crate::error::CliError;
 use glam::{DVec2, Vec3};
