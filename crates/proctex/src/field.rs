@@ -135,6 +135,15 @@ pub trait Field2: Send + Sync {
         }
     }
 
+    /// Fills `out[i] = sample64(DVec2::new(origin.x + i * dx, origin.y) *
+    /// scale + offset)`: a row seen through an affine map, e.g. one octave
+    /// of a fractal sum (SIMD kernels override it).
+    fn fill_row_affine(&self, origin: DVec2, dx: f64, scale: f64, offset: DVec2, out: &mut [f32]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.sample64(DVec2::new(origin.x + i as f64 * dx, origin.y) * scale + offset);
+        }
+    }
+
     /// Fills a row-major `width x (out.len() / width)` grid:
     /// `out[y * width + x] = sample64(origin + (x * step.x, y * step.y))`.
     fn fill_grid(&self, origin: DVec2, step: DVec2, width: usize, out: &mut [f32]) {
@@ -198,6 +207,21 @@ pub trait Field3: Send + Sync {
         }
     }
 
+    /// Fills `out[i] = sample64((origin + i * step) * scale + offset)`: a row
+    /// seen through an affine map, e.g. one octave of a fractal sum.
+    fn fill_row_affine(
+        &self,
+        origin: DVec3,
+        step: DVec3,
+        scale: f64,
+        offset: DVec3,
+        out: &mut [f32],
+    ) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.sample64((origin + step * i as f64) * scale + offset);
+        }
+    }
+
     /// Fills a row-major planar slice: `out[y * width + x] = sample64(origin +
     /// x * du + y * dv)`.
     fn fill_grid(&self, origin: DVec3, du: DVec3, dv: DVec3, width: usize, out: &mut [f32]) {
@@ -256,6 +280,10 @@ macro_rules! forward_field {
             #[inline]
             fn fill_row_grad(&self, origin: $dv, step: $step, out: &mut [$g]) {
                 (**self).fill_row_grad(origin, step, out)
+            }
+            #[inline]
+            fn fill_row_affine(&self, origin: $dv, step: $step, scale: f64, offset: $dv, out: &mut [f32]) {
+                (**self).fill_row_affine(origin, step, scale, offset, out)
             }
         }
     )*};

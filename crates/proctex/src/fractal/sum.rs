@@ -608,9 +608,62 @@ impl<N: Field3 + Reseed> Fractal<N> {
     }
 }
 
+impl<N> Fractal<N> {
+    /// The batch path of fBm and turbulence: sums whole octave rows (each
+    /// from the base noise's `fill_row_affine`, i.e. its SIMD kernel) in the
+    /// order and with the operations of [`Fractal::combine`], so the result
+    /// equals the per-sample path bit for bit. False for ridged (whose
+    /// octaves depend on each other), leaving `out` untouched.
+    fn sum_rows(
+        &self,
+        out: &mut [f32],
+        mut octave_row: impl FnMut(&Octave<N>, &mut [f32]),
+    ) -> bool {
+        let abs = match self.params.kind {
+            FractalKind::Fbm => false,
+            FractalKind::Turbulence => true,
+            FractalKind::Ridged => return false,
+        };
+        let mut row = vec![0.0f32; out.len()];
+        out.fill(0.0);
+        for oct in &self.octaves {
+            octave_row(oct, &mut row);
+            // `combine` with every octave kept: weight 1, mean term unused.
+            let a = oct.amp * 1.0;
+            if abs {
+                for (s, &n) in out.iter_mut().zip(&row) {
+                    *s += oct.amp * n.abs();
+                }
+            } else {
+                for (s, &n) in out.iter_mut().zip(&row) {
+                    *s += a * n;
+                }
+            }
+        }
+        for s in out.iter_mut() {
+            *s *= self.norm;
+        }
+        true
+    }
+}
+
 impl<N: Field2 + Reseed> Field2 for Fractal<N> {
     fn sample(&self, p: Vec2) -> f32 {
         self.sample64(p.as_dvec2())
+    }
+    fn fill_row(&self, origin: DVec2, dx: f64, out: &mut [f32]) {
+        let summed = self.sum_rows(out, |o, row| {
+            o.noise
+                .fill_row_affine(origin, dx, o.freq, o.offset.truncate(), row)
+        });
+        for (i, v) in out.iter_mut().enumerate() {
+            let p = DVec2::new(origin.x + i as f64 * dx, origin.y);
+            if !summed {
+                *v = self.sample64(p);
+            } else if !p.is_finite() {
+                *v = 0.0;
+            }
+        }
     }
     fn sample64(&self, p: DVec2) -> f32 {
         self.eval2(p, f64::from(self.params.octaves), false).value
@@ -629,6 +682,19 @@ impl<N: Field2 + Reseed> Field2 for Fractal<N> {
 impl<N: Field3 + Reseed> Field3 for Fractal<N> {
     fn sample(&self, p: Vec3) -> f32 {
         self.sample64(p.as_dvec3())
+    }
+    fn fill_row(&self, origin: DVec3, step: DVec3, out: &mut [f32]) {
+        let summed = self.sum_rows(out, |o, row| {
+            o.noise.fill_row_affine(origin, step, o.freq, o.offset, row)
+        });
+        for (i, v) in out.iter_mut().enumerate() {
+            let p = origin + step * i as f64;
+            if !summed {
+                *v = self.sample64(p);
+            } else if !p.is_finite() {
+                *v = 0.0;
+            }
+        }
     }
     fn sample64(&self, p: DVec3) -> f32 {
         self.eval3(p, f64::from(self.params.octaves), false).value

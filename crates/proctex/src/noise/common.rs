@@ -67,9 +67,11 @@ pub(crate) fn node<const D: usize>(period: &Period<D>, cell: [i32; D], off: [i32
 }
 
 /// Implements `Field2` for `$t<2>` and `Field3` for `$t<3>` from the inherent
-/// methods (`lattice_field!($t, rows)` also routes the batch methods through
-/// the SIMD row kernels of [`crate::simd::glue`]) `eval_grad(&self, [i32; D], [f32; D]) -> (f32, [f32; D])` (value
+/// methods `eval_grad(&self, [i32; D], [f32; D]) -> (f32, [f32; D])` (value
 /// and gradient in lattice units) and the fields `freq: f64`, `freq32: f32`.
+/// `lattice_field!($t, rows)` also routes the batch methods (`fill_row`,
+/// `fill_row_grad`, `fill_row_affine`) through the SIMD row kernels of
+/// `crate::simd::glue`.
 macro_rules! lattice_field {
     ($t:ident) => {
         $crate::noise::common::lattice_field!(
@@ -93,14 +95,15 @@ macro_rules! lattice_field {
                 ) {
                     $crate::simd::glue::fill_row_grad2(self, origin, dx, out)
                 }
-                fn fill_grid(
+                fn fill_row_affine(
                     &self,
                     origin: ::glam::DVec2,
-                    step: ::glam::DVec2,
-                    width: usize,
+                    dx: f64,
+                    scale: f64,
+                    offset: ::glam::DVec2,
                     out: &mut [f32],
                 ) {
-                    $crate::simd::glue::fill_grid2(self, origin, step, width, out)
+                    $crate::simd::glue::fill_row_affine2(self, origin, dx, scale, offset, out)
                 }
             }
         );
@@ -117,15 +120,15 @@ macro_rules! lattice_field {
                 ) {
                     $crate::simd::glue::fill_row_grad3(self, origin, step, out)
                 }
-                fn fill_grid(
+                fn fill_row_affine(
                     &self,
                     origin: ::glam::DVec3,
-                    du: ::glam::DVec3,
-                    dv: ::glam::DVec3,
-                    width: usize,
+                    step: ::glam::DVec3,
+                    scale: f64,
+                    offset: ::glam::DVec3,
                     out: &mut [f32],
                 ) {
-                    $crate::simd::glue::fill_grid3(self, origin, du, dv, width, out)
+                    $crate::simd::glue::fill_row_affine3(self, origin, step, scale, offset, out)
                 }
             }
         );

@@ -79,10 +79,10 @@ impl<const D: usize> Default for ImprovedParams<D> {
 #[derive(Clone, Debug)]
 pub struct ImprovedPerlin<const D: usize> {
     params: ImprovedParams<D>,
-    seed32: u32,
-    freq: f64,
-    freq32: f32,
-    norm: f32,
+    pub(crate) seed32: u32,
+    pub(crate) freq: f64,
+    pub(crate) freq32: f32,
+    pub(crate) norm: f32,
 }
 
 /// 2D improved Perlin noise.
@@ -193,7 +193,7 @@ impl<const D: usize> Reseed for ImprovedPerlin<D> {
     }
 }
 
-lattice_field!(ImprovedPerlin);
+lattice_field!(ImprovedPerlin, rows);
 
 #[cfg(test)]
 mod tests {

@@ -77,9 +77,9 @@ impl<const D: usize> Default for ValueParams<D> {
 #[derive(Clone, Debug)]
 pub struct ValueNoise<const D: usize> {
     params: ValueParams<D>,
-    seed32: u32,
-    freq: f64,
-    freq32: f32,
+    pub(crate) seed32: u32,
+    pub(crate) freq: f64,
+    pub(crate) freq32: f32,
 }
 
 /// 2D lattice value noise.
@@ -234,7 +234,7 @@ impl<const D: usize> Reseed for ValueNoise<D> {
     }
 }
 
-lattice_field!(ValueNoise);
+lattice_field!(ValueNoise, rows);
 
 #[cfg(test)]
 mod tests {

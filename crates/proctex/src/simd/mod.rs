@@ -35,6 +35,7 @@
 pub(crate) mod glue;
 pub(crate) mod perlin;
 pub(crate) mod rows;
+pub(crate) mod value;
 pub(crate) mod vector;
 
 use std::sync::OnceLock;

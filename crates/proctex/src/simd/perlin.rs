@@ -11,23 +11,26 @@
 
 use super::entry;
 use super::rows::{for_chunks, One, RowRange};
-use super::vector::Backend;
+use super::vector::{Backend, RowX};
 
 /// The per-axis weight function of a gradient noise.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[allow(dead_code)] // Quintic: improved Perlin, wired when it lands
 pub(crate) enum Weights {
     /// `w(t) = 2|t|^3 - 3t^2 + 1`, `w'(t) = 6t(|t| - 1)`, at `t = f`, `f - 1`.
     Lecture,
     /// Quintic fade `s = t^3 (t (6t - 15) + 10)`: weights `(1 - s, s)`,
     /// derivatives `(-ds, ds)` with `ds = 30 t^2 (t - 1)^2`.
     Quintic,
+    /// `interp::linear`: `(1 - t, t)`, derivatives `(-1, 1)`.
+    Linear,
+    /// `interp::smoothstep`: `s = t^2 (3 - 2t)`, `ds = 6t(1 - t)`.
+    Smoothstep,
 }
 
 /// Weights and derivative weights of nodes 0 and 1 on one axis, exactly as
 /// the scalar code computes them.
 #[inline(always)]
-unsafe fn weights<B: Backend>(kind: Weights, f: B::F) -> ([B::F; 2], [B::F; 2]) {
+pub(crate) unsafe fn weights<B: Backend>(kind: Weights, f: B::F) -> ([B::F; 2], [B::F; 2]) {
     let one = B::splat(1.0);
     match kind {
         Weights::Lecture => {
@@ -57,6 +60,15 @@ unsafe fn weights<B: Backend>(kind: Weights, f: B::F) -> ([B::F; 2], [B::F; 2]) 
             let u = B::sub(f, one);
             let ds = B::mul(B::mul(B::splat(30.0), t2), B::mul(u, u));
             // `-ds` is a sign flip (not `0 - ds`, which differs at 0).
+            ([B::sub(one, s), s], [B::mul(ds, B::splat(-1.0)), ds])
+        }
+        Weights::Linear => ([B::sub(one, f), f], [B::splat(-1.0), one]),
+        Weights::Smoothstep => {
+            let s = B::mul(
+                B::mul(f, f),
+                B::sub(B::splat(3.0), B::mul(B::splat(2.0), f)),
+            );
+            let ds = B::mul(B::mul(B::splat(6.0), f), B::sub(one, f));
             ([B::sub(one, s), s], [B::mul(ds, B::splat(-1.0)), ds])
         }
     }
@@ -93,7 +105,7 @@ impl NodeTables {
     }
 
     #[inline(always)]
-    fn ptr(&self, combo: usize, comp: usize, comps: usize, m: usize) -> *const f32 {
+    pub(crate) fn ptr(&self, combo: usize, comp: usize, comps: usize, m: usize) -> *const f32 {
         debug_assert!(m + 16 <= self.len);
         // SAFETY (of later reads): m + LANES <= len by construction.
         unsafe {
@@ -116,9 +128,7 @@ pub(crate) struct Fixed {
 /// Everything a 2D row kernel needs besides the output.
 pub(crate) struct Row2<'a> {
     pub n: usize,
-    pub x0: f64,
-    pub dx: f64,
-    pub freq: f64,
+    pub x: RowX,
     pub range: RowRange,
     pub tables: &'a NodeTables,
     pub y: Fixed,
@@ -214,9 +224,7 @@ unsafe fn lanes3<B: Backend, const G: bool>(
 /// Everything a 3D row kernel (rows along x) needs besides the output.
 pub(crate) struct Row3<'a> {
     pub n: usize,
-    pub x0: f64,
-    pub dx: f64,
-    pub freq: f64,
+    pub x: RowX,
     pub range: RowRange,
     pub tables: &'a NodeTables,
     pub y: Fixed,
@@ -237,9 +245,7 @@ pub(crate) struct Out<const D: usize> {
 unsafe fn row2_impl<B: Backend>(r: &Row2, out: Out<2>) {
     let (norm, fs) = (r.norm, r.freq32);
     for_chunks::<B>(
-        r.x0,
-        r.dx,
-        r.freq,
+        &r.x,
         r.n,
         r.range,
         |i0, base, kl, fx| {
@@ -270,9 +276,7 @@ unsafe fn row2_impl<B: Backend>(r: &Row2, out: Out<2>) {
 unsafe fn row3_impl<B: Backend>(r: &Row3, out: Out<3>) {
     let (norm, fs) = (r.norm, r.freq32);
     for_chunks::<B>(
-        r.x0,
-        r.dx,
-        r.freq,
+        &r.x,
         r.n,
         r.range,
         |i0, base, kl, fx| {

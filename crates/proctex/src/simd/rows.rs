@@ -8,7 +8,7 @@
 
 #![allow(unsafe_op_in_unsafe_fn)]
 
-use super::vector::{split_one, Backend, Lane1, SPLIT_LIMIT};
+use super::vector::{split_one, Backend, Lane1, RowX, SPLIT_LIMIT};
 
 /// The lattice cells a row of `n` samples touches.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -19,8 +19,8 @@ pub(crate) struct RowRange {
     pub span: usize,
 }
 
-fn cell64(x0: f64, dx: f64, freq: f64, i: usize) -> Option<i64> {
-    let q = (x0 + i as f64 * dx) * freq;
+fn cell64(r: &RowX, i: usize) -> Option<i64> {
+    let q = r.q(i);
     if q.is_nan() || q.abs() >= SPLIT_LIMIT {
         return None;
     }
@@ -33,12 +33,12 @@ impl RowRange {
     /// The range of a row, or `None` when the fast path does not apply: a
     /// non-finite or huge coordinate, or more cells than `n + 2` (a row
     /// stepping more than a cell per sample, where tables do not pay).
-    pub(crate) fn new(x0: f64, dx: f64, freq: f64, n: usize) -> Option<RowRange> {
+    pub(crate) fn new(r: &RowX, n: usize) -> Option<RowRange> {
         if n == 0 {
             return None;
         }
-        let a = cell64(x0, dx, freq, 0)?;
-        let b = cell64(x0, dx, freq, n - 1)?;
+        let a = cell64(r, 0)?;
+        let b = cell64(r, n - 1)?;
         let (lo, hi) = (a.min(b), a.max(b));
         let span = usize::try_from(hi - lo).ok()?;
         if span > n + 2 {
@@ -64,9 +64,7 @@ impl RowRange {
 /// one-lane kernel sample by sample.
 #[inline(always)]
 pub(crate) unsafe fn for_chunks<B: Backend>(
-    x0: f64,
-    dx: f64,
-    freq: f64,
+    r: &RowX,
     n: usize,
     range: RowRange,
     mut chunk: impl FnMut(usize, usize, B::I, B::F),
@@ -78,13 +76,13 @@ pub(crate) unsafe fn for_chunks<B: Backend>(
     let slow = |i0: usize, m: usize, one: &mut dyn FnMut(usize, usize, i32, f32)| {
         for i in i0..i0 + m {
             // Inside the row's range, so the split succeeds (monotone row).
-            let (c, f) = split_one(x0, dx, freq, i).unwrap_or((range.cmin, 0.0));
+            let (c, f) = split_one(r, i).unwrap_or((range.cmin, 0.0));
             let k = c.wrapping_sub(range.cmin);
             one(i, k as usize, 0, f);
         }
     };
     while i0 + lanes <= n {
-        if let Some((c, f)) = B::split_row(x0, dx, freq, i0) {
+        if let Some((c, f)) = B::split_row(r, i0) {
             let k = B::isub(c, cmin);
             let (a, b) = B::first_last(k);
             let base = a.min(b);

@@ -64,13 +64,14 @@ pub(crate) trait Backend: Copy {
 
     /// The lattice split of `LANES` consecutive row samples, exactly as the
     /// scalar `Cell2::from_f64` path computes it: lane `l` takes
-    /// `q = (x0 + (i0 + l) as f64 * dx) * freq` (each step rounded in f64),
+    /// `q = ((x0 + (i0 + l) as f64 * dx) * r.a + r.b) * r.c` (each step
+    /// rounded in f64; see [`RowX`]),
     /// then `floor`, the f32 fraction `(q - floor) as f32`, and the wrapping
     /// i32 cell (`floor as i64 as i32`, plus one where the fraction rounded up
     /// to 1, with fraction 0). Returns `None` unless every `|q| < 2^51`
     /// (finite and in the range where the fast integer conversion is exact);
     /// callers then use the scalar path for these samples.
-    unsafe fn split_row(x0: f64, dx: f64, freq: f64, i0: usize) -> Option<(Self::I, Self::F)>;
+    unsafe fn split_row(r: &RowX, i0: usize) -> Option<(Self::I, Self::F)>;
 }
 
 /// The largest |q| the vector split handles; beyond it the scalar path runs.
@@ -79,10 +80,32 @@ pub(crate) const SPLIT_LIMIT: f64 = 2251799813685248.0; // 2^51
 /// integer's two's complement in the low mantissa bits.
 const MAGIC: f64 = 6755399441055744.0;
 
+/// The f64 coordinate of a row sample before its split:
+/// `q_i = ((x0 + i * dx) * a + b) * c`. A plain row of a noise with
+/// frequency `f` is `a = f, b = 0, c = 1` (adding `+0.0` and multiplying by
+/// 1 change no split: they only turn `-0.0` into `+0.0`, which splits the
+/// same); an octave of a fractal sum is `a = f_i, b = offset_i, c = f`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct RowX {
+    pub x0: f64,
+    pub dx: f64,
+    pub a: f64,
+    pub b: f64,
+    pub c: f64,
+}
+
+impl RowX {
+    /// The unsplit coordinate of sample `i`.
+    #[inline(always)]
+    pub(crate) fn q(&self, i: usize) -> f64 {
+        ((self.x0 + i as f64 * self.dx) * self.a + self.b) * self.c
+    }
+}
+
 /// The scalar split of one row sample (reference for [`Backend::split_row`]).
 #[inline(always)]
-pub(crate) fn split_one(x0: f64, dx: f64, freq: f64, i: usize) -> Option<(i32, f32)> {
-    split_q((x0 + i as f64 * dx) * freq)
+pub(crate) fn split_one(r: &RowX, i: usize) -> Option<(i32, f32)> {
+    split_q(r.q(i))
 }
 
 /// `Cell*::from_f64`'s split of one scaled coordinate, `None` unless
@@ -208,8 +231,8 @@ impl Backend for Lane1 {
         0
     }
     #[inline(always)]
-    unsafe fn split_row(x0: f64, dx: f64, freq: f64, i0: usize) -> Option<(i32, f32)> {
-        split_one(x0, dx, freq, i0)
+    unsafe fn split_row(r: &RowX, i0: usize) -> Option<(i32, f32)> {
+        split_one(r, i0)
     }
 }
 
@@ -218,7 +241,7 @@ pub(crate) use x86::{Avx2, Avx512, Sse41};
 
 #[cfg(target_arch = "x86_64")]
 mod x86 {
-    use super::{Backend, MAGIC, SPLIT_LIMIT};
+    use super::{Backend, RowX, MAGIC, SPLIT_LIMIT};
     use std::arch::x86_64::*;
 
     /// SSE4.1: 4 lanes.
@@ -336,13 +359,17 @@ mod x86 {
             _mm_setr_epi32(0, 1, 2, 3)
         }
         #[inline(always)]
-        unsafe fn split_row(x0: f64, dx: f64, freq: f64, i0: usize) -> Option<(__m128i, __m128)> {
+        unsafe fn split_row(r: &RowX, i0: usize) -> Option<(__m128i, __m128)> {
             let base = _mm_set1_pd(i0 as f64);
             let i_lo = _mm_add_pd(base, _mm_setr_pd(0.0, 1.0));
             let i_hi = _mm_add_pd(base, _mm_setr_pd(2.0, 3.0));
-            let (x0v, dxv, fv) = (_mm_set1_pd(x0), _mm_set1_pd(dx), _mm_set1_pd(freq));
-            let q_lo = _mm_mul_pd(_mm_add_pd(x0v, _mm_mul_pd(i_lo, dxv)), fv);
-            let q_hi = _mm_mul_pd(_mm_add_pd(x0v, _mm_mul_pd(i_hi, dxv)), fv);
+            let (x0v, dxv) = (_mm_set1_pd(r.x0), _mm_set1_pd(r.dx));
+            let (av, bv, cv) = (_mm_set1_pd(r.a), _mm_set1_pd(r.b), _mm_set1_pd(r.c));
+            let q = |i| {
+                let x = _mm_add_pd(x0v, _mm_mul_pd(i, dxv));
+                _mm_mul_pd(_mm_add_pd(_mm_mul_pd(x, av), bv), cv)
+            };
+            let (q_lo, q_hi) = (q(i_lo), q(i_hi));
             let lim = _mm_set1_pd(SPLIT_LIMIT);
             let sign = _mm_set1_pd(-0.0);
             let ok = _mm_and_pd(
@@ -469,13 +496,21 @@ mod x86 {
             _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)
         }
         #[inline(always)]
-        unsafe fn split_row(x0: f64, dx: f64, freq: f64, i0: usize) -> Option<(__m256i, __m256)> {
+        unsafe fn split_row(r: &RowX, i0: usize) -> Option<(__m256i, __m256)> {
             let base = _mm256_set1_pd(i0 as f64);
             let i_lo = _mm256_add_pd(base, _mm256_setr_pd(0.0, 1.0, 2.0, 3.0));
             let i_hi = _mm256_add_pd(base, _mm256_setr_pd(4.0, 5.0, 6.0, 7.0));
-            let (x0v, dxv, fv) = (_mm256_set1_pd(x0), _mm256_set1_pd(dx), _mm256_set1_pd(freq));
-            let q_lo = _mm256_mul_pd(_mm256_add_pd(x0v, _mm256_mul_pd(i_lo, dxv)), fv);
-            let q_hi = _mm256_mul_pd(_mm256_add_pd(x0v, _mm256_mul_pd(i_hi, dxv)), fv);
+            let (x0v, dxv) = (_mm256_set1_pd(r.x0), _mm256_set1_pd(r.dx));
+            let (av, bv, cv) = (
+                _mm256_set1_pd(r.a),
+                _mm256_set1_pd(r.b),
+                _mm256_set1_pd(r.c),
+            );
+            let q = |i| {
+                let x = _mm256_add_pd(x0v, _mm256_mul_pd(i, dxv));
+                _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(x, av), bv), cv)
+            };
+            let (q_lo, q_hi) = (q(i_lo), q(i_hi));
             let lim = _mm256_set1_pd(SPLIT_LIMIT);
             let sign = _mm256_set1_pd(-0.0);
             let ok = _mm256_and_pd(
@@ -602,16 +637,24 @@ mod x86 {
             _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)
         }
         #[inline(always)]
-        unsafe fn split_row(x0: f64, dx: f64, freq: f64, i0: usize) -> Option<(__m512i, __m512)> {
+        unsafe fn split_row(r: &RowX, i0: usize) -> Option<(__m512i, __m512)> {
             let base = _mm512_set1_pd(i0 as f64);
             let i_lo = _mm512_add_pd(base, _mm512_setr_pd(0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0));
             let i_hi = _mm512_add_pd(
                 base,
                 _mm512_setr_pd(8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0),
             );
-            let (x0v, dxv, fv) = (_mm512_set1_pd(x0), _mm512_set1_pd(dx), _mm512_set1_pd(freq));
-            let q_lo = _mm512_mul_pd(_mm512_add_pd(x0v, _mm512_mul_pd(i_lo, dxv)), fv);
-            let q_hi = _mm512_mul_pd(_mm512_add_pd(x0v, _mm512_mul_pd(i_hi, dxv)), fv);
+            let (x0v, dxv) = (_mm512_set1_pd(r.x0), _mm512_set1_pd(r.dx));
+            let (av, bv, cv) = (
+                _mm512_set1_pd(r.a),
+                _mm512_set1_pd(r.b),
+                _mm512_set1_pd(r.c),
+            );
+            let q = |i| {
+                let x = _mm512_add_pd(x0v, _mm512_mul_pd(i, dxv));
+                _mm512_mul_pd(_mm512_add_pd(_mm512_mul_pd(x, av), bv), cv)
+            };
+            let (q_lo, q_hi) = (q(i_lo), q(i_hi));
             let lim = _mm512_set1_pd(SPLIT_LIMIT);
             let ok = _mm512_cmp_pd_mask::<_CMP_LT_OQ>(_mm512_abs_pd(q_lo), lim)
                 & _mm512_cmp_pd_mask::<_CMP_LT_OQ>(_mm512_abs_pd(q_hi), lim);
