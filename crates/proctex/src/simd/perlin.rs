@@ -10,7 +10,7 @@
 #![allow(unsafe_op_in_unsafe_fn)]
 
 use super::entry;
-use super::rows::{for_chunks, One, RowRange};
+use super::rows::{for_chunks, Chunk, RowRange};
 use super::vector::{Backend, RowX};
 
 /// The per-axis weight function of a gradient noise.
@@ -34,20 +34,8 @@ pub(crate) unsafe fn weights<B: Backend>(kind: Weights, f: B::F) -> ([B::F; 2], 
     let one = B::splat(1.0);
     match kind {
         Weights::Lecture => {
-            let lw = |t: B::F| {
-                let a = B::abs(t);
-                let w = B::add(
-                    B::mul(
-                        B::mul(a, a),
-                        B::sub(B::mul(B::splat(2.0), a), B::splat(3.0)),
-                    ),
-                    one,
-                );
-                let d = B::mul(B::mul(B::splat(6.0), t), B::sub(a, one));
-                (w, d)
-            };
-            let (w0, d0) = lw(f);
-            let (w1, d1) = lw(B::sub(f, one));
+            let (w0, d0) = lecture::<B>(f);
+            let (w1, d1) = lecture::<B>(B::sub(f, one));
             ([w0, w1], [d0, d1])
         }
         Weights::Quintic => {
@@ -72,6 +60,22 @@ pub(crate) unsafe fn weights<B: Backend>(kind: Weights, f: B::F) -> ([B::F; 2], 
             ([B::sub(one, s), s], [B::mul(ds, B::splat(-1.0)), ds])
         }
     }
+}
+
+/// The lecture weight `2|t|^3 - 3t^2 + 1` and its derivative `6t(|t| - 1)`.
+#[inline(always)]
+unsafe fn lecture<B: Backend>(t: B::F) -> (B::F, B::F) {
+    let one = B::splat(1.0);
+    let a = B::abs(t);
+    let w = B::add(
+        B::mul(
+            B::mul(a, a),
+            B::sub(B::mul(B::splat(2.0), a), B::splat(3.0)),
+        ),
+        one,
+    );
+    let d = B::mul(B::mul(B::splat(6.0), t), B::sub(a, one));
+    (w, d)
 }
 
 /// Node data of one row: for each combination of the fixed axes' node
@@ -241,68 +245,61 @@ pub(crate) struct Out<const D: usize> {
     pub g: Option<[*mut f32; D]>,
 }
 
+struct K2<'a, 'b> {
+    r: &'a Row2<'b>,
+    out: Out<2>,
+}
+
+impl Chunk for K2<'_, '_> {
+    #[inline(always)]
+    unsafe fn chunk<B: Backend>(&mut self, i0: usize, base: usize, kl: B::I, fx: B::F) {
+        let (r, out) = (self.r, self.out);
+        let nv = B::splat(r.norm);
+        if let Some([gx, gy]) = out.g {
+            let (v, a, b) = lanes2::<B, true>(r, base, kl, fx);
+            B::store(out.v.add(i0), B::mul(v, nv));
+            let fsv = B::splat(r.freq32);
+            B::store(gx.add(i0), B::mul(B::mul(a, nv), fsv));
+            B::store(gy.add(i0), B::mul(B::mul(b, nv), fsv));
+        } else {
+            let (v, _, _) = lanes2::<B, false>(r, base, kl, fx);
+            B::store(out.v.add(i0), B::mul(v, nv));
+        }
+    }
+}
+
+struct K3<'a, 'b> {
+    r: &'a Row3<'b>,
+    out: Out<3>,
+}
+
+impl Chunk for K3<'_, '_> {
+    #[inline(always)]
+    unsafe fn chunk<B: Backend>(&mut self, i0: usize, base: usize, kl: B::I, fx: B::F) {
+        let (r, out) = (self.r, self.out);
+        let nv = B::splat(r.norm);
+        if let Some(gp) = out.g {
+            let (v, g) = lanes3::<B, true>(r, base, kl, fx);
+            B::store(out.v.add(i0), B::mul(v, nv));
+            let fsv = B::splat(r.freq32);
+            for j in 0..3 {
+                B::store(gp[j].add(i0), B::mul(B::mul(g[j], nv), fsv));
+            }
+        } else {
+            let (v, _) = lanes3::<B, false>(r, base, kl, fx);
+            B::store(out.v.add(i0), B::mul(v, nv));
+        }
+    }
+}
+
 #[inline(always)]
 unsafe fn row2_impl<B: Backend>(r: &Row2, out: Out<2>) {
-    let (norm, fs) = (r.norm, r.freq32);
-    for_chunks::<B>(
-        &r.x,
-        r.n,
-        r.range,
-        |i0, base, kl, fx| {
-            let nv = B::splat(norm);
-            if let Some([gx, gy]) = out.g {
-                let (v, a, b) = lanes2::<B, true>(r, base, kl, fx);
-                B::store(out.v.add(i0), B::mul(v, nv));
-                let fsv = B::splat(fs);
-                B::store(gx.add(i0), B::mul(B::mul(a, nv), fsv));
-                B::store(gy.add(i0), B::mul(B::mul(b, nv), fsv));
-            } else {
-                let (v, _, _) = lanes2::<B, false>(r, base, kl, fx);
-                B::store(out.v.add(i0), B::mul(v, nv));
-            }
-        },
-        |i, base, kl, fx| {
-            let (v, a, b) = lanes2::<One, true>(r, base, kl, fx);
-            *out.v.add(i) = v * norm;
-            if let Some([gx, gy]) = out.g {
-                *gx.add(i) = (a * norm) * fs;
-                *gy.add(i) = (b * norm) * fs;
-            }
-        },
-    );
+    for_chunks::<B, _>(&r.x, r.n, r.range, &mut K2 { r, out });
 }
 
 #[inline(always)]
 unsafe fn row3_impl<B: Backend>(r: &Row3, out: Out<3>) {
-    let (norm, fs) = (r.norm, r.freq32);
-    for_chunks::<B>(
-        &r.x,
-        r.n,
-        r.range,
-        |i0, base, kl, fx| {
-            let nv = B::splat(norm);
-            if let Some(gp) = out.g {
-                let (v, g) = lanes3::<B, true>(r, base, kl, fx);
-                B::store(out.v.add(i0), B::mul(v, nv));
-                let fsv = B::splat(fs);
-                for j in 0..3 {
-                    B::store(gp[j].add(i0), B::mul(B::mul(g[j], nv), fsv));
-                }
-            } else {
-                let (v, _) = lanes3::<B, false>(r, base, kl, fx);
-                B::store(out.v.add(i0), B::mul(v, nv));
-            }
-        },
-        |i, base, kl, fx| {
-            let (v, g) = lanes3::<One, true>(r, base, kl, fx);
-            *out.v.add(i) = v * norm;
-            if let Some(gp) = out.g {
-                for j in 0..3 {
-                    *gp[j].add(i) = (g[j] * norm) * fs;
-                }
-            }
-        },
-    );
+    for_chunks::<B, _>(&r.x, r.n, r.range, &mut K3 { r, out });
 }
 
 entry!(

@@ -57,47 +57,54 @@ impl RowRange {
     }
 }
 
-/// Runs `chunk::<B>(i0, base, kl, frac)` over the row in chunks of
-/// `B::LANES`, where `k = cell - cmin`, `base = min k` over the chunk and
-/// `kl = k - base` in `0..LANES`. Chunks where that fails (a coordinate out of
-/// the split range, more than `LANES` cells in one chunk) and the tail run the
-/// one-lane kernel sample by sample.
+/// A kernel run by [`for_chunks`]: `chunk::<B>(i0, base, kl, frac)` fills
+/// samples `i0 .. i0 + B::LANES`, where `k = cell - cmin`, `base = min k`
+/// over the chunk and `kl = k - base` in `0..LANES`.
+pub(crate) trait Chunk {
+    /// One chunk of `B::LANES` samples.
+    unsafe fn chunk<B: Backend>(&mut self, i0: usize, base: usize, kl: B::I, frac: B::F);
+}
+
+/// Runs `k` over the row in chunks of `B::LANES`. Chunks where the fast
+/// path fails (a coordinate out of the split range, more than `LANES` cells
+/// in one chunk) and the tail run the one-lane kernel sample by sample
+/// (the same code with [`Lane1`]). A trait rather than closures, so that
+/// everything inlines into the `#[target_feature]` entry point.
 #[inline(always)]
-pub(crate) unsafe fn for_chunks<B: Backend>(
+pub(crate) unsafe fn for_chunks<B: Backend, K: Chunk>(
     r: &RowX,
     n: usize,
     range: RowRange,
-    mut chunk: impl FnMut(usize, usize, B::I, B::F),
-    mut one: impl FnMut(usize, usize, i32, f32),
+    k: &mut K,
 ) {
     let lanes = B::LANES;
     let cmin = B::isplat(range.cmin);
     let mut i0 = 0;
-    let slow = |i0: usize, m: usize, one: &mut dyn FnMut(usize, usize, i32, f32)| {
-        for i in i0..i0 + m {
-            // Inside the row's range, so the split succeeds (monotone row).
-            let (c, f) = split_one(r, i).unwrap_or((range.cmin, 0.0));
-            let k = c.wrapping_sub(range.cmin);
-            one(i, k as usize, 0, f);
-        }
-    };
     while i0 + lanes <= n {
         if let Some((c, f)) = B::split_row(r, i0) {
-            let k = B::isub(c, cmin);
-            let (a, b) = B::first_last(k);
+            let kk = B::isub(c, cmin);
+            let (a, b) = B::first_last(kk);
             let base = a.min(b);
             if a.abs_diff(b) < lanes as u32 {
-                let kl = B::isub(k, B::isplat(base));
-                chunk(i0, base as usize, kl, f);
+                let kl = B::isub(kk, B::isplat(base));
+                k.chunk::<B>(i0, base as usize, kl, f);
                 i0 += lanes;
                 continue;
             }
         }
-        slow(i0, lanes, &mut one);
+        slow(r, range, i0, lanes, k);
         i0 += lanes;
     }
-    slow(i0, n - i0, &mut one);
+    slow(r, range, i0, n - i0, k);
 }
 
-/// `Lane1` re-exported for the kernels' one-sample paths.
-pub(crate) type One = Lane1;
+/// Samples `i0 .. i0 + m` one by one through the one-lane kernel.
+#[inline(never)]
+unsafe fn slow<K: Chunk>(r: &RowX, range: RowRange, i0: usize, m: usize, k: &mut K) {
+    for i in i0..i0 + m {
+        // Inside the row's range, so the split succeeds (monotone row).
+        let (c, f) = split_one(r, i).unwrap_or((range.cmin, 0.0));
+        let kk = c.wrapping_sub(range.cmin);
+        k.chunk::<Lane1>(i, kk as usize, 0, f);
+    }
+}

@@ -8,7 +8,7 @@
 
 use super::entry;
 use super::perlin::{weights, Fixed, NodeTables, Out, Weights};
-use super::rows::{for_chunks, One, RowRange};
+use super::rows::{for_chunks, Chunk, RowRange};
 use super::vector::{Backend, RowX};
 
 /// A value-noise row (2D when `z` is `None`).
@@ -66,36 +66,32 @@ unsafe fn lanes<B: Backend, const G: bool>(
     (value, g)
 }
 
+struct KV<'a, 'b> {
+    r: &'a VRow<'b>,
+    out: Out<3>,
+}
+
+impl Chunk for KV<'_, '_> {
+    #[inline(always)]
+    unsafe fn chunk<B: Backend>(&mut self, i0: usize, base: usize, kl: B::I, fx: B::F) {
+        let (r, out) = (self.r, self.out);
+        let d = if r.z.is_some() { 3 } else { 2 };
+        if let Some(gp) = out.g {
+            let (v, g) = lanes::<B, true>(r, base, kl, fx);
+            B::store(out.v.add(i0), v);
+            for j in 0..d {
+                B::store(gp[j].add(i0), B::mul(g[j], B::splat(r.freq32)));
+            }
+        } else {
+            let (v, _) = lanes::<B, false>(r, base, kl, fx);
+            B::store(out.v.add(i0), v);
+        }
+    }
+}
+
 #[inline(always)]
 unsafe fn row_impl<B: Backend>(r: &VRow, out: Out<3>) {
-    let fs = r.freq32;
-    let d = if r.z.is_some() { 3 } else { 2 };
-    for_chunks::<B>(
-        &r.x,
-        r.n,
-        r.range,
-        |i0, base, kl, fx| {
-            if let Some(gp) = out.g {
-                let (v, g) = lanes::<B, true>(r, base, kl, fx);
-                B::store(out.v.add(i0), v);
-                for j in 0..d {
-                    B::store(gp[j].add(i0), B::mul(g[j], B::splat(fs)));
-                }
-            } else {
-                let (v, _) = lanes::<B, false>(r, base, kl, fx);
-                B::store(out.v.add(i0), v);
-            }
-        },
-        |i, base, kl, fx| {
-            let (v, g) = lanes::<One, true>(r, base, kl, fx);
-            *out.v.add(i) = v;
-            if let Some(gp) = out.g {
-                for j in 0..d {
-                    *gp[j].add(i) = g[j] * fs;
-                }
-            }
-        },
-    );
+    for_chunks::<B, _>(&r.x, r.n, r.range, &mut KV { r, out });
 }
 
 entry!(

@@ -365,11 +365,20 @@ mod x86 {
             let i_hi = _mm_add_pd(base, _mm_setr_pd(2.0, 3.0));
             let (x0v, dxv) = (_mm_set1_pd(r.x0), _mm_set1_pd(r.dx));
             let (av, bv, cv) = (_mm_set1_pd(r.a), _mm_set1_pd(r.b), _mm_set1_pd(r.c));
-            let q = |i| {
+            #[inline(always)]
+            unsafe fn q(
+                i: __m128d,
+                x0v: __m128d,
+                dxv: __m128d,
+                av: __m128d,
+                bv: __m128d,
+                cv: __m128d,
+            ) -> __m128d {
                 let x = _mm_add_pd(x0v, _mm_mul_pd(i, dxv));
                 _mm_mul_pd(_mm_add_pd(_mm_mul_pd(x, av), bv), cv)
-            };
-            let (q_lo, q_hi) = (q(i_lo), q(i_hi));
+            }
+            let q_lo = q(i_lo, x0v, dxv, av, bv, cv);
+            let q_hi = q(i_hi, x0v, dxv, av, bv, cv);
             let lim = _mm_set1_pd(SPLIT_LIMIT);
             let sign = _mm_set1_pd(-0.0);
             let ok = _mm_and_pd(
@@ -506,11 +515,20 @@ mod x86 {
                 _mm256_set1_pd(r.b),
                 _mm256_set1_pd(r.c),
             );
-            let q = |i| {
+            #[inline(always)]
+            unsafe fn q(
+                i: __m256d,
+                x0v: __m256d,
+                dxv: __m256d,
+                av: __m256d,
+                bv: __m256d,
+                cv: __m256d,
+            ) -> __m256d {
                 let x = _mm256_add_pd(x0v, _mm256_mul_pd(i, dxv));
                 _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(x, av), bv), cv)
-            };
-            let (q_lo, q_hi) = (q(i_lo), q(i_hi));
+            }
+            let q_lo = q(i_lo, x0v, dxv, av, bv, cv);
+            let q_hi = q(i_hi, x0v, dxv, av, bv, cv);
             let lim = _mm256_set1_pd(SPLIT_LIMIT);
             let sign = _mm256_set1_pd(-0.0);
             let ok = _mm256_and_pd(
@@ -650,11 +668,20 @@ mod x86 {
                 _mm512_set1_pd(r.b),
                 _mm512_set1_pd(r.c),
             );
-            let q = |i| {
+            #[inline(always)]
+            unsafe fn q(
+                i: __m512d,
+                x0v: __m512d,
+                dxv: __m512d,
+                av: __m512d,
+                bv: __m512d,
+                cv: __m512d,
+            ) -> __m512d {
                 let x = _mm512_add_pd(x0v, _mm512_mul_pd(i, dxv));
                 _mm512_mul_pd(_mm512_add_pd(_mm512_mul_pd(x, av), bv), cv)
-            };
-            let (q_lo, q_hi) = (q(i_lo), q(i_hi));
+            }
+            let q_lo = q(i_lo, x0v, dxv, av, bv, cv);
+            let q_hi = q(i_hi, x0v, dxv, av, bv, cv);
             let lim = _mm512_set1_pd(SPLIT_LIMIT);
             let ok = _mm512_cmp_pd_mask::<_CMP_LT_OQ>(_mm512_abs_pd(q_lo), lim)
                 & _mm512_cmp_pd_mask::<_CMP_LT_OQ>(_mm512_abs_pd(q_hi), lim);

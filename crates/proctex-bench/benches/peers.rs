@@ -1,0 +1,274 @@
+//! Same-run comparison of proctex's kernels with the peer crates `noise`
+//! (0.9), `fastnoise-lite`, `bracket-noise` and `simdnoise` on the same grids
+//! (2048x2048 2D, 256x256x64 3D, frequency 0.01, single thread, output into
+//! a reused f32 buffer), printing throughput and ratios at the end.
+//!
+//! Run: `cargo bench -p proctex-bench --bench peers` (set `PROCTEX_SIMD` to
+//! force a level). `simdnoise` offers simplex only (no Perlin or value
+//! noise), and allocates its output; it is listed beside the closest kernel.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use proctex::field::{Field2, Field3};
+use proctex::fractal::sum::{Fractal, FractalParams, Offsets};
+use proctex::glam::{DVec2, DVec3};
+use proctex::noise::perlin::{Perlin2, Perlin3, PerlinParams};
+use proctex::noise::value::{ValueNoise2, ValueParams};
+use proctex::Seed;
+use proctex_bench::{FREQ, GRID2, GRID3, OCTAVES};
+use std::collections::BTreeMap;
+use std::hint::black_box;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+/// Best observed nanoseconds per sample, per (kernel, contender).
+static RESULTS: Mutex<BTreeMap<(String, String), f64>> = Mutex::new(BTreeMap::new());
+
+fn record(kernel: &str, who: &str, samples: usize, per_iter: Duration) {
+    let ns = per_iter.as_secs_f64() * 1e9 / samples as f64;
+    let mut r = RESULTS.lock().unwrap();
+    let e = r
+        .entry((kernel.to_string(), who.to_string()))
+        .or_insert(f64::INFINITY);
+    *e = e.min(ns);
+}
+
+/// Benchmarks `f` (one full grid per call) as `kernel/who`, recording its
+/// best per-sample time.
+fn run(c: &mut Criterion, kernel: &str, who: &str, samples: usize, mut f: impl FnMut()) {
+    c.benchmark_group(kernel)
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(2))
+        .bench_function(who, |b| {
+            b.iter_custom(|iters| {
+                let t = Instant::now();
+                for _ in 0..iters {
+                    f();
+                }
+                let d = t.elapsed();
+                record(kernel, who, samples, d / iters as u32);
+                d
+            })
+        });
+}
+
+fn grid2(out: &mut [f32], mut f: impl FnMut(f64, f64) -> f32) {
+    for (y, row) in out.chunks_mut(GRID2).enumerate() {
+        for (x, o) in row.iter_mut().enumerate() {
+            *o = f(x as f64, y as f64);
+        }
+    }
+}
+
+fn grid3(out: &mut [f32], mut f: impl FnMut(f64, f64, f64) -> f32) {
+    let [w, h, _] = GRID3;
+    for (z, slab) in out.chunks_mut(w * h).enumerate() {
+        for (y, row) in slab.chunks_mut(w).enumerate() {
+            for (x, o) in row.iter_mut().enumerate() {
+                *o = f(x as f64, y as f64, z as f64);
+            }
+        }
+    }
+}
+
+fn ours_grid3(f: &impl Field3, out: &mut [f32]) {
+    let [w, h, _] = GRID3;
+    for (z, slab) in out.chunks_mut(w * h).enumerate() {
+        f.fill_grid(DVec3::new(0.0, 0.0, z as f64), DVec3::X, DVec3::Y, w, slab);
+    }
+}
+
+fn benches(c: &mut Criterion) {
+    use noise::{MultiFractal, NoiseFn};
+    let n2 = GRID2 * GRID2;
+    let n3 = GRID3.iter().product::<usize>();
+    let mut out = vec![0.0f32; n2];
+    let f32q = FREQ as f32;
+
+    // ---- Perlin 2D
+    let ours = Perlin2::new(PerlinParams {
+        frequency: FREQ,
+        ..Default::default()
+    })
+    .unwrap();
+    run(c, "perlin2d", "proctex", n2, || {
+        ours.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+        black_box(&out);
+    });
+    let nr = noise::Perlin::new(1);
+    run(c, "perlin2d", "noise", n2, || {
+        grid2(&mut out, |x, y| nr.get([x * FREQ, y * FREQ]) as f32);
+        black_box(&out);
+    });
+    let mut fl = fastnoise_lite::FastNoiseLite::with_seed(1);
+    fl.set_noise_type(Some(fastnoise_lite::NoiseType::Perlin));
+    fl.set_frequency(Some(f32q));
+    run(c, "perlin2d", "fastnoise-lite", n2, || {
+        grid2(&mut out, |x, y| fl.get_noise_2d(x as f32, y as f32));
+        black_box(&out);
+    });
+    let mut br = bracket_noise::prelude::FastNoise::seeded(1);
+    br.set_noise_type(bracket_noise::prelude::NoiseType::Perlin);
+    br.set_frequency(f32q);
+    run(c, "perlin2d", "bracket-noise", n2, || {
+        grid2(&mut out, |x, y| br.get_noise(x as f32, y as f32));
+        black_box(&out);
+    });
+    run(c, "perlin2d", "simdnoise(simplex)", n2, || {
+        let v = simdnoise::NoiseBuilder::gradient_2d(GRID2, GRID2)
+            .with_freq(f32q)
+            .generate()
+            .0;
+        out.copy_from_slice(&v);
+        black_box(&out);
+    });
+
+    // ---- Perlin 3D
+    let ours3 = Perlin3::new(PerlinParams {
+        frequency: FREQ,
+        ..Default::default()
+    })
+    .unwrap();
+    let o3 = &mut out[..n3];
+    run(c, "perlin3d", "proctex", n3, || {
+        ours_grid3(&ours3, o3);
+        black_box(&o3);
+    });
+    run(c, "perlin3d", "noise", n3, || {
+        grid3(o3, |x, y, z| nr.get([x * FREQ, y * FREQ, z * FREQ]) as f32);
+        black_box(&o3);
+    });
+    run(c, "perlin3d", "fastnoise-lite", n3, || {
+        grid3(o3, |x, y, z| fl.get_noise_3d(x as f32, y as f32, z as f32));
+        black_box(&o3);
+    });
+    run(c, "perlin3d", "bracket-noise", n3, || {
+        grid3(o3, |x, y, z| br.get_noise3d(x as f32, y as f32, z as f32));
+        black_box(&o3);
+    });
+    let [w3, h3, d3] = GRID3;
+    run(c, "perlin3d", "simdnoise(simplex)", n3, || {
+        let v = simdnoise::NoiseBuilder::gradient_3d(w3, h3, d3)
+            .with_freq(f32q)
+            .generate()
+            .0;
+        o3.copy_from_slice(&v);
+        black_box(&o3);
+    });
+
+    // ---- value 2D (quintic interpolation, as the peers use)
+    let val = ValueNoise2::new(ValueParams {
+        frequency: FREQ,
+        ..Default::default()
+    })
+    .unwrap();
+    run(c, "value2d", "proctex", n2, || {
+        val.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+        black_box(&out);
+    });
+    let nv = noise::Value::new(1);
+    run(c, "value2d", "noise", n2, || {
+        grid2(&mut out, |x, y| nv.get([x * FREQ, y * FREQ]) as f32);
+        black_box(&out);
+    });
+    let mut flv = fastnoise_lite::FastNoiseLite::with_seed(1);
+    flv.set_noise_type(Some(fastnoise_lite::NoiseType::Value));
+    flv.set_frequency(Some(f32q));
+    run(c, "value2d", "fastnoise-lite", n2, || {
+        grid2(&mut out, |x, y| flv.get_noise_2d(x as f32, y as f32));
+        black_box(&out);
+    });
+    let mut brv = bracket_noise::prelude::FastNoise::seeded(1);
+    brv.set_noise_type(bracket_noise::prelude::NoiseType::Value);
+    brv.set_frequency(f32q);
+    run(c, "value2d", "bracket-noise", n2, || {
+        grid2(&mut out, |x, y| brv.get_noise(x as f32, y as f32));
+        black_box(&out);
+    });
+
+    // ---- fBm, 5 octaves of Perlin 2D
+    let fbm = Fractal::new(
+        Perlin2::new(PerlinParams::default()).unwrap(),
+        Seed(1),
+        FractalParams::fbm(OCTAVES)
+            .with_frequency(FREQ)
+            .with_offsets(Offsets::Random),
+    )
+    .unwrap();
+    run(c, "fbm5_perlin2d", "proctex", n2, || {
+        fbm.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+        black_box(&out);
+    });
+    let nf = noise::Fbm::<noise::Perlin>::new(1)
+        .set_octaves(OCTAVES as usize)
+        .set_frequency(1.0);
+    run(c, "fbm5_perlin2d", "noise", n2, || {
+        grid2(&mut out, |x, y| nf.get([x * FREQ, y * FREQ]) as f32);
+        black_box(&out);
+    });
+    let mut flf = fastnoise_lite::FastNoiseLite::with_seed(1);
+    flf.set_noise_type(Some(fastnoise_lite::NoiseType::Perlin));
+    flf.set_fractal_type(Some(fastnoise_lite::FractalType::FBm));
+    flf.set_fractal_octaves(Some(OCTAVES as i32));
+    flf.set_frequency(Some(f32q));
+    run(c, "fbm5_perlin2d", "fastnoise-lite", n2, || {
+        grid2(&mut out, |x, y| flf.get_noise_2d(x as f32, y as f32));
+        black_box(&out);
+    });
+    let mut brf = bracket_noise::prelude::FastNoise::seeded(1);
+    brf.set_noise_type(bracket_noise::prelude::NoiseType::PerlinFractal);
+    brf.set_fractal_type(bracket_noise::prelude::FractalType::FBM);
+    brf.set_fractal_octaves(OCTAVES as i32);
+    brf.set_frequency(f32q);
+    run(c, "fbm5_perlin2d", "bracket-noise", n2, || {
+        grid2(&mut out, |x, y| brf.get_noise(x as f32, y as f32));
+        black_box(&out);
+    });
+    run(c, "fbm5_perlin2d", "simdnoise(simplex)", n2, || {
+        let v = simdnoise::NoiseBuilder::fbm_2d(GRID2, GRID2)
+            .with_freq(f32q)
+            .with_octaves(OCTAVES as u8)
+            .generate()
+            .0;
+        out.copy_from_slice(&v);
+        black_box(&out);
+    });
+}
+
+fn summary(_: &mut Criterion) {
+    let r = RESULTS.lock().unwrap();
+    println!(
+        "\nproctex SIMD level: {:?} (detected {:?})",
+        proctex::simd::active(),
+        proctex::simd::detected()
+    );
+    println!(
+        "{:<16} {:<20} {:>10} {:>12} {:>14}",
+        "kernel", "contender", "ns/sample", "Msamples/s", "proctex speedup"
+    );
+    let kernels: Vec<String> = {
+        let mut k: Vec<String> = r.keys().map(|(k, _)| k.clone()).collect();
+        k.dedup();
+        k
+    };
+    for k in kernels {
+        let ours = r.get(&(k.clone(), "proctex".to_string())).copied();
+        for ((kk, who), ns) in r.iter() {
+            if *kk != k {
+                continue;
+            }
+            let ratio = ours.map_or(String::from("-"), |o| format!("{:.1}x", ns / o));
+            println!(
+                "{:<16} {:<20} {:>10.2} {:>12.1} {:>14}",
+                k,
+                who,
+                ns,
+                1e3 / ns,
+                ratio
+            );
+        }
+    }
+}
+
+criterion_group!(peers, benches, summary);
+criterion_main!(peers);
