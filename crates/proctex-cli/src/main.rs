@@ -40,6 +40,8 @@ enum Command {
     Resample(cmd::resample::Args),
     /// Ray-trace a scene (TOML file or built-in scene) into an image file.
     Render(cmd::render::Args),
+    /// Analyse presets' power spectra: sample, log spectrum, radial profile.
+    Spectrum(cmd::spectrum::Args),
 }
 
 fn main() -> ExitCode {
@@ -53,6 +55,7 @@ fn main() -> ExitCode {
         Command::Gallery(a) => cmd::gallery::run(a),
         Command::Resample(a) => cmd::resample::run(a),
         Command::Render(a) => cmd::render::run(a),
+        Command::Spectrum(a) => cmd::spectrum::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,9 +1,9 @@
 //! Presets of the spectral family: sparse convolution noise (Lewis), Gabor
 //! noise and Fourier-synthesised tables, each a scalar field shown in grey
-//! (`0.5 + 0.5 * value`; the noises have standard deviation 1/3).
+//! (displayed level `0.5 + 0.5 * value`; all of them have standard deviation
+//! 1/3, so about 99.7 % of values fall inside the displayed range).
 
-use crate::{BuildCtx, Built, Preset};
-use proctex::field::{Field2, Grey};
+use crate::{grey, BuildCtx, Built, Preset};
 use proctex::noise::gabor::{GaborNoise2, GaborOrientation, GaborParams};
 use proctex::noise::sparse::{SparseNoise2, SparseParams};
 use proctex::spectral::fourier::{FourierParams, FourierTexture2, SpectrumShape};
@@ -12,17 +12,6 @@ use proctex::Period;
 /// Period (in filter radii) of `sparse-convolution-tileable`; equal to its
 /// scale, so the default image is exactly one tile.
 const TILE: u32 = 8;
-
-fn grey<F: Field2 + Clone + 'static>(f: F) -> Built {
-    Built {
-        color: Box::new(Grey {
-            field: f.clone(),
-            scale: 0.5,
-            offset: 0.5,
-        }),
-        scalar: Some(Box::new(f)),
-    }
-}
 
 fn sparse(ctx: &BuildCtx) -> Result<Built, String> {
     let n = SparseNoise2::new(SparseParams {

@@ -8,6 +8,8 @@ pub mod normalmap;
 pub mod render;
 pub mod resample;
 pub mod show;
+pub mod render;
+pub mod spectrum;
 
 use crate::error::CliError;
 use glam::{DVec2, Vec3};

@@ -271,7 +271,6 @@ impl KernelTable {
 /// The state shared by the 2D and 3D noises.
 #[derive(Clone, Debug)]
 struct Core {
-    density: f32,
     kernel: RadialKernel,
     eval: KernelEval,
     seed32: u32,
@@ -310,7 +309,6 @@ impl Core {
             )
         });
         Ok(Core {
-            density: params.density,
             kernel,
             eval: params.eval,
             seed32: params.seed.hash32(),

@@ -18,9 +18,10 @@
 //! - [`PowerSpectrum::loglog_slope`]: least-squares slope of `log P` against
 //!   `log f` (a `1/f^beta` spectrum has slope `-beta`);
 //! - [`PowerSpectrum::anisotropy`]: coefficient of variation (std / mean) of
-//!   the mean power in angular sectors of a band: 0 for a perfectly isotropic
-//!   spectrum, about `sqrt(sectors / bins in the band)` from estimation noise
-//!   alone, large for oriented noise;
+//!   the ring-relative power in angular sectors of a band: 0 for a perfectly
+//!   isotropic spectrum, about `sqrt(sectors / bins in the band)` from
+//!   estimation noise alone, large for oriented noise;
+//! - [`PowerSpectrum::best_octave`]: the octave holding most power;
 //! - [`PowerSpectrum::orientation_fraction`]: share of a band's power within
 //!   an angle of a direction.
 //!
@@ -38,6 +39,9 @@ use std::f64::consts::PI;
 /// Largest grid side the analyser accepts (a 4096^2 complex f64 grid is
 /// 256 MiB).
 pub const MAX_ANALYSIS_SIZE: usize = 4096;
+
+/// Rings of smaller radius (in bins) are left out of the angular measures.
+pub const MIN_RING: usize = 4;
 
 /// The taper applied before the FFT.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -339,22 +343,32 @@ impl PowerSpectrum {
         sxy / sxx
     }
 
-    /// Mean power in `sectors` equal angular sectors of `[0, pi)`, over the
-    /// bins with `lo <= |f| < hi`. Sector `i` covers angles
-    /// `[i pi / sectors, (i + 1) pi / sectors)`.
+    /// Mean *relative* power in `sectors` equal angular sectors of
+    /// `[0, pi)`, over the bins with `lo <= |f| < hi`: each bin's power is
+    /// divided by the mean of its ring (see [`PowerSpectrum::radial_profile`]),
+    /// so every ring counts alike however steep the spectrum, and rings of
+    /// radius below [`MIN_RING`] bins (too few bins to have a direction) are
+    /// skipped. Sector `i` covers angles `[i pi / sectors, (i + 1) pi /
+    /// sectors)`. An isotropic spectrum gives 1 in every sector.
     #[must_use]
     pub fn angular_profile(&self, lo: f64, hi: f64, sectors: usize) -> Vec<f64> {
         let sectors = sectors.max(1);
+        let ring = self.radial_profile();
         let mut sum = vec![0.0; sectors];
         let mut count = vec![0usize; sectors];
         for (fx, fy, p) in self.bins() {
             let f = (fx * fx + fy * fy).sqrt();
-            if f < lo || f >= hi {
+            let r = (f / self.bin_frequency).round() as usize;
+            if f < lo || f >= hi || r < MIN_RING || r > ring.len() {
+                continue;
+            }
+            let mean = ring[r - 1].power;
+            if mean <= 0.0 {
                 continue;
             }
             let a = fy.atan2(fx).rem_euclid(PI);
             let i = ((a / PI * sectors as f64) as usize).min(sectors - 1);
-            sum[i] += p;
+            sum[i] += p / mean;
             count[i] += 1;
         }
         sum.iter()
@@ -366,6 +380,9 @@ impl PowerSpectrum {
     /// Anisotropy of the band `lo <= |f| < hi`: the coefficient of variation
     /// (standard deviation / mean) of [`PowerSpectrum::angular_profile`] over
     /// `sectors` sectors. 0 means isotropic; 0 as well if the band is empty.
+    /// Estimation noise alone gives about `sqrt(sectors / bins)` for a
+    /// Gaussian field (more with the Hann window, which correlates
+    /// neighbouring bins), so compare values measured on similar bin counts.
     #[must_use]
     pub fn anisotropy(&self, lo: f64, hi: f64, sectors: usize) -> f64 {
         let a = self.angular_profile(lo, hi, sectors);
@@ -375,6 +392,46 @@ impl PowerSpectrum {
         }
         let var = a.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / a.len() as f64;
         var.sqrt() / m
+    }
+
+    /// Mean power per bin over the bins with `lo <= |f| < hi` (0 if none).
+    #[must_use]
+    pub fn band_mean(&self, lo: f64, hi: f64) -> f64 {
+        let (mut s, mut c) = (0.0, 0usize);
+        for (fx, fy, p) in self.bins() {
+            let f = (fx * fx + fy * fy).sqrt();
+            if f >= lo && f < hi {
+                s += p;
+                c += 1;
+            }
+        }
+        if c > 0 {
+            s / c as f64
+        } else {
+            0.0
+        }
+    }
+
+    /// The octave `[a, 2a)` holding the largest share of the power, with
+    /// `a` on the ring radii: `(a, share)`. Measures the lecture's "spectrum
+    /// limited to about one octave".
+    #[must_use]
+    pub fn best_octave(&self) -> (f64, f64) {
+        let prof = self.radial_profile();
+        let total = self.total_power();
+        if total <= 0.0 {
+            return (0.0, 0.0);
+        }
+        // Ring sums, then the best window of rings [r, 2r).
+        let sums: Vec<f64> = prof.iter().map(|b| b.power * b.count as f64).collect();
+        let mut best = (0.0, 0.0);
+        for r in 1..=prof.len() / 2 {
+            let share: f64 = sums[r - 1..2 * r - 1].iter().sum::<f64>() / total;
+            if share > best.1 {
+                best = (r as f64 * self.bin_frequency, share);
+            }
+        }
+        best
     }
 
     /// Fraction of the power in the band `lo <= |f| < hi` whose direction is

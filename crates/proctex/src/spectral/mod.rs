@@ -13,3 +13,6 @@ pub mod error;
 pub mod fourier;
 
 pub use error::SpectralError;
+
+#[cfg(test)]
+mod noise_spectra;
