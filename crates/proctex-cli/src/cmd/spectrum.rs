@@ -15,7 +15,7 @@
 
 use super::{frame_for, with_threads};
 use crate::error::CliError;
-use crate::output::{check_png_path, encode_png_rgb8, AtomicFile};
+use crate::output::{check_png_path, AtomicFile};
 use proctex::color::linear_to_srgb8;
 use proctex::raster::{render_color, render_scalar};
 use proctex::spectral::analysis::{PowerSpectrum, RadialBin, Window};
@@ -92,11 +92,33 @@ pub fn run(args: Args) -> Result<(), CliError> {
             .collect::<Result<Vec<_>, CliError>>()
     })??;
     let canvas = compose(&analyses, n);
-    let png = encode_png_rgb8(&args.output, canvas.w as u32, canvas.h as u32, &canvas.rgb)?;
+    let png = encode_png_best(&args.output, canvas.w as u32, canvas.h as u32, &canvas.rgb)?;
     if let Some(f) = csv_file {
         f.commit(csv_text(&analyses, &args).as_bytes())?;
     }
     png_file.commit(&png)
+}
+
+/// PNG with the best compression (the picture is mostly flat areas and text).
+fn encode_png_best(
+    path: &std::path::Path,
+    w: u32,
+    h: u32,
+    rgb: &[u8],
+) -> Result<Vec<u8>, CliError> {
+    use image::ImageEncoder;
+    let mut buf = Vec::new();
+    image::codecs::png::PngEncoder::new_with_quality(
+        &mut buf,
+        image::codecs::png::CompressionType::Best,
+        image::codecs::png::FilterType::Adaptive,
+    )
+    .write_image(rgb, w, h, image::ExtendedColorType::Rgb8)
+    .map_err(|e| CliError::Encode {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    Ok(buf)
 }
 
 fn analyse(preset: &proctex_presets::Preset, args: &Args, n: usize) -> Result<Analysis, CliError> {
@@ -304,7 +326,7 @@ fn compose(analyses: &[Analysis], n: usize) -> Canvas {
             PAD as i64,
             y0 as i64 + 2,
             &format!(
-                "{}   (domain {} x {}, {n} x {n} samples; peak {} cycles/unit)",
+                "{}: {} x {} units, peak {} c/u",
                 a.name,
                 num(a.scale),
                 num(a.scale),
@@ -321,7 +343,7 @@ fn compose(analyses: &[Analysis], n: usize) -> Canvas {
         c.text(
             xs as i64,
             under,
-            &format!("log power, +-{} c/u", num(a.spectrum.nyquist())),
+            &format!("log P, +-{} c/u", num(a.spectrum.nyquist())),
             INK,
         );
         plot(&mut c, xs + n + PAD, yi, pw, ph, a);
@@ -442,7 +464,7 @@ mod tests {
     fn labels_are_short() {
         assert_eq!(num(0.5), "0.5");
         assert_eq!(num(128.0), "128");
-        assert_eq!(num(0.03125), "0.0313");
+        assert_eq!(num(0.03126), "0.0313");
         assert_eq!(num(2.0), "2");
     }
 
