@@ -8,7 +8,6 @@ pub mod normalmap;
 pub mod render;
 pub mod resample;
 pub mod show;
-pub mod render;
 pub mod spectrum;
 
 use crate::error::CliError;
