@@ -25,6 +25,7 @@
 // `!(x > 0.0)` is used on purpose: it is true for NaN, which must be rejected.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod assets;
 pub mod camera;
 pub mod error;
 pub mod geom;

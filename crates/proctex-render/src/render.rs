@@ -64,7 +64,7 @@ impl Image {
 /// The stratification grid `(a, b)` for `spp` samples.
 fn strata(spp: u32) -> (u32, u32) {
     let mut a = (spp as f64).sqrt() as u32;
-    while a > 1 && spp % a != 0 {
+    while a > 1 && !spp.is_multiple_of(a) {
         a -= 1;
     }
     let a = a.max(1);

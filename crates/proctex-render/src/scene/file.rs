@@ -34,13 +34,17 @@
 //! Material parameters (`color`, `kd`, `ks`, `shininess`, `mirror`) take a
 //! constant or a texture table:
 //! - `{ texture = "uv-grid", mapping = "uv", scale = [4, 2] }`: a 2D texture
-//!   (see [`crate::texture::library`]) through a mapping: `uv` (`scale`,
-//!   `offset` in uv), or `planar`, `cylindrical`, `spherical`, `box` (`axis`
-//!   = `"x"|"y"|"z"` for planar/cylindrical/spherical, `scale` (number or
-//!   3-vector: texture repeats per object unit), `rotate` (degrees),
-//!   `translate`);
+//!   (see [`crate::texture::library`]; or an image file `*.png|jpg|exr`
+//!   with `filter`, `wrap`, `border`, `mipmap`, `data`) through a mapping:
+//!   `uv`, `planar`, `cylindrical`, `spherical` or `box`. Every mapping takes
+//!   `scale` (texture repeats, number or `[ss, st]`) and `offset`
+//!   (`[ds, dt]`) applied to the texture coordinates; the 3D mappings also
+//!   place texture space on the object with `axis` (`"x"|"y"|"z"`, the
+//!   projection axis of planar, the pole axis of cylindrical/spherical),
+//!   `rotate` (degrees) and `translate`;
 //! - `{ solid = "marble", scale = 2 }`: a solid texture at the object-space
-//!   point (`scale`, `rotate`, `translate` as above);
+//!   point (`scale`: number or 3-vector, multiplies the point; `rotate`,
+//!   `translate`);
 //! - scalar parameters also take `range = [lo, hi]` (texture 0 -> lo,
 //!   1 -> hi).
 //!
@@ -63,7 +67,7 @@ use crate::light::Light;
 use crate::material::Material;
 use crate::shape::{Cuboid, Cylinder, Mesh, Plane, Shape, Sphere};
 use crate::texture::library::{lookup_2d, lookup_3d, LookupError};
-use crate::texture::{Bump, ColorParam, Mapping, NormalMap, ScalarParam};
+use crate::texture::{Bump, ColorParam, Mapping, MappingKind, NormalMap, ScalarParam};
 use glam::{DAffine3, DMat3, DQuat, DVec2, DVec3, EulerRot, Vec3};
 use miette::{NamedSource, SourceSpan};
 use proctex::Seed;
@@ -799,8 +803,8 @@ impl Ctx<'_> {
                 )),
             }
         };
-        let placement = |planar_axis: Option<&str>, planar: bool| -> Res<DAffine3> {
-            let scale = match t.get("scale") {
+        let placement = |planar_axis: Option<&str>, planar: bool, scaled: bool| -> Res<DAffine3> {
+            let scale = match t.get("scale").filter(|_| scaled) {
                 None => DVec3::ONE,
                 Some(s) => as_scale3(s)
                     .filter(|s| s.is_finite() && s.cmpne(DVec3::ZERO).all())
@@ -859,84 +863,149 @@ impl Ctx<'_> {
             (Some(name), None) => {
                 let mapping_name = str_of("mapping")?.unwrap_or("uv");
                 let is_uv = mapping_name == "uv";
+                let is_image = is_image_path(name);
                 let mut allowed: Vec<&str> = vec!["texture", "mapping", "scale", "offset"];
+                if is_image {
+                    allowed.extend(["filter", "wrap", "border", "mipmap", "data"]);
+                }
                 if !is_uv {
                     allowed.extend(["rotate", "translate", "axis"]);
                 }
                 allowed.extend_from_slice(extra);
                 self.check_keys(span.clone(), t, &allowed)?;
                 let axis = str_of("axis")?;
-                let mapping = match mapping_name {
-                    "uv" => {
-                        let scale = match t.get("scale") {
-                            None => DVec2::ONE,
-                            Some(s) => as_f64(s)
-                                .map(DVec2::splat)
-                                .or_else(|| as_vec(s, 2).map(|a| DVec2::new(a[0], a[1])))
-                                .filter(|s| s.is_finite())
-                                .ok_or_else(|| {
-                                    self.err(
-                                        span.clone(),
-                                        "uv `scale` must be a number or [su, sv]",
-                                        None,
-                                    )
-                                })?,
-                        };
-                        let offset = match t.get("offset") {
-                            None => DVec2::ZERO,
-                            Some(s) => as_vec(s, 2)
-                                .map(|a| DVec2::new(a[0], a[1]))
-                                .filter(|s| s.is_finite())
-                                .ok_or_else(|| {
-                                    self.err(span.clone(), "uv `offset` must be [du, dv]", None)
-                                })?,
-                        };
-                        Mapping::Uv { scale, offset }
-                    }
-                    "planar" => Mapping::Planar {
-                        texture_from_object: placement(Some(axis.unwrap_or("z")), true)?,
-                    },
-                    "cylindrical" => Mapping::Cylindrical {
-                        texture_from_object: placement(Some(axis.unwrap_or("y")), false)?,
-                    },
-                    "spherical" => Mapping::Spherical {
-                        texture_from_object: placement(Some(axis.unwrap_or("y")), false)?,
-                    },
-                    "box" => Mapping::Box {
-                        texture_from_object: placement(None, false)?,
-                    },
-                    other => {
+                let st_scale = match t.get("scale") {
+                    None => DVec2::ONE,
+                    Some(s) => as_f64(s)
+                        .map(DVec2::splat)
+                        .or_else(|| as_vec(s, 2).map(|a| DVec2::new(a[0], a[1])))
+                        .filter(|s| s.is_finite())
+                        .ok_or_else(|| {
+                            self.err(
+                                self.key_span(span.clone(), "scale"),
+                                "`scale` (texture repeats) must be a number or [ss, st]",
+                                None,
+                            )
+                        })?,
+                };
+                let st_offset = match t.get("offset") {
+                    None => DVec2::ZERO,
+                    Some(s) => as_vec(s, 2)
+                        .map(|a| DVec2::new(a[0], a[1]))
+                        .filter(|s| s.is_finite())
+                        .ok_or_else(|| {
+                            self.err(
+                                self.key_span(span.clone(), "offset"),
+                                "`offset` must be [ds, dt]",
+                                None,
+                            )
+                        })?,
+                };
+                let kind = match MappingKind::ALL.iter().find(|k| k.name() == mapping_name) {
+                    Some(k) => *k,
+                    None => {
                         return Err(self.name_err(
                             self.key_span(span.clone(), "mapping"),
                             "mapping",
-                            other,
+                            mapping_name,
                             &MAPPINGS,
                         ))
                     }
                 };
-                if t.contains_key("offset") && !is_uv {
-                    return Err(self.err(
-                        span,
-                        "`offset` applies to the uv mapping; use `translate` for 3D mappings",
-                        None,
-                    ));
-                }
-                let tex = self.lookup(
-                    self.value_span(span.clone(), name),
-                    lookup_2d(name, self.seed),
-                )?;
+                let placed = match kind {
+                    MappingKind::Uv => DAffine3::IDENTITY,
+                    MappingKind::Planar => placement(Some(axis.unwrap_or("z")), true, false)?,
+                    MappingKind::Cylindrical | MappingKind::Spherical => {
+                        placement(Some(axis.unwrap_or("y")), false, false)?
+                    }
+                    MappingKind::Box => placement(None, false, false)?,
+                };
+                let mapping = Mapping::new(kind)
+                    .with_transform(placed)
+                    .with_st(st_scale, st_offset);
+                let name_span = self.value_span(span.clone(), name);
+                let tex = if is_image {
+                    self.image_texture(name_span, name, t)?
+                } else {
+                    self.lookup(name_span, lookup_2d(name, self.seed))?
+                };
                 Ok((Source::Mapped(mapping, tex), t))
             }
             (None, Some(name)) => {
                 let mut allowed = vec!["solid", "scale", "rotate", "translate"];
                 allowed.extend_from_slice(extra);
                 self.check_keys(span.clone(), t, &allowed)?;
-                let m = placement(None, false)?;
+                let m = placement(None, false, true)?;
                 let tex = lookup_3d(name, self.seed)
                     .map_err(|e| self.lookup_err(self.value_span(span.clone(), name), e))?;
                 Ok((Source::Solid(m, tex), t))
             }
         }
+    }
+
+    /// An image file as a table texture: `filter` (default bilinear), `wrap`
+    /// (default repeat), `border` colour, `mipmap` (default true), `data`
+    /// (default false: decode sRGB; true: the texels are linear data).
+    fn image_texture(
+        &self,
+        span: Range<usize>,
+        name: &str,
+        t: &toml::Table,
+    ) -> Res<crate::texture::library::Tex2> {
+        use proctex::table::{ColorSpace, Filter, Wrap, WrapMode, FILTER_NAMES, WRAP_NAMES};
+        let get_str = |k: &str, default: &'static str| -> Res<String> {
+            match t.get(k) {
+                None => Ok(default.to_owned()),
+                Some(toml::Value::String(s)) => Ok(s.clone()),
+                Some(_) => Err(self.err(span.clone(), format!("`{k}` must be a string"), None)),
+            }
+        };
+        let get_bool = |k: &str, default: bool| -> Res<bool> {
+            match t.get(k) {
+                None => Ok(default),
+                Some(toml::Value::Boolean(b)) => Ok(*b),
+                Some(_) => {
+                    Err(self.err(span.clone(), format!("`{k}` must be true or false"), None))
+                }
+            }
+        };
+        let filter_name = get_str("filter", "bilinear")?;
+        let filter: Filter = filter_name.parse().map_err(|_| {
+            let names: Vec<&str> = FILTER_NAMES.split(", ").collect();
+            self.name_err(span.clone(), "filter", &filter_name, &names)
+        })?;
+        let wrap_name = get_str("wrap", "repeat")?;
+        let wrap: Wrap = wrap_name.parse().map_err(|_| {
+            let names: Vec<&str> = WRAP_NAMES.split(", ").collect();
+            self.name_err(span.clone(), "wrap mode", &wrap_name, &names)
+        })?;
+        let border = match t.get("border") {
+            None => Vec3::ZERO,
+            Some(b) => self.color(&Spanned::new(span.clone(), b.clone()))?,
+        };
+        let space = if get_bool("data", false)? {
+            ColorSpace::Linear
+        } else {
+            ColorSpace::Srgb
+        };
+        let path = self.base.join(name);
+        let img = proctex::table::load(&path, Some(space)).map_err(|e| {
+            self.err(
+                span.clone(),
+                format!("texture '{name}' fails to load: {e}"),
+                None,
+            )
+        })?;
+        let tex = Arc::new(crate::texture::TableTex::new(
+            img.texture,
+            filter,
+            WrapMode::uniform(wrap).with_border(border.extend(1.0)),
+            get_bool("mipmap", true)?,
+        ));
+        Ok(crate::texture::library::Tex2 {
+            color: tex.clone(),
+            scalar: tex,
+        })
     }
 
     /// The span of the string value `"name"` inside `span`, or `span`.
@@ -993,6 +1062,13 @@ impl Ctx<'_> {
             steps,
         })
     }
+}
+
+fn is_image_path(name: &str) -> bool {
+    let l = name.to_ascii_lowercase();
+    [".png", ".jpg", ".jpeg", ".exr"]
+        .iter()
+        .any(|e| l.ends_with(e))
 }
 
 enum Source {

@@ -5,6 +5,7 @@
 //! ([`presets`]: `lecture`, `mappings`, `aliasing`, `basic`).
 
 pub mod file;
+mod lecture;
 pub mod presets;
 
 use crate::camera::Camera;

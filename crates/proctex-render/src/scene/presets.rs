@@ -9,7 +9,7 @@ use crate::light::Light;
 use crate::material::Material;
 use crate::shape::{Cuboid, Cylinder, Mesh, Plane, Shape, Sphere};
 use crate::texture::library::lookup_2d;
-use crate::texture::{ColorParam, Mapping, ScalarParam};
+use crate::texture::{ColorParam, Mapping, MappingKind, ScalarParam};
 use glam::{DAffine3, DMat3, DVec3, Vec3};
 use proctex::Seed;
 use std::sync::Arc;
@@ -37,11 +37,34 @@ impl ScenePreset {
 /// Every built-in scene.
 #[must_use]
 pub fn all() -> Vec<ScenePreset> {
-    vec![ScenePreset {
-        name: "basic",
-        summary: "every shape (sphere, plane, box, cylinder, mesh) with plain and mapped materials",
-        build: basic,
-    }]
+    vec![
+        ScenePreset {
+            name: "lecture",
+            summary:
+                "one object per lecture idea: mapped colour, textured kD/kS, orange-peel bump, \
+                      wood, marble, clouds, fog, a can label, reaction-diffusion skin, \
+                      a normal map, nearest/bilinear/B-spline magnification",
+            build: super::lecture::lecture,
+        },
+        ScenePreset {
+            name: "mappings",
+            summary: "the same uv-grid image on a quad, cylinder, sphere and box through the \
+                      uv, planar, cylindrical, spherical and box mappings (rows)",
+            build: super::lecture::mappings,
+        },
+        ScenePreset {
+            name: "aliasing",
+            summary: "a checkerboard to the horizon at 1 spp: point-sampled (left) vs mipmapped \
+                      with the ray-differential footprint (right)",
+            build: super::lecture::aliasing,
+        },
+        ScenePreset {
+            name: "basic",
+            summary:
+                "every shape (sphere, plane, box, cylinder, mesh) with plain and mapped materials",
+            build: basic,
+        },
+    ]
 }
 
 /// Finds a built-in scene by name.
@@ -60,15 +83,15 @@ pub fn find(name: &str) -> Result<ScenePreset, RenderError> {
         })
 }
 
-fn v3(x: f64, y: f64, z: f64) -> DVec3 {
+pub(crate) fn v3(x: f64, y: f64, z: f64) -> DVec3 {
     DVec3::new(x, y, z)
 }
 
-fn srt(scale: f64, rot: DVec3, t: DVec3) -> Transform {
+pub(crate) fn srt(scale: f64, rot: DVec3, t: DVec3) -> Transform {
     Transform::try_from_srt(DVec3::splat(scale), rot, t).expect("preset transforms are valid")
 }
 
-fn plain(c: Vec3, ks: f32, shininess: f32) -> Material {
+pub(crate) fn plain(c: Vec3, ks: f32, shininess: f32) -> Material {
     Material {
         color: ColorParam::Const(c),
         ks: ScalarParam::Const(ks),
@@ -77,7 +100,7 @@ fn plain(c: Vec3, ks: f32, shininess: f32) -> Material {
     }
 }
 
-fn mapped(name: &str, mapping: Mapping, seed: Seed) -> Result<ColorParam, RenderError> {
+pub(crate) fn mapped(name: &str, mapping: Mapping, seed: Seed) -> Result<ColorParam, RenderError> {
     let t = lookup_2d(name, seed).map_err(|e| RenderError::Texture {
         name: name.to_owned(),
         message: e.message,
@@ -90,11 +113,9 @@ fn mapped(name: &str, mapping: Mapping, seed: Seed) -> Result<ColorParam, Render
 
 /// The floor: planar (top view) mapping `st = (x, z)` scaled by `scale`.
 pub(crate) fn floor_mapping(scale: f64) -> Mapping {
-    Mapping::Planar {
-        texture_from_object: DAffine3::from_mat3(
-            DMat3::from_cols(DVec3::X, DVec3::Z, DVec3::NEG_Y) * scale,
-        ),
-    }
+    Mapping::new(MappingKind::Planar).with_transform(DAffine3::from_mat3(
+        DMat3::from_cols(DVec3::X, DVec3::Z, DVec3::NEG_Y) * scale,
+    ))
 }
 
 fn basic(seed: Seed) -> Result<Scene, RenderError> {

@@ -200,6 +200,30 @@ impl Mesh {
         Mesh::try_new(positions, Some(normals), Some(uvs), tris)
     }
 
+    /// The unit square `[-1/2, 1/2]^2` in the `z = 0` plane facing `+z`, two
+    /// triangles, uv `(0, 0)` at the bottom left to `(1, 1)` at the top
+    /// right (a finite piece of plane for texture previews).
+    ///
+    /// # Panics
+    /// Never.
+    #[must_use]
+    pub fn quad() -> Self {
+        let positions = vec![
+            DVec3::new(-0.5, -0.5, 0.0),
+            DVec3::new(0.5, -0.5, 0.0),
+            DVec3::new(0.5, 0.5, 0.0),
+            DVec3::new(-0.5, 0.5, 0.0),
+        ];
+        let uvs = vec![DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y];
+        Mesh::try_new(
+            positions,
+            Some(vec![DVec3::Z; 4]),
+            Some(uvs),
+            vec![[0, 1, 2], [0, 2, 3]],
+        )
+        .expect("valid quad")
+    }
+
     /// Number of triangles.
     #[must_use]
     pub fn triangle_count(&self) -> usize {

@@ -23,56 +23,94 @@ use super::{TexCoord2, TexCtx};
 use glam::{DAffine3, DMat3, DVec2, DVec3};
 use std::f64::consts::{PI, TAU};
 
-/// How surface points find their texture coordinates.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Mapping {
-    /// The shape's own `(u, v)`: `st = (u, 1 - v) * scale + offset`.
-    Uv {
-        /// Repeats per unit of `u`, `v`.
-        scale: DVec2,
-        /// Added after scaling.
-        offset: DVec2,
-    },
+/// The projection a [`Mapping`] uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MappingKind {
+    /// The shape's own `(u, v)`: `st = (u, 1 - v)`.
+    Uv,
     /// Projection onto texture space's `z = 0` plane: `st = (x, -y)`.
-    Planar {
-        /// Object space to texture space.
-        texture_from_object: DAffine3,
-    },
+    Planar,
     /// Around texture space's `y` axis.
-    Cylindrical {
-        /// Object space to texture space.
-        texture_from_object: DAffine3,
-    },
+    Cylindrical,
     /// Longitude/latitude around texture space's origin, poles on `y`.
-    Spherical {
-        /// Object space to texture space.
-        texture_from_object: DAffine3,
-    },
+    Spherical,
     /// Planar per face of a cube: the face is chosen by the largest
     /// component of the (texture-space) normal.
-    Box {
-        /// Object space to texture space.
-        texture_from_object: DAffine3,
-    },
+    Box,
+}
+
+impl MappingKind {
+    /// Every kind, in the order of the scene-file names.
+    pub const ALL: [MappingKind; 5] = [
+        MappingKind::Uv,
+        MappingKind::Planar,
+        MappingKind::Cylindrical,
+        MappingKind::Spherical,
+        MappingKind::Box,
+    ];
+
+    /// The name used in scene files (`uv`, `planar`, ...).
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            MappingKind::Uv => "uv",
+            MappingKind::Planar => "planar",
+            MappingKind::Cylindrical => "cylindrical",
+            MappingKind::Spherical => "spherical",
+            MappingKind::Box => "box",
+        }
+    }
+}
+
+/// How surface points find their texture coordinates: a projection, the
+/// placement of texture space on the object, and a final scale and offset
+/// of `st` (`st = projection(texture_from_object * p) * scale + offset`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mapping {
+    /// The projection.
+    pub kind: MappingKind,
+    /// Object space to texture space (ignored by [`MappingKind::Uv`]).
+    pub texture_from_object: DAffine3,
+    /// Multiplies `st` (repeats of the texture).
+    pub scale: DVec2,
+    /// Added to `st` after scaling.
+    pub offset: DVec2,
 }
 
 impl Mapping {
     /// The `uv` mapping with unit scale.
-    pub const UV: Mapping = Mapping::Uv {
-        scale: DVec2::ONE,
-        offset: DVec2::ZERO,
-    };
+    pub const UV: Mapping = Mapping::new(MappingKind::Uv);
+
+    /// A mapping of `kind` with identity placement, unit scale, no offset.
+    #[must_use]
+    pub const fn new(kind: MappingKind) -> Self {
+        Mapping {
+            kind,
+            texture_from_object: DAffine3::IDENTITY,
+            scale: DVec2::ONE,
+            offset: DVec2::ZERO,
+        }
+    }
+
+    /// This mapping with another `st` scale and offset.
+    #[must_use]
+    pub const fn with_st(mut self, scale: DVec2, offset: DVec2) -> Self {
+        self.scale = scale;
+        self.offset = offset;
+        self
+    }
+
+    /// This mapping with another placement.
+    #[must_use]
+    pub const fn with_transform(mut self, texture_from_object: DAffine3) -> Self {
+        self.texture_from_object = texture_from_object;
+        self
+    }
 
     /// The mapping's name as used in scene files.
     #[must_use]
     pub fn name(&self) -> &'static str {
-        match self {
-            Mapping::Uv { .. } => "uv",
-            Mapping::Planar { .. } => "planar",
-            Mapping::Cylindrical { .. } => "cylindrical",
-            Mapping::Spherical { .. } => "spherical",
-            Mapping::Box { .. } => "box",
-        }
+        self.kind.name()
     }
 
     /// Texture coordinates of a shading point with their derivatives.
@@ -80,60 +118,55 @@ impl Mapping {
     /// what NaN coordinates sample to).
     #[must_use]
     pub fn map(&self, ctx: &TexCtx) -> TexCoord2 {
-        match *self {
-            Mapping::Uv { scale, offset } => {
-                let st = DVec2::new(ctx.uv.x, 1.0 - ctx.uv.y) * scale + offset;
-                let dstdu = DVec2::new(scale.x, 0.0);
-                let dstdv = DVec2::new(0.0, -scale.y);
-                TexCoord2 {
-                    st,
-                    dstdx: dstdu * ctx.duvdx.x + dstdv * ctx.duvdx.y,
-                    dstdy: dstdu * ctx.duvdy.x + dstdv * ctx.duvdy.y,
-                    dstdu,
-                    dstdv,
-                }
+        let k = self.scale;
+        let tc = if self.kind == MappingKind::Uv {
+            let st = DVec2::new(ctx.uv.x, 1.0 - ctx.uv.y);
+            let dstdu = DVec2::new(1.0, 0.0);
+            let dstdv = DVec2::new(0.0, -1.0);
+            TexCoord2 {
+                st,
+                dstdx: dstdu * ctx.duvdx.x + dstdv * ctx.duvdx.y,
+                dstdy: dstdu * ctx.duvdy.x + dstdv * ctx.duvdy.y,
+                dstdu,
+                dstdv,
             }
-            Mapping::Planar {
-                texture_from_object: m,
+        } else {
+            let m = &self.texture_from_object;
+            let p = m.transform_point3(ctx.p);
+            let (st, gs, gt) = self.project(p, m, ctx.n);
+            // Chain rule: d(st)/dw = (gs . L w, gt . L w) for a vector w.
+            let l = m.matrix3;
+            let d = |w: DVec3| {
+                let lw = l * w;
+                DVec2::new(gs.dot(lw), gt.dot(lw))
+            };
+            TexCoord2 {
+                st,
+                dstdx: d(ctx.dpdx),
+                dstdy: d(ctx.dpdy),
+                dstdu: d(ctx.dpdu),
+                dstdv: d(ctx.dpdv),
             }
-            | Mapping::Cylindrical {
-                texture_from_object: m,
-            }
-            | Mapping::Spherical {
-                texture_from_object: m,
-            }
-            | Mapping::Box {
-                texture_from_object: m,
-            } => {
-                let p = m.transform_point3(ctx.p);
-                let (st, gs, gt) = self.project(p, &m, ctx.n);
-                // Chain rule: d(st)/dw = (gs . L w, gt . L w) for a vector w.
-                let l = m.matrix3;
-                let d = |w: DVec3| {
-                    let lw = l * w;
-                    DVec2::new(gs.dot(lw), gt.dot(lw))
-                };
-                TexCoord2 {
-                    st,
-                    dstdx: d(ctx.dpdx),
-                    dstdy: d(ctx.dpdy),
-                    dstdu: d(ctx.dpdu),
-                    dstdv: d(ctx.dpdv),
-                }
-            }
+        };
+        TexCoord2 {
+            st: tc.st * k + self.offset,
+            dstdx: tc.dstdx * k,
+            dstdy: tc.dstdy * k,
+            dstdu: tc.dstdu * k,
+            dstdv: tc.dstdv * k,
         }
     }
 
     /// `st` and the gradients of `s` and `t` at texture-space point `p`.
     fn project(&self, p: DVec3, m: &DAffine3, n_obj: DVec3) -> (DVec2, DVec3, DVec3) {
-        match self {
-            Mapping::Uv { .. } => unreachable!("uv is handled in map"),
-            Mapping::Planar { .. } => (DVec2::new(p.x, -p.y), DVec3::X, DVec3::NEG_Y),
-            Mapping::Cylindrical { .. } => {
+        match self.kind {
+            MappingKind::Uv => unreachable!("uv is handled in map"),
+            MappingKind::Planar => (DVec2::new(p.x, -p.y), DVec3::X, DVec3::NEG_Y),
+            MappingKind::Cylindrical => {
                 let (s, gs) = longitude(p);
                 (DVec2::new(s, -p.y), gs, DVec3::NEG_Y)
             }
-            Mapping::Spherical { .. } => {
+            MappingKind::Spherical => {
                 let (s, gs) = longitude(p);
                 let r2 = p.length_squared();
                 let r = r2.sqrt();
@@ -147,7 +180,7 @@ impl Mapping {
                 };
                 (DVec2::new(s, t), gs, gt)
             }
-            Mapping::Box { .. } => {
+            MappingKind::Box => {
                 let n = (inverse_transpose(m) * n_obj).normalize_or_zero();
                 let a = n.abs();
                 let (s_axis, t_axis) = if a.x >= a.y && a.x >= a.z {
@@ -241,68 +274,39 @@ mod tests {
         for p in ps {
             let n = p.normalize();
             check_derivatives(
-                Mapping::Planar {
-                    texture_from_object: m,
-                },
+                Mapping::new(MappingKind::Planar)
+                    .with_transform(m)
+                    .with_st(DVec2::new(2.0, 0.5), DVec2::ONE),
                 p,
                 n,
             );
             check_derivatives(
-                Mapping::Cylindrical {
-                    texture_from_object: m,
-                },
+                Mapping::new(MappingKind::Cylindrical).with_transform(m),
                 p,
                 n,
             );
-            check_derivatives(
-                Mapping::Spherical {
-                    texture_from_object: m,
-                },
-                p,
-                n,
-            );
-            check_derivatives(
-                Mapping::Box {
-                    texture_from_object: m,
-                },
-                p,
-                n,
-            );
+            check_derivatives(Mapping::new(MappingKind::Spherical).with_transform(m), p, n);
+            check_derivatives(Mapping::new(MappingKind::Box).with_transform(m), p, n);
         }
     }
 
     #[test]
     fn known_answers() {
-        let id = DAffine3::IDENTITY;
         let c = ctx_at(DVec3::new(0.0, 0.0, 1.0), DVec3::Z);
         // Cylindrical/spherical: the front (+z) is s = 1/2; the equator t = 1/2.
-        let cyl = Mapping::Cylindrical {
-            texture_from_object: id,
-        }
-        .map(&c);
+        let cyl = Mapping::new(MappingKind::Cylindrical).map(&c);
         assert!((cyl.st - DVec2::new(0.5, 0.0)).length() < 1e-12);
-        let sph = Mapping::Spherical {
-            texture_from_object: id,
-        }
-        .map(&c);
+        let sph = Mapping::new(MappingKind::Spherical).map(&c);
         assert!((sph.st - DVec2::new(0.5, 0.5)).length() < 1e-12);
         // North pole: t = 0 (image top), no NaN in the derivatives.
-        let pole = Mapping::Spherical {
-            texture_from_object: id,
-        }
-        .map(&ctx_at(DVec3::Y, DVec3::Y));
+        let pole = Mapping::new(MappingKind::Spherical).map(&ctx_at(DVec3::Y, DVec3::Y));
         assert!(pole.st.y.abs() < 1e-12 && pole.dstdx.is_finite());
         // +x is a quarter turn to the right of +z: s = 3/4.
-        let east = Mapping::Cylindrical {
-            texture_from_object: id,
-        }
-        .map(&ctx_at(DVec3::X, DVec3::X));
+        let east = Mapping::new(MappingKind::Cylindrical).map(&ctx_at(DVec3::X, DVec3::X));
         assert!((east.st.x - 0.75).abs() < 1e-12);
         // Box: the +z face of a unit cube maps [-1/2, 1/2]^2 to [0, 1]^2 with
         // t downward.
-        let b = Mapping::Box {
-            texture_from_object: id,
-        };
+        let b = Mapping::new(MappingKind::Box);
         let top_left = b.map(&ctx_at(DVec3::new(-0.5, 0.5, 0.5), DVec3::Z)).st;
         assert!((top_left - DVec2::ZERO).length() < 1e-12, "{top_left}");
         let top_face = b.map(&ctx_at(DVec3::new(0.5, 0.5, 0.5), DVec3::Y)).st;
@@ -313,20 +317,16 @@ mod tests {
         // uv: v flips to t.
         let mut u = c;
         u.uv = DVec2::new(0.25, 0.75);
-        let uv = Mapping::Uv {
-            scale: DVec2::new(2.0, 4.0),
-            offset: DVec2::ZERO,
-        }
-        .map(&u);
+        let uv = Mapping::UV
+            .with_st(DVec2::new(2.0, 4.0), DVec2::ZERO)
+            .map(&u);
         assert_eq!(uv.st, DVec2::new(0.5, 1.0));
         assert_eq!(uv.dstdv, DVec2::new(0.0, -4.0));
     }
 
     #[test]
     fn cylindrical_footprint_is_continuous_across_the_seam() {
-        let m = Mapping::Cylindrical {
-            texture_from_object: DAffine3::IDENTITY,
-        };
+        let m = Mapping::new(MappingKind::Cylindrical);
         let a = m.map(&ctx_at(DVec3::new(1e-9, 0.0, -1.0), DVec3::NEG_Z));
         let b = m.map(&ctx_at(DVec3::new(-1e-9, 0.0, -1.0), DVec3::NEG_Z));
         // s jumps from ~1 to ~0, but the derivatives agree.

@@ -20,11 +20,13 @@ pub mod library;
 mod mapping;
 mod param;
 mod solids;
+mod table;
 mod uvgrid;
 
 pub use checker::FilteredChecker;
-pub use mapping::Mapping;
+pub use mapping::{Mapping, MappingKind};
 pub use param::{Bump, ColorParam, NormalMap, ScalarParam};
+pub use table::TableTex;
 pub use uvgrid::UvGrid;
 
 use glam::{DAffine3, DVec2, DVec3, Vec3};

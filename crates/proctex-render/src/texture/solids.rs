@@ -1,14 +1,113 @@
-//! Solid (3D) textures by name. Filled from the core library's solid
-//! textures as they become available.
+//! Solid (3D) textures by name: the core library's wood, marble and clouds
+//! (lecture 9, 10, 8.7) and 3D fractal noises. The fractal sums drop octaves
+//! finer than the footprint ([`Fractal::sample_filtered3`]), so distant solid
+//! surfaces do not alias.
 
 use super::library::Tex3;
+use super::{ColorTex3, ScalarTex3, TexCoord3};
+use glam::Vec3;
+use proctex::field::{ColorField3, Grad3};
+use proctex::fractal::sum::{presets, Fractal};
+use proctex::noise::perlin::Perlin3;
+use proctex::solid::clouds::{sky_ramp, CloudParams, Clouds};
+use proctex::solid::{marble::Marble, wood::Wood};
 use proctex::Seed;
+use std::sync::Arc;
 
 /// Every solid texture name.
-pub(crate) const NAMES: &[&str] = &[];
+pub(crate) const NAMES: &[&str] = &["wood", "marble", "clouds", "turbulence", "fbm"];
+
+/// A 3D fractal sum that keeps only the octaves the footprint resolves,
+/// remapped `value * scale + offset` (scalar) and shown as grey (colour).
+struct FilteredFractal {
+    f: Fractal<Perlin3>,
+    scale: f32,
+    offset: f32,
+}
+
+impl ScalarTex3 for FilteredFractal {
+    fn value(&self, tc: &TexCoord3) -> f32 {
+        self.f.sample_filtered3(tc.p, tc.width()) * self.scale + self.offset
+    }
+    fn grad(&self, tc: &TexCoord3) -> Grad3 {
+        let g = self.f.sample_grad_filtered3(tc.p, tc.width());
+        Grad3::new(g.value * self.scale + self.offset, g.grad * self.scale)
+    }
+}
+
+impl ColorTex3 for FilteredFractal {
+    fn color(&self, tc: &TexCoord3) -> Vec3 {
+        Vec3::splat(self.value(tc))
+    }
+}
+
+/// A colour-only solid texture; its scalar is the luminance.
+struct ColorSolid<C>(C);
+
+impl<C: ColorField3> ColorTex3 for ColorSolid<C> {
+    fn color(&self, tc: &TexCoord3) -> Vec3 {
+        self.0.color(tc.p)
+    }
+}
+
+impl<C: ColorField3> ScalarTex3 for ColorSolid<C> {
+    fn value(&self, tc: &TexCoord3) -> f32 {
+        let c = self.0.color(tc.p);
+        0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
+    }
+    fn grad(&self, tc: &TexCoord3) -> Grad3 {
+        let lum = |p| {
+            let c = self.0.color(p);
+            (0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z) as f64
+        };
+        let h = proctex::field::FD_STEP;
+        let d = |e: glam::DVec3| ((lum(tc.p + e * h) - lum(tc.p - e * h)) / (2.0 * h)) as f32;
+        Grad3::new(
+            lum(tc.p) as f32,
+            Vec3::new(d(glam::DVec3::X), d(glam::DVec3::Y), d(glam::DVec3::Z)),
+        )
+    }
+}
+
+fn colour<C: ColorField3 + 'static>(c: C) -> Tex3 {
+    let t = Arc::new(ColorSolid(c));
+    Tex3 {
+        color: t.clone(),
+        scalar: t,
+    }
+}
 
 /// Builds a solid texture by name.
 pub(crate) fn build(name: &str, seed: Seed) -> Option<Tex3> {
-    let _ = (name, seed);
-    None
+    Some(match name {
+        "wood" => colour(Wood::classic(seed)),
+        "marble" => colour(Marble::classic(seed)),
+        "clouds" => colour(
+            Clouds::new(CloudParams::default(), presets::fbm3(seed, 7), sky_ramp())
+                .expect("valid constant parameters"),
+        ),
+        "turbulence" => {
+            let t = Arc::new(FilteredFractal {
+                f: presets::turbulence3(seed, 6),
+                scale: 1.0,
+                offset: 0.0,
+            });
+            Tex3 {
+                color: t.clone(),
+                scalar: t,
+            }
+        }
+        "fbm" => {
+            let t = Arc::new(FilteredFractal {
+                f: presets::fbm3(seed, 6),
+                scale: 0.5,
+                offset: 0.5,
+            });
+            Tex3 {
+                color: t.clone(),
+                scalar: t,
+            }
+        }
+        _ => return None,
+    })
 }

@@ -1,4 +1,4 @@
-//! A procedural uv test grid: 8 x 8 cells, red growing with `s`, green
+//! A procedural uv test grid: 4 x 4 cells, red growing with `s`, green
 //! with `1 - t` (so the image's bottom-left is dark and the top-right
 //! yellow), light grid lines, and an "F" glyph in every cell that shows at a
 //! glance whether a mapping mirrors or rotates the image.
@@ -10,7 +10,7 @@ use proctex::field::ColorField2;
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct UvGrid;
 
-const CELLS: f64 = 8.0;
+const CELLS: f64 = 4.0;
 
 impl ColorField2 for UvGrid {
     fn color(&self, p: DVec2) -> Vec3 {
@@ -24,7 +24,7 @@ impl ColorField2 for UvGrid {
         let base = Vec3::new(
             ((cell.x + 0.5) / CELLS) as f32,
             (1.0 - (cell.y + 0.5) / CELLS) as f32,
-            0.35,
+            0.15,
         );
         let odd = (cell.x + cell.y) as i64 % 2 == 1;
         let mut c = if odd { base * 0.6 } else { base };
@@ -54,11 +54,11 @@ mod tests {
     fn grid_layout() {
         let g = UvGrid;
         // Cell centres away from the glyph: red grows with s.
-        let left = g.color(DVec2::new(0.5 / 8.0 + 0.3 / 8.0, 0.95 / 8.0 + 0.5));
-        let right = g.color(DVec2::new(7.8 / 8.0, 0.9 / 8.0 + 0.5));
+        let left = g.color(DVec2::new(0.8 / 4.0, 0.9 / 4.0 + 0.5));
+        let right = g.color(DVec2::new(3.8 / 4.0, 0.9 / 4.0 + 0.5));
         assert!(right.x > left.x);
         // The glyph is dark, the lines light; periodic.
-        assert!(g.color(DVec2::new(0.35 / 8.0, 0.5 / 8.0)).x < 0.05);
+        assert!(g.color(DVec2::new(0.35 / 4.0, 0.5 / 4.0)).x < 0.05);
         assert!(g.color(DVec2::new(0.0, 0.3)).x > 0.8);
         assert_eq!(
             g.color(DVec2::new(0.3, 0.2)),
