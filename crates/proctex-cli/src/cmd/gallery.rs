@@ -55,9 +55,51 @@ pub fn run(args: Args) -> Result<(), CliError> {
             seed = args.seed
         );
     }
+    html.push_str("</div>\n<h2>Scenes (proctex render)</h2>\n<div class=\"g\">\n");
+    // The preview scenes, at twice the preset height and the scene's aspect.
+    let scenes = proctex_render::scene::presets::all();
+    for (i, sp) in scenes.iter().enumerate() {
+        eprintln!("[scene {}/{}] {}", i + 1, scenes.len(), sp.name);
+        let scene = sp
+            .build(proctex::Seed(args.seed))
+            .map_err(|e| CliError::Invalid {
+                option: "SCENE",
+                message: e.to_string(),
+            })?;
+        let sh = (2 * h).max(2);
+        let sw = ((sh as u64 * scene.size.0 as u64) / scene.size.1.max(1) as u64).max(1) as u32;
+        let opts = proctex_render::RenderOptions {
+            width: sw,
+            height: sh,
+            spp: 2,
+            seed: args.seed,
+        };
+        let file = format!("scene-{}.png", sp.name);
+        let path = args.output.join(&file);
+        let out = AtomicFile::new(&path)?;
+        let img = with_threads(args.threads, || proctex_render::render(&scene, &opts, None))?
+            .map_err(|e| CliError::Invalid {
+                option: "SCENE",
+                message: e.to_string(),
+            })?;
+        out.commit(&encode_png_rgb8(&path, sw, sh, &img.to_srgb8())?)?;
+        let _ = writeln!(
+            html,
+            "<figure><img src=\"{file}\" width=\"{sw}\" height=\"{sh}\" alt=\"{name}\"><figcaption><b>{name}</b>: {summary}\
+             <code>proctex render {name} -o {file} --size {sw}x{sh} --spp 2 --seed {seed}</code></figcaption></figure>",
+            name = sp.name,
+            summary = sp.summary,
+            seed = args.seed
+        );
+    }
     html.push_str("</div>\n");
     let index = args.output.join("index.html");
     AtomicFile::new(&index)?.commit(html.as_bytes())?;
-    eprintln!("wrote {} pictures and {}", total, index.display());
+    eprintln!(
+        "wrote {} pictures, {} scenes and {}",
+        total,
+        scenes.len(),
+        index.display()
+    );
     Ok(())
 }

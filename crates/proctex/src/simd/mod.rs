@@ -28,7 +28,7 @@
 //! kernels therefore compute the random data of those nodes once per row
 //! (gradient and value, by the same scalar code the reference uses) into
 //! small tables, and the per-sample loop only splits the coordinate, looks up
-//! its nodes with in-register permutes and blends. See `docs/arch-simd.md`.
+//! its nodes with in-register permutes and blends. See the SIMD section of ARCHITECTURE.md.
 
 #![allow(unsafe_op_in_unsafe_fn)]
 

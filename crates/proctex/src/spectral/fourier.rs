@@ -357,7 +357,7 @@ fn synthesize(params: &FourierParams) -> Vec<f32> {
     let n = params.size;
     let seed32 = params.seed.hash32();
     let signed = |k: usize| k as i64 - if k > n / 2 { n as i64 } else { 0 };
-    let nyquist = |k: usize| n % 2 == 0 && k == n / 2;
+    let nyquist = |k: usize| n.is_multiple_of(2) && k == n / 2;
     let mut buf = vec![Complex::new(0.0f32, 0.0); n * n];
     for iy in 0..n {
         for ix in 0..n {
