@@ -7,8 +7,10 @@ use proctex::color::ramp::{Interpolation, Ramp};
 use proctex::fractal::escape::{EscapeColor, Julia, Mandelbrot};
 use proctex::fractal::sum::{Fractal, FractalParams};
 use proctex::interp::Interp;
+use proctex::noise::gabor::{GaborNoise2, GaborOrientation, GaborParams};
 use proctex::noise::improved::{ImprovedParams, ImprovedPerlin};
 use proctex::noise::perlin::{Perlin, PerlinParams};
+use proctex::noise::sparse::{RadialKernel, SparseNoise2, SparseNoise3, SparseParams};
 use proctex::noise::value::{ValueNoise, ValueParams};
 use proctex::noise::white::{TableWhiteNoise, WhiteNoise, WhiteParams};
 use proctex::pattern::{Bricks, Checker, Stripes};
@@ -134,6 +136,33 @@ fn cases() -> Vec<(&'static str, String, Reference, f32)> {
         .unwrap();
         v.push((name, format!("[nodes.out]\ntype = \"grey\"\ninput = {{ type = \"{name}\", frequency = 2, seed = 5, octaves = 4 }}"), Box::new(move |p| s(f.sample64(xy(p)))), 0.0));
     }
+    // Spectral noises.
+    let sp2 = SparseNoise2::new(SparseParams::<2> {
+        seed,
+        radius: 0.5,
+        kernel: RadialKernel::Gaussian,
+        ..Default::default()
+    })
+    .unwrap();
+    v.push(("sparse", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"sparse\", seed = 5, radius = 0.5, kernel = \"gaussian\" }".into(), Box::new(move |p| s(sp2.sample64(xy(p)))), 0.0));
+    let sp3 = SparseNoise3::new(SparseParams::<3> {
+        seed,
+        density: 20.0,
+        period: proctex::Period::splat(4),
+        ..Default::default()
+    })
+    .unwrap();
+    v.push(("sparse", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"sparse\", seed = 5, dims = 3, density = 20, period = 4 }".into(), Box::new(move |p| s(sp3.sample64(p))), 0.0));
+    let gb = GaborNoise2::new(GaborParams {
+        seed,
+        frequency: 3.0,
+        bandwidth: 1.5,
+        orientation: GaborOrientation::Fixed(0.5),
+        density: 12.0,
+        ..Default::default()
+    })
+    .unwrap();
+    v.push(("gabor", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"gabor\", seed = 5, frequency = 3, bandwidth = 1.5, orientation = \"fixed\", angle = 0.5, density = 12 }".into(), Box::new(move |p| s(gb.sample64(xy(p)))), 0.0));
     // Patterns.
     let c = Checker::new(0.5, 0.1).unwrap();
     v.push(("checker", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"checker\", size = 0.5, edge = 0.1, dims = 3 }".into(), Box::new(move |p| s(Field3::sample64(&c, p))), 0.0));

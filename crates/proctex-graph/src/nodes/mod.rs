@@ -9,6 +9,7 @@ pub mod noise;
 pub mod normal;
 pub mod pattern;
 pub mod solid;
+pub mod spectral;
 
 use crate::spec::NodeSpec;
 
@@ -16,6 +17,7 @@ use crate::spec::NodeSpec;
 pub(crate) const GROUPS: &[&[NodeSpec]] = &[
     noise::SPECS,
     noise::FRACTAL_SPECS,
+    spectral::SPECS,
     pattern::SPECS,
     solid::SPECS,
     domain::SPECS,
