@@ -11,10 +11,11 @@ use std::path::PathBuf;
 
 /// Arguments of `proctex bake`.
 ///
-/// A 2D preset samples the plane; a 3D preset (names ending in `-3d`, and the
-/// solid textures wood and marble) samples the slice z = 0.37 through its
-/// block (off the lattice planes, so gradient noise shows no zero-plane).
-/// A description file samples the plane `z` of its `z` key (default 0).
+/// A 2D preset samples the plane. A 3D noise preset (name ending in `-3d`)
+/// samples the slice z = 0.37 (off the lattice planes, so gradient noise shows
+/// no zero plane); the solid textures wood and marble sample the slice z = 0
+/// through their block, the plane their trunk axis and layer plane are set up
+/// for. A description file samples the plane given by its `z` key (default 0).
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// A description file (FILE.toml, see docs/format.md) or a preset name
