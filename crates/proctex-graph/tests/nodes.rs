@@ -18,6 +18,7 @@ use proctex::solid::clouds::Clouds;
 use proctex::solid::marble::Marble;
 use proctex::solid::wood::Wood;
 use proctex::solid::{AxisDistance, PlaneDistance};
+use proctex::spectral::fourier::{FourierParams, FourierTexture2, SpectrumShape, TableFilter};
 use proctex::{ColorField2, ColorField3, Field2, Field3, Seed};
 use proctex_graph::bake::{frame, Bake};
 use proctex_graph::{Graph, Options, Program};
@@ -163,6 +164,18 @@ fn cases() -> Vec<(&'static str, String, Reference, f32)> {
     })
     .unwrap();
     v.push(("gabor", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"gabor\", seed = 5, frequency = 3, bandwidth = 1.5, orientation = \"fixed\", angle = 0.5, density = 12 }".into(), Box::new(move |p| s(gb.sample64(xy(p)))), 0.0));
+    let ft = FourierTexture2::new(FourierParams {
+        seed,
+        size: 64,
+        period: 2.0,
+        shape: SpectrumShape::Annulus {
+            f_lo: 3.0,
+            f_hi: 9.0,
+        },
+        filter: TableFilter::BSpline,
+    })
+    .unwrap();
+    v.push(("fourier", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"fourier\", seed = 5, size = 64, tile = 2, shape = \"annulus\", f_lo = 3, f_hi = 9, filter = \"bspline\" }".into(), Box::new(move |p| s(ft.sample64(xy(p)))), 0.0));
     // Patterns.
     let c = Checker::new(0.5, 0.1).unwrap();
     v.push(("checker", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"checker\", size = 0.5, edge = 0.1, dims = 3 }".into(), Box::new(move |p| s(Field3::sample64(&c, p))), 0.0));

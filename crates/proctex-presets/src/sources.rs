@@ -38,6 +38,8 @@ sources!(
     "ridged",
     "sparse-convolution",
     "sparse-convolution-tileable",
+    "spectral",
+    "spectral-band",
     "stripes",
     "turbulence",
     "value-noise",

@@ -13,6 +13,7 @@ use crate::compile::{Args, Builder};
 use crate::spec::{p, NodeSpec, ParamSpec, Tiling, ValueType};
 use proctex::noise::gabor::{GaborNoise2, GaborOrientation, GaborParams};
 use proctex::noise::sparse::{KernelEval, RadialKernel, SparseNoise2, SparseNoise3, SparseParams};
+use proctex::spectral::fourier::{FourierParams, FourierTexture2, SpectrumShape, TableFilter};
 use proctex::Period;
 
 /// The filter profile names accepted by `sparse`.
@@ -130,6 +131,57 @@ fn build_gabor(b: &mut Builder, a: &Args) -> Result<usize, String> {
     Ok(out)
 }
 
+fn build_fourier(b: &mut Builder, a: &Args) -> Result<usize, String> {
+    let pts = a.slot("domain")?;
+    let c = |k: &str, d: f64| a.constant(k).unwrap_or(d) as f32;
+    let shape = match a.text("shape") {
+        "annulus" => SpectrumShape::Annulus {
+            f_lo: c("f_lo", 4.0),
+            f_hi: c("f_hi", 16.0),
+        },
+        "gaussian" => SpectrumShape::Gaussian {
+            f0: c("f0", 8.0),
+            sigma: c("sigma", 2.0),
+        },
+        _ => SpectrumShape::PowerLaw {
+            beta: c("beta", 2.0),
+        },
+    };
+    let period = a.constant("tile").unwrap_or(1.0);
+    if b.tiling() {
+        // Periodic by construction; the image must hold whole tiles.
+        let Some(ext) = b.extent(pts) else {
+            return Err("--tileable: its domain is not periodic (a rotation, matrix or non-periodic warp feeds it)".into());
+        };
+        for e in [ext.x, ext.y] {
+            let t = e / period;
+            if (t - t.round()).abs() > 1e-6 * t.round().max(1.0) || t.round() < 1.0 {
+                return Err(format!("--tileable: domain extent {e} / tile {period} = {t} is not a whole number of tiles"));
+            }
+        }
+    }
+    let field = FourierTexture2::new(FourierParams {
+        seed: a.seed(),
+        size: usize::try_from(a.int("size")).unwrap_or(256),
+        period,
+        shape,
+        filter: if a.text("filter") == "bspline" {
+            TableFilter::BSpline
+        } else {
+            TableFilter::Bilinear
+        },
+    })
+    .map_err(|e| e.to_string())?;
+    let out = b.scalar();
+    b.push(Sample2 {
+        field: Box::new(field),
+        pts,
+        freq: None,
+        out,
+    });
+    Ok(out)
+}
+
 const PERIOD: ParamSpec = p::int(
     "period",
     0,
@@ -232,5 +284,36 @@ pub const SPECS: &[NodeSpec] = &[
         ],
         tiling: Tiling::Variant,
         build: build_gabor,
+    },
+    NodeSpec {
+        name: "fourier",
+        category: "spectral",
+        summary: "Fourier synthesis: a size x size table with random phases and a chosen power spectrum (inverse FFT), tileable by construction, standard deviation 1/3",
+        output: ValueType::Scalar,
+        params: &[
+            p::DOMAIN,
+            p::SEED,
+            p::int("size", 2, 4096, 256, "table side in samples (the library's limits apply)"),
+            p::cnum("tile", 1e-6, 1e6, 1.0, "the table's period in domain units"),
+            p::choice(
+                "shape",
+                &["power_law", "annulus", "gaussian"],
+                "power_law",
+                "power spectrum: power_law 1/f^beta, annulus f_lo..f_hi, gaussian bump at f0 of width sigma (cycles per tile)",
+            ),
+            p::cnum("beta", -8.0, 8.0, 2.0, "power_law: spectral exponent beta"),
+            p::cnum("f_lo", 0.0, 1e6, 4.0, "annulus: inner radius (cycles per tile)"),
+            p::cnum("f_hi", 0.0, 1e6, 16.0, "annulus: outer radius (cycles per tile)"),
+            p::cnum("f0", 0.0, 1e6, 8.0, "gaussian: centre frequency (cycles per tile)"),
+            p::cnum("sigma", 1e-6, 1e6, 2.0, "gaussian: width (cycles per tile)"),
+            p::choice(
+                "filter",
+                &["bilinear", "bspline"],
+                "bilinear",
+                "table interpolation",
+            ),
+        ],
+        tiling: Tiling::Variant,
+        build: build_fourier,
     },
 ];
