@@ -227,9 +227,10 @@ impl FourierParams {
 /// let t = FourierTexture2::new(FourierParams { size: 64, seed: Seed(1), ..Default::default() })
 ///     .unwrap();
 /// let (lo, hi) = t.min_max();
-/// let v = t.sample(glam::Vec2::new(0.3, 0.7));
+/// let v = t.sample(glam::Vec2::new(0.25, 0.75));
 /// assert!(v >= lo && v <= hi);
-/// assert_eq!(v, t.sample(glam::Vec2::new(1.3, -0.3)));
+/// // Exactly periodic on points whose shifted coordinates are exact in f32.
+/// assert_eq!(v, t.sample(glam::Vec2::new(1.25, -0.25)));
 /// ```
 #[derive(Clone, Debug)]
 pub struct FourierTexture2 {
