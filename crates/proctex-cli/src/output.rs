@@ -5,42 +5,87 @@
 use crate::error::CliError;
 use glam::Vec3;
 use proctex::color::linear_to_srgb8;
-use std::io::Write;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-/// Largest accepted image side, in pixels.
-pub const MAX_SIDE: u32 = 16_384;
-/// Largest accepted pixel count (a 16384 x 16384 RGB f32 buffer is 3 GiB;
-/// this limit keeps a bake under ~1.6 GiB of working memory).
-pub const MAX_PIXELS: u64 = 1 << 27;
+/// Size limits of one kind of output, for [`parse_size`].
+///
+/// One rule for every command: a side is 1..=`max_side` pixels and the
+/// pixel count at most `max_pixels`; a refused size is reported with the
+/// memory (or file size) it would need, `bytes_per_pixel` per pixel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SizeLimit {
+    /// Largest accepted width or height, in pixels.
+    pub max_side: u32,
+    /// Largest accepted `width * height`.
+    pub max_pixels: u64,
+    /// Bytes per pixel the output needs (memory for in-memory outputs, file
+    /// bytes for streamed ones); only used in the error message.
+    pub bytes_per_pixel: u64,
+    /// Why the limit exists, completing "the limit is ... because ...".
+    pub reason: &'static str,
+}
 
-/// Parses `WxH` (or a single `N` for a square), validating the limits.
-pub fn parse_size(s: &str) -> Result<(u32, u32), CliError> {
+impl SizeLimit {
+    /// Images built whole in memory as f32 RGB (gallery, render, resample):
+    /// each side at most 16384, at most 2^27 pixels (1.5 GiB of f32 RGB,
+    /// which keeps a run under ~1.6 GiB of working memory).
+    pub const IN_MEMORY: SizeLimit = SizeLimit {
+        max_side: 16_384,
+        max_pixels: 1 << 27,
+        bytes_per_pixel: 12,
+        reason: "the image is held in memory as 32-bit float RGB",
+    };
+    /// Images evaluated and encoded in row bands (bake and normalmap to PNG
+    /// or NPY): each side at most 65536, at most 2^32 pixels; memory does not
+    /// grow with the size, so the message states the uncompressed file size
+    /// (16-bit RGB).
+    pub const STREAMED: SizeLimit = SizeLimit {
+        max_side: 65_536,
+        max_pixels: 1 << 32,
+        bytes_per_pixel: 6,
+        reason: "the uncompressed 16-bit RGB data alone",
+    };
+}
+
+/// Parses `WxH` (or a single `N` for a square, `x` or `X` as separator,
+/// spaces around the numbers allowed) and checks it against `limit`.
+///
+/// # Errors
+/// [`CliError::Invalid`] naming `--size` when the text is not two positive
+/// integers, a side is 0, or the size exceeds `limit` (the message states the
+/// limits and the bytes the size would need).
+pub fn parse_size(s: &str, limit: &SizeLimit) -> Result<(u32, u32), CliError> {
     let bad = |m: String| CliError::Invalid {
         option: "--size",
         message: m,
     };
-    let (w, h) = match s.split_once(['x', 'X']) {
-        Some((w, h)) => (w, h),
-        None => (s, s),
-    };
-    let parse = |t: &str| -> Result<u32, CliError> {
-        t.trim().parse::<u32>().map_err(|_| {
-            bad(format!(
+    let (w, h) = s.split_once(['x', 'X']).unwrap_or((s, s));
+    let parse = |t: &str| -> Result<u64, CliError> {
+        let t = t.trim();
+        // Digits only (no sign); very long numbers are "too large", not malformed.
+        if t.is_empty() || !t.bytes().all(|b| b.is_ascii_digit()) {
+            return Err(bad(format!(
                 "'{s}' is not WxH with positive integers (e.g. 512x512)"
-            ))
-        })
+            )));
+        }
+        Ok(t.parse::<u64>().unwrap_or(u64::MAX))
     };
     let (w, h) = (parse(w)?, parse(h)?);
     if w == 0 || h == 0 {
         return Err(bad(format!("'{s}': width and height must be at least 1")));
     }
-    if w > MAX_SIDE || h > MAX_SIDE || (w as u64) * (h as u64) > MAX_PIXELS {
+    let side = u64::from(limit.max_side);
+    let px = w.saturating_mul(h);
+    if w > side || h > side || px > limit.max_pixels {
+        let gib = px.saturating_mul(limit.bytes_per_pixel) as f64 / f64::from(1u32 << 30);
         return Err(bad(format!(
-            "'{s}' is too large: each side at most {MAX_SIDE} and at most {MAX_PIXELS} pixels in all"
+            "'{s}' is too large: each side at most {} and at most {} pixels in all ({} would need {gib:.1} GiB)",
+            limit.max_side, limit.max_pixels, limit.reason
         )));
     }
-    Ok((w, h))
+    // Both fit in u32: max_side is a u32.
+    Ok((w as u32, h as u32))
 }
 
 /// Converts a linear-RGB buffer to 8-bit sRGB bytes.
@@ -56,17 +101,31 @@ pub fn to_srgb8(pixels: &[Vec3]) -> Vec<u8> {
     out
 }
 
-/// A temporary file that is removed unless committed.
+/// An output file written atomically: bytes go to a temporary file beside
+/// the target (`.NAME.PID.tmp`, same folder so the rename cannot cross file
+/// systems) and [`commit`](Self::commit) syncs it and renames it over the
+/// target. Dropping it uncommitted (an error, a panic) removes the
+/// temporary file, so a failed run leaves no partial file under the requested
+/// name and an existing file there untouched.
+///
+/// Used by every command: streamed bakes write through
+/// [`writer`](Self::writer) band by band, in-memory encoders hand over their
+/// bytes with [`commit_bytes`](Self::commit_bytes).
 pub struct AtomicFile {
     target: PathBuf,
     tmp: PathBuf,
+    /// `Some` until `commit` takes it.
+    file: Option<BufWriter<std::fs::File>>,
     done: bool,
 }
 
 impl AtomicFile {
-    /// Prepares to write `target`. Fails early if its folder does not exist
-    /// or is not writable.
-    pub fn new(target: &Path) -> Result<Self, CliError> {
+    /// Creates the temporary file for `target`.
+    ///
+    /// # Errors
+    /// [`CliError::Write`] when `target` has no file name or its folder does
+    /// not exist or is not writable: found before any expensive work.
+    pub fn create(target: &Path) -> Result<Self, CliError> {
         let dir = match target.parent() {
             Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
             _ => PathBuf::from("."),
@@ -80,36 +139,71 @@ impl AtomicFile {
             name.to_string_lossy(),
             std::process::id()
         ));
-        // Probe writability now, before any expensive work.
-        std::fs::File::create(&tmp).map_err(|source| CliError::Write {
+        let f = std::fs::File::create(&tmp).map_err(|source| CliError::Write {
             path: target.to_path_buf(),
             source,
         })?;
         Ok(AtomicFile {
             target: target.to_path_buf(),
             tmp,
+            file: Some(BufWriter::with_capacity(1 << 20, f)),
             done: false,
         })
     }
 
-    /// Writes `bytes` to the temporary file and renames it into place.
-    pub fn commit(mut self, bytes: &[u8]) -> Result<(), CliError> {
-        let w = |source| CliError::Write {
+    /// The final path.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
+    /// The (buffered) writer of the temporary file.
+    pub fn writer(&mut self) -> &mut BufWriter<std::fs::File> {
+        // `file` is only taken by `commit`, which consumes `self`.
+        self.file
+            .as_mut()
+            .expect("AtomicFile writer is present until commit")
+    }
+
+    /// A [`CliError::Write`] for this target.
+    pub fn err(&self, source: std::io::Error) -> CliError {
+        CliError::Write {
             path: self.target.clone(),
             source,
-        };
-        let mut f = std::fs::File::create(&self.tmp).map_err(w)?;
-        f.write_all(bytes).map_err(w)?;
-        f.sync_all().map_err(w)?;
-        std::fs::rename(&self.tmp, &self.target).map_err(w)?;
+        }
+    }
+
+    /// Flushes and syncs the temporary file and renames it over the target.
+    ///
+    /// # Errors
+    /// [`CliError::Write`] if flushing, syncing or renaming fails (the
+    /// temporary file is then removed).
+    pub fn commit(mut self) -> Result<(), CliError> {
+        if let Some(f) = self.file.take() {
+            let f = f.into_inner().map_err(|e| self.err(e.into_error()))?;
+            f.sync_all().map_err(|e| self.err(e))?;
+        }
+        std::fs::rename(&self.tmp, &self.target).map_err(|e| self.err(e))?;
         self.done = true;
         Ok(())
+    }
+
+    /// Writes `bytes` and commits.
+    ///
+    /// # Errors
+    /// As [`commit`](Self::commit), or if writing fails.
+    pub fn commit_bytes(mut self, bytes: &[u8]) -> Result<(), CliError> {
+        if let Err(e) = self.writer().write_all(bytes) {
+            return Err(self.err(e));
+        }
+        self.commit()
     }
 }
 
 impl Drop for AtomicFile {
     fn drop(&mut self) {
         if !self.done {
+            // Close before removing (needed on some platforms).
+            self.file = None;
             let _ = std::fs::remove_file(&self.tmp);
         }
     }
@@ -137,8 +231,8 @@ pub fn encode_png_rgb8(
     Ok(buf)
 }
 
-/// Checks that `path` names a supported image format.
-#[allow(dead_code)] // superseded by stream::Format::of (bake accepts .exr/.npy too)
+/// Checks that `path` names a PNG (for the commands that only write PNG;
+/// `bake` accepts more, see `stream::Format::of`).
 pub fn check_png_path(path: &Path) -> Result<(), CliError> {
     match path
         .extension()
@@ -164,15 +258,139 @@ pub fn check_png_path(path: &Path) -> Result<(), CliError> {
 mod tests {
     use super::*;
 
+    const SMALL: SizeLimit = SizeLimit {
+        max_side: 100,
+        max_pixels: 5_000,
+        bytes_per_pixel: 4,
+        reason: "test",
+    };
+
     #[test]
-    fn sizes() {
-        assert_eq!(parse_size("64x32").unwrap(), (64, 32));
-        assert_eq!(parse_size("128").unwrap(), (128, 128));
-        assert!(parse_size("0x5").is_err());
-        assert!(parse_size("axb").is_err());
-        assert!(parse_size("-4x4").is_err());
-        assert!(parse_size("20000x10").is_err());
-        assert!(parse_size("16384x16384").is_err());
-        assert!(parse_size("16384x8192").is_ok());
+    fn sizes_parse_both_forms() {
+        assert_eq!(
+            parse_size("64x32", &SizeLimit::IN_MEMORY).unwrap(),
+            (64, 32)
+        );
+        assert_eq!(
+            parse_size("64X32", &SizeLimit::IN_MEMORY).unwrap(),
+            (64, 32)
+        );
+        assert_eq!(
+            parse_size(" 8 x 9 ", &SizeLimit::IN_MEMORY).unwrap(),
+            (8, 9)
+        );
+        assert_eq!(
+            parse_size("128", &SizeLimit::IN_MEMORY).unwrap(),
+            (128, 128)
+        );
+        assert_eq!(parse_size("1x1", &SMALL).unwrap(), (1, 1));
+    }
+
+    #[test]
+    fn zero_and_malformed_sizes_are_refused() {
+        for s in [
+            "0", "0x5", "5x0", "", "x", "5x", "x5", "axb", "-4x4", "+4x4", "4.0x4", "4x4x4", "0x0",
+        ] {
+            let e = parse_size(s, &SizeLimit::STREAMED).unwrap_err().to_string();
+            assert!(
+                e.contains("--size") && e.contains(&format!("'{s}'")),
+                "{s}: {e}"
+            );
+        }
+        assert!(parse_size("0x5", &SMALL)
+            .unwrap_err()
+            .to_string()
+            .contains("at least 1"));
+    }
+
+    #[test]
+    fn limits_are_the_parameter() {
+        // Each side and the pixel count, exactly at and one past the limit.
+        assert!(parse_size("100x50", &SMALL).is_ok());
+        assert!(parse_size("101x1", &SMALL).is_err());
+        assert!(parse_size("50x101", &SMALL).is_err());
+        assert!(parse_size("100x51", &SMALL).is_err());
+        let m = SizeLimit::IN_MEMORY;
+        assert!(parse_size("16384x8192", &m).is_ok());
+        assert!(parse_size("16384x16384", &m).is_err());
+        assert!(parse_size("16385x1", &m).is_err());
+        let s = SizeLimit::STREAMED;
+        assert_eq!(parse_size("65536", &s).unwrap(), (65_536, 65_536));
+        assert!(parse_size("65537x1", &s).is_err());
+        assert!(parse_size("32768x32768", &s).is_ok());
+    }
+
+    #[test]
+    fn huge_sizes_are_too_large_not_malformed_and_state_the_memory() {
+        for s in [
+            "99999999999999999999999x2",
+            "4294967296x1",
+            "18446744073709551615",
+        ] {
+            let e = parse_size(s, &SizeLimit::STREAMED).unwrap_err().to_string();
+            assert!(e.contains("too large") && e.contains("GiB"), "{s}: {e}");
+        }
+        let e = parse_size("20000x20000", &SizeLimit::IN_MEMORY)
+            .unwrap_err()
+            .to_string();
+        // 4e8 pixels * 12 bytes = 4.47 GiB.
+        assert!(e.contains("4.5 GiB") && e.contains("16384"), "{e}");
+    }
+
+    #[test]
+    fn committed_file_appears_whole() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("a.bin");
+        let mut f = AtomicFile::create(&target).unwrap();
+        f.writer().write_all(b"hello ").unwrap();
+        f.writer().write_all(b"world").unwrap();
+        assert!(!target.exists(), "nothing under the name before commit");
+        f.commit().unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"hello world");
+        AtomicFile::create(&target)
+            .unwrap()
+            .commit_bytes(b"new")
+            .unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"new");
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            1,
+            "no temporary left"
+        );
+    }
+
+    #[test]
+    fn an_error_leaves_no_half_written_file_and_keeps_the_old_one() {
+        let dir = tempfile::tempdir().unwrap();
+        let fresh = dir.path().join("fresh.png");
+        let old = dir.path().join("old.png");
+        std::fs::write(&old, b"previous").unwrap();
+        // A writer that fails half way: the error drops the file uncommitted.
+        let half = |target: &Path| -> Result<(), CliError> {
+            let mut f = AtomicFile::create(target)?;
+            f.writer()
+                .write_all(&[7u8; 3 << 20])
+                .map_err(|e| f.err(e))?;
+            Err(f.err(std::io::Error::other("encoder failed")))
+        };
+        assert!(half(&fresh).is_err());
+        assert!(half(&old).is_err());
+        assert!(!fresh.exists());
+        assert_eq!(std::fs::read(&old).unwrap(), b"previous");
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, ["old.png"], "temporary files removed");
+    }
+
+    #[test]
+    fn a_missing_folder_fails_at_create() {
+        let dir = tempfile::tempdir().unwrap();
+        let e = AtomicFile::create(&dir.path().join("no/such/x.png"))
+            .err()
+            .unwrap();
+        assert!(matches!(e, CliError::Write { .. }), "{e}");
+        assert!(AtomicFile::create(Path::new("/")).is_err(), "no file name");
     }
 }

@@ -3,22 +3,27 @@
 //! EXR is encoded from a whole in-memory image and so has a smaller size
 //! limit).
 //!
-//! Files are written to a temporary file beside the target and renamed into
-//! place on success; a failed or interrupted bake leaves nothing under the
-//! requested name.
+//! Files are written through [`AtomicFile`] (a temporary file beside the
+//! target, renamed into place on success); a failed or interrupted bake
+//! leaves nothing under the requested name. Sizes are checked with
+//! [`crate::output::parse_size`] against [`Format::size_limit`].
 
 use crate::error::CliError;
+pub use crate::output::AtomicFile;
+use crate::output::SizeLimit;
 use glam::Vec3;
 use proctex::color::{linear_to_srgb, linear_to_srgb8};
-use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::io::Write;
+use std::path::Path;
 
-/// Largest side of a streamed (PNG, NPY) bake.
-pub const MAX_STREAM_SIDE: u32 = 65_536;
-/// Largest pixel count of a streamed bake (2^32: a 65536 x 65536 image).
-pub const MAX_STREAM_PIXELS: u64 = 1 << 32;
-/// Largest pixel count of an EXR bake (held in memory as f32 RGB: 1.5 GiB).
-pub const MAX_EXR_PIXELS: u64 = 1 << 27;
+/// Size limit of an EXR bake: the image is held in memory as f32 RGB
+/// (2^27 pixels: 1.5 GiB, plus the encoder's copy).
+pub const EXR_LIMIT: SizeLimit = SizeLimit {
+    max_side: 65_536,
+    max_pixels: 1 << 27,
+    bytes_per_pixel: 24,
+    reason: "EXR is encoded from the whole image in memory (use .png or .npy, which stream); it",
+};
 /// Pixels evaluated per band (about 12 MiB of linear RGB).
 pub const BAND_PIXELS: usize = 1 << 20;
 
@@ -57,114 +62,13 @@ impl Format {
             }),
         }
     }
-}
 
-/// Parses `WxH` or `N` with the limits of `format`; oversized requests are
-/// refused with the memory they would need.
-pub fn parse_size(s: &str, format: Format) -> Result<(u32, u32), CliError> {
-    let bad = |m: String| CliError::Invalid {
-        option: "--size",
-        message: m,
-    };
-    let (w, h) = s.split_once(['x', 'X']).unwrap_or((s, s));
-    let parse = |t: &str| -> Result<u32, CliError> {
-        t.trim().parse::<u32>().map_err(|_| {
-            bad(format!(
-                "'{s}' is not WxH with positive integers (e.g. 512x512)"
-            ))
-        })
-    };
-    let (w, h) = (parse(w)?, parse(h)?);
-    if w == 0 || h == 0 {
-        return Err(bad(format!("'{s}': width and height must be at least 1")));
-    }
-    let px = u64::from(w) * u64::from(h);
-    let gib = |b: u64| b as f64 / f64::from(1u32 << 30);
-    match format {
-        Format::Exr if px > MAX_EXR_PIXELS || w > MAX_STREAM_SIDE || h > MAX_STREAM_SIDE => Err(bad(format!(
-            "'{s}' is too large for EXR: it is encoded in memory and would need {:.1} GiB; at most {MAX_EXR_PIXELS} pixels (use .png or .npy, which stream)",
-            gib(px * 12 * 2)
-        ))),
-        _ if w > MAX_STREAM_SIDE || h > MAX_STREAM_SIDE || px > MAX_STREAM_PIXELS => Err(bad(format!(
-            "'{s}' is too large: each side at most {MAX_STREAM_SIDE} and at most {MAX_STREAM_PIXELS} pixels (the file alone would be {:.1} GiB uncompressed)",
-            gib(px * 6)
-        ))),
-        _ => Ok((w, h)),
-    }
-}
-
-/// A file written through a temporary beside it and renamed on commit.
-pub struct StreamFile {
-    target: PathBuf,
-    tmp: PathBuf,
-    file: Option<BufWriter<std::fs::File>>,
-}
-
-impl StreamFile {
-    /// Creates the temporary file (failing now if the folder is not writable).
-    pub fn create(target: &Path) -> Result<Self, CliError> {
-        let dir = match target.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        let name = target.file_name().ok_or_else(|| CliError::Write {
-            path: target.to_path_buf(),
-            source: std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file name"),
-        })?;
-        let tmp = dir.join(format!(
-            ".{}.{}.tmp",
-            name.to_string_lossy(),
-            std::process::id()
-        ));
-        let f = std::fs::File::create(&tmp).map_err(|source| CliError::Write {
-            path: target.to_path_buf(),
-            source,
-        })?;
-        Ok(StreamFile {
-            target: target.to_path_buf(),
-            tmp,
-            file: Some(BufWriter::with_capacity(1 << 20, f)),
-        })
-    }
-
-    /// The final path.
-    pub fn target(&self) -> &Path {
-        &self.target
-    }
-
-    /// The writer.
-    pub fn writer(&mut self) -> &mut BufWriter<std::fs::File> {
-        self.file.as_mut().expect("writer used after commit")
-    }
-
-    /// A write error for this target.
-    pub fn err(&self, source: std::io::Error) -> CliError {
-        CliError::Write {
-            path: self.target.clone(),
-            source,
-        }
-    }
-
-    /// Flushes, syncs and renames into place.
-    pub fn commit(mut self) -> Result<(), CliError> {
-        if let Some(f) = self.file.take() {
-            let f = f.into_inner().map_err(|e| CliError::Write {
-                path: self.target.clone(),
-                source: e.into_error(),
-            })?;
-            f.sync_all().map_err(|e| self.err(e))?;
-        }
-        std::fs::rename(&self.tmp, &self.target).map_err(|e| self.err(e))?;
-        self.tmp = PathBuf::new();
-        Ok(())
-    }
-}
-
-impl Drop for StreamFile {
-    fn drop(&mut self) {
-        if !self.tmp.as_os_str().is_empty() {
-            self.file = None;
-            let _ = std::fs::remove_file(&self.tmp);
+    /// The size limit of this format: [`SizeLimit::STREAMED`] for PNG and
+    /// NPY, [`EXR_LIMIT`] for EXR.
+    pub fn size_limit(self) -> SizeLimit {
+        match self {
+            Format::Png | Format::Npy => SizeLimit::STREAMED,
+            Format::Exr => EXR_LIMIT,
         }
     }
 }
@@ -229,7 +133,7 @@ pub fn write_png(
     src: &dyn BandSource,
     enc: Encoding,
     depth: u8,
-    out: &mut StreamFile,
+    out: &mut AtomicFile,
     progress: &dyn Fn(usize),
 ) -> Result<(), CliError> {
     let (w, h) = (src.width(), src.height());
@@ -308,7 +212,7 @@ pub fn write_png(
 pub fn write_npy(
     src: &dyn BandSource,
     enc: Encoding,
-    out: &mut StreamFile,
+    out: &mut AtomicFile,
     progress: &dyn Fn(usize),
 ) -> Result<(), CliError> {
     let (w, h) = (src.width(), src.height());
@@ -361,7 +265,7 @@ pub fn write_npy(
 pub fn write_exr(
     src: &dyn BandSource,
     enc: Encoding,
-    out: &mut StreamFile,
+    out: &mut AtomicFile,
     progress: &dyn Fn(usize),
 ) -> Result<(), CliError> {
     use exr::prelude::{Image, SpecificChannels, Vec2, WritableImage};

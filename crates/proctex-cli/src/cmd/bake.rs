@@ -2,7 +2,7 @@
 
 use super::{check_scale, with_threads};
 use crate::error::CliError;
-use crate::stream::{self, BandSource, Encoding, Format, StreamFile};
+use crate::stream::{self, AtomicFile, BandSource, Encoding, Format};
 use crate::texture;
 use glam::DVec2;
 use proctex_presets::BuildCtx;
@@ -80,7 +80,7 @@ pub fn write(
     enc: Encoding,
     format: Format,
     depth: Option<u8>,
-    out: StreamFile,
+    out: AtomicFile,
     quiet: bool,
 ) -> Result<(), CliError> {
     let mut out = out;
@@ -101,7 +101,7 @@ pub fn write(
 /// Bakes one texture.
 pub fn run(args: Args) -> Result<(), CliError> {
     let format = Format::of(&args.out)?;
-    let (w, h) = stream::parse_size(&args.size, format)?;
+    let (w, h) = crate::output::parse_size(&args.size, &format.size_limit())?;
     let depth = args
         .depth
         .as_deref()
@@ -122,7 +122,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         let frame = texture::frame(scale, w, h);
         let tile = args.tileable.then_some(frame.size);
         let program = texture::compile(&graph, args.output.as_deref(), args.seed, tile)?;
-        let out = StreamFile::create(&args.out)?;
+        let out = AtomicFile::create(&args.out)?;
         let bake = proctex_graph::bake::Bake::new(&program, w, h, frame);
         let enc = texture::encoding(&program);
         return with_threads(args.threads, || {
@@ -150,7 +150,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     })?;
     let scale = check_scale(args.scale.unwrap_or(preset.scale))?;
     let frame = texture::frame(scale, w, h);
-    let out = StreamFile::create(&args.out)?;
+    let out = AtomicFile::create(&args.out)?;
     let src = texture::PresetBands {
         built,
         frame,

@@ -2,7 +2,7 @@
 
 use super::{render_preset, with_threads};
 use crate::error::CliError;
-use crate::output::{encode_png_rgb8, parse_size, to_srgb8, AtomicFile};
+use crate::output::{encode_png_rgb8, parse_size, to_srgb8, AtomicFile, SizeLimit};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -25,7 +25,7 @@ pub struct Args {
 
 /// Bakes every preset and writes `index.html`.
 pub fn run(args: Args) -> Result<(), CliError> {
-    let (w, h) = parse_size(&args.size)?;
+    let (w, h) = parse_size(&args.size, &SizeLimit::IN_MEMORY)?;
     std::fs::create_dir_all(&args.output).map_err(|source| CliError::Write {
         path: args.output.clone(),
         source,
@@ -43,9 +43,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
         let file = format!("{}.png", p.name);
         let path = args.output.join(&file);
         eprintln!("[{}/{}] {}", i + 1, total, p.name);
-        let out = AtomicFile::new(&path)?;
+        let out = AtomicFile::create(&path)?;
         let pixels = with_threads(args.threads, || render_preset(p, args.seed, w, h, None))??;
-        out.commit(&encode_png_rgb8(&path, w, h, &to_srgb8(&pixels))?)?;
+        out.commit_bytes(&encode_png_rgb8(&path, w, h, &to_srgb8(&pixels))?)?;
         let _ = writeln!(
             html,
             "<figure><img src=\"{file}\" width=\"{w}\" height=\"{h}\" alt=\"{name}\"><figcaption><b>{name}</b>: {summary}\
@@ -76,13 +76,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
         };
         let file = format!("scene-{}.png", sp.name);
         let path = args.output.join(&file);
-        let out = AtomicFile::new(&path)?;
+        let out = AtomicFile::create(&path)?;
         let img = with_threads(args.threads, || proctex_render::render(&scene, &opts, None))?
             .map_err(|e| CliError::Invalid {
                 option: "SCENE",
                 message: e.to_string(),
             })?;
-        out.commit(&encode_png_rgb8(&path, sw, sh, &img.to_srgb8())?)?;
+        out.commit_bytes(&encode_png_rgb8(&path, sw, sh, &img.to_srgb8())?)?;
         let _ = writeln!(
             html,
             "<figure><img src=\"{file}\" width=\"{sw}\" height=\"{sh}\" alt=\"{name}\"><figcaption><b>{name}</b>: {summary}\
@@ -94,7 +94,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     html.push_str("</div>\n");
     let index = args.output.join("index.html");
-    AtomicFile::new(&index)?.commit(html.as_bytes())?;
+    AtomicFile::create(&index)?.commit_bytes(html.as_bytes())?;
     eprintln!(
         "wrote {} pictures, {} scenes and {}",
         total,

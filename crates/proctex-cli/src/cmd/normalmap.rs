@@ -2,7 +2,7 @@
 
 use super::{check_scale, with_threads};
 use crate::error::CliError;
-use crate::stream::{self, Format, StreamFile};
+use crate::stream::{AtomicFile, Format};
 use crate::texture;
 use std::path::PathBuf;
 
@@ -57,7 +57,7 @@ pub struct Args {
 /// Bakes the normal map.
 pub fn run(args: Args) -> Result<(), CliError> {
     let format = Format::of(&args.out)?;
-    let (w, h) = stream::parse_size(&args.size, format)?;
+    let (w, h) = crate::output::parse_size(&args.size, &format.size_limit())?;
     let mut graph = if texture::is_file(&args.name) {
         texture::load_file(&args.name, &args.set)?
     } else {
@@ -84,7 +84,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         args.seed,
         args.tileable.then_some(frame.size),
     )?;
-    let out = StreamFile::create(&args.out)?;
+    let out = AtomicFile::create(&args.out)?;
     let bake = proctex_graph::bake::Bake::new(&program, w, h, frame);
     let depth = args
         .depth

@@ -3,7 +3,7 @@
 
 use super::with_threads;
 use crate::error::CliError;
-use crate::output::{check_png_path, encode_png_rgb8, parse_size, to_srgb8, AtomicFile};
+use crate::output::{check_png_path, encode_png_rgb8, parse_size, to_srgb8, AtomicFile, SizeLimit};
 use proctex_render::{render, RenderError, RenderOptions};
 use std::path::PathBuf;
 
@@ -51,7 +51,11 @@ fn scene_error(e: RenderError) -> CliError {
 
 /// Renders one scene.
 pub fn run(args: Args) -> Result<(), CliError> {
-    let size = args.size.as_deref().map(parse_size).transpose()?;
+    let size = args
+        .size
+        .as_deref()
+        .map(|s| parse_size(s, &SizeLimit::IN_MEMORY))
+        .transpose()?;
     check_png_path(&args.output)?;
     let scene =
         proctex_render::load_scene(&args.scene, proctex::Seed(args.seed)).map_err(scene_error)?;
@@ -73,7 +77,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             ),
         });
     }
-    let file = AtomicFile::new(&args.output)?;
+    let file = AtomicFile::create(&args.output)?;
     let bar = if args.quiet {
         indicatif::ProgressBar::hidden()
     } else {
@@ -91,5 +95,5 @@ pub fn run(args: Args) -> Result<(), CliError> {
         with_threads(args.threads, || render(&scene, &opts, Some(&inc)))?.map_err(scene_error)?;
     bar.finish_and_clear();
     let png = encode_png_rgb8(&args.output, w, h, &to_srgb8(&img.pixels))?;
-    file.commit(&png)
+    file.commit_bytes(&png)
 }

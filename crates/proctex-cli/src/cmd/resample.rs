@@ -2,7 +2,7 @@
 
 use super::with_threads;
 use crate::error::CliError;
-use crate::output::{parse_size, AtomicFile};
+use crate::output::{parse_size, AtomicFile, SizeLimit};
 use proctex::table::{
     self, BitDepth, ColorSpace, Filter, ImageFormat, SaveOptions, Wrap, WrapMode,
 };
@@ -44,7 +44,7 @@ pub struct Args {
 
 /// Resamples one image.
 pub fn run(args: Args) -> Result<(), CliError> {
-    let (w, h) = parse_size(&args.size)?;
+    let (w, h) = parse_size(&args.size, &SizeLimit::IN_MEMORY)?;
     let filter: Filter = args.filter.parse().map_err(|e| invalid("--filter", e))?;
     let wrap: Wrap = args.wrap.parse().map_err(|e| invalid("--wrap", e))?;
     let depth = match args.depth {
@@ -62,7 +62,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let space = args.linear.then_some(ColorSpace::Linear);
     let img = table::load(&args.input, space)?;
     // Create (and so validate) the output path before the expensive work.
-    let file = AtomicFile::new(&args.output)?;
+    let file = AtomicFile::create(&args.output)?;
     let out = with_threads(args.threads, || {
         table::resample(
             &img.texture,
@@ -87,7 +87,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         },
     };
     let bytes = table::encode(&out, opts, &args.output)?;
-    file.commit(&bytes)
+    file.commit_bytes(&bytes)
 }
 
 fn invalid(option: &'static str, e: table::TableError) -> CliError {

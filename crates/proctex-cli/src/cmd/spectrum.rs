@@ -82,8 +82,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .iter()
         .map(|n| proctex_presets::find(n))
         .collect::<Result<Vec<_>, _>>()?;
-    let png_file = AtomicFile::new(&args.output)?;
-    let csv_file = args.csv.as_deref().map(AtomicFile::new).transpose()?;
+    let png_file = AtomicFile::create(&args.output)?;
+    let csv_file = args.csv.as_deref().map(AtomicFile::create).transpose()?;
     let n = args.size as usize;
     let analyses = with_threads(args.threads, || {
         presets
@@ -94,9 +94,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let canvas = compose(&analyses, n);
     let png = encode_png_best(&args.output, canvas.w as u32, canvas.h as u32, &canvas.rgb)?;
     if let Some(f) = csv_file {
-        f.commit(csv_text(&analyses, &args).as_bytes())?;
+        f.commit_bytes(csv_text(&analyses, &args).as_bytes())?;
     }
-    png_file.commit(&png)
+    png_file.commit_bytes(&png)
 }
 
 /// PNG with the best compression (the picture is mostly flat areas and text).
