@@ -14,13 +14,16 @@ pub fn is_file(name: &str) -> bool {
     name.to_ascii_lowercase().ends_with(".toml") || Path::new(name).is_file()
 }
 
-/// Reads and checks a description file.
+/// Reads and checks a description file; relative paths in it (an `image`
+/// node's `path`) resolve against the file's folder.
 pub fn load_file(path: &str, sets: &[String]) -> Result<Graph, CliError> {
     let src = std::fs::read_to_string(path).map_err(|source| CliError::Read {
         path: path.into(),
         source,
     })?;
-    Graph::parse(path, &src, sets).map_err(|e| CliError::Graph(Box::new(e)))
+    let mut g = Graph::parse(path, &src, sets).map_err(|e| CliError::Graph(Box::new(e)))?;
+    g.base_dir = Some(proctex_graph::parse::base_dir_of(Path::new(path)));
+    Ok(g)
 }
 
 /// The description file of a preset, parsed with `sets` applied (None:

@@ -190,3 +190,47 @@ fn oversized_exr_is_refused_with_the_memory_it_needs() {
         .code(2)
         .stderr(predicate::str::contains("GiB"));
 }
+
+/// An `image` node's relative path is relative to the description file, not
+/// to the working directory; a bad path is reported at the `path` value and
+/// leaves no output file.
+#[test]
+fn image_paths_are_relative_to_the_description_file() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("desc/tex")).unwrap();
+    let img = image::RgbImage::from_fn(4, 4, |x, y| {
+        image::Rgb([(x * 60) as u8, (y * 60) as u8, 128])
+    });
+    img.save(dir.path().join("desc/tex/a.png")).unwrap();
+    let f = dir.path().join("desc/t.toml");
+    std::fs::write(
+        &f,
+        "version = 1\noutput = \"i\"\n[nodes.i]\ntype = \"image\"\npath = \"tex/a.png\"\nfilter = \"nearest\"\n",
+    )
+    .unwrap();
+    let out = dir.path().join("o.png");
+    proctex()
+        .current_dir(dir.path())
+        .args(["bake", "desc/t.toml", "--size", "4", "-o"])
+        .arg(&out)
+        .assert()
+        .success();
+    let baked = image::open(&out).unwrap().to_rgb8();
+    assert_eq!(baked, img, "nearest at texel centres reproduces the image");
+    std::fs::write(
+        &f,
+        "version = 1\noutput = \"i\"\n[nodes.i]\ntype = \"image\"\npath = \"tex/nope.png\"\n",
+    )
+    .unwrap();
+    let out2 = dir.path().join("o2.png");
+    proctex()
+        .current_dir(dir.path())
+        .args(["bake", "desc/t.toml", "--size", "4", "-o"])
+        .arg(&out2)
+        .assert()
+        .code(2)
+        .stderr(
+            predicate::str::contains("desc/t.toml:5:8").and(predicate::str::contains("nope.png")),
+        );
+    assert!(!out2.exists());
+}

@@ -15,6 +15,7 @@ use crate::spec::ValueType;
 use glam::{DVec2, DVec3, Vec2, Vec3};
 use proctex::{Period, Seed};
 use std::collections::HashMap;
+use std::sync::Arc;
 
 /// A typed slot: index into the scalar, colour or point pool.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -266,6 +267,8 @@ pub struct Builder<'g> {
     p_extent: Vec<Option<DVec2>>,
     errors: Vec<(usize, ErrorKind, String)>,
     current: usize,
+    /// Tables computed at compile time, per node (see [`Builder::cached`]).
+    cache: HashMap<usize, Arc<dyn std::any::Any + Send + Sync>>,
 }
 
 /// Inputs that their node compiles itself (via [`Builder::gradient_of`]).
@@ -378,6 +381,35 @@ impl<'g> Builder<'g> {
     pub fn period3(&self, args: &Args, p: usize) -> Result<Period<3>, String> {
         let p2 = self.period2(args, p)?;
         Ok(Period([p2.0[0], p2.0[1], 0]))
+    }
+
+    /// The folder relative paths are resolved against ([`Graph::base_dir`]).
+    #[must_use]
+    pub fn base_dir(&self) -> Option<&std::path::Path> {
+        self.graph.base_dir.as_deref()
+    }
+
+    /// The value `make` computes for the node being built, computed once
+    /// per compilation: a node is built once per evaluation variant (plain,
+    /// analytic gradient, four finite-difference offsets), and expensive
+    /// tables (reaction-diffusion runs, loaded images) must not be
+    /// recomputed for each.
+    ///
+    /// # Errors
+    /// What `make` returns (not cached, so every variant reports it; the
+    /// duplicates are merged when reported).
+    pub fn cached<T: Send + Sync + 'static>(
+        &mut self,
+        make: impl FnOnce() -> Result<T, String>,
+    ) -> Result<Arc<T>, String> {
+        if let Some(v) = self.cache.get(&self.current) {
+            if let Ok(t) = Arc::clone(v).downcast::<T>() {
+                return Ok(t);
+            }
+        }
+        let t = Arc::new(make()?);
+        self.cache.insert(self.current, t.clone());
+        Ok(t)
     }
 
     /// Fails under `--tileable` (for nodes that have no periodic form).
@@ -720,19 +752,36 @@ impl Program {
             p_extent: Vec::new(),
             errors: Vec::new(),
             current: usize::MAX,
+            cache: HashMap::new(),
         };
         let r = b.node(out.node);
         if r.is_err() || !b.errors.is_empty() {
+            let mut seen = std::collections::HashSet::new();
             for (n, kind, m) in std::mem::take(&mut b.errors) {
                 if m == "\u{0}" {
                     continue;
                 }
                 let node = &graph.nodes[n];
+                // `@key: message` points at the value of `key`.
+                let (span, label, m) = match m
+                    .strip_prefix('@')
+                    .and_then(|t| t.split_once(": "))
+                    .and_then(|(k, rest)| {
+                        let (pi, _) = node.spec.param(k)?;
+                        let sp = node.arg_spans.get(pi).cloned().flatten()?;
+                        Some((sp, format!("this `{k}`"), rest.to_owned()))
+                    }) {
+                    Some(t) => t,
+                    None => (node.span.clone(), "this node".to_owned(), m),
+                };
+                if !seen.insert((span.start, m.clone())) {
+                    continue;
+                }
                 d.push(
                     kind,
-                    node.span.clone(),
+                    span,
                     format!("node `{}` ({}): {m}", node.name, node.spec.name),
-                    "this node",
+                    label,
                     None,
                 );
             }

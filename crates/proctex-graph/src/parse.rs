@@ -60,6 +60,9 @@ pub struct Node {
     pub args: Vec<Arg>,
     /// Span of the node's name (or inline table) in the source.
     pub span: Range<usize>,
+    /// Per `spec.params` entry: the span of its value in the source, when
+    /// the file (or a `--set`) gives one (None for defaults).
+    pub arg_spans: Vec<Option<Range<usize>>>,
 }
 
 /// A named output.
@@ -94,6 +97,12 @@ pub struct Graph {
     pub nodes: Vec<Node>,
     /// Outputs in file order.
     pub outputs: Vec<Output>,
+    /// The folder relative file paths in the description (an `image`
+    /// node's `path`) are resolved against: the description file's own
+    /// folder. [`Graph::parse`] leaves it `None` (a description from a
+    /// string or an embedded preset has no folder; relative paths are then
+    /// refused); [`Graph::parse_file`] and callers that read the file set it.
+    pub base_dir: Option<std::path::PathBuf>,
 }
 
 impl Graph {
@@ -127,6 +136,31 @@ impl Graph {
             Some(g) if d.is_empty() => Ok(g),
             _ => Err(d.into_error()),
         }
+    }
+
+    /// Reads and parses the description file at `path`: [`Graph::parse`]
+    /// with the file's path as its name in messages and
+    /// [`Graph::base_dir`] set to its folder.
+    ///
+    /// # Errors
+    /// [`GraphError`] listing every problem found; a file that cannot be
+    /// read is one problem naming the path and the OS error.
+    pub fn parse_file(path: &std::path::Path, overrides: &[String]) -> Result<Graph, GraphError> {
+        let file = path.display().to_string();
+        let src = std::fs::read_to_string(path).map_err(|e| {
+            let mut d = Diags::new(&file, "");
+            d.push(
+                ErrorKind::Build,
+                0..0,
+                format!("cannot read '{file}': {e}"),
+                "this file",
+                None,
+            );
+            d.into_error()
+        })?;
+        let mut g = Graph::parse(&file, &src, overrides)?;
+        g.base_dir = Some(base_dir_of(path));
+        Ok(g)
     }
 
     /// The node called `name`.
@@ -208,6 +242,7 @@ impl Graph {
                 Arg::Text(if opengl { "opengl" } else { "directx" }.into()),
             ],
             span: out.span.clone(),
+            arg_spans: vec![None; 3],
         });
         self.outputs.push(Output {
             name: name.clone(),
@@ -651,6 +686,7 @@ fn parse_inner(
         scale,
         z,
         nodes: nodes.into_iter().flatten().collect(),
+        base_dir: None,
         outputs,
     })
 }
@@ -775,6 +811,7 @@ fn check_node<'a>(
     };
     let _ = roff;
     let mut args: Vec<Option<Arg>> = vec![None; spec.params.len()];
+    let mut arg_spans: Vec<Option<Range<usize>>> = vec![None; spec.params.len()];
     let mut ok = true;
     let n_entries = raws[i].entries.len();
     for ei in 0..n_entries {
@@ -1048,7 +1085,10 @@ fn check_node<'a>(
             }
         };
         match arg {
-            Some(a) => args[pi] = Some(a),
+            Some(a) => {
+                args[pi] = Some(a);
+                arg_spans[pi] = Some(vspan.clone());
+            }
             None => ok = false,
         }
     }
@@ -1091,7 +1131,17 @@ fn check_node<'a>(
         spec,
         args: out,
         span: raws[i].span.clone(),
+        arg_spans,
     })
+}
+
+/// The folder of a description file (`.` for a bare file name).
+#[must_use]
+pub fn base_dir_of(path: &std::path::Path) -> std::path::PathBuf {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    }
 }
 
 fn numbers(a: &[Spanned<DeValue<'_>>], n: usize) -> Option<Vec<f64>> {

@@ -2,11 +2,13 @@
 //! and compare with the library (or the formula) called directly at the
 //! same points. A final check makes sure no node type is left out.
 
+use glam::Vec4;
 use glam::{DMat3, DVec2, DVec3, Vec3};
 use proctex::color::ramp::{Interpolation, Ramp};
 use proctex::fractal::escape::{EscapeColor, Julia, Mandelbrot};
 use proctex::fractal::sum::{Fractal, FractalParams};
 use proctex::interp::Interp;
+use proctex::mapping::{BoxMapping, Cylindrical, Mapping, Planar, Spherical};
 use proctex::noise::gabor::{GaborNoise2, GaborOrientation, GaborParams};
 use proctex::noise::improved::{ImprovedParams, ImprovedPerlin};
 use proctex::noise::perlin::{Perlin, PerlinParams};
@@ -14,11 +16,15 @@ use proctex::noise::sparse::{RadialKernel, SparseNoise2, SparseNoise3, SparsePar
 use proctex::noise::value::{ValueNoise, ValueParams};
 use proctex::noise::white::{TableWhiteNoise, WhiteNoise, WhiteParams};
 use proctex::pattern::{Bricks, Checker, Stripes};
+use proctex::reaction::{GrayScott, Turing};
 use proctex::solid::clouds::Clouds;
 use proctex::solid::marble::Marble;
 use proctex::solid::wood::Wood;
 use proctex::solid::{AxisDistance, PlaneDistance};
 use proctex::spectral::fourier::{FourierParams, FourierTexture2, SpectrumShape, TableFilter};
+use proctex::table::{
+    BitDepth, ColorSpace, Filter, ImageFormat, SaveOptions, TableTexture, Wrap, WrapMode,
+};
 use proctex::{ColorField2, ColorField3, Field2, Field3, Seed};
 use proctex_graph::bake::{frame, Bake};
 use proctex_graph::{Graph, Options, Program};
@@ -375,7 +381,96 @@ fn cases() -> Vec<(&'static str, String, Reference, f32)> {
         let n = Vec3::new(-0.5 * g.grad.x, -0.5 * g.grad.y, 1.0).normalize();
         n * 0.5 + Vec3::splat(0.5)
     }), 1e-5));
+    table_cases(&mut v);
     v
+}
+
+/// Table nodes (image, random_table, reaction-diffusion) and the inverse
+/// mappings that put 2D textures on solids.
+fn table_cases(v: &mut Vec<(&'static str, String, Reference, f32)>) {
+    let seed = Seed(5);
+    let rt = TableTexture::new(
+        proctex_graph::nodes::table::random_table(seed, 7).unwrap(),
+        Filter::Bicubic,
+        WrapMode::uniform(Wrap::Mirror),
+    );
+    v.push(("random_table", "[nodes.out]\ntype = \"random_table\"\nseed = 5\nsize = 7\nfilter = \"bicubic\"\nwrap = \"mirror\"".into(), Box::new(move |p| rt.color(xy(p))), 0.0));
+    // An image written to a temporary file, read back as the graph reads it.
+    let path = std::env::temp_dir().join(format!("proctex-graph-nodes-{}.png", std::process::id()));
+    let tex = proctex_graph::nodes::table::random_table(Seed(3), 5).unwrap();
+    let opts = SaveOptions {
+        format: ImageFormat::Png,
+        depth: BitDepth::U16,
+        space: ColorSpace::Linear,
+    };
+    proctex::table::save(&tex, opts, &path).unwrap();
+    let loaded = proctex::table::load(&path, Some(ColorSpace::Linear))
+        .unwrap()
+        .texture;
+    let border = Vec4::new(0.25, 0.5, 1.0, 1.0);
+    let im = TableTexture::new(
+        loaded,
+        Filter::BSplineApprox,
+        WrapMode::uniform(Wrap::Border).with_border(border),
+    );
+    v.push(("image", format!("[nodes.out]\ntype = \"image\"\npath = {:?}\nfilter = \"bspline-approx\"\nwrap = \"border\"\nborder = [0.25, 0.5, 1.0]\nspace = \"linear\"", path.display().to_string()), Box::new(move |p| im.color(xy(p))), 0.0));
+    let gs = GrayScott {
+        feed: 0.03,
+        kill: 0.062,
+        steps: 40,
+        width: 12,
+        height: 10,
+        seeds: 3,
+        ..GrayScott::default()
+    };
+    let gst = TableTexture::new(
+        gs.table(Seed(2), &|_| {}).unwrap(),
+        Filter::Bilinear,
+        WrapMode::default(),
+    );
+    v.push(("gray_scott", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"gray_scott\", seed = 2, feed = 0.03, kill = 0.062, steps = 40, width = 12, height = 10, seeds = 3, filter = \"bilinear\" }".into(), Box::new(move |p| s(Field2::sample64(&gst, xy(p)))), 0.0));
+    let tu = Turing {
+        s: 0.0125,
+        steps: 30,
+        width: 9,
+        height: 11,
+        ..Turing::default()
+    };
+    let tut = TableTexture::new(
+        tu.table(Seed(0), &|_| {}).unwrap(),
+        Filter::BSpline,
+        WrapMode::uniform(Wrap::Clamp),
+    );
+    v.push(("turing", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"turing\", s = 0.0125, steps = 30, width = 9, height = 11, wrap = \"clamp\" }".into(), Box::new(move |p| s(Field2::sample64(&tut, xy(p)))), 0.0));
+    // Mappings feed a 2D table: the texture on the solid.
+    let table = || {
+        TableTexture::new(
+            proctex_graph::nodes::table::random_table(Seed(0), 8).unwrap(),
+            Filter::Bilinear,
+            WrapMode::default(),
+        )
+    };
+    let maps: [(&'static str, &'static str, Box<dyn Mapping>); 4] = [
+        (
+            "planar_map",
+            ", s = [0.5, 0, 0.25], t = [0, 1, -1], offset = [0.1, 0.2, 0]",
+            Box::new(
+                Planar::new(DVec3::new(0.5, 0.0, 0.25), DVec3::new(0.0, 1.0, -1.0))
+                    .with_offset(DVec2::new(0.1, 0.2)),
+            ),
+        ),
+        ("cylindrical_map", "", Box::new(Cylindrical::new())),
+        ("spherical_map", "", Box::new(Spherical::new())),
+        ("box_map", "", Box::new(BoxMapping::new())),
+    ];
+    for (name, extra, m) in maps {
+        let t = table();
+        // The points are shifted so the image straddles the axes and faces.
+        v.push((name, format!("[nodes.out]\ntype = \"random_table\"\nsize = 8\ndomain = {{ type = \"{name}\", input = {{ type = \"translate\", offset = [-1.5, -1.5, 0] }}{extra} }}"), Box::new(move |p| {
+            let uv = m.map(p - DVec3::new(1.5, 1.5, 0.0), DVec3::ZERO).uv;
+            t.color(uv)
+        }), 0.0));
+    }
 }
 
 #[test]

@@ -4,12 +4,14 @@
 pub mod color;
 pub mod domain;
 pub mod field;
+pub mod mapping;
 pub mod math;
 pub mod noise;
 pub mod normal;
 pub mod pattern;
 pub mod solid;
 pub mod spectral;
+pub mod table;
 
 use crate::spec::NodeSpec;
 
@@ -18,9 +20,11 @@ pub(crate) const GROUPS: &[&[NodeSpec]] = &[
     noise::SPECS,
     noise::FRACTAL_SPECS,
     spectral::SPECS,
+    table::SPECS,
     pattern::SPECS,
     solid::SPECS,
     domain::SPECS,
+    mapping::SPECS,
     math::SPECS,
     color::SPECS,
     normal::SPECS,

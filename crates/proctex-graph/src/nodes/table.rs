@@ -1,0 +1,427 @@
+//! Table-texture nodes (lecture 4.1, 5, and 4 "mixed methods"): a table of
+//! texels computed or loaded once when the graph is compiled, then sampled
+//! at the node's `domain` with a filter and a wrap mode
+//! ([`proctex::table::TableTexture`]).
+//!
+//! - `image`: an image file (PNG, JPEG, OpenEXR), path relative to the
+//!   description file's folder;
+//! - `random_table`: a seeded table of random colours (the table-* presets'
+//!   demonstration table);
+//! - `gray_scott`, `turing`: reaction-diffusion runs
+//!   ([`proctex::reaction`]), normalised to `[0, 1]`, with a progress bar on
+//!   a terminal.
+//!
+//! Every table covers the domain square `[0, 1)^2` once (texel `i` covers
+//! `[i / n, (i + 1) / n)`; `v = 0` is the image's top row, since baked
+//! images have y down); use a `scale` domain node to change that. Under
+//! `--tileable` a table with `repeat` wrap is periodic with period 1, so the
+//! image must show whole tiles (the domain extent a whole number on each
+//! axis); any other wrap makes `--tileable` fail naming the node.
+
+use super::field::{sample2, sample_color2};
+use crate::compile::{Args, Builder};
+use crate::spec::{p, Default, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
+use glam::Vec4;
+use proctex::color::srgb_to_linear;
+use proctex::hash::{hash3, to_unit};
+use proctex::reaction::{GrayScott, ReactionError, Turing};
+use proctex::table::{ColorSpace, Filter, TableTexture, Texture, Wrap, WrapMode};
+use proctex::Seed;
+use std::path::Path;
+
+/// The filter names (as [`proctex::table::FILTER_NAMES`]).
+pub const FILTERS: &[&str] = &[
+    "nearest",
+    "bilinear",
+    "bicubic",
+    "bspline",
+    "bspline-approx",
+];
+/// The wrap names (as [`proctex::table::WRAP_NAMES`]).
+pub const WRAPS: &[&str] = &["repeat", "clamp", "mirror", "border"];
+
+const fn filter(default: &'static str) -> ParamSpec {
+    p::choice(
+        "filter",
+        FILTERS,
+        default,
+        "interpolation: nearest (blocky), bilinear (C0), bicubic (Keys a = -0.5, C1), bspline (interpolating cubic B-spline, C2), bspline-approx (B-spline on raw texels, C2, smoothing)",
+    )
+}
+
+const WRAP: ParamSpec = p::choice(
+    "wrap",
+    WRAPS,
+    "repeat",
+    "outside [0, 1): repeat (tiles; the only one allowed under --tileable), clamp (edge texel), mirror (period 2), border (the `border` colour)",
+);
+
+const BORDER: ParamSpec = p::color(
+    "border",
+    [0.0, 0.0, 0.0],
+    "what wrap = \"border\" reads outside the table (linear RGB)",
+);
+
+/// The table side parameters of the reaction nodes.
+const fn side(name: &'static str, default: i64) -> ParamSpec {
+    p::int(
+        name,
+        3,
+        proctex::reaction::grid::MAX_SIDE as i64,
+        default,
+        "simulation grid = table size in texels (cost grows with width x height x steps)",
+    )
+}
+
+fn parse_filter(a: &Args) -> Filter {
+    a.text("filter").parse().unwrap_or(Filter::Bilinear)
+}
+
+fn wrap_mode(a: &Args) -> WrapMode {
+    let w: Wrap = a.text("wrap").parse().unwrap_or_default();
+    let b = a.color_const("border").unwrap_or(glam::Vec3::ZERO);
+    WrapMode::uniform(w).with_border(b.extend(1.0))
+}
+
+/// Under `--tileable`: the table must repeat and the domain show whole
+/// tiles of side 1.
+fn check_tiles(b: &Builder, a: &Args, wrap: WrapMode) -> Result<(), String> {
+    if !b.tiling() {
+        return Ok(());
+    }
+    if wrap.u != Wrap::Repeat {
+        return Err(format!(
+            "--tileable: wrap = \"{}\" is not periodic; use wrap = \"repeat\" or bake without --tileable",
+            wrap.u
+        ));
+    }
+    let Some(ext) = b.extent(a.slot("domain")?) else {
+        return Err("--tileable: its domain is not periodic (a rotation, matrix, mapping or non-periodic warp feeds it)".into());
+    };
+    for e in [ext.x, ext.y] {
+        let r = e.round();
+        if (e - r).abs() > 1e-6 * r.max(1.0) || r < 1.0 {
+            return Err(format!(
+                "--tileable: domain extent {e} is not a whole number of table tiles (the table has period 1); scale the domain so it is"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Samples the table `make` computes (once per compilation, see
+/// [`Builder::cached`]) with the node's filter and wrap: as a colour, or for
+/// `scalar` its first channel.
+fn sample(
+    b: &mut Builder,
+    a: &Args,
+    scalar: bool,
+    make: impl FnOnce() -> Result<Texture, String>,
+) -> Result<usize, String> {
+    let wrap = wrap_mode(a);
+    check_tiles(b, a, wrap)?;
+    let filter = parse_filter(a);
+    let tt = b.cached(|| Ok(TableTexture::new(make()?, filter, wrap)))?;
+    if scalar {
+        sample2(b, a, Box::new(tt))
+    } else {
+        sample_color2(b, a, Box::new(tt))
+    }
+}
+
+/// The `random_table` texels: `side x side` random colours drawn uniformly
+/// in sRGB (so they look evenly spread) from `seed`, stored linear, alpha 1.
+/// Texel `(x, y)` channel `k` is `srgb_to_linear(to_unit(hash3(seed.hash32(),
+/// x, y, k)))`.
+///
+/// # Errors
+/// When `side` is not a valid table size.
+pub fn random_table(seed: Seed, side: usize) -> Result<Texture, String> {
+    let s = seed.hash32();
+    Texture::from_fn(side, side, 3, |x, y| {
+        let c = |k: i32| srgb_to_linear(to_unit(hash3(s, x as i32, y as i32, k)));
+        Vec4::new(c(0), c(1), c(2), 1.0)
+    })
+    .map_err(|e| e.to_string())
+}
+
+fn build_random(b: &mut Builder, a: &Args) -> Result<usize, String> {
+    let side = usize::try_from(a.int("size")).unwrap_or(16);
+    let seed = a.seed();
+    sample(b, a, false, || random_table(seed, side))
+}
+
+/// Resolves an image `path` against the description's folder.
+///
+/// # Errors
+/// A relative path when the description has no folder (a string or an
+/// embedded preset).
+fn resolve(base: Option<&Path>, path: &str) -> Result<std::path::PathBuf, String> {
+    let p = Path::new(path);
+    if p.is_absolute() {
+        return Ok(p.to_path_buf());
+    }
+    match base {
+        Some(dir) => Ok(dir.join(p)),
+        None => Err(format!(
+            "@path: relative image path '{path}' but this description has no folder to resolve it against (it was not read from a file); use an absolute path"
+        )),
+    }
+}
+
+fn build_image(b: &mut Builder, a: &Args) -> Result<usize, String> {
+    let path = resolve(b.base_dir(), a.text("path"))?;
+    let space = match a.text("space") {
+        "srgb" => Some(ColorSpace::Srgb),
+        "linear" => Some(ColorSpace::Linear),
+        _ => None,
+    };
+    sample(b, a, false, || {
+        proctex::table::load(&path, space)
+            .map(|img| img.texture)
+            .map_err(|e| {
+                use std::error::Error;
+                let mut m = e.to_string();
+                let mut src = e.source();
+                while let Some(s) = src {
+                    let t = s.to_string();
+                    if !m.contains(&t) {
+                        m.push_str(": ");
+                        m.push_str(&t);
+                    }
+                    src = s.source();
+                }
+                format!("@path: {m}")
+            })
+    })
+}
+
+/// Runs a reaction-diffusion simulation with a progress bar on stderr
+/// (drawn only when stderr is a terminal).
+fn with_progress(
+    name: &str,
+    steps: u32,
+    sim: impl FnOnce(&(dyn Fn(u32) + Sync)) -> Result<Texture, ReactionError>,
+) -> Result<Texture, String> {
+    use std::io::IsTerminal;
+    let bar = if std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new(u64::from(steps))
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{msg} {bar:30} {pos}/{len} steps") {
+        bar.set_style(style);
+    }
+    bar.set_message(name.to_owned());
+    let r = sim(&|done| bar.set_position(u64::from(done)));
+    bar.finish_and_clear();
+    r.map_err(|e| e.to_string())
+}
+
+fn int_u32(a: &Args, k: &str) -> u32 {
+    u32::try_from(a.int(k)).unwrap_or(0)
+}
+
+fn int_usize(a: &Args, k: &str) -> usize {
+    usize::try_from(a.int(k)).unwrap_or(0)
+}
+
+/// The [`GrayScott`] parameters of a `gray_scott` node.
+fn gray_scott_params(a: &Args) -> GrayScott {
+    let c = |k: &str| a.constant(k).unwrap_or(0.0);
+    GrayScott {
+        feed: c("feed"),
+        kill: c("kill"),
+        du: c("du"),
+        dv: c("dv"),
+        dt: c("dt"),
+        steps: int_u32(a, "steps"),
+        width: int_usize(a, "width"),
+        height: int_usize(a, "height"),
+        seeds: int_u32(a, "seeds"),
+    }
+}
+
+/// The [`Turing`] parameters of a `turing` node.
+fn turing_params(a: &Args) -> Turing {
+    let c = |k: &str| a.constant(k).unwrap_or(0.0);
+    Turing {
+        s: c("s"),
+        da: c("da"),
+        db: c("db"),
+        beta: c("beta"),
+        jitter: c("jitter"),
+        dt: c("dt"),
+        steps: int_u32(a, "steps"),
+        width: int_usize(a, "width"),
+        height: int_usize(a, "height"),
+    }
+}
+
+fn build_gray_scott(b: &mut Builder, a: &Args) -> Result<usize, String> {
+    let params = gray_scott_params(a);
+    params.validate().map_err(|e| e.to_string())?;
+    let (seed, name) = (a.seed(), a.name().to_owned());
+    sample(b, a, true, || {
+        with_progress(&name, params.steps, |cb| params.table(seed, cb))
+    })
+}
+
+fn build_turing(b: &mut Builder, a: &Args) -> Result<usize, String> {
+    let params = turing_params(a);
+    params.validate().map_err(|e| e.to_string())?;
+    let (seed, name) = (a.seed(), a.name().to_owned());
+    sample(b, a, true, || {
+        with_progress(&name, params.steps, |cb| params.table(seed, cb))
+    })
+}
+
+const GS: GrayScott = GrayScott {
+    feed: 0.035,
+    kill: 0.065,
+    du: 0.2,
+    dv: 0.1,
+    dt: 1.0,
+    steps: 6000,
+    width: 128,
+    height: 128,
+    seeds: 24,
+};
+
+const TU: Turing = Turing {
+    s: 0.05,
+    da: 0.25,
+    db: 0.0625,
+    beta: 12.0,
+    jitter: 0.1,
+    dt: 1.0,
+    steps: 8000,
+    width: 128,
+    height: 128,
+};
+
+const STEPS_DOC: &str = "explicit Euler steps (0 ..= 10000000; the pattern needs thousands)";
+const DT_DOC: &str = "time step; dt * max(diffusion) <= 3/8 and the reaction bound must hold (checked, named in the error)";
+
+/// The table node types.
+pub const SPECS: &[NodeSpec] = &[
+    NodeSpec {
+        name: "image",
+        category: "table",
+        summary: "an image file (PNG 8/16-bit, JPEG, OpenEXR) as a table texture covering [0, 1)^2, loaded once at compile time",
+        output: ValueType::Color,
+        params: &[
+            p::DOMAIN,
+            ParamSpec {
+                name: "path",
+                kind: ParamKind::Text,
+                default: Default::Required,
+                doc: "the image file; a relative path is relative to the description file's folder",
+            },
+            filter("bilinear"),
+            WRAP,
+            BORDER,
+            p::choice(
+                "space",
+                &["auto", "srgb", "linear"],
+                "auto",
+                "how the file's values are decoded: srgb (colour images), linear (data: heights, normals), auto (PNG/JPEG sRGB, EXR linear)",
+            ),
+        ],
+        tiling: Tiling::Variant,
+        build: build_image,
+    },
+    NodeSpec {
+        name: "random_table",
+        category: "table",
+        summary: "a size x size table of random colours (uniform in sRGB, stored linear) covering [0, 1)^2; the table-* presets magnify it with each filter",
+        output: ValueType::Color,
+        params: &[
+            p::DOMAIN,
+            p::SEED,
+            p::int("size", 1, 4096, 16, "table side in texels"),
+            filter("bilinear"),
+            WRAP,
+            BORDER,
+        ],
+        tiling: Tiling::Variant,
+        build: build_random,
+    },
+    NodeSpec {
+        name: "gray_scott",
+        category: "table",
+        summary: "Gray-Scott reaction-diffusion (Pearson 1993) run once at compile time: v normalised to [0, 1] as a periodic table covering [0, 1)^2 (spots, stripes, labyrinths by feed and kill)",
+        output: ValueType::Scalar,
+        params: &[
+            p::DOMAIN,
+            p::SEED,
+            p::cnum("feed", 0.0, 0.2, GS.feed, "feed rate F of u (spots 0.03, stripes 0.026, labyrinth 0.029)"),
+            p::cnum("kill", 0.0, 0.2, GS.kill, "kill rate k of v (spots 0.062, stripes 0.055, labyrinth 0.057)"),
+            p::cnum("du", 0.0, 10.0, GS.du, "diffusion rate of u, texels^2 per unit time"),
+            p::cnum("dv", 0.0, 10.0, GS.dv, "diffusion rate of v"),
+            p::cnum("dt", 1e-6, 10.0, GS.dt, DT_DOC),
+            p::int("steps", 0, 10_000_000, GS.steps as i64, STEPS_DOC),
+            side("width", GS.width as i64),
+            side("height", GS.height as i64),
+            p::int("seeds", 1, 100_000, GS.seeds as i64, "number of initial squares of v"),
+            filter("bspline"),
+            WRAP,
+            BORDER,
+        ],
+        tiling: Tiling::Variant,
+        build: build_gray_scott,
+    },
+    NodeSpec {
+        name: "turing",
+        category: "table",
+        summary: "Turing's two-morphogen reaction-diffusion as Turk (1991) used it for animal skins, run once at compile time: b normalised to [0, 1] as a periodic table covering [0, 1)^2",
+        output: ValueType::Scalar,
+        params: &[
+            p::DOMAIN,
+            p::SEED,
+            p::cnum("s", 1e-6, 1.0, TU.s, "reaction rate s (smaller: larger spots; 0.0125 leopard-like)"),
+            p::cnum("da", 0.0, 10.0, TU.da, "diffusion rate of a"),
+            p::cnum("db", 0.0, 10.0, TU.db, "diffusion rate of b"),
+            p::cnum("beta", 0.0, 100.0, TU.beta, "mean of the per-cell beta"),
+            p::cnum("jitter", 0.0, 10.0, TU.jitter, "half-width of the uniform beta jitter"),
+            p::cnum("dt", 1e-6, 10.0, TU.dt, DT_DOC),
+            p::int("steps", 0, 10_000_000, TU.steps as i64, STEPS_DOC),
+            side("width", TU.width as i64),
+            side("height", TU.height as i64),
+            filter("bspline"),
+            WRAP,
+            BORDER,
+        ],
+        tiling: Tiling::Variant,
+        build: build_turing,
+    },
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_the_library_defaults() {
+        assert_eq!(GS, GrayScott::default());
+        assert_eq!(TU, Turing::default());
+    }
+
+    #[test]
+    fn names_match_the_library() {
+        let f: Vec<&str> = Filter::ALL.iter().map(|f| f.name()).collect();
+        assert_eq!(f, FILTERS);
+        let w: Vec<&str> = Wrap::ALL.iter().map(|w| w.name()).collect();
+        assert_eq!(w, WRAPS);
+    }
+
+    #[test]
+    fn relative_paths_need_a_folder() {
+        assert!(resolve(None, "a.png").unwrap_err().starts_with("@path: "));
+        assert_eq!(
+            resolve(Some(Path::new("dir")), "a.png").unwrap(),
+            Path::new("dir/a.png")
+        );
+        assert_eq!(resolve(None, "/x/a.png").unwrap(), Path::new("/x/a.png"));
+    }
+}
