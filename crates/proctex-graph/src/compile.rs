@@ -48,6 +48,9 @@ pub struct Rows {
     pub dx: f64,
     /// Domain y of the row.
     pub y: f64,
+    /// Domain z of the row: `None` for the file's `z` (image bakes), `Some`
+    /// when the program is evaluated at 3D points ([`Solid`]).
+    pub z: Option<f64>,
 }
 
 impl Rows {
@@ -638,8 +641,9 @@ impl Op for BaseOp {
     fn run(&self, r: &mut Rows) {
         let mut o = r.take_p(self.out);
         let y = r.y + self.off.y;
+        let z = r.z.unwrap_or(self.z);
         for (i, p) in o.iter_mut().enumerate() {
-            *p = DVec3::new(r.x0 + i as f64 * r.dx + self.off.x, y, self.z);
+            *p = DVec3::new(r.x0 + i as f64 * r.dx + self.off.x, y, z);
         }
         r.p[self.out] = o;
     }
@@ -829,6 +833,7 @@ impl Program {
             x0: 0.0,
             dx: 0.0,
             y: 0.0,
+            z: None,
         };
         for &i in &self.s_grad {
             r.sg[i] = vec![Vec2::ZERO; len];
@@ -941,5 +946,80 @@ impl proctex::Field2 for Program {
     fn fill_row(&self, origin: DVec2, dx: f64, out: &mut [f32]) {
         let mut r = self.scratch(out.len());
         self.row_scalar(&mut r, origin.x, dx, origin.y, out);
+    }
+}
+
+/// A compiled program used as a solid (3D) texture: the base coordinates
+/// that the description's nodes see are the 3D point itself, so the file's
+/// `z` (the slicing plane of an image bake) is ignored. Nodes that only read
+/// `(x, y)` (2D noises, 2D patterns) give a texture that is constant along
+/// z; 3D nodes (`perlin` with `dims = 3`, `wood`, `marble`, distances) vary
+/// in all three axes, so an object looks carved from the block (lecture 3).
+///
+/// Outputs as for [`Program`]: colour outputs in linear RGB, scalar outputs
+/// as grey ([`proctex::ColorField3`]); the scalar view
+/// ([`proctex::Field3`]) gives a scalar output's value, or a colour's
+/// Rec. 709 luminance. Gradients are central differences (step
+/// [`proctex::field::FD_STEP`]).
+pub struct Solid(pub Program);
+
+impl Solid {
+    fn eval<T>(&self, p: DVec3, f: impl FnOnce(&Program, &mut Rows) -> T) -> T {
+        let mut r = self.0.scratch(1);
+        r.z = Some(p.z);
+        f(&self.0, &mut r)
+    }
+}
+
+impl proctex::ColorField3 for Solid {
+    fn color(&self, p: DVec3) -> Vec3 {
+        let mut out = [Vec3::ZERO];
+        self.eval(p, |prog, r| prog.row_rgb(r, p.x, 0.0, p.y, &mut out));
+        out[0]
+    }
+}
+
+impl proctex::Field3 for Solid {
+    fn sample(&self, p: Vec3) -> f32 {
+        self.sample64(p.as_dvec3())
+    }
+    fn sample64(&self, p: DVec3) -> f32 {
+        let mut out = [0.0];
+        self.eval(p, |prog, r| prog.row_scalar(r, p.x, 0.0, p.y, &mut out));
+        out[0]
+    }
+}
+
+#[cfg(test)]
+mod solid_tests {
+    use super::*;
+    use crate::Graph;
+    use proctex::{ColorField3, Field3};
+
+    const SRC: &str = r#"
+version = 1
+z = 0.25
+output = "g"
+[nodes.p]
+type = "coordinate"
+axis = "z"
+[nodes.g]
+type = "grey"
+input = "p"
+"#;
+
+    #[test]
+    fn solid_programs_read_the_point_z() {
+        let g = Graph::parse("z.toml", SRC, &[]).unwrap();
+        let prog = Program::compile(&g, None, Options::default()).unwrap();
+        // The image bake sees the file's z ...
+        let mut r = prog.scratch(1);
+        let mut out = [0.0f32];
+        prog.row_scalar(&mut r, 0.3, 0.0, 0.4, &mut out);
+        assert_eq!(out[0], 0.25);
+        // ... the solid sees the point's.
+        let s = Solid(prog);
+        assert_eq!(s.sample64(DVec3::new(0.3, 0.4, -1.5)), -1.5);
+        assert_eq!(s.color(DVec3::new(0.3, 0.4, 0.75)), Vec3::splat(0.75));
     }
 }

@@ -41,7 +41,7 @@ pub mod reference;
 pub mod registry;
 pub mod spec;
 
-pub use compile::{Options, Program};
+pub use compile::{Options, Program, Solid};
 pub use error::{ErrorKind, GraphError, Problem};
 pub use parse::Graph;
 pub use spec::{NodeSpec, ParamKind, ParamSpec, ValueType};

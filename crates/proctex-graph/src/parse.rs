@@ -131,7 +131,26 @@ impl Graph {
             }
         }
         let mut d = Diags::new(file, &combined);
-        let g = parse_inner(&mut d, file, &combined, src.len(), &ovr);
+        let g = parse_inner(&mut d, file, &combined, src.len(), &ovr, &[]);
+        match g {
+            Some(g) if d.is_empty() => Ok(g),
+            _ => Err(d.into_error()),
+        }
+    }
+
+    /// Parses and checks the description that is the table at `path`
+    /// (e.g. `["texture", "rings"]`) inside a larger TOML document `src`
+    /// (a scene file embedding a texture graph). Every location (line,
+    /// column, span) refers to `src` itself, so messages point into the
+    /// embedding file.
+    ///
+    /// # Errors
+    /// [`GraphError`] listing every problem found; an
+    /// [`ErrorKind::Syntax`] problem if `src` is not TOML or `path` names no
+    /// table.
+    pub fn parse_table(file: &str, src: &str, path: &[&str]) -> Result<Graph, GraphError> {
+        let mut d = Diags::new(file, src);
+        let g = parse_inner(&mut d, file, src, src.len(), &[], path);
         match g {
             Some(g) if d.is_empty() => Ok(g),
             _ => Err(d.into_error()),
@@ -347,6 +366,7 @@ fn parse_inner(
     combined: &str,
     file_len: usize,
     ovr: &[(usize, usize, String)],
+    path: &[&str],
 ) -> Option<Graph> {
     let (table, errors) = DeTable::parse_recoverable(&combined[..file_len]);
     if !errors.is_empty() {
@@ -362,7 +382,44 @@ fn parse_inner(
         }
         return None;
     }
-    let top = table.get_ref();
+    let mut top = table.get_ref();
+    // The span problems about the whole description point at: the file's
+    // start, or the embedded table.
+    let mut whole = 0..0;
+    for (i, key) in path.iter().enumerate() {
+        match top.iter().find(|(k, _)| k.get_ref().as_ref() == *key) {
+            Some((k, v)) => match v.get_ref() {
+                DeValue::Table(t) => {
+                    top = t;
+                    whole = k.span();
+                }
+                other => {
+                    d.push(
+                        ErrorKind::WrongType,
+                        v.span(),
+                        format!(
+                            "`{}` must be a table (a texture description), found {}",
+                            path[..=i].join("."),
+                            type_name(other)
+                        ),
+                        "expected a table",
+                        None,
+                    );
+                    return None;
+                }
+            },
+            None => {
+                d.push(
+                    ErrorKind::Syntax,
+                    0..0,
+                    format!("no table `{}`", path[..=i].join(".")),
+                    "missing table",
+                    None,
+                );
+                return None;
+            }
+        }
+    }
 
     let mut version = None;
     let mut name = None;
@@ -440,7 +497,7 @@ fn parse_inner(
     if version.is_none() && !d.problems.iter().any(|p| p.kind == ErrorKind::Version) {
         d.push(
             ErrorKind::Version,
-            0..0,
+            whole.clone(),
             "missing `version` key",
             "add `version = 1` at the top",
             Some(format!("start the file with `version = {VERSION}`")),
@@ -628,7 +685,7 @@ fn parse_inner(
     let mut outputs = Vec::new();
     let mut out_refs: Vec<(String, &str, Range<usize>)> = Vec::new();
     match output_val {
-        None => d.push(ErrorKind::NoOutput, 0..0, "the file declares no output", "no `output` key", Some("add `output = \"NODE\"` or an [output] table (color = \"NODE\", height = \"NODE\")".into())),
+        None => d.push(ErrorKind::NoOutput, whole.clone(), "the file declares no output", "no `output` key", Some("add `output = \"NODE\"` or an [output] table (color = \"NODE\", height = \"NODE\")".into())),
         Some(v) => match v.get_ref() {
             DeValue::String(s) => out_refs.push(("color".into(), s.as_ref(), v.span())),
             DeValue::Table(t) if !t.is_empty() => {

@@ -229,6 +229,11 @@ fn docs_examples_compile() {
     for e in std::fs::read_dir(dir).unwrap() {
         let path = e.unwrap().path();
         let src = std::fs::read_to_string(&path).unwrap();
+        // Scene files (`proctex render`, with a [camera]) sit beside the
+        // descriptions they use; proctex-render tests them.
+        if src.lines().any(|l| l.trim() == "[camera]") {
+            continue;
+        }
         let g = Graph::parse(&path.display().to_string(), &src, &[])
             .unwrap_or_else(|e| panic!("{}", e.plain()));
         for o in &g.outputs {

@@ -63,6 +63,16 @@ pub struct Built {
     pub scalar: Option<Box<dyn Field2>>,
 }
 
+/// A preset built as a solid (3D) texture: evaluated at 3D points, so an
+/// object looks carved from a block of it (lecture 3). See
+/// [`Preset::instantiate_solid`].
+pub struct BuiltSolid {
+    /// The colour texture (linear RGB) at a 3D point.
+    pub color: Box<dyn proctex::ColorField3>,
+    /// The first scalar output, when the description has one.
+    pub scalar: Option<Box<dyn proctex::Field3>>,
+}
+
 /// A built-in texture.
 pub struct Preset {
     /// Unique name, lowercase with dashes (`improved-perlin-3d`).
@@ -199,6 +209,19 @@ fn rust_presets() -> Vec<Preset> {
 /// Builds preset `name` from its embedded description file: the colour
 /// output (default output) and the first scalar output.
 fn graph_build(name: &str, ctx: &BuildCtx) -> Result<Built, String> {
+    let (color, scalar) = graph_programs(name, ctx)?;
+    Ok(Built {
+        color: Box::new(color),
+        scalar: scalar.map(|s| Box::new(s) as Box<dyn Field2>),
+    })
+}
+
+/// The compiled default output and first scalar output of preset `name`'s
+/// description file.
+fn graph_programs(
+    name: &str,
+    ctx: &BuildCtx,
+) -> Result<(proctex_graph::Program, Option<proctex_graph::Program>), String> {
     let src = source(name).ok_or_else(|| format!("no description file for '{name}'"))?;
     let file = format!("{name}.toml");
     let graph = proctex_graph::Graph::parse(&file, src, &[]).map_err(|e| e.plain())?;
@@ -212,15 +235,12 @@ fn graph_build(name: &str, ctx: &BuildCtx) -> Result<Built, String> {
         .iter()
         .find(|o| o.ty == proctex_graph::ValueType::Scalar)
     {
-        Some(o) => Some(Box::new(
+        Some(o) => Some(
             proctex_graph::Program::compile(&graph, Some(&o.name), opts).map_err(|e| e.plain())?,
-        ) as Box<dyn Field2>),
+        ),
         None => None,
     };
-    Ok(Built {
-        color: Box::new(color),
-        scalar,
-    })
+    Ok((color, scalar))
 }
 
 /// Finds a preset by name.
@@ -251,6 +271,32 @@ impl Preset {
             message,
         })
     }
+
+    /// Builds this preset as a solid texture: its description file's
+    /// outputs evaluated at 3D points ([`proctex_graph::Solid`]; the file's
+    /// slicing plane `z` is ignored). 3D nodes (wood, marble, 3D noise) vary
+    /// along all axes; 2D nodes are constant along z.
+    ///
+    /// # Errors
+    /// [`PresetError::Build`] when the preset has no description file (its
+    /// Rust builder only makes a 2D field) or the description fails to
+    /// build.
+    pub fn instantiate_solid(&self, ctx: &BuildCtx) -> Result<BuiltSolid, PresetError> {
+        let err = |message: String| PresetError::Build {
+            name: self.name.to_owned(),
+            message,
+        };
+        if source(self.name).is_none() {
+            return Err(err(
+                "has no description file, so it has no solid (3D) form".into()
+            ));
+        }
+        let (color, scalar) = graph_programs(self.name, ctx).map_err(err)?;
+        Ok(BuiltSolid {
+            color: Box::new(proctex_graph::Solid(color)),
+            scalar: scalar.map(|s| Box::new(proctex_graph::Solid(s)) as Box<dyn proctex::Field3>),
+        })
+    }
 }
 
 /// The candidate with the smallest edit distance to `name`, if it is within
@@ -279,6 +325,25 @@ mod tests {
         names.sort_unstable();
         names.dedup();
         assert_eq!(names.len(), len, "duplicate preset names");
+    }
+
+    #[test]
+    fn solids_match_the_core_solids_and_their_slices() {
+        use proctex::ColorField3;
+        let ctx = BuildCtx { seed: Seed(3) };
+        let wood = find("wood").unwrap().instantiate_solid(&ctx).unwrap();
+        let core = proctex::solid::wood::Wood::classic(Seed(3));
+        let flat = find("wood").unwrap().instantiate(&ctx).unwrap();
+        for p in [
+            glam::DVec3::new(0.3, 0.7, -0.4),
+            glam::DVec3::new(-1.2, 0.1, 2.5),
+        ] {
+            assert_eq!(wood.color.color(p), core.color(p));
+            // The 2D preset is the solid's slice z = 0.
+            let q = glam::DVec3::new(p.x, p.y, 0.0);
+            assert_eq!(flat.color.color(DVec2::new(p.x, p.y)), wood.color.color(q));
+        }
+        assert!(find("julia").unwrap().instantiate_solid(&ctx).is_ok());
     }
 
     #[test]

@@ -30,6 +30,20 @@ pub enum RenderError {
         /// The cause.
         message: String,
     },
+    /// A texture description (a TOML file or a graph embedded in the
+    /// scene) has problems; `source` holds every problem with its file,
+    /// line, column and suggestion.
+    #[error("{location}: `{key}` = '{name}': {}", graph_summary(source))]
+    TextureGraph {
+        /// `scene-file:line:column` of the reference in the scene.
+        location: String,
+        /// The scene key that refers to it (`material.color.texture`).
+        key: String,
+        /// The file path or embedded texture name.
+        name: String,
+        /// The description's problems.
+        source: Box<proctex_graph::GraphError>,
+    },
     /// A scene file could not be read from disk.
     #[error("cannot read scene '{}': {source}", path.display())]
     Io {
@@ -52,6 +66,21 @@ pub enum RenderError {
         /// Every built-in name.
         available: Vec<&'static str>,
     },
+}
+
+/// The first problem of a description with its help, and how many more.
+fn graph_summary(e: &proctex_graph::GraphError) -> String {
+    let mut s = match e.problems.first() {
+        Some(p) => match &p.help {
+            Some(h) => format!("{p} ({h})"),
+            None => p.to_string(),
+        },
+        None => e.to_string(),
+    };
+    if e.problems.len() > 1 {
+        s.push_str(&format!(" (and {} more problem(s))", e.problems.len() - 1));
+    }
+    s
 }
 
 impl RenderError {

@@ -103,3 +103,30 @@ fn golden_hashes_of_tiny_renders() {
     }
     assert!(bad.is_empty(), "golden hash mismatch:\n{}", bad.join("\n"));
 }
+
+/// The example scenes in docs/examples load (their descriptions included)
+/// and render.
+#[test]
+fn docs_example_scenes_load_and_render() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/examples");
+    let mut n = 0;
+    for e in std::fs::read_dir(dir).unwrap() {
+        let path = e.unwrap().path();
+        let src = std::fs::read_to_string(&path).unwrap();
+        if !src.lines().any(|l| l.trim() == "[camera]") {
+            continue;
+        }
+        let scene = proctex_render::scene::file::load(&path)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let opts = RenderOptions {
+            width: 16,
+            height: 10,
+            spp: 1,
+            seed: 0,
+        };
+        let img = render(&scene, &opts, None).unwrap();
+        assert!(img.pixels.iter().all(|p| p.is_finite()));
+        n += 1;
+    }
+    assert!(n >= 1);
+}

@@ -34,14 +34,19 @@ pub struct Args {
 
 fn scene_error(e: RenderError) -> CliError {
     // Show the offending part of a scene file before the one-line message.
-    if let RenderError::Scene(d) = &e {
-        let mut s = String::new();
-        if miette::GraphicalReportHandler::new()
+    // (or of the texture description it refers to)
+    let mut s = String::new();
+    let shown = match &e {
+        RenderError::Scene(d) => miette::GraphicalReportHandler::new()
             .render_report(&mut s, d.as_ref())
-            .is_ok()
-        {
-            eprint!("{s}");
-        }
+            .is_ok(),
+        RenderError::TextureGraph { source, .. } => miette::GraphicalReportHandler::new()
+            .render_report(&mut s, source.as_ref())
+            .is_ok(),
+        _ => false,
+    };
+    if shown {
+        eprint!("{s}");
     }
     CliError::Invalid {
         option: "SCENE",

@@ -66,12 +66,13 @@ use crate::geom::{Aabb, Transform};
 use crate::light::Light;
 use crate::material::Material;
 use crate::shape::{Cuboid, Cylinder, Mesh, Plane, Shape, Sphere};
-use crate::texture::library::{lookup_2d, lookup_3d, LookupError};
+use crate::texture::library::{self, lookup_2d, lookup_3d, LookupError};
 use crate::texture::{Bump, ColorParam, Mapping, MappingKind, NormalMap, ScalarParam};
 use glam::{DAffine3, DMat3, DQuat, DVec2, DVec3, EulerRot, Vec3};
 use miette::{NamedSource, SourceSpan};
 use proctex::Seed;
 use serde::Deserialize;
+use std::collections::HashMap;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -108,6 +109,8 @@ struct Ctx<'a> {
     src: &'a str,
     base: PathBuf,
     seed: Seed,
+    /// The scene's own texture descriptions (`[texture.NAME]`).
+    graphs: HashMap<String, proctex_graph::Graph>,
 }
 
 type Res<T> = Result<T, RenderError>;
@@ -191,6 +194,10 @@ struct RawScene {
     #[serde(default)]
     object: Vec<Spanned<RawObject>>,
     fog: Option<Spanned<RawFog>>,
+    /// Texture descriptions in the proctex-graph format, checked by
+    /// `proctex_graph::Graph::parse_table`.
+    #[serde(default)]
+    texture: toml::Table,
 }
 
 #[derive(Deserialize)]
@@ -247,9 +254,9 @@ struct RawShape {
 #[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 struct RawTransform {
-    translate: Option<[f64; 3]>,
-    rotate: Option<[f64; 3]>,
-    scale: Option<toml::Value>,
+    translate: Option<Spanned<[f64; 3]>>,
+    rotate: Option<Spanned<[f64; 3]>>,
+    scale: Option<Spanned<toml::Value>>,
 }
 
 #[derive(Deserialize, Default)]
@@ -306,13 +313,41 @@ pub fn parse(src: &str, name: &str, base: &Path) -> Result<Scene, RenderError> {
         src,
         base: base.to_path_buf(),
         seed: Seed(0),
+        graphs: HashMap::new(),
     };
     let raw: RawScene = toml::from_str(src).map_err(|e| {
         let span = e.span().unwrap_or(0..0);
         cx.err(span, with_suggestion(e.message()), None)
     })?;
     cx.seed = Seed(raw.render.seed.unwrap_or(0));
+    // Every embedded description is checked, used or not.
+    for key in raw.texture.keys() {
+        let g = proctex_graph::Graph::parse_table(name, src, &["texture", key]).map_err(|e| {
+            RenderError::TextureGraph {
+                location: name.to_owned(),
+                key: format!("texture.{key}"),
+                name: key.clone(),
+                source: Box::new(e),
+            }
+        })?;
+        cx.graphs.insert(key.clone(), g);
+    }
     let cam = raw.camera.get_ref();
+    for (k, v) in [
+        ("position", Some(&cam.position)),
+        ("look_at", Some(&cam.look_at)),
+        ("up", cam.up.as_ref()),
+    ] {
+        if let Some(v) = v {
+            if !DVec3::from_array(*v.get_ref()).is_finite() {
+                return Err(cx.err(
+                    v.span(),
+                    format!("`camera.{k}` has a NaN or infinite coordinate"),
+                    None,
+                ));
+            }
+        }
+    }
     let camera = Camera::try_new(
         DVec3::from_array(*cam.position.get_ref()),
         DVec3::from_array(*cam.look_at.get_ref()),
@@ -321,7 +356,18 @@ pub fn parse(src: &str, name: &str, base: &Path) -> Result<Scene, RenderError> {
             .map_or(DVec3::Y, |u| DVec3::from_array(*u.get_ref())),
         *cam.fov.get_ref(),
     )
-    .map_err(|e| cx.at(raw.camera.span(), e))?;
+    .map_err(|e| {
+        // Point at the key the problem is about.
+        let span = match &e {
+            RenderError::Invalid { what, .. } if what == "camera.fov" => cam.fov.span(),
+            RenderError::Invalid { what, .. } if what == "camera.up" => cam
+                .up
+                .as_ref()
+                .map_or_else(|| raw.camera.span(), Spanned::span),
+            _ => cam.look_at.span(),
+        };
+        cx.at(span, e)
+    })?;
     let r = &raw.render;
     let size = match &r.size {
         Some(s) => {
@@ -616,7 +662,7 @@ impl Ctx<'_> {
                 let mesh = Mesh::load_obj(&path).map_err(|e| {
                     self.err(
                         f.span(),
-                        format!("cannot load mesh '{}': {e}", path.display()),
+                        format!("`shape.file`: cannot load mesh '{}': {e}", path.display()),
                         None,
                     )
                 })?;
@@ -629,34 +675,61 @@ impl Ctx<'_> {
         let r = t.get_ref();
         let scale = match &r.scale {
             None => DVec3::ONE,
-            Some(v) => as_scale3(v)
-                .ok_or_else(|| self.err(t.span(), "`scale` must be a number or [x, y, z]", None))?,
+            Some(v) => as_scale3(v.get_ref()).ok_or_else(|| {
+                self.err(
+                    v.span(),
+                    "`transform.scale` must be a number or [x, y, z]",
+                    None,
+                )
+            })?,
         };
-        Transform::try_from_srt(
-            scale,
-            r.rotate.map_or(DVec3::ZERO, DVec3::from_array),
-            r.translate.map_or(DVec3::ZERO, DVec3::from_array),
-        )
-        .map_err(|e| self.at(t.span(), e))
+        let vec = |k: &str, v: &Option<Spanned<[f64; 3]>>| -> Res<DVec3> {
+            match v {
+                None => Ok(DVec3::ZERO),
+                Some(v) => {
+                    let x = DVec3::from_array(*v.get_ref());
+                    if x.is_finite() {
+                        Ok(x)
+                    } else {
+                        Err(self.err(
+                            v.span(),
+                            format!("`transform.{k}` = {x} has a NaN or infinite entry"),
+                            None,
+                        ))
+                    }
+                }
+            }
+        };
+        let rotate = vec("rotate", &r.rotate)?;
+        let translate = vec("translate", &r.translate)?;
+        let scale_span = r.scale.as_ref().map_or_else(|| t.span(), Spanned::span);
+        if !scale.is_finite() {
+            return Err(self.err(
+                scale_span,
+                format!("`transform.scale` = {scale} has a NaN or infinite entry"),
+                None,
+            ));
+        }
+        Transform::try_from_srt(scale, rotate, translate).map_err(|e| self.at(scale_span, e))
     }
 
     fn material(&self, m: &Spanned<RawMaterial>) -> Res<Material> {
         let r = m.get_ref();
         let mut out = Material::default();
         if let Some(c) = &r.color {
-            out.color = self.color_param(c)?;
+            out.color = self.color_param(c, "material.color")?;
         }
         if let Some(v) = &r.kd {
-            out.kd = self.scalar_param(v, (0.0, 1.0))?;
+            out.kd = self.scalar_param(v, "material.kd", (0.0, 1.0))?;
         }
         if let Some(v) = &r.ks {
-            out.ks = self.scalar_param(v, (0.0, 1.0))?;
+            out.ks = self.scalar_param(v, "material.ks", (0.0, 1.0))?;
         }
         if let Some(v) = &r.shininess {
-            out.shininess = self.scalar_param(v, (1.0, 200.0))?;
+            out.shininess = self.scalar_param(v, "material.shininess", (1.0, 200.0))?;
         }
         if let Some(v) = &r.mirror {
-            out.mirror = self.scalar_param(v, (0.0, 1.0))?;
+            out.mirror = self.scalar_param(v, "material.mirror", (0.0, 1.0))?;
         }
         for (k, v, dst) in [
             ("ambient", &r.ambient, &mut out.ambient),
@@ -679,9 +752,9 @@ impl Ctx<'_> {
         Ok(out)
     }
 
-    fn color_param(&self, v: &Spanned<toml::Value>) -> Res<ColorParam> {
+    fn color_param(&self, v: &Spanned<toml::Value>, key: &str) -> Res<ColorParam> {
         if v.get_ref().is_table() {
-            let (src, _) = self.tex_source(v, &[])?;
+            let (src, _) = self.tex_source(v, &[], key)?;
             Ok(match src {
                 Source::Mapped(mapping, t) => ColorParam::Mapped {
                     mapping,
@@ -700,6 +773,7 @@ impl Ctx<'_> {
     fn scalar_param(
         &self,
         v: &Spanned<toml::Value>,
+        key: &str,
         default_range: (f32, f32),
     ) -> Res<ScalarParam> {
         if let Some(x) = as_f64(v.get_ref()) {
@@ -711,7 +785,7 @@ impl Ctx<'_> {
         if !v.get_ref().is_table() {
             return Err(self.err(v.span(), "expected a number or a texture table", None));
         }
-        let (src, t) = self.tex_source(v, &["range"])?;
+        let (src, t) = self.tex_source(v, &["range"], key)?;
         let range = match t.get("range") {
             Some(r) => {
                 let a = as_vec(r, 2)
@@ -754,12 +828,16 @@ impl Ctx<'_> {
         };
         let mut stripped = v.get_ref().clone();
         stripped.as_table_mut().expect("table").remove("strength");
-        let height = self.scalar_param(&Spanned::new(v.span(), stripped), (0.0, 1.0))?;
+        let height = self.scalar_param(
+            &Spanned::new(v.span(), stripped),
+            "material.bump",
+            (0.0, 1.0),
+        )?;
         Ok(Bump { height, strength })
     }
 
     fn normal_map(&self, v: &Spanned<toml::Value>) -> Res<NormalMap> {
-        let (src, t) = self.tex_source(v, &["strength"])?;
+        let (src, t) = self.tex_source(v, &["strength"], "material.normal_map")?;
         let strength = match t.get("strength") {
             Some(s) => as_f64(s)
                 .filter(|x| x.is_finite())
@@ -786,6 +864,7 @@ impl Ctx<'_> {
         &self,
         v: &'t Spanned<toml::Value>,
         extra: &[&str],
+        key: &str,
     ) -> Res<(Source, &'t toml::Table)> {
         let span = v.span();
         let t = v
@@ -864,9 +943,13 @@ impl Ctx<'_> {
                 let mapping_name = str_of("mapping")?.unwrap_or("uv");
                 let is_uv = mapping_name == "uv";
                 let is_image = is_image_path(name);
+                let is_graph = self.is_graph(name);
                 let mut allowed: Vec<&str> = vec!["texture", "mapping", "scale", "offset"];
                 if is_image {
                     allowed.extend(["filter", "wrap", "border", "mipmap", "data"]);
+                }
+                if is_graph {
+                    allowed.push("output");
                 }
                 if !is_uv {
                     allowed.extend(["rotate", "translate", "axis"]);
@@ -925,7 +1008,13 @@ impl Ctx<'_> {
                     .with_st(st_scale, st_offset);
                 let name_span = self.value_span(span.clone(), name);
                 let tex = if is_image {
-                    self.image_texture(name_span, name, t)?
+                    self.image_texture(name_span, name, t, &format!("{key}.texture"))?
+                } else if is_graph {
+                    let (g, output) =
+                        self.graph(name_span.clone(), name, t, &format!("{key}.texture"))?;
+                    library::graph_2d(&g, output, self.seed).map_err(|e| {
+                        self.graph_err(name_span, &format!("{key}.texture"), name, e)
+                    })?
                 } else {
                     self.lookup(name_span, lookup_2d(name, self.seed))?
                 };
@@ -933,11 +1022,18 @@ impl Ctx<'_> {
             }
             (None, Some(name)) => {
                 let mut allowed = vec!["solid", "scale", "rotate", "translate"];
+                if self.is_graph(name) {
+                    allowed.push("output");
+                }
                 allowed.extend_from_slice(extra);
                 self.check_keys(span.clone(), t, &allowed)?;
                 let m = placement(None, false, true)?;
-                let tex = lookup_3d(name, self.seed)
-                    .map_err(|e| self.lookup_err(self.value_span(span.clone(), name), e))?;
+                let tex = self.solid(
+                    self.value_span(span.clone(), name),
+                    name,
+                    t,
+                    &format!("{key}.solid"),
+                )?;
                 Ok((Source::Solid(m, tex), t))
             }
         }
@@ -951,6 +1047,7 @@ impl Ctx<'_> {
         span: Range<usize>,
         name: &str,
         t: &toml::Table,
+        key: &str,
     ) -> Res<crate::texture::library::Tex2> {
         use proctex::table::{ColorSpace, Filter, Wrap, WrapMode, FILTER_NAMES, WRAP_NAMES};
         let get_str = |k: &str, default: &'static str| -> Res<String> {
@@ -992,7 +1089,7 @@ impl Ctx<'_> {
         let img = proctex::table::load(&path, Some(space)).map_err(|e| {
             self.err(
                 span.clone(),
-                format!("texture '{name}' fails to load: {e}"),
+                format!("`{key}`: texture '{name}' fails to load: {e}"),
                 None,
             )
         })?;
@@ -1006,6 +1103,85 @@ impl Ctx<'_> {
             color: tex.clone(),
             scalar: tex,
         })
+    }
+
+    /// Whether texture `name` is a description: embedded in the scene
+    /// (`[texture.NAME]`, which shadows a preset of the same name) or a
+    /// `.toml` file.
+    fn is_graph(&self, name: &str) -> bool {
+        self.graphs.contains_key(name) || name.to_ascii_lowercase().ends_with(".toml")
+    }
+
+    /// The checked description `name` (embedded or a file relative to the
+    /// scene) and the `output` the table picks.
+    fn graph<'t>(
+        &self,
+        span: Range<usize>,
+        name: &str,
+        t: &'t toml::Table,
+        key: &str,
+    ) -> Res<(std::borrow::Cow<'_, proctex_graph::Graph>, Option<&'t str>)> {
+        let output = match t.get("output") {
+            None => None,
+            Some(toml::Value::String(s)) => Some(s.as_str()),
+            Some(_) => {
+                return Err(self.err(
+                    self.key_span(span, "output"),
+                    "`output` must be a string (an output name of the description)",
+                    None,
+                ))
+            }
+        };
+        if let Some(g) = self.graphs.get(name) {
+            return Ok((std::borrow::Cow::Borrowed(g), output));
+        }
+        let path = self.base.join(name);
+        let src = std::fs::read_to_string(&path).map_err(|e| {
+            self.err(
+                span.clone(),
+                format!(
+                    "`{key}`: cannot read texture file '{}': {e}",
+                    path.display()
+                ),
+                Some("description paths are relative to the scene file".into()),
+            )
+        })?;
+        let g = proctex_graph::Graph::parse(&path.display().to_string(), &src, &[])
+            .map_err(|e| self.graph_err(span, key, name, e))?;
+        Ok((std::borrow::Cow::Owned(g), output))
+    }
+
+    fn graph_err(
+        &self,
+        span: Range<usize>,
+        key: &str,
+        name: &str,
+        e: proctex_graph::GraphError,
+    ) -> RenderError {
+        let (line, col) = line_col(self.src, span.start);
+        RenderError::TextureGraph {
+            location: format!("{}:{line}:{col}", self.name),
+            key: key.to_owned(),
+            name: name.to_owned(),
+            source: Box::new(e),
+        }
+    }
+
+    /// A solid texture: an embedded or file description evaluated at 3D
+    /// points, else a name from [`library::lookup_3d`].
+    fn solid(
+        &self,
+        span: Range<usize>,
+        name: &str,
+        t: &toml::Table,
+        key: &str,
+    ) -> Res<crate::texture::library::Tex3> {
+        if self.is_graph(name) {
+            let (g, output) = self.graph(span.clone(), name, t, key)?;
+            return library::graph_3d(&g, output, self.seed)
+                .map_err(|e| self.graph_err(span, key, name, e));
+        }
+        lookup_3d(name, self.seed).map_err(|e| self.lookup_err(span, e))
     }
 
     /// The span of the string value `"name"` inside `span`, or `span`.
@@ -1028,7 +1204,7 @@ impl Ctx<'_> {
             ));
         }
         let name = r.density.get_ref();
-        let tex = lookup_3d(name, self.seed).map_err(|e| self.lookup_err(r.density.span(), e))?;
+        let tex = self.solid(r.density.span(), name, &toml::Table::new(), "fog.density")?;
         let scale = r.scale.unwrap_or(1.0);
         if !(scale.is_finite() && scale > 0.0) {
             return Err(self.err(f.span(), "fog `scale` must be finite and > 0", None));
@@ -1189,6 +1365,117 @@ material = { color = { texture = "uv-grid", mapping = "uv", scale = [2, 1] }, ks
         assert!(m.contains("unknown key `rotate`"), "{m}");
         let m = message(&GOOD.replace("position = [2, 4, 3]", "position = [2, 4]"));
         assert!(m.starts_with("test.toml:"), "{m}");
+    }
+
+    /// A scene whose ball uses an embedded description (`[texture.ramp]`)
+    /// as colour and as solid kD.
+    const EMBEDDED: &str = r#"
+[camera]
+position = [0, 1, 5]
+look_at = [0, 0.5, 0]
+fov = 40
+
+[[object]]
+name = "ball"
+shape = { type = "sphere", radius = 0.5 }
+material = { color = { texture = "ramp" }, kd = { solid = "ramp", output = "height" } }
+
+[texture.ramp]
+version = 1
+[texture.ramp.output]
+color = "grey"
+height = "x"
+[texture.ramp.nodes.x]
+type = "coordinate"
+axis = "x"
+[texture.ramp.nodes.grey]
+type = "grey"
+input = "x"
+"#;
+
+    fn ctx_uv(u: f64, v: f64, p: DVec3) -> crate::texture::TexCtx {
+        crate::texture::TexCtx::point(p, DVec3::Z, DVec2::new(u, v), DVec3::X, DVec3::Y)
+    }
+
+    #[test]
+    fn embedded_descriptions_are_textures_and_solids() {
+        let s = parse_str(EMBEDDED).unwrap();
+        let m = &s.objects[0].material;
+        // uv mapping: st = (u, 1 - v); the graph's x coordinate shown as grey.
+        let c = m.color.eval(&ctx_uv(0.25, 0.5, DVec3::ZERO));
+        assert!((c - Vec3::splat(0.25)).abs().max_element() < 1e-6, "{c}");
+        // As a solid, the `height` output at the object-space point, in the
+        // default kD range [0, 1].
+        let kd = m.kd.eval(&ctx_uv(0.0, 0.0, DVec3::new(0.375, 0.1, 0.2)));
+        assert!((kd - 0.375).abs() < 1e-6, "{kd}");
+    }
+
+    #[test]
+    fn embedded_description_errors_point_into_the_scene() {
+        let bad = EMBEDDED.replace("axis = \"x\"", "axsi = \"x\"");
+        let e = parse_str(&bad).err().unwrap();
+        let m = e.to_string();
+        // `axsi` is on line 19, column 1 of the scene.
+        assert!(
+            m.contains("test.toml:19:1") && m.contains("did you mean `axis`?"),
+            "{m}"
+        );
+        assert!(matches!(e, RenderError::TextureGraph { .. }), "{m}");
+        // An `output` the description does not have.
+        let m = message(&EMBEDDED.replace("output = \"height\"", "output = \"heigth\""));
+        assert!(
+            m.contains("heigth") && m.starts_with("test.toml:10:"),
+            "{m}"
+        );
+        // `output` on a preset texture is an unknown key.
+        let m = message(&EMBEDDED.replace("solid = \"ramp\"", "solid = \"wood\""));
+        assert!(m.contains("unknown key `output`"), "{m}");
+    }
+
+    #[test]
+    fn description_files_relative_to_the_scene() {
+        let dir = tempfile::tempdir().unwrap();
+        let tex = "version = 1\noutput = \"g\"\n[nodes.g]\ntype = \"perlin\"\nfrequency = 4\n";
+        std::fs::create_dir(dir.path().join("tex")).unwrap();
+        std::fs::write(dir.path().join("tex/noise.toml"), tex).unwrap();
+        let scene = GOOD.replace("texture = \"uv-grid\"", "texture = \"tex/noise.toml\"");
+        let path = dir.path().join("scene.toml");
+        std::fs::write(&path, &scene).unwrap();
+        assert!(load(&path).is_ok());
+        // Also as a solid.
+        std::fs::write(
+            &path,
+            GOOD.replace(
+                "texture = \"uv-grid\", mapping = \"uv\", scale = [2, 1]",
+                "solid = \"tex/noise.toml\"",
+            ),
+        )
+        .unwrap();
+        assert!(load(&path).is_ok());
+        // A missing file names the path and the scene key, at the reference.
+        std::fs::write(&path, scene.replace("noise.toml", "nosie.toml")).unwrap();
+        let m = load(&path).err().unwrap().to_string();
+        assert!(
+            m.contains("scene.toml:26:")
+                && m.contains("material.color.texture")
+                && m.contains("nosie.toml"),
+            "{m}"
+        );
+        // A broken description keeps its own file, line, column and
+        // suggestion.
+        std::fs::write(
+            dir.path().join("tex/noise.toml"),
+            tex.replace("frequency", "frequncy"),
+        )
+        .unwrap();
+        std::fs::write(&path, &scene).unwrap();
+        let m = load(&path).err().unwrap().to_string();
+        assert!(
+            m.contains("scene.toml:26:")
+                && m.contains("noise.toml:5:1")
+                && m.contains("did you mean `frequency`?"),
+            "{m}"
+        );
     }
 
     #[test]

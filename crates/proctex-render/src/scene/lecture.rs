@@ -162,7 +162,7 @@ pub(crate) fn lecture(seed: Seed) -> Result<Scene, RenderError> {
         Transform::translate(v3(0.75, 0.65, z)),
         Material {
             kd: ScalarParam::Mapped {
-                mapping: uv84,
+                mapping: uv84.clone(),
                 tex: check.clone(),
                 range: (0.9, 0.35),
             },
@@ -377,7 +377,7 @@ pub(crate) fn mappings(_seed: Seed) -> Result<Scene, RenderError> {
                 ),
                 Material {
                     color: ColorParam::Mapped {
-                        mapping: *m,
+                        mapping: m.clone(),
                         tex: grid.clone(),
                     },
                     ..plain(Vec3::ONE, 0.1, 20.0)

@@ -1,11 +1,14 @@
 //! Inverse mapping functions `[x, y, z] -> [s, t]` (lecture 2) with their
-//! derivatives, as the renderer uses them.
+//! derivatives, as the renderer uses them: the core's
+//! [`proctex::mapping`] projections, placed on objects in the renderer's
+//! frame.
 //!
 //! Every mapping first moves the object-space point into texture space with
 //! its own `texture_from_object` transform (position, scale and orient the
 //! texture on the object), then projects. Image convention: `t` grows
 //! *downward* in an image (row 0 on top), so each projection is oriented to
-//! show an image upright and unmirrored when seen from outside:
+//! show an image upright and unmirrored when seen from outside, with
+//! objects standing on the `y = 0` floor (y up, the camera in front on +z):
 //!
 //! | mapping | `s` | `t` | seam / singularity |
 //! |---|---|---|---|
@@ -15,13 +18,32 @@
 //! | `spherical` (poles on `y`) | as cylindrical | `acos(y / r) / pi` | seam at `-z`, poles |
 //! | `box` | per face by the dominant normal axis, planar, `+ 1/2` | | face edges |
 //!
-//! Derivatives come from the projection's gradient, not by differencing
+//! # Frame convention
+//! The core's mappings put the pole of the cylinder and sphere on texture
+//! z (z up) and the front face of the box on -y. The renderer is y-up with
+//! the camera on +z, so each [`Mapping`] composes its `texture_from_object`
+//! with a fixed *core-from-renderer* frame `F` (`q = F p`) and calls the
+//! core mapping at `q`:
+//!
+//! | mapping | core mapping | `F` (`q` from renderer texture point `p`) |
+//! |---|---|---|
+//! | `planar` | [`Planar`] with `s = +x`, `t = -y` | identity |
+//! | `cylindrical` | [`Cylindrical`] (unit cylinder, `v = (1 - z) / 2`) | `q = (-p.z, -p.x, 2 p.y + 1)` |
+//! | `spherical` | [`Spherical`] | `q = (-p.z, -p.x, p.y)` (a rotation) |
+//! | `box` | [`BoxMapping`] (cube `[-1, 1]^3`) | `q = 2 (p.x, -p.z, p.y)` |
+//!
+//! These reproduce the table above exactly (the `F` rotations put the
+//! core's `u = 0` seam on the renderer's `-z` and the core's -y box face on
+//! the renderer's front; the factors 2 keep the renderer's units: a unit
+//! box face and a unit of height per texture repeat). Derivatives come from
+//! the core's analytic gradients `du/dp`, `dv/dp`, not by differencing
 //! `s`, so footprints stay small and continuous across the cylindrical and
 //! spherical seams.
 
 use super::{TexCoord2, TexCtx};
 use glam::{DAffine3, DMat3, DVec2, DVec3};
-use std::f64::consts::{PI, TAU};
+use proctex::mapping::{BoxMapping, Cylindrical, Mapping as _, Planar, Spherical};
+use std::sync::Arc;
 
 /// The projection a [`Mapping`] uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -60,51 +82,119 @@ impl MappingKind {
             MappingKind::Box => "box",
         }
     }
+
+    /// The fixed core-from-renderer frame `F` of this projection (see the
+    /// module docs); identity for `uv` and `planar`.
+    #[must_use]
+    pub fn core_frame(self) -> DAffine3 {
+        match self {
+            MappingKind::Uv | MappingKind::Planar => DAffine3::IDENTITY,
+            MappingKind::Cylindrical => DAffine3::from_mat3_translation(
+                DMat3::from_cols(DVec3::NEG_Y, DVec3::new(0.0, 0.0, 2.0), DVec3::NEG_X),
+                DVec3::Z,
+            ),
+            MappingKind::Spherical => {
+                DAffine3::from_mat3(DMat3::from_cols(DVec3::NEG_Y, DVec3::Z, DVec3::NEG_X))
+            }
+            MappingKind::Box => DAffine3::from_mat3(DMat3::from_cols(
+                DVec3::new(2.0, 0.0, 0.0),
+                DVec3::new(0.0, 0.0, 2.0),
+                DVec3::new(0.0, -2.0, 0.0),
+            )),
+        }
+    }
+}
+
+/// The core mapping a [`Mapping`] evaluates, with its transform (the frame
+/// times the placement) and derived matrices computed once.
+#[derive(Clone, Debug, PartialEq)]
+enum Core {
+    Uv,
+    Planar(Planar),
+    Cylindrical(Cylindrical),
+    Spherical(Spherical),
+    Box(BoxMapping),
+}
+
+impl Core {
+    fn new(kind: MappingKind, texture_from_object: DAffine3) -> Core {
+        let m = kind.core_frame() * texture_from_object;
+        match kind {
+            MappingKind::Uv => Core::Uv,
+            MappingKind::Planar => {
+                Core::Planar(Planar::new(DVec3::X, DVec3::NEG_Y).with_transform(m))
+            }
+            MappingKind::Cylindrical => Core::Cylindrical(Cylindrical::with_transform(m)),
+            MappingKind::Spherical => Core::Spherical(Spherical::with_transform(m)),
+            MappingKind::Box => Core::Box(BoxMapping::with_transform(m)),
+        }
+    }
 }
 
 /// How surface points find their texture coordinates: a projection, the
 /// placement of texture space on the object, and a final scale and offset
 /// of `st` (`st = projection(texture_from_object * p) * scale + offset`).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Mapping {
-    /// The projection.
-    pub kind: MappingKind,
-    /// Object space to texture space (ignored by [`MappingKind::Uv`]).
-    pub texture_from_object: DAffine3,
+    kind: MappingKind,
     /// Multiplies `st` (repeats of the texture).
     pub scale: DVec2,
     /// Added to `st` after scaling.
     pub offset: DVec2,
+    /// `None` for `uv`; shared, as it is large (matrices and inverses).
+    core: Option<Arc<(DAffine3, Core)>>,
 }
 
 impl Mapping {
     /// The `uv` mapping with unit scale.
-    pub const UV: Mapping = Mapping::new(MappingKind::Uv);
+    pub const UV: Mapping = Mapping {
+        kind: MappingKind::Uv,
+        scale: DVec2::ONE,
+        offset: DVec2::ZERO,
+        core: None,
+    };
 
     /// A mapping of `kind` with identity placement, unit scale, no offset.
     #[must_use]
-    pub const fn new(kind: MappingKind) -> Self {
+    pub fn new(kind: MappingKind) -> Self {
         Mapping {
             kind,
-            texture_from_object: DAffine3::IDENTITY,
-            scale: DVec2::ONE,
-            offset: DVec2::ZERO,
+            ..Mapping::UV
         }
+        .with_transform(DAffine3::IDENTITY)
     }
 
     /// This mapping with another `st` scale and offset.
     #[must_use]
-    pub const fn with_st(mut self, scale: DVec2, offset: DVec2) -> Self {
+    pub fn with_st(mut self, scale: DVec2, offset: DVec2) -> Self {
         self.scale = scale;
         self.offset = offset;
         self
     }
 
-    /// This mapping with another placement.
+    /// This mapping with another placement (object space to texture
+    /// space; ignored by [`MappingKind::Uv`]).
     #[must_use]
-    pub const fn with_transform(mut self, texture_from_object: DAffine3) -> Self {
-        self.texture_from_object = texture_from_object;
+    pub fn with_transform(mut self, texture_from_object: DAffine3) -> Self {
+        self.core = (self.kind != MappingKind::Uv).then(|| {
+            Arc::new((
+                texture_from_object,
+                Core::new(self.kind, texture_from_object),
+            ))
+        });
         self
+    }
+
+    /// The projection.
+    #[must_use]
+    pub fn kind(&self) -> MappingKind {
+        self.kind
+    }
+
+    /// Object space to texture space (before the core frame).
+    #[must_use]
+    pub fn texture_from_object(&self) -> DAffine3 {
+        self.core.as_ref().map_or(DAffine3::IDENTITY, |c| c.0)
     }
 
     /// The mapping's name as used in scene files.
@@ -114,121 +204,58 @@ impl Mapping {
     }
 
     /// Texture coordinates of a shading point with their derivatives.
-    /// Non-finite input gives non-finite output (callers' textures define
-    /// what NaN coordinates sample to).
+    /// Non-finite components of the point count as 0 (as in
+    /// [`proctex::mapping`]); a non-finite `uv` gives a non-finite `st`
+    /// (callers' textures define what NaN coordinates sample to).
     #[must_use]
     pub fn map(&self, ctx: &TexCtx) -> TexCoord2 {
         let k = self.scale;
-        let tc = if self.kind == MappingKind::Uv {
-            let st = DVec2::new(ctx.uv.x, 1.0 - ctx.uv.y);
-            let dstdu = DVec2::new(1.0, 0.0);
-            let dstdv = DVec2::new(0.0, -1.0);
-            TexCoord2 {
-                st,
-                dstdx: dstdu * ctx.duvdx.x + dstdv * ctx.duvdx.y,
-                dstdy: dstdu * ctx.duvdy.x + dstdv * ctx.duvdy.y,
-                dstdu,
-                dstdv,
+        let core = self.core.as_ref().map_or(&Core::Uv, |c| &c.1);
+        let (st, gs, gt) = match core {
+            Core::Uv => {
+                let st = DVec2::new(ctx.uv.x, 1.0 - ctx.uv.y);
+                let dstdu = DVec2::new(1.0, 0.0);
+                let dstdv = DVec2::new(0.0, -1.0);
+                let tc = TexCoord2 {
+                    st,
+                    dstdx: dstdu * ctx.duvdx.x + dstdv * ctx.duvdx.y,
+                    dstdy: dstdu * ctx.duvdy.x + dstdv * ctx.duvdy.y,
+                    dstdu,
+                    dstdv,
+                };
+                return TexCoord2 {
+                    st: tc.st * k + self.offset,
+                    dstdx: tc.dstdx * k,
+                    dstdy: tc.dstdy * k,
+                    dstdu: tc.dstdu * k,
+                    dstdv: tc.dstdv * k,
+                };
             }
-        } else {
-            let m = &self.texture_from_object;
-            let p = m.transform_point3(ctx.p);
-            let (st, gs, gt) = self.project(p, m, ctx.n);
-            // Chain rule: d(st)/dw = (gs . L w, gt . L w) for a vector w.
-            let l = m.matrix3;
-            let d = |w: DVec3| {
-                let lw = l * w;
-                DVec2::new(gs.dot(lw), gt.dot(lw))
-            };
-            TexCoord2 {
-                st,
-                dstdx: d(ctx.dpdx),
-                dstdy: d(ctx.dpdy),
-                dstdu: d(ctx.dpdu),
-                dstdv: d(ctx.dpdv),
-            }
+            Core::Planar(m) => split(m.map(ctx.p, ctx.n)),
+            Core::Cylindrical(m) => split(m.map(ctx.p, ctx.n)),
+            Core::Spherical(m) => split(m.map(ctx.p, ctx.n)),
+            Core::Box(m) => split(m.map(ctx.p, ctx.n)),
         };
+        // d(st)/dw = (du/dp . w, dv/dp . w) for an object-space vector w.
+        let d = |w: DVec3| DVec2::new(gs.dot(w), gt.dot(w)) * k;
         TexCoord2 {
-            st: tc.st * k + self.offset,
-            dstdx: tc.dstdx * k,
-            dstdy: tc.dstdy * k,
-            dstdu: tc.dstdu * k,
-            dstdv: tc.dstdv * k,
-        }
-    }
-
-    /// `st` and the gradients of `s` and `t` at texture-space point `p`.
-    fn project(&self, p: DVec3, m: &DAffine3, n_obj: DVec3) -> (DVec2, DVec3, DVec3) {
-        match self.kind {
-            MappingKind::Uv => unreachable!("uv is handled in map"),
-            MappingKind::Planar => (DVec2::new(p.x, -p.y), DVec3::X, DVec3::NEG_Y),
-            MappingKind::Cylindrical => {
-                let (s, gs) = longitude(p);
-                (DVec2::new(s, -p.y), gs, DVec3::NEG_Y)
-            }
-            MappingKind::Spherical => {
-                let (s, gs) = longitude(p);
-                let r2 = p.length_squared();
-                let r = r2.sqrt();
-                let rho = (p.x * p.x + p.z * p.z).sqrt();
-                let t = (p.y / r).clamp(-1.0, 1.0).acos() / PI;
-                // d acos(y/r) = -(e_y - y p / r^2) / rho.
-                let gt = if rho > 0.0 {
-                    -(DVec3::Y - p * (p.y / r2)) / (rho * PI)
-                } else {
-                    DVec3::ZERO
-                };
-                (DVec2::new(s, t), gs, gt)
-            }
-            MappingKind::Box => {
-                let n = (inverse_transpose(m) * n_obj).normalize_or_zero();
-                let a = n.abs();
-                let (s_axis, t_axis) = if a.x >= a.y && a.x >= a.z {
-                    if n.x >= 0.0 {
-                        (DVec3::NEG_Z, DVec3::NEG_Y)
-                    } else {
-                        (DVec3::Z, DVec3::NEG_Y)
-                    }
-                } else if a.y >= a.z {
-                    if n.y >= 0.0 {
-                        (DVec3::X, DVec3::Z)
-                    } else {
-                        (DVec3::X, DVec3::NEG_Z)
-                    }
-                } else if n.z >= 0.0 {
-                    (DVec3::X, DVec3::NEG_Y)
-                } else {
-                    (DVec3::NEG_X, DVec3::NEG_Y)
-                };
-                (
-                    DVec2::new(p.dot(s_axis) + 0.5, p.dot(t_axis) + 0.5),
-                    s_axis,
-                    t_axis,
-                )
-            }
+            st: st * k + self.offset,
+            dstdx: d(ctx.dpdx),
+            dstdy: d(ctx.dpdy),
+            dstdu: d(ctx.dpdu),
+            dstdv: d(ctx.dpdv),
         }
     }
 }
 
-fn inverse_transpose(m: &DAffine3) -> DMat3 {
-    m.matrix3.inverse().transpose()
-}
-
-/// `s = atan2(x, z) / 2 pi + 1/2` and its gradient.
-fn longitude(p: DVec3) -> (f64, DVec3) {
-    let rho2 = p.x * p.x + p.z * p.z;
-    let s = p.x.atan2(p.z) / TAU + 0.5;
-    let g = if rho2 > 0.0 {
-        DVec3::new(p.z, 0.0, -p.x) / (rho2 * TAU)
-    } else {
-        DVec3::ZERO
-    };
-    (s, g)
+fn split(tc: proctex::mapping::TexCoord) -> (DVec2, DVec3, DVec3) {
+    (tc.uv, tc.du_dp, tc.dv_dp)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::EulerRot;
 
     fn ctx_at(p: DVec3, n: DVec3) -> TexCtx {
         let a = n.any_orthonormal_vector();
@@ -322,6 +349,59 @@ mod tests {
             .map(&u);
         assert_eq!(uv.st, DVec2::new(0.5, 1.0));
         assert_eq!(uv.dstdv, DVec2::new(0.0, -4.0));
+    }
+
+    /// The renderer's documented projections, written out directly.
+    fn reference(kind: MappingKind, p: DVec3, n: DVec3) -> DVec2 {
+        let lon = p.x.atan2(p.z) / std::f64::consts::TAU + 0.5;
+        match kind {
+            MappingKind::Uv => unreachable!(),
+            MappingKind::Planar => DVec2::new(p.x, -p.y),
+            MappingKind::Cylindrical => DVec2::new(lon, -p.y),
+            MappingKind::Spherical => {
+                DVec2::new(lon, (p.y / p.length()).acos() / std::f64::consts::PI)
+            }
+            MappingKind::Box => {
+                let a = n.abs();
+                let (s, t) = if a.x >= a.y && a.x >= a.z {
+                    (-p.z * n.x.signum(), -p.y)
+                } else if a.y >= a.z {
+                    (p.x, p.z * n.y.signum())
+                } else {
+                    (p.x * n.z.signum(), -p.y)
+                };
+                DVec2::new(s + 0.5, t + 0.5)
+            }
+        }
+    }
+
+    #[test]
+    fn core_frames_reproduce_the_documented_projections() {
+        let place = DAffine3::from_scale_rotation_translation(
+            DVec3::new(1.3, 0.7, 1.1),
+            glam::DQuat::from_euler(EulerRot::XYZ, 0.4, -0.2, 0.9),
+            DVec3::new(0.1, -0.3, 0.2),
+        );
+        for kind in &MappingKind::ALL[1..] {
+            let m = Mapping::new(*kind).with_transform(place);
+            for i in 0..50 {
+                let f = |a: f64| ((i as f64 + 1.0) * a).fract() * 2.0 - 1.0;
+                let p = DVec3::new(f(0.618_034), f(0.754_877_7), f(0.569_840_3));
+                let n = DVec3::new(f(0.31), f(0.47), f(0.83) + 0.1).normalize();
+                let got = m.map(&ctx_at(p, n)).st;
+                let q = place.transform_point3(p);
+                let qn = place.matrix3.inverse().transpose() * n;
+                let want = reference(*kind, q, qn);
+                // s is defined modulo 1 at the seam.
+                let mut ds = (got.x - want.x).abs();
+                ds = ds.min((ds - 1.0).abs());
+                assert!(
+                    ds < 1e-9 && (got.y - want.y).abs() < 1e-9,
+                    "{} at {p}: {got} vs {want}",
+                    kind.name()
+                );
+            }
+        }
     }
 
     #[test]

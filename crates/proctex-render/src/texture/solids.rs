@@ -1,7 +1,9 @@
-//! Solid (3D) textures by name: the core library's wood, marble and clouds
-//! (lecture 9, 10, 8.7) and 3D fractal noises. The fractal sums drop octaves
-//! finer than the footprint ([`Fractal::sample_filtered3`]), so distant solid
-//! surfaces do not alias.
+//! The renderer's own solid (3D) textures: 3D clouds (lecture 8.7) and 3D
+//! fractal noises whose sums drop octaves finer than the footprint
+//! ([`Fractal::sample_filtered3`]), so distant solid surfaces and fog do not
+//! alias. Wood, marble and every other preset come from `proctex-presets`
+//! ([`super::library::lookup_3d`]); the presets' `clouds` description is a
+//! 2D node, so the 3D clouds stay here.
 
 use super::library::Tex3;
 use super::{ColorTex3, ScalarTex3, TexCoord3};
@@ -10,12 +12,11 @@ use proctex::field::{ColorField3, Grad3};
 use proctex::fractal::sum::{presets, Fractal};
 use proctex::noise::perlin::Perlin3;
 use proctex::solid::clouds::{sky_ramp, CloudParams, Clouds};
-use proctex::solid::{marble::Marble, wood::Wood};
 use proctex::Seed;
 use std::sync::Arc;
 
 /// Every solid texture name.
-pub(crate) const NAMES: &[&str] = &["wood", "marble", "clouds", "turbulence", "fbm"];
+pub(crate) const NAMES: &[&str] = &["clouds", "turbulence", "fbm"];
 
 /// A 3D fractal sum that keeps only the octaves the footprint resolves,
 /// remapped `value * scale + offset` (scalar) and shown as grey (colour).
@@ -69,6 +70,33 @@ impl<C: ColorField3> ScalarTex3 for ColorSolid<C> {
     }
 }
 
+/// A colour solid texture read as a scalar: its Rec. 709 luminance, with a
+/// central-difference gradient.
+pub(crate) struct LuminanceSolid<T: ?Sized>(pub Arc<T>);
+
+impl<T: ColorTex3 + ?Sized> ScalarTex3 for LuminanceSolid<T> {
+    fn value(&self, tc: &TexCoord3) -> f32 {
+        luminance(self.0.color(tc))
+    }
+    fn grad(&self, tc: &TexCoord3) -> Grad3 {
+        let lum = |p| {
+            let mut c = *tc;
+            c.p = p;
+            luminance(self.0.color(&c)) as f64
+        };
+        let h = proctex::field::FD_STEP;
+        let d = |e: glam::DVec3| ((lum(tc.p + e * h) - lum(tc.p - e * h)) / (2.0 * h)) as f32;
+        Grad3::new(
+            self.value(tc),
+            Vec3::new(d(glam::DVec3::X), d(glam::DVec3::Y), d(glam::DVec3::Z)),
+        )
+    }
+}
+
+fn luminance(c: Vec3) -> f32 {
+    0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
+}
+
 fn colour<C: ColorField3 + 'static>(c: C) -> Tex3 {
     let t = Arc::new(ColorSolid(c));
     Tex3 {
@@ -80,8 +108,6 @@ fn colour<C: ColorField3 + 'static>(c: C) -> Tex3 {
 /// Builds a solid texture by name.
 pub(crate) fn build(name: &str, seed: Seed) -> Option<Tex3> {
     Some(match name {
-        "wood" => colour(Wood::classic(seed)),
-        "marble" => colour(Marble::classic(seed)),
         "clouds" => colour(
             Clouds::new(CloudParams::default(), presets::fbm3(seed, 7), sky_ramp())
                 .expect("valid constant parameters"),

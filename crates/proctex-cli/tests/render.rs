@@ -1,0 +1,263 @@
+//! End-to-end tests of `proctex render` on the real binary: presets render
+//! to valid PNGs, the bytes do not depend on the thread count, and bad
+//! scenes exit with code 2, a message naming the file, line and key, and no
+//! output file.
+
+use assert_cmd::Command;
+use std::path::Path;
+
+fn proctex() -> Command {
+    Command::cargo_bin("proctex").unwrap()
+}
+
+/// The PNG's size, after checking the signature and the IHDR chunk.
+fn png_size(bytes: &[u8]) -> (u32, u32) {
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    assert_eq!(&bytes[12..16], b"IHDR");
+    let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+    let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+    (w, h)
+}
+
+/// The files in `dir`, sorted.
+fn files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+fn render_bytes(dir: &Path, scene: &str, threads: &str) -> Vec<u8> {
+    let out = dir.join(format!("{scene}-{threads}.png"));
+    proctex()
+        .args(["render", scene, "-o"])
+        .arg(&out)
+        .args([
+            "--size",
+            "24x16",
+            "--spp",
+            "1",
+            "--quiet",
+            "--threads",
+            threads,
+        ])
+        .assert()
+        .success();
+    std::fs::read(out).unwrap()
+}
+
+#[test]
+fn a_preset_renders_to_a_valid_png() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = render_bytes(dir.path(), "basic", "1");
+    assert_eq!(png_size(&png), (24, 16));
+    // The image decodes and is not blank.
+    let img = image::load_from_memory(&png).unwrap().to_rgb8();
+    assert_eq!(img.dimensions(), (24, 16));
+    let first = img.get_pixel(0, 0);
+    assert!(img.pixels().any(|p| p != first));
+}
+
+#[test]
+fn same_bytes_for_one_and_two_threads() {
+    let dir = tempfile::tempdir().unwrap();
+    for scene in ["lecture", "mappings"] {
+        let a = render_bytes(dir.path(), scene, "1");
+        let b = render_bytes(dir.path(), scene, "2");
+        assert!(a == b, "{scene}: output depends on the thread count");
+    }
+}
+
+/// A small valid scene; each bad case edits one line of it.
+const BASE: &str = r#"[camera]
+position = [0, 1, 4]
+look_at = [0, 0.5, 0]
+up = [0, 1, 0]
+fov = 40
+
+[render]
+size = [16, 12]
+spp = 1
+
+[[light]]
+type = "point"
+position = [2, 4, 3]
+intensity = 30
+
+[[object]]
+name = "ball"
+shape = { type = "sphere", radius = 0.5 }
+transform = { translate = [0, 0.5, 0], rotate = [0, 10, 0], scale = 1 }
+material = { color = { texture = "uv-grid", mapping = "spherical" } }
+"#;
+
+/// Renders `BASE` with `from` replaced by `to` and checks: exit code 2, the
+/// message starts at `scene.toml:LINE:`, contains every `want`, and no
+/// output (or temporary) file is left.
+fn bad(from: &str, to: &str, line: usize, want: &[&str]) {
+    assert!(BASE.contains(from), "{from}");
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), BASE.replace(from, to)).unwrap();
+    std::fs::write(
+        dir.path().join("broken.toml"),
+        "version = 1\noutput = \"n\"\n[nodes.n]\ntype = \"perlin\"\nfrequncy = 2\n",
+    )
+    .unwrap();
+    let out = proctex()
+        .current_dir(dir.path())
+        .args(["render", "scene.toml", "-o", "out.png", "--quiet"])
+        .assert()
+        .code(2)
+        .get_output()
+        .clone();
+    let err = String::from_utf8_lossy(&out.stderr);
+    let last = err
+        .lines()
+        .rev()
+        .find(|l| l.starts_with("error:"))
+        .unwrap_or_else(|| panic!("no error line for {to}: {err}"));
+    let at = format!("scene.toml:{line}:");
+    assert!(last.contains(&at), "{to}: expected {at} in {last}");
+    for w in want {
+        assert!(last.contains(w), "{to}: expected `{w}` in {last}");
+    }
+    assert_eq!(files(dir.path()), ["broken.toml", "scene.toml"], "{to}");
+}
+
+#[test]
+fn missing_mesh_file() {
+    bad(
+        "type = \"sphere\", radius = 0.5",
+        "type = \"mesh\", file = \"nope.obj\"",
+        18,
+        &["shape.file", "cannot load mesh", "nope.obj"],
+    );
+}
+
+#[test]
+fn degenerate_cameras() {
+    bad(
+        "look_at = [0, 0.5, 0]",
+        "look_at = [0, 1, 4]",
+        3,
+        &["position and look_at are the same point"],
+    );
+    bad(
+        "up = [0, 1, 0]",
+        "up = [0, -0.5, -4]",
+        4,
+        &["camera.up", "parallel"],
+    );
+    bad("up = [0, 1, 0]", "up = [0, 0, 0]", 4, &["camera.up"]);
+    for fov in ["0", "180", "-10", "nan"] {
+        bad(
+            "fov = 40",
+            &format!("fov = {fov}"),
+            5,
+            &["camera.fov", "(0, 179]"],
+        );
+    }
+    bad(
+        "position = [0, 1, 4]",
+        "position = [0, inf, 4]",
+        2,
+        &["camera.position", "NaN or infinite"],
+    );
+}
+
+#[test]
+fn bad_sphere_radius() {
+    for r in ["0", "-1", "nan", "inf"] {
+        bad(
+            "radius = 0.5",
+            &format!("radius = {r}"),
+            18,
+            &["sphere.radius", "> 0"],
+        );
+    }
+}
+
+#[test]
+fn non_finite_transforms() {
+    bad(
+        "translate = [0, 0.5, 0]",
+        "translate = [0, nan, 0]",
+        19,
+        &["transform.translate", "NaN"],
+    );
+    bad(
+        "rotate = [0, 10, 0]",
+        "rotate = [0, inf, 0]",
+        19,
+        &["transform.rotate", "NaN or infinite"],
+    );
+    bad(
+        "scale = 1 }",
+        "scale = -inf }",
+        19,
+        &["transform.scale", "NaN or infinite"],
+    );
+    bad("scale = 1 }", "scale = 0 }", 19, &["singular"]);
+}
+
+#[test]
+fn textures_that_fail_to_load() {
+    bad(
+        "texture = \"uv-grid\"",
+        "texture = \"nope.png\"",
+        20,
+        &["material.color.texture", "nope.png", "fails to load"],
+    );
+    bad(
+        "texture = \"uv-grid\"",
+        "texture = \"nope.toml\"",
+        20,
+        &[
+            "material.color.texture",
+            "nope.toml",
+            "cannot read texture file",
+        ],
+    );
+    // A broken description: the scene's place and key, and the
+    // description's own file, line, column and suggestion.
+    bad(
+        "texture = \"uv-grid\"",
+        "texture = \"broken.toml\"",
+        20,
+        &[
+            "material.color.texture",
+            "broken.toml:5:1",
+            "did you mean `frequency`?",
+        ],
+    );
+    bad(
+        "texture = \"uv-grid\"",
+        "texture = \"uv-gird\"",
+        20,
+        &["unknown texture 'uv-gird'", "did you mean 'uv-grid'?"],
+    );
+}
+
+#[test]
+fn unknown_keys_suggest_the_closest() {
+    bad(
+        "radius = 0.5",
+        "radiuss = 0.5",
+        18,
+        &["radiuss", "did you mean `radius`?"],
+    );
+    bad(
+        "intensity = 30",
+        "intensty = 30",
+        14,
+        &["intensty", "did you mean `intensity`?"],
+    );
+    bad(
+        "fov = 40",
+        "fov = 40\nfvo = 3",
+        6,
+        &["fvo", "did you mean `fov`?"],
+    );
+}
