@@ -1,5 +1,8 @@
 //! Benchmarks: the `lecture` scene at a fixed size and spp, and a
 //! 100k-triangle generated mesh (BVH build and render).
+//!
+//! `cargo bench -p proctex-render` (10 samples, ~3 s each; the whole file
+//! well under a minute on an idle 2-core machine).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::{DVec3, Vec3};
@@ -65,7 +68,10 @@ fn mesh_100k(c: &mut Criterion) {
 
 criterion_group! {
     name = benches;
-    config = Criterion::default().sample_size(10);
+    config = Criterion::default()
+        .sample_size(10)
+        .warm_up_time(std::time::Duration::from_secs(1))
+        .measurement_time(std::time::Duration::from_secs(3));
     targets = lecture, mesh_100k
 }
 criterion_main!(benches);

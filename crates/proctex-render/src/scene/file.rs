@@ -322,14 +322,21 @@ pub fn parse(src: &str, name: &str, base: &Path) -> Result<Scene, RenderError> {
     cx.seed = Seed(raw.render.seed.unwrap_or(0));
     // Every embedded description is checked, used or not.
     for key in raw.texture.keys() {
-        let g = proctex_graph::Graph::parse_table(name, src, &["texture", key]).map_err(|e| {
-            RenderError::TextureGraph {
-                location: name.to_owned(),
-                key: format!("texture.{key}"),
-                name: key.clone(),
-                source: Box::new(e),
-            }
-        })?;
+        let mut g =
+            proctex_graph::Graph::parse_table(name, src, &["texture", key]).map_err(|e| {
+                RenderError::TextureGraph {
+                    location: name.to_owned(),
+                    key: format!("texture.{key}"),
+                    name: key.clone(),
+                    source: Box::new(e),
+                }
+            })?;
+        // Embedded descriptions resolve relative paths from the scene's folder.
+        g.base_dir = Some(if base.as_os_str().is_empty() {
+            PathBuf::from(".")
+        } else {
+            base.to_path_buf()
+        });
         cx.graphs.insert(key.clone(), g);
     }
     let cam = raw.camera.get_ref();
@@ -1146,8 +1153,11 @@ impl Ctx<'_> {
                 Some("description paths are relative to the scene file".into()),
             )
         })?;
-        let g = proctex_graph::Graph::parse(&path.display().to_string(), &src, &[])
+        let mut g = proctex_graph::Graph::parse(&path.display().to_string(), &src, &[])
             .map_err(|e| self.graph_err(span, key, name, e))?;
+        // The description's own relative paths (image nodes) are relative
+        // to its folder.
+        g.base_dir = Some(proctex_graph::parse::base_dir_of(&path));
         Ok((std::borrow::Cow::Owned(g), output))
     }
 
