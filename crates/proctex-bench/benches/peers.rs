@@ -4,15 +4,18 @@
 //! a reused f32 buffer), printing throughput and ratios at the end.
 //!
 //! Run: `cargo bench -p proctex-bench --bench peers` (set `PROCTEX_SIMD` to
-//! force a level). `simdnoise` offers simplex only (no Perlin or value
+//! force a level; a filter such as `-- perlin3d` runs one group). Each
+//! contender runs 10 samples of about one second, so the whole suite takes a
+//! few minutes. `simdnoise` offers simplex only (no Perlin or value
 //! noise), and allocates its output; it is listed beside the closest kernel.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use proctex::field::{Field2, Field3};
 use proctex::fractal::sum::{Fractal, FractalParams, Offsets};
 use proctex::glam::{DVec2, DVec3};
+use proctex::noise::improved::{ImprovedParams, ImprovedPerlin2, ImprovedPerlin3};
 use proctex::noise::perlin::{Perlin2, Perlin3, PerlinParams};
-use proctex::noise::value::{ValueNoise2, ValueParams};
+use proctex::noise::value::{ValueNoise2, ValueNoise3, ValueParams};
 use proctex::Seed;
 use proctex_bench::{FREQ, GRID2, GRID3, OCTAVES};
 use std::collections::BTreeMap;
@@ -37,8 +40,8 @@ fn record(kernel: &str, who: &str, samples: usize, per_iter: Duration) {
 fn run(c: &mut Criterion, kernel: &str, who: &str, samples: usize, mut f: impl FnMut()) {
     c.benchmark_group(kernel)
         .sample_size(10)
-        .warm_up_time(Duration::from_millis(300))
-        .measurement_time(Duration::from_secs(2))
+        .warm_up_time(Duration::from_millis(200))
+        .measurement_time(Duration::from_secs(1))
         .bench_function(who, |b| {
             b.iter_custom(|iters| {
                 let t = Instant::now();
@@ -156,6 +159,36 @@ fn benches(c: &mut Criterion) {
         black_box(&o3);
     });
 
+    // ---- improved Perlin (quintic fade, 12 edge gradients): the algorithm
+    // noise-rs's `Perlin` implements
+    let imp2 = ImprovedPerlin2::new(ImprovedParams {
+        frequency: FREQ,
+        ..Default::default()
+    })
+    .unwrap();
+    run(c, "improved2d", "proctex", n2, || {
+        imp2.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+        black_box(&out);
+    });
+    run(c, "improved2d", "noise", n2, || {
+        grid2(&mut out, |x, y| nr.get([x * FREQ, y * FREQ]) as f32);
+        black_box(&out);
+    });
+    let imp3 = ImprovedPerlin3::new(ImprovedParams {
+        frequency: FREQ,
+        ..Default::default()
+    })
+    .unwrap();
+    let o3 = &mut out[..n3];
+    run(c, "improved3d", "proctex", n3, || {
+        ours_grid3(&imp3, o3);
+        black_box(&o3);
+    });
+    run(c, "improved3d", "noise", n3, || {
+        grid3(o3, |x, y, z| nr.get([x * FREQ, y * FREQ, z * FREQ]) as f32);
+        black_box(&o3);
+    });
+
     // ---- value 2D (quintic interpolation, as the peers use)
     let val = ValueNoise2::new(ValueParams {
         frequency: FREQ,
@@ -184,6 +217,26 @@ fn benches(c: &mut Criterion) {
     run(c, "value2d", "bracket-noise", n2, || {
         grid2(&mut out, |x, y| brv.get_noise(x as f32, y as f32));
         black_box(&out);
+    });
+
+    // ---- value 3D
+    let val3 = ValueNoise3::new(ValueParams {
+        frequency: FREQ,
+        ..Default::default()
+    })
+    .unwrap();
+    let o3 = &mut out[..n3];
+    run(c, "value3d", "proctex", n3, || {
+        ours_grid3(&val3, o3);
+        black_box(&o3);
+    });
+    run(c, "value3d", "noise", n3, || {
+        grid3(o3, |x, y, z| nv.get([x * FREQ, y * FREQ, z * FREQ]) as f32);
+        black_box(&o3);
+    });
+    run(c, "value3d", "fastnoise-lite", n3, || {
+        grid3(o3, |x, y, z| flv.get_noise_3d(x as f32, y as f32, z as f32));
+        black_box(&o3);
     });
 
     // ---- fBm, 5 octaves of Perlin 2D
@@ -233,7 +286,46 @@ fn benches(c: &mut Criterion) {
         out.copy_from_slice(&v);
         black_box(&out);
     });
+
+    // ---- ridged multifractal, 5 octaves of Perlin 2D (the formulas differ
+    // between crates: Musgrave's with weights in all three)
+    let ridged = Fractal::new(
+        Perlin2::new(PerlinParams::default()).unwrap(),
+        Seed(1),
+        FractalParams::ridged(OCTAVES)
+            .with_frequency(FREQ)
+            .with_offsets(Offsets::Random),
+    )
+    .unwrap();
+    run(c, "ridged5_perlin2d", "proctex", n2, || {
+        ridged.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+        black_box(&out);
+    });
+    let nrm = noise::RidgedMulti::<noise::Perlin>::new(1)
+        .set_octaves(OCTAVES as usize)
+        .set_frequency(1.0);
+    run(c, "ridged5_perlin2d", "noise", n2, || {
+        grid2(&mut out, |x, y| nrm.get([x * FREQ, y * FREQ]) as f32);
+        black_box(&out);
+    });
+    let mut flr = fastnoise_lite::FastNoiseLite::with_seed(1);
+    flr.set_noise_type(Some(fastnoise_lite::NoiseType::Perlin));
+    flr.set_fractal_type(Some(fastnoise_lite::FractalType::Ridged));
+    flr.set_fractal_octaves(Some(OCTAVES as i32));
+    flr.set_frequency(Some(f32q));
+    run(c, "ridged5_perlin2d", "fastnoise-lite", n2, || {
+        grid2(&mut out, |x, y| flr.get_noise_2d(x as f32, y as f32));
+        black_box(&out);
+    });
 }
+
+/// The targets: minimum proctex speedup over noise-rs per kernel.
+const TARGETS: [(&str, f64); 4] = [
+    ("perlin2d", 10.0),
+    ("perlin3d", 16.0),
+    ("value2d", 10.0),
+    ("fbm5_perlin2d", 12.0),
+];
 
 fn summary(_: &mut Criterion) {
     let r = RESULTS.lock().unwrap();
@@ -270,5 +362,22 @@ fn summary(_: &mut Criterion) {
     }
 }
 
-criterion_group!(peers, benches, summary);
+fn targets(_: &mut Criterion) {
+    let r = RESULTS.lock().unwrap();
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    println!(
+        "\nTargets (proctex speedup over noise-rs, this run; load average {})",
+        load.trim()
+    );
+    for (k, t) in TARGETS {
+        let get = |who: &str| r.get(&(k.to_string(), who.to_string())).copied();
+        if let (Some(ours), Some(theirs)) = (get("proctex"), get("noise")) {
+            let x = theirs / ours;
+            let met = if x >= t { "met" } else { "NOT met" };
+            println!("{k:<16} {x:>6.1}x  (target >= {t:.0}x: {met})");
+        }
+    }
+}
+
+criterion_group!(peers, benches, summary, targets);
 criterion_main!(peers);

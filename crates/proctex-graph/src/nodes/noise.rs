@@ -77,6 +77,21 @@ impl Field2 for Basis<2> {
     fn fill_row(&self, origin: glam::DVec2, dx: f64, out: &mut [f32]) {
         each!(self, n => n.fill_row(origin, dx, out))
     }
+    // The batch forms reach the SIMD row kernels (fractal octaves use the
+    // affine rows), one dispatch per row.
+    fn fill_row_grad(&self, origin: glam::DVec2, dx: f64, out: &mut [Grad2]) {
+        each!(self, n => n.fill_row_grad(origin, dx, out))
+    }
+    fn fill_row_affine(
+        &self,
+        origin: glam::DVec2,
+        dx: f64,
+        scale: f64,
+        offset: glam::DVec2,
+        out: &mut [f32],
+    ) {
+        each!(self, n => n.fill_row_affine(origin, dx, scale, offset, out))
+    }
 }
 
 impl Field3 for Basis<3> {
@@ -94,6 +109,22 @@ impl Field3 for Basis<3> {
     }
     fn has_analytic_gradient(&self) -> bool {
         each!(self, n => Field3::has_analytic_gradient(n))
+    }
+    fn fill_row(&self, origin: glam::DVec3, step: glam::DVec3, out: &mut [f32]) {
+        each!(self, n => n.fill_row(origin, step, out))
+    }
+    fn fill_row_grad(&self, origin: glam::DVec3, step: glam::DVec3, out: &mut [Grad3]) {
+        each!(self, n => n.fill_row_grad(origin, step, out))
+    }
+    fn fill_row_affine(
+        &self,
+        origin: glam::DVec3,
+        step: glam::DVec3,
+        scale: f64,
+        offset: glam::DVec3,
+        out: &mut [f32],
+    ) {
+        each!(self, n => n.fill_row_affine(origin, step, scale, offset, out))
     }
 }
 

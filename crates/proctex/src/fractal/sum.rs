@@ -609,42 +609,85 @@ impl<N: Field3 + Reseed> Fractal<N> {
 }
 
 impl<N> Fractal<N> {
-    /// The batch path of fBm and turbulence: sums whole octave rows (each
-    /// from the base noise's `fill_row_affine`, i.e. its SIMD kernel) in the
-    /// order and with the operations of [`Fractal::combine`], so the result
-    /// equals the per-sample path bit for bit. False for ridged (whose
-    /// octaves depend on each other), leaving `out` untouched.
-    fn sum_rows(
-        &self,
-        out: &mut [f32],
-        mut octave_row: impl FnMut(&Octave<N>, &mut [f32]),
-    ) -> bool {
-        let abs = match self.params.kind {
-            FractalKind::Fbm => false,
-            FractalKind::Turbulence => true,
-            FractalKind::Ridged => return false,
-        };
-        let mut row = vec![0.0f32; out.len()];
-        out.fill(0.0);
-        for oct in &self.octaves {
-            octave_row(oct, &mut row);
-            // `combine` with every octave kept: weight 1, mean term unused.
-            let a = oct.amp * 1.0;
-            if abs {
-                for (s, &n) in out.iter_mut().zip(&row) {
-                    *s += oct.amp * n.abs();
+    /// The batch path: sums whole octave rows (each from the base noise's
+    /// `fill_row_affine`, i.e. its SIMD kernel) in the order and with the
+    /// operations of [`Fractal::combine`] with every octave kept, so the
+    /// result equals the per-sample path bit for bit. Ridged carries each
+    /// sample's previous signal in a second row. The per-sample loops are
+    /// plain arithmetic and selects, which the compiler vectorises.
+    fn sum_rows(&self, out: &mut [f32], mut octave_row: impl FnMut(&Octave<N>, &mut [f32])) {
+        let o = self.params.ridge_offset;
+        let g = self.params.ridge_weight;
+        // `combine` with every octave kept: weight 1, mean term 0 (unused).
+        let (w_real, mean_term) = (1.0f32, 0.0f32);
+        let ridged = self.params.kind == FractalKind::Ridged;
+        let n_out = out.len();
+        let mut bufs = ROW_BUFS
+            .with(|b| b.try_borrow_mut().map(|mut b| std::mem::take(&mut *b)))
+            .unwrap_or_default();
+        bufs.resize(if ridged { 2 * n_out } else { n_out }, 0.0);
+        let (row, prev) = bufs.split_at_mut(n_out);
+        if self.octaves.is_empty() {
+            out.fill(0.0);
+        }
+        for (i, oct) in self.octaves.iter().enumerate() {
+            octave_row(oct, row);
+            if i == 0 {
+                // The sum starts at 0, as in `combine`.
+                out.fill(0.0);
+            }
+            match self.params.kind {
+                FractalKind::Fbm => {
+                    let a = oct.amp * w_real;
+                    for (s, &n) in out.iter_mut().zip(&*row) {
+                        *s += a * n;
+                    }
                 }
-            } else {
-                for (s, &n) in out.iter_mut().zip(&row) {
-                    *s += a * n;
+                FractalKind::Turbulence => {
+                    for (s, &n) in out.iter_mut().zip(&*row) {
+                        let t = w_real * n.abs() + (1.0 - w_real) * mean_term;
+                        *s += oct.amp * t;
+                    }
+                }
+                FractalKind::Ridged => {
+                    for ((s, &n), ps) in out.iter_mut().zip(&*row).zip(prev.iter_mut()) {
+                        let r = (o - n.abs()).max(0.0);
+                        let term = w_real * r * r + (1.0 - w_real) * mean_term;
+                        // `combine`'s clamp exactly (`clamp` keeps `-0.0`).
+                        #[allow(clippy::manual_clamp)]
+                        let w = if i == 0 {
+                            1.0
+                        } else {
+                            let x = g * *ps;
+                            if x <= 0.0 {
+                                0.0
+                            } else if x >= 1.0 {
+                                1.0
+                            } else {
+                                x
+                            }
+                        };
+                        let sig = w * term;
+                        *s += oct.amp * sig;
+                        *ps = sig;
+                    }
                 }
             }
         }
         for s in out.iter_mut() {
             *s *= self.norm;
         }
-        true
+        ROW_BUFS.with(|b| {
+            if let Ok(mut b) = b.try_borrow_mut() {
+                *b = bufs;
+            }
+        });
     }
+}
+
+thread_local! {
+    /// Octave-row buffers of [`Fractal::sum_rows`], reused across rows.
+    static ROW_BUFS: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
 impl<N: Field2 + Reseed> Field2 for Fractal<N> {
@@ -652,16 +695,18 @@ impl<N: Field2 + Reseed> Field2 for Fractal<N> {
         self.sample64(p.as_dvec2())
     }
     fn fill_row(&self, origin: DVec2, dx: f64, out: &mut [f32]) {
-        let summed = self.sum_rows(out, |o, row| {
+        self.sum_rows(out, |o, row| {
             o.noise
                 .fill_row_affine(origin, dx, o.freq, o.offset.truncate(), row)
         });
-        for (i, v) in out.iter_mut().enumerate() {
-            let p = DVec2::new(origin.x + i as f64 * dx, origin.y);
-            if !summed {
-                *v = self.sample64(p);
-            } else if !p.is_finite() {
-                *v = 0.0;
+        // Non-finite points give 0; the row is monotone, so finite ends
+        // mean every point is finite.
+        let last = out.len().saturating_sub(1) as f64;
+        if !(origin.is_finite() && (origin.x + last * dx).is_finite()) {
+            for (i, v) in out.iter_mut().enumerate() {
+                if !DVec2::new(origin.x + i as f64 * dx, origin.y).is_finite() {
+                    *v = 0.0;
+                }
             }
         }
     }
@@ -684,15 +729,15 @@ impl<N: Field3 + Reseed> Field3 for Fractal<N> {
         self.sample64(p.as_dvec3())
     }
     fn fill_row(&self, origin: DVec3, step: DVec3, out: &mut [f32]) {
-        let summed = self.sum_rows(out, |o, row| {
+        self.sum_rows(out, |o, row| {
             o.noise.fill_row_affine(origin, step, o.freq, o.offset, row)
         });
-        for (i, v) in out.iter_mut().enumerate() {
-            let p = origin + step * i as f64;
-            if !summed {
-                *v = self.sample64(p);
-            } else if !p.is_finite() {
-                *v = 0.0;
+        let last = out.len().saturating_sub(1) as f64;
+        if !(origin.is_finite() && (origin + step * last).is_finite()) {
+            for (i, v) in out.iter_mut().enumerate() {
+                if !(origin + step * i as f64).is_finite() {
+                    *v = 0.0;
+                }
             }
         }
     }

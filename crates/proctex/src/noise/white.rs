@@ -78,9 +78,9 @@ impl<const D: usize> Default for WhiteParams<D> {
 #[derive(Clone, Debug)]
 pub struct WhiteNoise<const D: usize> {
     params: WhiteParams<D>,
-    seed32: u32,
-    freq: f64,
-    freq32: f32,
+    pub(crate) seed32: u32,
+    pub(crate) freq: f64,
+    pub(crate) freq32: f32,
 }
 
 /// 2D integer-hash white noise.
@@ -216,7 +216,7 @@ impl<const D: usize> Reseed for TableWhiteNoise<D> {
     }
 }
 
-lattice_field!(WhiteNoise);
+lattice_field!(WhiteNoise, rows);
 lattice_field!(TableWhiteNoise);
 
 #[cfg(test)]

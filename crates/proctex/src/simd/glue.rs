@@ -1,23 +1,24 @@
 //! The bridge from the noise types' batch methods (`fill_row`,
 //! `fill_row_grad`, `fill_row_affine`, `fill_grid`) to the row kernels:
-//! picks the level, builds the per-row node tables (through a per-thread
-//! cache shared by consecutive rows and calls), and falls back to the scalar
-//! reference code where a kernel does not apply.
+//! picks the level, fetches the row's x plan ([`super::rows::plan`]),
+//! builds the per-row node tables from node-data blocks (through a
+//! per-thread cache shared by consecutive rows, octaves and calls), and
+//! falls back to the scalar reference code where a kernel does not apply.
 
-use super::perlin::{self as gk, Fixed, NodeTables, Out, Row2, Row3, Weights};
-use super::rows::RowRange;
+use super::perlin::{self as gk, grad_comps, node_block, Fixed, GRow, Out, Weights};
+use super::rows::{self, with_scratch, RowRange, XKind};
 use super::value::{self as vk, VRow};
 use super::vector::{split_q, RowX};
 use super::{active, Level};
 use crate::field::{Field2, Field3, Grad2, Grad3};
 use crate::hash::to_signed_unit;
-use crate::interp;
-use crate::interp::Interp;
+use crate::interp::{self, Interp};
 use crate::lattice::Period;
 use crate::noise::common::hash_cell;
 use crate::noise::improved::{gradient2, gradient3, ImprovedPerlin};
 use crate::noise::perlin::{lecture_node, lecture_weights, Perlin};
 use crate::noise::value::ValueNoise;
+use crate::noise::white::WhiteNoise;
 use glam::{DVec2, DVec3, Vec2, Vec3};
 use std::cell::RefCell;
 
@@ -29,6 +30,23 @@ struct BlockKey {
     node: [i32; 2],
 }
 
+impl BlockKey {
+    fn slot(&self) -> usize {
+        let n = &self.noise;
+        let mut h = u64::from(n.tag) | u64::from(n.seed) << 8;
+        for v in [
+            u64::from(n.period[0]) | u64::from(n.period[1]) << 32,
+            u64::from(n.period[2]) | u64::from(n.amp) << 32,
+            u64::from(self.range.cmin as u32) | (self.range.span as u64) << 32,
+            u64::from(self.node[0] as u32) | u64::from(self.node[1] as u32) << 32,
+        ] {
+            h = (h ^ v).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            h ^= h >> 29;
+        }
+        (h as usize) % CACHE_BLOCKS
+    }
+}
+
 /// The parameters that determine a noise's node data.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct NoiseKey {
@@ -38,36 +56,44 @@ pub(crate) struct NoiseKey {
     amp: u32,
 }
 
-/// A per-thread cache of node-data blocks: rows of a grid (and the octaves
-/// of a fractal sum over it) share the blocks of their fixed-axis nodes.
-struct BlockCache {
-    blocks: Vec<(BlockKey, Vec<f32>)>,
-    next: usize,
-}
+/// Slots of the per-thread block cache (direct-mapped by a hash of the key).
+const CACHE_BLOCKS: usize = 256;
 
-const CACHE_BLOCKS: usize = 64;
+/// A cache slot: the key and its block.
+type Slot = Option<(BlockKey, Vec<f32>)>;
 
 thread_local! {
-    static CACHE: RefCell<BlockCache> = const { RefCell::new(BlockCache { blocks: Vec::new(), next: 0 }) };
+    /// A per-thread cache of node-data blocks: rows of a grid (and the
+    /// octaves of a fractal sum over it) share the blocks of their
+    /// fixed-axis nodes.
+    static CACHE: RefCell<Vec<Slot>> = const { RefCell::new(Vec::new()) };
 }
 
-/// Appends the block for `key` to `dst`, building it with `build` if it is
-/// not cached.
-fn block(key: BlockKey, dst: &mut Vec<f32>, build: impl FnOnce() -> Vec<f32>) {
-    CACHE.with(|c| {
-        let mut c = c.borrow_mut();
-        if let Some((_, b)) = c.blocks.iter().find(|(k, _)| *k == key) {
-            dst.extend_from_slice(b);
-            return;
+/// Runs `use_block` on the block for `key`, built with `build` if it is not
+/// cached.
+fn with_block(key: BlockKey, build: impl FnOnce() -> Vec<f32>, use_block: impl FnOnce(&[f32])) {
+    let slot = key.slot();
+    let hit = CACHE.with(|c| {
+        let c = c.borrow();
+        match c.get(slot) {
+            Some(Some((k, b))) if *k == key => {
+                use_block(b);
+                None
+            }
+            _ => Some(use_block),
         }
-        let b = build();
-        dst.extend_from_slice(&b);
-        if c.blocks.len() < CACHE_BLOCKS {
-            c.blocks.push((key, b));
-        } else {
-            let i = c.next;
-            c.blocks[i] = (key, b);
-            c.next = (i + 1) % CACHE_BLOCKS;
+    });
+    let Some(use_block) = hit else {
+        return;
+    };
+    let b = build();
+    use_block(&b);
+    CACHE.with(|c| {
+        if let Ok(mut c) = c.try_borrow_mut() {
+            if c.is_empty() {
+                c.resize_with(CACHE_BLOCKS, || None);
+            }
+            c[slot] = Some((key, b));
         }
     });
 }
@@ -346,8 +372,8 @@ pub(crate) fn fill_row_grad3<N: Rows3>(f: &N, origin: DVec3, step: DVec3, out: &
 fn fixed_lecture(f: f32) -> Fixed {
     let (w, dw) = lecture_weights(f);
     Fixed {
-        w,
-        dw,
+        w: [w[0], w[1], 0.0, 0.0],
+        dw: [dw[0], dw[1], 0.0, 0.0],
         t: [f, f - 1.0],
     }
 }
@@ -355,8 +381,8 @@ fn fixed_lecture(f: f32) -> Fixed {
 fn fixed_quintic(f: f32) -> Fixed {
     let (w, dw) = interp::quintic(f);
     Fixed {
-        w,
-        dw,
+        w: [w[0], w[1], 0.0, 0.0],
+        dw: [dw[0], dw[1], 0.0, 0.0],
         t: [f, f - 1.0],
     }
 }
@@ -369,6 +395,8 @@ struct GradNoise<const D: usize> {
     norm: f32,
     period: Period<D>,
     kind: Weights,
+    /// Some node value is nonzero (the lecture's `d` term is present).
+    has_d: bool,
 }
 
 impl<const D: usize> GradNoise<D> {
@@ -380,108 +408,120 @@ impl<const D: usize> GradNoise<D> {
     }
 }
 
-/// A 2D gradient-noise row: tables for the two y nodes, then the kernel.
-unsafe fn grad_rows2(
-    g: &GradNoise<2>,
-    level: Level,
-    line: &Line<2>,
-    n: usize,
-    out: Out<2>,
-    node: impl Fn(i32, i32) -> [f32; 3],
-) -> bool {
-    let Some((cy, fy)) = line.fixed(1, g.freq) else {
-        return false;
-    };
-    let x = line.rowx(g.freq);
-    let Some(range) = RowRange::new(&x, n) else {
-        return false;
-    };
-    let len = range.table_len();
-    let mut data = Vec::with_capacity(len * 6);
-    for o1 in 0..2 {
-        let y = g.period.wrap(1, cy.wrapping_add(o1));
-        let key = BlockKey {
-            noise: g.key,
-            range,
-            node: [y, 0],
-        };
-        block(key, &mut data, || {
-            NodeTables::build::<3>(range, 1, |_, m| {
-                node(g.period.wrap(0, range.cmin.wrapping_add(m as i32 - 1)), y)
-            })
-            .data
-        });
+/// The splits of a line's fixed axes (1 and 2), `None` outside the split
+/// range.
+fn fixed_axes<const D: usize>(line: &Line<D>, freq: f64) -> Option<[(i32, f32); 2]> {
+    let mut fixed = [(0i32, 0.0f32); 2];
+    for k in 1..D {
+        fixed[k - 1] = line.fixed(k, freq)?;
     }
-    let tables = NodeTables { data, len };
-    let r = Row2 {
-        n,
-        x,
-        range,
-        tables: &tables,
-        y: g.fixed(fy),
-        kind: g.kind,
-        norm: g.norm,
-        freq32: g.freq32,
-    };
-    gk::row2(level, &r, out);
-    true
+    Some(fixed)
 }
 
-/// A 3D gradient-noise row along x: tables for the four (y, z) nodes.
-unsafe fn grad_rows3(
-    g: &GradNoise<3>,
+fn copy(dst: &mut [f32], src: &[f32]) {
+    dst.copy_from_slice(src);
+}
+
+/// `dst = src * t` (the products the scalar sum forms).
+fn scale(dst: &mut [f32], src: &[f32], t: f32) {
+    for (d, s) in dst.iter_mut().zip(src) {
+        *d = s * t;
+    }
+}
+
+/// A gradient-noise row (2D, or 3D along x): the plan, per-row tables from
+/// the fixed-axis node blocks (`node(x, y, z) -> [ga, gb, gc, d]`), then the
+/// kernel.
+unsafe fn grad_rows<const D: usize>(
+    g: &GradNoise<D>,
     level: Level,
-    line: &Line<3>,
+    line: &Line<D>,
     n: usize,
     out: Out<3>,
     node: impl Fn(i32, i32, i32) -> [f32; 4],
 ) -> bool {
-    let (Some((cy, fy)), Some((cz, fz))) = (line.fixed(1, g.freq), line.fixed(2, g.freq)) else {
+    let Some([(cy, fy), (cz, fz)]) = fixed_axes(line, g.freq) else {
         return false;
     };
     let x = line.rowx(g.freq);
-    let Some(range) = RowRange::new(&x, n) else {
+    let Some(plan) = rows::plan(level, &x, n, XKind::Two(g.kind)) else {
         return false;
     };
+    let range = plan.range;
     let len = range.table_len();
-    let mut data = Vec::with_capacity(len * 16);
-    for combo in 0..4 {
-        let y = g.period.wrap(1, cy.wrapping_add(combo & 1));
-        let z = g.period.wrap(2, cz.wrapping_add(combo >> 1));
-        let key = BlockKey {
-            noise: g.key,
-            range,
-            node: [y, z],
+    let d3 = D == 3;
+    let comps = grad_comps(d3);
+    let combos = 1 << (D - 1);
+    let (fyv, fzv) = (g.fixed(fy), g.fixed(fz));
+    with_scratch(combos * comps * len, |tab| {
+        for combo in 0..combos {
+            let (o1, o2) = (combo & 1, combo >> 1);
+            let y = g.period.wrap(1, cy.wrapping_add(o1 as i32));
+            let z = if d3 {
+                g.period.wrap(2, cz.wrapping_add(o2 as i32))
+            } else {
+                0
+            };
+            let key = BlockKey {
+                noise: g.key,
+                range,
+                node: [y, z],
+            };
+            let build = || {
+                node_block::<4>(range, |m| {
+                    node(
+                        g.period.wrap(0, range.cmin.wrapping_add(m as i32 - 1)),
+                        y,
+                        z,
+                    )
+                })
+            };
+            let (ty, tz) = (fyv.t[o1], fzv.t[o2]);
+            let dst = &mut tab[combo * comps * len..(combo + 1) * comps * len];
+            with_block(key, build, |b| {
+                // Slice copies and products (vectorised): per row, the
+                // nodes times the components.
+                let nodes = range.nodes();
+                let src = |c: usize| &b[c * len..c * len + nodes];
+                let (ga, gb, gc, d) = (src(0), src(1), src(2), src(3));
+                if d3 {
+                    copy(&mut dst[..nodes], ga);
+                    scale(&mut dst[len..len + nodes], gb, ty);
+                    scale(&mut dst[2 * len..2 * len + nodes], gc, tz);
+                    copy(&mut dst[3 * len..3 * len + nodes], d);
+                    copy(&mut dst[4 * len..4 * len + nodes], gb);
+                    copy(&mut dst[5 * len..5 * len + nodes], gc);
+                } else {
+                    copy(&mut dst[..nodes], ga);
+                    scale(&mut dst[len..len + nodes], gb, ty);
+                    copy(&mut dst[2 * len..2 * len + nodes], d);
+                    copy(&mut dst[3 * len..3 * len + nodes], gb);
+                }
+            });
+        }
+        let r = GRow {
+            plan: &plan,
+            tab: tab.as_ptr(),
+            len,
+            y: fyv,
+            z: fzv,
+            norm: g.norm,
+            freq32: g.freq32,
         };
-        block(key, &mut data, || {
-            NodeTables::build::<4>(range, 1, |_, m| {
-                node(
-                    g.period.wrap(0, range.cmin.wrapping_add(m as i32 - 1)),
-                    y,
-                    z,
-                )
-            })
-            .data
-        });
-    }
-    let tables = NodeTables { data, len };
-    let r = Row3 {
-        n,
-        x,
-        range,
-        tables: &tables,
-        y: g.fixed(fy),
-        z: g.fixed(fz),
-        kind: g.kind,
-        norm: g.norm,
-        freq32: g.freq32,
-    };
-    gk::row3(level, &r, out);
+        gk::grow(level, &r, out, d3, g.has_d);
+    });
     true
 }
 
 fn period3<const D: usize>(p: &Period<D>) -> [u32; 3] {
     std::array::from_fn(|i| if i < D { p.0[i] } else { 0 })
+}
+
+fn out3(out: Out<2>) -> Out<3> {
+    Out {
+        v: out.v,
+        g: out.g.map(|[a, b]| [a, b, std::ptr::null_mut()]),
+    }
 }
 
 impl<const D: usize> Perlin<D> {
@@ -498,7 +538,21 @@ impl<const D: usize> Perlin<D> {
             norm: self.norm,
             period: self.params().period,
             kind: Weights::Lecture,
+            has_d: self.params().value_amplitude != 0.0,
         }
+    }
+
+    unsafe fn perlin_rows(&self, level: Level, line: &Line<D>, n: usize, out: Out<3>) -> bool {
+        let (seed, amp) = (self.seed32, self.params().value_amplitude);
+        grad_rows(&self.grad_noise(), level, line, n, out, |x, y, z| {
+            if D == 2 {
+                let (g, d) = lecture_node::<2>(hash_cell(seed, [x, y]), amp);
+                [g[0], g[1], 0.0, d]
+            } else {
+                let (g, d) = lecture_node::<3>(hash_cell(seed, [x, y, z]), amp);
+                [g[0], g[1], g[2], d]
+            }
+        })
     }
 }
 
@@ -516,147 +570,194 @@ impl<const D: usize> ImprovedPerlin<D> {
             norm: self.norm,
             period: self.params().period,
             kind: Weights::Quintic,
+            has_d: false,
         }
+    }
+
+    unsafe fn improved_rows(&self, level: Level, line: &Line<D>, n: usize, out: Out<3>) -> bool {
+        let seed = self.seed32;
+        grad_rows(&self.grad_noise(), level, line, n, out, |x, y, z| {
+            if D == 2 {
+                let g = gradient2(hash_cell(seed, [x, y]));
+                [g[0], g[1], 0.0, 0.0]
+            } else {
+                let g = gradient3(hash_cell(seed, [x, y, z]));
+                [g[0], g[1], g[2], 0.0]
+            }
+        })
     }
 }
 
 impl Rows2 for Perlin<2> {
     unsafe fn rows2(&self, level: Level, line: &Line<2>, n: usize, out: Out<2>) -> bool {
-        let (seed, amp) = (self.seed32, self.params().value_amplitude);
-        grad_rows2(&self.grad_noise(), level, line, n, out, |x, y| {
-            let (g, d) = lecture_node::<2>(hash_cell(seed, [x, y]), amp);
-            [g[0], g[1], d]
-        })
+        self.perlin_rows(level, line, n, out3(out))
     }
 }
 
 impl Rows3 for Perlin<3> {
     unsafe fn rows3(&self, level: Level, line: &Line<3>, n: usize, out: Out<3>) -> bool {
-        let (seed, amp) = (self.seed32, self.params().value_amplitude);
-        grad_rows3(&self.grad_noise(), level, line, n, out, |x, y, z| {
-            let (g, d) = lecture_node::<3>(hash_cell(seed, [x, y, z]), amp);
-            [g[0], g[1], g[2], d]
-        })
+        self.perlin_rows(level, line, n, out)
     }
 }
 
 impl Rows2 for ImprovedPerlin<2> {
     unsafe fn rows2(&self, level: Level, line: &Line<2>, n: usize, out: Out<2>) -> bool {
-        let seed = self.seed32;
-        grad_rows2(&self.grad_noise(), level, line, n, out, |x, y| {
-            let g = gradient2(hash_cell(seed, [x, y]));
-            [g[0], g[1], 0.0]
-        })
+        self.improved_rows(level, line, n, out3(out))
     }
 }
 
 impl Rows3 for ImprovedPerlin<3> {
     unsafe fn rows3(&self, level: Level, line: &Line<3>, n: usize, out: Out<3>) -> bool {
-        let seed = self.seed32;
-        grad_rows3(&self.grad_noise(), level, line, n, out, |x, y, z| {
-            let g = gradient3(hash_cell(seed, [x, y, z]));
-            [g[0], g[1], g[2], 0.0]
-        })
+        self.improved_rows(level, line, n, out)
     }
 }
 
-impl<const D: usize> ValueNoise<D> {
-    /// The row kernel's weights, for the 2-tap kernels.
-    fn row_kind(&self) -> Option<Weights> {
-        match self.params().interp {
-            Interp::Linear => Some(Weights::Linear),
-            Interp::Smoothstep => Some(Weights::Smoothstep),
-            Interp::Quintic => Some(Weights::Quintic),
-            _ => None,
+/// The fixed-axis taps of a value-noise row: the first tap offset and the
+/// tap weights, as `value_core` computes them.
+fn value_fixed(interp: Option<Interp>, f: f32) -> (i32, Fixed) {
+    let (first, w, dw) = match interp {
+        Some(k) => {
+            let t = k.weights(f);
+            (t.first, t.w, t.dw)
         }
-    }
+        // White noise: the cell itself, weight 1.
+        None => (0, [1.0, 0.0, 0.0, 0.0], [0.0; 4]),
+    };
+    (first, Fixed { w, dw, t: [f, f] })
+}
 
-    fn fixed_value(&self, f: f32) -> Fixed {
-        let (w, dw) = match self.params().interp {
-            Interp::Linear => interp::linear(f),
-            Interp::Smoothstep => interp::smoothstep(f),
-            _ => interp::quintic(f),
-        };
-        Fixed { w, dw, t: [f, f] }
-    }
-
-    /// A value-noise row: tables of node values for the fixed-axis nodes.
-    unsafe fn value_rows(&self, level: Level, line: &Line<D>, n: usize, out: Out<3>) -> bool {
-        let Some(kind) = self.row_kind() else {
-            return false;
-        };
-        let mut fixed = [(0i32, 0.0f32); 2];
-        for k in 1..D {
-            let Some(c) = line.fixed(k, self.freq) else {
-                return false;
-            };
-            fixed[k - 1] = c;
-        }
-        let x = line.rowx(self.freq);
-        let Some(range) = RowRange::new(&x, n) else {
-            return false;
-        };
-        let (seed, period) = (self.seed32, self.params().period);
-        let len = range.table_len();
-        let combos = 1 << (D - 1);
-        let mut data = Vec::with_capacity(len * combos);
+/// A value-noise row (value noise with any kernel, or white noise when
+/// `interp` is `None`): node-value tables for the fixed-axis taps, then the
+/// kernel.
+#[allow(clippy::too_many_arguments)]
+unsafe fn value_rows<const D: usize>(
+    level: Level,
+    line: &Line<D>,
+    n: usize,
+    out: Out<3>,
+    interp: Option<Interp>,
+    (seed, freq, freq32, period, tag): (u32, f64, f32, Period<D>, u8),
+) -> bool {
+    let kind = match interp {
+        None => XKind::Cell,
+        Some(Interp::Nearest) => XKind::Nearest,
+        Some(Interp::Linear) => XKind::Two(Weights::Linear),
+        Some(Interp::Smoothstep) => XKind::Two(Weights::Smoothstep),
+        Some(Interp::Quintic) => XKind::Two(Weights::Quintic),
+        Some(Interp::CatmullRom) => XKind::CatmullRom,
+        Some(Interp::BSpline) => XKind::BSpline,
+    };
+    let Some([(cy, fy), (cz, fz)]) = fixed_axes(line, freq) else {
+        return false;
+    };
+    let x = line.rowx(freq);
+    let Some(plan) = rows::plan(level, &x, n, kind) else {
+        return false;
+    };
+    let range = plan.range;
+    let len = range.table_len();
+    let taps = kind.taps();
+    let d3 = D == 3;
+    let combos = if d3 { taps * taps } else { taps };
+    let (first_y, fyv) = value_fixed(interp, fy);
+    let (first_z, fzv) = value_fixed(interp, fz);
+    with_scratch(combos * len, |tab| {
         for combo in 0..combos {
-            let mut node = [0i32; 3];
-            for k in 1..D {
-                node[k] = period.wrap(
-                    k,
-                    fixed[k - 1].0.wrapping_add(((combo >> (k - 1)) & 1) as i32),
-                );
-            }
+            let (i1, i2) = (combo % taps, combo / taps);
+            let y = period.wrap(1, cy.wrapping_add(first_y).wrapping_add(i1 as i32));
+            let z = if d3 {
+                period.wrap(2, cz.wrapping_add(first_z).wrapping_add(i2 as i32))
+            } else {
+                0
+            };
             let key = BlockKey {
                 noise: NoiseKey {
-                    tag: 20 + D as u8,
+                    tag,
                     seed,
                     period: period3(&period),
                     amp: 0,
                 },
                 range,
-                node: [node[1], node[2]],
+                node: [y, z],
             };
-            block(key, &mut data, || {
-                NodeTables::build::<1>(range, 1, |_, m| {
+            let build = || {
+                node_block::<1>(range, |m| {
                     let mut c = [0i32; D];
                     c[0] = period.wrap(0, range.cmin.wrapping_add(m as i32 - 1));
-                    c[1..D].copy_from_slice(&node[1..D]);
+                    c[1] = y;
+                    if d3 {
+                        c[2] = z;
+                    }
                     [to_signed_unit(hash_cell(seed, c))]
                 })
-                .data
+            };
+            let dst = &mut tab[combo * len..(combo + 1) * len];
+            with_block(key, build, |b| {
+                dst[..range.nodes()].copy_from_slice(&b[..range.nodes()]);
             });
         }
-        let tables = NodeTables { data, len };
         let r = VRow {
-            n,
-            x,
-            range,
-            tables: &tables,
-            y: self.fixed_value(fixed[0].1),
-            z: (D == 3).then(|| self.fixed_value(fixed[1].1)),
-            kind,
-            freq32: self.freq32,
+            plan: &plan,
+            tab: tab.as_ptr(),
+            len,
+            y: fyv,
+            z: fzv,
+            freq32,
         };
-        vk::row(level, &r, out);
-        true
+        vk::row(level, &r, out, taps, d3);
+    });
+    true
+}
+
+impl<const D: usize> ValueNoise<D> {
+    unsafe fn value_noise_rows(&self, level: Level, line: &Line<D>, n: usize, out: Out<3>) -> bool {
+        let p = self.params();
+        value_rows(
+            level,
+            line,
+            n,
+            out,
+            Some(p.interp),
+            (self.seed32, self.freq, self.freq32, p.period, 20 + D as u8),
+        )
+    }
+}
+
+impl<const D: usize> WhiteNoise<D> {
+    unsafe fn white_rows(&self, level: Level, line: &Line<D>, n: usize, out: Out<3>) -> bool {
+        let p = self.params();
+        value_rows(
+            level,
+            line,
+            n,
+            out,
+            None,
+            (self.seed32, self.freq, self.freq32, p.period, 30 + D as u8),
+        )
     }
 }
 
 impl Rows2 for ValueNoise<2> {
     unsafe fn rows2(&self, level: Level, line: &Line<2>, n: usize, out: Out<2>) -> bool {
-        let out3 = Out {
-            v: out.v,
-            g: out.g.map(|[a, b]| [a, b, std::ptr::null_mut()]),
-        };
-        self.value_rows(level, line, n, out3)
+        self.value_noise_rows(level, line, n, out3(out))
     }
 }
 
 impl Rows3 for ValueNoise<3> {
     unsafe fn rows3(&self, level: Level, line: &Line<3>, n: usize, out: Out<3>) -> bool {
-        self.value_rows(level, line, n, out)
+        self.value_noise_rows(level, line, n, out)
+    }
+}
+
+impl Rows2 for WhiteNoise<2> {
+    unsafe fn rows2(&self, level: Level, line: &Line<2>, n: usize, out: Out<2>) -> bool {
+        self.white_rows(level, line, n, out3(out))
+    }
+}
+
+impl Rows3 for WhiteNoise<3> {
+    unsafe fn rows3(&self, level: Level, line: &Line<3>, n: usize, out: Out<3>) -> bool {
+        self.white_rows(level, line, n, out)
     }
 }
 
@@ -801,7 +902,7 @@ pub(crate) mod tests {
         fn affine_and_fractal_rows_are_bit_identical(
             seed in 0u64..1000, (x0, dx, _f, n) in row_strategy(), y in -1e3f64..1e3,
             scale in prop_oneof![Just(1.0f64), 0.5f64..40.0], ox in -300.0f64..300.0,
-            turb in proptest::bool::ANY,
+            kind in 0usize..3, ridge in 0.5f32..1.2,
         ) {
             let f2 = perlin::<2>(seed, 0.3, 0.7, 0);
             let f3 = improved::<3>(seed, 1.3, 0);
@@ -817,7 +918,11 @@ pub(crate) mod tests {
                 prop_assert_eq!(&fbits(&out), &r3);
             }
             use crate::fractal::sum::{Fractal, FractalParams};
-            let params = if turb { FractalParams::turbulence(5) } else { FractalParams::fbm(5) };
+            let params = match kind {
+                0 => FractalParams::fbm(5),
+                1 => FractalParams::turbulence(5),
+                _ => FractalParams { ridge_offset: ridge, ..FractalParams::ridged(5) },
+            };
             let fr = Fractal::new(f2, Seed(seed), params.clone().with_frequency(0.37)).unwrap();
             let mut out = vec![f32::NAN; n];
             fr.fill_row(DVec2::new(x0, y), dx, &mut out);
@@ -841,6 +946,24 @@ pub(crate) mod tests {
             use crate::noise::value::ValueParams;
             let f2 = ValueNoise::<2>::new(ValueParams { seed: Seed(seed), frequency: freq, period: Period::splat(period), interp: Interp::ALL[k] }).unwrap();
             let f3 = ValueNoise::<3>::new(ValueParams { seed: Seed(seed), frequency: freq, period: Period::splat(period), interp: Interp::ALL[k] }).unwrap();
+            check_rows2(&f2, DVec2::new(x0, y), dx, n);
+            check_rows3(&f3, DVec3::new(x0, y, z), DVec3::new(dx, 0.0, 0.0), n);
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+        #[test]
+        fn white_rows_are_bit_identical(
+            seed in 0u64..1000, period in prop_oneof![Just(0u32), 1u32..9],
+            (x0, dx, freq, n) in row_strategy(), y in -1e3f64..1e3, z in -1e3f64..1e3,
+            per_sample in proptest::bool::ANY,
+        ) {
+            use crate::noise::white::WhiteParams;
+            // One cell per sample at frequency 1 and step 1 (pixels).
+            let (dx, freq) = if per_sample { (1.0, 1.0) } else { (dx, freq) };
+            let f2 = WhiteNoise::<2>::new(WhiteParams { seed: Seed(seed), frequency: freq, period: Period::splat(period) }).unwrap();
+            let f3 = WhiteNoise::<3>::new(WhiteParams { seed: Seed(seed), frequency: freq, period: Period::splat(period) }).unwrap();
             check_rows2(&f2, DVec2::new(x0, y), dx, n);
             check_rows3(&f3, DVec3::new(x0, y, z), DVec3::new(dx, 0.0, 0.0), n);
         }

@@ -4,17 +4,17 @@
 //!
 //! Both share [`crate::noise::perlin::gradient_core`]'s sum; they differ in
 //! the per-axis weights (the lecture's `2|t|^3 - 3t^2 + 1` or the quintic
-//! fade) and in the node data, which the caller puts in a [`NodeTables`].
+//! fade) and in the node data, which the caller puts in per-row tables built from [`node_block`]s.
 //! The lane code below mirrors `gradient_core` operation for operation.
 
 #![allow(unsafe_op_in_unsafe_fn)]
 
 use super::entry;
-use super::rows::{for_chunks, Chunk, RowRange};
-use super::vector::{Backend, RowX};
+use super::rows::{run, Chunk, RowRange, XPlan};
+use super::vector::Backend;
 
 /// The per-axis weight function of a gradient noise.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub(crate) enum Weights {
     /// `w(t) = 2|t|^3 - 3t^2 + 1`, `w'(t) = 6t(|t| - 1)`, at `t = f`, `f - 1`.
     Lecture,
@@ -78,164 +78,32 @@ unsafe fn lecture<B: Backend>(t: B::F) -> (B::F, B::F) {
     (w, d)
 }
 
-/// Node data of one row: for each combination of the fixed axes' node
-/// offsets (2 in 2D, 4 in 3D, first axis fastest) and each component
-/// (gradient `0..D`, then the value `d`), a table over the row's x nodes
-/// `cmin - 1 ..= cmax + 2` (index `m = x - cmin + 1`).
-pub(crate) struct NodeTables {
-    pub data: Vec<f32>,
-    pub len: usize,
-}
-
-impl NodeTables {
-    /// Tables for `combos` fixed-axis combinations of `comps` components,
-    /// filled by `node(combo, m) -> [components]`.
-    pub(crate) fn build<const C: usize>(
-        range: RowRange,
-        combos: usize,
-        mut node: impl FnMut(usize, usize) -> [f32; C],
-    ) -> NodeTables {
-        let len = range.table_len();
-        let mut data = vec![0.0f32; len * combos * C];
-        for j in 0..combos {
-            for m in 0..range.span + 4 {
-                let v = node(j, m);
-                for (c, x) in v.into_iter().enumerate() {
-                    data[(j * C + c) * len + m] = x;
-                }
-            }
-        }
-        NodeTables { data, len }
-    }
-
-    #[inline(always)]
-    pub(crate) fn ptr(&self, combo: usize, comp: usize, comps: usize, m: usize) -> *const f32 {
-        debug_assert!(m + 16 <= self.len);
-        // SAFETY (of later reads): m + LANES <= len by construction.
-        unsafe {
-            self.data
-                .as_ptr()
-                .add((combo * comps + comp) * self.len + m)
+/// A node-data block of one row and one fixed-axis node combination: for
+/// each of `C` components, a table over the row's x nodes `cmin - 1 ..=
+/// cmax + 2` (index `m = x - cmin + 1`, filled by `node(m)`), padded to
+/// [`RowRange::table_len`].
+pub(crate) fn node_block<const C: usize>(
+    range: RowRange,
+    mut node: impl FnMut(usize) -> [f32; C],
+) -> Vec<f32> {
+    let len = range.table_len();
+    let mut data = vec![0.0f32; len * C];
+    for m in 0..range.nodes() {
+        for (c, x) in node(m).into_iter().enumerate() {
+            data[c * len + m] = x;
         }
     }
+    data
 }
 
 /// The fixed-axis quantities of a row, per node offset `o` of each fixed
-/// axis: weight, derivative weight, and `frac - o`.
+/// axis: weight, derivative weight, and `frac - o` (value noise: up to four
+/// taps of weights; `t` unused).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Fixed {
-    pub w: [f32; 2],
-    pub dw: [f32; 2],
+    pub w: [f32; 4],
+    pub dw: [f32; 4],
     pub t: [f32; 2],
-}
-
-/// Everything a 2D row kernel needs besides the output.
-pub(crate) struct Row2<'a> {
-    pub n: usize,
-    pub x: RowX,
-    pub range: RowRange,
-    pub tables: &'a NodeTables,
-    pub y: Fixed,
-    pub kind: Weights,
-    /// Output scale of the value (`C`, the normalisation).
-    pub norm: f32,
-    /// Gradient scale after `norm` (the frequency, f32).
-    pub freq32: f32,
-}
-
-/// Value (and lattice-unit gradient) of `L` lanes of a 2D gradient-noise row:
-/// `gradient_core::<2>` with the y axis broadcast.
-#[inline(always)]
-unsafe fn lanes2<B: Backend, const G: bool>(
-    r: &Row2,
-    base: usize,
-    kl: B::I,
-    fx: B::F,
-) -> (B::F, B::F, B::F) {
-    let (wx, dwx) = weights::<B>(r.kind, fx);
-    let tx = [fx, B::sub(fx, B::splat(1.0))];
-    let mut value = B::splat(0.0);
-    let mut g0 = B::splat(0.0);
-    let mut g1 = B::splat(0.0);
-    for c in 0..4 {
-        let (o0, o1) = (c & 1, c >> 1);
-        let m = base + 1 + o0;
-        let ga = B::lookup(r.tables.ptr(o1, 0, 3, m), kl);
-        let gb = B::lookup(r.tables.ptr(o1, 1, 3, m), kl);
-        let d = B::lookup(r.tables.ptr(o1, 2, 3, m), kl);
-        let kn = B::add(
-            B::add(d, B::mul(ga, tx[o0])),
-            B::mul(gb, B::splat(r.y.t[o1])),
-        );
-        let wy = B::splat(r.y.w[o1]);
-        let w = B::mul(wx[o0], wy);
-        value = B::add(value, B::mul(w, kn));
-        if G {
-            let w0 = B::mul(dwx[o0], wy);
-            let w1 = B::mul(wx[o0], B::splat(r.y.dw[o1]));
-            g0 = B::add(g0, B::add(B::mul(w0, kn), B::mul(w, ga)));
-            g1 = B::add(g1, B::add(B::mul(w1, kn), B::mul(w, gb)));
-        }
-    }
-    (value, g0, g1)
-}
-
-/// Value (and lattice-unit gradient) of `L` lanes of a 3D gradient-noise row
-/// along x: `gradient_core::<3>` with the y and z axes broadcast.
-#[inline(always)]
-unsafe fn lanes3<B: Backend, const G: bool>(
-    r: &Row3,
-    base: usize,
-    kl: B::I,
-    fx: B::F,
-) -> (B::F, [B::F; 3]) {
-    let (wx, dwx) = weights::<B>(r.kind, fx);
-    let tx = [fx, B::sub(fx, B::splat(1.0))];
-    let mut value = B::splat(0.0);
-    let mut g = [B::splat(0.0); 3];
-    for c in 0..8 {
-        let (o0, o1, o2) = (c & 1, (c >> 1) & 1, c >> 2);
-        let combo = o1 + 2 * o2;
-        let m = base + 1 + o0;
-        let ga = B::lookup(r.tables.ptr(combo, 0, 4, m), kl);
-        let gb = B::lookup(r.tables.ptr(combo, 1, 4, m), kl);
-        let gc = B::lookup(r.tables.ptr(combo, 2, 4, m), kl);
-        let d = B::lookup(r.tables.ptr(combo, 3, 4, m), kl);
-        let kn = B::add(
-            B::add(
-                B::add(d, B::mul(ga, tx[o0])),
-                B::mul(gb, B::splat(r.y.t[o1])),
-            ),
-            B::mul(gc, B::splat(r.z.t[o2])),
-        );
-        let (wy, wz) = (B::splat(r.y.w[o1]), B::splat(r.z.w[o2]));
-        let wxy = B::mul(wx[o0], wy);
-        let w = B::mul(wxy, wz);
-        value = B::add(value, B::mul(w, kn));
-        if G {
-            let w0 = B::mul(B::mul(dwx[o0], wy), wz);
-            let w1 = B::mul(B::mul(wx[o0], B::splat(r.y.dw[o1])), wz);
-            let w2 = B::mul(wxy, B::splat(r.z.dw[o2]));
-            let gs = [ga, gb, gc];
-            for (j, wj) in [w0, w1, w2].into_iter().enumerate() {
-                g[j] = B::add(g[j], B::add(B::mul(wj, kn), B::mul(w, gs[j])));
-            }
-        }
-    }
-    (value, g)
-}
-
-/// Everything a 3D row kernel (rows along x) needs besides the output.
-pub(crate) struct Row3<'a> {
-    pub n: usize,
-    pub x: RowX,
-    pub range: RowRange,
-    pub tables: &'a NodeTables,
-    pub y: Fixed,
-    pub z: Fixed,
-    pub kind: Weights,
-    pub norm: f32,
-    pub freq32: f32,
 }
 
 /// Output pointers: values, and optionally the gradient components.
@@ -245,68 +113,155 @@ pub(crate) struct Out<const D: usize> {
     pub g: Option<[*mut f32; D]>,
 }
 
-struct K2<'a, 'b> {
-    r: &'a Row2<'b>,
-    out: Out<2>,
-}
-
-impl Chunk for K2<'_, '_> {
-    #[inline(always)]
-    unsafe fn chunk<B: Backend>(&mut self, i0: usize, base: usize, kl: B::I, fx: B::F) {
-        let (r, out) = (self.r, self.out);
-        let nv = B::splat(r.norm);
-        if let Some([gx, gy]) = out.g {
-            let (v, a, b) = lanes2::<B, true>(r, base, kl, fx);
-            B::store(out.v.add(i0), B::mul(v, nv));
-            let fsv = B::splat(r.freq32);
-            B::store(gx.add(i0), B::mul(B::mul(a, nv), fsv));
-            B::store(gy.add(i0), B::mul(B::mul(b, nv), fsv));
-        } else {
-            let (v, _, _) = lanes2::<B, false>(r, base, kl, fx);
-            B::store(out.v.add(i0), B::mul(v, nv));
-        }
+/// Components per fixed-axis combination in a gradient row's tables:
+/// `[ga, gb*ty, d, gb]` in 2D, `[ga, gb*ty, gc*tz, d, gb, gc]` in 3D (the
+/// y and z products are the ones the scalar sum forms, precomputed per row).
+pub(crate) const fn grad_comps(d3: bool) -> usize {
+    if d3 {
+        6
+    } else {
+        4
     }
 }
 
-struct K3<'a, 'b> {
-    r: &'a Row3<'b>,
+/// A gradient-noise row (2D, or 3D along x): the x plan, the per-row tables
+/// (`combo * comps + comp` tables of `len`, indexed by the plan's `m`), the
+/// fixed axes, and the scales.
+pub(crate) struct GRow<'a> {
+    pub plan: &'a XPlan,
+    pub tab: *const f32,
+    pub len: usize,
+    pub y: Fixed,
+    /// Unused in 2D.
+    pub z: Fixed,
+    /// Output scale of the value (`C`, the normalisation).
+    pub norm: f32,
+    /// Gradient scale after `norm` (the frequency, f32).
+    pub freq32: f32,
+}
+
+struct KG<'a, 'b, const D3: bool, const HD: bool, const G: bool> {
+    r: &'a GRow<'b>,
     out: Out<3>,
 }
 
-impl Chunk for K3<'_, '_> {
+impl<const D3: bool, const HD: bool, const G: bool> Chunk for KG<'_, '_, D3, HD, G> {
+    /// `gradient_core::<D>` on `LANES` samples, operation for operation,
+    /// with the y (and z) axes broadcast. Corners run with axis 0 fastest;
+    /// the leading `0.0 +` of each sum is applied once at the end (it only
+    /// turns a final `-0.0` into `+0.0`), and with `HD` false the node value
+    /// term (all `±0.0`) is left out, which changes no bit either: a sum
+    /// started at `+0.0` never ends at `-0.0`, so the sign of a zero addend
+    /// is invisible.
     #[inline(always)]
-    unsafe fn chunk<B: Backend>(&mut self, i0: usize, base: usize, kl: B::I, fx: B::F) {
+    unsafe fn chunk<B: Backend>(&mut self, i0: usize, m: usize, kl: B::I) {
         let (r, out) = (self.r, self.out);
-        let nv = B::splat(r.norm);
-        if let Some(gp) = out.g {
-            let (v, g) = lanes3::<B, true>(r, base, kl, fx);
-            B::store(out.v.add(i0), B::mul(v, nv));
-            let fsv = B::splat(r.freq32);
-            for j in 0..3 {
-                B::store(gp[j].add(i0), B::mul(B::mul(g[j], nv), fsv));
-            }
+        let p = r.plan;
+        let c = grad_comps(D3);
+        let t =
+            |combo: usize, comp: usize, o0: usize| r.tab.add((combo * c + comp) * r.len + m + o0);
+        let one = B::splat(1.0);
+        let fx = B::load(p.fx(i0));
+        let tx = [fx, B::sub(fx, one)];
+        let wx = [B::load(p.w(0, i0)), B::load(p.w(1, i0))];
+        let dwx = if G {
+            [B::load(p.dw(0, i0)), B::load(p.dw(1, i0))]
         } else {
-            let (v, _) = lanes3::<B, false>(r, base, kl, fx);
-            B::store(out.v.add(i0), B::mul(v, nv));
+            wx
+        };
+        let mut value = B::splat(0.0);
+        let mut g = [B::splat(0.0); 3];
+        let nz = if D3 { 2 } else { 1 };
+        let d_comp = if D3 { 3 } else { 2 };
+        let mut first = true;
+        for o2 in 0..nz {
+            let wz = B::splat(r.z.w[o2]);
+            for o1 in 0..2 {
+                let combo = o1 + 2 * o2;
+                let wy = B::splat(r.y.w[o1]);
+                for o0 in 0..2 {
+                    let ga = B::lookup(t(combo, 0, o0), kl);
+                    let mut kn = B::mul(ga, tx[o0]);
+                    if HD {
+                        kn = B::add(B::lookup(t(combo, d_comp, o0), kl), kn);
+                    }
+                    kn = B::add(kn, B::lookup(t(combo, 1, o0), kl));
+                    if D3 {
+                        kn = B::add(kn, B::lookup(t(combo, 2, o0), kl));
+                    }
+                    let wxy = B::mul(wx[o0], wy);
+                    let w = if D3 { B::mul(wxy, wz) } else { wxy };
+                    let term = B::mul(w, kn);
+                    value = if first { term } else { B::add(value, term) };
+                    if G {
+                        let gb = B::lookup(t(combo, d_comp + 1, o0), kl);
+                        let mut terms = [B::splat(0.0); 3];
+                        if D3 {
+                            let gc = B::lookup(t(combo, 5, o0), kl);
+                            let w0 = B::mul(B::mul(dwx[o0], wy), wz);
+                            let w1 = B::mul(B::mul(wx[o0], B::splat(r.y.dw[o1])), wz);
+                            let w2 = B::mul(wxy, B::splat(r.z.dw[o2]));
+                            for (j, (wj, gj)) in
+                                [(w0, ga), (w1, gb), (w2, gc)].into_iter().enumerate()
+                            {
+                                terms[j] = B::add(B::mul(wj, kn), B::mul(w, gj));
+                            }
+                        } else {
+                            let w0 = B::mul(dwx[o0], wy);
+                            let w1 = B::mul(wx[o0], B::splat(r.y.dw[o1]));
+                            terms[0] = B::add(B::mul(w0, kn), B::mul(w, ga));
+                            terms[1] = B::add(B::mul(w1, kn), B::mul(w, gb));
+                        }
+                        for j in 0..(if D3 { 3 } else { 2 }) {
+                            g[j] = if first {
+                                terms[j]
+                            } else {
+                                B::add(g[j], terms[j])
+                            };
+                        }
+                    }
+                    first = false;
+                }
+            }
+        }
+        let zero = B::splat(0.0);
+        let nv = B::splat(r.norm);
+        B::store(out.v.add(i0), B::mul(B::add(value, zero), nv));
+        if G {
+            if let Some(gp) = out.g {
+                let fsv = B::splat(r.freq32);
+                for j in 0..(if D3 { 3 } else { 2 }) {
+                    let gj = B::mul(B::mul(B::add(g[j], zero), nv), fsv);
+                    B::store(gp[j].add(i0), gj);
+                }
+            }
         }
     }
 }
 
 #[inline(always)]
-unsafe fn row2_impl<B: Backend>(r: &Row2, out: Out<2>) {
-    for_chunks::<B, _>(&r.x, r.n, r.range, &mut K2 { r, out });
-}
-
-#[inline(always)]
-unsafe fn row3_impl<B: Backend>(r: &Row3, out: Out<3>) {
-    for_chunks::<B, _>(&r.x, r.n, r.range, &mut K3 { r, out });
+unsafe fn grow_impl<B: Backend>(r: &GRow, out: Out<3>, d3: bool, hd: bool) {
+    let p = r.plan;
+    macro_rules! go {
+        ($d3:literal, $hd:literal, $g:literal) => {
+            run::<B, _>(p, &mut KG::<$d3, $hd, $g> { r, out })
+        };
+    }
+    match (d3, hd, out.g.is_some()) {
+        (false, false, false) => go!(false, false, false),
+        (false, false, true) => go!(false, false, true),
+        (false, true, false) => go!(false, true, false),
+        (false, true, true) => go!(false, true, true),
+        (true, false, false) => go!(true, false, false),
+        (true, false, true) => go!(true, false, true),
+        (true, true, false) => go!(true, true, false),
+        (true, true, true) => go!(true, true, true),
+    }
 }
 
 entry!(
-    /// A 2D gradient-noise row at `level` (pointers valid for `r.n` values).
-    pub(crate) fn row2 = row2_impl(r: &Row2, out: Out<2>)
-);
-entry!(
-    /// A 3D gradient-noise row along x at `level`.
-    pub(crate) fn row3 = row3_impl(r: &Row3, out: Out<3>)
+    /// A gradient-noise row at `level` (pointers valid for the plan's `n`
+    /// values; `out.g[2]` unused in 2D). `d3`: 3D tables; `hd`: the node
+    /// value term is present (some node value is not `±0`).
+    pub(crate) fn grow = grow_impl(r: &GRow, out: Out<3>, d3: bool, hd: bool)
 );

@@ -1,100 +1,127 @@
-//! Row kernels of lattice value noise with the 2-tap kernels (linear,
-//! smoothstep, quintic), 2D and 3D rows along x, mirroring
-//! [`crate::noise::value::value_core`] operation for operation (nodes with
-//! axis 0 fastest, weights multiplied from axis 0 up). The node tables hold
-//! one component, the node value.
+//! Row kernels of lattice value noise (every interpolation kernel: 1, 2 or
+//! 4 taps per axis) and white noise (one tap, weight 1), 2D and 3D rows
+//! along x, mirroring [`crate::noise::value::value_core`] operation for
+//! operation (nodes with axis 0 fastest, weights multiplied from axis 0 up).
+//! The node tables hold one component, the node value; the x taps come from
+//! the row's plan.
 
 #![allow(unsafe_op_in_unsafe_fn)]
 
 use super::entry;
-use super::perlin::{weights, Fixed, NodeTables, Out, Weights};
-use super::rows::{for_chunks, Chunk, RowRange};
-use super::vector::{Backend, RowX};
+use super::perlin::{Fixed, Out};
+use super::rows::{run, Chunk, XPlan};
+use super::vector::Backend;
 
-/// A value-noise row (2D when `z` is `None`).
+/// A value-noise row: the plan, the tables (`T^(D-1)` combinations of the
+/// fixed axes' taps, `y` tap fastest, each of `len`), the fixed axes' tap
+/// weights, and the gradient scale.
 pub(crate) struct VRow<'a> {
-    pub n: usize,
-    pub x: RowX,
-    pub range: RowRange,
-    pub tables: &'a NodeTables,
+    pub plan: &'a XPlan,
+    pub tab: *const f32,
+    pub len: usize,
     pub y: Fixed,
-    pub z: Option<Fixed>,
-    pub kind: Weights,
+    /// Unused in 2D.
+    pub z: Fixed,
     pub freq32: f32,
 }
 
-#[inline(always)]
-unsafe fn lanes<B: Backend, const G: bool>(
-    r: &VRow,
-    base: usize,
-    kl: B::I,
-    fx: B::F,
-) -> (B::F, [B::F; 3]) {
-    let (wx, dwx) = weights::<B>(r.kind, fx);
-    let mut value = B::splat(0.0);
-    let mut g = [B::splat(0.0); 3];
-    let nodes = if r.z.is_some() { 8 } else { 4 };
-    for j in 0..nodes {
-        let (i0, i1, i2) = (j & 1, (j >> 1) & 1, j >> 2);
-        let v = B::lookup(r.tables.ptr(i1 + 2 * i2, 0, 1, base + 1 + i0), kl);
-        let wy = B::splat(r.y.w[i1]);
-        let wxy = B::mul(wx[i0], wy);
-        match r.z {
-            None => {
-                value = B::add(value, B::mul(wxy, v));
-                if G {
-                    let w0 = B::mul(dwx[i0], wy);
-                    let w1 = B::mul(wx[i0], B::splat(r.y.dw[i1]));
-                    g[0] = B::add(g[0], B::mul(w0, v));
-                    g[1] = B::add(g[1], B::mul(w1, v));
-                }
-            }
-            Some(z) => {
-                let wz = B::splat(z.w[i2]);
-                value = B::add(value, B::mul(B::mul(wxy, wz), v));
-                if G {
-                    let w0 = B::mul(B::mul(dwx[i0], wy), wz);
-                    let w1 = B::mul(B::mul(wx[i0], B::splat(r.y.dw[i1])), wz);
-                    let w2 = B::mul(wxy, B::splat(z.dw[i2]));
-                    g[0] = B::add(g[0], B::mul(w0, v));
-                    g[1] = B::add(g[1], B::mul(w1, v));
-                    g[2] = B::add(g[2], B::mul(w2, v));
-                }
-            }
-        }
-    }
-    (value, g)
-}
-
-struct KV<'a, 'b> {
+struct KV<'a, 'b, const T: usize, const D3: bool, const G: bool> {
     r: &'a VRow<'b>,
     out: Out<3>,
 }
 
-impl Chunk for KV<'_, '_> {
+impl<const T: usize, const D3: bool, const G: bool> Chunk for KV<'_, '_, T, D3, G> {
+    /// `value_core::<D, T>` on `LANES` samples. As in the gradient kernels
+    /// the leading `0.0 +` of each sum is applied once at the end.
     #[inline(always)]
-    unsafe fn chunk<B: Backend>(&mut self, i0: usize, base: usize, kl: B::I, fx: B::F) {
+    unsafe fn chunk<B: Backend>(&mut self, i0: usize, m: usize, kl: B::I) {
         let (r, out) = (self.r, self.out);
-        let d = if r.z.is_some() { 3 } else { 2 };
-        if let Some(gp) = out.g {
-            let (v, g) = lanes::<B, true>(r, base, kl, fx);
-            B::store(out.v.add(i0), v);
-            for j in 0..d {
-                B::store(gp[j].add(i0), B::mul(g[j], B::splat(r.freq32)));
-            }
+        let p = r.plan;
+        let wx: [B::F; T] = std::array::from_fn(|t| B::load(p.w(t, i0)));
+        let dwx: [B::F; T] = if G {
+            std::array::from_fn(|t| B::load(p.dw(t, i0)))
         } else {
-            let (v, _) = lanes::<B, false>(r, base, kl, fx);
-            B::store(out.v.add(i0), v);
+            wx
+        };
+        let mut value = B::splat(0.0);
+        let mut g = [B::splat(0.0); 3];
+        let nz = if D3 { T } else { 1 };
+        let mut first = true;
+        for i2 in 0..nz {
+            let wz = B::splat(r.z.w[i2]);
+            for i1 in 0..T {
+                let combo = i1 + T * i2;
+                let wy = B::splat(r.y.w[i1]);
+                for i0x in 0..T {
+                    let v = B::lookup(r.tab.add(combo * r.len + m + i0x), kl);
+                    let wxy = B::mul(wx[i0x], wy);
+                    let w = if D3 { B::mul(wxy, wz) } else { wxy };
+                    let term = B::mul(w, v);
+                    value = if first { term } else { B::add(value, term) };
+                    if G {
+                        let mut terms = [B::splat(0.0); 3];
+                        if D3 {
+                            let w0 = B::mul(B::mul(dwx[i0x], wy), wz);
+                            let w1 = B::mul(B::mul(wx[i0x], B::splat(r.y.dw[i1])), wz);
+                            let w2 = B::mul(wxy, B::splat(r.z.dw[i2]));
+                            terms = [B::mul(w0, v), B::mul(w1, v), B::mul(w2, v)];
+                        } else {
+                            let w0 = B::mul(dwx[i0x], wy);
+                            let w1 = B::mul(wx[i0x], B::splat(r.y.dw[i1]));
+                            terms[0] = B::mul(w0, v);
+                            terms[1] = B::mul(w1, v);
+                        }
+                        for j in 0..(if D3 { 3 } else { 2 }) {
+                            g[j] = if first {
+                                terms[j]
+                            } else {
+                                B::add(g[j], terms[j])
+                            };
+                        }
+                    }
+                    first = false;
+                }
+            }
+        }
+        let zero = B::splat(0.0);
+        B::store(out.v.add(i0), B::add(value, zero));
+        if G {
+            if let Some(gp) = out.g {
+                let fsv = B::splat(r.freq32);
+                for j in 0..(if D3 { 3 } else { 2 }) {
+                    B::store(gp[j].add(i0), B::mul(B::add(g[j], zero), fsv));
+                }
+            }
         }
     }
 }
 
 #[inline(always)]
-unsafe fn row_impl<B: Backend>(r: &VRow, out: Out<3>) {
-    for_chunks::<B, _>(&r.x, r.n, r.range, &mut KV { r, out });
+unsafe fn row_impl<B: Backend>(r: &VRow, out: Out<3>, taps: usize, d3: bool) {
+    let p = r.plan;
+    macro_rules! go {
+        ($t:literal, $d3:literal, $g:literal) => {
+            run::<B, _>(p, &mut KV::<$t, $d3, $g> { r, out })
+        };
+    }
+    match (taps, d3, out.g.is_some()) {
+        (1, false, false) => go!(1, false, false),
+        (1, false, true) => go!(1, false, true),
+        (1, true, false) => go!(1, true, false),
+        (1, true, true) => go!(1, true, true),
+        (2, false, false) => go!(2, false, false),
+        (2, false, true) => go!(2, false, true),
+        (2, true, false) => go!(2, true, false),
+        (2, true, true) => go!(2, true, true),
+        (_, false, false) => go!(4, false, false),
+        (_, false, true) => go!(4, false, true),
+        (_, true, false) => go!(4, true, false),
+        (_, true, true) => go!(4, true, true),
+    }
 }
 
 entry!(
-    /// A value-noise row at `level` (`out.g[2]` unused in 2D).
-    pub(crate) fn row = row_impl(r: &VRow, out: Out<3>)
+    /// A value-noise row at `level` with `taps` (1, 2 or 4) taps per axis
+    /// (`out.g[2]` unused in 2D).
+    pub(crate) fn row = row_impl(r: &VRow, out: Out<3>, taps: usize, d3: bool)
 );

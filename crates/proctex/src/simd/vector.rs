@@ -61,6 +61,10 @@ pub(crate) trait Backend: Copy {
     unsafe fn gather(table: *const f32, idx: Self::I) -> Self::F;
     /// `0, 1, ..., LANES - 1`.
     unsafe fn iota() -> Self::I;
+    /// Loads `LANES` i32 values.
+    unsafe fn iload(p: *const i32) -> Self::I;
+    /// Stores `LANES` i32 values.
+    unsafe fn istore(p: *mut i32, v: Self::I);
 
     /// The lattice split of `LANES` consecutive row samples, exactly as the
     /// scalar `Cell2::from_f64` path computes it: lane `l` takes
@@ -68,10 +72,11 @@ pub(crate) trait Backend: Copy {
     /// rounded in f64; see [`RowX`]),
     /// then `floor`, the f32 fraction `(q - floor) as f32`, and the wrapping
     /// i32 cell (`floor as i64 as i32`, plus one where the fraction rounded up
-    /// to 1, with fraction 0). Returns `None` unless every `|q| < 2^51`
-    /// (finite and in the range where the fast integer conversion is exact);
-    /// callers then use the scalar path for these samples.
-    unsafe fn split_row(r: &RowX, i0: usize) -> Option<(Self::I, Self::F)>;
+    /// to 1, with fraction 0). Every `|q|` must be below `2^51` (finite and
+    /// in the range where the fast integer conversion is exact): callers
+    /// check the row's first and last sample ([`super::rows::RowRange`];
+    /// the row is monotone).
+    unsafe fn split_row(r: &RowX, i0: usize) -> (Self::I, Self::F);
 }
 
 /// The largest |q| the vector split handles; beyond it the scalar path runs.
@@ -231,8 +236,16 @@ impl Backend for Lane1 {
         0
     }
     #[inline(always)]
-    unsafe fn split_row(r: &RowX, i0: usize) -> Option<(i32, f32)> {
-        split_one(r, i0)
+    unsafe fn iload(p: *const i32) -> i32 {
+        *p
+    }
+    #[inline(always)]
+    unsafe fn istore(p: *mut i32, v: i32) {
+        *p = v;
+    }
+    #[inline(always)]
+    unsafe fn split_row(r: &RowX, i0: usize) -> (i32, f32) {
+        split_one(r, i0).unwrap_or((0, 0.0))
     }
 }
 
@@ -241,7 +254,7 @@ pub(crate) use x86::{Avx2, Avx512, Sse41};
 
 #[cfg(target_arch = "x86_64")]
 mod x86 {
-    use super::{Backend, RowX, MAGIC, SPLIT_LIMIT};
+    use super::{Backend, RowX, MAGIC};
     use std::arch::x86_64::*;
 
     /// SSE4.1: 4 lanes.
@@ -359,7 +372,15 @@ mod x86 {
             _mm_setr_epi32(0, 1, 2, 3)
         }
         #[inline(always)]
-        unsafe fn split_row(r: &RowX, i0: usize) -> Option<(__m128i, __m128)> {
+        unsafe fn iload(p: *const i32) -> __m128i {
+            _mm_loadu_si128(p as *const __m128i)
+        }
+        #[inline(always)]
+        unsafe fn istore(p: *mut i32, v: __m128i) {
+            _mm_storeu_si128(p as *mut __m128i, v)
+        }
+        #[inline(always)]
+        unsafe fn split_row(r: &RowX, i0: usize) -> (__m128i, __m128) {
             let base = _mm_set1_pd(i0 as f64);
             let i_lo = _mm_add_pd(base, _mm_setr_pd(0.0, 1.0));
             let i_hi = _mm_add_pd(base, _mm_setr_pd(2.0, 3.0));
@@ -379,15 +400,6 @@ mod x86 {
             }
             let q_lo = q(i_lo, x0v, dxv, av, bv, cv);
             let q_hi = q(i_hi, x0v, dxv, av, bv, cv);
-            let lim = _mm_set1_pd(SPLIT_LIMIT);
-            let sign = _mm_set1_pd(-0.0);
-            let ok = _mm_and_pd(
-                _mm_cmplt_pd(_mm_andnot_pd(sign, q_lo), lim),
-                _mm_cmplt_pd(_mm_andnot_pd(sign, q_hi), lim),
-            );
-            if _mm_movemask_pd(ok) != 3 {
-                return None;
-            }
             let f_lo = _mm_floor_pd(q_lo);
             let f_hi = _mm_floor_pd(q_hi);
             let fr = _mm_movelh_ps(
@@ -403,7 +415,7 @@ mod x86 {
             let up = _mm_cmpge_ps(fr, _mm_set1_ps(1.0));
             let fr = _mm_andnot_ps(up, fr);
             let c = _mm_sub_epi32(c, _mm_castps_si128(up));
-            Some((c, fr))
+            (c, fr)
         }
     }
 
@@ -505,7 +517,15 @@ mod x86 {
             _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)
         }
         #[inline(always)]
-        unsafe fn split_row(r: &RowX, i0: usize) -> Option<(__m256i, __m256)> {
+        unsafe fn iload(p: *const i32) -> __m256i {
+            _mm256_loadu_si256(p as *const __m256i)
+        }
+        #[inline(always)]
+        unsafe fn istore(p: *mut i32, v: __m256i) {
+            _mm256_storeu_si256(p as *mut __m256i, v)
+        }
+        #[inline(always)]
+        unsafe fn split_row(r: &RowX, i0: usize) -> (__m256i, __m256) {
             let base = _mm256_set1_pd(i0 as f64);
             let i_lo = _mm256_add_pd(base, _mm256_setr_pd(0.0, 1.0, 2.0, 3.0));
             let i_hi = _mm256_add_pd(base, _mm256_setr_pd(4.0, 5.0, 6.0, 7.0));
@@ -529,15 +549,6 @@ mod x86 {
             }
             let q_lo = q(i_lo, x0v, dxv, av, bv, cv);
             let q_hi = q(i_hi, x0v, dxv, av, bv, cv);
-            let lim = _mm256_set1_pd(SPLIT_LIMIT);
-            let sign = _mm256_set1_pd(-0.0);
-            let ok = _mm256_and_pd(
-                _mm256_cmp_pd::<_CMP_LT_OQ>(_mm256_andnot_pd(sign, q_lo), lim),
-                _mm256_cmp_pd::<_CMP_LT_OQ>(_mm256_andnot_pd(sign, q_hi), lim),
-            );
-            if _mm256_movemask_pd(ok) != 15 {
-                return None;
-            }
             let f_lo = _mm256_floor_pd(q_lo);
             let f_hi = _mm256_floor_pd(q_hi);
             let fr = _mm256_set_m128(
@@ -555,7 +566,7 @@ mod x86 {
             let up = _mm256_cmp_ps::<_CMP_GE_OQ>(fr, _mm256_set1_ps(1.0));
             let fr = _mm256_andnot_ps(up, fr);
             let c = _mm256_sub_epi32(c, _mm256_castps_si256(up));
-            Some((c, fr))
+            (c, fr)
         }
     }
 
@@ -655,7 +666,15 @@ mod x86 {
             _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)
         }
         #[inline(always)]
-        unsafe fn split_row(r: &RowX, i0: usize) -> Option<(__m512i, __m512)> {
+        unsafe fn iload(p: *const i32) -> __m512i {
+            _mm512_loadu_si512(p as *const _)
+        }
+        #[inline(always)]
+        unsafe fn istore(p: *mut i32, v: __m512i) {
+            _mm512_storeu_si512(p as *mut _, v)
+        }
+        #[inline(always)]
+        unsafe fn split_row(r: &RowX, i0: usize) -> (__m512i, __m512) {
             let base = _mm512_set1_pd(i0 as f64);
             let i_lo = _mm512_add_pd(base, _mm512_setr_pd(0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0));
             let i_hi = _mm512_add_pd(
@@ -682,12 +701,6 @@ mod x86 {
             }
             let q_lo = q(i_lo, x0v, dxv, av, bv, cv);
             let q_hi = q(i_hi, x0v, dxv, av, bv, cv);
-            let lim = _mm512_set1_pd(SPLIT_LIMIT);
-            let ok = _mm512_cmp_pd_mask::<_CMP_LT_OQ>(_mm512_abs_pd(q_lo), lim)
-                & _mm512_cmp_pd_mask::<_CMP_LT_OQ>(_mm512_abs_pd(q_hi), lim);
-            if ok != 0xFF {
-                return None;
-            }
             const DOWN: i32 = _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC;
             let f_lo = _mm512_roundscale_pd::<DOWN>(q_lo);
             let f_hi = _mm512_roundscale_pd::<DOWN>(q_hi);
@@ -704,7 +717,7 @@ mod x86 {
             let up = _mm512_cmp_ps_mask::<_CMP_GE_OQ>(fr, _mm512_set1_ps(1.0));
             let fr = _mm512_mask_blend_ps(up, fr, _mm512_setzero_ps());
             let c = _mm512_mask_add_epi32(c, up, c, _mm512_set1_epi32(1));
-            Some((c, fr))
+            (c, fr)
         }
     }
 }

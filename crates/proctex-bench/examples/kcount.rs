@@ -1,0 +1,121 @@
+//! Runs one kernel over a few rows of the benchmark grid, for instruction
+//! counting under callgrind (`docs/bench.md`):
+//!
+//! ```text
+//! cargo build --release -p proctex-bench --example kcount
+//! valgrind --tool=callgrind --callgrind-out-file=/dev/null \
+//!     target/release/examples/kcount perlin2d 64
+//! ```
+//!
+//! prints nothing but runs `rows` rows twice (the first warms the node-table
+//! cache); compare the total instruction counts of two row counts to get the
+//! per-sample cost without start-up. Valgrind does not run AVX-512, so under
+//! callgrind the AVX2 path runs (16-lane counts are about half).
+
+use proctex::field::{Field2, Field3};
+use proctex::fractal::sum::{Fractal, FractalParams, Offsets};
+use proctex::glam::{DVec2, DVec3};
+use proctex::noise::improved::{ImprovedParams, ImprovedPerlin2, ImprovedPerlin3};
+use proctex::noise::perlin::{Perlin2, Perlin3, PerlinParams};
+use proctex::noise::value::{ValueNoise2, ValueNoise3, ValueParams};
+use proctex::noise::white::{WhiteNoise2, WhiteParams};
+use proctex::Seed;
+use proctex_bench::{FREQ, GRID2, GRID3, OCTAVES};
+use std::hint::black_box;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let kernel = args.get(1).map_or("perlin2d", String::as_str);
+    let rows: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(64);
+    let mut out = vec![0.0f32; GRID2 * rows.max(1)];
+    let w3 = GRID3[0];
+    match kernel {
+        "perlin2d" => {
+            let f = Perlin2::new(PerlinParams {
+                frequency: FREQ,
+                ..Default::default()
+            })
+            .unwrap();
+            f.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+        }
+        "value2d" => {
+            let f = ValueNoise2::new(ValueParams {
+                frequency: FREQ,
+                ..Default::default()
+            })
+            .unwrap();
+            f.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+        }
+        "fbm2d" | "ridged2d" | "turbulence2d" => {
+            let params = match kernel {
+                "fbm2d" => FractalParams::fbm(OCTAVES),
+                "ridged2d" => FractalParams::ridged(OCTAVES),
+                _ => FractalParams::turbulence(OCTAVES),
+            };
+            let f = Fractal::new(
+                Perlin2::new(PerlinParams::default()).unwrap(),
+                Seed(1),
+                params.with_frequency(FREQ).with_offsets(Offsets::Random),
+            )
+            .unwrap();
+            f.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+        }
+        "improved2d" => {
+            let f = ImprovedPerlin2::new(ImprovedParams {
+                frequency: FREQ,
+                ..Default::default()
+            })
+            .unwrap();
+            f.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+        }
+        "white2d" => {
+            // One cell per sample (pixels), the hash-per-sample case.
+            let f = WhiteNoise2::new(WhiteParams {
+                frequency: 1.0,
+                ..Default::default()
+            })
+            .unwrap();
+            f.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+        }
+        "perlin2d_d" => {
+            let f = Perlin2::new(PerlinParams {
+                frequency: FREQ,
+                value_amplitude: 0.5,
+                ..Default::default()
+            })
+            .unwrap();
+            f.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+        }
+        "improved3d" | "value3d" => {
+            let o = &mut out[..w3 * rows];
+            let (a, b) = (DVec3::new(0.0, 0.0, 3.0), (DVec3::X, DVec3::Y));
+            if kernel == "value3d" {
+                let f = ValueNoise3::new(ValueParams {
+                    frequency: FREQ,
+                    ..Default::default()
+                })
+                .unwrap();
+                f.fill_grid(a, b.0, b.1, w3, o);
+            } else {
+                let f = ImprovedPerlin3::new(ImprovedParams {
+                    frequency: FREQ,
+                    ..Default::default()
+                })
+                .unwrap();
+                f.fill_grid(a, b.0, b.1, w3, o);
+            }
+        }
+        "perlin3d" => {
+            let f = Perlin3::new(PerlinParams {
+                frequency: FREQ,
+                ..Default::default()
+            })
+            .unwrap();
+            // `rows` rows of 256 samples in one z slice (8 per 2048 block).
+            let o = &mut out[..w3 * rows];
+            f.fill_grid(DVec3::new(0.0, 0.0, 3.0), DVec3::X, DVec3::Y, w3, o);
+        }
+        other => panic!("unknown kernel {other}"),
+    }
+    black_box(&out);
+}
