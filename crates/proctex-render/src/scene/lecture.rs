@@ -185,12 +185,14 @@ pub(crate) fn lecture(seed: Seed) -> Result<Scene, RenderError> {
     objects.push(Object::new(
         "label",
         Shape::Cylinder(Cylinder::try_new(0.5, 0.0, 1.3, true)?),
-        srt(1.0, v3(0.0, -15.0, 0.0), v3(2.3, 0.0, z)),
+        srt(1.0, v3(0.0, -10.0, 0.0), v3(2.3, 0.0, z)),
         Material {
-            // s in [1/4, 3/4] (the front half) -> [0, 1]; y in [1.1, 0.2] -> t in [0, 1].
+            // s in [0.3, 0.7] (the front 144 degrees, turned towards the
+            // camera by the -10 degree rotation, so the whole text is in
+            // view) -> [0, 1]; y in [1.1, 0.2] -> t in [0, 1].
             color: ColorParam::Mapped {
                 mapping: Mapping::new(MappingKind::Cylindrical)
-                    .with_st(DVec2::new(2.0, 1.0 / 0.9), DVec2::new(-0.5, 1.1 / 0.9)),
+                    .with_st(DVec2::new(2.5, 1.0 / 0.9), DVec2::new(-0.75, 1.1 / 0.9)),
                 tex: label,
             },
             ..plain(Vec3::ONE, 0.5, 60.0)
