@@ -11,7 +11,7 @@ use super::value::{self as vk, VRow};
 use super::vector::{split_q, RowX};
 use super::{active, Level};
 use crate::field::{Field2, Field3, Grad2, Grad3};
-use crate::hash::to_signed_unit;
+use crate::hash::{to_signed_unit, PY, PZ};
 use crate::interp::{self, Interp};
 use crate::lattice::Period;
 use crate::noise::common::hash_cell;
@@ -681,6 +681,19 @@ unsafe fn value_rows<const D: usize>(
                 node: [y, z],
             };
             let build = || {
+                if period.0[0] == 0 {
+                    // Vectorised hashing (the one-cell-per-sample case
+                    // builds a block per row).
+                    let mut b = vec![0.0f32; len];
+                    let mut yz = (y as u32).wrapping_mul(PY);
+                    if d3 {
+                        yz ^= (z as u32).wrapping_mul(PZ);
+                    }
+                    let x0 = range.cmin.wrapping_sub(1);
+                    // SAFETY: writes only into `b`.
+                    unsafe { vk::hash_block(level, seed, x0, yz, &mut b[..range.nodes()]) };
+                    return b;
+                }
                 node_block::<1>(range, |m| {
                     let mut c = [0i32; D];
                     c[0] = period.wrap(0, range.cmin.wrapping_add(m as i32 - 1));

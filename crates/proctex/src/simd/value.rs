@@ -125,3 +125,41 @@ entry!(
     /// (`out.g[2]` unused in 2D).
     pub(crate) fn row = row_impl(r: &VRow, out: Out<3>, taps: usize, d3: bool)
 );
+
+/// `hash::lowbias32` lane by lane.
+#[inline(always)]
+unsafe fn lowbias32<B: Backend>(mut h: B::I) -> B::I {
+    h = B::ixor(h, B::srl::<16>(h));
+    h = B::imul(h, B::isplat(0x7FEB_352D));
+    h = B::ixor(h, B::srl::<15>(h));
+    h = B::imul(h, B::isplat(0x846C_A68Bu32 as i32));
+    B::ixor(h, B::srl::<16>(h))
+}
+
+/// Node values `to_signed_unit(hash_cell(seed, [x0 + m, y(, z)]))` for
+/// `m in 0..out.len()` (x wrapping, not periodic), with `yz = y * PY (^ z *
+/// PZ)` precomputed: `hash_cell`'s xors commute, so the bits are the same.
+#[inline(always)]
+unsafe fn hash_block_impl<B: Backend>(seed: u32, x0: i32, yz: u32, out: &mut [f32]) {
+    let base = B::isplat((seed ^ yz) as i32);
+    let px = B::isplat(crate::hash::PX as i32);
+    let scale = B::splat(2.0 / 16_777_215.0);
+    let one = B::splat(1.0);
+    let mut i = 0;
+    while i + B::LANES <= out.len() {
+        let x = B::iadd(B::isplat(x0.wrapping_add(i as i32)), B::iota());
+        let h = lowbias32::<B>(B::ixor(base, B::imul(x, px)));
+        let v = B::sub(B::mul(B::itof(B::srl::<8>(h)), scale), one);
+        B::store(out.as_mut_ptr().add(i), v);
+        i += B::LANES;
+    }
+    if i < out.len() {
+        hash_block_impl::<super::vector::Lane1>(seed, x0.wrapping_add(i as i32), yz, &mut out[i..]);
+    }
+}
+
+entry!(
+    /// Value-noise node values of a row block at `level` (see
+    /// [`hash_block_impl`]).
+    pub(crate) fn hash_block = hash_block_impl(seed: u32, x0: i32, yz: u32, out: &mut [f32])
+);
