@@ -14,6 +14,12 @@ fuzz_target!(|data: &[u8]| {
     let Ok(src) = std::str::from_utf8(data) else { return };
     match Graph::parse("fuzz.toml", src, &[]) {
         Ok(g) => {
+            // Reaction-diffusion runs are valid but can take minutes
+            // (steps up to 10^7 on grids up to 4096^2): fuzz their parsing
+            // and checking, not their simulation.
+            if g.nodes.iter().any(|n| matches!(n.spec.name, "gray_scott" | "turing")) {
+                return;
+            }
             for o in &g.outputs {
                 if let Ok(p) = Program::compile(&g, Some(&o.name), Options::default()) {
                     let _ = Bake::new(&p, 3, 2, frame(g.scale, 3, 2)).image_rgb();

@@ -1,7 +1,7 @@
 //! Streaming image writers: evaluate and encode in row bands, so a bake's
-//! memory does not grow with the image height (PNG 8/16-bit and NPY stream;
-//! EXR is encoded from a whole in-memory image and so has a smaller size
-//! limit).
+//! memory does not grow with the image height (PNG 8/16-bit, NPY and EXR
+//! all stream; EXR as tiles in increasing y through the `exr` crate's block
+//! API).
 //!
 //! Files are written through [`AtomicFile`] (a temporary file beside the
 //! target, renamed into place on success); a failed or interrupted bake
@@ -16,14 +16,9 @@ use proctex::color::{linear_to_srgb, linear_to_srgb8};
 use std::io::Write;
 use std::path::Path;
 
-/// Size limit of an EXR bake: the image is held in memory as f32 RGB
-/// (2^27 pixels: 1.5 GiB, plus the encoder's copy).
-pub const EXR_LIMIT: SizeLimit = SizeLimit {
-    max_side: 65_536,
-    max_pixels: 1 << 27,
-    bytes_per_pixel: 24,
-    reason: "EXR is encoded from the whole image in memory (use .png or .npy, which stream); it",
-};
+/// Tile side of streamed EXR files (RLE-compressed 64 x 64 tiles, the
+/// `exr` crate's default encoding).
+pub const EXR_TILE: usize = 64;
 /// Pixels evaluated per band (about 12 MiB of linear RGB).
 pub const BAND_PIXELS: usize = 1 << 20;
 
@@ -63,13 +58,10 @@ impl Format {
         }
     }
 
-    /// The size limit of this format: [`SizeLimit::STREAMED`] for PNG and
-    /// NPY, [`EXR_LIMIT`] for EXR.
+    /// The size limit of this format: every format streams in row bands,
+    /// so [`SizeLimit::STREAMED`].
     pub fn size_limit(self) -> SizeLimit {
-        match self {
-            Format::Png | Format::Npy => SizeLimit::STREAMED,
-            Format::Exr => EXR_LIMIT,
-        }
+        SizeLimit::STREAMED
     }
 }
 
@@ -260,48 +252,102 @@ pub fn write_npy(
     Ok(())
 }
 
-/// Writes a 32-bit float OpenEXR (RGB, or one `Y` channel for scalars),
-/// linear values, from the whole image in memory.
+/// Streams a 32-bit float OpenEXR (RGB, or one `Y` channel for scalars),
+/// linear values, in row bands: RLE-compressed 64 x 64 tiles written in
+/// increasing y through the `exr` crate's block API, each band of rows
+/// evaluated once when the first tile that needs it is encoded. Memory is
+/// one band of pixels plus the tile offset table (8 bytes a tile), not the
+/// image.
 pub fn write_exr(
     src: &dyn BandSource,
     enc: Encoding,
     out: &mut AtomicFile,
     progress: &dyn Fn(usize),
 ) -> Result<(), CliError> {
-    use exr::prelude::{Image, SpecificChannels, Vec2, WritableImage};
+    use exr::block::{writer::ChunksWriter, BlockIndex, UncompressedBlock};
+    use exr::meta::attribute::{ChannelDescription, LevelMode, SampleType, Text, TileDescription};
+    use exr::meta::header::Header;
+    use exr::meta::BlockDescription;
+    use exr::prelude::{Compression, LineOrder, Vec2};
     let (w, h) = (src.width(), src.height());
     let path = out.target().to_path_buf();
-    let fail = |e: exr::error::Error| CliError::Encode {
-        path: path.clone(),
-        message: e.to_string(),
+    let fail = |e: exr::error::Error| match e {
+        exr::error::Error::Io(e) => CliError::Write {
+            path: path.clone(),
+            source: e,
+        },
+        other => CliError::Encode {
+            path: path.clone(),
+            message: other.to_string(),
+        },
     };
-    if enc == Encoding::Scalar {
-        let mut v = vec![0.0f32; w * h];
-        for (y0, n) in bands(w, h) {
-            src.band_scalar(y0, &mut v[y0 * w..(y0 + n) * w]);
-            progress(n);
+    let scalar = enc == Encoding::Scalar;
+    // Channels in the file's (alphabetical) order.
+    let names: &[&str] = if scalar { &["Y"] } else { &["B", "G", "R"] };
+    let channels = names
+        .iter()
+        .map(|n| ChannelDescription::new(*n, SampleType::F32, true))
+        .collect();
+    let header = Header::new(Text::from("proctex"), (w, h), channels).with_encoding(
+        Compression::RLE,
+        BlockDescription::Tiles(TileDescription {
+            tile_size: Vec2(EXR_TILE, EXR_TILE),
+            level_mode: LevelMode::Singular,
+            rounding_mode: exr::math::RoundingMode::Down,
+        }),
+        LineOrder::Increasing,
+    );
+    // Rows per band: a whole number of tile rows, about BAND_PIXELS pixels.
+    let band_rows = (BAND_PIXELS / w.max(1)).max(1).next_multiple_of(EXR_TILE);
+    let mut band_y0 = 0usize;
+    let mut band_n = 0usize;
+    let mut rgb: Vec<Vec3> = Vec::new();
+    let mut grey: Vec<f32> = Vec::new();
+    let mut block = |meta_channels: &exr::meta::attribute::ChannelList, index: BlockIndex| {
+        let (y0, bh) = (index.pixel_position.y(), index.pixel_size.y());
+        if y0 < band_y0 || y0 + bh > band_y0 + band_n {
+            // The band of whole tile rows starting at this tile's row.
+            band_y0 = y0;
+            band_n = band_rows.max(bh).min(h - y0);
+            if scalar {
+                grey.resize(band_n * w, 0.0);
+                src.band_scalar(band_y0, &mut grey);
+            } else {
+                rgb.resize(band_n * w, Vec3::ZERO);
+                src.band_rgb(band_y0, &mut rgb);
+            }
+            progress(band_n);
         }
-        let ch = SpecificChannels::build()
-            .with_channel("Y")
-            .with_pixel_fn(|p: Vec2<usize>| (v[p.1 * w + p.0],));
-        Image::from_channels((w, h), ch)
-            .write()
-            .to_buffered(out.writer())
-            .map_err(fail)?;
-    } else {
-        let mut v = vec![Vec3::ZERO; w * h];
-        for (y0, n) in bands(w, h) {
-            src.band_rgb(y0, &mut v[y0 * w..(y0 + n) * w]);
-            progress(n);
-        }
-        let ch = SpecificChannels::rgb(|p: Vec2<usize>| {
-            let c = v[p.1 * w + p.0];
-            (c.x, c.y, c.z)
-        });
-        Image::from_channels((w, h), ch)
-            .write()
-            .to_buffered(out.writer())
-            .map_err(fail)?;
-    }
-    Ok(())
+        UncompressedBlock::from_lines(meta_channels, index, |line| {
+            let (x, y) = (line.location.position.x(), line.location.position.y());
+            let row = (y - band_y0) * w + x;
+            let n = line.location.sample_count;
+            let ch = line.location.channel;
+            // `write_samples` fails only on a length mismatch, which the
+            // block layout rules out.
+            let _ = if scalar {
+                line.write_samples_from_slice(&grey[row..row + n])
+            } else {
+                let c = &rgb[row..row + n];
+                line.write_samples(|i| match ch {
+                    0 => c[i].z,
+                    1 => c[i].y,
+                    _ => c[i].x,
+                })
+            };
+        })
+    };
+    exr::block::write(
+        out.writer(),
+        exr::meta::Headers::from_vec(vec![header]),
+        true,
+        |meta, chunks| {
+            let list = meta.headers[0].channels.clone();
+            let blocks = meta.collect_ordered_blocks(|index| block(&list, index));
+            chunks
+                .on_progress(|_| {})
+                .compress_all_blocks_sequential(&meta, blocks)
+        },
+    )
+    .map_err(fail)
 }

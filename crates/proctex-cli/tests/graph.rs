@@ -183,12 +183,70 @@ fn normal_map_of_a_preset() {
 
 #[test]
 fn oversized_exr_is_refused_with_the_memory_it_needs() {
+    let dir = tempfile::tempdir().unwrap();
     proctex()
-        .args(["bake", "fbm", "--size", "40000x40000", "-o"])
-        .arg(tempfile::tempdir().unwrap().path().join("x.exr"))
+        .args(["bake", "fbm", "--size", "70000x70000", "-o"])
+        .arg(dir.path().join("x.exr"))
         .assert()
         .code(2)
-        .stderr(predicate::str::contains("GiB"));
+        .stderr(predicate::str::contains("GiB").and(predicate::str::contains("65536")));
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+/// EXR streams in bands of whole 64-pixel tile rows: an image of two bands
+/// with partial tiles on both axes holds exactly the values the NPY bake of
+/// the same graph holds (both linear f32), scalar and RGB.
+#[test]
+fn streamed_exr_matches_npy_across_bands_and_partial_tiles() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("t.toml");
+    std::fs::write(
+        &f,
+        "version = 1\nscale = 3.0\n[output]\ncolor = \"c\"\nheight = \"h\"\n[nodes.h]\ntype = \"add\"\na = { type = \"coordinate\", axis = \"x\" }\nb = { type = \"mul\", a = 0.001, b = { type = \"coordinate\", axis = \"y\" } }\n[nodes.c]\ntype = \"rgb\"\nr = \"h\"\ng = { type = \"coordinate\", axis = \"y\" }\nb = 0.25\n",
+    )
+    .unwrap();
+    // 1100 x 1000: bands of 960 rows (2^20 / 1100 rounded up to tiles).
+    let (w, h) = (1100usize, 1000usize);
+    for (out, chans) in [("height", 1usize), ("color", 3)] {
+        let exr = dir.path().join(format!("{out}.exr"));
+        let npy = dir.path().join(format!("{out}.npy"));
+        for o in [&exr, &npy] {
+            proctex()
+                .arg("bake")
+                .arg(&f)
+                .args(["--size", "1100x1000", "--output", out, "-o"])
+                .arg(o)
+                .assert()
+                .success();
+        }
+        let bytes = std::fs::read(&npy).unwrap();
+        let hl = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+        let want: Vec<f32> = bytes[10 + hl..]
+            .chunks_exact(4)
+            .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .collect();
+        assert_eq!(want.len(), w * h * chans);
+        let img = exr::prelude::read_first_flat_layer_from_file(&exr).unwrap();
+        assert_eq!(img.layer_data.size, exr::prelude::Vec2(w, h));
+        let ch = &img.layer_data.channel_data.list;
+        let names: Vec<String> = ch.iter().map(|c| c.name.to_string()).collect();
+        let order: Vec<&str> = if chans == 1 {
+            vec!["Y"]
+        } else {
+            vec!["R", "G", "B"]
+        };
+        for (k, name) in order.iter().enumerate() {
+            let c = &ch[names.iter().position(|n| n == name).expect(name)];
+            for i in 0..w * h {
+                let v = c.sample_data.value_by_flat_index(i).to_f32();
+                assert_eq!(
+                    v.to_bits(),
+                    want[i * chans + k].to_bits(),
+                    "{out} {name} pixel {i}"
+                );
+            }
+        }
+    }
 }
 
 /// An `image` node's relative path is relative to the description file, not

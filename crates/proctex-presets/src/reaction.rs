@@ -4,6 +4,11 @@
 //! interpolating B-spline and shown through a colour ramp. The domain is
 //! `(u, v)`: `scale = 2` shows 2 x 2 tiles. Long runs show a progress bar
 //! on a terminal (stderr).
+//!
+//! The presets are built from their description files
+//! (`presets/reaction-*.toml`, a `gray_scott` or `turing` node and a
+//! `ramp`); these Rust builders are kept as the reference the files are
+//! tested against, bit for bit.
 
 use crate::{ramped, Built, Preset};
 use indicatif::{ProgressBar, ProgressStyle};

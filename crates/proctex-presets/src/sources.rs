@@ -35,12 +35,21 @@ sources!(
     "perlin",
     "perlin-3d",
     "perlin-value",
+    "reaction-labyrinth",
+    "reaction-leopard",
+    "reaction-spots",
+    "reaction-stripes",
     "ridged",
     "sparse-convolution",
     "sparse-convolution-tileable",
     "spectral",
     "spectral-band",
     "stripes",
+    "table-bicubic",
+    "table-bilinear",
+    "table-bspline",
+    "table-bspline-approx",
+    "table-nearest",
     "turbulence",
     "value-noise",
     "value-noise-bspline",
@@ -86,7 +95,13 @@ mod tests {
             assert_eq!(g.name.as_deref(), Some(p.name));
             assert_eq!(g.summary.as_deref(), Some(p.summary), "{}", p.name);
             assert_eq!(g.scale, p.scale, "{}", p.name);
-            for seed in [0, 7] {
+            // Reaction-diffusion runs take ~1 s each: one seed for those.
+            let seeds: &[u64] = if p.name.starts_with("reaction-") {
+                &[0]
+            } else {
+                &[0, 7]
+            };
+            for &seed in seeds {
                 let ctx = BuildCtx { seed: Seed(seed) };
                 let rust = (p.build)(&ctx).unwrap();
                 let graph = crate::graph_build(p.name, &ctx).unwrap();
@@ -101,13 +116,32 @@ mod tests {
         }
     }
 
+    /// Every preset is a description file (so `proctex show NAME` prints
+    /// it), and every description file is a preset.
+    #[test]
+    fn every_preset_has_a_description_file() {
+        let names: Vec<&str> = rust_presets().iter().map(|p| p.name).collect();
+        for n in &names {
+            assert!(
+                crate::source(n).is_some(),
+                "preset {n} has no presets/{n}.toml"
+            );
+        }
+        for (n, _) in SOURCES {
+            assert!(names.contains(n), "presets/{n}.toml is no preset");
+        }
+    }
+
     /// Golden hashes of every description file's 64x64 sRGB bake. Set
     /// `PROCTEX_UPDATE_GOLDEN=1` to rewrite `presets/golden.txt` on purpose.
     #[test]
     fn golden_hashes() {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/presets/golden.txt");
         let mut text = String::new();
-        for (name, _) in SOURCES {
+        // Reaction-diffusion presets take ~1 s each to build: their 64x64
+        // hashes are checked by tests/golden.rs (every preset, built from
+        // these files) and their pixels against the Rust builders above.
+        for (name, _) in SOURCES.iter().filter(|(n, _)| !n.starts_with("reaction-")) {
             let scale = crate::all()
                 .into_iter()
                 .find(|p| p.name == *name)

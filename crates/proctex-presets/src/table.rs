@@ -2,6 +2,10 @@
 //! random colours (16 x 16 texels) magnified with each interpolation
 //! filter, the way the lecture's slides compare them. The image shows the
 //! table once (`scale = 1`: the domain is `(u, v)`); `repeat` wrap.
+//!
+//! The presets are built from their description files
+//! (`presets/table-*.toml`, a `random_table` node); these Rust builders are
+//! kept as the reference the files are tested against, bit for bit.
 
 use crate::{Built, Preset};
 use glam::Vec4;

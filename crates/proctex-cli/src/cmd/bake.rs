@@ -26,8 +26,8 @@ pub struct Args {
     /// (H, W, 3), linear).
     #[arg(short = 'o', long = "out")]
     pub out: PathBuf,
-    /// Image size as WxH (or N for NxN). PNG and NPY stream in row bands:
-    /// each side 1..=65536, at most 2^32 pixels; EXR at most 2^27 pixels.
+    /// Image size as WxH (or N for NxN). Every format streams in row bands:
+    /// each side 1..=65536, at most 2^32 pixels.
     #[arg(long, default_value = "512x512", allow_hyphen_values = true)]
     pub size: String,
     /// Seed: the same seed gives bit-identical output.

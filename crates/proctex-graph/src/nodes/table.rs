@@ -28,6 +28,7 @@ use proctex::reaction::{GrayScott, ReactionError, Turing};
 use proctex::table::{ColorSpace, Filter, TableTexture, Texture, Wrap, WrapMode};
 use proctex::Seed;
 use std::path::Path;
+use std::sync::{Arc, Mutex, PoisonError, Weak};
 
 /// The filter names (as [`proctex::table::FILTER_NAMES`]).
 pub const FILTERS: &[&str] = &[
@@ -111,17 +112,27 @@ fn check_tiles(b: &Builder, a: &Args, wrap: WrapMode) -> Result<(), String> {
 
 /// Samples the table `make` computes (once per compilation, see
 /// [`Builder::cached`]) with the node's filter and wrap: as a colour, or for
-/// `scalar` its first channel.
+/// `scalar` its first channel. With a `share` key (the full parameters of an
+/// expensive run) the sampled table is also shared with other compilations
+/// alive in the process ([`shared`]).
 fn sample(
     b: &mut Builder,
     a: &Args,
     scalar: bool,
+    share: Option<String>,
     make: impl FnOnce() -> Result<Texture, String>,
 ) -> Result<usize, String> {
     let wrap = wrap_mode(a);
     check_tiles(b, a, wrap)?;
     let filter = parse_filter(a);
-    let tt = b.cached(|| Ok(TableTexture::new(make()?, filter, wrap)))?;
+    let build = || Ok(TableTexture::new(make()?, filter, wrap));
+    let tt: Arc<TableTexture> = match share {
+        Some(key) => {
+            let key = format!("{key} {filter:?} {wrap:?}");
+            Arc::clone(&*b.cached(|| shared(key, build))?)
+        }
+        None => b.cached(build)?,
+    };
     if scalar {
         sample2(b, a, Box::new(tt))
     } else {
@@ -148,7 +159,7 @@ pub fn random_table(seed: Seed, side: usize) -> Result<Texture, String> {
 fn build_random(b: &mut Builder, a: &Args) -> Result<usize, String> {
     let side = usize::try_from(a.int("size")).unwrap_or(16);
     let seed = a.seed();
-    sample(b, a, false, || random_table(seed, side))
+    sample(b, a, false, None, || random_table(seed, side))
 }
 
 /// Resolves an image `path` against the description's folder.
@@ -176,7 +187,7 @@ fn build_image(b: &mut Builder, a: &Args) -> Result<usize, String> {
         "linear" => Some(ColorSpace::Linear),
         _ => None,
     };
-    sample(b, a, false, || {
+    sample(b, a, false, None, || {
         proctex::table::load(&path, space)
             .map(|img| img.texture)
             .map_err(|e| {
@@ -194,6 +205,37 @@ fn build_image(b: &mut Builder, a: &Args) -> Result<usize, String> {
                 format!("@path: {m}")
             })
     })
+}
+
+/// Sampled reaction-diffusion tables alive in this process, by
+/// parameters, seed, filter and wrap. Entries are weak: a table lives as
+/// long as a compiled program uses it, and compiling the same node again
+/// meanwhile (a preset's colour and height outputs are two compilations)
+/// reuses it instead of running the simulation again.
+static RUNS: Mutex<Vec<(String, Weak<TableTexture>)>> = Mutex::new(Vec::new());
+
+/// The table described by `key` (everything it depends on, in full),
+/// computed by `make` unless a live one exists.
+fn shared(
+    key: String,
+    make: impl FnOnce() -> Result<TableTexture, String>,
+) -> Result<Arc<TableTexture>, String> {
+    let live = |runs: &mut Vec<(String, Weak<TableTexture>)>| {
+        runs.retain(|(_, w)| w.strong_count() > 0);
+        runs.iter()
+            .find(|(k, _)| *k == key)
+            .and_then(|(_, w)| w.upgrade())
+    };
+    if let Some(t) = live(&mut RUNS.lock().unwrap_or_else(PoisonError::into_inner)) {
+        return Ok(t);
+    }
+    // The lock is not held while simulating: two threads compiling the same
+    // node at once may both run it (with the same, deterministic result).
+    let t = Arc::new(make()?);
+    RUNS.lock()
+        .unwrap_or_else(PoisonError::into_inner)
+        .push((key, Arc::downgrade(&t)));
+    Ok(t)
 }
 
 /// Runs a reaction-diffusion simulation with a progress bar on stderr
@@ -262,7 +304,8 @@ fn build_gray_scott(b: &mut Builder, a: &Args) -> Result<usize, String> {
     let params = gray_scott_params(a);
     params.validate().map_err(|e| e.to_string())?;
     let (seed, name) = (a.seed(), a.name().to_owned());
-    sample(b, a, true, || {
+    let key = format!("{params:?} {seed:?}");
+    sample(b, a, true, Some(key), || {
         with_progress(&name, params.steps, |cb| params.table(seed, cb))
     })
 }
@@ -271,7 +314,8 @@ fn build_turing(b: &mut Builder, a: &Args) -> Result<usize, String> {
     let params = turing_params(a);
     params.validate().map_err(|e| e.to_string())?;
     let (seed, name) = (a.seed(), a.name().to_owned());
-    sample(b, a, true, || {
+    let key = format!("{params:?} {seed:?}");
+    sample(b, a, true, Some(key), || {
         with_progress(&name, params.steps, |cb| params.table(seed, cb))
     })
 }
@@ -413,6 +457,29 @@ mod tests {
         assert_eq!(f, FILTERS);
         let w: Vec<&str> = Wrap::ALL.iter().map(|w| w.name()).collect();
         assert_eq!(w, WRAPS);
+    }
+
+    #[test]
+    fn live_runs_are_shared_and_dropped_ones_recomputed() {
+        let calls = std::cell::Cell::new(0);
+        let make = || {
+            calls.set(calls.get() + 1);
+            Ok(TableTexture::new(
+                random_table(Seed(1), 2)?,
+                Filter::Nearest,
+                WrapMode::default(),
+            ))
+        };
+        let a = shared("test-key".into(), make).unwrap();
+        let b = shared("test-key".into(), make).unwrap();
+        assert!(Arc::ptr_eq(&a, &b));
+        assert_eq!(calls.get(), 1, "the live table is reused");
+        let c = shared("test-key-2".into(), make).unwrap();
+        assert!(!Arc::ptr_eq(&a, &c));
+        assert_eq!(calls.get(), 2, "another key is another run");
+        drop((a, b, c));
+        let _d = shared("test-key".into(), make).unwrap();
+        assert_eq!(calls.get(), 3, "a dropped table is not kept alive");
     }
 
     #[test]
