@@ -34,6 +34,7 @@
 
 pub mod bake;
 pub mod compile;
+pub mod encode;
 pub mod error;
 pub mod nodes;
 pub mod parse;

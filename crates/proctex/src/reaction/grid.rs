@@ -46,6 +46,134 @@ fn rows_of(c: &[f32], w: usize, h: usize, y: usize) -> [&[f32]; 3] {
     [row((y + h - 1) % h), row(y), row((y + 1) % h)]
 }
 
+/// The 9-point Laplacian from the nine values around a cell (north row
+/// left/centre/right, centre row, south row): the sums of [`lap`], in its
+/// order.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn lap9(nl: f32, nc: f32, nr: f32, cl: f32, cc: f32, cr: f32, sl: f32, sc: f32, sr: f32) -> f32 {
+    let edge = nc + sc + cl + cr;
+    let corner = nl + nr + sl + sr;
+    (4.0 * edge + corner - 20.0 * cc) * (1.0 / 6.0)
+}
+
+/// One row of one step: the reference form, every column through the
+/// wrapped neighbour indices (used for narrow grids and in tests).
+#[inline(always)]
+fn row_wrapped<F>(pa: [&[f32]; 3], pb: [&[f32]; 3], ra: &mut [f32], rb: &mut [f32], y: usize, f: &F)
+where
+    F: Fn(f32, f32, f32, f32, usize, usize) -> (f32, f32),
+{
+    let w = ra.len();
+    for x in 0..w {
+        let xm = if x == 0 { w - 1 } else { x - 1 };
+        let xp = if x + 1 == w { 0 } else { x + 1 };
+        let (va, vb) = f(
+            pa[1][x],
+            pb[1][x],
+            lap(pa, xm, x, xp),
+            lap(pb, xm, x, xp),
+            x,
+            y,
+        );
+        ra[x] = va;
+        rb[x] = vb;
+    }
+}
+
+/// One row of one step: the two wrapped edge columns as in
+/// [`row_wrapped`], the interior as straight slices with no index
+/// arithmetic, which the compiler vectorises (same operations per cell, so
+/// the same bits).
+#[inline(always)]
+fn row_split<F>(pa: [&[f32]; 3], pb: [&[f32]; 3], ra: &mut [f32], rb: &mut [f32], y: usize, f: &F)
+where
+    F: Fn(f32, f32, f32, f32, usize, usize) -> (f32, f32),
+{
+    let w = ra.len();
+    if w < 3 {
+        return row_wrapped(pa, pb, ra, rb, y, f);
+    }
+    for (x, xm, xp) in [(0, w - 1, 1), (w - 1, w - 2, 0)] {
+        let (va, vb) = f(
+            pa[1][x],
+            pb[1][x],
+            lap(pa, xm, x, xp),
+            lap(pb, xm, x, xp),
+            x,
+            y,
+        );
+        ra[x] = va;
+        rb[x] = vb;
+    }
+    let n = w - 2;
+    fn split(r: &[f32], n: usize) -> [&[f32]; 3] {
+        [&r[..n], &r[1..n + 1], &r[2..n + 2]]
+    }
+    let [[anl, anc, anr], [acl, acc, acr], [asl, asc, asr]] = pa.map(|r| split(r, n));
+    let [[bnl, bnc, bnr], [bcl, bcc, bcr], [bsl, bsc, bsr]] = pb.map(|r| split(r, n));
+    let (oa, ob) = (&mut ra[1..n + 1], &mut rb[1..n + 1]);
+    for i in 0..n {
+        let la = lap9(anl[i], anc[i], anr[i], acl[i], acc[i], acr[i], asl[i], asc[i], asr[i]);
+        let lb = lap9(bnl[i], bnc[i], bnr[i], bcl[i], bcc[i], bcr[i], bsl[i], bsc[i], bsr[i]);
+        let (va, vb) = f(acc[i], bcc[i], la, lb, i + 1, y);
+        oa[i] = va;
+        ob[i] = vb;
+    }
+}
+
+/// [`row_split`] compiled for AVX-512F (wider vectors, same operations).
+///
+/// # Safety
+/// The CPU must support AVX-512F.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn row_avx512<F>(pa: [&[f32]; 3], pb: [&[f32]; 3], ra: &mut [f32], rb: &mut [f32], y: usize, f: &F)
+where
+    F: Fn(f32, f32, f32, f32, usize, usize) -> (f32, f32),
+{
+    row_split(pa, pb, ra, rb, y, f);
+}
+
+/// [`row_split`] compiled for AVX2 (FMA is never used: no contraction).
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn row_avx2<F>(pa: [&[f32]; 3], pb: [&[f32]; 3], ra: &mut [f32], rb: &mut [f32], y: usize, f: &F)
+where
+    F: Fn(f32, f32, f32, f32, usize, usize) -> (f32, f32),
+{
+    row_split(pa, pb, ra, rb, y, f);
+}
+
+/// One row of one step at SIMD `level` (all levels give the same bits:
+/// IEEE operations per lane, no FMA contraction in Rust).
+#[inline]
+fn step_row<F>(
+    level: crate::simd::Level,
+    pa: [&[f32]; 3],
+    pb: [&[f32]; 3],
+    ra: &mut [f32],
+    rb: &mut [f32],
+    y: usize,
+    f: &F,
+) where
+    F: Fn(f32, f32, f32, f32, usize, usize) -> (f32, f32),
+{
+    use crate::simd::Level;
+    match level {
+        // SAFETY: `active()` never reports a level the CPU lacks.
+        #[cfg(target_arch = "x86_64")]
+        Level::Avx512 => unsafe { row_avx512(pa, pb, ra, rb, y, f) },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        Level::Avx2 => unsafe { row_avx2(pa, pb, ra, rb, y, f) },
+        _ => row_split(pa, pb, ra, rb, y, f),
+    }
+}
+
 /// Two species on a periodic `width x height` grid.
 #[derive(Clone, Debug, PartialEq)]
 pub struct State {
@@ -81,26 +209,20 @@ impl State {
         let (w, h) = (self.width, self.height);
         let mut na = vec![0.0f32; w * h];
         let mut nb = vec![0.0f32; w * h];
+        // Bands of whole rows, a few per worker (work stealing evens out a
+        // descheduled worker); each row reads the previous state only.
+        let per = h.div_ceil(4 * rayon::current_num_threads().max(1)).max(1);
+        let level = crate::simd::active();
         for step in 0..steps {
             let (a, b) = (&self.a, &self.b);
-            na.par_chunks_mut(w)
-                .zip(nb.par_chunks_mut(w))
+            na.par_chunks_mut(per * w)
+                .zip(nb.par_chunks_mut(per * w))
                 .enumerate()
-                .for_each(|(y, (ra, rb))| {
-                    let (pa, pb) = (rows_of(a, w, h, y), rows_of(b, w, h, y));
-                    for x in 0..w {
-                        let xm = if x == 0 { w - 1 } else { x - 1 };
-                        let xp = if x + 1 == w { 0 } else { x + 1 };
-                        let (va, vb) = f(
-                            pa[1][x],
-                            pb[1][x],
-                            lap(pa, xm, x, xp),
-                            lap(pb, xm, x, xp),
-                            x,
-                            y,
-                        );
-                        ra[x] = va;
-                        rb[x] = vb;
+                .for_each(|(band, (ba, bb))| {
+                    for (k, (ra, rb)) in ba.chunks_mut(w).zip(bb.chunks_mut(w)).enumerate() {
+                        let y = band * per + k;
+                        let (pa, pb) = (rows_of(a, w, h, y), rows_of(b, w, h, y));
+                        step_row(level, pa, pb, ra, rb, y, &f);
                     }
                 });
             std::mem::swap(&mut self.a, &mut na);
@@ -185,5 +307,53 @@ mod tests {
             .run(2000, |a, b, la, _, _, _| (a + d * la, b), &|_| {})
             .unwrap_err();
         assert!(matches!(e, ReactionError::Diverged { .. }), "{e}");
+    }
+
+    /// The banded, split-row stepper at every SIMD level gives the same bits
+    /// as the reference (every cell through wrapped indices), including
+    /// narrow grids and position-dependent updates.
+    #[test]
+    fn stepper_equals_the_wrapped_reference_bit_for_bit() {
+        let upd = |a: f32, b: f32, la: f32, lb: f32, x: usize, y: usize| {
+            let r = a * b * b;
+            (
+                a + 0.9 * (0.2 * la - r + 0.035 * (1.0 - a)),
+                (b + 0.9 * (0.1 * lb + r - 0.1 * b) + 1e-3 * ((x * 3 + y) % 5) as f32).max(0.0),
+            )
+        };
+        for (w, h) in [(3, 3), (1, 4), (2, 5), (17, 9), (64, 7)] {
+            let init = |k: u32| -> Vec<f32> {
+                (0..w * h)
+                    .map(|i| ((i as u32 * 2_654_435_761 ^ k) >> 8) as f32 / (1 << 24) as f32)
+                    .collect()
+            };
+            let (a0, b0) = (init(1), init(2));
+            // Reference: 5 steps of the wrapped form.
+            let (mut a, mut b) = (a0.clone(), b0.clone());
+            for _ in 0..5 {
+                let (mut na, mut nb) = (vec![0.0; w * h], vec![0.0; w * h]);
+                for y in 0..h {
+                    let (pa, pb) = (rows_of(&a, w, h, y), rows_of(&b, w, h, y));
+                    row_wrapped(pa, pb, &mut na[y * w..(y + 1) * w], &mut nb[y * w..(y + 1) * w], y, &upd);
+                }
+                (a, b) = (na, nb);
+            }
+            for level in crate::simd::Level::ALL.into_iter().filter(|l| l.is_supported()) {
+                let (pa, pb) = (rows_of(&a0, w, h, 1 % h), rows_of(&b0, w, h, 1 % h));
+                let (mut ra, mut rb) = (vec![0.0; w], vec![0.0; w]);
+                let (mut qa, mut qb) = (vec![0.0; w], vec![0.0; w]);
+                step_row(level, pa, pb, &mut ra, &mut rb, 1 % h, &upd);
+                row_wrapped(pa, pb, &mut qa, &mut qb, 1 % h, &upd);
+                assert_eq!(ra.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), qa.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), "{level:?} {w}x{h}");
+                assert_eq!(rb.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), qb.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), "{level:?} {w}x{h}");
+            }
+            for threads in [1, 3] {
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+                let mut s = State { width: w, height: h, a: a0.clone(), b: b0.clone() };
+                pool.install(|| s.run(5, upd, &|_| {})).unwrap();
+                assert!(s.a.iter().zip(&a).all(|(p, q)| p.to_bits() == q.to_bits()), "{w}x{h} a");
+                assert!(s.b.iter().zip(&b).all(|(p, q)| p.to_bits() == q.to_bits()), "{w}x{h} b");
+            }
+        }
     }
 }

@@ -110,16 +110,8 @@ pub fn resample(
     let ch = reduced.channels();
     let (sx, sy) = (bw as f64 / new_w as f64, bh as f64 / new_h as f64);
     let tt = TableTexture::new(reduced, filter, wrap);
-    let mut out = vec![0.0f32; new_w * new_h * ch];
-    out.par_chunks_mut(new_w * ch)
-        .enumerate()
-        .for_each(|(j, row)| {
-            let y = (j as f64 + 0.5) * sy;
-            for (i, px) in row.chunks_exact_mut(ch).enumerate() {
-                let v = tt.interpolate((i as f64 + 0.5) * sx, y).to_array();
-                px.copy_from_slice(&v[..ch]);
-            }
-        });
+    // Separable, and bit-identical to one `interpolate` per output texel.
+    let out = tt.interpolate_grid(new_w, new_h, sx, sy);
     Texture::new(new_w, new_h, ch, out)
 }
 

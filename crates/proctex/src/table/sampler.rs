@@ -14,7 +14,7 @@
 //! `+-2^52`.
 
 use super::filter::{Filter, Taps};
-use super::prefilter::{coefficient, prefilter, Coefficients};
+use super::prefilter::{coefficient, padded_index, prefilter, Coefficients};
 use super::texture::{expand_rgba, Texture};
 use super::wrap::WrapMode;
 use crate::field::{ColorField2, Field2, Grad2};
@@ -95,6 +95,79 @@ impl TableTexture {
         [self.texels.width(), self.texels.height()]
     }
 
+    /// The table the filter reads (the texels, or the B-spline
+    /// coefficients) and its padding per axis.
+    #[inline]
+    fn store(&self) -> (&Texture, [usize; 2]) {
+        match &self.coef {
+            Some(c) => (&c.grid, c.pad),
+            None => (&self.texels, [0, 0]),
+        }
+    }
+
+    /// The stored column read by logical index `ix` (`None`: border).
+    #[inline]
+    fn column(&self, ix: i64, pad: usize) -> Option<usize> {
+        padded_index(self.wrap.u, ix, self.texels.width(), pad)
+    }
+
+    /// The stored row read by logical index `iy` (`None`: border).
+    #[inline]
+    fn row(&self, iy: i64, pad: usize) -> Option<usize> {
+        padded_index(self.wrap.v, iy, self.texels.height(), pad)
+    }
+
+    /// The stored indices of the taps `t` on an axis of `n` logical
+    /// samples: `first + k + pad` inside the table, else through `index`.
+    #[inline(always)]
+    fn resolve<const N: usize>(
+        t: &Taps,
+        n: usize,
+        pad: usize,
+        index: impl Fn(i64) -> Option<usize>,
+    ) -> [Option<usize>; N] {
+        let mut out = [None; N];
+        if t.first >= 0 && t.first + N as i64 <= n as i64 {
+            let f = t.first as usize + pad;
+            for (k, o) in out.iter_mut().enumerate() {
+                *o = Some(f + k);
+            }
+        } else {
+            for (k, o) in out.iter_mut().enumerate() {
+                *o = index(t.first + k as i64);
+            }
+        }
+        out
+    }
+
+    /// [`TableTexture::interpolate`] for `C` channels and `N` taps per axis:
+    /// the same sums in the same order (so the same bits) as the generic
+    /// definition, with the wrap resolved once per tap instead of once per
+    /// texel and texels read straight from the table.
+    #[inline(always)]
+    fn kernel<const C: usize, const N: usize>(&self, tx: &Taps, ty: &Taps) -> Vec4 {
+        let (tab, pad) = self.store();
+        let [w, h] = self.size();
+        let xs: [Option<usize>; N] = Self::resolve(tx, w, pad[0], |i| self.column(i, pad[0]));
+        let ys: [Option<usize>; N] = Self::resolve(ty, h, pad[1], |i| self.row(i, pad[1]));
+        let data = tab.data();
+        let stride = tab.width() * C;
+        let border = self.wrap.border;
+        let mut acc = Vec4::ZERO;
+        for (j, y) in ys.iter().enumerate() {
+            let mut row = Vec4::ZERO;
+            for (i, x) in xs.iter().enumerate() {
+                let t = match (x, y) {
+                    (Some(x), Some(y)) => load::<C>(data, y * stride + x * C),
+                    _ => border,
+                };
+                row += tx.w[i] * t;
+            }
+            acc += ty.w[j] * row;
+        }
+        acc
+    }
+
     /// The value the filter reads at logical index `(ix, iy)`: a wrapped
     /// texel, the border colour, or a B-spline coefficient.
     #[inline]
@@ -111,18 +184,100 @@ impl TableTexture {
         }
     }
 
+    /// The 1D taps at texel coordinate `t` (non-finite -> 0).
     #[inline]
-    fn taps(&self, x: f64, y: f64) -> (Taps, Taps) {
+    fn taps1(&self, t: f64) -> Taps {
         // Beyond 2^52 an f64 has no fraction left; clamping keeps the tap
         // indices far from i64 overflow.
-        let fin = |t: f64| {
-            if t.is_finite() {
-                t.clamp(-LIMIT, LIMIT)
-            } else {
-                0.0
+        let t = if t.is_finite() {
+            t.clamp(-LIMIT, LIMIT)
+        } else {
+            0.0
+        };
+        self.filter.taps(t)
+    }
+
+    #[inline]
+    fn taps(&self, x: f64, y: f64) -> (Taps, Taps) {
+        (self.taps1(x), self.taps1(y))
+    }
+
+    /// [`TableTexture::interpolate`] at the points `((i + 0.5) * sx, (j +
+    /// 0.5) * sy)` of a `new_w x new_h` grid, as interleaved rows of
+    /// `channels` floats: the same bits as one `interpolate` per point,
+    /// computed separably (each stored row filtered once along `x` for
+    /// every output column, then rows combined along `y`) with the sums in
+    /// the order of the definition. Rows run in parallel (rayon).
+    #[must_use]
+    pub fn interpolate_grid(&self, new_w: usize, new_h: usize, sx: f64, sy: f64) -> Vec<f32> {
+        match self.texels.channels() {
+            1 => self.grid::<1>(new_w, new_h, sx, sy),
+            2 => self.grid::<2>(new_w, new_h, sx, sy),
+            3 => self.grid::<3>(new_w, new_h, sx, sy),
+            _ => self.grid::<4>(new_w, new_h, sx, sy),
+        }
+    }
+
+    fn grid<const C: usize>(&self, new_w: usize, new_h: usize, sx: f64, sy: f64) -> Vec<f32> {
+        use rayon::prelude::*;
+        let (tab, pad) = self.store();
+        let [w, h] = self.size();
+        let border = self.wrap.border.to_array();
+        let line = new_w * C;
+        if line == 0 || new_h == 0 {
+            return Vec::new();
+        }
+        let cols: Vec<(Taps, [Option<usize>; 4])> = (0..new_w)
+            .map(|i| {
+                let t = self.taps1((i as f64 + 0.5) * sx);
+                let xs = Self::resolve::<4>(&t, w, pad[0], |k| self.column(k, pad[0]));
+                (t, xs)
+            })
+            .collect();
+        // Along x: every stored row, and the row of border texels.
+        let filter_row = |src: Option<&[f32]>, out: &mut [f32]| {
+            for ((t, xs), o) in cols.iter().zip(out.chunks_exact_mut(C)) {
+                let mut acc = [0.0f32; C];
+                for k in 0..t.count {
+                    let v = match (xs[k], src) {
+                        (Some(x), Some(src)) => &src[x * C..x * C + C],
+                        _ => &border[..C],
+                    };
+                    for c in 0..C {
+                        acc[c] += t.w[k] * v[c];
+                    }
+                }
+                o.copy_from_slice(&acc);
             }
         };
-        (self.filter.taps(fin(x)), self.filter.taps(fin(y)))
+        let stride = tab.width() * C;
+        let mut across = vec![0.0f32; tab.height() * line];
+        across
+            .par_chunks_mut(line)
+            .zip(tab.data().par_chunks(stride))
+            .for_each(|(out, src)| filter_row(Some(src), out));
+        let mut border_row = vec![0.0f32; line];
+        filter_row(None, &mut border_row);
+        // Along y.
+        let mut out = vec![0.0f32; new_h * line];
+        out.par_chunks_mut(line).enumerate().for_each(|(j, o)| {
+            let t = self.taps1((j as f64 + 0.5) * sy);
+            let ys = Self::resolve::<4>(&t, h, pad[1], |k| self.row(k, pad[1]));
+            let src = |k: usize| match ys[k] {
+                Some(r) => &across[r * line..(r + 1) * line],
+                None => &border_row[..],
+            };
+            match t.count {
+                1 => combine(o, [src(0)], [t.w[0]]),
+                2 => combine(o, [src(0), src(1)], [t.w[0], t.w[1]]),
+                _ => combine(
+                    o,
+                    [src(0), src(1), src(2), src(3)],
+                    [t.w[0], t.w[1], t.w[2], t.w[3]],
+                ),
+            }
+        });
+        out
     }
 
     /// The filtered value at texel coordinates `(x, y)` (unused channels
@@ -130,8 +285,23 @@ impl TableTexture {
     /// range of the texels (and border colour); `bicubic` may overshoot by
     /// up to 25% of the local step (its negative lobes).
     #[must_use]
+    #[inline]
     pub fn interpolate(&self, x: f64, y: f64) -> Vec4 {
         let (tx, ty) = self.taps(x, y);
+        match (self.texels.channels(), tx.count) {
+            (1, 2) => self.kernel::<1, 2>(&tx, &ty),
+            (1, 4) => self.kernel::<1, 4>(&tx, &ty),
+            (3, 2) => self.kernel::<3, 2>(&tx, &ty),
+            (3, 4) => self.kernel::<3, 4>(&tx, &ty),
+            (4, 2) => self.kernel::<4, 2>(&tx, &ty),
+            (4, 4) => self.kernel::<4, 4>(&tx, &ty),
+            _ => self.interpolate_generic(&tx, &ty),
+        }
+    }
+
+    /// The definition of [`TableTexture::interpolate`]: every tap through
+    /// [`TableTexture::fetch`].
+    fn interpolate_generic(&self, tx: &Taps, ty: &Taps) -> Vec4 {
         let mut acc = Vec4::ZERO;
         for j in 0..ty.count {
             let mut row = Vec4::ZERO;
@@ -215,6 +385,29 @@ impl Field2 for TableTexture {
     fn has_analytic_gradient(&self) -> bool {
         true
     }
+}
+
+/// `out[e] = 0 + w[0] src[0][e] + w[1] src[1][e] + ...`, summed left to
+/// right (the order of [`TableTexture::interpolate`]).
+#[inline(always)]
+fn combine<const N: usize>(out: &mut [f32], src: [&[f32]; N], w: [f32; N]) {
+    let src = src.map(|s| &s[..out.len()]);
+    for (e, o) in out.iter_mut().enumerate() {
+        let mut a = 0.0f32;
+        for k in 0..N {
+            a += w[k] * src[k][e];
+        }
+        *o = a;
+    }
+}
+
+/// Texel of `C` channels at `data[o..]` as a `Vec4` (unused lanes 0).
+#[inline(always)]
+fn load<const C: usize>(data: &[f32], o: usize) -> Vec4 {
+    let t = &data[o..o + C];
+    let mut v = [0.0f32; 4];
+    v[..C].copy_from_slice(t);
+    Vec4::from_array(v)
 }
 
 #[cfg(test)]
@@ -421,6 +614,79 @@ mod tests {
             assert!((a - b).abs() < 1e-5, "{filter}");
             assert_eq!(Field2::sample64(&tt, p), a);
             assert_eq!(tt.color(p), Vec3::splat(a));
+        }
+    }
+
+    /// The specialised kernels return the same bits as the generic
+    /// definition (every tap through `fetch`) for every filter, wrap mode
+    /// and channel count, inside, across and far outside the table.
+    #[test]
+    fn fast_kernels_equal_the_generic_definition_bit_for_bit() {
+        let mut s = 0x1234_5678u32;
+        let mut next = move || {
+            s ^= s << 13;
+            s ^= s >> 17;
+            s ^= s << 5;
+            s
+        };
+        for ch in 1..=4 {
+            let t = Texture::from_fn(7, 5, ch, |x, y| {
+                Vec4::new(x as f32 * 0.1 - 0.3, y as f32 * 0.37, (x * y) as f32, -1.5)
+            })
+            .unwrap();
+            for wrap in Wrap::ALL {
+                let mode = WrapMode {
+                    u: wrap,
+                    v: Wrap::ALL[(wrap as usize + 1) % 4],
+                    border: Vec4::new(0.25, -0.5, 0.75, 1.0),
+                };
+                for filter in Filter::ALL {
+                    let tt = TableTexture::new(t.clone(), filter, mode);
+                    for _ in 0..300 {
+                        let x = (next() as f64 / u32::MAX as f64) * 24.0 - 8.0;
+                        let y = (next() as f64 / u32::MAX as f64) * 20.0 - 7.0;
+                        let (tx, ty) = tt.taps(x, y);
+                        let fast = tt.interpolate(x, y).to_array().map(f32::to_bits);
+                        let slow = tt.interpolate_generic(&tx, &ty).to_array().map(f32::to_bits);
+                        assert_eq!(fast, slow, "{ch} ch {filter} {wrap} ({x}, {y})");
+                    }
+                }
+            }
+        }
+    }
+
+    /// The separable grid evaluation equals one `interpolate` per point,
+    /// bit for bit, when magnifying, shrinking or keeping an axis.
+    #[test]
+    fn grid_equals_pointwise_bit_for_bit() {
+        for ch in [1, 2, 3, 4] {
+            let t = Texture::from_fn(6, 5, ch, |x, y| {
+                Vec4::new(x as f32 * 0.3, (x * y) as f32 * 0.11 - 0.4, y as f32, 0.5)
+            })
+            .unwrap();
+            for wrap in Wrap::ALL {
+                let mode = WrapMode::uniform(wrap).with_border(Vec4::new(0.2, -0.7, 0.9, 1.0));
+                for filter in Filter::ALL {
+                    let tt = TableTexture::new(t.clone(), filter, mode);
+                    for (nw, nh) in [(17, 11), (6, 13), (4, 5), (1, 1)] {
+                        let (sx, sy) = (6.0 / nw as f64, 5.0 / nh as f64);
+                        let g = tt.interpolate_grid(nw, nh, sx, sy);
+                        for j in 0..nh {
+                            for i in 0..nw {
+                                let v = tt.interpolate((i as f64 + 0.5) * sx, (j as f64 + 0.5) * sy);
+                                let o = (j * nw + i) * ch;
+                                for c in 0..ch {
+                                    assert_eq!(
+                                        g[o + c].to_bits(),
+                                        v[c].to_bits(),
+                                        "{ch} ch {filter} {wrap} {nw}x{nh} ({i},{j}) c{c}"
+                                    );
+                                }
+                            }
+                        }
+                    }
+                }
+            }
         }
     }
 }
