@@ -94,7 +94,9 @@ fn benches(c: &mut Criterion) {
                     STRIP as u32,
                     lay,
                     BAND_ROWS,
-                    &|y0, bytes| bytes.copy_from_slice(&buf[y0 * stride..y0 * stride + bytes.len()]),
+                    &|y0, bytes| {
+                        bytes.copy_from_slice(&buf[y0 * stride..y0 * stride + bytes.len()])
+                    },
                     &mut |_| {},
                 )
                 .expect("encode");
@@ -126,7 +128,16 @@ fn benches(c: &mut Criterion) {
     );
     println!(
         "{:<8} {:>9} {:>9} {:>7} {:>9} {:>9} {:>7} {:>11} {:>8} {:>13}",
-        "preset", "eval 1t", "eval 2t", "scale", "bake 1t", "bake 2t", "scale", "encode 1t", "enc %", "Mpx/s (2t)"
+        "preset",
+        "eval 1t",
+        "eval 2t",
+        "scale",
+        "bake 1t",
+        "bake 2t",
+        "scale",
+        "encode 1t",
+        "enc %",
+        "Mpx/s (2t)"
     );
     for (name, raw, fast, balanced, balanced_s) in &sizes {
         let g = format!("bake-{name}");
@@ -163,7 +174,10 @@ fn benches(c: &mut Criterion) {
                 files.push(util::pool(t).install(|| png(&b, layout(&p), SIDE as usize)));
                 times.push(start.elapsed().as_secs_f64());
             }
-            assert_eq!(files[0], files[1], "{name}: output depends on the thread count");
+            assert_eq!(
+                files[0], files[1],
+                "{name}: output depends on the thread count"
+            );
             println!(
                 "  {name:<8} 1t {:.2} s, 2t {:.2} s, scaling {:.2}x, {:.2} MB",
                 times[0],

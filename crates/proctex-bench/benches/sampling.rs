@@ -54,14 +54,22 @@ fn benches(c: &mut Criterion) {
     // None beyond its outer pixel centres).
     let mut r = xorshift(99);
     let lim = (SIDE - 1) as f32;
-    let pts: Vec<(f32, f32)> = (0..POINTS).map(|_| (0.5 + r() * lim, 0.5 + r() * lim)).collect();
-    let bilinear = TableTexture::new(tex.clone(), Filter::Bilinear, WrapMode::uniform(Wrap::Clamp));
+    let pts: Vec<(f32, f32)> = (0..POINTS)
+        .map(|_| (0.5 + r() * lim, 0.5 + r() * lim))
+        .collect();
+    let bilinear = TableTexture::new(
+        tex.clone(),
+        Filter::Bilinear,
+        WrapMode::uniform(Wrap::Clamp),
+    );
     let bicubic = TableTexture::new(tex.clone(), Filter::Bicubic, WrapMode::uniform(Wrap::Clamp));
     // Same data, same points, same answers (up to rounding).
     let mut worst = 0.0f32;
     for &(x, y) in pts.iter().take(10_000) {
         let a = bilinear.interpolate(x as f64, y as f64);
-        let b = imageops::interpolate_bilinear(&img, x - 0.5, y - 0.5).unwrap().0;
+        let b = imageops::interpolate_bilinear(&img, x - 0.5, y - 0.5)
+            .unwrap()
+            .0;
         worst = worst.max((a - Vec4::from_array(b)).abs().max_element());
     }
     assert!(worst < 1e-4, "bilinear disagrees with image: {worst}");
@@ -104,14 +112,30 @@ fn benches(c: &mut Criterion) {
     .unwrap();
     let mut diffs = Vec::new();
     for (filter, ifilter, ffilter, tag) in [
-        (Filter::Bilinear, imageops::FilterType::Triangle, fr::FilterType::Bilinear, "bilinear"),
-        (Filter::Bicubic, imageops::FilterType::CatmullRom, fr::FilterType::CatmullRom, "bicubic"),
+        (
+            Filter::Bilinear,
+            imageops::FilterType::Triangle,
+            fr::FilterType::Bilinear,
+            "bilinear",
+        ),
+        (
+            Filter::Bicubic,
+            imageops::FilterType::CatmullRom,
+            fr::FilterType::CatmullRom,
+            "bicubic",
+        ),
     ] {
         for t in [1, 2] {
             let pool = util::pool(t);
-            util::run(c, &format!("magnify-{tag}"), &format!("proctex-{t}t"), 4, || {
-                black_box(pool.install(|| resample(&src, DST, DST, filter, clamp).unwrap()));
-            });
+            util::run(
+                c,
+                &format!("magnify-{tag}"),
+                &format!("proctex-{t}t"),
+                4,
+                || {
+                    black_box(pool.install(|| resample(&src, DST, DST, filter, clamp).unwrap()));
+                },
+            );
         }
         util::run(c, &format!("magnify-{tag}"), "image-1t", 4, || {
             black_box(imageops::resize(&src_img, DST as u32, DST as u32, ifilter));
@@ -119,10 +143,16 @@ fn benches(c: &mut Criterion) {
         let mut dst = fr::images::Image::new(DST as u32, DST as u32, fr::PixelType::F32x4);
         let mut resizer = fr::Resizer::new();
         let opts = fr::ResizeOptions::new().resize_alg(fr::ResizeAlg::Convolution(ffilter));
-        util::run(c, &format!("magnify-{tag}"), "fast_image_resize-1t", 4, || {
-            pool1.install(|| resizer.resize(&fr_src, &mut dst, &opts).unwrap());
-            black_box(dst.buffer());
-        });
+        util::run(
+            c,
+            &format!("magnify-{tag}"),
+            "fast_image_resize-1t",
+            4,
+            || {
+                pool1.install(|| resizer.resize(&fr_src, &mut dst, &opts).unwrap());
+                black_box(dst.buffer());
+            },
+        );
         // How far apart the three results are (same filter, same data).
         let ours = resample(&src, DST, DST, filter, clamp).unwrap();
         let theirs = imageops::resize(&src_img, DST as u32, DST as u32, ifilter);
@@ -149,7 +179,10 @@ fn benches(c: &mut Criterion) {
         ns("sample", "image-bilinear"),
     );
     println!("random points, 256x256 RGBA f32, 1 thread (ns per sample):");
-    println!("  proctex bilinear {pb:.2} ns, image interpolate_bilinear {ib:.2} ns: {:.2}x", ib / pb);
+    println!(
+        "  proctex bilinear {pb:.2} ns, image interpolate_bilinear {ib:.2} ns: {:.2}x",
+        ib / pb
+    );
     println!(
         "  proctex bicubic  {pc:.2} ns ({:.2}x image's *bilinear*; image has no point bicubic)",
         ib / pc
@@ -158,7 +191,10 @@ fn benches(c: &mut Criterion) {
     for (tag, d_img, d_fr) in diffs {
         let g = format!("magnify-{tag}");
         let (p1, p2) = (util::best(&g, "proctex-1t"), util::best(&g, "proctex-2t"));
-        let (im, f) = (util::best(&g, "image-1t"), util::best(&g, "fast_image_resize-1t"));
+        let (im, f) = (
+            util::best(&g, "image-1t"),
+            util::best(&g, "fast_image_resize-1t"),
+        );
         println!(
             "  {tag:<8} proctex 1t {:.1} ms, 2t {:.1} ms | image {:.1} ms ({:.2}x vs 1t, {:.2}x vs 2t) | fast_image_resize {:.1} ms ({:.2}x vs 1t)",
             p1 * 1e3,
@@ -169,7 +205,9 @@ fn benches(c: &mut Criterion) {
             f * 1e3,
             f / p1
         );
-        println!("           max |ours - image| {d_img:.2e}, max |ours - fast_image_resize| {d_fr:.2e}");
+        println!(
+            "           max |ours - image| {d_img:.2e}, max |ours - fast_image_resize| {d_fr:.2e}"
+        );
     }
 }
 

@@ -12,7 +12,8 @@ use crate::error::CliError;
 pub use crate::output::AtomicFile;
 use crate::output::SizeLimit;
 use glam::Vec3;
-use proctex::color::{linear_to_srgb, linear_to_srgb8};
+use proctex_graph::encode::Layout;
+use rayon::prelude::*;
 use std::io::Write;
 use std::path::Path;
 
@@ -86,6 +87,26 @@ pub trait BandSource: Sync {
     fn band_rgb(&self, y0: usize, out: &mut [Vec3]);
     /// Scalar value of rows `y0..`.
     fn band_scalar(&self, y0: usize, out: &mut [f32]);
+    /// Stored bytes of rows `y0..` in `layout` (one channel: the scalar;
+    /// three: the colour), converted in parallel.
+    fn band_bytes(&self, y0: usize, layout: Layout, out: &mut [u8]) {
+        let w = self.width();
+        let stride = w * layout.bytes_per_pixel();
+        let n = out.len() / stride.max(1);
+        if layout.channels == 1 {
+            let mut v = vec![0.0; n * w];
+            self.band_scalar(y0, &mut v);
+            out.par_chunks_mut(stride)
+                .zip(v.par_chunks(w))
+                .for_each(|(o, s)| layout.encode_scalar(s, o));
+        } else {
+            let mut v = vec![Vec3::ZERO; n * w];
+            self.band_rgb(y0, &mut v);
+            out.par_chunks_mut(stride)
+                .zip(v.par_chunks(w))
+                .for_each(|(o, s)| layout.encode_rgb(s, o));
+        }
+    }
 }
 
 impl BandSource for proctex_graph::bake::Bake<'_> {
@@ -101,6 +122,9 @@ impl BandSource for proctex_graph::bake::Bake<'_> {
     fn band_scalar(&self, y0: usize, out: &mut [f32]) {
         proctex_graph::bake::Bake::band_scalar(self, y0, out);
     }
+    fn band_bytes(&self, y0: usize, layout: Layout, out: &mut [u8]) {
+        proctex_graph::bake::Bake::band_bytes(self, y0, layout, out);
+    }
 }
 
 fn bands(width: usize, height: usize) -> impl Iterator<Item = (usize, usize)> {
@@ -110,17 +134,10 @@ fn bands(width: usize, height: usize) -> impl Iterator<Item = (usize, usize)> {
         .map(move |y| (y, rows.min(height - y)))
 }
 
-#[inline]
-fn unorm8(v: f32) -> u8 {
-    (v.clamp(0.0, 1.0) * 255.0).round() as u8
-}
-
-#[inline]
-fn unorm16(v: f32) -> u16 {
-    (v.clamp(0.0, 1.0) * 65535.0).round() as u16
-}
-
-/// Streams a PNG of `depth` 8 or 16 bits.
+/// Streams a PNG of `depth` 8 or 16 bits: pixels are evaluated and
+/// converted in parallel band by band ([`BandSource::band_bytes`]), and
+/// each band is compressed (the `png` crate's fast mode) while the next one
+/// is evaluated ([`proctex_graph::encode::write_png`]).
 pub fn write_png(
     src: &dyn BandSource,
     enc: Encoding,
@@ -130,7 +147,22 @@ pub fn write_png(
 ) -> Result<(), CliError> {
     let (w, h) = (src.width(), src.height());
     let path = out.target().to_path_buf();
-    let encode_err = |e: png::EncodingError| match e {
+    let layout = Layout {
+        channels: if enc == Encoding::Scalar { 1 } else { 3 },
+        depth: if depth == 16 { 16 } else { 8 },
+        srgb: enc == Encoding::Color,
+    };
+    let rows = (BAND_PIXELS / w.max(1)).clamp(1, h.max(1));
+    proctex_graph::encode::write_png(
+        out.writer(),
+        w as u32,
+        h as u32,
+        layout,
+        rows,
+        &|y0, bytes| src.band_bytes(y0, layout, bytes),
+        &mut |n| progress(n),
+    )
+    .map_err(|e| match e {
         png::EncodingError::IoError(e) => CliError::Write {
             path: path.clone(),
             source: e,
@@ -139,64 +171,7 @@ pub fn write_png(
             path: path.clone(),
             message: other.to_string(),
         },
-    };
-    let chans = if enc == Encoding::Scalar { 1 } else { 3 };
-    let mut e = png::Encoder::new(out.writer(), w as u32, h as u32);
-    e.set_color(if chans == 1 {
-        png::ColorType::Grayscale
-    } else {
-        png::ColorType::Rgb
-    });
-    e.set_depth(if depth == 16 {
-        png::BitDepth::Sixteen
-    } else {
-        png::BitDepth::Eight
-    });
-    e.set_compression(png::Compression::Fast);
-    if enc == Encoding::Color {
-        e.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
-    }
-    let mut writer = e.write_header().map_err(encode_err)?;
-    {
-        let mut stream = writer
-            .stream_writer_with_size(1 << 20)
-            .map_err(encode_err)?;
-        let mut rgb = Vec::new();
-        let mut grey = Vec::new();
-        let mut bytes = Vec::new();
-        for (y0, n) in bands(w, h) {
-            bytes.clear();
-            if chans == 1 {
-                grey.resize(n * w, 0.0);
-                src.band_scalar(y0, &mut grey);
-                if depth == 16 {
-                    bytes.extend(grey.iter().flat_map(|v| unorm16(*v).to_be_bytes()));
-                } else {
-                    bytes.extend(grey.iter().map(|v| unorm8(*v)));
-                }
-            } else {
-                rgb.resize(n * w, Vec3::ZERO);
-                src.band_rgb(y0, &mut rgb);
-                let flat = rgb.iter().flat_map(|c| [c.x, c.y, c.z]);
-                match (enc, depth) {
-                    (Encoding::Color, 16) => {
-                        bytes.extend(flat.flat_map(|v| unorm16(linear_to_srgb(v)).to_be_bytes()))
-                    }
-                    (Encoding::Color, _) => bytes.extend(flat.map(linear_to_srgb8)),
-                    (_, 16) => bytes.extend(flat.flat_map(|v| unorm16(v).to_be_bytes())),
-                    _ => bytes.extend(flat.map(unorm8)),
-                }
-            }
-            stream.write_all(&bytes).map_err(|e| CliError::Write {
-                path: path.clone(),
-                source: e,
-            })?;
-            progress(n);
-        }
-        stream.finish().map_err(encode_err)?;
-    }
-    writer.finish().map_err(encode_err)?;
-    Ok(())
+    })
 }
 
 /// Streams a NumPy `.npy` (version 1.0, `<f4`, C order): shape `(H, W)` for

@@ -137,10 +137,8 @@ pub fn write_png<W: Write + Send>(
         let stride = width as usize * layout.bytes_per_pixel();
         let h = height as usize;
         let rows = band_rows.clamp(1, h.max(1));
-        let bands: Vec<(usize, usize)> = (0..h)
-            .step_by(rows)
-            .map(|y| (y, rows.min(h - y)))
-            .collect();
+        let bands: Vec<(usize, usize)> =
+            (0..h).step_by(rows).map(|y| (y, rows.min(h - y))).collect();
         let mut cur = vec![0u8; rows * stride];
         let mut next = vec![0u8; rows * stride];
         if let Some(&(y0, n)) = bands.first() {
@@ -177,7 +175,10 @@ mod tests {
             srgb: true,
         };
         let mut b = [0u8; 6];
-        srgb.encode_rgb(&[Vec3::new(0.0, 0.5, 1.0), Vec3::new(f32::NAN, 2.0, -1.0)], &mut b);
+        srgb.encode_rgb(
+            &[Vec3::new(0.0, 0.5, 1.0), Vec3::new(f32::NAN, 2.0, -1.0)],
+            &mut b,
+        );
         assert_eq!(b, [0, 188, 255, 0, 255, 0]);
         let grey16 = Layout {
             channels: 1,

@@ -64,5 +64,8 @@ pub fn load_average() -> String {
 /// Prints a header line for the summary of `bench`.
 pub fn header(bench: &str) {
     println!();
-    println!("== {bench} summary (best of each run; load average {}) ==", load_average());
+    println!(
+        "== {bench} summary (best of each run; load average {}) ==",
+        load_average()
+    );
 }

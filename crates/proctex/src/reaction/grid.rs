@@ -114,8 +114,12 @@ where
     let [[bnl, bnc, bnr], [bcl, bcc, bcr], [bsl, bsc, bsr]] = pb.map(|r| split(r, n));
     let (oa, ob) = (&mut ra[1..n + 1], &mut rb[1..n + 1]);
     for i in 0..n {
-        let la = lap9(anl[i], anc[i], anr[i], acl[i], acc[i], acr[i], asl[i], asc[i], asr[i]);
-        let lb = lap9(bnl[i], bnc[i], bnr[i], bcl[i], bcc[i], bcr[i], bsl[i], bsc[i], bsr[i]);
+        let la = lap9(
+            anl[i], anc[i], anr[i], acl[i], acc[i], acr[i], asl[i], asc[i], asr[i],
+        );
+        let lb = lap9(
+            bnl[i], bnc[i], bnr[i], bcl[i], bcc[i], bcr[i], bsl[i], bsc[i], bsr[i],
+        );
         let (va, vb) = f(acc[i], bcc[i], la, lb, i + 1, y);
         oa[i] = va;
         ob[i] = vb;
@@ -128,8 +132,14 @@ where
 /// The CPU must support AVX-512F.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-unsafe fn row_avx512<F>(pa: [&[f32]; 3], pb: [&[f32]; 3], ra: &mut [f32], rb: &mut [f32], y: usize, f: &F)
-where
+unsafe fn row_avx512<F>(
+    pa: [&[f32]; 3],
+    pb: [&[f32]; 3],
+    ra: &mut [f32],
+    rb: &mut [f32],
+    y: usize,
+    f: &F,
+) where
     F: Fn(f32, f32, f32, f32, usize, usize) -> (f32, f32),
 {
     row_split(pa, pb, ra, rb, y, f);
@@ -141,8 +151,14 @@ where
 /// The CPU must support AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn row_avx2<F>(pa: [&[f32]; 3], pb: [&[f32]; 3], ra: &mut [f32], rb: &mut [f32], y: usize, f: &F)
-where
+unsafe fn row_avx2<F>(
+    pa: [&[f32]; 3],
+    pb: [&[f32]; 3],
+    ra: &mut [f32],
+    rb: &mut [f32],
+    y: usize,
+    f: &F,
+) where
     F: Fn(f32, f32, f32, f32, usize, usize) -> (f32, f32),
 {
     row_split(pa, pb, ra, rb, y, f);
@@ -324,7 +340,10 @@ mod tests {
         for (w, h) in [(3, 3), (1, 4), (2, 5), (17, 9), (64, 7)] {
             let init = |k: u32| -> Vec<f32> {
                 (0..w * h)
-                    .map(|i| ((i as u32 * 2_654_435_761 ^ k) >> 8) as f32 / (1 << 24) as f32)
+                    .map(|i| {
+                        (((i as u32).wrapping_mul(2_654_435_761) ^ k) >> 8) as f32
+                            / (1 << 24) as f32
+                    })
                     .collect()
             };
             let (a0, b0) = (init(1), init(2));
@@ -334,25 +353,57 @@ mod tests {
                 let (mut na, mut nb) = (vec![0.0; w * h], vec![0.0; w * h]);
                 for y in 0..h {
                     let (pa, pb) = (rows_of(&a, w, h, y), rows_of(&b, w, h, y));
-                    row_wrapped(pa, pb, &mut na[y * w..(y + 1) * w], &mut nb[y * w..(y + 1) * w], y, &upd);
+                    row_wrapped(
+                        pa,
+                        pb,
+                        &mut na[y * w..(y + 1) * w],
+                        &mut nb[y * w..(y + 1) * w],
+                        y,
+                        &upd,
+                    );
                 }
                 (a, b) = (na, nb);
             }
-            for level in crate::simd::Level::ALL.into_iter().filter(|l| l.is_supported()) {
+            for level in crate::simd::Level::ALL
+                .into_iter()
+                .filter(|l| l.is_supported())
+            {
                 let (pa, pb) = (rows_of(&a0, w, h, 1 % h), rows_of(&b0, w, h, 1 % h));
                 let (mut ra, mut rb) = (vec![0.0; w], vec![0.0; w]);
                 let (mut qa, mut qb) = (vec![0.0; w], vec![0.0; w]);
                 step_row(level, pa, pb, &mut ra, &mut rb, 1 % h, &upd);
                 row_wrapped(pa, pb, &mut qa, &mut qb, 1 % h, &upd);
-                assert_eq!(ra.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), qa.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), "{level:?} {w}x{h}");
-                assert_eq!(rb.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), qb.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), "{level:?} {w}x{h}");
+                assert_eq!(
+                    ra.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                    qa.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                    "{level:?} {w}x{h}"
+                );
+                assert_eq!(
+                    rb.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                    qb.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                    "{level:?} {w}x{h}"
+                );
             }
             for threads in [1, 3] {
-                let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-                let mut s = State { width: w, height: h, a: a0.clone(), b: b0.clone() };
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                let mut s = State {
+                    width: w,
+                    height: h,
+                    a: a0.clone(),
+                    b: b0.clone(),
+                };
                 pool.install(|| s.run(5, upd, &|_| {})).unwrap();
-                assert!(s.a.iter().zip(&a).all(|(p, q)| p.to_bits() == q.to_bits()), "{w}x{h} a");
-                assert!(s.b.iter().zip(&b).all(|(p, q)| p.to_bits() == q.to_bits()), "{w}x{h} b");
+                assert!(
+                    s.a.iter().zip(&a).all(|(p, q)| p.to_bits() == q.to_bits()),
+                    "{w}x{h} a"
+                );
+                assert!(
+                    s.b.iter().zip(&b).all(|(p, q)| p.to_bits() == q.to_bits()),
+                    "{w}x{h} b"
+                );
             }
         }
     }

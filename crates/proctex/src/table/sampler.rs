@@ -647,7 +647,10 @@ mod tests {
                         let y = (next() as f64 / u32::MAX as f64) * 20.0 - 7.0;
                         let (tx, ty) = tt.taps(x, y);
                         let fast = tt.interpolate(x, y).to_array().map(f32::to_bits);
-                        let slow = tt.interpolate_generic(&tx, &ty).to_array().map(f32::to_bits);
+                        let slow = tt
+                            .interpolate_generic(&tx, &ty)
+                            .to_array()
+                            .map(f32::to_bits);
                         assert_eq!(fast, slow, "{ch} ch {filter} {wrap} ({x}, {y})");
                     }
                 }
@@ -673,7 +676,8 @@ mod tests {
                         let g = tt.interpolate_grid(nw, nh, sx, sy);
                         for j in 0..nh {
                             for i in 0..nw {
-                                let v = tt.interpolate((i as f64 + 0.5) * sx, (j as f64 + 0.5) * sy);
+                                let v =
+                                    tt.interpolate((i as f64 + 0.5) * sx, (j as f64 + 0.5) * sy);
                                 let o = (j * nw + i) * ch;
                                 for c in 0..ch {
                                     assert_eq!(
