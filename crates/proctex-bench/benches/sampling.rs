@@ -90,12 +90,10 @@ fn benches(c: &mut Criterion) {
         black_box(acc);
     });
     util::run(c, "sample", "image-bilinear", 3, || {
-        let mut acc = [0.0f32; 4];
+        let mut acc = Vec4::ZERO;
         for &(x, y) in &pts {
             let p: Rgba<f32> = imageops::interpolate_bilinear(&img, x - 0.5, y - 0.5).unwrap();
-            for k in 0..4 {
-                acc[k] += p.0[k];
-            }
+            acc += Vec4::from_array(p.0);
         }
         black_box(acc);
     });

@@ -238,13 +238,13 @@ impl TableTexture {
         let filter_row = |src: Option<&[f32]>, out: &mut [f32]| {
             for ((t, xs), o) in cols.iter().zip(out.chunks_exact_mut(C)) {
                 let mut acc = [0.0f32; C];
-                for k in 0..t.count {
-                    let v = match (xs[k], src) {
+                for (x, w) in xs.iter().zip(&t.w).take(t.count) {
+                    let v = match (x, src) {
                         (Some(x), Some(src)) => &src[x * C..x * C + C],
                         _ => &border[..C],
                     };
-                    for c in 0..C {
-                        acc[c] += t.w[k] * v[c];
+                    for (a, v) in acc.iter_mut().zip(v) {
+                        *a += w * v;
                     }
                 }
                 o.copy_from_slice(&acc);
