@@ -3,9 +3,10 @@
 //! `encode::write_png`), at 1 and 2 rayon threads in the same run, with the
 //! split between evaluation and PNG encoding.
 //!
-//! Each iteration bakes a 4096 x 512 strip of the 4096 x 4096 image (rows
-//! 0..512, two of the CLI's 256-row bands), so a full run stays under three
-//! minutes; the full image costs 8 strips. Set `PROCTEX_BENCH_FULL=1` to
+//! Each iteration bakes a 4096 x 256 strip of the 4096 x 4096 image (rows
+//! 0..256, in two 128-row bands so compression overlaps evaluation as in a
+//! bake), so a full run stays under three minutes on a quiet machine; the
+//! full image costs 16 strips. Set `PROCTEX_BENCH_FULL=1` to
 //! also time one whole 4096 x 4096 bake per thread count (slow).
 //!
 //! Run: `cargo bench -p proctex-bench --bench bake`
@@ -20,9 +21,10 @@ use std::hint::black_box;
 use std::time::Instant;
 
 const SIDE: u32 = 4096;
-const STRIP: usize = 512;
-/// Rows per band: the CLI's 2^20 pixels per band at width 4096.
-const BAND_ROWS: usize = (1 << 20) / SIDE as usize;
+const STRIP: usize = 256;
+/// Rows per band: half the CLI's (2^20 pixels, 256 rows at width 4096), so a
+/// strip has two bands and compression overlaps evaluation as in a bake.
+const BAND_ROWS: usize = 128;
 const PRESETS: [&str; 3] = ["marble", "fbm", "clouds"];
 
 fn program(name: &str) -> (Program, f64) {
@@ -124,7 +126,7 @@ fn benches(c: &mut Criterion) {
 
     util::header("bake");
     println!(
-        "per 4096x{STRIP} strip (x8 = the 4096x4096 image); seconds, best of 10; 't' = rayon threads"
+        "per 4096x{STRIP} strip (x16 = the 4096x4096 image); seconds, best of 10; 't' = rayon threads"
     );
     println!(
         "{:<8} {:>9} {:>9} {:>7} {:>9} {:>9} {:>7} {:>11} {:>8} {:>13}",

@@ -98,12 +98,12 @@ impl Filter {
     ///
     /// `x` must be finite (the sampler maps non-finite coordinates to 0
     /// first).
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn taps(self, x: f64) -> Taps {
         match self {
             Filter::Nearest => Taps {
-                first: x.floor() as i64,
+                first: floor(x) as i64,
                 count: 1,
                 w: [1.0, 0.0, 0.0, 0.0],
                 dw: [0.0; 4],
@@ -157,10 +157,23 @@ pub struct Taps {
     pub dw: [f32; 4],
 }
 
-#[inline]
+/// `floor(t)` for finite `|t| <= 2^52` without a libm call (baseline
+/// x86-64 has no rounding instruction): truncate, then step down when the
+/// truncation rounded up. Equal to `t.floor()` there, bit for bit.
+#[inline(always)]
+fn floor(t: f64) -> f64 {
+    let i = t as i64 as f64;
+    let f = if i > t { i - 1.0 } else { i };
+    // The sign of zero: floor(-0.0) is -0.0.
+    f.copysign(t)
+}
+
+#[inline(always)]
 fn split(t: f64) -> (i64, f32) {
-    let i = t.floor();
-    let f = (t - i) as f32;
+    let i = floor(t);
+    // `+ 0.0` turns the -0.0 of `-0.0 - 0.0` into the +0.0 that
+    // `t - t.floor()` gives.
+    let f = (t - i + 0.0) as f32;
     // t - floor(t) can round to 1.0 in f32 just below an integer.
     if f >= 1.0 {
         (i as i64 + 1, 0.0)
@@ -254,5 +267,45 @@ mod tests {
         }
         let e = "cubic".parse::<Filter>().unwrap_err().to_string();
         assert!(e.contains("'cubic'") && e.contains(FILTER_NAMES), "{e}");
+    }
+
+    #[test]
+    fn fast_floor_equals_floor() {
+        let mut v = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            2.5,
+            -2.5,
+            1e15 + 0.5,
+            -1e15 - 0.5,
+        ];
+        v.extend([
+            4_503_599_627_370_496.0,
+            -4_503_599_627_370_496.0,
+            0.999_999_999_999,
+            -1e-300,
+        ]);
+        let mut s = 0x9E37_79B9_7F4A_7C15u64;
+        for _ in 0..10_000 {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            v.push((s as i64 as f64) / (1u64 << (s % 60)) as f64);
+        }
+        for t in v {
+            assert_eq!(floor(t).to_bits(), t.floor().to_bits(), "{t}");
+            let (i, f) = split(t);
+            let g = (t - t.floor()) as f32;
+            let want = if g >= 1.0 {
+                (t.floor() as i64 + 1, 0.0f32)
+            } else {
+                (t.floor() as i64, g)
+            };
+            assert_eq!((i, f.to_bits()), (want.0, want.1.to_bits()), "{t}");
+        }
     }
 }

@@ -148,10 +148,25 @@ impl TableTexture {
     fn kernel<const C: usize, const N: usize>(&self, tx: &Taps, ty: &Taps) -> Vec4 {
         let (tab, pad) = self.store();
         let [w, h] = self.size();
-        let xs: [Option<usize>; N] = Self::resolve(tx, w, pad[0], |i| self.column(i, pad[0]));
-        let ys: [Option<usize>; N] = Self::resolve(ty, h, pad[1], |i| self.row(i, pad[1]));
         let data = tab.data();
         let stride = tab.width() * C;
+        let inside = |t: &Taps, n: usize| t.first >= 0 && t.first + N as i64 <= n as i64;
+        if inside(tx, w) && inside(ty, h) {
+            // Every tap inside the table: straight loads, no wrap.
+            let (x0, y0) = (tx.first as usize + pad[0], ty.first as usize + pad[1]);
+            let mut acc = Vec4::ZERO;
+            for j in 0..N {
+                let base = (y0 + j) * stride + x0 * C;
+                let mut row = Vec4::ZERO;
+                for i in 0..N {
+                    row += tx.w[i] * load::<C>(data, base + i * C);
+                }
+                acc += ty.w[j] * row;
+            }
+            return acc;
+        }
+        let xs: [Option<usize>; N] = Self::resolve(tx, w, pad[0], |i| self.column(i, pad[0]));
+        let ys: [Option<usize>; N] = Self::resolve(ty, h, pad[1], |i| self.row(i, pad[1]));
         let border = self.wrap.border;
         let mut acc = Vec4::ZERO;
         for (j, y) in ys.iter().enumerate() {
