@@ -4,8 +4,6 @@ use super::{check_scale, with_threads};
 use crate::error::CliError;
 use crate::stream::{self, AtomicFile, BandSource, Encoding, Format};
 use crate::texture;
-use glam::DVec2;
-use proctex_presets::BuildCtx;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -113,52 +111,18 @@ pub fn run(args: Args) -> Result<(), CliError> {
         });
     }
     let graph = if texture::is_file(&args.name) {
-        Some(texture::load_file(&args.name, &args.set)?)
+        texture::load_file(&args.name, &args.set)?
     } else {
         texture::load_preset(&args.name, &args.set)?
     };
-    if let Some(graph) = graph {
-        let scale = check_scale(args.scale.unwrap_or(graph.scale))?;
-        let frame = texture::frame(scale, w, h);
-        let tile = args.tileable.then_some(frame.size);
-        let program = texture::compile(&graph, args.output.as_deref(), args.seed, tile)?;
-        let out = AtomicFile::create(&args.out)?;
-        let bake = proctex_graph::bake::Bake::new(&program, w, h, frame);
-        let enc = texture::encoding(&program);
-        return with_threads(args.threads, || {
-            write(&bake, enc, format, depth, out, args.quiet)
-        })?;
-    }
-    let preset = proctex_presets::find(&args.name)?;
-    for (used, opt) in [
-        (args.tileable, "--tileable"),
-        (!args.set.is_empty(), "--set"),
-        (args.output.is_some(), "--output"),
-    ] {
-        if used {
-            return Err(CliError::Invalid {
-                option: opt,
-                message: format!(
-                    "preset '{}' has no description file yet; this option needs one",
-                    preset.name
-                ),
-            });
-        }
-    }
-    let built = preset.instantiate(&BuildCtx {
-        seed: proctex::Seed(args.seed),
-    })?;
-    let scale = check_scale(args.scale.unwrap_or(preset.scale))?;
+    let scale = check_scale(args.scale.unwrap_or(graph.scale))?;
     let frame = texture::frame(scale, w, h);
+    let tile = args.tileable.then_some(frame.size);
+    let program = texture::compile(&graph, args.output.as_deref(), args.seed, tile)?;
     let out = AtomicFile::create(&args.out)?;
-    let src = texture::PresetBands {
-        built,
-        frame,
-        width: w as usize,
-        height: h as usize,
-    };
-    let _ = DVec2::ZERO;
+    let bake = proctex_graph::bake::Bake::new(&program, w, h, frame);
+    let enc = texture::encoding(&program);
     with_threads(args.threads, || {
-        write(&src, Encoding::Color, format, depth, out, args.quiet)
+        write(&bake, enc, format, depth, out, args.quiet)
     })?
 }

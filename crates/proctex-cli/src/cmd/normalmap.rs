@@ -61,13 +61,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let mut graph = if texture::is_file(&args.name) {
         texture::load_file(&args.name, &args.set)?
     } else {
-        let preset = proctex_presets::find(&args.name)?;
-        let src = proctex_presets::source(preset.name).ok_or_else(|| CliError::Invalid {
-            option: "NAME",
-            message: format!("preset '{}' has no description file yet", preset.name),
-        })?;
-        proctex_graph::Graph::parse(&format!("{}.toml", preset.name), src, &args.set)
-            .map_err(|e| CliError::Graph(Box::new(e)))?
+        texture::load_preset(&args.name, &args.set)?
     };
     let name = graph
         .add_normal_map(
