@@ -29,13 +29,21 @@ pub fn load_file(path: &str, sets: &[String]) -> Result<Graph, CliError> {
 /// preset ships one (tested in proctex-presets), so a missing source is
 /// reported as an error rather than assumed away.
 pub fn load_preset(name: &str, sets: &[String]) -> Result<Graph, CliError> {
+    let (name, src) = preset_source(name)?;
+    Graph::parse(&format!("{name}.toml",), src, sets).map_err(|e| CliError::Graph(Box::new(e)))
+}
+
+/// A preset's canonical name and description file (TOML source).
+///
+/// # Errors
+/// An unknown name (with a suggestion), or a preset without a file.
+pub fn preset_source(name: &str) -> Result<(&'static str, &'static str), CliError> {
     let preset = proctex_presets::find(name)?;
     let src = proctex_presets::source(preset.name).ok_or_else(|| CliError::Invalid {
         option: "NAME",
         message: format!("preset '{}' has no description file", preset.name),
     })?;
-    Graph::parse(&format!("{}.toml", preset.name), src, sets)
-        .map_err(|e| CliError::Graph(Box::new(e)))
+    Ok((preset.name, src))
 }
 
 /// The domain frame of a `width x height` image of extent `scale`.

@@ -11,15 +11,7 @@ pub struct Args {
 
 /// Prints the preset's TOML.
 pub fn run(args: Args) -> Result<(), CliError> {
-    let preset = proctex_presets::find(&args.name)?;
-    match proctex_presets::source(preset.name) {
-        Some(src) => {
-            print!("{src}");
-            Ok(())
-        }
-        None => Err(CliError::Invalid {
-            option: "NAME",
-            message: format!("preset '{}' has no description file yet", preset.name),
-        }),
-    }
+    let (_, src) = crate::texture::preset_source(&args.name)?;
+    print!("{src}");
+    Ok(())
 }

@@ -160,7 +160,7 @@ fn build_fourier(b: &mut Builder, a: &Args) -> Result<usize, String> {
             }
         }
     }
-    let field = FourierTexture2::new(FourierParams {
+    let params = FourierParams {
         seed: a.seed(),
         size: usize::try_from(a.int("size")).unwrap_or(256),
         period,
@@ -170,8 +170,10 @@ fn build_fourier(b: &mut Builder, a: &Args) -> Result<usize, String> {
         } else {
             TableFilter::Bilinear
         },
-    })
-    .map_err(|e| e.to_string())?;
+    };
+    // The inverse FFT runs once per node, not once per compiled variant
+    // (value, gradient, colour).
+    let field = b.cached(|| FourierTexture2::new(params).map_err(|e| e.to_string()))?;
     let out = b.scalar();
     b.push(Sample2 {
         field: Box::new(field),

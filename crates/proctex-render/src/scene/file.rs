@@ -145,19 +145,15 @@ impl Ctx<'_> {
         span: Range<usize>,
         r: Result<crate::texture::library::Tex2, LookupError>,
     ) -> Res<crate::texture::library::Tex2> {
-        r.map_err(|e| self.lookup_err(span, e))
+        r.map_err(|e| self.lookup_err(span, e, HINT_2D))
     }
 
-    fn lookup_err(&self, span: Range<usize>, e: LookupError) -> RenderError {
+    fn lookup_err(&self, span: Range<usize>, e: LookupError, hint: &str) -> RenderError {
         let msg = match &e.suggestion {
             Some(s) => format!("{} (did you mean '{s}'?)", e.message),
             None => e.message.clone(),
         };
-        self.err(
-            span,
-            msg,
-            Some("`proctex list` shows the 2D textures".into()),
-        )
+        self.err(span, msg, Some(hint.into()))
     }
 }
 
@@ -1191,7 +1187,7 @@ impl Ctx<'_> {
             return library::graph_3d(&g, output, self.seed)
                 .map_err(|e| self.graph_err(span, key, name, e));
         }
-        lookup_3d(name, self.seed).map_err(|e| self.lookup_err(span, e))
+        lookup_3d(name, self.seed).map_err(|e| self.lookup_err(span, e, HINT_3D))
     }
 
     /// The span of the string value `"name"` inside `span`, or `span`.
@@ -1249,6 +1245,11 @@ impl Ctx<'_> {
         })
     }
 }
+
+/// Help line for an unknown 2D texture name.
+const HINT_2D: &str = "`proctex list` shows the 2D textures; a `[texture.NAME]` table or a .toml/.png path also works";
+/// Help line for an unknown solid texture name.
+const HINT_3D: &str = "a solid is one of the names above, a `[texture.NAME]` table or a .toml description file evaluated at 3D points";
 
 fn is_image_path(name: &str) -> bool {
     let l = name.to_ascii_lowercase();
