@@ -15,8 +15,10 @@
 use proctex::field::{Field2, Field3};
 use proctex::fractal::sum::{Fractal, FractalParams, Offsets};
 use proctex::glam::{DVec2, DVec3};
+use proctex::noise::gabor::{GaborNoise2, GaborParams};
 use proctex::noise::improved::{ImprovedParams, ImprovedPerlin2, ImprovedPerlin3};
 use proctex::noise::perlin::{Perlin2, Perlin3, PerlinParams};
+use proctex::noise::sparse::{SparseNoise2, SparseNoise3, SparseParams};
 use proctex::noise::value::{ValueNoise2, ValueNoise3, ValueParams};
 use proctex::noise::white::{WhiteNoise2, WhiteParams};
 use proctex::Seed;
@@ -114,6 +116,41 @@ fn main() {
             // `rows` rows of 256 samples in one z slice (8 per 2048 block).
             let o = &mut out[..w3 * rows];
             f.fill_grid(DVec3::new(0.0, 0.0, 3.0), DVec3::X, DVec3::Y, w3, o);
+        }
+        // Sparse convolution (density 10, radius 1) and isotropic Gabor at
+        // 1/256 field unit per sample (the presets' scale at 2048^2):
+        // `_point` samples one point at a time (no impulse cache).
+        "sparse2d" | "sparse2d_point" | "gabor2d" | "gabor2d_point" => {
+            let f: Box<dyn Field2> = if kernel.starts_with("sparse") {
+                Box::new(SparseNoise2::new(SparseParams::default()).unwrap())
+            } else {
+                Box::new(GaborNoise2::new(GaborParams::default()).unwrap())
+            };
+            let step = 1.0 / 256.0;
+            for (y, row) in out.chunks_mut(GRID2).take(rows).enumerate() {
+                let o = DVec2::new(0.0, y as f64 * step);
+                if kernel.ends_with("_point") {
+                    for (i, v) in row.iter_mut().enumerate() {
+                        *v = f.sample64(DVec2::new(o.x + i as f64 * step, o.y));
+                    }
+                } else {
+                    f.fill_row(o, step, row);
+                }
+            }
+        }
+        "sparse3d" | "sparse3d_point" => {
+            let f = SparseNoise3::new(SparseParams::default()).unwrap();
+            let step = DVec3::new(1.0 / 256.0, 0.0, 0.0);
+            for (y, row) in out.chunks_mut(w3).take(rows).enumerate() {
+                let o = DVec3::new(0.0, y as f64 / 256.0, 0.5);
+                if kernel.ends_with("_point") {
+                    for (i, v) in row.iter_mut().enumerate() {
+                        *v = f.sample64(o + step * i as f64);
+                    }
+                } else {
+                    f.fill_row(o, step, row);
+                }
+            }
         }
         other => panic!("unknown kernel {other}"),
     }

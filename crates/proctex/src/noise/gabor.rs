@@ -19,7 +19,10 @@
 //! cut (the envelope changes by at most 1.4 % of its peak). Cells of side `R`,
 //! Poisson impulse counts seeded by `hash(cell, seed)`, the 3x3 neighbourhood
 //! with distance culling and the envelope table indexed by `s = |x|^2 / R^2`
-//! are shared with [`crate::noise::sparse`].
+//! are shared with [`crate::noise::sparse`], and so is the row cache of
+//! impulses (rows equal per-point sampling bit for bit; for isotropic noise
+//! it also saves the `sin_cos` of each impulse's direction: 3.6x fewer
+//! instructions per sample).
 //!
 //! # Density, normalisation, range
 //! [`GaborParams::density`] is the mean number of impulses per kernel disc
@@ -31,6 +34,7 @@
 use crate::field::{Field2, Grad2, Reseed};
 use crate::hash::{hash2, CellRng};
 use crate::lattice::{wrap2, Cell2, Period};
+use crate::noise::impulses::{Cached, Impulses};
 use crate::noise::sparse::{axis_gap2, simpson, KernelTable, Poisson, MAX_DENSITY, SPARSE_STD};
 use crate::seed::Seed;
 use crate::spectral::error::{check_range, SpectralError};
@@ -254,12 +258,17 @@ impl GaborNoise2 {
         self.norm * self.poisson.max_count() as f32 * 9.0
     }
 
-    #[inline]
-    fn eval(&self, p: DVec2) -> (f32, Vec2) {
+    /// The value and gradient in cell units (zero gradient unless `GRAD`),
+    /// with the impulses `[x, y, a, omega_x, omega_y]` from `src`.
+    #[inline(always)]
+    fn eval_with<const GRAD: bool>(
+        &self,
+        p: DVec2,
+        src: &mut impl Impulses<IVec2, 5>,
+    ) -> (f32, Vec2) {
         if !p.is_finite() {
             return (0.0, Vec2::ZERO);
         }
-        let isotropic = matches!(self.params.orientation, GaborOrientation::Isotropic);
         let c = Cell2::from_f64(p * self.inv_radius);
         let f = c.frac;
         let mut v = 0.0f32;
@@ -271,32 +280,66 @@ impl GaborNoise2 {
                     continue;
                 }
                 let cell = IVec2::new(c.cell.x.wrapping_add(ox), c.cell.y.wrapping_add(oy));
-                let cell = wrap2(&self.params.period, cell);
-                let mut rng = CellRng::new(hash2(self.seed32, cell.x, cell.y));
-                let count = self.poisson.sample(rng.next_u32());
                 let base = Vec2::new(f.x - ox as f32, f.y - oy as f32);
-                for _ in 0..count {
-                    let x = rng.next_unit();
-                    let y = rng.next_unit();
-                    let a = rng.next_signed();
-                    let omega = if isotropic {
-                        let (s, c) = (std::f32::consts::TAU * rng.next_unit()).sin_cos();
-                        Vec2::new(c, s)
-                    } else {
-                        self.omega
-                    };
+                src.each(cell, |&[x, y, a, wx, wy]| {
+                    let omega = Vec2::new(wx, wy);
                     let d = Vec2::new(base.x - x, base.y - y);
                     let s = d.dot(d);
                     if s < 1.0 {
-                        let (e, de) = self.table.lookup(s);
-                        let (sn, cs) = (self.k_f * omega.dot(d)).sin_cos();
-                        v += a * e * cs;
-                        g += a * ((2.0 * de * cs) * d - (e * sn * self.k_f) * omega);
+                        if GRAD {
+                            let (e, de) = self.table.lookup(s);
+                            let (sn, cs) = (self.k_f * omega.dot(d)).sin_cos();
+                            v += a * e * cs;
+                            g += a * ((2.0 * de * cs) * d - (e * sn * self.k_f) * omega);
+                        } else {
+                            // `sin_cos` is `(sin, cos)`: the same bits.
+                            let e = self.table.lookup_value(s);
+                            v += a * e * (self.k_f * omega.dot(d)).cos();
+                        }
                     }
-                }
+                });
             }
         }
         (v * self.norm, g * self.norm)
+    }
+
+    fn draw(&self) -> Draw<'_> {
+        Draw { noise: self }
+    }
+
+    fn eval(&self, p: DVec2) -> (f32, Vec2) {
+        self.eval_with::<true>(p, &mut self.draw())
+    }
+}
+
+/// Draws the impulses `[x, y, a, omega_x, omega_y]` of a cell.
+struct Draw<'a> {
+    noise: &'a GaborNoise2,
+}
+
+impl Impulses<IVec2, 5> for Draw<'_> {
+    #[inline(always)]
+    fn each(&mut self, cell: IVec2, mut f: impl FnMut(&[f32; 5])) {
+        let n = self.noise;
+        let isotropic = matches!(n.params.orientation, GaborOrientation::Isotropic);
+        let cell = wrap2(&n.params.period, cell);
+        let mut rng = CellRng::new(hash2(n.seed32, cell.x, cell.y));
+        let count = n.poisson.sample(rng.next_u32());
+        for _ in 0..count {
+            let x = rng.next_unit();
+            let y = rng.next_unit();
+            let a = rng.next_signed();
+            let omega = if isotropic {
+                let (s, c) = (std::f32::consts::TAU * rng.next_unit()).sin_cos();
+                Vec2::new(c, s)
+            } else {
+                n.omega
+            };
+            f(&[x, y, a, omega.x, omega.y]);
+        }
+    }
+    fn max_count(&self) -> usize {
+        self.noise.poisson.max_count() as usize
     }
 }
 
@@ -317,6 +360,28 @@ impl Field2 for GaborNoise2 {
     fn has_analytic_gradient(&self) -> bool {
         true
     }
+    fn fill_row(&self, origin: DVec2, dx: f64, out: &mut [f32]) {
+        let mut src = Cached::new(self.draw());
+        for (i, o) in out.iter_mut().enumerate() {
+            let p = DVec2::new(origin.x + i as f64 * dx, origin.y);
+            *o = self.eval_with::<false>(p, &mut src).0;
+        }
+    }
+    fn fill_row_affine(&self, origin: DVec2, dx: f64, scale: f64, offset: DVec2, out: &mut [f32]) {
+        let mut src = Cached::new(self.draw());
+        for (i, o) in out.iter_mut().enumerate() {
+            let p = DVec2::new(origin.x + i as f64 * dx, origin.y) * scale + offset;
+            *o = self.eval_with::<false>(p, &mut src).0;
+        }
+    }
+    fn fill_row_grad(&self, origin: DVec2, dx: f64, out: &mut [Grad2]) {
+        let mut src = Cached::new(self.draw());
+        for (i, o) in out.iter_mut().enumerate() {
+            let p = DVec2::new(origin.x + i as f64 * dx, origin.y);
+            let (v, g) = self.eval_with::<true>(p, &mut src);
+            *o = Grad2::new(v, g * self.inv_radius as f32);
+        }
+    }
 }
 
 impl Reseed for GaborNoise2 {
@@ -331,6 +396,44 @@ impl Reseed for GaborNoise2 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rows_equal_per_point_sampling_bit_for_bit() {
+        for orientation in [GaborOrientation::Isotropic, GaborOrientation::Fixed(0.7)] {
+            for period in [Period::NONE, Period([4, 2])] {
+                let n = GaborNoise2::new(GaborParams {
+                    seed: Seed(3),
+                    orientation,
+                    period,
+                    ..GaborParams::default()
+                })
+                .unwrap();
+                for (x0, dx, y) in crate::noise::sparse::tests::row_cases() {
+                    let o = DVec2::new(x0, y);
+                    let pt = |i: usize| DVec2::new(x0 + i as f64 * dx, y);
+                    let mut row = vec![0.0; 100];
+                    n.fill_row(o, dx, &mut row);
+                    let mut aff = vec![0.0; 100];
+                    let (k, off) = (2.3, DVec2::new(0.25, -5.0));
+                    n.fill_row_affine(o, dx, k, off, &mut aff);
+                    let mut grad = vec![Grad2::constant(0.0); 100];
+                    n.fill_row_grad(o, dx, &mut grad);
+                    for i in 0..100 {
+                        assert_eq!(
+                            row[i].to_bits(),
+                            n.sample64(pt(i)).to_bits(),
+                            "{x0} {dx} {i}"
+                        );
+                        assert_eq!(aff[i].to_bits(), n.sample64(pt(i) * k + off).to_bits());
+                        let g = n.sample_grad64(pt(i));
+                        assert_eq!(grad[i].value.to_bits(), g.value.to_bits());
+                        assert_eq!(grad[i].grad.x.to_bits(), g.grad.x.to_bits());
+                        assert_eq!(grad[i].grad.y.to_bits(), g.grad.y.to_bits());
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn bessel_j0_matches_its_integral() {

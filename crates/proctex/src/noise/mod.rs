@@ -5,6 +5,7 @@
 pub(crate) mod common;
 pub mod gabor;
 pub mod improved;
+pub(crate) mod impulses;
 pub mod perlin;
 pub mod sparse;
 pub mod value;

@@ -17,6 +17,13 @@
 //! needs cells of side `2R`, i.e. four times the impulses per cell, so
 //! `16 lambda` impulse tests per sample instead of at most `9 lambda`.
 //!
+//!
+//! Rows ([`Field2::fill_row`] and friends) replay the impulses of the cells
+//! already visited from a small cache instead of drawing them again for every
+//! neighbouring sample (same numbers in the same order, so rows equal
+//! per-point sampling bit for bit), and skip the gradient when only values
+//! are asked for: 2.3x fewer instructions per sample in 2D, 1.8x in 3D.
+//!
 //! # Density and quality
 //! [`SparseParams::density`] is the mean number of impulses per *filter area*
 //! (the disc of radius `R`; in 3D the ball), the lecture's measure. Per cell
@@ -53,6 +60,7 @@
 use crate::field::{Field2, Field3, Grad2, Grad3, Reseed};
 use crate::hash::{hash2, hash3, CellRng};
 use crate::lattice::{wrap2, wrap3, Cell2, Cell3, Period};
+use crate::noise::impulses::{Cached, Impulses};
 use crate::seed::Seed;
 use crate::spectral::error::{check_range, SpectralError};
 use glam::{DVec2, DVec3, IVec2, IVec3, Vec2, Vec3};
@@ -266,6 +274,17 @@ impl KernelTable {
         let b = self.entries[i + 1];
         (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))
     }
+
+    /// `h(s)` alone, bit-identical to `lookup(s).0`.
+    #[inline(always)]
+    pub(crate) fn lookup_value(&self, s: f32) -> f32 {
+        let x = s * TABLE_INTERVALS as f32;
+        let i = (x as usize).min(TABLE_INTERVALS);
+        let t = x - i as f32;
+        let a = self.entries[i][0];
+        let b = self.entries[i + 1][0];
+        a + t * (b - a)
+    }
 }
 
 /// The state shared by the 2D and 3D noises.
@@ -327,8 +346,77 @@ impl Core {
         }
     }
 
+    /// `h(s)` alone, bit-identical to `profile(s).0`.
+    #[inline(always)]
+    fn profile_value(&self, s: f32) -> f32 {
+        match self.eval {
+            KernelEval::Table => self.table.lookup_value(s),
+            KernelEval::Direct => self.kernel.profile(s),
+        }
+    }
+
+    /// `(h, h')` when `GRAD`, else `(h, 0)`.
+    #[inline(always)]
+    fn profile_for<const GRAD: bool>(&self, s: f32) -> (f32, f32) {
+        if GRAD {
+            self.profile(s)
+        } else {
+            (self.profile_value(s), 0.0)
+        }
+    }
+
     fn bound(&self, cells: u32) -> f32 {
         self.norm * self.poisson.max_count() as f32 * cells as f32
+    }
+}
+
+/// Draws the impulses `[x, y, a]` of a 2D cell (the raw index is wrapped by
+/// the period first).
+struct Draw2<'a> {
+    core: &'a Core,
+    period: &'a Period<2>,
+}
+
+impl Impulses<IVec2, 3> for Draw2<'_> {
+    #[inline(always)]
+    fn each(&mut self, cell: IVec2, mut f: impl FnMut(&[f32; 3])) {
+        let cell = wrap2(self.period, cell);
+        let mut rng = CellRng::new(hash2(self.core.seed32, cell.x, cell.y));
+        let count = self.core.poisson.sample(rng.next_u32());
+        for _ in 0..count {
+            let x = rng.next_unit();
+            let y = rng.next_unit();
+            let a = rng.next_signed();
+            f(&[x, y, a]);
+        }
+    }
+    fn max_count(&self) -> usize {
+        self.core.poisson.max_count() as usize
+    }
+}
+
+/// Draws the impulses `[x, y, z, a]` of a 3D cell.
+struct Draw3<'a> {
+    core: &'a Core,
+    period: &'a Period<3>,
+}
+
+impl Impulses<IVec3, 4> for Draw3<'_> {
+    #[inline(always)]
+    fn each(&mut self, cell: IVec3, mut f: impl FnMut(&[f32; 4])) {
+        let cell = wrap3(self.period, cell);
+        let mut rng = CellRng::new(hash3(self.core.seed32, cell.x, cell.y, cell.z));
+        let count = self.core.poisson.sample(rng.next_u32());
+        for _ in 0..count {
+            let x = rng.next_unit();
+            let y = rng.next_unit();
+            let z = rng.next_unit();
+            let a = rng.next_signed();
+            f(&[x, y, z, a]);
+        }
+    }
+    fn max_count(&self) -> usize {
+        self.core.poisson.max_count() as usize
     }
 }
 
@@ -398,9 +486,14 @@ impl SparseNoise2 {
         self.core.bound(9)
     }
 
-    /// The value and gradient in cell units (before the `1 / R` chain rule).
-    #[inline]
-    fn eval(&self, p: DVec2) -> (f32, Vec2) {
+    /// The value and gradient in cell units (before the `1 / R` chain rule;
+    /// the gradient is zero unless `GRAD`), with the impulses from `src`.
+    #[inline(always)]
+    fn eval_with<const GRAD: bool>(
+        &self,
+        p: DVec2,
+        src: &mut impl Impulses<IVec2, 3>,
+    ) -> (f32, Vec2) {
         if !p.is_finite() {
             return (0.0, Vec2::ZERO);
         }
@@ -415,26 +508,41 @@ impl SparseNoise2 {
                     continue;
                 }
                 let cell = IVec2::new(c.cell.x.wrapping_add(ox), c.cell.y.wrapping_add(oy));
-                let cell = wrap2(&self.params.period, cell);
-                let mut rng = CellRng::new(hash2(self.core.seed32, cell.x, cell.y));
-                let count = self.core.poisson.sample(rng.next_u32());
                 // Offset of the point from the neighbouring cell's corner.
                 let base = Vec2::new(f.x - ox as f32, f.y - oy as f32);
-                for _ in 0..count {
-                    let x = rng.next_unit();
-                    let y = rng.next_unit();
-                    let a = rng.next_signed();
+                src.each(cell, |&[x, y, a]| {
                     let d = Vec2::new(base.x - x, base.y - y);
                     let s = d.dot(d);
                     if s < 1.0 {
-                        let (h, dh) = self.core.profile(s);
+                        let (h, dh) = self.core.profile_for::<GRAD>(s);
                         v += a * h;
-                        g += (2.0 * a * dh) * d;
+                        if GRAD {
+                            g += (2.0 * a * dh) * d;
+                        }
                     }
-                }
+                });
             }
         }
         (v * self.core.norm, g * self.core.norm)
+    }
+
+    fn draw(&self) -> Draw2<'_> {
+        Draw2 {
+            core: &self.core,
+            period: &self.params.period,
+        }
+    }
+
+    fn eval(&self, p: DVec2) -> (f32, Vec2) {
+        self.eval_with::<true>(p, &mut self.draw())
+    }
+
+    /// `out[i] = value at point(i)`, the impulses cached along the row.
+    fn fill_points(&self, point: impl Fn(usize) -> DVec2, out: &mut [f32]) {
+        let mut src = Cached::new(self.draw());
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.eval_with::<false>(point(i), &mut src).0;
+        }
     }
 }
 
@@ -454,6 +562,23 @@ impl Field2 for SparseNoise2 {
     }
     fn has_analytic_gradient(&self) -> bool {
         true
+    }
+    fn fill_row(&self, origin: DVec2, dx: f64, out: &mut [f32]) {
+        self.fill_points(|i| DVec2::new(origin.x + i as f64 * dx, origin.y), out);
+    }
+    fn fill_row_affine(&self, origin: DVec2, dx: f64, scale: f64, offset: DVec2, out: &mut [f32]) {
+        self.fill_points(
+            |i| DVec2::new(origin.x + i as f64 * dx, origin.y) * scale + offset,
+            out,
+        );
+    }
+    fn fill_row_grad(&self, origin: DVec2, dx: f64, out: &mut [Grad2]) {
+        let mut src = Cached::new(self.draw());
+        for (i, o) in out.iter_mut().enumerate() {
+            let p = DVec2::new(origin.x + i as f64 * dx, origin.y);
+            let (v, g) = self.eval_with::<true>(p, &mut src);
+            *o = Grad2::new(v, g * self.core.inv_radius as f32);
+        }
     }
 }
 
@@ -498,8 +623,13 @@ impl SparseNoise3 {
         self.core.bound(27)
     }
 
-    #[inline]
-    fn eval(&self, p: DVec3) -> (f32, Vec3) {
+    /// The value and gradient in cell units (zero gradient unless `GRAD`).
+    #[inline(always)]
+    fn eval_with<const GRAD: bool>(
+        &self,
+        p: DVec3,
+        src: &mut impl Impulses<IVec3, 4>,
+    ) -> (f32, Vec3) {
         if !p.is_finite() {
             return (0.0, Vec3::ZERO);
         }
@@ -523,27 +653,41 @@ impl SparseNoise3 {
                         c.cell.y.wrapping_add(oy),
                         c.cell.z.wrapping_add(oz),
                     );
-                    let cell = wrap3(&self.params.period, cell);
-                    let mut rng = CellRng::new(hash3(self.core.seed32, cell.x, cell.y, cell.z));
-                    let count = self.core.poisson.sample(rng.next_u32());
                     let base = Vec3::new(f.x - ox as f32, f.y - oy as f32, f.z - oz as f32);
-                    for _ in 0..count {
-                        let x = rng.next_unit();
-                        let y = rng.next_unit();
-                        let z = rng.next_unit();
-                        let a = rng.next_signed();
+                    src.each(cell, |&[x, y, z, a]| {
                         let d = Vec3::new(base.x - x, base.y - y, base.z - z);
                         let s = d.dot(d);
                         if s < 1.0 {
-                            let (h, dh) = self.core.profile(s);
+                            let (h, dh) = self.core.profile_for::<GRAD>(s);
                             v += a * h;
-                            g += (2.0 * a * dh) * d;
+                            if GRAD {
+                                g += (2.0 * a * dh) * d;
+                            }
                         }
-                    }
+                    });
                 }
             }
         }
         (v * self.core.norm, g * self.core.norm)
+    }
+
+    fn draw(&self) -> Draw3<'_> {
+        Draw3 {
+            core: &self.core,
+            period: &self.params.period,
+        }
+    }
+
+    fn eval(&self, p: DVec3) -> (f32, Vec3) {
+        self.eval_with::<true>(p, &mut self.draw())
+    }
+
+    /// `out[i] = value at point(i)`, the impulses cached along the row.
+    fn fill_points(&self, point: impl Fn(usize) -> DVec3, out: &mut [f32]) {
+        let mut src = Cached::new(self.draw());
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.eval_with::<false>(point(i), &mut src).0;
+        }
     }
 }
 
@@ -564,6 +708,26 @@ impl Field3 for SparseNoise3 {
     fn has_analytic_gradient(&self) -> bool {
         true
     }
+    fn fill_row(&self, origin: DVec3, step: DVec3, out: &mut [f32]) {
+        self.fill_points(|i| origin + step * i as f64, out);
+    }
+    fn fill_row_affine(
+        &self,
+        origin: DVec3,
+        step: DVec3,
+        scale: f64,
+        offset: DVec3,
+        out: &mut [f32],
+    ) {
+        self.fill_points(|i| (origin + step * i as f64) * scale + offset, out);
+    }
+    fn fill_row_grad(&self, origin: DVec3, step: DVec3, out: &mut [Grad3]) {
+        let mut src = Cached::new(self.draw());
+        for (i, o) in out.iter_mut().enumerate() {
+            let (v, g) = self.eval_with::<true>(origin + step * i as f64, &mut src);
+            *o = Grad3::new(v, g * self.core.inv_radius as f32);
+        }
+    }
 }
 
 impl Reseed for SparseNoise3 {
@@ -576,7 +740,7 @@ impl Reseed for SparseNoise3 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     fn noise2(density: f32, eval: KernelEval) -> SparseNoise2 {
@@ -755,6 +919,104 @@ mod tests {
             for (axis, e) in [DVec3::X, DVec3::Y, DVec3::Z].into_iter().enumerate() {
                 let fd = (n.sample64(p + e * h) - n.sample64(p - e * h)) as f64 / (2.0 * h);
                 assert!((g.grad[axis] as f64 - fd).abs() < 2e-2 * (1.0 + g.grad.length() as f64));
+            }
+        }
+    }
+
+    /// Row origins and steps that stress the cache: small and large steps,
+    /// negative steps, huge coordinates, non-finite values.
+    pub(crate) fn row_cases() -> Vec<(f64, f64, f64)> {
+        vec![
+            (0.13, 0.0371, 2.4),
+            (-3.7, 0.5, -1.25),
+            (5.0, -0.29, 0.999),
+            (1e9 + 0.3, 0.061, -1e9),
+            (0.0, 3.3, 7.0),
+            (2.5, 0.0, 0.5),
+            (f64::NAN, 0.1, 0.5),
+            (0.5, f64::INFINITY, 0.5),
+        ]
+    }
+
+    #[test]
+    fn rows_equal_per_point_sampling_bit_for_bit() {
+        for (eval, period) in [
+            (KernelEval::Table, Period::NONE),
+            (KernelEval::Direct, Period::NONE),
+            (KernelEval::Table, Period([3, 5])),
+        ] {
+            for density in [2.0, 10.0, 40.0] {
+                let n = SparseNoise2::new(SparseParams {
+                    density,
+                    eval,
+                    period,
+                    seed: Seed(11),
+                    ..SparseParams::default()
+                })
+                .unwrap();
+                for (x0, dx, y) in row_cases() {
+                    let o = DVec2::new(x0, y);
+                    let pt = |i: usize| DVec2::new(x0 + i as f64 * dx, y);
+                    let mut row = vec![0.0; 150];
+                    n.fill_row(o, dx, &mut row);
+                    let mut aff = vec![0.0; 150];
+                    let (k, off) = (1.7, DVec2::new(-0.4, 9.1));
+                    n.fill_row_affine(o, dx, k, off, &mut aff);
+                    let mut grad = vec![Grad2::constant(0.0); 150];
+                    n.fill_row_grad(o, dx, &mut grad);
+                    for i in 0..150 {
+                        assert_eq!(
+                            row[i].to_bits(),
+                            n.sample64(pt(i)).to_bits(),
+                            "{x0} {dx} {i}"
+                        );
+                        let want = n.sample64(pt(i) * k + off);
+                        assert_eq!(aff[i].to_bits(), want.to_bits(), "affine {x0} {dx} {i}");
+                        let g = n.sample_grad64(pt(i));
+                        assert_eq!(grad[i].value.to_bits(), g.value.to_bits());
+                        assert_eq!(grad[i].grad.x.to_bits(), g.grad.x.to_bits());
+                        assert_eq!(grad[i].grad.y.to_bits(), g.grad.y.to_bits());
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rows_equal_per_point_sampling_bit_for_bit_3d() {
+        for period in [Period::NONE, Period([2, 3, 4])] {
+            let n = SparseNoise3::new(SparseParams {
+                density: 10.0,
+                period,
+                seed: Seed(5),
+                ..SparseParams::default()
+            })
+            .unwrap();
+            for (x0, dx, y) in row_cases() {
+                let o = DVec3::new(x0, y, 0.37);
+                // Along x, and along a skew direction crossing cells on all axes.
+                for step in [
+                    DVec3::new(dx, 0.0, 0.0),
+                    DVec3::new(dx, 0.3 * dx, -0.7 * dx),
+                ] {
+                    let pt = |i: usize| o + step * i as f64;
+                    let mut row = vec![0.0; 120];
+                    n.fill_row(o, step, &mut row);
+                    let mut aff = vec![0.0; 120];
+                    let (k, off) = (0.6, DVec3::new(3.0, -2.0, 0.5));
+                    n.fill_row_affine(o, step, k, off, &mut aff);
+                    let mut grad = vec![Grad3::constant(0.0); 120];
+                    n.fill_row_grad(o, step, &mut grad);
+                    for i in 0..120 {
+                        assert_eq!(row[i].to_bits(), n.sample64(pt(i)).to_bits());
+                        assert_eq!(aff[i].to_bits(), n.sample64(pt(i) * k + off).to_bits());
+                        let g = n.sample_grad64(pt(i));
+                        assert_eq!(grad[i].value.to_bits(), g.value.to_bits());
+                        for a in 0..3 {
+                            assert_eq!(grad[i].grad[a].to_bits(), g.grad[a].to_bits());
+                        }
+                    }
+                }
             }
         }
     }
