@@ -113,10 +113,18 @@ fn benches(c: &mut Criterion) {
             }
             out
         };
-        let pool1 = util::pool(1);
-        util::run(c, &format!("bake-{name}"), "encode-only-1t", 3, || {
-            black_box(pool1.install(|| encode_only(png::Compression::Fast)));
-        });
+        for t in [1, 2] {
+            let pool = util::pool(t);
+            util::run(
+                c,
+                &format!("bake-{name}"),
+                &format!("encode-only-{t}t"),
+                3,
+                || {
+                    black_box(pool.install(|| encode_only(png::Compression::Fast)));
+                },
+            );
+        }
         let fast = encode_only(png::Compression::Fast).len();
         let t = Instant::now();
         let balanced = encode_only(png::Compression::Balanced).len();
@@ -129,7 +137,7 @@ fn benches(c: &mut Criterion) {
         "per 4096x{STRIP} strip (x16 = the 4096x4096 image); seconds, best of 10; 't' = rayon threads"
     );
     println!(
-        "{:<8} {:>9} {:>9} {:>7} {:>9} {:>9} {:>7} {:>11} {:>8} {:>13}",
+        "{:<8} {:>9} {:>9} {:>7} {:>9} {:>9} {:>7} {:>11} {:>11} {:>8} {:>13}",
         "preset",
         "eval 1t",
         "eval 2t",
@@ -138,6 +146,7 @@ fn benches(c: &mut Criterion) {
         "bake 2t",
         "scale",
         "encode 1t",
+        "encode 2t",
         "enc %",
         "Mpx/s (2t)"
     );
@@ -146,8 +155,9 @@ fn benches(c: &mut Criterion) {
         let (e1, e2) = (util::best(&g, "eval-1t"), util::best(&g, "eval-2t"));
         let (b1, b2) = (util::best(&g, "png-1t"), util::best(&g, "png-2t"));
         let enc = util::best(&g, "encode-only-1t");
+        let enc2 = util::best(&g, "encode-only-2t");
         println!(
-            "{name:<8} {e1:>9.3} {e2:>9.3} {:>6.2}x {b1:>9.3} {b2:>9.3} {:>6.2}x {enc:>11.4} {:>7.1}% {:>13.1}",
+            "{name:<8} {e1:>9.3} {e2:>9.3} {:>6.2}x {b1:>9.3} {b2:>9.3} {:>6.2}x {enc:>11.4} {enc2:>11.4} {:>7.1}% {:>13.1}",
             e1 / e2,
             b1 / b2,
             100.0 * enc / b1,

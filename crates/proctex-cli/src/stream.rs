@@ -136,8 +136,9 @@ fn bands(width: usize, height: usize) -> impl Iterator<Item = (usize, usize)> {
 
 /// Streams a PNG of `depth` 8 or 16 bits: pixels are evaluated and
 /// converted in parallel band by band ([`BandSource::band_bytes`]), and
-/// each band is compressed (the `png` crate's fast mode) while the next one
-/// is evaluated ([`proctex_graph::encode::write_png`]).
+/// each band is filtered and compressed in parallel segments (fdeflate, the
+/// `png` crate's fast mode) while the next one is evaluated
+/// ([`proctex_graph::encode::write_png`]).
 pub fn write_png(
     src: &dyn BandSource,
     enc: Encoding,

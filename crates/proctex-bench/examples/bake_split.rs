@@ -1,0 +1,142 @@
+//! One preset bake split into its phases, for wall-clock, CPU-time and
+//! instruction-count measurements (`docs/bench.md`, bake section):
+//!
+//! ```text
+//! cargo build --release -p proctex-bench --example bake_split
+//! target/release/examples/bake_split fbm 4096 2      # preset, rows of 4096 px, threads
+//! valgrind --tool=callgrind target/release/examples/bake_split fbm 256 1
+//! ```
+//!
+//! Prints, for a `4096 x rows` image: evaluation alone (`Bake::band_bytes`
+//! over all rows), encoding alone (`encode::write_png` of the ready bytes:
+//! filtering and compression) and the whole bake (`write_png` with
+//! evaluation as its fill, what `proctex bake` does) and, for comparison,
+//! the `png` crate's serial fast encoder on the same bytes, each as wall seconds
+//! and process CPU seconds (user + system, from `/proc/self/stat`, so
+//! rayon's idle spinning counts too).
+
+use proctex_graph::bake::{self, Bake};
+use proctex_graph::encode::{self, Layout};
+use proctex_graph::{Graph, Options, Program};
+use std::hint::black_box;
+use std::time::Instant;
+
+const WIDTH: u32 = 4096;
+/// The CLI's band: 2^20 pixels.
+const BAND_ROWS: usize = (1 << 20) / WIDTH as usize;
+
+/// Process CPU seconds (user + system).
+fn cpu() -> f64 {
+    let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let after = s.rsplit(')').next().unwrap_or("");
+    let f: Vec<f64> = after
+        .split_whitespace()
+        .map(|x| x.parse().unwrap_or(0.0))
+        .collect();
+    // Fields 14 and 15 of stat (utime, stime), in clock ticks (100 Hz).
+    (f.get(11).copied().unwrap_or(0.0) + f.get(12).copied().unwrap_or(0.0)) / 100.0
+}
+
+fn timed(name: &str, f: impl FnOnce()) {
+    let (t, c) = (Instant::now(), cpu());
+    f();
+    let (wall, busy) = (t.elapsed().as_secs_f64(), cpu() - c);
+    println!(
+        "{name:<8} wall {wall:>7.3} s  cpu {busy:>7.2} s  ({:.2} cores busy)",
+        busy / wall
+    );
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let name = args.get(1).map_or("fbm", String::as_str);
+    let rows: u32 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(4096);
+    let threads: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
+    let src = proctex_presets::source(name).expect("preset");
+    let g = Graph::parse(&format!("{name}.toml"), src, &[]).expect("parses");
+    let p = Program::compile(&g, None, Options::default()).expect("compiles");
+    let layout = if p.is_color() {
+        Layout {
+            channels: 3,
+            depth: 8,
+            srgb: !p.is_data(),
+        }
+    } else {
+        Layout {
+            channels: 1,
+            depth: 16,
+            srgb: false,
+        }
+    };
+    let b = Bake::new(&p, WIDTH, WIDTH, bake::frame(g.scale, WIDTH, WIDTH));
+    let stride = WIDTH as usize * layout.bytes_per_pixel();
+    let mut bytes = vec![0u8; rows as usize * stride];
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("pool");
+    println!("{name}: 4096 x {rows}, {threads} thread(s), band {BAND_ROWS} rows");
+    pool.install(|| {
+        timed("eval", || b.band_bytes(0, layout, &mut bytes));
+        let mut out = Vec::new();
+        timed("encode", || {
+            encode::write_png(
+                &mut out,
+                WIDTH,
+                rows,
+                layout,
+                BAND_ROWS,
+                &|y0, o| {
+                    o.copy_from_slice(&bytes[y0 * stride..y0 * stride + o.len()]);
+                },
+                &mut |_| {},
+            )
+            .expect("encode");
+        });
+        let size = out.len();
+        out.clear();
+        // The png crate's own fast encoder over the same bytes (one
+        // thread: adaptive filters and one fdeflate stream), what
+        // `write_png` did before it compressed in parallel segments.
+        let mut reference = Vec::new();
+        timed("png-crate", || {
+            let mut e = png::Encoder::new(&mut reference, WIDTH, rows);
+            e.set_color(if layout.channels == 1 {
+                png::ColorType::Grayscale
+            } else {
+                png::ColorType::Rgb
+            });
+            e.set_depth(if layout.depth == 16 {
+                png::BitDepth::Sixteen
+            } else {
+                png::BitDepth::Eight
+            });
+            e.set_compression(png::Compression::Fast);
+            e.write_header()
+                .and_then(|mut w| w.write_image_data(&bytes))
+                .expect("png crate");
+        });
+        println!("png crate's file {:.2} MB", reference.len() as f64 / 1e6);
+        timed("bake", || {
+            encode::write_png(
+                &mut out,
+                WIDTH,
+                rows,
+                layout,
+                BAND_ROWS,
+                &|y0, o| {
+                    b.band_bytes(y0, layout, o);
+                },
+                &mut |_| {},
+            )
+            .expect("bake");
+        });
+        assert_eq!(out.len(), size);
+        println!(
+            "png {:.2} MB ({:.1}% of raw)",
+            size as f64 / 1e6,
+            100.0 * size as f64 / bytes.len() as f64
+        );
+        black_box(&out);
+    });
+}
