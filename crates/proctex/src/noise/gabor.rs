@@ -21,7 +21,7 @@
 //! with distance culling and the envelope table indexed by `s = |x|^2 / R^2`
 //! are shared with [`crate::noise::sparse`], and so is the row cache of
 //! impulses (rows equal per-point sampling bit for bit; for isotropic noise
-//! it also saves the `sin_cos` of each impulse's direction: 3.6x fewer
+//! it also saves the `sin_cos` of each impulse's direction: 3.7x fewer
 //! instructions per sample).
 //!
 //! # Density, normalisation, range
@@ -310,6 +310,18 @@ impl GaborNoise2 {
     fn eval(&self, p: DVec2) -> (f32, Vec2) {
         self.eval_with::<true>(p, &mut self.draw())
     }
+
+    /// `out[i] = value at point(i)`, the impulses cached along the row
+    /// (bit-identical to [`Field2::sample64`]). Unlike sparse convolution
+    /// it does not gather a [`crate::noise::impulses::Block`]: its cost is
+    /// the `cos` per hit, and the gathered form measured 10% more
+    /// instructions.
+    fn fill_points(&self, point: impl Fn(usize) -> DVec2, out: &mut [f32]) {
+        let mut src = Cached::new(self.draw());
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.eval_with::<false>(point(i), &mut src).0;
+        }
+    }
 }
 
 /// Draws the impulses `[x, y, a, omega_x, omega_y]` of a cell.
@@ -361,18 +373,13 @@ impl Field2 for GaborNoise2 {
         true
     }
     fn fill_row(&self, origin: DVec2, dx: f64, out: &mut [f32]) {
-        let mut src = Cached::new(self.draw());
-        for (i, o) in out.iter_mut().enumerate() {
-            let p = DVec2::new(origin.x + i as f64 * dx, origin.y);
-            *o = self.eval_with::<false>(p, &mut src).0;
-        }
+        self.fill_points(|i| DVec2::new(origin.x + i as f64 * dx, origin.y), out);
     }
     fn fill_row_affine(&self, origin: DVec2, dx: f64, scale: f64, offset: DVec2, out: &mut [f32]) {
-        let mut src = Cached::new(self.draw());
-        for (i, o) in out.iter_mut().enumerate() {
-            let p = DVec2::new(origin.x + i as f64 * dx, origin.y) * scale + offset;
-            *o = self.eval_with::<false>(p, &mut src).0;
-        }
+        self.fill_points(
+            |i| DVec2::new(origin.x + i as f64 * dx, origin.y) * scale + offset,
+            out,
+        );
     }
     fn fill_row_grad(&self, origin: DVec2, dx: f64, out: &mut [Grad2]) {
         let mut src = Cached::new(self.draw());

@@ -112,6 +112,84 @@ impl<K: CellKey, G: Impulses<K, S>, const S: usize> Impulses<K, S> for Cached<K,
     }
 }
 
+/// The impulses of the `3^D` cells around a centre cell, gathered into
+/// columns (structure of arrays) in visiting order, so that the distances
+/// from a point to all of them are computed in one vectorisable pass.
+///
+/// Visiting order is the per-point loops' order: `z` outermost (3D), then
+/// `y`, then `x`, each over offsets `-1, 0, 1`; within a cell, generation
+/// order. Summing the hits in this order keeps per-point results bit for
+/// bit.
+pub(crate) struct Block<K, const S: usize, const D: usize> {
+    centre: Option<K>,
+    /// Impulse floats by column (`cols[c][j]` = float `c` of impulse `j`).
+    pub(crate) cols: [Vec<f32>; S],
+    /// The impulse's cell offset from the centre per axis (-1, 0 or 1).
+    pub(crate) off: [Vec<f32>; D],
+    /// The impulse's neighbour index in visiting order (`0..3^D`).
+    pub(crate) cell: Vec<u8>,
+}
+
+impl<K: CellKey, const S: usize, const D: usize> Block<K, S, D> {
+    /// An empty block.
+    pub(crate) fn new() -> Self {
+        Block {
+            centre: None,
+            cols: std::array::from_fn(|_| Vec::new()),
+            off: std::array::from_fn(|_| Vec::new()),
+            cell: Vec::new(),
+        }
+    }
+
+    /// Number of impulses held.
+    #[inline(always)]
+    pub(crate) fn len(&self) -> usize {
+        self.cell.len()
+    }
+
+    /// Makes the block hold the neighbourhood of `centre` (a no-op when it
+    /// already does). `neighbour(k)` is the raw index and the offsets of
+    /// neighbour `k` in visiting order.
+    #[inline]
+    pub(crate) fn gather(
+        &mut self,
+        centre: K,
+        neighbour: impl Fn(usize) -> (K, [i32; D]),
+        src: &mut impl Impulses<K, S>,
+    ) {
+        if self.centre == Some(centre) {
+            return;
+        }
+        self.centre = Some(centre);
+        for c in &mut self.cols {
+            c.clear();
+        }
+        for o in &mut self.off {
+            o.clear();
+        }
+        self.cell.clear();
+        let cells = 3usize.pow(D as u32);
+        for k in 0..cells {
+            let (key, off) = neighbour(k);
+            let Block {
+                cols,
+                off: offs,
+                cell,
+                ..
+            } = self;
+            src.each(key, |imp| {
+                for (col, v) in cols.iter_mut().zip(imp) {
+                    col.push(*v);
+                }
+                for (o, d) in offs.iter_mut().zip(off) {
+                    o.push(d as f32);
+                }
+                cell.push(k as u8);
+            });
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

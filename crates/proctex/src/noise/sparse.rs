@@ -22,7 +22,9 @@
 //! already visited from a small cache instead of drawing them again for every
 //! neighbouring sample (same numbers in the same order, so rows equal
 //! per-point sampling bit for bit), and skip the gradient when only values
-//! are asked for: 2.3x fewer instructions per sample in 2D, 1.8x in 3D.
+//! are asked for; value rows also gather the impulses of the block around
+//! each centre cell into columns for one distance pass, and sum the hits in
+//! the per-point order: 2.9x fewer instructions per sample in 2D, 2.8x in 3D.
 //!
 //! # Density and quality
 //! [`SparseParams::density`] is the mean number of impulses per *filter area*
@@ -60,7 +62,7 @@
 use crate::field::{Field2, Field3, Grad2, Grad3, Reseed};
 use crate::hash::{hash2, hash3, CellRng};
 use crate::lattice::{wrap2, wrap3, Cell2, Cell3, Period};
-use crate::noise::impulses::{Cached, Impulses};
+use crate::noise::impulses::{Block, Cached, Impulses};
 use crate::seed::Seed;
 use crate::spectral::error::{check_range, SpectralError};
 use glam::{DVec2, DVec3, IVec2, IVec3, Vec2, Vec3};
@@ -244,6 +246,14 @@ impl Poisson {
     }
 }
 
+/// `min(trunc(x), TABLE_INTERVALS)` for `x >= 0` (and 0 for NaN), as
+/// `x as usize` would give, through the cheaper signed conversion (`f32` to
+/// `usize` is a long saturating sequence on x86-64).
+#[inline(always)]
+fn table_index(x: f32) -> usize {
+    (x as i32).clamp(0, TABLE_INTERVALS as i32) as usize
+}
+
 /// `h(s)` and `h'(s)` tabulated at `s = i / TABLE_INTERVALS`.
 #[derive(Clone, Debug)]
 pub(crate) struct KernelTable {
@@ -268,7 +278,7 @@ impl KernelTable {
     #[inline(always)]
     pub(crate) fn lookup(&self, s: f32) -> (f32, f32) {
         let x = s * TABLE_INTERVALS as f32;
-        let i = (x as usize).min(TABLE_INTERVALS);
+        let i = table_index(x);
         let t = x - i as f32;
         let a = self.entries[i];
         let b = self.entries[i + 1];
@@ -279,7 +289,7 @@ impl KernelTable {
     #[inline(always)]
     pub(crate) fn lookup_value(&self, s: f32) -> f32 {
         let x = s * TABLE_INTERVALS as f32;
-        let i = (x as usize).min(TABLE_INTERVALS);
+        let i = table_index(x);
         let t = x - i as f32;
         let a = self.entries[i][0];
         let b = self.entries[i + 1][0];
@@ -537,13 +547,88 @@ impl SparseNoise2 {
         self.eval_with::<true>(p, &mut self.draw())
     }
 
-    /// `out[i] = value at point(i)`, the impulses cached along the row.
+    /// `out[i] = value at point(i)`: the impulses cached along the row and
+    /// gathered per centre cell into a [`Block`], the distances to all of
+    /// them in one vectorised pass, then the hits summed in the per-point
+    /// order (so each value equals [`Field2::sample64`] bit for bit).
     fn fill_points(&self, point: impl Fn(usize) -> DVec2, out: &mut [f32]) {
         let mut src = Cached::new(self.draw());
+        let mut blk = Block::<IVec2, 3, 2>::new();
+        let mut dist = Vec::new();
         for (i, o) in out.iter_mut().enumerate() {
-            *o = self.eval_with::<false>(point(i), &mut src).0;
+            let p = point(i);
+            if !p.is_finite() {
+                *o = 0.0;
+                continue;
+            }
+            let c = Cell2::from_f64(p * self.core.inv_radius);
+            let f = c.frac;
+            blk.gather(c.cell, |k| neighbour2(c.cell, k), &mut src);
+            let mut skip = [false; 9];
+            for (k, sk) in skip.iter_mut().enumerate() {
+                let (ox, oy) = (k as i32 % 3 - 1, k as i32 / 3 - 1);
+                *sk = axis_gap2(f.x, ox) + axis_gap2(f.y, oy) >= 1.0;
+            }
+            let n = blk.len();
+            dist.resize(n, 0.0f32);
+            let (ox, oy) = (&blk.off[0][..n], &blk.off[1][..n]);
+            let (x, y, a) = (&blk.cols[0][..n], &blk.cols[1][..n], &blk.cols[2][..n]);
+            for j in 0..n {
+                let dx = (f.x - ox[j]) - x[j];
+                let dy = (f.y - oy[j]) - y[j];
+                dist[j] = dx * dx + dy * dy;
+            }
+            let mut v = 0.0f32;
+            for_hits(&dist, |j| {
+                if !skip[usize::from(blk.cell[j])] {
+                    v += a[j] * self.core.profile_value(dist[j]);
+                }
+            });
+            *o = v * self.core.norm;
         }
     }
+}
+
+/// Calls `f(j)` for every `j` with `dist[j] < 1`, in increasing order: a
+/// branch-free compare into 32-bit masks, then one call per set bit (most
+/// impulses of a block miss).
+#[inline(always)]
+fn for_hits(dist: &[f32], mut f: impl FnMut(usize)) {
+    for (c, chunk) in dist.chunks(32).enumerate() {
+        let mut bits = 0u32;
+        for (l, &s) in chunk.iter().enumerate() {
+            bits |= u32::from(s < 1.0) << l;
+        }
+        while bits != 0 {
+            f(c * 32 + bits.trailing_zeros() as usize);
+            bits &= bits - 1;
+        }
+    }
+}
+
+/// Neighbour `k` (visiting order: `y` outer, `x` inner) of `cell`.
+#[inline(always)]
+fn neighbour2(cell: IVec2, k: usize) -> (IVec2, [i32; 2]) {
+    let (ox, oy) = (k as i32 % 3 - 1, k as i32 / 3 - 1);
+    (
+        IVec2::new(cell.x.wrapping_add(ox), cell.y.wrapping_add(oy)),
+        [ox, oy],
+    )
+}
+
+/// Neighbour `k` (visiting order: `z`, then `y`, then `x`) of `cell`.
+#[inline(always)]
+fn neighbour3(cell: IVec3, k: usize) -> (IVec3, [i32; 3]) {
+    let k = k as i32;
+    let (ox, oy, oz) = (k % 3 - 1, k / 3 % 3 - 1, k / 9 - 1);
+    (
+        IVec3::new(
+            cell.x.wrapping_add(ox),
+            cell.y.wrapping_add(oy),
+            cell.z.wrapping_add(oz),
+        ),
+        [ox, oy, oz],
+    )
 }
 
 impl Field2 for SparseNoise2 {
@@ -682,11 +767,47 @@ impl SparseNoise3 {
         self.eval_with::<true>(p, &mut self.draw())
     }
 
-    /// `out[i] = value at point(i)`, the impulses cached along the row.
+    /// `out[i] = value at point(i)`, as [`SparseNoise2`]'s rows do.
     fn fill_points(&self, point: impl Fn(usize) -> DVec3, out: &mut [f32]) {
         let mut src = Cached::new(self.draw());
+        let mut blk = Block::<IVec3, 4, 3>::new();
+        let mut dist = Vec::new();
         for (i, o) in out.iter_mut().enumerate() {
-            *o = self.eval_with::<false>(point(i), &mut src).0;
+            let p = point(i);
+            if !p.is_finite() {
+                *o = 0.0;
+                continue;
+            }
+            let c = Cell3::from_f64(p * self.core.inv_radius);
+            let f = c.frac;
+            blk.gather(c.cell, |k| neighbour3(c.cell, k), &mut src);
+            let mut skip = [false; 27];
+            for (k, sk) in skip.iter_mut().enumerate() {
+                let k = k as i32;
+                let (ox, oy, oz) = (k % 3 - 1, k / 3 % 3 - 1, k / 9 - 1);
+                // The per-point loops' sums: (gap_y + gap_z) first.
+                let gyz = axis_gap2(f.y, oy) + axis_gap2(f.z, oz);
+                *sk = axis_gap2(f.x, ox) + gyz >= 1.0;
+            }
+            let n = blk.len();
+            dist.resize(n, 0.0f32);
+            let [ox, oy, oz] = &blk.off;
+            let (ox, oy, oz) = (&ox[..n], &oy[..n], &oz[..n]);
+            let [x, y, z, a] = &blk.cols;
+            let (x, y, z, a) = (&x[..n], &y[..n], &z[..n], &a[..n]);
+            for j in 0..n {
+                let dx = (f.x - ox[j]) - x[j];
+                let dy = (f.y - oy[j]) - y[j];
+                let dz = (f.z - oz[j]) - z[j];
+                dist[j] = dx * dx + dy * dy + dz * dz;
+            }
+            let mut v = 0.0f32;
+            for_hits(&dist, |j| {
+                if !skip[usize::from(blk.cell[j])] {
+                    v += a[j] * self.core.profile_value(dist[j]);
+                }
+            });
+            *o = v * self.core.norm;
         }
     }
 }
@@ -788,6 +909,25 @@ pub(crate) mod tests {
                 let fd = (k.profile(s + 1e-3) - k.profile(s - 1e-3)) / 2e-3;
                 assert!((fd - k.profile_deriv(s)).abs() < 1e-2, "{k:?} {s}");
             }
+        }
+    }
+
+    #[test]
+    fn table_index_is_the_saturating_truncation() {
+        for x in [
+            0.0,
+            0.5,
+            1.0,
+            3.99,
+            1023.999,
+            1024.0,
+            1024.5,
+            5e9,
+            f32::INFINITY,
+            -0.0,
+            f32::NAN,
+        ] {
+            assert_eq!(table_index(x), (x as usize).min(TABLE_INTERVALS), "{x}");
         }
     }
 
