@@ -9,11 +9,16 @@
 //!   integers, ours at `i + 0.5`: image is given `x - 0.5`). image 0.25 has
 //!   no point bicubic sampler, so our bicubic is listed against its
 //!   bilinear (a lower bar for image: 4 texels instead of 16).
-//! - Magnification: 512 x 512 -> 2048 x 2048 RGBA f32, our
-//!   `table::resample` (1 and 2 threads) against
-//!   `image::imageops::resize` (Triangle = bilinear, CatmullRom = our
-//!   bicubic; single-threaded) and `fast_image_resize` (convolution with
-//!   the same filters, F32x4 pixels, single-threaded).
+//! - Magnification: 512 x 512 -> 2048 x 2048 RGBA f32, clamp wrap, our
+//!   `table::resample` (fresh output) and `table::resample_into` (reused
+//!   output, as fast_image_resize's bench uses it), 1 and 2 threads,
+//!   against `image::imageops::resize` (Triangle = bilinear, CatmullRom =
+//!   our bicubic; single-threaded) and `fast_image_resize` (convolution
+//!   with the same filters, no alpha premultiplication, F32x4 pixels,
+//!   single-threaded, reused output; plus its U8x4 path on the same texels
+//!   quantised, for reference: proctex resamples in f32 only). The bench
+//!   asserts that all three agree to 1e-5 away from the edges (where the
+//!   edge handling differs) and prints the differences.
 //!
 //! Run: `cargo bench -p proctex-bench --bench sampling`
 
@@ -23,7 +28,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use fast_image_resize as fr;
 use image::{imageops, Rgba, Rgba32FImage};
 use proctex::glam::Vec4;
-use proctex::table::{resample, Filter, TableTexture, Texture, Wrap, WrapMode};
+use proctex::table::{resample, resample_into, Filter, TableTexture, Texture, Wrap, WrapMode};
 use std::hint::black_box;
 
 const SIDE: usize = 256;
@@ -98,8 +103,19 @@ fn benches(c: &mut Criterion) {
         black_box(acc);
     });
 
-    // Magnification.
-    let (src, src_img) = table(SRC, 11);
+    // Magnification. Texels in [0.4, 0.6): image clamps each of its two
+    // passes to [0, 1], and Catmull-Rom overshoots (by at most 1/8 of the
+    // range per pass), so on full-range data its bicubic would differ from
+    // the filter for reasons other than arithmetic.
+    let (src, _) = table(SRC, 11);
+    let src = Texture::new(
+        SRC,
+        SRC,
+        4,
+        src.data().iter().map(|v| 0.4 + 0.2 * v).collect(),
+    )
+    .unwrap();
+    let src_img = Rgba32FImage::from_raw(SRC as u32, SRC as u32, src.data().to_vec()).unwrap();
     let clamp = WrapMode::uniform(Wrap::Clamp);
     let fr_src = fr::images::Image::from_vec_u8(
         SRC as u32,
@@ -108,7 +124,19 @@ fn benches(c: &mut Criterion) {
         fr::PixelType::F32x4,
     )
     .unwrap();
+    // The same texels quantised to RGBA8, for fast_image_resize's u8 path.
+    let fr_src8 = fr::images::Image::from_vec_u8(
+        SRC as u32,
+        SRC as u32,
+        src.data()
+            .iter()
+            .map(|v| (v * 255.0).round() as u8)
+            .collect(),
+        fr::PixelType::U8x4,
+    )
+    .unwrap();
     let mut diffs = Vec::new();
+    let mut reused = Texture::new(DST, DST, 4, vec![0.0; DST * DST * 4]).unwrap();
     for (filter, ifilter, ffilter, tag) in [
         (
             Filter::Bilinear,
@@ -123,50 +151,81 @@ fn benches(c: &mut Criterion) {
             "bicubic",
         ),
     ] {
+        let group = format!("magnify-{tag}");
         for t in [1, 2] {
             let pool = util::pool(t);
-            util::run(
-                c,
-                &format!("magnify-{tag}"),
-                &format!("proctex-{t}t"),
-                4,
-                || {
-                    black_box(pool.install(|| resample(&src, DST, DST, filter, clamp).unwrap()));
-                },
-            );
+            util::run(c, &group, &format!("proctex-{t}t"), 4, || {
+                black_box(pool.install(|| resample(&src, DST, DST, filter, clamp).unwrap()));
+            });
+            util::run(c, &group, &format!("proctex-into-{t}t"), 4, || {
+                pool.install(|| resample_into(&src, filter, clamp, &mut reused).unwrap());
+                black_box(reused.data());
+            });
         }
-        util::run(c, &format!("magnify-{tag}"), "image-1t", 4, || {
+        util::run(c, &group, "image-1t", 4, || {
             black_box(imageops::resize(&src_img, DST as u32, DST as u32, ifilter));
         });
+        // Plain convolution: no alpha premultiplication (its default would
+        // divide by the filtered alpha, which is not the same filter).
+        let opts = fr::ResizeOptions::new()
+            .resize_alg(fr::ResizeAlg::Convolution(ffilter))
+            .use_alpha(false);
         let mut dst = fr::images::Image::new(DST as u32, DST as u32, fr::PixelType::F32x4);
+        let mut dst8 = fr::images::Image::new(DST as u32, DST as u32, fr::PixelType::U8x4);
         let mut resizer = fr::Resizer::new();
-        let opts = fr::ResizeOptions::new().resize_alg(fr::ResizeAlg::Convolution(ffilter));
-        util::run(
-            c,
-            &format!("magnify-{tag}"),
-            "fast_image_resize-1t",
-            4,
-            || {
-                pool1.install(|| resizer.resize(&fr_src, &mut dst, &opts).unwrap());
-                black_box(dst.buffer());
-            },
-        );
-        // How far apart the three results are (same filter, same data).
+        util::run(c, &group, "fast_image_resize-1t", 4, || {
+            pool1.install(|| resizer.resize(&fr_src, &mut dst, &opts).unwrap());
+            black_box(dst.buffer());
+        });
+        util::run(c, &group, "fast_image_resize-u8-1t", 4, || {
+            pool1.install(|| resizer.resize(&fr_src8, &mut dst8, &opts).unwrap());
+            black_box(dst8.buffer());
+        });
+        // How far apart the results are (same filter, same data), over the
+        // interior (every tap inside the source on both axes: output texels
+        // 8..DST-8) and over the whole image. At the edges the filters
+        // differ: we clamp (repeat the edge texel), image and
+        // fast_image_resize cut the kernel off and renormalise it.
         let ours = resample(&src, DST, DST, filter, clamp).unwrap();
-        let theirs = imageops::resize(&src_img, DST as u32, DST as u32, ifilter);
-        let d_img = ours
-            .data()
-            .iter()
-            .zip(theirs.as_raw())
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0f32, f32::max);
-        let d_fr = ours
-            .data()
-            .iter()
-            .zip(dst.buffer().chunks_exact(4))
-            .map(|(a, b)| (a - f32::from_le_bytes(b.try_into().unwrap())).abs())
-            .fold(0.0f32, f32::max);
-        diffs.push((tag, d_img, d_fr));
+        assert!(ours == reused, "resample_into differs from resample");
+        let theirs_img = imageops::resize(&src_img, DST as u32, DST as u32, ifilter);
+        let theirs_fr: Vec<f32> = dst
+            .buffer()
+            .chunks_exact(4)
+            .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
+            .collect();
+        let worst = |other: &[f32], margin: usize| {
+            let mut m = 0.0f32;
+            for y in margin..DST - margin {
+                for x in margin..DST - margin {
+                    for ch in 0..4 {
+                        let e = (y * DST + x) * 4 + ch;
+                        m = m.max((ours.data()[e] - other[e]).abs());
+                    }
+                }
+            }
+            m
+        };
+        let d = [
+            worst(theirs_img.as_raw(), 8),
+            worst(theirs_img.as_raw(), 0),
+            worst(&theirs_fr, 8),
+            worst(&theirs_fr, 0),
+        ];
+        // Interior agreement: the same filter up to f32 rounding of the
+        // weights and sums (image computes its weights in f32,
+        // fast_image_resize in f64).
+        assert!(
+            d[0] < 1e-5,
+            "{tag}: interior differs from image by {}",
+            d[0]
+        );
+        assert!(
+            d[2] < 1e-5,
+            "{tag}: interior differs from fast_image_resize by {}",
+            d[2]
+        );
+        diffs.push((tag, d));
     }
 
     util::header("sampling");
@@ -185,26 +244,40 @@ fn benches(c: &mut Criterion) {
         "  proctex bicubic  {pc:.2} ns ({:.2}x image's *bilinear*; image has no point bicubic)",
         ib / pc
     );
-    println!("magnify 512x512 -> 2048x2048 RGBA f32 (ms):");
-    for (tag, d_img, d_fr) in diffs {
+    println!("magnify 512x512 -> 2048x2048 RGBA f32 (ms; `into`: output buffer reused):");
+    for (tag, d) in diffs {
         let g = format!("magnify-{tag}");
-        let (p1, p2) = (util::best(&g, "proctex-1t"), util::best(&g, "proctex-2t"));
-        let (im, f) = (
-            util::best(&g, "image-1t"),
-            util::best(&g, "fast_image_resize-1t"),
+        let ms = |n: &str| util::best(&g, n) * 1e3;
+        let (p1, p2, i1, i2) = (
+            ms("proctex-1t"),
+            ms("proctex-2t"),
+            ms("proctex-into-1t"),
+            ms("proctex-into-2t"),
+        );
+        let (im, f, f8) = (
+            ms("image-1t"),
+            ms("fast_image_resize-1t"),
+            ms("fast_image_resize-u8-1t"),
         );
         println!(
-            "  {tag:<8} proctex 1t {:.1} ms, 2t {:.1} ms | image {:.1} ms ({:.2}x vs 1t, {:.2}x vs 2t) | fast_image_resize {:.1} ms ({:.2}x vs 1t)",
-            p1 * 1e3,
-            p2 * 1e3,
-            im * 1e3,
+            "  {tag:<8} proctex resample 1t {p1:.1} ms, 2t {p2:.1} ms | resample_into 1t {i1:.1} ms, 2t {i2:.1} ms"
+        );
+        println!(
+            "           image {im:.1} ms: {:.2}x (1t), {:.2}x (2t); into {:.2}x (1t), {:.2}x (2t)",
             im / p1,
             im / p2,
-            f * 1e3,
-            f / p1
+            im / i1,
+            im / i2
         );
         println!(
-            "           max |ours - image| {d_img:.2e}, max |ours - fast_image_resize| {d_fr:.2e}"
+            "           fast_image_resize f32 {f:.1} ms: {:.2}x (resample 1t), {:.2}x (into 1t), {:.2}x (into 2t); its u8 path {f8:.1} ms",
+            f / p1,
+            f / i1,
+            f / i2
+        );
+        println!(
+            "           max |ours - image| interior {:.1e} (all {:.2e}); max |ours - fast_image_resize| interior {:.1e} (all {:.2e})",
+            d[0], d[1], d[2], d[3]
         );
     }
 }

@@ -83,6 +83,14 @@ pub enum TableError {
         /// The count given.
         channels: usize,
     },
+    /// An output table has another channel count than its input.
+    #[error("output has {got} channels per texel; it must match the input's {expected}")]
+    ChannelMismatch {
+        /// The input's channel count.
+        expected: usize,
+        /// The output's channel count.
+        got: usize,
+    },
     /// An unknown name for a closed set of choices (filter, wrap mode).
     #[error("unknown {what} '{name}'; allowed: {allowed}")]
     UnknownName {

@@ -24,6 +24,7 @@
 
 pub mod error;
 pub mod filter;
+mod grid;
 pub mod load;
 pub mod mipmap;
 pub mod prefilter;
@@ -37,7 +38,7 @@ pub use error::TableError;
 pub use filter::{Filter, FILTER_NAMES};
 pub use load::{load, BitDepth, ColorSpace, ImageFormat, LoadedImage};
 pub use mipmap::MipMap;
-pub use resample::resample;
+pub use resample::{resample, resample_into};
 pub use sampler::{TableTexture, TexelGrad};
 pub use save::{encode, save, SaveOptions};
 pub use texture::Texture;

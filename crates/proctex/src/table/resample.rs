@@ -15,7 +15,8 @@
 
 use super::error::TableError;
 use super::filter::Filter;
-use super::sampler::TableTexture;
+use super::grid::{grid_into, output_buffer, Source};
+use super::prefilter::prefilter;
 use super::texture::{check_size, Texture};
 use super::wrap::WrapMode;
 use rayon::prelude::*;
@@ -98,21 +99,70 @@ pub fn resample(
     wrap: WrapMode,
 ) -> Result<Texture, TableError> {
     check_size("resample target", new_w, new_h)?;
+    let mut out = Texture::new(
+        new_w,
+        new_h,
+        tex.channels(),
+        output_buffer(new_w * new_h * tex.channels()),
+    )?;
+    resample_into(tex, filter, wrap, &mut out)?;
+    Ok(out)
+}
+
+/// [`resample`] into `out`, whose size is the target size (its texels are
+/// overwritten). Reusing `out` across calls saves the page faults of a
+/// fresh allocation (a quarter of the time of a 4x magnification).
+///
+/// # Errors
+/// [`TableError::ChannelMismatch`] when `out` has another channel count than
+/// `tex`.
+pub fn resample_into(
+    tex: &Texture,
+    filter: Filter,
+    wrap: WrapMode,
+    out: &mut Texture,
+) -> Result<(), TableError> {
+    let (new_w, new_h) = (out.width(), out.height());
+    if out.channels() != tex.channels() {
+        return Err(TableError::ChannelMismatch {
+            expected: tex.channels(),
+            got: out.channels(),
+        });
+    }
     let (bw, bh) = (new_w.min(tex.width()), new_h.min(tex.height()));
-    let reduced = if (bw, bh) == (tex.width(), tex.height()) {
-        tex.clone()
+    let reduced;
+    let base = if (bw, bh) == (tex.width(), tex.height()) {
+        tex
     } else {
-        box_downsample(tex, bw, bh)?
+        reduced = box_downsample(tex, bw, bh)?;
+        &reduced
     };
     if (bw, bh) == (new_w, new_h) {
-        return Ok(reduced);
+        out.data_mut().copy_from_slice(base.data());
+        return Ok(());
     }
-    let ch = reduced.channels();
     let (sx, sy) = (bw as f64 / new_w as f64, bh as f64 / new_h as f64);
-    let tt = TableTexture::new(reduced, filter, wrap);
-    // Separable, and bit-identical to one `interpolate` per output texel.
-    let out = tt.interpolate_grid(new_w, new_h, sx, sy);
-    Texture::new(new_w, new_h, ch, out)
+    // The filter reads the texels, or their B-spline coefficients.
+    let coef = filter.needs_prefilter().then(|| prefilter(base, wrap));
+    let (tab, pad) = coef.as_ref().map_or((base, [0, 0]), |c| (&c.grid, c.pad));
+    let src = Source {
+        tab,
+        pad,
+        size: [bw, bh],
+        wrap,
+    };
+    // Grid coordinates are finite and below 2^15: `Filter::taps` needs none
+    // of the sampler's range policy, and the result equals one
+    // `TableTexture::interpolate` per output texel, bit for bit.
+    grid_into(
+        &src,
+        &|t| filter.taps(t),
+        new_w,
+        new_h,
+        [sx, sy],
+        out.data_mut(),
+    );
+    Ok(())
 }
 
 #[cfg(test)]
@@ -171,5 +221,36 @@ mod tests {
         }
         assert!(resample(&t, 0, 5, Filter::Bilinear, WrapMode::default()).is_err());
         assert!(resample(&t, 100_000, 5, Filter::Bilinear, WrapMode::default()).is_err());
+    }
+
+    #[test]
+    fn resample_into_equals_resample_and_checks_channels() {
+        let t = ramp(7, 6);
+        for f in Filter::ALL {
+            for (w, h) in [(20, 9), (3, 14), (7, 6), (2, 2)] {
+                let want = resample(&t, w, h, f, WrapMode::default()).unwrap();
+                let mut got = Texture::new(w, h, 2, vec![f32::NAN; w * h * 2]).unwrap();
+                resample_into(&t, f, WrapMode::default(), &mut got).unwrap();
+                assert_eq!(got, want, "{f} {w}x{h}");
+            }
+        }
+        let mut rgb = Texture::new(4, 4, 3, vec![0.0; 48]).unwrap();
+        assert!(matches!(
+            resample_into(&t, Filter::Bilinear, WrapMode::default(), &mut rgb),
+            Err(TableError::ChannelMismatch {
+                expected: 2,
+                got: 3
+            })
+        ));
+    }
+
+    #[test]
+    fn large_output_buffers_are_zeroed() {
+        // Above the huge-page advice threshold (4 MiB) and below it.
+        for len in [(5 << 20) / 4 + 3, 1000] {
+            let v = output_buffer(len);
+            assert_eq!(v.len(), len);
+            assert!(v.iter().all(|&x| x.to_bits() == 0));
+        }
     }
 }

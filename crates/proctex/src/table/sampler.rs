@@ -220,79 +220,37 @@ impl TableTexture {
     /// [`TableTexture::interpolate`] at the points `((i + 0.5) * sx, (j +
     /// 0.5) * sy)` of a `new_w x new_h` grid, as interleaved rows of
     /// `channels` floats: the same bits as one `interpolate` per point,
-    /// computed separably (each stored row filtered once along `x` for
-    /// every output column, then rows combined along `y`) with the sums in
-    /// the order of the definition. Rows run in parallel (rayon).
+    /// computed separably (each stored row filtered along `x` once
+    /// per output column, then rows combined along `y`). Rows run in parallel
+    /// (rayon); the result does not depend on the thread count.
     #[must_use]
     pub fn interpolate_grid(&self, new_w: usize, new_h: usize, sx: f64, sy: f64) -> Vec<f32> {
-        match self.texels.channels() {
-            1 => self.grid::<1>(new_w, new_h, sx, sy),
-            2 => self.grid::<2>(new_w, new_h, sx, sy),
-            3 => self.grid::<3>(new_w, new_h, sx, sy),
-            _ => self.grid::<4>(new_w, new_h, sx, sy),
-        }
+        let mut out = super::grid::output_buffer(new_w * new_h * self.texels.channels());
+        self.interpolate_grid_into(new_w, new_h, sx, sy, &mut out);
+        out
     }
 
-    fn grid<const C: usize>(&self, new_w: usize, new_h: usize, sx: f64, sy: f64) -> Vec<f32> {
-        use rayon::prelude::*;
+    /// [`TableTexture::interpolate_grid`] into a caller's buffer (reused
+    /// across calls, it saves the page faults of a fresh allocation).
+    ///
+    /// # Panics
+    /// If `out.len() != new_w * new_h * channels`.
+    pub fn interpolate_grid_into(
+        &self,
+        new_w: usize,
+        new_h: usize,
+        sx: f64,
+        sy: f64,
+        out: &mut [f32],
+    ) {
         let (tab, pad) = self.store();
-        let [w, h] = self.size();
-        let border = self.wrap.border.to_array();
-        let line = new_w * C;
-        if line == 0 || new_h == 0 {
-            return Vec::new();
-        }
-        let cols: Vec<(Taps, [Option<usize>; 4])> = (0..new_w)
-            .map(|i| {
-                let t = self.taps1((i as f64 + 0.5) * sx);
-                let xs = Self::resolve::<4>(&t, w, pad[0], |k| self.column(k, pad[0]));
-                (t, xs)
-            })
-            .collect();
-        // Along x: every stored row, and the row of border texels.
-        let filter_row = |src: Option<&[f32]>, out: &mut [f32]| {
-            for ((t, xs), o) in cols.iter().zip(out.chunks_exact_mut(C)) {
-                let mut acc = [0.0f32; C];
-                for (x, w) in xs.iter().zip(&t.w).take(t.count) {
-                    let v = match (x, src) {
-                        (Some(x), Some(src)) => &src[x * C..x * C + C],
-                        _ => &border[..C],
-                    };
-                    for (a, v) in acc.iter_mut().zip(v) {
-                        *a += w * v;
-                    }
-                }
-                o.copy_from_slice(&acc);
-            }
+        let src = super::grid::Source {
+            tab,
+            pad,
+            size: self.size(),
+            wrap: self.wrap,
         };
-        let stride = tab.width() * C;
-        let mut across = vec![0.0f32; tab.height() * line];
-        across
-            .par_chunks_mut(line)
-            .zip(tab.data().par_chunks(stride))
-            .for_each(|(out, src)| filter_row(Some(src), out));
-        let mut border_row = vec![0.0f32; line];
-        filter_row(None, &mut border_row);
-        // Along y.
-        let mut out = vec![0.0f32; new_h * line];
-        out.par_chunks_mut(line).enumerate().for_each(|(j, o)| {
-            let t = self.taps1((j as f64 + 0.5) * sy);
-            let ys = Self::resolve::<4>(&t, h, pad[1], |k| self.row(k, pad[1]));
-            let src = |k: usize| match ys[k] {
-                Some(r) => &across[r * line..(r + 1) * line],
-                None => &border_row[..],
-            };
-            match t.count {
-                1 => combine(o, [src(0)], [t.w[0]]),
-                2 => combine(o, [src(0), src(1)], [t.w[0], t.w[1]]),
-                _ => combine(
-                    o,
-                    [src(0), src(1), src(2), src(3)],
-                    [t.w[0], t.w[1], t.w[2], t.w[3]],
-                ),
-            }
-        });
-        out
+        super::grid::grid_into(&src, &|t| self.taps1(t), new_w, new_h, [sx, sy], out);
     }
 
     /// The filtered value at texel coordinates `(x, y)` (unused channels
@@ -399,20 +357,6 @@ impl Field2 for TableTexture {
     }
     fn has_analytic_gradient(&self) -> bool {
         true
-    }
-}
-
-/// `out[e] = 0 + w[0] src[0][e] + w[1] src[1][e] + ...`, summed left to
-/// right (the order of [`TableTexture::interpolate`]).
-#[inline(always)]
-fn combine<const N: usize>(out: &mut [f32], src: [&[f32]; N], w: [f32; N]) {
-    let src = src.map(|s| &s[..out.len()]);
-    for (e, o) in out.iter_mut().enumerate() {
-        let mut a = 0.0f32;
-        for k in 0..N {
-            a += w[k] * src[k][e];
-        }
-        *o = a;
     }
 }
 
