@@ -8,7 +8,14 @@
 //!   the same texels, at the same points (image's pixel centres are at
 //!   integers, ours at `i + 0.5`: image is given `x - 0.5`). image 0.25 has
 //!   no point bicubic sampler, so our bicubic is listed against its
-//!   bilinear (a lower bar for image: 4 texels instead of 16).
+//!   bilinear (a lower bar for image: 4 texels instead of 16). The peer
+//!   for bicubic is `imageproc`'s Catmull-Rom (`Interpolation::Bicubic`,
+//!   `Border::Replicate` = clamp): its point sampler is private, so it runs
+//!   through `warp_into_with` with a mapping that returns the same points
+//!   (it also writes each result to a 1024 x 1024 output image). Batch
+//!   contenders: `TableTexture::interpolate_many` over chunks of 1024
+//!   points into a reused buffer, summed (the per-point contenders sum
+//!   their results too).
 //! - Magnification: 512 x 512 -> 2048 x 2048 RGBA f32, clamp wrap, our
 //!   `table::resample` (fresh output) and `table::resample_into` (reused
 //!   output, as fast_image_resize's bench uses it), 1 and 2 threads,
@@ -27,12 +34,15 @@ mod util;
 use criterion::{criterion_group, criterion_main, Criterion};
 use fast_image_resize as fr;
 use image::{imageops, Rgba, Rgba32FImage};
-use proctex::glam::Vec4;
+use imageproc::geometric_transformations::{warp_into_with, Border, Interpolation};
+use proctex::glam::{DVec2, Vec4};
 use proctex::table::{resample, resample_into, Filter, TableTexture, Texture, Wrap, WrapMode};
 use std::hint::black_box;
 
 const SIDE: usize = 256;
 const POINTS: usize = 1 << 20;
+/// Points per `interpolate_many` call in the batch contenders.
+const CHUNK: usize = 1024;
 const SRC: usize = 512;
 const DST: usize = 2048;
 
@@ -101,6 +111,70 @@ fn benches(c: &mut Criterion) {
             acc += Vec4::from_array(p.0);
         }
         black_box(acc);
+    });
+
+    // Batch contenders: the same points as f64 pairs (converted once).
+    let dpts: Vec<DVec2> = pts
+        .iter()
+        .map(|&(x, y)| DVec2::new(x as f64, y as f64))
+        .collect();
+    for (tt, name) in [
+        (&bilinear, "proctex-bilinear-batch"),
+        (&bicubic, "proctex-bicubic-batch"),
+    ] {
+        let mut buf = vec![Vec4::ZERO; CHUNK];
+        util::run(c, "sample", name, 3, || {
+            let mut acc = Vec4::ZERO;
+            for p in dpts.chunks(CHUNK) {
+                let o = &mut buf[..p.len()];
+                tt.interpolate_many(p, o);
+                for v in o.iter() {
+                    acc += *v;
+                }
+            }
+            black_box(acc);
+        });
+        // Bit for bit the per-point results.
+        let mut o = vec![Vec4::ZERO; 4096];
+        tt.interpolate_many(&dpts[..4096], &mut o);
+        for (p, v) in dpts.iter().zip(&o) {
+            assert_eq!(*v, tt.interpolate(p.x, p.y), "batch differs at {p}");
+        }
+    }
+    // imageproc's Catmull-Rom through a warp whose mapping returns the
+    // points (output pixel (i, j) <- point j * 1024 + i).
+    let side = 1 << (POINTS.trailing_zeros() / 2);
+    let mut warped = Rgba32FImage::new(side as u32, side as u32);
+    let mapping = |i: f32, j: f32| {
+        let (x, y) = pts[j as usize * side + i as usize];
+        (x - 0.5, y - 0.5)
+    };
+    warp_into_with(
+        &img,
+        mapping,
+        Interpolation::Bicubic,
+        Border::Replicate,
+        &mut warped,
+    );
+    let worst_bc = pts
+        .iter()
+        .zip(warped.pixels())
+        .take(10_000)
+        .map(|(&(x, y), p)| {
+            let a = bicubic.interpolate(x as f64, y as f64);
+            (a - Vec4::from_array(p.0)).abs().max_element()
+        })
+        .fold(0.0f32, f32::max);
+    assert!(worst_bc < 1e-4, "bicubic disagrees with imageproc: {worst_bc}");
+    util::run(c, "sample", "imageproc-bicubic", 3, || {
+        warp_into_with(
+            &img,
+            mapping,
+            Interpolation::Bicubic,
+            Border::Replicate,
+            &mut warped,
+        );
+        black_box(warped.as_raw());
     });
 
     // Magnification. Texels in [0.4, 0.6): image clamps each of its two
@@ -235,15 +309,26 @@ fn benches(c: &mut Criterion) {
         ns("sample", "proctex-bicubic"),
         ns("sample", "image-bilinear"),
     );
+    let (pbb, pcb, ipc) = (
+        ns("sample", "proctex-bilinear-batch"),
+        ns("sample", "proctex-bicubic-batch"),
+        ns("sample", "imageproc-bicubic"),
+    );
     println!("random points, 256x256 RGBA f32, 1 thread (ns per sample):");
+    println!("  image interpolate_bilinear {ib:.2} ns, imageproc bicubic (warp) {ipc:.2} ns");
     println!(
-        "  proctex bilinear {pb:.2} ns, image interpolate_bilinear {ib:.2} ns: {:.2}x",
-        ib / pb
+        "  proctex bilinear per point {pb:.2} ns ({:.2}x image), batch {pbb:.2} ns ({:.2}x image)",
+        ib / pb,
+        ib / pbb
     );
     println!(
-        "  proctex bicubic  {pc:.2} ns ({:.2}x image's *bilinear*; image has no point bicubic)",
-        ib / pc
+        "  proctex bicubic  per point {pc:.2} ns ({:.2}x imageproc bicubic, {:.2}x image bilinear), batch {pcb:.2} ns ({:.2}x imageproc bicubic, {:.2}x image bilinear)",
+        ipc / pc,
+        ib / pc,
+        ipc / pcb,
+        ib / pcb
     );
+    println!("  bilinear agrees with image to {worst:.1e}, bicubic with imageproc to {worst_bc:.1e}");
     println!("magnify 512x512 -> 2048x2048 RGBA f32 (ms; `into`: output buffer reused):");
     for (tag, d) in diffs {
         let g = format!("magnify-{tag}");

@@ -11,6 +11,10 @@
 //! cache); compare the total instruction counts of two row counts to get the
 //! per-sample cost without start-up. Valgrind does not run AVX-512, so under
 //! callgrind the AVX2 path runs (16-lane counts are about half).
+//!
+//! `table-bilinear`, `table-bicubic` (per point) and `table-*-batch`
+//! (`interpolate_many`) sample a 256 x 256 RGBA f32 table (clamp) at the
+//! same 2048 random points `rows` times (the benchmark's case).
 
 use proctex::field::{Field2, Field3};
 use proctex::fractal::sum::{Fractal, FractalParams, Offsets};
@@ -152,7 +156,44 @@ fn main() {
                 }
             }
         }
+        "table-bilinear" | "table-bicubic" | "table-bilinear-batch" | "table-bicubic-batch" => {
+            table(kernel, rows);
+        }
         other => panic!("unknown kernel {other}"),
     }
     black_box(&out);
+}
+
+/// Samples a 256 x 256 RGBA table at 2048 fixed random points, `rows` times.
+fn table(kernel: &str, rows: usize) {
+    use proctex::glam::Vec4;
+    use proctex::table::{Filter, TableTexture, Texture, Wrap, WrapMode};
+    let mut s = 7u32;
+    let mut r = move || {
+        s ^= s << 13;
+        s ^= s >> 17;
+        s ^= s << 5;
+        (s >> 8) as f32 / (1 << 24) as f32
+    };
+    let t = Texture::from_fn(256, 256, 4, |_, _| Vec4::new(r(), r(), r(), r())).unwrap();
+    let filter = if kernel.starts_with("table-bilinear") {
+        Filter::Bilinear
+    } else {
+        Filter::Bicubic
+    };
+    let tt = TableTexture::new(t, filter, WrapMode::uniform(Wrap::Clamp));
+    let pts: Vec<DVec2> = (0..GRID2)
+        .map(|_| DVec2::new(0.5 + r() as f64 * 255.0, 0.5 + r() as f64 * 255.0))
+        .collect();
+    let mut out = vec![Vec4::ZERO; GRID2];
+    for _ in 0..rows {
+        if kernel.ends_with("-batch") {
+            tt.interpolate_many(&pts, &mut out);
+        } else {
+            for (o, p) in out.iter_mut().zip(&pts) {
+                *o = tt.interpolate(p.x, p.y);
+            }
+        }
+        black_box(&out);
+    }
 }

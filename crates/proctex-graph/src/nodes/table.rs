@@ -18,13 +18,14 @@
 //! image must show whole tiles (the domain extent a whole number on each
 //! axis); any other wrap makes `--tileable` fail naming the node.
 
-use super::field::{sample2, sample_color2};
-use crate::compile::{Args, Builder};
+use super::field::Sample2;
+use crate::compile::{Args, Builder, Op, Rows};
 use crate::spec::{p, Default, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
-use glam::Vec4;
+use glam::{DVec2, Vec4};
 use proctex::color::srgb_to_linear;
 use proctex::hash::{hash3, to_unit};
 use proctex::reaction::{GrayScott, ReactionError, Turing};
+use proctex::table::texture::expand_rgba;
 use proctex::table::{ColorSpace, Filter, TableTexture, Texture, Wrap, WrapMode};
 use proctex::Seed;
 use std::path::Path;
@@ -133,10 +134,84 @@ fn sample(
         }
         None => b.cached(build)?,
     };
-    if scalar {
-        sample2(b, a, Box::new(tt))
+    let pts = a.slot("domain")?;
+    let (out, grad) = if scalar {
+        let out = b.scalar();
+        let grad = Sample2 {
+            field: Box::new(Arc::clone(&tt)),
+            pts,
+            freq: None,
+            out,
+        };
+        (out, Some(grad))
     } else {
-        sample_color2(b, a, Box::new(tt))
+        (b.color(), None)
+    };
+    b.push(SampleTable {
+        table: tt,
+        pts,
+        out,
+        grad,
+    });
+    Ok(out)
+}
+
+/// Samples a table at a row of domain points `(p.x, p.y)` through
+/// [`TableTexture::sample_many`] (the batch sampler: the same bits as one
+/// [`TableTexture::sample`] per point). Colour: the RGB of
+/// [`TableTexture::sample_rgba`]; scalar (`grad` set): the first channel,
+/// with analytic gradients from the per-point [`Sample2`].
+struct SampleTable {
+    table: Arc<TableTexture>,
+    pts: usize,
+    out: usize,
+    grad: Option<Sample2>,
+}
+
+/// Points per batch call (stack buffers).
+const CHUNK: usize = 256;
+
+impl SampleTable {
+    /// Calls `f(i, sample(p[i]))` for every point of the row.
+    fn each(&self, p: &[glam::DVec3], mut f: impl FnMut(usize, Vec4)) {
+        let mut uv = [DVec2::ZERO; CHUNK];
+        let mut v = [Vec4::ZERO; CHUNK];
+        for (c, p) in p.chunks(CHUNK).enumerate() {
+            let n = p.len();
+            for (d, q) in uv.iter_mut().zip(p) {
+                *d = q.truncate();
+            }
+            self.table.sample_many(&uv[..n], &mut v[..n]);
+            for (i, v) in v[..n].iter().enumerate() {
+                f(c * CHUNK + i, *v);
+            }
+        }
+    }
+}
+
+impl Op for SampleTable {
+    fn run(&self, r: &mut Rows) {
+        if self.grad.is_some() {
+            let mut o = r.take_s(self.out);
+            self.each(&r.p[self.pts], |i, v| o[i] = v.x);
+            r.s[self.out] = o;
+        } else {
+            let channels = self.table.texels().channels();
+            let mut o = r.take_c(self.out);
+            self.each(&r.p[self.pts], |i, v| {
+                o[i] = expand_rgba(v, channels).truncate();
+            });
+            r.c[self.out] = o;
+        }
+    }
+    fn run_grad(&self, r: &mut Rows) {
+        match &self.grad {
+            Some(g) => g.run_grad(r),
+            None => self.run(r),
+        }
+    }
+    fn analytic(&self) -> bool {
+        self.grad.is_some()
     }
 }
 

@@ -8,6 +8,9 @@
 //!   cubic B-spline, approximating cubic B-spline;
 //! - [`prefilter`]: Unser's recursive B-spline prefilter;
 //! - [`sampler`]: [`TableTexture`], the sampler with analytic derivatives;
+//! - [`batch`]: `TableTexture::sample_many` / `interpolate_many`, the
+//!   same values at many points at once (split in SIMD, 128-bit texel
+//!   gathers);
 //! - [`mipmap`]: the pyramid and trilinear filtering with pbrt-style
 //!   footprint derivatives;
 //! - [`load`] / [`save`]: PNG (8/16 bit), JPEG, OpenEXR in and out, linear or
@@ -22,6 +25,7 @@
 //! assert_eq!(tt.interpolate(1.0, 0.5).x, 0.5);
 //! ```
 
+pub mod batch;
 pub mod error;
 pub mod filter;
 mod grid;

@@ -98,7 +98,7 @@ impl TableTexture {
     /// The table the filter reads (the texels, or the B-spline
     /// coefficients) and its padding per axis.
     #[inline]
-    fn store(&self) -> (&Texture, [usize; 2]) {
+    pub(super) fn store(&self) -> (&Texture, [usize; 2]) {
         match &self.coef {
             Some(c) => (&c.grid, c.pad),
             None => (&self.texels, [0, 0]),
@@ -107,13 +107,13 @@ impl TableTexture {
 
     /// The stored column read by logical index `ix` (`None`: border).
     #[inline]
-    fn column(&self, ix: i64, pad: usize) -> Option<usize> {
+    pub(super) fn column(&self, ix: i64, pad: usize) -> Option<usize> {
         padded_index(self.wrap.u, ix, self.texels.width(), pad)
     }
 
     /// The stored row read by logical index `iy` (`None`: border).
     #[inline]
-    fn row(&self, iy: i64, pad: usize) -> Option<usize> {
+    pub(super) fn row(&self, iy: i64, pad: usize) -> Option<usize> {
         padded_index(self.wrap.v, iy, self.texels.height(), pad)
     }
 
