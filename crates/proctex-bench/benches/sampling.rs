@@ -165,7 +165,10 @@ fn benches(c: &mut Criterion) {
             (a - Vec4::from_array(p.0)).abs().max_element()
         })
         .fold(0.0f32, f32::max);
-    assert!(worst_bc < 1e-4, "bicubic disagrees with imageproc: {worst_bc}");
+    assert!(
+        worst_bc < 1e-4,
+        "bicubic disagrees with imageproc: {worst_bc}"
+    );
     util::run(c, "sample", "imageproc-bicubic", 3, || {
         warp_into_with(
             &img,

@@ -198,11 +198,12 @@ fn weights<const K: u8>(f: f32) -> [f32; 4] {
 /// The split stage for one axis of a block: `c[l]` are the raw
 /// coordinates; `slow[l]` is set where the point needs the per-point path.
 #[inline(always)]
-fn split<const K: u8, const ROUND: bool>(c: &[f64; BLOCK], a: Axis, slow: &mut [bool; BLOCK]) -> Split {
-    let mut s = Split {
-        first: [0; BLOCK],
-        w: [[0.0; BLOCK]; 4],
-    };
+fn split<const K: u8, const ROUND: bool>(
+    c: &[f64; BLOCK],
+    a: Axis,
+    slow: &mut [bool; BLOCK],
+    s: &mut Split,
+) {
     for l in 0..BLOCK {
         let x = c[l] * a.scale;
         let m = x.abs();
@@ -230,11 +231,10 @@ fn split<const K: u8, const ROUND: bool>(c: &[f64; BLOCK], a: Axis, slow: &mut [
             first
         };
         s.first[l] = (first + MAGIC).to_bits() as u32 as i32;
-        for k in 0..4 {
-            s.w[k][l] = w[k];
+        for (k, wk) in w.iter().enumerate() {
+            s.w[k][l] = *wk;
         }
     }
-    s
 }
 
 /// The texel of `C` channels at `p` as a 4-lane vector (unused lanes 0).
@@ -247,6 +247,35 @@ unsafe fn load<const C: usize>(p: *const f32) -> Vec4 {
     // SAFETY: the caller guarantees `C` readable floats at `p`.
     unsafe { std::ptr::copy_nonoverlapping(p, v.as_mut_ptr(), C) };
     Vec4::from_array(v)
+}
+
+/// The `N x N` blend of the texels at `p` (row stride `stride` floats):
+/// rows along x first, then along y, in the order of the definition
+/// (without its `0 +` starts).
+///
+/// # Safety
+/// `p` must be valid for reads of the whole footprint.
+#[inline(always)]
+unsafe fn blend<const C: usize, const N: usize>(
+    p: *const f32,
+    stride: usize,
+    wx: [f32; N],
+    wy: [f32; N],
+) -> Vec4 {
+    // SAFETY: reads inside the footprint (caller).
+    let row = |j: usize| unsafe {
+        let r = p.add(j * stride);
+        let mut acc = wx[0] * load::<C>(r);
+        for (i, wi) in wx.iter().enumerate().skip(1) {
+            acc += *wi * load::<C>(r.add(i * C));
+        }
+        acc
+    };
+    let mut acc = wy[0] * row(0);
+    for (j, wj) in wy.iter().enumerate().skip(1) {
+        acc += *wj * row(j);
+    }
+    acc
 }
 
 /// The stored indices of the `N` taps from `first` (already reduced by the
@@ -321,6 +350,16 @@ fn blocks<const C: usize, const K: u8, const N: usize, const ROUND: bool>(
     let lim = |n: usize| n as i64 - N as i64;
     let (lx, ly) = (lim(w), lim(h));
     let border = wrap.border;
+    let mut sx = Split {
+        first: [0; BLOCK],
+        w: [[0.0; BLOCK]; 4],
+    };
+    let mut sy = Split {
+        first: [0; BLOCK],
+        w: [[0.0; BLOCK]; 4],
+    };
+    let (px, py) = (pad[0] as u32, pad[1] as u32);
+    let (stride32, c32) = (stride as u32, C as u32);
     for (pts, out) in pts.chunks(BLOCK).zip(out.chunks_mut(BLOCK)) {
         let mut cx = [0.0f64; BLOCK];
         let mut cy = [0.0f64; BLOCK];
@@ -329,8 +368,37 @@ fn blocks<const C: usize, const K: u8, const N: usize, const ROUND: bool>(
             cy[l] = p.y;
         }
         let mut slow = [false; BLOCK];
-        let sx = split::<K, ROUND>(&cx, ax, &mut slow);
-        let sy = split::<K, ROUND>(&cy, ay, &mut slow);
+        split::<K, ROUND>(&cx, ax, &mut slow, &mut sx);
+        split::<K, ROUND>(&cy, ay, &mut slow, &mut sy);
+        // Texel offsets of the first taps (meaningful where inside) and
+        // whether the whole block is inside.
+        let mut off = [0u32; BLOCK];
+        let mut all = pts.len() == BLOCK;
+        for l in 0..BLOCK {
+            let (fx, fy) = (sx.first[l], sy.first[l]);
+            let inside =
+                !slow[l] & (fx >= 0) & (i64::from(fx) <= lx) & (fy >= 0) & (i64::from(fy) <= ly);
+            all &= inside;
+            off[l] = (fy as u32)
+                .wrapping_add(py)
+                .wrapping_mul(stride32)
+                .wrapping_add((fx as u32).wrapping_add(px).wrapping_mul(c32));
+        }
+        if all {
+            // SAFETY: every first tap satisfies `0 <= first <= n - N` on
+            // both axes, so each point's N x N footprint lies in the
+            // stored table (whose sides are the logical ones plus twice
+            // the padding).
+            let p = data.as_ptr();
+            for (l, o) in out.iter_mut().enumerate() {
+                let wx: [f32; N] = std::array::from_fn(|k| sx.w[k][l]);
+                let wy: [f32; N] = std::array::from_fn(|k| sy.w[k][l]);
+                debug_assert!(off[l] as usize + (N - 1) * (stride + C) + C <= data.len());
+                let v = unsafe { blend::<C, N>(p.add(off[l] as usize), stride, wx, wy) };
+                *o = v + Vec4::ZERO;
+            }
+            continue;
+        }
         for (l, o) in out.iter_mut().enumerate() {
             if slow[l] {
                 *o = t.interpolate(cx[l] * scale[0], cy[l] * scale[1]);
@@ -342,30 +410,12 @@ fn blocks<const C: usize, const K: u8, const N: usize, const ROUND: bool>(
             let v = if (0..=lx).contains(&i64::from(fx)) && (0..=ly).contains(&i64::from(fy)) {
                 // Every tap inside: straight loads.
                 let base = (fy as usize + pad[1]) * stride + (fx as usize + pad[0]) * C;
-                let last = base + (N - 1) * (stride + C) + C;
-                assert!(last <= data.len());
-                // SAFETY: every read lies in `data[base..last]`.
-                unsafe {
-                    let p = data.as_ptr().add(base);
-                    let row = |j: usize| {
-                        let r = p.add(j * stride);
-                        let mut acc = wx[0] * load::<C>(r);
-                        for (i, wi) in wx.iter().enumerate().skip(1) {
-                            acc += *wi * load::<C>(r.add(i * C));
-                        }
-                        acc
-                    };
-                    let mut acc = wy[0] * row(0);
-                    for (j, wj) in wy.iter().enumerate().skip(1) {
-                        acc += *wj * row(j);
-                    }
-                    acc
-                }
+                assert!(base + (N - 1) * (stride + C) + C <= data.len());
+                // SAFETY: the footprint `data[base..]` checked above.
+                unsafe { blend::<C, N>(data.as_ptr().add(base), stride, wx, wy) }
             } else {
-                let xs: [Option<usize>; N] =
-                    resolve(wrap.u, fx, w, |i| t.column(i, pad[0]));
-                let ys: [Option<usize>; N] =
-                    resolve(wrap.v, fy, h, |i| t.row(i, pad[1]));
+                let xs: [Option<usize>; N] = resolve(wrap.u, fx, w, |i| t.column(i, pad[0]));
+                let ys: [Option<usize>; N] = resolve(wrap.v, fy, h, |i| t.row(i, pad[1]));
                 let tap = |i: usize, j: usize| match (xs[i], ys[j]) {
                     (Some(x), Some(y)) => {
                         let o = y * stride + x * C;
@@ -470,13 +520,14 @@ mod tests {
     }
 
     /// Batch equals per-point, bit for bit, for every filter, wrap pair,
-    /// channel count and SIMD level this CPU supports, on tables of 1 to 7
-    /// texels per side and the coordinates of [`coords`].
+    /// channel count and SIMD level this CPU supports, on tables of 1 to 16
+    /// texels per side, the coordinates of [`coords`] and whole blocks of
+    /// points inside the table.
     #[test]
     fn batch_equals_pointwise_bit_for_bit_at_every_level() {
         let mut next = rng(0x5EED_1234);
         let border = Vec4::new(0.25, -0.5, -0.0, 1.0);
-        for (w, h) in [(7, 5), (1, 1), (2, 3), (4, 6)] {
+        for (w, h) in [(7, 5), (1, 1), (2, 3), (4, 6), (16, 13)] {
             for ch in 1..=4 {
                 let tex = table(w, h, ch, &mut next);
                 let (xs, ys) = (coords(w, &mut next), coords(h, &mut next));
@@ -488,6 +539,14 @@ mod tests {
                     let j = next() as usize % pts.len();
                     let y = pts[j].y;
                     pts.push(DVec2::new(pts[i].x, y));
+                }
+                // Whole blocks inside the table (the all-inside path).
+                let r = |next: &mut dyn FnMut() -> u64, n: usize| {
+                    let u = (next() >> 11) as f64 / (1u64 << 53) as f64;
+                    1.5 + u * (n as f64 - 3.0).max(0.0)
+                };
+                for _ in 0..64 {
+                    pts.push(DVec2::new(r(&mut next, w), r(&mut next, h)));
                 }
                 for u in Wrap::ALL {
                     for v in Wrap::ALL {
