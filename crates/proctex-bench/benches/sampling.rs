@@ -331,7 +331,9 @@ fn benches(c: &mut Criterion) {
         ipc / pcb,
         ib / pcb
     );
-    println!("  bilinear agrees with image to {worst:.1e}, bicubic with imageproc to {worst_bc:.1e}");
+    println!(
+        "  bilinear agrees with image to {worst:.1e}, bicubic with imageproc to {worst_bc:.1e}"
+    );
     println!("magnify 512x512 -> 2048x2048 RGBA f32 (ms; `into`: output buffer reused):");
     for (tag, d) in diffs {
         let g = format!("magnify-{tag}");
