@@ -1,4 +1,4 @@
-//! End-to-end bakes of the `marble`, `fbm` and `clouds` presets through the
+//! End-to-end bakes of the `marble`, `fbm`, `clouds` and `wood` presets through the
 //! path `proctex bake` uses (description file -> `Program` -> `Bake` ->
 //! `encode::write_png`), at 1 and 2 rayon threads in the same run, with the
 //! split between evaluation and PNG encoding.
@@ -25,7 +25,7 @@ const STRIP: usize = 256;
 /// Rows per band: half the CLI's (2^20 pixels, 256 rows at width 4096), so a
 /// strip has two bands and compression overlaps evaluation as in a bake.
 const BAND_ROWS: usize = 128;
-const PRESETS: [&str; 3] = ["marble", "fbm", "clouds"];
+const PRESETS: [&str; 4] = ["marble", "fbm", "clouds", "wood"];
 
 fn program(name: &str) -> (Program, f64) {
     let src = proctex_presets::source(name).expect("preset has a description file");

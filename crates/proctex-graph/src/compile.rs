@@ -703,6 +703,24 @@ pub struct Program {
     /// Domain extent shown by the image height.
     pub scale: f64,
     data: bool,
+    /// Unique per compilation: keys this program's one-sample scratch in
+    /// the per-thread cache of [`Program::with_point_scratch`].
+    id: u64,
+}
+
+/// Source of [`Program`] ids (never reused, so a cached scratch can never
+/// be handed to another program).
+static NEXT_PROGRAM_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// How many programs' one-sample scratches each thread keeps (a scene's
+/// materials sample a handful of programs in turn).
+const POINT_SCRATCHES: usize = 8;
+
+thread_local! {
+    /// One-sample scratches of the programs this thread sampled most
+    /// recently, most recent first, keyed by [`Program::id`].
+    static POINT_SCRATCH: std::cell::RefCell<Vec<(u64, Rows)>> =
+        const { std::cell::RefCell::new(Vec::new()) };
 }
 
 impl Program {
@@ -817,6 +835,7 @@ impl Program {
             output_name: out.name.clone(),
             scale: graph.scale,
             data: graph.nodes[out.node].spec.name == "normal_map",
+            id: NEXT_PROGRAM_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         })
     }
 
@@ -891,6 +910,31 @@ impl Program {
         }
     }
 
+    /// Runs `f` on a one-sample scratch of this program with `z` set, reused
+    /// from a per-thread cache instead of allocated per call (single-point
+    /// sampling: the renderer). A scratch is only ever reused by the
+    /// program that made it, and every op overwrites its output slot in
+    /// full, so the results equal those of a fresh [`Program::scratch`].
+    fn with_point_scratch<T>(&self, z: Option<f64>, f: impl FnOnce(&mut Rows) -> T) -> T {
+        // Take the scratch out (no borrow is held while `f` runs, so a
+        // program sampling another program inside an op stays sound).
+        let cached = POINT_SCRATCH.with(|c| {
+            let mut c = c.try_borrow_mut().ok()?;
+            let k = c.iter().position(|(id, _)| *id == self.id)?;
+            Some(c.remove(k).1)
+        });
+        let mut r = cached.unwrap_or_else(|| self.scratch(1));
+        r.z = z;
+        let v = f(&mut r);
+        POINT_SCRATCH.with(|c| {
+            if let Ok(mut c) = c.try_borrow_mut() {
+                c.truncate(POINT_SCRATCHES - 1);
+                c.insert(0, (self.id, r));
+            }
+        });
+        v
+    }
+
     /// Whether the output is colour *data* (a normal map), stored linearly
     /// rather than as sRGB.
     #[must_use]
@@ -921,9 +965,8 @@ impl Program {
 /// evaluated through the op list, single points through a one-sample row.
 impl proctex::ColorField2 for Program {
     fn color(&self, p: DVec2) -> Vec3 {
-        let mut r = self.scratch(1);
         let mut out = [Vec3::ZERO];
-        self.row_rgb(&mut r, p.x, 0.0, p.y, &mut out);
+        self.with_point_scratch(None, |r| self.row_rgb(r, p.x, 0.0, p.y, &mut out));
         out[0]
     }
     fn fill_row_rgb(&self, origin: DVec2, dx: f64, out: &mut [Vec3]) {
@@ -938,9 +981,8 @@ impl proctex::Field2 for Program {
         self.sample64(p.as_dvec2())
     }
     fn sample64(&self, p: DVec2) -> f32 {
-        let mut r = self.scratch(1);
         let mut out = [0.0];
-        self.row_scalar(&mut r, p.x, 0.0, p.y, &mut out);
+        self.with_point_scratch(None, |r| self.row_scalar(r, p.x, 0.0, p.y, &mut out));
         out[0]
     }
     fn fill_row(&self, origin: DVec2, dx: f64, out: &mut [f32]) {
@@ -965,9 +1007,7 @@ pub struct Solid(pub Program);
 
 impl Solid {
     fn eval<T>(&self, p: DVec3, f: impl FnOnce(&Program, &mut Rows) -> T) -> T {
-        let mut r = self.0.scratch(1);
-        r.z = Some(p.z);
-        f(&self.0, &mut r)
+        self.0.with_point_scratch(Some(p.z), |r| f(&self.0, r))
     }
 }
 
@@ -1021,5 +1061,51 @@ input = "p"
         let s = Solid(prog);
         assert_eq!(s.sample64(DVec3::new(0.3, 0.4, -1.5)), -1.5);
         assert_eq!(s.color(DVec3::new(0.3, 0.4, 0.75)), Vec3::splat(0.75));
+    }
+
+    /// Point sampling through the per-thread scratch cache equals a fresh
+    /// scratch per call, with programs interleaved (more than the cache
+    /// holds), the solid and planar views of one program alternating (the
+    /// solid's `z` must not leak into the image view), and a nested call.
+    #[test]
+    fn point_sampling_reuses_scratch_without_changing_results() {
+        use proctex::{ColorField2, Field2};
+        let marble = crate::Graph::parse(
+            "m.toml",
+            "version = 1\noutput = \"m\"\nz = 0.25\n[nodes.m]\ntype = \"marble\"\n",
+            &[],
+        )
+        .unwrap();
+        let g = Graph::parse("z.toml", SRC, &[]).unwrap();
+        let progs: Vec<Program> = (0..POINT_SCRATCHES + 3)
+            .map(|k| {
+                let src = if k % 2 == 0 { &marble } else { &g };
+                Program::compile(src, None, Options::default()).unwrap()
+            })
+            .collect();
+        let fresh = |p: &Program, q: DVec2| {
+            let mut r = p.scratch(1);
+            let mut out = [Vec3::ZERO];
+            p.row_rgb(&mut r, q.x, 0.0, q.y, &mut out);
+            out[0]
+        };
+        for k in 0..200 {
+            let q = DVec2::new(f64::from(k) * 0.037 - 2.0, f64::from(k % 13) * 0.29);
+            let p = &progs[k as usize * 7 % progs.len()];
+            assert_eq!(p.color(q), fresh(p, q));
+            let mut r = p.scratch(1);
+            let mut v = [0.0f32];
+            p.row_scalar(&mut r, q.x, 0.0, q.y, &mut v);
+            assert_eq!(Field2::sample64(p, q).to_bits(), v[0].to_bits());
+        }
+        let s = Solid(Program::compile(&g, None, Options::default()).unwrap());
+        assert_eq!(s.sample64(DVec3::new(0.3, 0.4, -1.5)), -1.5);
+        assert_eq!(s.0.color(DVec2::new(0.3, 0.4)), Vec3::splat(0.25));
+        assert_eq!(s.sample64(DVec3::new(0.3, 0.4, 2.0)), 2.0);
+        // A nested point sample (the outer scratch is out of the cache).
+        let inner = &progs[1];
+        let v =
+            s.0.with_point_scratch(Some(1.0), |_| inner.color(DVec2::new(0.1, 0.2)));
+        assert_eq!(v, Vec3::splat(0.25));
     }
 }

@@ -144,6 +144,39 @@ pub trait Field2: Send + Sync {
         }
     }
 
+    /// Fills `out[i] = sample64(DVec2::new(origin.x + i * dx, origin.y) *
+    /// scale)`: the row seen at frequency `scale`, as a cloud or solid
+    /// texture samples its noise (`noise.sample64(p * f)`). Fractal sums and
+    /// the kernel noises override it with their SIMD kernels; the result is
+    /// the per-point one bit for bit. (Not `fill_row_affine` with offset 0:
+    /// `x * s + 0.0` turns `-0.0` into `+0.0`.)
+    fn fill_row_scaled(&self, origin: DVec2, dx: f64, scale: f64, out: &mut [f32]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.sample64(DVec2::new(origin.x + i as f64 * dx, origin.y) * scale);
+        }
+    }
+
+    /// Fills `out[i] = sample64((DVec2::new(origin.x + i * dx, origin.y) *
+    /// pre) * scale + offset)`, the two products rounded in that order:
+    /// one octave of a fractal sum over a row seen at frequency `pre` (what
+    /// a sum's [`Field2::fill_row_scaled`] asks of its base noise). With
+    /// `pre = 1` it is [`Field2::fill_row_affine`] (`x * 1.0 == x`). Kernel
+    /// noises override it.
+    fn fill_row_affine_pre(
+        &self,
+        origin: DVec2,
+        dx: f64,
+        pre: f64,
+        scale: f64,
+        offset: DVec2,
+        out: &mut [f32],
+    ) {
+        for (i, o) in out.iter_mut().enumerate() {
+            let p = DVec2::new(origin.x + i as f64 * dx, origin.y) * pre;
+            *o = self.sample64(p * scale + offset);
+        }
+    }
+
     /// Fills a row-major `width x (out.len() / width)` grid:
     /// `out[y * width + x] = sample64(origin + (x * step.x, y * step.y))`.
     fn fill_grid(&self, origin: DVec2, step: DVec2, width: usize, out: &mut [f32]) {
@@ -222,6 +255,30 @@ pub trait Field3: Send + Sync {
         }
     }
 
+    /// Fills `out[i] = sample64((origin + i * step) * scale)`; see
+    /// [`Field2::fill_row_scaled`].
+    fn fill_row_scaled(&self, origin: DVec3, step: DVec3, scale: f64, out: &mut [f32]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.sample64((origin + step * i as f64) * scale);
+        }
+    }
+
+    /// Fills `out[i] = sample64(((origin + i * step) * pre) * scale +
+    /// offset)`; see [`Field2::fill_row_affine_pre`].
+    fn fill_row_affine_pre(
+        &self,
+        origin: DVec3,
+        step: DVec3,
+        pre: f64,
+        scale: f64,
+        offset: DVec3,
+        out: &mut [f32],
+    ) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.sample64(((origin + step * i as f64) * pre) * scale + offset);
+        }
+    }
+
     /// Fills a row-major planar slice: `out[y * width + x] = sample64(origin +
     /// x * du + y * dv)`.
     fn fill_grid(&self, origin: DVec3, du: DVec3, dv: DVec3, width: usize, out: &mut [f32]) {
@@ -285,6 +342,14 @@ macro_rules! forward_field {
             fn fill_row_affine(&self, origin: $dv, step: $step, scale: f64, offset: $dv, out: &mut [f32]) {
                 (**self).fill_row_affine(origin, step, scale, offset, out)
             }
+            #[inline]
+            fn fill_row_scaled(&self, origin: $dv, step: $step, scale: f64, out: &mut [f32]) {
+                (**self).fill_row_scaled(origin, step, scale, out)
+            }
+            #[inline]
+            fn fill_row_affine_pre(&self, origin: $dv, step: $step, pre: f64, scale: f64, offset: $dv, out: &mut [f32]) {
+                (**self).fill_row_affine_pre(origin, step, pre, scale, offset, out)
+            }
         }
     )*};
 }
@@ -292,15 +357,26 @@ forward_field!(Field2, Vec2, DVec2, f64, Grad2, &T, Box<T>, Arc<T>);
 forward_field!(Field3, Vec3, DVec3, DVec3, Grad3, &T, Box<T>, Arc<T>);
 
 macro_rules! forward_color {
-    ($tr:ident, $dv:ty, $($wrapper:ty),*) => {$(
+    ($tr:ident, $dv:ty, $step:ty, $($wrapper:ty),*) => {$(
         impl<T: $tr + ?Sized> $tr for $wrapper {
             #[inline]
             fn color(&self, p: $dv) -> Vec3 { (**self).color(p) }
+            #[inline]
+            fn fill_row_rgb(&self, origin: $dv, step: $step, out: &mut [Vec3]) {
+                (**self).fill_row_rgb(origin, step, out)
+            }
         }
     )*};
 }
-forward_color!(ColorField2, DVec2, &T, Box<T>, Arc<T>);
-forward_color!(ColorField3, DVec3, &T, Box<T>, Arc<T>);
+forward_color!(ColorField2, DVec2, f64, &T, Box<T>, Arc<T>);
+forward_color!(ColorField3, DVec3, DVec3, &T, Box<T>, Arc<T>);
+
+/// Whether `v + 0.0` is `v` bit for bit (false only for `-0.0`): then the
+/// fixed coordinate `v + 0.0 * i` of a row along x is `v` for every `i`.
+#[inline]
+fn keeps_sign(v: f64) -> bool {
+    (v + 0.0).to_bits() == v.to_bits()
+}
 
 /// A scalar field from a closure (handy in tests and examples).
 ///
@@ -357,15 +433,52 @@ impl<F: Field3> Field2 for Slice<F> {
     fn has_analytic_gradient(&self) -> bool {
         self.field.has_analytic_gradient()
     }
+    // The batch forms hand the row to the solid's (a row along x at
+    // `(origin.y, z)`). The solid's row formula gives `y + 0.0 * i` and
+    // `z + 0.0 * i`, which is `y` and `z` bit for bit unless one is `-0.0`:
+    // such rows are sampled point by point, so the result always equals
+    // `sample64` per point.
     fn fill_row(&self, origin: DVec2, dx: f64, out: &mut [f32]) {
-        self.field
-            .fill_row(origin.extend(self.z), DVec3::new(dx, 0.0, 0.0), out);
+        if keeps_sign(origin.y) && keeps_sign(self.z) {
+            self.field
+                .fill_row(origin.extend(self.z), DVec3::new(dx, 0.0, 0.0), out);
+        } else {
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = self.sample64(DVec2::new(origin.x + i as f64 * dx, origin.y));
+            }
+        }
+    }
+    fn fill_row_grad(&self, origin: DVec2, dx: f64, out: &mut [Grad2]) {
+        if keeps_sign(origin.y) && keeps_sign(self.z) {
+            let mut g = vec![Grad3::default(); out.len()];
+            self.field
+                .fill_row_grad(origin.extend(self.z), DVec3::new(dx, 0.0, 0.0), &mut g);
+            for (o, g) in out.iter_mut().zip(g) {
+                *o = Grad2::new(g.value, g.grad.truncate());
+            }
+        } else {
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = self.sample_grad64(DVec2::new(origin.x + i as f64 * dx, origin.y));
+            }
+        }
     }
 }
 
 impl<F: ColorField3> ColorField2 for Slice<F> {
     fn color(&self, p: DVec2) -> Vec3 {
         self.field.color(p.extend(self.z))
+    }
+    /// As [`Slice`]'s `fill_row`: the solid's row when that gives the
+    /// per-point colours bit for bit.
+    fn fill_row_rgb(&self, origin: DVec2, dx: f64, out: &mut [Vec3]) {
+        if keeps_sign(origin.y) && keeps_sign(self.z) {
+            self.field
+                .fill_row_rgb(origin.extend(self.z), DVec3::new(dx, 0.0, 0.0), out);
+        } else {
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = self.color(DVec2::new(origin.x + i as f64 * dx, origin.y));
+            }
+        }
     }
 }
 
@@ -382,15 +495,34 @@ pub struct Grey<F> {
     pub offset: f32,
 }
 
+impl<F> Grey<F> {
+    /// `out[i] = grey(v[i])`.
+    fn remap(&self, out: &mut [Vec3], v: &[f32]) {
+        for (o, v) in out.iter_mut().zip(v) {
+            *o = Vec3::splat(v * self.scale + self.offset);
+        }
+    }
+}
+
 impl<F: Field2> ColorField2 for Grey<F> {
     fn color(&self, p: DVec2) -> Vec3 {
         Vec3::splat(self.field.sample64(p) * self.scale + self.offset)
+    }
+    fn fill_row_rgb(&self, origin: DVec2, dx: f64, out: &mut [Vec3]) {
+        let mut v = vec![0.0; out.len()];
+        self.field.fill_row(origin, dx, &mut v);
+        self.remap(out, &v);
     }
 }
 
 impl<F: Field3> ColorField3 for Grey<F> {
     fn color(&self, p: DVec3) -> Vec3 {
         Vec3::splat(self.field.sample64(p) * self.scale + self.offset)
+    }
+    fn fill_row_rgb(&self, origin: DVec3, step: DVec3, out: &mut [Vec3]) {
+        let mut v = vec![0.0; out.len()];
+        self.field.fill_row(origin, step, &mut v);
+        self.remap(out, &v);
     }
 }
 

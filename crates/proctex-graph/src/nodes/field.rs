@@ -3,55 +3,163 @@
 //! library texture node compiles to one of these.
 
 use crate::compile::{Args, Builder, Op, Rows};
-use glam::{DVec2, DVec3, Vec2};
-use proctex::{ColorField2, ColorField3, Field2, Field3};
+use glam::{DVec2, DVec3, Vec2, Vec3};
+use proctex::{ColorField2, ColorField3, Field2, Field3, Grad2, Grad3};
+
+/// Samples a library field (any of [`Field2`], [`Field3`], [`ColorField2`],
+/// [`ColorField3`], through [`Library`]) at the domain points times the
+/// frequency: `(p.x, p.y) * f` for the planar fields, `p * f` for the
+/// solid ones.
+///
+/// A row whose points are exactly `origin + i * step` bit for bit
+/// ([`affine2`]/[`affine3`]) goes to the field's batch path (`fill_row`,
+/// `fill_row_rgb`, `fill_row_grad`: the SIMD kernels), which gives the
+/// per-point results bit for bit; other rows (warped, rotated in 2D,
+/// non-finite) and a frequency slot (a scale varying per sample) are
+/// sampled point by point.
+pub struct Sample<F: ?Sized> {
+    /// The field.
+    pub field: Box<F>,
+    /// Domain points.
+    pub pts: usize,
+    /// Frequency slot (None: the field applies its own frequency, or no
+    /// scaling for colour fields).
+    pub freq: Option<usize>,
+    /// Output slot (scalar for scalar fields, colour for colour fields).
+    pub out: usize,
+}
 
 /// Samples a 2D field at `(p.x, p.y) * frequency`.
-pub struct Sample2 {
-    /// The field.
-    pub field: Box<dyn Field2>,
-    /// Domain points.
-    pub pts: usize,
-    /// Frequency slot (None: the field applies its own frequency).
-    pub freq: Option<usize>,
-    /// Output scalar.
-    pub out: usize,
-}
-
+pub type Sample2 = Sample<dyn Field2>;
 /// Samples a 3D field at `p * frequency`.
-pub struct Sample3 {
-    /// The field.
-    pub field: Box<dyn Field3>,
-    /// Domain points.
-    pub pts: usize,
-    /// Frequency slot (None: the field applies its own frequency).
-    pub freq: Option<usize>,
-    /// Output scalar.
-    pub out: usize,
-}
-
-/// Samples a solid colour field at `p * frequency`.
-pub struct SampleColor3 {
-    /// The field.
-    pub field: Box<dyn ColorField3>,
-    /// Domain points.
-    pub pts: usize,
-    /// Frequency slot (None: no scaling).
-    pub freq: Option<usize>,
-    /// Output colour.
-    pub out: usize,
-}
-
+pub type Sample3 = Sample<dyn Field3>;
 /// Samples a planar colour field at `(p.x, p.y) * frequency`.
-pub struct SampleColor2 {
-    /// The field.
-    pub field: Box<dyn ColorField2>,
-    /// Domain points.
-    pub pts: usize,
-    /// Frequency slot (None: no scaling).
-    pub freq: Option<usize>,
-    /// Output colour.
-    pub out: usize,
+pub type SampleColor2 = Sample<dyn ColorField2>;
+/// Samples a solid colour field at `p * frequency`.
+pub type SampleColor3 = Sample<dyn ColorField3>;
+
+/// What [`Sample`] needs from a library field: the dimension (how a domain
+/// point is read, which row form is exact) and the value type (which slot
+/// pool it writes).
+pub trait Library: Send + Sync {
+    /// `f32` for scalar fields, linear RGB for colour fields.
+    type V: Copy;
+    /// Whether the field has a gradient at all (scalar fields): colour
+    /// fields have none, and their `run_grad` is `run`.
+    const HAS_GRAD: bool = false;
+    /// The slot pool the values go to.
+    fn pool(r: &mut Rows) -> &mut Vec<Vec<Self::V>>;
+    /// The value at a domain point (planar fields read `(x, y)`).
+    fn at(&self, p: DVec3) -> Self::V;
+    /// The batch path: fills `out` and returns true when `p` is an exact
+    /// row of this dimension; false (nothing written) otherwise.
+    fn row(&self, p: &[DVec3], dx: f64, out: &mut [Self::V]) -> bool;
+    /// Value and gradient (2D fields: `z` component 0) at a domain point;
+    /// only called when [`Library::HAS_GRAD`].
+    fn grad_at(&self, p: DVec3) -> Grad3 {
+        let _ = p;
+        Grad3::default()
+    }
+    /// The batch form of [`Library::grad_at`], as [`Library::row`].
+    fn grad_row(&self, p: &[DVec3], dx: f64, out: &mut [Grad3]) -> bool {
+        let _ = (p, dx, out);
+        false
+    }
+    /// Whether the field's gradient is analytic (colour fields: never).
+    fn analytic(&self) -> bool {
+        false
+    }
+}
+
+impl Library for dyn Field2 {
+    type V = f32;
+    const HAS_GRAD: bool = true;
+    fn pool(r: &mut Rows) -> &mut Vec<Vec<f32>> {
+        &mut r.s
+    }
+    fn at(&self, p: DVec3) -> f32 {
+        self.sample64(p.truncate())
+    }
+    fn row(&self, p: &[DVec3], dx: f64, out: &mut [f32]) -> bool {
+        affine2(p, dx)
+            .map(|(o, d)| self.fill_row(o, d, out))
+            .is_some()
+    }
+    fn grad_at(&self, p: DVec3) -> Grad3 {
+        let g = self.sample_grad64(p.truncate());
+        Grad3::new(g.value, g.grad.extend(0.0))
+    }
+    fn grad_row(&self, p: &[DVec3], dx: f64, out: &mut [Grad3]) -> bool {
+        let Some((o, d)) = affine2(p, dx) else {
+            return false;
+        };
+        let mut g = vec![Grad2::default(); out.len()];
+        self.fill_row_grad(o, d, &mut g);
+        for (o, g) in out.iter_mut().zip(g) {
+            *o = Grad3::new(g.value, g.grad.extend(0.0));
+        }
+        true
+    }
+    fn analytic(&self) -> bool {
+        self.has_analytic_gradient()
+    }
+}
+
+impl Library for dyn Field3 {
+    type V = f32;
+    const HAS_GRAD: bool = true;
+    fn pool(r: &mut Rows) -> &mut Vec<Vec<f32>> {
+        &mut r.s
+    }
+    fn at(&self, p: DVec3) -> f32 {
+        self.sample64(p)
+    }
+    fn row(&self, p: &[DVec3], dx: f64, out: &mut [f32]) -> bool {
+        affine3(p, dx)
+            .map(|(o, d)| self.fill_row(o, d, out))
+            .is_some()
+    }
+    fn grad_at(&self, p: DVec3) -> Grad3 {
+        self.sample_grad64(p)
+    }
+    fn grad_row(&self, p: &[DVec3], dx: f64, out: &mut [Grad3]) -> bool {
+        affine3(p, dx)
+            .map(|(o, d)| self.fill_row_grad(o, d, out))
+            .is_some()
+    }
+    fn analytic(&self) -> bool {
+        self.has_analytic_gradient()
+    }
+}
+
+impl Library for dyn ColorField2 {
+    type V = Vec3;
+    fn pool(r: &mut Rows) -> &mut Vec<Vec<Vec3>> {
+        &mut r.c
+    }
+    fn at(&self, p: DVec3) -> Vec3 {
+        self.color(p.truncate())
+    }
+    fn row(&self, p: &[DVec3], dx: f64, out: &mut [Vec3]) -> bool {
+        affine2(p, dx)
+            .map(|(o, d)| self.fill_row_rgb(o, d, out))
+            .is_some()
+    }
+}
+
+impl Library for dyn ColorField3 {
+    type V = Vec3;
+    fn pool(r: &mut Rows) -> &mut Vec<Vec<Vec3>> {
+        &mut r.c
+    }
+    fn at(&self, p: DVec3) -> Vec3 {
+        self.color(p)
+    }
+    fn row(&self, p: &[DVec3], dx: f64, out: &mut [Vec3]) -> bool {
+        affine3(p, dx)
+            .map(|(o, d)| self.fill_row_rgb(o, d, out))
+            .is_some()
+    }
 }
 
 /// Chain rule for `v = f(p * s)` where `s` is a scalar slot: `dv/dx =
@@ -84,9 +192,10 @@ fn steps(p: &[DVec3], dx: f64) -> [DVec3; 2] {
 }
 
 /// `Some((origin, step))` when `p[i] == origin + step * i` holds **bit for
-/// bit** for every `i` (the formula of [`Field3::fill_row`]), so the batch
-/// path (SIMD row kernels) gives exactly the per-point results; `None` after
-/// warps or non-dyadic transforms, which then sample point by point.
+/// bit** for every `i` (the formula of [`Field3::fill_row`] and
+/// [`ColorField3::fill_row_rgb`]), so the batch path (SIMD row kernels)
+/// gives exactly the per-point results; `None` after warps or non-dyadic
+/// transforms, which then sample point by point.
 pub(crate) fn affine3(p: &[DVec3], dx: f64) -> Option<(DVec3, DVec3)> {
     let o = *p.first()?;
     steps(p, dx).into_iter().find_map(|d| {
@@ -113,134 +222,74 @@ pub(crate) fn affine2(p: &[DVec3], dx: f64) -> Option<(DVec2, f64)> {
     })
 }
 
-impl Op for Sample2 {
+impl<F: Library + ?Sized> Op for Sample<F> {
     fn run(&self, r: &mut Rows) {
-        let mut o = r.take_s(self.out);
+        let mut o = std::mem::take(&mut F::pool(r)[self.out]);
         let p = &r.p[self.pts];
         match self.freq {
             None => {
-                if let Some((origin, dx)) = affine2(p, r.dx) {
-                    self.field.fill_row(origin, dx, &mut o);
-                } else {
+                if !self.field.row(p, r.dx, &mut o) {
                     for (v, q) in o.iter_mut().zip(p) {
-                        *v = self.field.sample64(q.truncate());
+                        *v = self.field.at(*q);
                     }
                 }
             }
             Some(f) => {
                 let f = &r.s[f];
                 for (i, v) in o.iter_mut().enumerate() {
-                    *v = self.field.sample64(p[i].truncate() * f64::from(f[i]));
+                    *v = self.field.at(p[i] * f64::from(f[i]));
                 }
             }
         }
-        r.s[self.out] = o;
+        F::pool(r)[self.out] = o;
     }
     fn run_grad(&self, r: &mut Rows) {
+        if !F::HAS_GRAD {
+            return self.run(r);
+        }
         let mut o = r.take_s(self.out);
         let mut go = r.take_sg(self.out);
         let (p, j) = (&r.p[self.pts], &r.pj[self.pts]);
+        let mut g = vec![Grad3::default(); o.len()];
+        // Without a frequency slot the field sees `p * 1.0 == p`: the batch
+        // path applies to exact rows.
+        let batch = self.freq.is_none() && self.field.grad_row(p, r.dx, &mut g);
         for i in 0..o.len() {
             let (s, ds) = match self.freq {
                 None => (1.0, Vec2::ZERO),
                 Some(f) => (f64::from(r.s[f][i]), r.sg[f][i]),
             };
-            let g = self.field.sample_grad64(p[i].truncate() * s);
-            o[i] = g.value;
-            go[i] = chain(g.grad.as_dvec2().extend(0.0), s, p[i], &j[i], ds);
+            if !batch {
+                g[i] = self.field.grad_at(p[i] * s);
+            }
+            o[i] = g[i].value;
+            go[i] = chain(g[i].grad.as_dvec3(), s, p[i], &j[i], ds);
         }
         r.s[self.out] = o;
         r.sg[self.out] = go;
     }
     fn analytic(&self) -> bool {
-        self.field.has_analytic_gradient()
+        self.field.analytic()
     }
 }
 
-impl Op for Sample3 {
-    fn run(&self, r: &mut Rows) {
-        let mut o = r.take_s(self.out);
-        let p = &r.p[self.pts];
-        match self.freq {
-            None => {
-                if let Some((origin, step)) = affine3(p, r.dx) {
-                    self.field.fill_row(origin, step, &mut o);
-                } else {
-                    for (v, q) in o.iter_mut().zip(p) {
-                        *v = self.field.sample64(*q);
-                    }
-                }
-            }
-            Some(f) => {
-                let f = &r.s[f];
-                for (i, v) in o.iter_mut().enumerate() {
-                    *v = self.field.sample64(p[i] * f64::from(f[i]));
-                }
-            }
-        }
-        r.s[self.out] = o;
-    }
-    fn run_grad(&self, r: &mut Rows) {
-        let mut o = r.take_s(self.out);
-        let mut go = r.take_sg(self.out);
-        let (p, j) = (&r.p[self.pts], &r.pj[self.pts]);
-        for i in 0..o.len() {
-            let (s, ds) = match self.freq {
-                None => (1.0, Vec2::ZERO),
-                Some(f) => (f64::from(r.s[f][i]), r.sg[f][i]),
-            };
-            let g = self.field.sample_grad64(p[i] * s);
-            o[i] = g.value;
-            go[i] = chain(g.grad.as_dvec3(), s, p[i], &j[i], ds);
-        }
-        r.s[self.out] = o;
-        r.sg[self.out] = go;
-    }
-    fn analytic(&self) -> bool {
-        self.field.has_analytic_gradient()
-    }
-}
-
-impl Op for SampleColor3 {
-    fn run(&self, r: &mut Rows) {
-        let mut o = r.take_c(self.out);
-        let p = &r.p[self.pts];
-        match self.freq {
-            None => {
-                for (v, q) in o.iter_mut().zip(p) {
-                    *v = self.field.color(*q);
-                }
-            }
-            Some(f) => {
-                let f = &r.s[f];
-                for (i, v) in o.iter_mut().enumerate() {
-                    *v = self.field.color(p[i] * f64::from(f[i]));
-                }
-            }
-        }
-        r.c[self.out] = o;
-    }
-}
-
-impl Op for SampleColor2 {
-    fn run(&self, r: &mut Rows) {
-        let mut o = r.take_c(self.out);
-        let p = &r.p[self.pts];
-        match self.freq {
-            None => {
-                for (v, q) in o.iter_mut().zip(p) {
-                    *v = self.field.color(q.truncate());
-                }
-            }
-            Some(f) => {
-                let f = &r.s[f];
-                for (i, v) in o.iter_mut().enumerate() {
-                    *v = self.field.color(p[i].truncate() * f64::from(f[i]));
-                }
-            }
-        }
-        r.c[self.out] = o;
-    }
+/// Pushes a [`Sample`] of `field` at the node's `domain` (no frequency slot)
+/// writing to the new slot `out`.
+fn push<'g, F: Library + ?Sized + 'static>(
+    b: &mut Builder<'g>,
+    a: &Args,
+    field: Box<F>,
+    out: impl FnOnce(&mut Builder<'g>) -> usize,
+) -> Result<usize, String> {
+    let pts = a.slot("domain")?;
+    let out = out(b);
+    b.push(Sample {
+        field,
+        pts,
+        freq: None,
+        out,
+    });
+    Ok(out)
 }
 
 /// Pushes a [`Sample2`] of `field` at the node's `domain` (no frequency).
@@ -248,15 +297,7 @@ impl Op for SampleColor2 {
 /// # Errors
 /// When the node has no `domain`.
 pub fn sample2(b: &mut Builder, a: &Args, field: Box<dyn Field2>) -> Result<usize, String> {
-    let pts = a.slot("domain")?;
-    let out = b.scalar();
-    b.push(Sample2 {
-        field,
-        pts,
-        freq: None,
-        out,
-    });
-    Ok(out)
+    push(b, a, field, Builder::scalar)
 }
 
 /// Pushes a [`Sample3`] at the node's `domain`.
@@ -264,15 +305,7 @@ pub fn sample2(b: &mut Builder, a: &Args, field: Box<dyn Field2>) -> Result<usiz
 /// # Errors
 /// When the node has no `domain`.
 pub fn sample3(b: &mut Builder, a: &Args, field: Box<dyn Field3>) -> Result<usize, String> {
-    let pts = a.slot("domain")?;
-    let out = b.scalar();
-    b.push(Sample3 {
-        field,
-        pts,
-        freq: None,
-        out,
-    });
-    Ok(out)
+    push(b, a, field, Builder::scalar)
 }
 
 /// Pushes a [`SampleColor3`] at the node's `domain`.
@@ -284,15 +317,7 @@ pub fn sample_color3(
     a: &Args,
     field: Box<dyn ColorField3>,
 ) -> Result<usize, String> {
-    let pts = a.slot("domain")?;
-    let out = b.color();
-    b.push(SampleColor3 {
-        field,
-        pts,
-        freq: None,
-        out,
-    });
-    Ok(out)
+    push(b, a, field, Builder::color)
 }
 
 /// Pushes a [`SampleColor2`] at the node's `domain`.
@@ -304,15 +329,7 @@ pub fn sample_color2(
     a: &Args,
     field: Box<dyn ColorField2>,
 ) -> Result<usize, String> {
-    let pts = a.slot("domain")?;
-    let out = b.color();
-    b.push(SampleColor2 {
-        field,
-        pts,
-        freq: None,
-        out,
-    });
-    Ok(out)
+    push(b, a, field, Builder::color)
 }
 
 #[cfg(test)]
@@ -413,8 +430,184 @@ mod tests {
         assert_eq!(bits(&r.s[1]), bits(&want3));
     }
 
+    /// Rows of domain points: base rows (exact, any dx), rotated rows (2D
+    /// per point; 3D batch only when the difference step is exact), warped
+    /// rows, huge, non-finite and `-0.0` coordinates.
+    fn rows() -> Vec<(Vec<DVec3>, f64)> {
+        let mut v = Vec::new();
+        let u = |k: u32| f64::from(k.wrapping_mul(2654435761) >> 8) / f64::from(1u32 << 24);
+        for k in 0..60u32 {
+            let mag = [1.0, 8.0, 1e4, 2e9][(k % 4) as usize];
+            let (x0, y, z) = (
+                (u(3 * k) - 0.5) * mag,
+                (u(3 * k + 1) - 0.5) * mag,
+                (u(3 * k + 2) - 0.5) * mag,
+            );
+            let dx = [1.0 / 512.0, 4.0 / 4096.0, 0.37, 1.0 / 3.0][(k / 4 % 4) as usize];
+            let n = 1 + (k as usize * 7) % 90;
+            let base: Vec<DVec3> = (0..n)
+                .map(|i| DVec3::new(x0 + i as f64 * dx, y, z))
+                .collect();
+            v.push((base.clone(), dx));
+            if k % 3 == 0 {
+                let (c, s) = (0.8f64, 0.6f64);
+                let rot = base
+                    .iter()
+                    .map(|p| DVec3::new(c * p.x - s * p.y, s * p.x + c * p.y, p.z))
+                    .collect();
+                v.push((rot, dx));
+                let warped = base
+                    .iter()
+                    .map(|p| *p + DVec3::new((p.y * 3.0).sin(), (p.x * 2.0).cos(), 0.0) * 0.1)
+                    .collect();
+                v.push((warped, dx));
+            }
+        }
+        let mut nan = row(0.1, 0.01, 0.3, 20);
+        nan[4].x = f64::NAN;
+        let mut inf = row(0.1, 0.01, 0.3, 20);
+        inf[0].z = f64::INFINITY;
+        v.extend([
+            (nan, 0.01),
+            (inf, 0.01),
+            (row(-0.0, 0.01, -0.0, 17), 0.01),
+            (row(0.5, 0.01, 0.25, 1), 0.01),
+        ]);
+        v
+    }
+
+    fn rows_for(p: Vec<DVec3>, dx: f64) -> Rows {
+        let n = p.len();
+        Rows {
+            len: n,
+            s: vec![vec![0.0; n]],
+            c: vec![vec![Vec3::ZERO; n]],
+            sg: vec![vec![Vec2::ZERO; n]],
+            pj: vec![vec![[DVec3::X, DVec3::Y]; n]],
+            p: vec![p],
+            x0: 0.0,
+            dx,
+            y: 0.0,
+            z: None,
+        }
+    }
+
+    fn cbits(c: &[Vec3]) -> Vec<[u32; 3]> {
+        c.iter()
+            .map(|c| [c.x.to_bits(), c.y.to_bits(), c.z.to_bits()])
+            .collect()
+    }
+
+    /// The solid and planar colour ops (the `marble`, `wood`, `clouds`
+    /// presets' fields) give the per-point colours bit for bit, taking the
+    /// batch path on exact rows and the per-point path elsewhere.
+    #[test]
+    fn colour_ops_equal_per_point_colours() {
+        use proctex::solid::{clouds::Clouds, marble::Marble, wood::Wood};
+        use proctex::Seed;
+        type Make = fn() -> Box<dyn ColorField3>;
+        let solids: [(&str, Make); 2] = [
+            ("marble", || Box::new(Marble::classic(Seed(3)))),
+            ("wood", || Box::new(Wood::classic(Seed(4)))),
+        ];
+        for (p, dx) in rows() {
+            for (name, make) in solids {
+                let want: Vec<Vec3> = p.iter().map(|q| make().color(*q)).collect();
+                let mut r = rows_for(p.clone(), dx);
+                let op: SampleColor3 = Sample {
+                    field: make(),
+                    pts: 0,
+                    freq: None,
+                    out: 0,
+                };
+                op.run(&mut r);
+                assert_eq!(cbits(&r.c[0]), cbits(&want), "{name} {:?}", &p[..1]);
+            }
+            let clouds = Clouds::classic(Seed(5));
+            let want: Vec<Vec3> = p.iter().map(|q| clouds.color(q.truncate())).collect();
+            let mut r = rows_for(p.clone(), dx);
+            let op: SampleColor2 = Sample {
+                field: Box::new(clouds),
+                pts: 0,
+                freq: None,
+                out: 0,
+            };
+            op.run(&mut r);
+            assert_eq!(cbits(&r.c[0]), cbits(&want), "clouds {:?}", &p[..1]);
+        }
+    }
+
+    /// Gradient ops (normal maps, bump): the batch `fill_row_grad` on exact
+    /// rows gives the per-point values and chain-rule gradients bit for bit.
+    #[test]
+    fn gradient_ops_equal_per_point_gradients() {
+        for (p, dx) in rows() {
+            let f2 = Perlin2::new(PerlinParams {
+                frequency: 2.5,
+                value_amplitude: 0.5,
+                ..Default::default()
+            })
+            .unwrap();
+            let f3 = Perlin3::new(PerlinParams {
+                frequency: 2.5,
+                ..Default::default()
+            })
+            .unwrap();
+            let want2: Vec<Grad2> = p.iter().map(|q| f2.sample_grad64(q.truncate())).collect();
+            let want3: Vec<Grad3> = p.iter().map(|q| f3.sample_grad64(*q)).collect();
+            let mut r = rows_for(p.clone(), dx);
+            let op: Sample2 = Sample {
+                field: Box::new(f2),
+                pts: 0,
+                freq: None,
+                out: 0,
+            };
+            assert!(op.analytic());
+            op.run_grad(&mut r);
+            // The per-point reference: the field's gradient, then the same
+            // chain rule with the identity Jacobian.
+            let vbits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            let gbits = |g: &[Vec2]| {
+                g.iter()
+                    .map(|g| [g.x.to_bits(), g.y.to_bits()])
+                    .collect::<Vec<_>>()
+            };
+            let id = [DVec3::X, DVec3::Y];
+            assert_eq!(
+                vbits(&r.s[0]),
+                vbits(&want2.iter().map(|g| g.value).collect::<Vec<_>>())
+            );
+            let w: Vec<Vec2> = want2
+                .iter()
+                .zip(&p)
+                .map(|(g, q)| chain(g.grad.as_dvec2().extend(0.0), 1.0, *q, &id, Vec2::ZERO))
+                .collect();
+            assert_eq!(gbits(&r.sg[0]), gbits(&w), "{:?}", &p[..1]);
+            let op: Sample3 = Sample {
+                field: Box::new(f3),
+                pts: 0,
+                freq: None,
+                out: 0,
+            };
+            op.run_grad(&mut r);
+            assert_eq!(
+                vbits(&r.s[0]),
+                vbits(&want3.iter().map(|g| g.value).collect::<Vec<_>>())
+            );
+            let w: Vec<Vec2> = want3
+                .iter()
+                .zip(&p)
+                .map(|(g, q)| chain(g.grad.as_dvec3(), 1.0, *q, &id, Vec2::ZERO))
+                .collect();
+            assert_eq!(gbits(&r.sg[0]), gbits(&w), "{:?}", &p[..1]);
+        }
+    }
+
     #[test]
     fn batch_path_equals_per_point_sampling() {
+        for (p, dx) in rows() {
+            check_ops(p, dx);
+        }
         check_ops(row(0.3, 1.0 / 3.0, 0.7, 301), 1.0 / 3.0);
         check_ops(row(-1e6, 0.001, 12.5, 64), 0.001);
         let warped: Vec<DVec3> = (0..100)

@@ -92,6 +92,20 @@ impl Field2 for Basis<2> {
     ) {
         each!(self, n => n.fill_row_affine(origin, dx, scale, offset, out))
     }
+    fn fill_row_scaled(&self, origin: glam::DVec2, dx: f64, scale: f64, out: &mut [f32]) {
+        each!(self, n => n.fill_row_scaled(origin, dx, scale, out))
+    }
+    fn fill_row_affine_pre(
+        &self,
+        origin: glam::DVec2,
+        dx: f64,
+        pre: f64,
+        scale: f64,
+        offset: glam::DVec2,
+        out: &mut [f32],
+    ) {
+        each!(self, n => n.fill_row_affine_pre(origin, dx, pre, scale, offset, out))
+    }
 }
 
 impl Field3 for Basis<3> {
@@ -125,6 +139,20 @@ impl Field3 for Basis<3> {
         out: &mut [f32],
     ) {
         each!(self, n => n.fill_row_affine(origin, step, scale, offset, out))
+    }
+    fn fill_row_scaled(&self, origin: glam::DVec3, step: glam::DVec3, scale: f64, out: &mut [f32]) {
+        each!(self, n => n.fill_row_scaled(origin, step, scale, out))
+    }
+    fn fill_row_affine_pre(
+        &self,
+        origin: glam::DVec3,
+        step: glam::DVec3,
+        pre: f64,
+        scale: f64,
+        offset: glam::DVec3,
+        out: &mut [f32],
+    ) {
+        each!(self, n => n.fill_row_affine_pre(origin, step, pre, scale, offset, out))
     }
 }
 

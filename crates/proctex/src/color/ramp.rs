@@ -67,7 +67,9 @@ pub enum RampError {
 ///
 /// Output: linear RGB; with [`Interpolation::Linear`], [`Interpolation::Smooth`]
 /// or [`Interpolation::Constant`] every channel stays within the range of the
-/// stops' values on that channel. NaN `r` returns the first stop's colour.
+/// stops' values on that channel. NaN `r` returns the first stop's colour;
+/// infinite `r` the last (or first) stop's, and for a periodic ramp the colour
+/// at 0.
 ///
 /// ```
 /// use proctex::color::ramp::{Interpolation, Ramp};
@@ -179,8 +181,9 @@ impl Ramp {
         }
         let r = if self.periodic {
             let f = r - r.floor();
-            // r - floor(r) rounds to 1.0 for tiny negative r.
-            if f >= 1.0 {
+            // r - floor(r) rounds to 1.0 for tiny negative r, and is NaN
+            // for infinite r (no phase): both give the colour at 0.
+            if f >= 1.0 || f.is_nan() {
                 0.0
             } else {
                 f
@@ -330,6 +333,10 @@ mod tests {
         assert_eq!(r.eval(0.25), r.eval(3.25));
         assert_eq!(r.eval(-0.75), r.eval(0.25));
         assert_eq!(r.eval(-1e-12), r.eval(0.0));
+        // Infinite input has no phase: the colour at 0 (it used to index
+        // out of bounds).
+        assert_eq!(r.eval(f32::INFINITY), r.eval(0.0));
+        assert_eq!(r.eval(f32::NEG_INFINITY), r.eval(0.0));
     }
 
     #[test]

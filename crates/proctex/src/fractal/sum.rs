@@ -710,6 +710,24 @@ impl<N: Field2 + Reseed> Field2 for Fractal<N> {
             }
         }
     }
+    /// Each octave row through the base noise's `fill_row_affine_pre`
+    /// (`((x * scale) * f_i + offset_i)`, what `sample64(x * scale)`
+    /// computes per octave), summed as in `fill_row`.
+    fn fill_row_scaled(&self, origin: DVec2, dx: f64, scale: f64, out: &mut [f32]) {
+        self.sum_rows(out, |o, row| {
+            o.noise
+                .fill_row_affine_pre(origin, dx, scale, o.freq, o.offset.truncate(), row)
+        });
+        let at = |i: usize| DVec2::new(origin.x + i as f64 * dx, origin.y) * scale;
+        let last = out.len().saturating_sub(1);
+        if !(at(0).is_finite() && at(last).is_finite()) {
+            for (i, v) in out.iter_mut().enumerate() {
+                if !at(i).is_finite() {
+                    *v = 0.0;
+                }
+            }
+        }
+    }
     fn sample64(&self, p: DVec2) -> f32 {
         self.eval2(p, f64::from(self.params.octaves), false).value
     }
@@ -736,6 +754,22 @@ impl<N: Field3 + Reseed> Field3 for Fractal<N> {
         if !(origin.is_finite() && (origin + step * last).is_finite()) {
             for (i, v) in out.iter_mut().enumerate() {
                 if !(origin + step * i as f64).is_finite() {
+                    *v = 0.0;
+                }
+            }
+        }
+    }
+    /// As the 2D `fill_row_scaled`.
+    fn fill_row_scaled(&self, origin: DVec3, step: DVec3, scale: f64, out: &mut [f32]) {
+        self.sum_rows(out, |o, row| {
+            o.noise
+                .fill_row_affine_pre(origin, step, scale, o.freq, o.offset, row)
+        });
+        let at = |i: usize| (origin + step * i as f64) * scale;
+        let last = out.len().saturating_sub(1);
+        if !(at(0).is_finite() && at(last).is_finite()) {
+            for (i, v) in out.iter_mut().enumerate() {
+                if !at(i).is_finite() {
                     *v = 0.0;
                 }
             }

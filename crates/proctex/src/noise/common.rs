@@ -70,7 +70,8 @@ pub(crate) fn node<const D: usize>(period: &Period<D>, cell: [i32; D], off: [i32
 /// methods `eval_grad(&self, [i32; D], [f32; D]) -> (f32, [f32; D])` (value
 /// and gradient in lattice units) and the fields `freq: f64`, `freq32: f32`.
 /// `lattice_field!($t, rows)` also routes the batch methods (`fill_row`,
-/// `fill_row_grad`, `fill_row_affine`) through the SIMD row kernels of
+/// `fill_row_grad`, `fill_row_affine`, `fill_row_scaled`,
+/// `fill_row_affine_pre`) through the SIMD row kernels of
 /// `crate::simd::glue`.
 macro_rules! lattice_field {
     ($t:ident) => {
@@ -105,6 +106,28 @@ macro_rules! lattice_field {
                 ) {
                     $crate::simd::glue::fill_row_affine2(self, origin, dx, scale, offset, out)
                 }
+                fn fill_row_scaled(
+                    &self,
+                    origin: ::glam::DVec2,
+                    dx: f64,
+                    scale: f64,
+                    out: &mut [f32],
+                ) {
+                    $crate::simd::glue::fill_row_scaled2(self, origin, dx, scale, out)
+                }
+                fn fill_row_affine_pre(
+                    &self,
+                    origin: ::glam::DVec2,
+                    dx: f64,
+                    pre: f64,
+                    scale: f64,
+                    offset: ::glam::DVec2,
+                    out: &mut [f32],
+                ) {
+                    $crate::simd::glue::fill_row_affine_pre2(
+                        self, origin, dx, pre, scale, offset, out,
+                    )
+                }
             }
         );
         $crate::noise::common::lattice_field!(
@@ -129,6 +152,28 @@ macro_rules! lattice_field {
                     out: &mut [f32],
                 ) {
                     $crate::simd::glue::fill_row_affine3(self, origin, step, scale, offset, out)
+                }
+                fn fill_row_scaled(
+                    &self,
+                    origin: ::glam::DVec3,
+                    step: ::glam::DVec3,
+                    scale: f64,
+                    out: &mut [f32],
+                ) {
+                    $crate::simd::glue::fill_row_scaled3(self, origin, step, scale, out)
+                }
+                fn fill_row_affine_pre(
+                    &self,
+                    origin: ::glam::DVec3,
+                    step: ::glam::DVec3,
+                    pre: f64,
+                    scale: f64,
+                    offset: ::glam::DVec3,
+                    out: &mut [f32],
+                ) {
+                    $crate::simd::glue::fill_row_affine_pre3(
+                        self, origin, step, pre, scale, offset, out,
+                    )
                 }
             }
         );

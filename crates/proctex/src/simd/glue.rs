@@ -98,12 +98,15 @@ fn with_block(key: BlockKey, build: impl FnOnce() -> Vec<f32>, use_block: impl F
     });
 }
 
-/// A row of sample points `p_i = (x0 + i * dx, fixed..) * scale + offset`
-/// (what `fill_row_affine` samples; a plain row has scale 1, offset 0).
+/// A row of sample points `p_i = ((x0 + i * dx, fixed..) * pre) * scale +
+/// offset` (what `fill_row_affine` samples with `pre = 1`, and
+/// `fill_row_affine_pre` with any `pre`; a plain row has pre and scale 1,
+/// offset 0). `x * 1.0 == x` bit for bit, so `pre = 1` changes nothing.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Line<const D: usize> {
     pub origin: [f64; D],
     pub dx: f64,
+    pub pre: f64,
     pub scale: f64,
     pub offset: [f64; D],
 }
@@ -112,13 +115,14 @@ impl<const D: usize> Line<D> {
     fn point(&self, i: usize) -> [f64; D] {
         let mut p = self.origin;
         p[0] += i as f64 * self.dx;
-        std::array::from_fn(|k| p[k] * self.scale + self.offset[k])
+        std::array::from_fn(|k| (p[k] * self.pre) * self.scale + self.offset[k])
     }
 
     fn rowx(&self, freq: f64) -> RowX {
         RowX {
             x0: self.origin[0],
             dx: self.dx,
+            s: self.pre,
             a: self.scale,
             b: self.offset[0],
             c: freq,
@@ -127,7 +131,7 @@ impl<const D: usize> Line<D> {
 
     /// The split of fixed axis `k`, as the scalar path computes it.
     fn fixed(&self, k: usize, freq: f64) -> Option<(i32, f32)> {
-        split_q((self.origin[k] * self.scale + self.offset[k]) * freq)
+        split_q(((self.origin[k] * self.pre) * self.scale + self.offset[k]) * freq)
     }
 }
 
@@ -154,6 +158,7 @@ fn plain2(origin: DVec2, dx: f64) -> Line<2> {
     Line {
         origin: origin.to_array(),
         dx,
+        pre: 1.0,
         scale: 1.0,
         offset: [0.0; 2],
     }
@@ -226,6 +231,7 @@ fn plain3(origin: DVec3, step: DVec3) -> Option<Line<3>> {
     (step.y == 0.0 && step.z == 0.0).then_some(Line {
         origin: [origin.x, origin.y + 0.0, origin.z + 0.0],
         dx: step.x,
+        pre: 1.0,
         scale: 1.0,
         offset: [0.0; 3],
     })
@@ -257,18 +263,22 @@ pub(crate) fn fill_row3_at<N: Rows3>(
     }
 }
 
-/// `fill_row_affine` at `level` for 3D rows.
+/// `fill_row_affine_pre` at `level` for 3D rows (`pre = 1`:
+/// `fill_row_affine`).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn fill_line3_at<N: Rows3>(
     f: &N,
     level: Level,
     origin: DVec3,
     step: DVec3,
+    pre: f64,
     scale: f64,
     offset: DVec3,
     out: &mut [f32],
 ) {
     if level > Level::Scalar {
         if let Some(mut line) = plain3(origin, step) {
+            line.pre = pre;
             line.scale = scale;
             line.offset = offset.to_array();
             let o = Out {
@@ -282,7 +292,61 @@ pub(crate) fn fill_line3_at<N: Rows3>(
         }
     }
     for (i, v) in out.iter_mut().enumerate() {
-        *v = f.sample64((origin + step * i as f64) * scale + offset);
+        *v = f.sample64(((origin + step * i as f64) * pre) * scale + offset);
+    }
+}
+
+/// `fill_row_scaled` at `level`: the kernels see the line `((x * scale) *
+/// 1 + 0) * freq`, which splits exactly as `(x * scale) * freq` (the `+ 0`
+/// only turns `-0.0` into `+0.0`); the fallback samples
+/// `sample64((origin + i * step) * scale)` itself.
+pub(crate) fn fill_scaled3_at<N: Rows3>(
+    f: &N,
+    level: Level,
+    origin: DVec3,
+    step: DVec3,
+    scale: f64,
+    out: &mut [f32],
+) {
+    if level > Level::Scalar {
+        if let Some(mut line) = plain3(origin, step) {
+            line.pre = scale;
+            let o = Out {
+                v: out.as_mut_ptr(),
+                g: None,
+            };
+            // SAFETY: `o` points into `out`.
+            if unsafe { f.rows3(level, &line, out.len(), o) } {
+                return;
+            }
+        }
+    }
+    for (i, v) in out.iter_mut().enumerate() {
+        *v = f.sample64((origin + step * i as f64) * scale);
+    }
+}
+
+/// 2D form of [`fill_scaled3_at`].
+pub(crate) fn fill_scaled2_at<N: Rows2>(
+    f: &N,
+    level: Level,
+    origin: DVec2,
+    dx: f64,
+    scale: f64,
+    out: &mut [f32],
+) {
+    let mut line = plain2(origin, dx);
+    line.pre = scale;
+    let o = Out {
+        v: out.as_mut_ptr(),
+        g: None,
+    };
+    // SAFETY: `o` points into `out`.
+    if level > Level::Scalar && unsafe { f.rows2(level, &line, out.len(), o) } {
+        return;
+    }
+    for (i, v) in out.iter_mut().enumerate() {
+        *v = f.sample64(DVec2::new(origin.x + i as f64 * dx, origin.y) * scale);
     }
 }
 
@@ -336,10 +400,42 @@ pub(crate) fn fill_row_affine2<N: Rows2>(
     let line = Line {
         origin: origin.to_array(),
         dx,
+        pre: 1.0,
         scale,
         offset: offset.to_array(),
     };
     fill_line2_at(f, active(), &line, out);
+}
+
+/// `Field2::fill_row_affine_pre` of a kernel noise.
+pub(crate) fn fill_row_affine_pre2<N: Rows2>(
+    f: &N,
+    origin: DVec2,
+    dx: f64,
+    pre: f64,
+    scale: f64,
+    offset: DVec2,
+    out: &mut [f32],
+) {
+    let line = Line {
+        origin: origin.to_array(),
+        dx,
+        pre,
+        scale,
+        offset: offset.to_array(),
+    };
+    fill_line2_at(f, active(), &line, out);
+}
+
+/// `Field2::fill_row_scaled` of a kernel noise.
+pub(crate) fn fill_row_scaled2<N: Rows2>(
+    f: &N,
+    origin: DVec2,
+    dx: f64,
+    scale: f64,
+    out: &mut [f32],
+) {
+    fill_scaled2_at(f, active(), origin, dx, scale, out);
 }
 
 /// `Field2::fill_row_grad` of a kernel noise.
@@ -361,7 +457,31 @@ pub(crate) fn fill_row_affine3<N: Rows3>(
     offset: DVec3,
     out: &mut [f32],
 ) {
-    fill_line3_at(f, active(), origin, step, scale, offset, out);
+    fill_line3_at(f, active(), origin, step, 1.0, scale, offset, out);
+}
+
+/// `Field3::fill_row_affine_pre` of a kernel noise.
+pub(crate) fn fill_row_affine_pre3<N: Rows3>(
+    f: &N,
+    origin: DVec3,
+    step: DVec3,
+    pre: f64,
+    scale: f64,
+    offset: DVec3,
+    out: &mut [f32],
+) {
+    fill_line3_at(f, active(), origin, step, pre, scale, offset, out);
+}
+
+/// `Field3::fill_row_scaled` of a kernel noise.
+pub(crate) fn fill_row_scaled3<N: Rows3>(
+    f: &N,
+    origin: DVec3,
+    step: DVec3,
+    scale: f64,
+    out: &mut [f32],
+) {
+    fill_scaled3_at(f, active(), origin, step, scale, out);
 }
 
 /// `Field3::fill_row_grad` of a kernel noise.
@@ -919,7 +1039,7 @@ pub(crate) mod tests {
         ) {
             let f2 = perlin::<2>(seed, 0.3, 0.7, 0);
             let f3 = improved::<3>(seed, 1.3, 0);
-            let line = Line { origin: [x0, y], dx, scale, offset: [ox, -ox] };
+            let line = Line { origin: [x0, y], dx, pre: 1.0, scale, offset: [ox, -ox] };
             let r2: Vec<u32> = (0..n).map(|i| f2.sample64(DVec2::from_array(line.point(i))).to_bits()).collect();
             let (o3, s3, off3) = (DVec3::new(x0, y, -y), DVec3::new(dx, 0.0, 0.0), DVec3::new(ox, 1.5, -ox));
             let r3: Vec<u32> = (0..n).map(|i| f3.sample64((o3 + s3 * i as f64) * scale + off3).to_bits()).collect();
@@ -927,7 +1047,7 @@ pub(crate) mod tests {
                 let mut out = vec![f32::NAN; n];
                 fill_line2_at(&f2, level, &line, &mut out);
                 prop_assert_eq!(&fbits(&out), &r2);
-                fill_line3_at(&f3, level, o3, s3, scale, off3, &mut out);
+                fill_line3_at(&f3, level, o3, s3, 1.0, scale, off3, &mut out);
                 prop_assert_eq!(&fbits(&out), &r3);
             }
             use crate::fractal::sum::{Fractal, FractalParams};
@@ -944,6 +1064,59 @@ pub(crate) mod tests {
             let fr = Fractal::new(f3, Seed(seed), params.with_frequency(0.37)).unwrap();
             fr.fill_row(o3, s3, &mut out);
             let want: Vec<u32> = (0..n).map(|i| fr.sample64(o3 + s3 * i as f64).to_bits()).collect();
+            prop_assert_eq!(fbits(&out), want);
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// Pre-scaled octave rows (`fill_row_affine_pre`) and scaled rows
+        /// (`fill_row_scaled`) at every level equal the per-point
+        /// reference, and so do scaled fBm/turbulence/ridged rows (what a
+        /// solid texture samples: `sum.sample64(p * f)`).
+        #[test]
+        fn prescaled_and_scaled_rows_are_bit_identical(
+            seed in 0u64..1000, (x0, dx, _f, n) in row_strategy(), y in -1e3f64..1e3,
+            pre in prop_oneof![Just(1.0f64), Just(0.7), 0.01f64..40.0, -3.0f64..-0.1],
+            scale in prop_oneof![Just(1.0f64), Just(2.0), 0.5f64..40.0], ox in -300.0f64..300.0,
+            kind in 0usize..3, lac in prop_oneof![Just(2.0f64), 1.5f64..3.0],
+            negzero in proptest::bool::weighted(0.2),
+        ) {
+            let y = if negzero { -0.0 } else { y };
+            let f2 = perlin::<2>(seed, 0.3, 0.7, 0);
+            let f3 = improved::<3>(seed, 1.3, 0);
+            let line = Line { origin: [x0, y], dx, pre, scale, offset: [ox, -ox] };
+            let r2: Vec<u32> = (0..n).map(|i| f2.sample64(DVec2::from_array(line.point(i))).to_bits()).collect();
+            let (o3, s3, off3) = (DVec3::new(x0, y, -y), DVec3::new(dx, 0.0, 0.0), DVec3::new(ox, 1.5, -ox));
+            let at3 = |i: usize| (o3 + s3 * i as f64) * pre;
+            let r3: Vec<u32> = (0..n).map(|i| f3.sample64(at3(i) * scale + off3).to_bits()).collect();
+            let s2: Vec<u32> = (0..n).map(|i| f2.sample64(DVec2::new(x0 + i as f64 * dx, y) * pre).to_bits()).collect();
+            let sc3: Vec<u32> = (0..n).map(|i| f3.sample64(at3(i)).to_bits()).collect();
+            for level in supported() {
+                let mut out = vec![f32::NAN; n];
+                fill_line2_at(&f2, level, &line, &mut out);
+                prop_assert_eq!(&fbits(&out), &r2);
+                fill_line3_at(&f3, level, o3, s3, pre, scale, off3, &mut out);
+                prop_assert_eq!(&fbits(&out), &r3);
+                fill_scaled2_at(&f2, level, DVec2::new(x0, y), dx, pre, &mut out);
+                prop_assert_eq!(&fbits(&out), &s2);
+                fill_scaled3_at(&f3, level, o3, s3, pre, &mut out);
+                prop_assert_eq!(&fbits(&out), &sc3);
+            }
+            use crate::fractal::sum::{Fractal, FractalParams};
+            let params = match kind {
+                0 => FractalParams::fbm(5),
+                1 => FractalParams::turbulence(5),
+                _ => FractalParams::ridged(5),
+            }.with_lacunarity(lac).with_frequency(0.37);
+            let fr = Fractal::new(f2, Seed(seed), params.clone()).unwrap();
+            let mut out = vec![f32::NAN; n];
+            fr.fill_row_scaled(DVec2::new(x0, y), dx, pre, &mut out);
+            let want: Vec<u32> = (0..n).map(|i| fr.sample64(DVec2::new(x0 + i as f64 * dx, y) * pre).to_bits()).collect();
+            prop_assert_eq!(fbits(&out), want);
+            let fr = Fractal::new(f3, Seed(seed), params).unwrap();
+            fr.fill_row_scaled(o3, s3, pre, &mut out);
+            let want: Vec<u32> = (0..n).map(|i| fr.sample64(at3(i)).to_bits()).collect();
             prop_assert_eq!(fbits(&out), want);
         }
     }

@@ -3,7 +3,7 @@
 //! computed once and reused by every row of a grid), the chunk loop with its
 //! fallbacks, and the per-thread caches.
 //!
-//! A row is `q_i = ((x0 + i * dx) * a + b) * c`, `i in 0..n` (f64, each step
+//! A row is `q_i = (((x0 + i * dx) * s) * a + b) * c`, `i in 0..n` (f64, each step
 //! rounded), split into cells `c_i` and fractions. `q_i` and `c_i` are
 //! monotone in `i` (rounding and floor are monotone), so the cells of the
 //! first and last sample bound the whole row, and a finite first and last
@@ -265,7 +265,7 @@ unsafe fn build_into<B: Backend>(x: &RowX, n: usize, kind: XKind, out: &mut Opti
 /// What a plan depends on, compared exactly.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 struct PlanKey {
-    x: [u64; 5],
+    x: [u64; 6],
     n: usize,
     kind: XKind,
     lanes: usize,
@@ -285,7 +285,7 @@ thread_local! {
 /// not apply.
 pub(crate) fn plan(level: super::Level, x: &RowX, n: usize, kind: XKind) -> Option<Rc<XPlan>> {
     let key = PlanKey {
-        x: [x.x0, x.dx, x.a, x.b, x.c].map(f64::to_bits),
+        x: [x.x0, x.dx, x.s, x.a, x.b, x.c].map(f64::to_bits),
         n,
         kind,
         lanes: level.lanes(),

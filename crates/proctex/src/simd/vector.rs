@@ -86,14 +86,18 @@ pub(crate) const SPLIT_LIMIT: f64 = 2251799813685248.0; // 2^51
 const MAGIC: f64 = 6755399441055744.0;
 
 /// The f64 coordinate of a row sample before its split:
-/// `q_i = ((x0 + i * dx) * a + b) * c`. A plain row of a noise with
-/// frequency `f` is `a = f, b = 0, c = 1` (adding `+0.0` and multiplying by
-/// 1 change no split: they only turn `-0.0` into `+0.0`, which splits the
-/// same); an octave of a fractal sum is `a = f_i, b = offset_i, c = f`.
+/// `q_i = (((x0 + i * dx) * s) * a + b) * c`. A plain row of a noise with
+/// frequency `f` is `s = 1, a = 1, b = 0, c = f` (adding `+0.0` and
+/// multiplying by 1 change no split: they only turn `-0.0` into `+0.0`,
+/// which splits the same); an octave of a fractal sum is `a = f_i,
+/// b = offset_i, c = f`, and `s` is the frequency of a solid texture that
+/// samples the sum at `p * s` (`x * 1.0 == x` bit for bit, so `s = 1`
+/// changes nothing).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct RowX {
     pub x0: f64,
     pub dx: f64,
+    pub s: f64,
     pub a: f64,
     pub b: f64,
     pub c: f64,
@@ -103,7 +107,7 @@ impl RowX {
     /// The unsplit coordinate of sample `i`.
     #[inline(always)]
     pub(crate) fn q(&self, i: usize) -> f64 {
-        ((self.x0 + i as f64 * self.dx) * self.a + self.b) * self.c
+        (((self.x0 + i as f64 * self.dx) * self.s) * self.a + self.b) * self.c
     }
 }
 
@@ -384,22 +388,23 @@ mod x86 {
             let base = _mm_set1_pd(i0 as f64);
             let i_lo = _mm_add_pd(base, _mm_setr_pd(0.0, 1.0));
             let i_hi = _mm_add_pd(base, _mm_setr_pd(2.0, 3.0));
-            let (x0v, dxv) = (_mm_set1_pd(r.x0), _mm_set1_pd(r.dx));
+            let (x0v, dxv, sv) = (_mm_set1_pd(r.x0), _mm_set1_pd(r.dx), _mm_set1_pd(r.s));
             let (av, bv, cv) = (_mm_set1_pd(r.a), _mm_set1_pd(r.b), _mm_set1_pd(r.c));
             #[inline(always)]
             unsafe fn q(
                 i: __m128d,
                 x0v: __m128d,
                 dxv: __m128d,
+                sv: __m128d,
                 av: __m128d,
                 bv: __m128d,
                 cv: __m128d,
             ) -> __m128d {
-                let x = _mm_add_pd(x0v, _mm_mul_pd(i, dxv));
+                let x = _mm_mul_pd(_mm_add_pd(x0v, _mm_mul_pd(i, dxv)), sv);
                 _mm_mul_pd(_mm_add_pd(_mm_mul_pd(x, av), bv), cv)
             }
-            let q_lo = q(i_lo, x0v, dxv, av, bv, cv);
-            let q_hi = q(i_hi, x0v, dxv, av, bv, cv);
+            let q_lo = q(i_lo, x0v, dxv, sv, av, bv, cv);
+            let q_hi = q(i_hi, x0v, dxv, sv, av, bv, cv);
             let f_lo = _mm_floor_pd(q_lo);
             let f_hi = _mm_floor_pd(q_hi);
             let fr = _mm_movelh_ps(
@@ -529,7 +534,11 @@ mod x86 {
             let base = _mm256_set1_pd(i0 as f64);
             let i_lo = _mm256_add_pd(base, _mm256_setr_pd(0.0, 1.0, 2.0, 3.0));
             let i_hi = _mm256_add_pd(base, _mm256_setr_pd(4.0, 5.0, 6.0, 7.0));
-            let (x0v, dxv) = (_mm256_set1_pd(r.x0), _mm256_set1_pd(r.dx));
+            let (x0v, dxv, sv) = (
+                _mm256_set1_pd(r.x0),
+                _mm256_set1_pd(r.dx),
+                _mm256_set1_pd(r.s),
+            );
             let (av, bv, cv) = (
                 _mm256_set1_pd(r.a),
                 _mm256_set1_pd(r.b),
@@ -540,15 +549,16 @@ mod x86 {
                 i: __m256d,
                 x0v: __m256d,
                 dxv: __m256d,
+                sv: __m256d,
                 av: __m256d,
                 bv: __m256d,
                 cv: __m256d,
             ) -> __m256d {
-                let x = _mm256_add_pd(x0v, _mm256_mul_pd(i, dxv));
+                let x = _mm256_mul_pd(_mm256_add_pd(x0v, _mm256_mul_pd(i, dxv)), sv);
                 _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(x, av), bv), cv)
             }
-            let q_lo = q(i_lo, x0v, dxv, av, bv, cv);
-            let q_hi = q(i_hi, x0v, dxv, av, bv, cv);
+            let q_lo = q(i_lo, x0v, dxv, sv, av, bv, cv);
+            let q_hi = q(i_hi, x0v, dxv, sv, av, bv, cv);
             let f_lo = _mm256_floor_pd(q_lo);
             let f_hi = _mm256_floor_pd(q_hi);
             let fr = _mm256_set_m128(
@@ -681,7 +691,11 @@ mod x86 {
                 base,
                 _mm512_setr_pd(8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0),
             );
-            let (x0v, dxv) = (_mm512_set1_pd(r.x0), _mm512_set1_pd(r.dx));
+            let (x0v, dxv, sv) = (
+                _mm512_set1_pd(r.x0),
+                _mm512_set1_pd(r.dx),
+                _mm512_set1_pd(r.s),
+            );
             let (av, bv, cv) = (
                 _mm512_set1_pd(r.a),
                 _mm512_set1_pd(r.b),
@@ -692,15 +706,16 @@ mod x86 {
                 i: __m512d,
                 x0v: __m512d,
                 dxv: __m512d,
+                sv: __m512d,
                 av: __m512d,
                 bv: __m512d,
                 cv: __m512d,
             ) -> __m512d {
-                let x = _mm512_add_pd(x0v, _mm512_mul_pd(i, dxv));
+                let x = _mm512_mul_pd(_mm512_add_pd(x0v, _mm512_mul_pd(i, dxv)), sv);
                 _mm512_mul_pd(_mm512_add_pd(_mm512_mul_pd(x, av), bv), cv)
             }
-            let q_lo = q(i_lo, x0v, dxv, av, bv, cv);
-            let q_hi = q(i_hi, x0v, dxv, av, bv, cv);
+            let q_lo = q(i_lo, x0v, dxv, sv, av, bv, cv);
+            let q_hi = q(i_hi, x0v, dxv, sv, av, bv, cv);
             const DOWN: i32 = _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC;
             let f_lo = _mm512_roundscale_pd::<DOWN>(q_lo);
             let f_hi = _mm512_roundscale_pd::<DOWN>(q_hi);

@@ -147,12 +147,32 @@ impl<N: Field2> ColorField2 for Clouds<N> {
         self.ramp
             .eval(self.density(self.noise.sample64(p * self.params.frequency)))
     }
+    /// The noise of the whole row from its [`Field2::fill_row_scaled`] (SIMD
+    /// kernels for a fractal sum of a kernel noise); equals
+    /// [`ColorField2::color`] bit for bit.
+    fn fill_row_rgb(&self, origin: DVec2, dx: f64, out: &mut [Vec3]) {
+        let mut v = vec![0.0f32; out.len()];
+        self.noise
+            .fill_row_scaled(origin, dx, self.params.frequency, &mut v);
+        for (o, v) in out.iter_mut().zip(v) {
+            *o = self.ramp.eval(self.density(v));
+        }
+    }
 }
 
 impl<N: Field3> ColorField3 for Clouds<N> {
     fn color(&self, p: DVec3) -> Vec3 {
         self.ramp
             .eval(self.density(self.noise.sample64(p * self.params.frequency)))
+    }
+    /// As the 2D `fill_row_rgb`.
+    fn fill_row_rgb(&self, origin: DVec3, step: DVec3, out: &mut [Vec3]) {
+        let mut v = vec![0.0f32; out.len()];
+        self.noise
+            .fill_row_scaled(origin, step, self.params.frequency, &mut v);
+        for (o, v) in out.iter_mut().zip(v) {
+            *o = self.ramp.eval(self.density(v));
+        }
     }
 }
 
@@ -203,6 +223,45 @@ mod tests {
         assert_eq!(cover(-1.5), 1000); // all cloud
         let (a, b) = (cover(0.3), cover(-0.3));
         assert!(a < b && a > 0 && b < 1000, "{a} {b}");
+    }
+
+    /// 2D and 3D batch rows equal the per-point colours bit for bit, with
+    /// the classic 7-octave fBm (kernels), a non-dyadic frequency and
+    /// lacunarity, and the test field.
+    #[test]
+    fn rows_equal_per_point_colours() {
+        use crate::solid::test_rows::{bits, rows3};
+        let odd = FractalParams::fbm(5).with_lacunarity(2.37);
+        let p = CloudParams {
+            frequency: 0.73,
+            ..Default::default()
+        };
+        let c2 = [
+            Clouds::classic(Seed(5)),
+            Clouds::new(
+                p,
+                presets::perlin2(Seed(2), odd.clone()).unwrap(),
+                sky_ramp(),
+            )
+            .unwrap(),
+        ];
+        let c3 = Clouds::new(p, presets::perlin3(Seed(2), odd).unwrap(), sky_ramp()).unwrap();
+        let sines = clouds(0.1);
+        for (o, step, n) in rows3() {
+            let want3: Vec<Vec3> = (0..n).map(|i| c3.color(o + step * i as f64)).collect();
+            let mut row = vec![Vec3::NAN; n];
+            c3.fill_row_rgb(o, step, &mut row);
+            assert_eq!(bits(&row), bits(&want3), "{o} {step} {n}");
+            let (o2, dx) = (o.truncate(), step.x);
+            let fields: [&dyn ColorField2; 3] = [&c2[0], &c2[1], &sines];
+            for f in fields {
+                let want: Vec<Vec3> = (0..n)
+                    .map(|i| f.color(DVec2::new(o2.x + i as f64 * dx, o2.y)))
+                    .collect();
+                f.fill_row_rgb(o2, dx, &mut row);
+                assert_eq!(bits(&row), bits(&want), "{o2} {dx} {n}");
+            }
+        }
     }
 
     #[test]

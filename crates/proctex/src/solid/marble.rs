@@ -159,9 +159,36 @@ impl Marble<Fractal<Perlin3>> {
     }
 }
 
+impl<N: Field3> Marble<N> {
+    /// The colour for a point and its turbulence value `t = Turb(f p)`:
+    /// [`Marble::layer_at`] and [`Marble::vein_at`] with the noise given.
+    #[inline]
+    fn color_with(&self, p: DVec3, t: f32) -> Vec3 {
+        let m = &self.params;
+        let r = if p.is_finite() {
+            m.veins * m.plane.eval(p) + f64::from(m.k) * f64::from(t)
+        } else {
+            0.0
+        };
+        self.ramp
+            .eval((std::f64::consts::PI * r).sin().abs() as f32)
+    }
+}
+
 impl<N: Field3> ColorField3 for Marble<N> {
     fn color(&self, p: DVec3) -> Vec3 {
         self.ramp.eval(self.vein_at(p))
+    }
+    /// The turbulence of the whole row comes from its
+    /// [`Field3::fill_row_scaled`] (the SIMD kernels for a fractal sum of a
+    /// kernel noise); the colours equal [`Marble::color`] bit for bit.
+    fn fill_row_rgb(&self, origin: DVec3, step: DVec3, out: &mut [Vec3]) {
+        let mut t = vec![0.0f32; out.len()];
+        self.turb
+            .fill_row_scaled(origin, step, self.params.frequency, &mut t);
+        for (i, (o, t)) in out.iter_mut().zip(t).enumerate() {
+            *o = self.color_with(origin + step * i as f64, t);
+        }
     }
 }
 
@@ -243,6 +270,26 @@ mod tests {
         // Veins are thin: a minority of the area, but present.
         assert!(dark > n / 100 && dark < n / 4, "{dark}");
         assert_eq!(m.color(DVec3::NAN), r.eval(0.0));
+    }
+
+    /// The batch row (turbulence through the kernels) equals the per-point
+    /// colours bit for bit, for the classic (fractal Perlin) marble and the
+    /// test field, on rows along x, rotated and zero-step rows, and rows
+    /// with huge, non-finite and `-0.0` coordinates.
+    #[test]
+    fn rows_equal_per_point_colours() {
+        use crate::solid::test_rows::{bits, rows3};
+        let classic = Marble::classic(Seed(7));
+        let sines = marble(MarbleParams::default());
+        let fields: [&dyn ColorField3; 2] = [&classic, &sines];
+        for f in fields {
+            for (o, step, n) in rows3() {
+                let mut row = vec![Vec3::NAN; n];
+                f.fill_row_rgb(o, step, &mut row);
+                let want: Vec<Vec3> = (0..n).map(|i| f.color(o + step * i as f64)).collect();
+                assert_eq!(bits(&row), bits(&want), "{o} {step} {n}");
+            }
+        }
     }
 
     #[test]

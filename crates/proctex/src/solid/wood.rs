@@ -180,13 +180,22 @@ impl<N: Field3> Wood<N> {
     /// The ring coordinate `r(p)` (in rings; the ramp sees `r mod 1`).
     #[must_use]
     pub fn rings_at(&self, p: DVec3) -> f32 {
+        self.rings_with(
+            p,
+            self.noise1.sample64(p * self.params.f1),
+            self.noise2.sample64(p * self.params.f2),
+        )
+    }
+
+    /// `r(p)` for given `Noise1(f1 p)` and `Noise2(f2 p)` values.
+    #[inline]
+    fn rings_with(&self, p: DVec3, n1: f32, n2: f32) -> f32 {
         if !p.is_finite() {
             return 0.0;
         }
         let w = &self.params;
         let d = w.axis.eval(p).0;
-        let n1 = f64::from(self.noise1.sample64(p * w.f1));
-        let n2 = f64::from(self.noise2.sample64(p * w.f2));
+        let (n1, n2) = (f64::from(n1), f64::from(n2));
         (w.rings * d * (1.0 + f64::from(w.k1) * n1) + f64::from(w.k2) * n2) as f32
     }
 
@@ -233,6 +242,24 @@ impl<N: Field3> ColorField3 for Wood<N> {
     fn color(&self, p: DVec3) -> Vec3 {
         let c = self.ramp.eval(self.rings_at(p));
         c * (1.0 - self.params.grain * self.grain_at(p))
+    }
+    /// `Noise1` and `Noise2` of the whole row come from their
+    /// [`Field3::fill_row_scaled`] (SIMD kernels for fractal sums of kernel
+    /// noises); the grain's points are not a row along any axis the kernels
+    /// take, so it is sampled per point. Equals [`Wood::color`] bit for bit.
+    fn fill_row_rgb(&self, origin: DVec3, step: DVec3, out: &mut [Vec3]) {
+        let n = out.len();
+        let mut buf = vec![0.0f32; 2 * n];
+        let (n1, n2) = buf.split_at_mut(n);
+        self.noise1
+            .fill_row_scaled(origin, step, self.params.f1, n1);
+        self.noise2
+            .fill_row_scaled(origin, step, self.params.f2, n2);
+        for (i, o) in out.iter_mut().enumerate() {
+            let p = origin + step * i as f64;
+            let c = self.ramp.eval(self.rings_with(p, n1[i], n2[i]));
+            *o = c * (1.0 - self.params.grain * self.grain_at(p));
+        }
     }
 }
 
@@ -301,6 +328,24 @@ mod tests {
             assert!(c.x > 0.1 && c.x < 0.85, "{c}");
         }
         assert!(w.color(DVec3::NAN).is_finite());
+    }
+
+    /// The batch row equals the per-point colours bit for bit (classic
+    /// fractal-Perlin wood and the test field; rows as for marble).
+    #[test]
+    fn rows_equal_per_point_colours() {
+        use crate::solid::test_rows::{bits, rows3};
+        let classic = Wood::classic(Seed(3));
+        let sines = wood(WoodParams::default());
+        let fields: [&dyn ColorField3; 2] = [&classic, &sines];
+        for f in fields {
+            for (o, step, n) in rows3() {
+                let mut row = vec![Vec3::NAN; n];
+                f.fill_row_rgb(o, step, &mut row);
+                let want: Vec<Vec3> = (0..n).map(|i| f.color(o + step * i as f64)).collect();
+                assert_eq!(bits(&row), bits(&want), "{o} {step} {n}");
+            }
+        }
     }
 
     #[test]
