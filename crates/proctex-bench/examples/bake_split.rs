@@ -95,26 +95,23 @@ fn main() {
         });
         let size = out.len();
         out.clear();
-        // The png crate's own fast encoder over the same bytes (one
-        // thread: adaptive filters and one fdeflate stream), what
-        // `write_png` did before it compressed in parallel segments.
+        // The png crate's own fast encoder over the same bytes (adaptive
+        // filters and one fdeflate stream on one thread), what `write_png`
+        // did before it compressed in parallel segments.
         let mut reference = Vec::new();
         timed("png-crate", || {
-            let mut e = png::Encoder::new(&mut reference, WIDTH, rows);
-            e.set_color(if layout.channels == 1 {
-                png::ColorType::Grayscale
-            } else {
-                png::ColorType::Rgb
-            });
-            e.set_depth(if layout.depth == 16 {
-                png::BitDepth::Sixteen
-            } else {
-                png::BitDepth::Eight
-            });
-            e.set_compression(png::Compression::Fast);
-            e.write_header()
-                .and_then(|mut w| w.write_image_data(&bytes))
-                .expect("png crate");
+            encode::write_png_serial(
+                &mut reference,
+                WIDTH,
+                rows,
+                layout,
+                BAND_ROWS,
+                &|y0, o| {
+                    o.copy_from_slice(&bytes[y0 * stride..y0 * stride + o.len()]);
+                },
+                &mut |_| {},
+            )
+            .expect("png crate");
         });
         println!("png crate's file {:.2} MB", reference.len() as f64 / 1e6);
         timed("bake", || {

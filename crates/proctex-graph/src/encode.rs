@@ -341,10 +341,15 @@ fn write_png_segmented<W: Write + Send>(
 }
 
 /// The serial writer: the `png` crate's stream writer (`Compression::Fast`,
-/// adaptive filters), band k compressed while band k + 1 is filled. Used
-/// only if the installed `fdeflate` does not produce the stream shape that
-/// [`deflate::segment`] relies on.
-fn write_png_serial<W: Write + Send>(
+/// adaptive filters), band k compressed while band k + 1 is filled. Same
+/// arguments and pixels as [`write_png`]. `write_png` uses it only if the
+/// installed `fdeflate` does not produce the stream shape that
+/// [`deflate::segment`] relies on; public as the reference the parallel
+/// writer is measured against.
+///
+/// # Errors
+/// As [`write_png`].
+pub fn write_png_serial<W: Write + Send>(
     writer: W,
     width: u32,
     height: u32,
@@ -603,99 +608,65 @@ mod deflate {
         // x: the byte, a: left of it, b: above, c: above left.
         let (x, a) = (&cur[k..], &cur[..len - k]);
         let (b, c) = (&prev[k..], &prev[..len - k]);
+        let avg = |a: u8, b: u8| (a & b) + ((a ^ b) >> 1);
         match kind {
             SUB => {
                 head.copy_from_slice(&cur[..k]);
-                let mut o = tail.chunks_exact_mut(CHUNK);
-                let mut xs = x.chunks_exact(CHUNK);
-                let mut as_ = a.chunks_exact(CHUNK);
-                for ((o, x), a) in (&mut o).zip(&mut xs).zip(&mut as_) {
-                    for i in 0..CHUNK {
-                        o[i] = x[i].wrapping_sub(a[i]);
-                    }
-                }
-                for ((o, x), a) in o
-                    .into_remainder()
-                    .iter_mut()
-                    .zip(xs.remainder())
-                    .zip(as_.remainder())
-                {
-                    *o = x.wrapping_sub(*a);
-                }
+                predict(tail, x, a, a, a, |a, _, _| a);
             }
-            UP => {
-                let mut o = out.chunks_exact_mut(CHUNK);
-                let mut xs = cur.chunks_exact(CHUNK);
-                let mut bs = prev.chunks_exact(CHUNK);
-                for ((o, x), b) in (&mut o).zip(&mut xs).zip(&mut bs) {
-                    for i in 0..CHUNK {
-                        o[i] = x[i].wrapping_sub(b[i]);
-                    }
-                }
-                for ((o, x), b) in o
-                    .into_remainder()
-                    .iter_mut()
-                    .zip(xs.remainder())
-                    .zip(bs.remainder())
-                {
-                    *o = x.wrapping_sub(*b);
-                }
-            }
+            UP => predict(out, cur, prev, prev, prev, |_, b, _| b),
             AVG => {
                 for ((o, x), b) in head.iter_mut().zip(cur).zip(prev) {
                     *o = x.wrapping_sub(b >> 1);
                 }
-                let avg = |a: u8, b: u8| (a & b) + ((a ^ b) >> 1);
-                let mut o = tail.chunks_exact_mut(CHUNK);
-                let mut xs = x.chunks_exact(CHUNK);
-                let mut as_ = a.chunks_exact(CHUNK);
-                let mut bs = b.chunks_exact(CHUNK);
-                for (((o, x), a), b) in (&mut o).zip(&mut xs).zip(&mut as_).zip(&mut bs) {
-                    for i in 0..CHUNK {
-                        o[i] = x[i].wrapping_sub(avg(a[i], b[i]));
-                    }
-                }
-                for (((o, x), a), b) in o
-                    .into_remainder()
-                    .iter_mut()
-                    .zip(xs.remainder())
-                    .zip(as_.remainder())
-                    .zip(bs.remainder())
-                {
-                    *o = x.wrapping_sub(avg(*a, *b));
-                }
+                predict(tail, x, a, b, b, |a, b, _| avg(a, b));
             }
             _ => {
                 // With no left neighbour the predictor is the byte above.
                 for ((o, x), b) in head.iter_mut().zip(cur).zip(prev) {
                     *o = x.wrapping_sub(*b);
                 }
-                let mut o = tail.chunks_exact_mut(CHUNK);
-                let mut xs = x.chunks_exact(CHUNK);
-                let mut as_ = a.chunks_exact(CHUNK);
-                let mut bs = b.chunks_exact(CHUNK);
-                let mut cs = c.chunks_exact(CHUNK);
-                for ((((o, x), a), b), c) in (&mut o)
-                    .zip(&mut xs)
-                    .zip(&mut as_)
-                    .zip(&mut bs)
-                    .zip(&mut cs)
-                {
-                    for i in 0..CHUNK {
-                        o[i] = x[i].wrapping_sub(paeth(a[i], b[i], c[i]));
-                    }
-                }
-                for ((((o, x), a), b), c) in o
-                    .into_remainder()
-                    .iter_mut()
-                    .zip(xs.remainder())
-                    .zip(as_.remainder())
-                    .zip(bs.remainder())
-                    .zip(cs.remainder())
-                {
-                    *o = x.wrapping_sub(paeth(*a, *b, *c));
-                }
+                predict(tail, x, a, b, c, paeth);
             }
+        }
+    }
+
+    /// `o[i] = x[i] - pred(a[i], b[i], c[i])` (wrapping) over fixed-size
+    /// chunks of zipped slices (no indexing), which the compiler turns into
+    /// vector code for each predictor; unused inputs are never loaded.
+    #[inline(always)]
+    fn predict(
+        o: &mut [u8],
+        x: &[u8],
+        a: &[u8],
+        b: &[u8],
+        c: &[u8],
+        pred: impl Fn(u8, u8, u8) -> u8,
+    ) {
+        let mut os = o.chunks_exact_mut(CHUNK);
+        let mut xs = x.chunks_exact(CHUNK);
+        let mut as_ = a.chunks_exact(CHUNK);
+        let mut bs = b.chunks_exact(CHUNK);
+        let mut cs = c.chunks_exact(CHUNK);
+        for ((((o, x), a), b), c) in (&mut os)
+            .zip(&mut xs)
+            .zip(&mut as_)
+            .zip(&mut bs)
+            .zip(&mut cs)
+        {
+            for i in 0..CHUNK {
+                o[i] = x[i].wrapping_sub(pred(a[i], b[i], c[i]));
+            }
+        }
+        for ((((o, x), a), b), c) in os
+            .into_remainder()
+            .iter_mut()
+            .zip(xs.remainder())
+            .zip(as_.remainder())
+            .zip(bs.remainder())
+            .zip(cs.remainder())
+        {
+            *o = x.wrapping_sub(pred(*a, *b, *c));
         }
     }
 }
