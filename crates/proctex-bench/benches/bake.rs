@@ -34,23 +34,6 @@ fn program(name: &str) -> (Program, f64) {
     (p, g.scale)
 }
 
-/// The stored layout `proctex bake` picks for a program's output.
-fn layout(p: &Program) -> Layout {
-    if p.is_color() {
-        Layout {
-            channels: 3,
-            depth: 8,
-            srgb: !p.is_data(),
-        }
-    } else {
-        Layout {
-            channels: 1,
-            depth: 16,
-            srgb: false,
-        }
-    }
-}
-
 fn png(b: &Bake, layout: Layout, rows: usize) -> Vec<u8> {
     let mut out = Vec::with_capacity(8 << 20);
     encode::write_png(
@@ -72,7 +55,7 @@ fn benches(c: &mut Criterion) {
         let (p, scale) = program(name);
         let frame = bake::frame(scale, SIDE, SIDE);
         let b = Bake::new(&p, SIDE, SIDE, frame);
-        let lay = layout(&p);
+        let lay = proctex_bench::bake_layout(&p);
         let stride = SIDE as usize * lay.bytes_per_pixel();
         let mut buf = vec![0u8; STRIP * stride];
         for t in [1, 2] {
@@ -183,7 +166,10 @@ fn benches(c: &mut Criterion) {
             let mut files = Vec::new();
             for t in [1, 2] {
                 let start = Instant::now();
-                files.push(util::pool(t).install(|| png(&b, layout(&p), SIDE as usize)));
+                files.push(
+                    util::pool(t)
+                        .install(|| png(&b, proctex_bench::bake_layout(&p), SIDE as usize)),
+                );
                 times.push(start.elapsed().as_secs_f64());
             }
             assert_eq!(

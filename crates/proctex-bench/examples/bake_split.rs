@@ -16,7 +16,7 @@
 //! rayon's idle spinning counts too).
 
 use proctex_graph::bake::{self, Bake};
-use proctex_graph::encode::{self, Layout};
+use proctex_graph::encode;
 use proctex_graph::{Graph, Options, Program};
 use std::hint::black_box;
 use std::time::Instant;
@@ -25,22 +25,10 @@ const WIDTH: u32 = 4096;
 /// The CLI's band: 2^20 pixels.
 const BAND_ROWS: usize = (1 << 20) / WIDTH as usize;
 
-/// Process CPU seconds (user + system).
-fn cpu() -> f64 {
-    let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    let after = s.rsplit(')').next().unwrap_or("");
-    let f: Vec<f64> = after
-        .split_whitespace()
-        .map(|x| x.parse().unwrap_or(0.0))
-        .collect();
-    // Fields 14 and 15 of stat (utime, stime), in clock ticks (100 Hz).
-    (f.get(11).copied().unwrap_or(0.0) + f.get(12).copied().unwrap_or(0.0)) / 100.0
-}
-
 fn timed(name: &str, f: impl FnOnce()) {
-    let (t, c) = (Instant::now(), cpu());
+    let (t, c) = (Instant::now(), proctex_bench::cpu_seconds());
     f();
-    let (wall, busy) = (t.elapsed().as_secs_f64(), cpu() - c);
+    let (wall, busy) = (t.elapsed().as_secs_f64(), proctex_bench::cpu_seconds() - c);
     println!(
         "{name:<8} wall {wall:>7.3} s  cpu {busy:>7.2} s  ({:.2} cores busy)",
         busy / wall
@@ -55,19 +43,7 @@ fn main() {
     let src = proctex_presets::source(name).expect("preset");
     let g = Graph::parse(&format!("{name}.toml"), src, &[]).expect("parses");
     let p = Program::compile(&g, None, Options::default()).expect("compiles");
-    let layout = if p.is_color() {
-        Layout {
-            channels: 3,
-            depth: 8,
-            srgb: !p.is_data(),
-        }
-    } else {
-        Layout {
-            channels: 1,
-            depth: 16,
-            srgb: false,
-        }
-    };
+    let layout = proctex_bench::bake_layout(&p);
     let b = Bake::new(&p, WIDTH, WIDTH, bake::frame(g.scale, WIDTH, WIDTH));
     let stride = WIDTH as usize * layout.bytes_per_pixel();
     let mut bytes = vec![0u8; rows as usize * stride];

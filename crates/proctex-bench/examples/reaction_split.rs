@@ -18,17 +18,6 @@ use proctex::Seed;
 use std::hint::black_box;
 use std::time::Instant;
 
-/// Process CPU seconds (user + system).
-fn cpu() -> f64 {
-    let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    let after = s.rsplit(')').next().unwrap_or("");
-    let f: Vec<f64> = after
-        .split_whitespace()
-        .map(|x| x.parse().unwrap_or(0.0))
-        .collect();
-    (f.get(11).copied().unwrap_or(0.0) + f.get(12).copied().unwrap_or(0.0)) / 100.0
-}
-
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let side: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(512);
@@ -47,9 +36,9 @@ fn main() {
         .num_threads(threads)
         .build()
         .expect("pool");
-    let (t, c) = (Instant::now(), cpu());
+    let (t, c) = (Instant::now(), proctex_bench::cpu_seconds());
     let s = pool.install(|| gs.simulate(Seed(3), &|_| {}).expect("runs"));
-    let (wall, busy) = (t.elapsed().as_secs_f64(), cpu() - c);
+    let (wall, busy) = (t.elapsed().as_secs_f64(), proctex_bench::cpu_seconds() - c);
     black_box(&s);
     let cells = (side * side) as f64 * f64::from(steps);
     println!(

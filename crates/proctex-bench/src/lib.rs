@@ -1,6 +1,7 @@
 //! Benchmarks of proctex's kernels against peer crates; see
 //! `benches/peers.rs` and `docs/bench.md`. This library holds the shared
-//! grid definitions so every contender samples exactly the same points.
+//! grid definitions so every contender samples exactly the same points, and
+//! the helpers the bake benches and the split examples share.
 
 #![warn(missing_docs)]
 
@@ -12,3 +13,38 @@ pub const GRID3: [usize; 3] = [256, 256, 64];
 pub const FREQ: f64 = 0.01;
 /// Number of fBm octaves.
 pub const OCTAVES: u32 = 5;
+
+/// The stored layout `proctex bake` picks by default for a program's
+/// output: sRGB (or linear for data) RGB8 for colour, linear grey16 for
+/// scalars.
+#[must_use]
+pub fn bake_layout(p: &proctex_graph::Program) -> proctex_graph::encode::Layout {
+    use proctex_graph::encode::Layout;
+    if p.is_color() {
+        Layout {
+            channels: 3,
+            depth: 8,
+            srgb: !p.is_data(),
+        }
+    } else {
+        Layout {
+            channels: 1,
+            depth: 16,
+            srgb: false,
+        }
+    }
+}
+
+/// CPU seconds (user + system) this process has used so far, from
+/// `/proc/self/stat` (Linux; 0 elsewhere), at clock-tick (10 ms) resolution.
+#[must_use]
+pub fn cpu_seconds() -> f64 {
+    let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let after = s.rsplit(')').next().unwrap_or("");
+    let f: Vec<f64> = after
+        .split_whitespace()
+        .map(|x| x.parse().unwrap_or(0.0))
+        .collect();
+    // Fields 14 and 15 of stat (utime, stime), in clock ticks (100 Hz).
+    (f.get(11).copied().unwrap_or(0.0) + f.get(12).copied().unwrap_or(0.0)) / 100.0
+}
