@@ -344,7 +344,7 @@ fn write_png_segmented<W: Write + Send>(
 /// adaptive filters), band k compressed while band k + 1 is filled. Same
 /// arguments and pixels as [`write_png`]. `write_png` uses it only if the
 /// installed `fdeflate` does not produce the stream shape that
-/// [`deflate::segment`] relies on; public as the reference the parallel
+/// `deflate::segment` relies on; public as the reference the parallel
 /// writer is measured against.
 ///
 /// # Errors

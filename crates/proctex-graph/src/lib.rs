@@ -28,7 +28,7 @@
 //! Module map: [`spec`] (node descriptions), [`registry`] (all node types),
 //! [`parse`] (TOML to a checked [`Graph`]), [`compile`] (the evaluator),
 //! [`nodes`] (one file per node category), [`bake`] (parallel row bands),
-//! [`reference`] (the generated node reference), [`error`].
+//! [`mod@reference`] (the generated node reference), [`error`].
 
 #![warn(missing_docs)]
 

@@ -12,7 +12,7 @@ use proctex::{ColorField2, ColorField3, Field2, Field3, Grad2, Grad3};
 /// solid ones.
 ///
 /// A row whose points are exactly `origin + i * step` bit for bit
-/// ([`affine2`]/[`affine3`]) goes to the field's batch path (`fill_row`,
+/// (`affine2`/`affine3`) goes to the field's batch path (`fill_row`,
 /// `fill_row_rgb`, `fill_row_grad`: the SIMD kernels), which gives the
 /// per-point results bit for bit; other rows (warped, rotated in 2D,
 /// non-finite) and a frequency slot (a scale varying per sample) are

@@ -1,7 +1,7 @@
 //! A scene: camera, lights, objects (shape + transform + material), the
 //! background, the ambient light, optional fog, and render defaults.
 //!
-//! Scenes come from TOML files ([`file`]) or are built in code
+//! Scenes come from TOML files ([`mod@file`]) or are built in code
 //! ([`presets`]: `lecture`, `mappings`, `aliasing`, `basic`).
 
 pub mod file;

@@ -13,9 +13,9 @@
 //!   gathers);
 //! - [`mipmap`]: the pyramid and trilinear filtering with pbrt-style
 //!   footprint derivatives;
-//! - [`load`] / [`save`]: PNG (8/16 bit), JPEG, OpenEXR in and out, linear or
+//! - [`mod@load`] / [`mod@save`]: PNG (8/16 bit), JPEG, OpenEXR in and out, linear or
 //!   sRGB;
-//! - [`resample`]: magnify or minify a whole table.
+//! - [`mod@resample`]: magnify or minify a whole table.
 //!
 //! ```
 //! use proctex::table::{Filter, TableTexture, Texture, WrapMode};

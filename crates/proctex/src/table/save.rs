@@ -1,4 +1,4 @@
-//! Encoding texel tables as image files (the inverse of [`super::load`]).
+//! Encoding texel tables as image files (the inverse of [`mod@super::load`]).
 //!
 //! PNG keeps 1 to 4 channels at 8 or 16 bits; JPEG is 8-bit grey or RGB
 //! (alpha dropped); OpenEXR stores 32-bit float RGB or RGBA (grey written

@@ -7,7 +7,7 @@
 //! the image (`v = 0`), matching [`crate::raster`] where `y` grows downward.
 //!
 //! Values are linear (colour decoded from sRGB where the file was sRGB, see
-//! [`super::load`]); the table stores whatever the producer put in, HDR
+//! [`mod@super::load`]); the table stores whatever the producer put in, HDR
 //! included.
 
 use super::error::TableError;
