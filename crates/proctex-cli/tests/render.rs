@@ -261,3 +261,210 @@ fn unknown_keys_suggest_the_closest() {
         &["fvo", "did you mean `fov`?"],
     );
 }
+
+/// `BASE` with the ball coloured by an embedded description `t`.
+fn textured() -> String {
+    BASE.replace("texture = \"uv-grid\"", "texture = \"t\"")
+        + r#"
+[texture.t]
+version = 1
+output = "c"
+[texture.t.nodes.n]
+type = "fbm"
+frequency = 4
+octaves = 3
+[texture.t.nodes.c]
+type = "grey"
+input = "n"
+"#
+}
+
+/// Renders `scene` (written to `dir/NAME.toml`) with `sets`; the PNG bytes.
+fn render_set(dir: &Path, name: &str, scene: &str, sets: &[&str]) -> Vec<u8> {
+    let file = dir.join(format!("{name}.toml"));
+    let out = dir.join(format!("{name}.png"));
+    std::fs::write(&file, scene).unwrap();
+    let mut cmd = proctex();
+    cmd.arg("render").arg(&file).arg("-o").arg(&out);
+    cmd.args(["--size", "24x16", "--spp", "1", "--quiet"]);
+    for s in sets {
+        cmd.args(["--set", s]);
+    }
+    cmd.assert().success();
+    std::fs::read(out).unwrap()
+}
+
+/// `--set` changes the picture exactly as editing the file by hand does:
+/// a parameter of an embedded description, and scene keys.
+#[test]
+fn set_changes_the_output_like_an_edit() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let scene = textured();
+    let plain = render_set(d, "plain", &scene, &[]);
+    let cases: [(&[&str], String); 3] = [
+        (
+            &["texture.t.n.frequency=9"],
+            scene.replace("frequency = 4", "frequency = 9"),
+        ),
+        (
+            // The full TOML path is the same override.
+            &["texture.t.nodes.n.octaves=1"],
+            scene.replace("octaves = 3", "octaves = 1"),
+        ),
+        (
+            &["camera.fov=30", "object.ball.material.ks=0.9"],
+            scene.replace("fov = 40", "fov = 30").replace(
+                "mapping = \"spherical\" }",
+                "mapping = \"spherical\" }, ks = 0.9",
+            ),
+        ),
+    ];
+    for (i, (sets, edited)) in cases.iter().enumerate() {
+        assert_ne!(&scene, edited, "{sets:?}: the edit changed nothing");
+        let set = render_set(d, &format!("set{i}"), &scene, sets);
+        let by_hand = render_set(d, &format!("edit{i}"), edited, &[]);
+        assert!(set != plain, "{sets:?}: the override changed nothing");
+        assert!(set == by_hand, "{sets:?}: differs from the edited file");
+    }
+}
+
+/// Renders `scene.toml` with `set` and checks: exit 2, the last error line
+/// contains every `want`, and only the scene file is left in the folder.
+fn bad_set(scene: &str, set: &str, want: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), scene).unwrap();
+    let out = proctex()
+        .current_dir(dir.path())
+        .args([
+            "render",
+            "scene.toml",
+            "-o",
+            "out.png",
+            "--quiet",
+            "--set",
+            set,
+        ])
+        .assert()
+        .code(2)
+        .get_output()
+        .clone();
+    let err = String::from_utf8_lossy(&out.stderr);
+    let last = err
+        .lines()
+        .rev()
+        .find(|l| l.starts_with("error:"))
+        .unwrap_or_else(|| panic!("no error line for {set}: {err}"));
+    for w in want {
+        assert!(last.contains(w), "{set}: expected `{w}` in {last}");
+    }
+    assert_eq!(files(dir.path()), ["scene.toml"], "{set}");
+}
+
+#[test]
+fn set_unknown_keys_are_errors() {
+    let scene = textured();
+    // The description's own check, at the override's line (after the
+    // file and the `# --set overrides` line), with its suggestion.
+    let at = format!("scene.toml:{}:", scene.lines().count() + 2);
+    bad_set(
+        &scene,
+        "texture.t.n.frequncy=9",
+        &[
+            "`texture.t`",
+            &at,
+            "unknown key `frequncy`",
+            "did you mean `frequency`?",
+        ],
+    );
+    bad_set(
+        &scene,
+        "texture.t.m.frequency=9",
+        &["no node `m`", "did you mean `n`?"],
+    );
+    bad_set(
+        &scene,
+        "texture.tt.n.frequency=9",
+        &["no texture description `tt`", "did you mean `texture.t`?"],
+    );
+    bad_set(
+        &scene,
+        "camera.fvo=30",
+        &[
+            "--set `camera.fvo`",
+            "expected one of `position`, `look_at`, `up`, `fov`",
+            "did you mean `fov`?",
+        ],
+    );
+    bad_set(
+        &scene,
+        "object.bal.material.ks=0.9",
+        &["no entry `bal`", "entries: 0..=0, or by name: ball"],
+    );
+    bad_set(&scene, "camera", &["--set expects KEY=VALUE"]);
+}
+
+#[test]
+fn set_bad_values_are_errors() {
+    let scene = textured();
+    bad_set(
+        &scene,
+        "texture.t.n.octaves=99",
+        &["node `n` (fbm)", "`octaves` = 99", "integers in [1, 16]"],
+    );
+    bad_set(
+        &scene,
+        "texture.t.n.frequency=0",
+        &["node `n`", "`frequency` = 0", "[0.000001, 1000000]"],
+    );
+    // A bare word is a node name (as for bake): a missing node.
+    bad_set(
+        &scene,
+        "texture.t.n.frequency=fast",
+        &["node `n`", "missing node `fast`"],
+    );
+    let at = format!("scene.toml:{}:", scene.lines().count() + 2);
+    bad_set(
+        &scene,
+        "camera.fov=500",
+        &[&at, "--set `camera.fov`", "(0, 179]"],
+    );
+    bad_set(
+        &scene,
+        "object.0.shape.radius=-1",
+        &["--set `object.0.shape.radius`", "> 0"],
+    );
+}
+
+#[test]
+fn set_on_a_built_in_scene_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    proctex()
+        .current_dir(dir.path())
+        .args(["render", "basic", "-o", "out.png", "--set", "camera.fov=30"])
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("built-in scene"));
+    assert!(files(dir.path()).is_empty());
+}
+
+/// A description file the scene refers to is addressed by its reference,
+/// quoted; the file itself is not changed.
+#[test]
+fn set_changes_a_description_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let tex = "version = 1\noutput = \"c\"\n[nodes.n]\ntype = \"fbm\"\nfrequency = 4\n[nodes.c]\ntype = \"grey\"\ninput = \"n\"\n";
+    let scene = BASE.replace("texture = \"uv-grid\"", "texture = \"t.toml\"");
+    std::fs::write(d.join("t.toml"), tex).unwrap();
+    let plain = render_set(d, "plain", &scene, &[]);
+    let set = render_set(d, "set", &scene, &["texture.\"t.toml\".n.frequency=9"]);
+    assert_eq!(std::fs::read_to_string(d.join("t.toml")).unwrap(), tex);
+    std::fs::write(
+        d.join("t.toml"),
+        tex.replace("frequency = 4", "frequency = 9"),
+    )
+    .unwrap();
+    let by_hand = render_set(d, "edit", &scene, &[]);
+    assert!(set != plain && set == by_hand);
+}

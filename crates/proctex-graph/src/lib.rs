@@ -44,5 +44,5 @@ pub mod spec;
 
 pub use compile::{Options, Program, Solid};
 pub use error::{ErrorKind, GraphError, Problem};
-pub use parse::Graph;
+pub use parse::{Graph, Override};
 pub use spec::{NodeSpec, ParamKind, ParamSpec, ValueType};

@@ -113,29 +113,14 @@ impl Graph {
     /// # Errors
     /// [`GraphError`] listing every problem found.
     pub fn parse(file: &str, src: &str, overrides: &[String]) -> Result<Graph, GraphError> {
-        let mut combined = src.to_owned();
-        let mut ovr = Vec::new();
-        if !overrides.is_empty() {
-            if !combined.ends_with('\n') {
-                combined.push('\n');
-            }
-            combined.push_str("# --set overrides\n");
-            for o in overrides {
-                let o = o.replace('\n', " ");
-                let start = combined.len();
-                combined.push_str("# --set ");
-                let text_start = combined.len();
-                combined.push_str(&o);
-                combined.push('\n');
-                ovr.push((start, text_start, o));
-            }
-        }
-        let mut d = Diags::new(file, &combined);
-        let g = parse_inner(&mut d, file, &combined, src.len(), &ovr, &[]);
-        match g {
-            Some(g) if d.is_empty() => Ok(g),
-            _ => Err(d.into_error()),
-        }
+        let ovr: Vec<Override<'_>> = overrides
+            .iter()
+            .map(|o| Override {
+                text: o,
+                start: Some(0),
+            })
+            .collect();
+        Graph::parse_with(file, src, &[], &ovr)
     }
 
     /// Parses and checks the description that is the table at `path`
@@ -149,8 +134,44 @@ impl Graph {
     /// [`ErrorKind::Syntax`] problem if `src` is not TOML or `path` names no
     /// table.
     pub fn parse_table(file: &str, src: &str, path: &[&str]) -> Result<Graph, GraphError> {
-        let mut d = Diags::new(file, src);
-        let g = parse_inner(&mut d, file, src, src.len(), &[], path);
+        Graph::parse_with(file, src, path, &[])
+    }
+
+    /// The general form of [`Graph::parse`] and [`Graph::parse_table`]: the
+    /// description at table `path` of `src` (the whole document when `path`
+    /// is empty) with `--set` overrides that may be written with a prefix
+    /// addressing the description inside the larger document (a scene's
+    /// `texture.rings.base.frequency=8`). The overrides are appended to the
+    /// source as a commented section, as [`append_overrides`] lays it out,
+    /// so problems with them point at their text; an embedding document
+    /// that appends the same overrides the same way gets the same line
+    /// numbers for them.
+    ///
+    /// # Errors
+    /// [`GraphError`] listing every problem found.
+    pub fn parse_with(
+        file: &str,
+        src: &str,
+        path: &[&str],
+        overrides: &[Override<'_>],
+    ) -> Result<Graph, GraphError> {
+        let (combined, spans) = append_overrides(src, overrides.iter().map(|o| o.text));
+        let ovr: Vec<(usize, usize, String)> = overrides
+            .iter()
+            .zip(&spans)
+            .filter_map(|(o, span)| {
+                let start = span.start + o.start?;
+                // A start past the text or inside a character: the whole text.
+                let start = if combined.get(start..span.end).is_some() {
+                    start
+                } else {
+                    span.start
+                };
+                Some((span.start, start, combined[start..span.end].to_owned()))
+            })
+            .collect();
+        let mut d = Diags::new(file, &combined);
+        let g = parse_inner(&mut d, file, &combined, src.len(), &ovr, path);
         match g {
             Some(g) if d.is_empty() => Ok(g),
             _ => Err(d.into_error()),
@@ -281,8 +302,14 @@ struct Entry<'a> {
     off: usize,
 }
 
-/// A parsed `--set`: value start, `node.key`, its line span, the value.
-type OvrValue<'a> = (usize, &'a str, Range<usize>, Option<Spanned<DeValue<'a>>>);
+/// A parsed `--set`: value start, `node.key`, its line span, the key's
+/// start and the value.
+type OvrValue<'a> = (
+    usize,
+    &'a str,
+    Range<usize>,
+    Option<(usize, Spanned<DeValue<'a>>)>,
+);
 
 /// A `--set` override waiting for its node.
 struct Set<'a> {
@@ -550,32 +577,21 @@ fn parse_inner(
     let ovr_values: Vec<OvrValue<'_>> = ovr
         .iter()
         .map(|(_, text_start, text)| {
-            let line_end = text_start + text.len();
-            match text.split_once('=') {
-                Some((lhs, rhs)) => {
-                    let lhs_t = lhs.trim();
-                    let vstart = text_start + lhs.len() + 1;
-                    let raw_v = &combined[vstart..line_end];
-                    let lead = raw_v.len() - raw_v.trim_start().len();
-                    let vs = vstart + lead;
-                    let vtext = &combined[vs..line_end];
-                    let parsed = DeValue::parse(vtext.trim_end()).ok().or_else(|| {
-                        // A bare word is a string (node names, choices).
-                        let t = vtext.trim();
-                        (!t.is_empty()
-                            && t.chars().all(|c| c.is_alphanumeric() || "_-.".contains(c)))
-                        .then(|| Spanned::new(0..t.len(), DeValue::String(t.into())))
-                    });
-                    let _ = rhs;
-                    (vs, lhs_t, *text_start..line_end, parsed)
-                }
-                None => (*text_start, text.as_str(), *text_start..line_end, None),
+            let line = *text_start..text_start + text.len();
+            match split_set(&combined[line.clone()]) {
+                Some(p) => (
+                    text_start + p.value_start,
+                    p.key,
+                    line,
+                    Some((text_start + p.key_span.start, p.value)),
+                ),
+                None => (*text_start, text.as_str(), line, None),
             }
         })
         .collect();
     let mut sets: Vec<Set<'_>> = Vec::new();
     for (vs, lhs, span, parsed) in &ovr_values {
-        let Some(parsed) = parsed else {
+        let Some((key_start, parsed)) = parsed else {
             d.push(
                 ErrorKind::Override,
                 span.clone(),
@@ -598,7 +614,7 @@ fn parse_inner(
             );
             continue;
         };
-        let key_span = *vs - 1 - lhs.len()..*vs - 1;
+        let key_span = *key_start..key_start + lhs.len();
         sets.push(Set {
             node,
             key,
@@ -1201,6 +1217,96 @@ pub fn base_dir_of(path: &std::path::Path) -> std::path::PathBuf {
     }
 }
 
+/// A `--set` override given to [`Graph::parse_with`].
+#[derive(Clone, Copy, Debug)]
+pub struct Override<'a> {
+    /// The override as the user wrote it (shown in messages).
+    pub text: &'a str,
+    /// Where `node.key=value` starts in `text`, after the prefix that
+    /// picked this description (`texture.rings.` is 14 bytes); `None`: an
+    /// override of another part of the embedding document, listed (so
+    /// that line numbers agree with the document's own messages) but not
+    /// applied here.
+    pub start: Option<usize>,
+}
+
+/// Appends `overrides` to `src` as the commented section every `--set`
+/// user shares (a `# --set overrides` line, then one `# --set TEXT` line
+/// each; newlines in a text become spaces), so that errors about an
+/// override can point at its text. Returns the combined source and the
+/// span of each override's text in it; `src` itself is returned unchanged
+/// when there are no overrides.
+#[must_use]
+pub fn append_overrides<'s>(
+    src: &str,
+    overrides: impl IntoIterator<Item = &'s str>,
+) -> (String, Vec<Range<usize>>) {
+    let mut combined = src.to_owned();
+    let mut spans = Vec::new();
+    for (i, o) in overrides.into_iter().enumerate() {
+        if i == 0 {
+            if !combined.is_empty() && !combined.ends_with('\n') {
+                combined.push('\n');
+            }
+            combined.push_str("# --set overrides\n");
+        }
+        combined.push_str("# --set ");
+        let start = combined.len();
+        combined.push_str(&o.replace('\n', " "));
+        spans.push(start..combined.len());
+        combined.push('\n');
+    }
+    (combined, spans)
+}
+
+/// One `--set KEY=VALUE` text split at its first `=`.
+#[derive(Clone, Debug)]
+pub struct SetText<'a> {
+    /// The key, trimmed (`base.frequency`).
+    pub key: &'a str,
+    /// The key's span in the text.
+    pub key_span: Range<usize>,
+    /// The value: TOML (`8`, `[1, 0, 0]`, `"text"`), or a bare word
+    /// (letters, digits, `_-.`) taken as a string, for node names and
+    /// choices. Its spans are relative to `value_start`.
+    pub value: Spanned<DeValue<'a>>,
+    /// Where the value starts in the text.
+    pub value_start: usize,
+}
+
+/// Splits a `--set` text into key and value, the rule every `--set` of
+/// the project shares (description files, presets, scenes).
+///
+/// # Errors
+/// `None` when there is no `=`, the key is empty, or the value is neither
+/// TOML nor a bare word.
+#[must_use]
+pub fn split_set(text: &str) -> Option<SetText<'_>> {
+    let (lhs, rhs) = text.split_once('=')?;
+    let key = lhs.trim();
+    if key.is_empty() {
+        return None;
+    }
+    let key_start = lhs.len() - lhs.trim_start().len();
+    let lead = rhs.len() - rhs.trim_start().len();
+    let value_start = lhs.len() + 1 + lead;
+    let vtext = text[value_start..].trim_end();
+    let value = DeValue::parse(vtext).ok().or_else(|| {
+        // A bare word is a string (node names, choices).
+        (!vtext.is_empty()
+            && vtext
+                .chars()
+                .all(|c| c.is_alphanumeric() || "_-.".contains(c)))
+        .then(|| Spanned::new(0..vtext.len(), DeValue::String(vtext.into())))
+    })?;
+    Some(SetText {
+        key,
+        key_span: key_start..key_start + key.len(),
+        value,
+        value_start,
+    })
+}
+
 fn numbers(a: &[Spanned<DeValue<'_>>], n: usize) -> Option<Vec<f64>> {
     if a.len() != n {
         return None;
@@ -1364,5 +1470,89 @@ mod tests {
         assert_eq!(e.problems[0].kind, ErrorKind::MissingReference);
         let e = Graph::parse("t.toml", src, &["garbage".into()]).unwrap_err();
         assert_eq!(e.problems[0].kind, ErrorKind::Override);
+    }
+
+    #[test]
+    fn split_set_keys_and_values() {
+        let p = split_set(" g.scale = 2.5 ").unwrap();
+        assert_eq!((p.key, p.key_span.clone()), ("g.scale", 1..8));
+        assert_eq!(p.value_start, 11);
+        assert_eq!(as_number(p.value.get_ref()), Some(2.5));
+        // A bare word is a string; TOML arrays and quoted strings parse.
+        let p = split_set("n.axis=y").unwrap();
+        assert_eq!(p.value.get_ref().as_str(), Some("y"));
+        assert_eq!(p.value.span(), 0..1);
+        let p = split_set("n.c=[1, 0.5, 0]").unwrap();
+        assert_eq!(p.value.get_ref().as_array().map(|a| a.len()), Some(3));
+        assert_eq!(
+            split_set("k=\"a b\"").unwrap().value.get_ref().as_str(),
+            Some("a b")
+        );
+        // No `=`, an empty key, a value that is neither TOML nor a word.
+        for bad in ["n.k", "=3", "n.k=", "n.k=a b", "n.k=[1,"] {
+            assert!(split_set(bad).is_none(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn append_overrides_layout() {
+        let (c, spans) = append_overrides("a = 1", ["x.y=2", "p\nq"]);
+        assert_eq!(c, "a = 1\n# --set overrides\n# --set x.y=2\n# --set p q\n");
+        assert_eq!(&c[spans[0].clone()], "x.y=2");
+        assert_eq!(&c[spans[1].clone()], "p q");
+        let (c, spans) = append_overrides("a = 1\n", std::iter::empty());
+        assert_eq!((c.as_str(), spans.len()), ("a = 1\n", 0));
+    }
+
+    /// A prefixed override sets the same value as the plain one; an
+    /// override of another part is listed (same line numbers) but ignored.
+    #[test]
+    fn prefixed_and_listed_overrides() {
+        let doc = format!(
+            "[scene]\nx = 1\n[texture.t]\n{}",
+            OK.replace("[nodes", "[texture.t.nodes")
+        );
+        let plain = Graph::parse("t.toml", OK, &["x.axis=y".into()]).unwrap();
+        let ovr = [
+            Override {
+                text: "scene.x=2",
+                start: None,
+            },
+            Override {
+                text: "texture.t.x.axis=y",
+                start: Some(10),
+            },
+        ];
+        let g = Graph::parse_with("s.toml", &doc, &["texture", "t"], &ovr).unwrap();
+        assert_eq!(g.nodes[0].args, plain.nodes[0].args);
+        assert_eq!(g.nodes[0].args[1], Arg::Text("y".into()));
+        // A bad value points at the prefixed text: the last line, column
+        // of the value (after `# --set texture.t.x.axis=`).
+        let ovr = [
+            Override {
+                text: "scene.x=2",
+                start: None,
+            },
+            Override {
+                text: "texture.t.x.axis=w",
+                start: Some(10),
+            },
+        ];
+        let e = Graph::parse_with("s.toml", &doc, &["texture", "t"], &ovr).unwrap_err();
+        let p = &e.problems[0];
+        assert_eq!(p.kind, ErrorKind::OutOfRange, "{}", e.plain());
+        assert_eq!(p.line, doc.lines().count() + 3, "{}", e.plain());
+        assert_eq!(
+            p.column,
+            "# --set texture.t.x.axis=".len() + 1,
+            "{}",
+            e.plain()
+        );
+        // A start inside a character or past the end: the whole text.
+        let ovr = [Override {
+            text: "x.axis=y",
+            start: Some(99),
+        }];
+        assert!(Graph::parse_with("t.toml", OK, &[], &ovr).is_ok());
     }
 }

@@ -41,6 +41,13 @@ pub use error::RenderError;
 pub use render::{render, Image, RenderOptions};
 pub use scene::Scene;
 
+/// Whether `arg` names a scene file rather than a built-in scene: it ends
+/// in `.toml` or names an existing file.
+#[must_use]
+pub fn is_scene_file(arg: &str) -> bool {
+    arg.ends_with(".toml") || std::path::Path::new(arg).is_file()
+}
+
 /// A scene by built-in name or from a TOML file: arguments ending in
 /// `.toml` (or naming an existing file) are loaded as files, anything else
 /// is looked up among the built-in scenes.
@@ -48,10 +55,34 @@ pub use scene::Scene;
 /// # Errors
 /// As [`scene::file::load`] and [`scene::presets::find`].
 pub fn load_scene(arg: &str, seed: proctex::Seed) -> Result<Scene, RenderError> {
-    let path = std::path::Path::new(arg);
-    if arg.ends_with(".toml") || path.is_file() {
-        scene::file::load(path)
+    load_scene_with(arg, seed, &[])
+}
+
+/// [`load_scene`] with `--set` overrides of a scene file (see
+/// [`scene::file::parse_with`]).
+///
+/// # Errors
+/// As [`load_scene`]; overrides given with a built-in scene are a
+/// [`RenderError::Invalid`] for `--set` (built-in scenes are built in code
+/// and have no keys).
+pub fn load_scene_with(
+    arg: &str,
+    seed: proctex::Seed,
+    overrides: &[String],
+) -> Result<Scene, RenderError> {
+    if is_scene_file(arg) {
+        scene::file::load_with(std::path::Path::new(arg), overrides)
     } else {
-        scene::presets::find(arg)?.build(seed)
+        let preset = scene::presets::find(arg)?;
+        if !overrides.is_empty() {
+            return Err(RenderError::invalid(
+                "--set",
+                format!(
+                    "changes scene files only; `{arg}` is a built-in scene, built in code \
+                     (write a scene file, see docs/render.md)"
+                ),
+            ));
+        }
+        preset.build(seed)
     }
 }

@@ -27,12 +27,46 @@ pub struct Args {
     /// Worker threads (0 = all cores). The output does not depend on it.
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
+    /// Override a key of the scene file: KEY=VALUE, repeatable, applied in
+    /// order (a later one wins). VALUE is TOML, or a bare word taken as a
+    /// string, as for `proctex bake --set`.
+    ///
+    /// texture.NAME.NODE.KEY=VALUE sets parameter KEY of node NODE of the
+    /// scene's texture description NAME: an embedded [texture.NAME] table,
+    /// or a description file as the scene refers to it, in TOML quotes
+    /// (--set 'texture."marble.toml".turb.octaves=3'; the file is not
+    /// changed). NODE.KEY=VALUE is checked exactly as `proctex bake FILE
+    /// --set NODE.KEY=VALUE` checks it; the full path
+    /// texture.NAME.nodes.NODE.KEY works too. Presets used by name are not
+    /// descriptions of the scene: write one out with `proctex show NAME`
+    /// and refer to the file.
+    ///
+    /// Any other KEY is a dotted key of the scene file, set as if written
+    /// there, then checked like the file: camera.fov=30,
+    /// render.background=[0,0,0], fog.sigma=2; [[object]] and [[light]]
+    /// entries by 0-based index or `name`: object.ball.material.ks=0.8,
+    /// light.0.intensity=60. --size and --spp win over render.size and
+    /// render.spp. Built-in scenes take no --set.
+    ///
+    /// A bad override exits with code 2, naming the key, the allowed
+    /// values or range, and its place (shown as a `# --set` line after the
+    /// file's end); no image is written.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
     /// Do not draw a progress bar.
     #[arg(long)]
     pub quiet: bool,
 }
 
 fn scene_error(e: RenderError) -> CliError {
+    if let RenderError::Invalid { what, message } = &e {
+        if what == "--set" {
+            return CliError::Invalid {
+                option: "--set",
+                message: message.clone(),
+            };
+        }
+    }
     // Show the offending part of a scene file before the one-line message.
     // (or of the texture description it refers to)
     let mut s = String::new();
@@ -62,8 +96,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .map(|s| parse_size(s, &SizeLimit::IN_MEMORY))
         .transpose()?;
     check_png_path(&args.output)?;
-    let scene =
-        proctex_render::load_scene(&args.scene, proctex::Seed(args.seed)).map_err(scene_error)?;
+    let scene = proctex_render::load_scene_with(&args.scene, proctex::Seed(args.seed), &args.set)
+        .map_err(scene_error)?;
     let (w, h) = size.unwrap_or(scene.size);
     let opts = RenderOptions {
         width: w,

@@ -106,11 +106,34 @@ fn line_col(src: &str, offset: usize) -> (usize, usize) {
 
 struct Ctx<'a> {
     name: &'a str,
+    /// The scene file with its `--set` section appended.
     src: &'a str,
     base: PathBuf,
     seed: Seed,
     /// The scene's own texture descriptions (`[texture.NAME]`).
     graphs: HashMap<String, proctex_graph::Graph>,
+    /// Every `--set` text, in command-line order.
+    sets: Vec<&'a str>,
+    /// Their spans in `src`.
+    set_spans: Vec<Range<usize>>,
+    /// The `--set texture.NAME.` overrides.
+    tex_sets: Vec<TexSet>,
+    /// Description files the scene refers to (for `--set` messages).
+    files: std::cell::RefCell<Vec<String>>,
+}
+
+/// A `--set texture.NAME.NODE.KEY=VALUE` override.
+struct TexSet {
+    /// Index into [`Ctx::sets`].
+    index: usize,
+    /// The description it changes: an embedded name or a file reference.
+    name: String,
+    /// Where `NODE.KEY=VALUE` starts in the text.
+    start: usize,
+    /// The text's span in [`Ctx::src`].
+    span: Range<usize>,
+    /// Whether a description of that name took it.
+    used: std::cell::Cell<bool>,
 }
 
 type Res<T> = Result<T, RenderError>;
@@ -123,8 +146,17 @@ impl Ctx<'_> {
         help: Option<String>,
     ) -> RenderError {
         let (line, col) = line_col(self.src, span.start);
+        let mut message = message.into();
+        // A problem inside a `--set` text names the key it sets.
+        if let Some(i) = self.set_spans.iter().position(|s| s.contains(&span.start)) {
+            if !message.starts_with("--set") {
+                let text = self.sets[i];
+                let key = text.split_once('=').map_or(text, |(k, _)| k).trim();
+                message = format!("--set `{key}`: {message}");
+            }
+        }
         RenderError::Scene(Box::new(SceneDiagnostic {
-            message: message.into(),
+            message,
             location: format!("{}:{line}:{col}", self.name),
             src: NamedSource::new(self.name, self.src.to_owned()),
             span: (span.start, span.end.saturating_sub(span.start)).into(),
@@ -290,12 +322,20 @@ struct RawFog {
 /// (with file, line, column) for anything malformed or invalid, including
 /// missing mesh files and unknown textures.
 pub fn load(path: &Path) -> Result<Scene, RenderError> {
+    load_with(path, &[])
+}
+
+/// [`load`] with `--set` overrides, as [`parse_with`] applies them.
+///
+/// # Errors
+/// As [`load`] and [`parse_with`].
+pub fn load_with(path: &Path, overrides: &[String]) -> Result<Scene, RenderError> {
     let src = std::fs::read_to_string(path).map_err(|source| RenderError::Io {
         path: path.to_path_buf(),
         source,
     })?;
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    parse(&src, &path.display().to_string(), &base)
+    parse_with(&src, &path.display().to_string(), &base, overrides)
 }
 
 /// Parses scene TOML `src`; `name` is shown in messages, `base` resolves
@@ -304,22 +344,83 @@ pub fn load(path: &Path) -> Result<Scene, RenderError> {
 /// # Errors
 /// As [`load`].
 pub fn parse(src: &str, name: &str, base: &Path) -> Result<Scene, RenderError> {
+    parse_with(src, name, base, &[])
+}
+
+/// [`parse`] with `--set KEY=VALUE` overrides, applied in order (a later
+/// one wins), each value TOML or a bare word taken as a string (the rule
+/// of `proctex bake --set`, [`proctex_graph::parse::split_set`]):
+///
+/// - `texture.NAME.NODE.KEY=VALUE` sets parameter `KEY` of node `NODE` of
+///   the texture description `NAME`: an embedded `[texture.NAME]` table or
+///   a description file as the scene refers to it, quoted
+///   (`texture."marble.toml".turb.octaves=3`). `NODE.KEY=VALUE` is exactly
+///   `proctex bake --set`, checked by the same code with the same
+///   messages; the full TOML path `texture.NAME.nodes.NODE.KEY` is
+///   accepted too. Presets used by name are not descriptions of the scene
+///   (bake one with `proctex show NAME` into a file and refer to that).
+/// - any other dotted key sets that key of the scene file, as if written
+///   there: `camera.fov=30`, `render.background=[0, 0, 0]`,
+///   `fog.sigma=2`; an `[[object]]` or `[[light]]` entry is picked by its
+///   0-based index or its `name` (`object.ball.material.ks=0.8`,
+///   `light.0.intensity=60`). Missing tables and keys are created, then
+///   every key and value is checked as in the file.
+///
+/// The overrides are appended to the source as a commented section, so a
+/// problem with one points at its text there (a line past the file's end).
+///
+/// # Errors
+/// As [`load`]; a malformed override, a path through a non-table, an
+/// entry index or name that does not exist, or a texture `NAME` the scene
+/// has no description of is a [`RenderError::Scene`] at the override's
+/// text; a bad texture parameter is a [`RenderError::TextureGraph`].
+pub fn parse_with(
+    src: &str,
+    name: &str,
+    base: &Path,
+    overrides: &[String],
+) -> Result<Scene, RenderError> {
+    let (combined, spans) =
+        proctex_graph::parse::append_overrides(src, overrides.iter().map(String::as_str));
     let mut cx = Ctx {
         name,
-        src,
+        src: &combined,
         base: base.to_path_buf(),
         seed: Seed(0),
         graphs: HashMap::new(),
+        sets: spans.iter().map(|s| &combined[s.clone()]).collect(),
+        set_spans: spans.clone(),
+        tex_sets: Vec::new(),
+        files: std::cell::RefCell::new(Vec::new()),
     };
-    let raw: RawScene = toml::from_str(src).map_err(|e| {
+    let toml_err = |cx: &Ctx<'_>, e: toml::de::Error| {
         let span = e.span().unwrap_or(0..0);
         cx.err(span, with_suggestion(e.message()), None)
-    })?;
+    };
+    let mut doc = toml::de::DeTable::parse(&combined).map_err(|e| toml_err(&cx, e))?;
+    for (index, span) in spans.iter().enumerate() {
+        match cx.classify_set(span.clone())? {
+            SetTarget::Texture { name, start } => cx.tex_sets.push(TexSet {
+                index,
+                name,
+                start,
+                span: span.clone(),
+                used: std::cell::Cell::new(false),
+            }),
+            SetTarget::Scene { path, value } => {
+                let value = shifted(value, span.start);
+                cx.set_key(doc.get_mut(), &path, value, span.clone())?;
+            }
+        }
+    }
+    let raw =
+        RawScene::deserialize(toml::de::Deserializer::from(doc)).map_err(|e| toml_err(&cx, e))?;
     cx.seed = Seed(raw.render.seed.unwrap_or(0));
     // Every embedded description is checked, used or not.
     for key in raw.texture.keys() {
+        let ovr = cx.graph_overrides(key);
         let mut g =
-            proctex_graph::Graph::parse_table(name, src, &["texture", key]).map_err(|e| {
+            proctex_graph::Graph::parse_with(name, src, &["texture", key], &ovr).map_err(|e| {
                 RenderError::TextureGraph {
                     location: name.to_owned(),
                     key: format!("texture.{key}"),
@@ -420,6 +521,7 @@ pub fn parse(src: &str, name: &str, base: &Path) -> Result<Scene, RenderError> {
         .map(|(i, o)| cx.object(i, o))
         .collect::<Res<Vec<_>>>()?;
     let fog = raw.fog.as_ref().map(|f| cx.fog(f)).transpose()?;
+    cx.check_tex_sets_used()?;
     Ok(Scene {
         camera,
         lights,
@@ -430,6 +532,320 @@ pub fn parse(src: &str, name: &str, base: &Path) -> Result<Scene, RenderError> {
         size,
         spp,
     })
+}
+
+// ---- --set overrides ----------------------------------------------------
+
+/// What one `--set` changes.
+enum SetTarget<'a> {
+    /// A texture description's parameter (`texture.NAME.NODE.KEY=VALUE`).
+    Texture {
+        /// The description's name or file reference.
+        name: String,
+        /// Where `NODE.KEY=VALUE` starts in the text.
+        start: usize,
+    },
+    /// A scene key: its path segments (each with its span in the source)
+    /// and the value (spans relative to the override text).
+    Scene {
+        path: Vec<(String, Range<usize>)>,
+        value: Spanned<toml::de::DeValue<'a>>,
+    },
+}
+
+/// The segments of the dotted TOML key `key` (quoted segments allowed),
+/// each with its span in `key`.
+fn key_segments(key: &str) -> Option<Vec<(String, Range<usize>)>> {
+    use toml::de::{DeTable, DeValue};
+    let doc = format!("{key} = 0");
+    let t = DeTable::parse(&doc).ok()?;
+    let mut out = Vec::new();
+    let mut cur: &DeTable<'_> = t.get_ref();
+    loop {
+        let mut it = cur.iter();
+        let (k, v) = it.next()?;
+        if it.next().is_some() {
+            return None;
+        }
+        out.push((k.get_ref().to_string(), k.span()));
+        match v.get_ref() {
+            DeValue::Table(t) if out.len() < 64 => cur = t,
+            DeValue::Integer(_) => return Some(out),
+            _ => return None,
+        }
+    }
+}
+
+/// `v` with every span moved by `off` bytes.
+fn shifted(v: Spanned<toml::de::DeValue<'_>>, off: usize) -> Spanned<toml::de::DeValue<'_>> {
+    use toml::de::DeValue;
+    let span = v.span();
+    let inner = match v.into_inner() {
+        DeValue::Array(a) => DeValue::Array(a.into_iter().map(|e| shifted(e, off)).collect()),
+        DeValue::Table(t) => DeValue::Table(
+            t.into_iter()
+                .map(|(k, v)| {
+                    let ks = k.span();
+                    (
+                        Spanned::new(ks.start + off..ks.end + off, k.into_inner()),
+                        shifted(v, off),
+                    )
+                })
+                .collect(),
+        ),
+        other => other,
+    };
+    Spanned::new(span.start + off..span.end + off, inner)
+}
+
+const SET_HELP: &str = "--set texture.NAME.NODE.KEY=VALUE changes a texture description of the \
+scene; any other KEY=VALUE a scene key (camera.fov=30, object.NAME.material.ks=0.5)";
+
+impl<'a> Ctx<'a> {
+    /// Reads the `--set` text at `span`: a texture override or a scene key.
+    fn classify_set(&self, span: Range<usize>) -> Res<SetTarget<'a>> {
+        let text: &'a str = &self.src[span.clone()];
+        let malformed = || {
+            self.err(
+                span.clone(),
+                format!("--set expects KEY=VALUE, got `{text}`"),
+                Some(SET_HELP.into()),
+            )
+        };
+        let lhs = text.split_once('=').map_or(text, |(l, _)| l);
+        let segs = key_segments(lhs).ok_or_else(malformed)?;
+        if segs[0].0 == "texture" {
+            let Some((name, nspan)) = segs.get(1) else {
+                return Err(malformed());
+            };
+            // `NODE.KEY=VALUE` starts after the dot that follows the name,
+            // and after `nodes.` when the full TOML path is written.
+            let mut start = lhs[nspan.end..]
+                .find('.')
+                .map(|i| nspan.end + i + 1)
+                .filter(|_| segs.len() >= 3)
+                .ok_or_else(|| {
+                    self.err(
+                        span.clone(),
+                        format!("--set `{}` must be texture.NAME.NODE.KEY=VALUE", lhs.trim()),
+                        Some("e.g. --set texture.rings.wood.frequency=8".into()),
+                    )
+                })?;
+            if segs.len() >= 5 && segs[2].0 == "nodes" {
+                if let Some(i) = lhs[segs[2].1.end..].find('.') {
+                    start = segs[2].1.end + i + 1;
+                }
+            }
+            return Ok(SetTarget::Texture {
+                name: name.clone(),
+                start,
+            });
+        }
+        let parts = proctex_graph::parse::split_set(text).ok_or_else(malformed)?;
+        let value = shifted(parts.value, parts.value_start);
+        let path = segs
+            .into_iter()
+            .map(|(s, r)| (s, span.start + r.start..span.start + r.end))
+            .collect();
+        Ok(SetTarget::Scene { path, value })
+    }
+
+    /// Sets the scene key `path` (below `table`) to `value`, creating
+    /// missing tables; `whole` is the override's text.
+    fn set_key(
+        &self,
+        table: &mut toml::de::DeTable<'a>,
+        path: &[(String, Range<usize>)],
+        value: Spanned<toml::de::DeValue<'a>>,
+        whole: Range<usize>,
+    ) -> Res<()> {
+        use toml::de::{DeTable, DeValue};
+        let key = |i: usize| -> String {
+            path[..=i]
+                .iter()
+                .map(|(s, _)| s.as_str())
+                .collect::<Vec<_>>()
+                .join(".")
+        };
+        let Some(((first, first_span), _)) = path.split_first() else {
+            return Ok(());
+        };
+        if path.len() == 1 {
+            table.insert(
+                Spanned::new(first_span.clone(), first.clone().into()),
+                value,
+            );
+            return Ok(());
+        }
+        if !table.contains_key(first.as_str()) {
+            table.insert(
+                Spanned::new(first_span.clone(), first.clone().into()),
+                Spanned::new(whole.clone(), DeValue::Table(DeTable::new())),
+            );
+        }
+        let mut cur = table
+            .get_mut(first.as_str())
+            .map(Spanned::get_mut)
+            .ok_or_else(|| self.err(first_span.clone(), "cannot set this key", None))?;
+        for (i, (seg, seg_span)) in path.iter().enumerate().skip(1) {
+            let last = i + 1 == path.len();
+            let here = key(i - 1);
+            cur = match cur {
+                DeValue::Table(t) => {
+                    if last {
+                        t.insert(Spanned::new(seg_span.clone(), seg.clone().into()), value);
+                        return Ok(());
+                    }
+                    if !t.contains_key(seg.as_str()) {
+                        t.insert(
+                            Spanned::new(seg_span.clone(), seg.clone().into()),
+                            Spanned::new(whole.clone(), DeValue::Table(DeTable::new())),
+                        );
+                    }
+                    match t.get_mut(seg.as_str()) {
+                        Some(v) => v.get_mut(),
+                        None => {
+                            return Err(self.err(seg_span.clone(), "cannot set this key", None))
+                        }
+                    }
+                }
+                DeValue::Array(a) => {
+                    // An entry of [[object]] / [[light]]: by index or name.
+                    let name_of = |e: &Spanned<DeValue<'_>>| {
+                        e.get_ref()
+                            .as_table()
+                            .and_then(|t| t.get("name"))
+                            .and_then(|n| n.get_ref().as_str().map(str::to_owned))
+                    };
+                    let found = seg
+                        .parse::<usize>()
+                        .ok()
+                        .filter(|&k| k < a.len())
+                        .or_else(|| a.iter().position(|e| name_of(e).as_deref() == Some(seg)));
+                    let Some(k) = found else {
+                        let names: Vec<String> = a.iter().filter_map(name_of).collect();
+                        let allowed = if a.is_empty() {
+                            "it has no entries".to_owned()
+                        } else if names.is_empty() {
+                            format!("entries: 0..={}", a.len() - 1)
+                        } else {
+                            format!(
+                                "entries: 0..={}, or by name: {}",
+                                a.len() - 1,
+                                names.join(", ")
+                            )
+                        };
+                        return Err(self.err(
+                            seg_span.clone(),
+                            format!(
+                                "--set `{}`: `{here}` has no entry `{seg}` ({allowed})",
+                                key(path.len() - 1)
+                            ),
+                            Some("pick an entry by its 0-based index or its `name`".into()),
+                        ));
+                    };
+                    let items: &mut [Spanned<DeValue<'a>>] = a.as_mut();
+                    if last {
+                        items[k] = value;
+                        return Ok(());
+                    }
+                    items[k].get_mut()
+                }
+                other => {
+                    return Err(self.err(
+                        seg_span.clone(),
+                        format!(
+                            "--set `{}`: `{here}` is a value ({}), not a table",
+                            key(path.len() - 1),
+                            other.type_str()
+                        ),
+                        None,
+                    ))
+                }
+            };
+        }
+        Ok(())
+    }
+
+    /// Every `--set` as [`proctex_graph::Graph::parse_with`] takes it for
+    /// description `name`: its own applied, the others only listed.
+    fn graph_overrides(&self, name: &str) -> Vec<proctex_graph::Override<'a>> {
+        self.sets
+            .iter()
+            .enumerate()
+            .map(|(i, text)| {
+                let mine = self
+                    .tex_sets
+                    .iter()
+                    .find(|t| t.index == i && t.name == name);
+                if let Some(t) = mine {
+                    t.used.set(true);
+                }
+                proctex_graph::Override {
+                    text,
+                    start: mine.map(|t| t.start),
+                }
+            })
+            .collect()
+    }
+
+    /// An error for the first `--set texture.NAME.` naming no description.
+    fn check_tex_sets_used(&self) -> Res<()> {
+        let Some(t) = self.tex_sets.iter().find(|t| !t.used.get()) else {
+            return Ok(());
+        };
+        let mut names: Vec<String> = self.graphs.keys().cloned().collect();
+        names.sort();
+        let mut files = self.files.borrow().clone();
+        files.sort();
+        files.dedup();
+        let all: Vec<&str> = names.iter().chain(&files).map(String::as_str).collect();
+        // A file is also suggested by its stem (`marble` for "marble.toml").
+        let stems: Vec<&str> = files
+            .iter()
+            .map(|f| f.rsplit(['/', '\\']).next().unwrap_or(f))
+            .map(|f| f.strip_suffix(".toml").unwrap_or(f))
+            .collect();
+        let sugg = proctex_presets::closest(&t.name, &all)
+            .map(|s| {
+                if files.iter().any(|f| f == s) {
+                    format!("\"{s}\"")
+                } else {
+                    s.to_owned()
+                }
+            })
+            .or_else(|| {
+                let stem = proctex_presets::closest(&t.name, &stems)?;
+                let i = stems.iter().position(|s| *s == stem)?;
+                Some(format!("\"{}\"", files[i]))
+            })
+            .map(|s| format!(" (did you mean `texture.{s}`?)"))
+            .unwrap_or_default();
+        let list = names
+            .iter()
+            .cloned()
+            .chain(files.iter().map(|f| format!("\"{f}\"")))
+            .collect::<Vec<_>>();
+        Err(self.err(
+            t.span.clone(),
+            format!(
+                "--set: the scene has no texture description `{}`{sugg}",
+                t.name
+            ),
+            Some(if list.is_empty() {
+                "the scene embeds no [texture.NAME] table and refers to no description file \
+                 (*.toml); presets used by name cannot be changed with --set (write one out \
+                 with `proctex show NAME > NAME.toml` and refer to the file)"
+                    .into()
+            } else {
+                format!(
+                    "descriptions of this scene: {} (presets used by name cannot be changed with \
+                     --set; write one out with `proctex show NAME > NAME.toml`)",
+                    list.join(", ")
+                )
+            }),
+        ))
+    }
 }
 
 // ---- pieces -------------------------------------------------------------
@@ -535,6 +951,17 @@ impl Ctx<'_> {
         let r = l.get_ref();
         let intensity = self.color(&r.intensity)?;
         match r.kind.get_ref().as_str() {
+            // The other kind's key is an error, not silently ignored.
+            "point" if r.direction.is_some() => Err(self.err(
+                r.direction.as_ref().map_or(l.span(), Spanned::span),
+                "a point light takes `position`, not `direction`",
+                None,
+            )),
+            "directional" if r.position.is_some() => Err(self.err(
+                r.position.as_ref().map_or(l.span(), Spanned::span),
+                "a directional light takes `direction`, not `position`",
+                None,
+            )),
             "point" => {
                 let p = r
                     .position
@@ -1149,7 +1576,13 @@ impl Ctx<'_> {
                 Some("description paths are relative to the scene file".into()),
             )
         })?;
-        let mut g = proctex_graph::Graph::parse(&path.display().to_string(), &src, &[])
+        self.files.borrow_mut().push(name.to_owned());
+        let ovr: Vec<_> = self
+            .graph_overrides(name)
+            .into_iter()
+            .filter(|o| o.start.is_some())
+            .collect();
+        let mut g = proctex_graph::Graph::parse_with(&path.display().to_string(), &src, &[], &ovr)
             .map_err(|e| self.graph_err(span, key, name, e))?;
         // The description's own relative paths (image nodes) are relative
         // to its folder.
@@ -1503,5 +1936,129 @@ input = "x"
             "unknown field `radus`, expected one of `type`, `radius`, `min` (did you mean `radius`?)"
         );
         assert_eq!(with_suggestion("invalid type"), "invalid type");
+    }
+
+    fn parse_set(src: &str, sets: &[&str]) -> Result<Scene, RenderError> {
+        let sets: Vec<String> = sets.iter().map(|s| (*s).to_owned()).collect();
+        parse_with(src, "test.toml", Path::new("."), &sets)
+    }
+
+    fn set_message(src: &str, sets: &[&str]) -> String {
+        match parse_set(src, sets) {
+            Ok(_) => panic!("expected an error for {sets:?}"),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    /// A 12x8, 1 spp rendering (for comparing scenes).
+    fn pixels(s: &Scene) -> Vec<Vec3> {
+        let opts = crate::RenderOptions {
+            width: 12,
+            height: 8,
+            spp: 1,
+            seed: 0,
+        };
+        crate::render(s, &opts, None).unwrap().pixels
+    }
+
+    /// Scene keys set with `--set` give the scene the edited file gives,
+    /// entries picked by index or by name alike.
+    #[test]
+    fn set_scene_keys_equal_the_edited_file() {
+        let edited = GOOD
+            .replace("fov = 40", "fov = 30")
+            .replace("kd = 0.9", "kd = 0.4");
+        let want = pixels(&parse_str(&edited).unwrap());
+        assert_ne!(want, pixels(&parse_str(GOOD).unwrap()));
+        for sets in [
+            ["camera.fov=30", "object.floor.material.kd=0.4"],
+            ["camera.fov = 30", "object.0.material.kd=0.4"],
+        ] {
+            assert!(pixels(&parse_set(GOOD, &sets).unwrap()) == want, "{sets:?}");
+        }
+        // A later override wins; a missing table is created.
+        let s = parse_set(GOOD, &["render.spp=3", "render.spp=5"]).unwrap();
+        assert_eq!(s.spp, 5);
+        let s = parse_set(EMBEDDED, &["render.size=[8, 4]"]).unwrap();
+        assert_eq!(s.size, (8, 4));
+    }
+
+    /// `texture.NAME.NODE.KEY` changes an embedded description as editing
+    /// it does; the full TOML path (with `nodes.`) is the same override.
+    #[test]
+    fn set_texture_parameters() {
+        let edited = EMBEDDED.replace("axis = \"x\"", "axis = \"y\"");
+        let want = pixels(&parse_str(&edited).unwrap());
+        assert_ne!(want, pixels(&parse_str(EMBEDDED).unwrap()));
+        for set in ["texture.ramp.x.axis=y", "texture.ramp.nodes.x.axis=\"y\""] {
+            assert!(
+                pixels(&parse_set(EMBEDDED, &[set]).unwrap()) == want,
+                "{set}"
+            );
+        }
+        // A bad value: the description's own message, at the override.
+        let e = parse_set(EMBEDDED, &["camera.fov=41", "texture.ramp.x.axis=w"]).unwrap_err();
+        let RenderError::TextureGraph { source, key, .. } = &e else {
+            panic!("{e}");
+        };
+        assert_eq!(key, "texture.ramp");
+        let p = &source.problems[0];
+        assert_eq!(p.kind, proctex_graph::ErrorKind::OutOfRange, "{e}");
+        // Both overrides are listed after the 22 lines of the file and the
+        // section's header: the second is on line 25.
+        assert_eq!(p.line, 25, "{e}");
+        let m = set_message(EMBEDDED, &["texture.ramp.x.axsi=y"]);
+        assert!(
+            m.contains("unknown key `axsi`") && m.contains("did you mean `axis`?"),
+            "{m}"
+        );
+        let m = set_message(EMBEDDED, &["texture.rmap.x.axis=y"]);
+        assert!(
+            m.contains("no texture description `rmap`")
+                && m.contains("did you mean `texture.ramp`?"),
+            "{m}"
+        );
+    }
+
+    #[test]
+    fn bad_set_overrides_name_the_key() {
+        // Values are checked as in the file, the message naming the key.
+        let m = set_message(GOOD, &["camera.fov=500"]);
+        assert!(
+            m.contains("--set `camera.fov`") && m.contains("(0, 179]"),
+            "{m}"
+        );
+        // The location is the override's line (past the file's 26 lines).
+        assert!(m.starts_with("test.toml:28:"), "{m}");
+        let m = set_message(GOOD, &["camera.fvo=30"]);
+        assert!(
+            m.contains("unknown field `fvo`") && m.contains("did you mean `fov`?"),
+            "{m}"
+        );
+        let m = set_message(GOOD, &["object.2.material.kd=1"]);
+        assert!(
+            m.contains("no entry `2`") && m.contains("0..=1") && m.contains("floor, ball"),
+            "{m}"
+        );
+        let m = set_message(GOOD, &["light.0.direction=[0, -1, 0]"]);
+        assert!(
+            m.contains("--set `light.0.direction`: a point light takes `position`"),
+            "{m}"
+        );
+        let m = set_message(GOOD, &["camera.fov.x=1"]);
+        assert!(
+            m.contains("`camera.fov` is a value (integer), not a table"),
+            "{m}"
+        );
+        for bad in [
+            "camera.fov",
+            "=1",
+            "camera..fov=1",
+            "camera.fov=a b",
+            "texture.ramp",
+        ] {
+            let m = set_message(GOOD, &[bad]);
+            assert!(m.contains("--set"), "{bad}: {m}");
+        }
     }
 }
