@@ -192,7 +192,14 @@ impl Ctx<'_> {
 /// Adds "did you mean" to toml's "unknown field `x`, expected one of `a`,
 /// `b`" and "unknown variant" messages.
 fn with_suggestion(message: &str) -> String {
-    let msg = message.trim_end().to_owned();
+    let mut msg = message.trim_end().to_owned();
+    // serde names the private raw structs (`expected struct RawCamera`).
+    while let Some(i) = msg.find("struct Raw") {
+        let end = msg[i + 7..]
+            .find(|c: char| !c.is_alphanumeric())
+            .map_or(msg.len(), |j| i + 7 + j);
+        msg.replace_range(i..end, "a table");
+    }
     let Some(rest) = msg
         .strip_prefix("unknown field `")
         .or_else(|| msg.strip_prefix("unknown variant `"))
@@ -2043,6 +2050,11 @@ input = "x"
         let m = set_message(GOOD, &["light.0.direction=[0, -1, 0]"]);
         assert!(
             m.contains("--set `light.0.direction`: a point light takes `position`"),
+            "{m}"
+        );
+        let m = set_message(GOOD, &["camera=5"]);
+        assert!(
+            m.ends_with("invalid type: integer `5`, expected a table"),
             "{m}"
         );
         let m = set_message(GOOD, &["camera.fov.x=1"]);
