@@ -27,6 +27,13 @@
 //!    first, in the order of the definition. Otherwise the taps are resolved
 //!    through the wrap mode (border colour included) once per axis.
 //!
+//! Bilinear sampling of 4-channel tables at the AVX2 and AVX-512 levels
+//! has its own hand-written kernel ([`bilinear`]): the split in registers
+//! (4 points per f64 register), the offsets computed exactly in f64, and
+//! the two texels of a row blended as one 256-bit vector; it hands the
+//! groups it does not take (any tap outside the table, non-finite or huge
+//! coordinates) back to the code above. It is bit-identical as well.
+//!
 //! The definition sums from 0 (`0 + w0 t0 + w1 t1 + ...`); the batch path
 //! starts from the first product and adds `+0.0` at the end instead. The two
 //! differ only in the sign of a zero partial sum, and the definition's
@@ -44,6 +51,9 @@ use super::wrap::Wrap;
 use crate::interp;
 use crate::simd::{self, Level};
 use glam::{DVec2, Vec4};
+
+#[cfg(target_arch = "x86_64")]
+mod bilinear;
 
 /// Points per block of the split stage.
 const BLOCK: usize = 16;
@@ -102,11 +112,21 @@ pub(crate) fn many_at(
     {
         #[target_feature(enable = "avx512f")]
         unsafe fn avx512(t: &TableTexture, p: &[DVec2], s: [f64; 2], o: &mut [Vec4]) {
-            run::<true>(t, p, s, o);
+            if bilinear::applies(t) {
+                // SAFETY: AVX-512F implies AVX2; `applies` holds.
+                unsafe { bilinear::rgba_avx2(t, p, s, o) };
+            } else {
+                run::<true>(t, p, s, o);
+            }
         }
         #[target_feature(enable = "avx2")]
         unsafe fn avx2(t: &TableTexture, p: &[DVec2], s: [f64; 2], o: &mut [Vec4]) {
-            run::<true>(t, p, s, o);
+            if bilinear::applies(t) {
+                // SAFETY: AVX2 is enabled here; `applies` holds.
+                unsafe { bilinear::rgba_avx2(t, p, s, o) };
+            } else {
+                run::<true>(t, p, s, o);
+            }
         }
         #[target_feature(enable = "sse4.1")]
         unsafe fn sse41(t: &TableTexture, p: &[DVec2], s: [f64; 2], o: &mut [Vec4]) {
