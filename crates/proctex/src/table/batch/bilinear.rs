@@ -112,6 +112,8 @@ unsafe fn axis<const P: bool>(c: __m256d, a: &Axis) -> (__m256d, __m128, __m256d
         let m = _mm256_andnot_pd(_mm256_set1_pd(-0.0), x);
         ok = _mm256_cmp_pd::<_CMP_LT_OQ>(m, _mm256_set1_pd(FAST));
         // Exact (|first| < 2^31, period <= 2^30): as the general split.
+        // (A conditional add/subtract for [-period, 2 period) with this
+        // division as the fallback measured slower.)
         let per = _mm256_set1_pd(a.period);
         let q = _mm256_round_pd::<{ _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC }>(_mm256_div_pd(
             first, per,
@@ -221,13 +223,35 @@ unsafe fn kernel<const PX: bool, const PY: bool>(
         split::<PX, PY>(p.add(8 * GROUPS * blk), s, &mut b);
         for k in 0..GROUPS {
             let g = blk * GROUPS + k;
-            if (b.ok >> (4 * k)) & 0xF != 0xF {
-                let r = 4 * g..4 * g + 4;
-                general(t, &pts[r.clone()], scale, &mut out[r]);
-                continue;
-            }
+            let ok = (b.ok >> (4 * k)) & 0xF;
             let (wx, wy) = (b.wx[k], b.wy[k]);
             for (j, [la, lb]) in pairs.into_iter().enumerate() {
+                let i = 4 * g + 2 * j;
+                if ok >> la & ok >> lb & 1 == 0 {
+                    // A point of the pair has a tap outside the table (or
+                    // a coordinate out of range): the points one by one,
+                    // those through the per-point path.
+                    for (l, i) in [(la, i), (lb, i + 1)] {
+                        let v = if ok >> l & 1 == 0 {
+                            t.interpolate(pts[i].x * scale[0], pts[i].y * scale[1])
+                        } else {
+                            let q = lerp_rows(
+                                data.add(b.off[k][l] as usize),
+                                stride,
+                                wx,
+                                wy,
+                                spread[l],
+                            );
+                            let v = _mm_add_ps(
+                                _mm256_castps256_ps128(q),
+                                _mm256_extractf128_ps::<1>(q),
+                            );
+                            Vec4::from(_mm_add_ps(v, _mm_setzero_ps()))
+                        };
+                        o.add(4 * i).cast::<Vec4>().write_unaligned(v);
+                    }
+                    continue;
+                }
                 let qa = lerp_rows(data.add(b.off[k][la] as usize), stride, wx, wy, spread[la]);
                 let qb = lerp_rows(data.add(b.off[k][lb] as usize), stride, wx, wy, spread[lb]);
                 // [qa.lo + qa.hi | qb.hi + qb.lo]: the two points.
@@ -236,7 +260,7 @@ unsafe fn kernel<const PX: bool, const PY: bool>(
                     _mm256_permute2f128_ps::<0x21>(qa, qb),
                 );
                 // The definition starts its sums at +0.0: this gives its bits.
-                _mm256_storeu_ps(o.add(4 * (4 * g + 2 * j)), _mm256_add_ps(v, zero));
+                _mm256_storeu_ps(o.add(4 * i), _mm256_add_ps(v, zero));
             }
         }
     }
@@ -288,7 +312,8 @@ mod tests {
     }
 
     /// The kernel (where the CPU has AVX2) equals the per-point path bit
-    /// for bit on blocks that take the fast path (every point inside,
+    /// for bit on points over several periods, on blocks that take the
+    /// fast path (every point inside,
     /// including texel centres and edges, their f64 neighbours and
     /// fractions that round up to 1 in f32), on blocks with one point
     /// outside, huge or not finite among inside ones (in every lane), and
@@ -324,6 +349,15 @@ mod tests {
             // Random points inside (the fast path when the group is).
             for _ in 0..256 {
                 pts.push(DVec2::new(inside(unit(), w), inside(unit(), h)));
+            }
+            // Random points over several periods (the periodic modes'
+            // conditional reduction and their floor division), and near
+            // [0, n) (edge taps wrap or clamp).
+            for span in [6.0, 1.1] {
+                for _ in 0..256 {
+                    let c = |u: f64, n: usize| (u - 0.5) * span * n as f64 + 0.5 * n as f64;
+                    pts.push(DVec2::new(c(unit(), w), c(unit(), h)));
+                }
             }
             // Texel centres and edges inside, and their f64 neighbours;
             // just below a centre, t - floor(t) rounds up to 1 in f32.
