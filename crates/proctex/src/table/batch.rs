@@ -30,10 +30,9 @@
 //! Bilinear sampling of 4-channel tables at the AVX2 and AVX-512 levels
 //! has its own hand-written kernel (`table/batch/bilinear.rs`): the split
 //! in registers (4 points per f64 register), the offsets computed exactly
-//! in f64, and the two texels of a row blended as one 256-bit vector; it
-//! hands the groups it does not take (any tap outside the table,
-//! non-finite or huge coordinates) back to the code above. It is
-//! bit-identical as well.
+//! in f64, and the two texels of a row blended as one 256-bit vector;
+//! points with a tap outside the table or a non-finite or huge coordinate
+//! take the per-point path. It is bit-identical as well.
 //!
 //! The definition sums from 0 (`0 + w0 t0 + w1 t1 + ...`); the batch path
 //! starts from the first product and adds `+0.0` at the end instead. The two

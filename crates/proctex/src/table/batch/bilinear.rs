@@ -25,9 +25,11 @@
 //! Every operation is the one of the definition (the same IEEE-754
 //! operation on the same operands, no FMA; additions only commuted), so
 //! the result equals [`TableTexture::interpolate`] bit for bit (tested). A
-//! group of 4 with any point that is not finite, beyond `2^30` texels on a
-//! periodic axis, or with a tap outside the table, goes to the general
-//! block code of the parent module, as does the tail of fewer than 16.
+//! point that is not finite, beyond `2^30` texels on a periodic axis, or
+//! with a tap outside the table (wrapped, clamped or border: about 1.6% of
+//! uniform points on a 256-texel axis) goes through the per-point path;
+//! the tail of fewer than 16 points goes to the block code of the parent
+//! module.
 //! On a `clamp` or `border` axis no range test is needed: NaN, infinities
 //! and huge values all fail the inside test (tables are narrower than
 //! `2^29` texels, see [`applies`]).
