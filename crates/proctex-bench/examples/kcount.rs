@@ -12,11 +12,14 @@
 //! per-sample cost without start-up. Valgrind does not run AVX-512, so under
 //! callgrind the AVX2 path runs (16-lane counts are about half).
 //!
+//! `fbm-grad` fills `rows` gradient rows (`fill_row_grad`, value and
+//! analytic gradient: the normal-map case) of the fBm-5 of `fbm2d`.
+//!
 //! `table-bilinear`, `table-bicubic` (per point) and `table-*-batch`
 //! (`interpolate_many`) sample a 256 x 256 RGBA f32 table (clamp) at the
 //! same 2048 random points `rows` times (the benchmark's case).
 
-use proctex::field::{Field2, Field3};
+use proctex::field::{Field2, Field3, Grad2};
 use proctex::fractal::sum::{Fractal, FractalParams, Offsets};
 use proctex::glam::{DVec2, DVec3};
 use proctex::noise::gabor::{GaborNoise2, GaborParams};
@@ -65,6 +68,21 @@ fn main() {
             )
             .unwrap();
             f.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+        }
+        "fbm-grad" => {
+            let f = Fractal::new(
+                Perlin2::new(PerlinParams::default()).unwrap(),
+                Seed(1),
+                FractalParams::fbm(OCTAVES)
+                    .with_frequency(FREQ)
+                    .with_offsets(Offsets::Random),
+            )
+            .unwrap();
+            let mut g = vec![Grad2::default(); GRID2];
+            for y in 0..rows {
+                f.fill_row_grad(DVec2::new(0.0, y as f64), 1.0, &mut g);
+                black_box(&g);
+            }
         }
         "improved2d" => {
             let f = ImprovedPerlin2::new(ImprovedParams {

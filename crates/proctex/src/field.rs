@@ -135,6 +135,26 @@ pub trait Field2: Send + Sync {
         }
     }
 
+    /// Fills `out[i] = sample_grad64(q_i)` with `q_i = DVec2::new(origin.x +
+    /// i * dx, origin.y) * scale + offset`: the gradient form of
+    /// [`Field2::fill_row_affine`] (one octave of a fractal sum's gradient
+    /// row, see [`Field2::fill_row_grad`] of `Fractal`). The gradient is
+    /// with respect to `q_i` (no factor `scale`). Kernel noises override it
+    /// with their SIMD kernels; the result is the per-point one bit for bit.
+    fn fill_row_grad_affine(
+        &self,
+        origin: DVec2,
+        dx: f64,
+        scale: f64,
+        offset: DVec2,
+        out: &mut [Grad2],
+    ) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o =
+                self.sample_grad64(DVec2::new(origin.x + i as f64 * dx, origin.y) * scale + offset);
+        }
+    }
+
     /// Fills `out[i] = sample64(DVec2::new(origin.x + i * dx, origin.y) *
     /// scale + offset)`: a row seen through an affine map, e.g. one octave
     /// of a fractal sum (SIMD kernels override it).
@@ -240,6 +260,21 @@ pub trait Field3: Send + Sync {
         }
     }
 
+    /// Fills `out[i] = sample_grad64((origin + i * step) * scale + offset)`;
+    /// see [`Field2::fill_row_grad_affine`].
+    fn fill_row_grad_affine(
+        &self,
+        origin: DVec3,
+        step: DVec3,
+        scale: f64,
+        offset: DVec3,
+        out: &mut [Grad3],
+    ) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.sample_grad64((origin + step * i as f64) * scale + offset);
+        }
+    }
+
     /// Fills `out[i] = sample64((origin + i * step) * scale + offset)`: a row
     /// seen through an affine map, e.g. one octave of a fractal sum.
     fn fill_row_affine(
@@ -337,6 +372,10 @@ macro_rules! forward_field {
             #[inline]
             fn fill_row_grad(&self, origin: $dv, step: $step, out: &mut [$g]) {
                 (**self).fill_row_grad(origin, step, out)
+            }
+            #[inline]
+            fn fill_row_grad_affine(&self, origin: $dv, step: $step, scale: f64, offset: $dv, out: &mut [$g]) {
+                (**self).fill_row_grad_affine(origin, step, scale, offset, out)
             }
             #[inline]
             fn fill_row_affine(&self, origin: $dv, step: $step, scale: f64, offset: $dv, out: &mut [f32]) {

@@ -82,6 +82,16 @@ impl Field2 for Basis<2> {
     fn fill_row_grad(&self, origin: glam::DVec2, dx: f64, out: &mut [Grad2]) {
         each!(self, n => n.fill_row_grad(origin, dx, out))
     }
+    fn fill_row_grad_affine(
+        &self,
+        origin: glam::DVec2,
+        dx: f64,
+        scale: f64,
+        offset: glam::DVec2,
+        out: &mut [Grad2],
+    ) {
+        each!(self, n => n.fill_row_grad_affine(origin, dx, scale, offset, out))
+    }
     fn fill_row_affine(
         &self,
         origin: glam::DVec2,
@@ -129,6 +139,16 @@ impl Field3 for Basis<3> {
     }
     fn fill_row_grad(&self, origin: glam::DVec3, step: glam::DVec3, out: &mut [Grad3]) {
         each!(self, n => n.fill_row_grad(origin, step, out))
+    }
+    fn fill_row_grad_affine(
+        &self,
+        origin: glam::DVec3,
+        step: glam::DVec3,
+        scale: f64,
+        offset: glam::DVec3,
+        out: &mut [Grad3],
+    ) {
+        each!(self, n => n.fill_row_grad_affine(origin, step, scale, offset, out))
     }
     fn fill_row_affine(
         &self,

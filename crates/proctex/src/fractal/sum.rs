@@ -412,16 +412,9 @@ impl<N> Fractal<N> {
         mean_term: f32,
         mut octave: impl FnMut(&Octave<N>) -> (f32, G),
     ) -> (f32, G) {
-        let kind = self.params.kind;
-        let o = self.params.ridge_offset;
-        let g = self.params.ridge_weight;
         let full = keep.floor() as usize;
         let fade = smoothstep(0.3, 0.7, (keep - keep.floor()) as f32);
-        let mut sum = 0.0f32;
-        let mut grad = G::default();
-        // Ridged state: previous signal and its gradient.
-        let mut prev_s = 0.0f32;
-        let mut prev_ds = G::default();
+        let mut acc = Acc::default();
         for (i, oct) in self.octaves.iter().enumerate() {
             // Weight of the real noise in this octave: 1, the fade, or 0
             // (replaced by its mean).
@@ -437,58 +430,168 @@ impl<N> Fractal<N> {
             } else {
                 (0.0, G::default())
             };
-            match kind {
-                FractalKind::Fbm => {
-                    sum += oct.amp * w_real * n;
-                    grad = grad + dn * (oct.amp * w_real);
-                }
-                FractalKind::Turbulence => {
-                    let sgn = if n > 0.0 {
-                        1.0
-                    } else if n < 0.0 {
-                        -1.0
-                    } else {
-                        0.0
-                    };
-                    let t = w_real * n.abs() + (1.0 - w_real) * mean_term;
-                    sum += oct.amp * t;
-                    grad = grad + dn * (oct.amp * w_real * sgn);
-                }
-                FractalKind::Ridged => {
-                    let sgn = if n > 0.0 {
-                        1.0
-                    } else if n < 0.0 {
-                        -1.0
-                    } else {
-                        0.0
-                    };
-                    // Clamped at 0: valleys stay flat instead of growing
-                    // secondary ridges where |n| > o.
-                    let r = (o - n.abs()).max(0.0);
-                    let term = w_real * r * r + (1.0 - w_real) * mean_term;
-                    let dterm = dn * (-2.0 * r * sgn * w_real);
-                    let (w, dw) = if i == 0 {
+            self.add_octave(i, oct, w_real, mean_term, n, dn, &mut acc);
+        }
+        (acc.sum * self.norm, acc.grad * self.norm)
+    }
+
+    /// Adds octave `i` (noise value `n`, gradient `dn` already times `f_i`,
+    /// real-noise weight `w_real`, mean term for the rest) to one sample's
+    /// running state: the single formula of every gradient path, per point
+    /// ([`Fractal::combine`]) and per row ([`Fractal::sum_grad_rows`]).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn add_octave<G: GradVec>(
+        &self,
+        i: usize,
+        oct: &Octave<N>,
+        w_real: f32,
+        mean_term: f32,
+        n: f32,
+        dn: G,
+        acc: &mut Acc<G>,
+    ) {
+        let o = self.params.ridge_offset;
+        let g = self.params.ridge_weight;
+        match self.params.kind {
+            FractalKind::Fbm => {
+                acc.sum += oct.amp * w_real * n;
+                acc.grad = acc.grad + dn * (oct.amp * w_real);
+            }
+            FractalKind::Turbulence => {
+                let sgn = if n > 0.0 {
+                    1.0
+                } else if n < 0.0 {
+                    -1.0
+                } else {
+                    0.0
+                };
+                let t = w_real * n.abs() + (1.0 - w_real) * mean_term;
+                acc.sum += oct.amp * t;
+                acc.grad = acc.grad + dn * (oct.amp * w_real * sgn);
+            }
+            FractalKind::Ridged => {
+                let sgn = if n > 0.0 {
+                    1.0
+                } else if n < 0.0 {
+                    -1.0
+                } else {
+                    0.0
+                };
+                // Clamped at 0: valleys stay flat instead of growing
+                // secondary ridges where |n| > o.
+                let r = (o - n.abs()).max(0.0);
+                let term = w_real * r * r + (1.0 - w_real) * mean_term;
+                let dterm = dn * (-2.0 * r * sgn * w_real);
+                let (w, dw) = if i == 0 {
+                    (1.0, G::default())
+                } else {
+                    let x = g * acc.prev_s;
+                    if x <= 0.0 {
+                        (0.0, G::default())
+                    } else if x >= 1.0 {
                         (1.0, G::default())
                     } else {
-                        let x = g * prev_s;
-                        if x <= 0.0 {
-                            (0.0, G::default())
-                        } else if x >= 1.0 {
-                            (1.0, G::default())
-                        } else {
-                            (x, prev_ds * g)
-                        }
-                    };
-                    let s = w * term;
-                    let ds = dterm * w + dw * term;
-                    sum += oct.amp * s;
-                    grad = grad + ds * oct.amp;
-                    prev_s = s;
-                    prev_ds = ds;
+                        (x, acc.prev_ds * g)
+                    }
+                };
+                let s = w * term;
+                let ds = dterm * w + dw * term;
+                acc.sum += oct.amp * s;
+                acc.grad = acc.grad + ds * oct.amp;
+                acc.prev_s = s;
+                acc.prev_ds = ds;
+            }
+        }
+    }
+}
+
+/// One sample's running state in the octave loop: the sum and its gradient,
+/// and (ridged) the previous octave's signal and its gradient. Starts at 0.
+#[derive(Clone, Copy, Default)]
+struct Acc<G> {
+    sum: f32,
+    grad: G,
+    prev_s: f32,
+    prev_ds: G,
+}
+
+/// A value-and-gradient sample (`Grad2`, `Grad3`) split into its parts.
+trait GradSample: Copy + Default {
+    type G: GradVec;
+    fn parts(self) -> (f32, Self::G);
+    fn from_parts(value: f32, grad: Self::G) -> Self;
+}
+
+impl GradSample for Grad2 {
+    type G = Vec2;
+    #[inline(always)]
+    fn parts(self) -> (f32, Vec2) {
+        (self.value, self.grad)
+    }
+    #[inline(always)]
+    fn from_parts(value: f32, grad: Vec2) -> Self {
+        Grad2::new(value, grad)
+    }
+}
+
+impl GradSample for Grad3 {
+    type G = Vec3;
+    #[inline(always)]
+    fn parts(self) -> (f32, Vec3) {
+        (self.value, self.grad)
+    }
+    #[inline(always)]
+    fn from_parts(value: f32, grad: Vec3) -> Self {
+        Grad3::new(value, grad)
+    }
+}
+
+impl<N> Fractal<N> {
+    /// The batch gradient path: each octave's row of values and gradients
+    /// from `octave_row` (the base noise's `fill_row_grad_affine`, i.e. its
+    /// SIMD kernel, at the octave points `p * f_i + offset_i`), folded
+    /// sample by sample through [`Fractal::add_octave`] with every octave
+    /// kept, as [`Fractal::combine`] does per point; so the result equals
+    /// `sample_grad64` bit for bit. Samples where `finite(i)` is false (a
+    /// non-finite row point) are 0 with a zero gradient, as per point.
+    fn sum_grad_rows<R: GradSample>(
+        &self,
+        out: &mut [R],
+        mut octave_row: impl FnMut(&Octave<N>, &mut [R]),
+        finite: impl Fn(usize) -> bool,
+    ) {
+        // `out` holds each octave's row; the states start at 0 (`combine`)
+        // and take octave 0 as they are built (no separate zeroing pass).
+        let mut acc: Vec<Acc<R::G>> = Vec::with_capacity(out.len());
+        for (i, oct) in self.octaves.iter().enumerate() {
+            octave_row(oct, out);
+            // `combine` with every octave kept: weight 1, mean term 0.
+            let f = oct.freq as f32;
+            let add = |a: &mut Acc<R::G>, r: &R| {
+                let (n, dn) = r.parts();
+                self.add_octave(i, oct, 1.0, 0.0, n, dn * f, a);
+            };
+            if i == 0 {
+                acc.extend(out.iter().map(|r| {
+                    let mut a = Acc::default();
+                    add(&mut a, r);
+                    a
+                }));
+            } else {
+                for (a, r) in acc.iter_mut().zip(&*out) {
+                    add(a, r);
                 }
             }
         }
-        (sum * self.norm, grad * self.norm)
+        acc.resize(out.len(), Acc::default());
+        for (k, (o, a)) in out.iter_mut().zip(&acc).enumerate() {
+            *o = if finite(k) {
+                R::from_parts(a.sum * self.norm, a.grad * self.norm)
+            } else {
+                R::default()
+            };
+        }
     }
 }
 
@@ -549,6 +652,43 @@ impl<N: Field2 + Reseed> Fractal<N> {
             }
         });
         Grad2::new(v, g)
+    }
+}
+
+impl<N: Field2 + Reseed> Fractal<N> {
+    /// [`Field2::fill_row_grad`] with the octave rows from `octave_row` (the
+    /// base noise's `fill_row_grad_affine`; tests pass a SIMD-level-forced
+    /// one).
+    fn row_grad2(
+        &self,
+        origin: DVec2,
+        dx: f64,
+        out: &mut [Grad2],
+        octave_row: impl Fn(&N, DVec2, f64, f64, DVec2, &mut [Grad2]),
+    ) {
+        self.sum_grad_rows(
+            out,
+            |o, row| octave_row(&o.noise, origin, dx, o.freq, o.offset.truncate(), row),
+            |i| DVec2::new(origin.x + i as f64 * dx, origin.y).is_finite(),
+        );
+    }
+}
+
+impl<N: Field3 + Reseed> Fractal<N> {
+    /// [`Field3::fill_row_grad`] with the octave rows from `octave_row`, as
+    /// [`Fractal::row_grad2`].
+    fn row_grad3(
+        &self,
+        origin: DVec3,
+        step: DVec3,
+        out: &mut [Grad3],
+        octave_row: impl Fn(&N, DVec3, DVec3, f64, DVec3, &mut [Grad3]),
+    ) {
+        self.sum_grad_rows(
+            out,
+            |o, row| octave_row(&o.noise, origin, step, o.freq, o.offset, row),
+            |i| (origin + step * i as f64).is_finite(),
+        );
     }
 }
 
@@ -737,6 +877,17 @@ impl<N: Field2 + Reseed> Field2 for Fractal<N> {
     fn sample_grad64(&self, p: DVec2) -> Grad2 {
         self.eval2(p, f64::from(self.params.octaves), true)
     }
+    /// Value and gradient rows, `out[i] = sample_grad64(origin + i * (dx,
+    /// 0))` bit for bit (every kind, offsets, NaN/inf/huge points; at every
+    /// SIMD level): each octave's row of values and gradients comes from the
+    /// base noise's [`Field2::fill_row_grad_affine`] (the SIMD kernels of
+    /// the kernel noises) at `p * f_i + offset_i`, and the rows are combined
+    /// sample by sample with the per-point path's own code.
+    fn fill_row_grad(&self, origin: DVec2, dx: f64, out: &mut [Grad2]) {
+        self.row_grad2(origin, dx, out, |n, o, dx, s, off, row| {
+            n.fill_row_grad_affine(o, dx, s, off, row)
+        });
+    }
     fn has_analytic_gradient(&self) -> bool {
         self.octaves[0].noise.has_analytic_gradient()
     }
@@ -783,6 +934,14 @@ impl<N: Field3 + Reseed> Field3 for Fractal<N> {
     }
     fn sample_grad64(&self, p: DVec3) -> Grad3 {
         self.eval3(p, f64::from(self.params.octaves), true)
+    }
+    /// Value and gradient rows along any `step`, `out[i] =
+    /// sample_grad64(origin + i * step)` bit for bit; as the 2D
+    /// `fill_row_grad` (octave rows from [`Field3::fill_row_grad_affine`]).
+    fn fill_row_grad(&self, origin: DVec3, step: DVec3, out: &mut [Grad3]) {
+        self.row_grad3(origin, step, out, |n, o, step, s, off, row| {
+            n.fill_row_grad_affine(o, step, s, off, row)
+        });
     }
     fn has_analytic_gradient(&self) -> bool {
         self.octaves[0].noise.has_analytic_gradient()
@@ -1434,6 +1593,247 @@ mod tests {
             let r =
                 cov / ((sa2 / n - (sa / n).powi(2)).sqrt() * (sc2 / n - (sc / n).powi(2)).sqrt());
             assert!(r.abs() < 0.1, "seed correlation {r}");
+        }
+    }
+
+    /// The batch gradient rows (`fill_row_grad`) against the per-point
+    /// `sample_grad64`, bit for bit, at every SIMD level.
+    mod grad_rows {
+        use super::*;
+        use crate::interp::Interp;
+        use crate::lattice::Period;
+        use crate::noise::improved::{ImprovedParams, ImprovedPerlin};
+        use crate::noise::perlin::{Perlin, PerlinParams};
+        use crate::noise::value::{ValueNoise, ValueParams};
+        use crate::simd::glue::{fill_line_grad2_at, fill_line_grad3_at, Line, Rows2, Rows3};
+        use crate::simd::supported;
+        use proptest::prelude::*;
+
+        fn bits2(g: &Grad2) -> [u32; 3] {
+            [g.value.to_bits(), g.grad.x.to_bits(), g.grad.y.to_bits()]
+        }
+
+        fn bits3(g: &Grad3) -> [u32; 4] {
+            [
+                g.value.to_bits(),
+                g.grad.x.to_bits(),
+                g.grad.y.to_bits(),
+                g.grad.z.to_bits(),
+            ]
+        }
+
+        /// The row at every level (octave rows forced to that level) and
+        /// through the public `fill_row_grad` equals `sample_grad64` per
+        /// point.
+        fn check2<N: Rows2 + Reseed>(f: &Fractal<N>, origin: DVec2, dx: f64, n: usize) {
+            let want: Vec<[u32; 3]> = (0..n)
+                .map(|i| bits2(&f.sample_grad64(DVec2::new(origin.x + i as f64 * dx, origin.y))))
+                .collect();
+            let mut out = vec![Grad2::new(f32::NAN, Vec2::NAN); n];
+            f.fill_row_grad(origin, dx, &mut out);
+            let got: Vec<_> = out.iter().map(bits2).collect();
+            assert_eq!(got, want, "fill_row_grad at {origin} dx {dx}");
+            for level in supported() {
+                out.fill(Grad2::new(f32::NAN, Vec2::NAN));
+                f.row_grad2(origin, dx, &mut out, |nz, o, dx, scale, off, row| {
+                    let line = Line {
+                        origin: o.to_array(),
+                        dx,
+                        pre: 1.0,
+                        scale,
+                        offset: off.to_array(),
+                    };
+                    fill_line_grad2_at(nz, level, &line, row);
+                });
+                let got: Vec<_> = out.iter().map(bits2).collect();
+                assert_eq!(got, want, "{level:?} at {origin} dx {dx}");
+            }
+        }
+
+        /// As [`check2`] for 3D rows along `step`.
+        fn check3<N: Rows3 + Reseed>(f: &Fractal<N>, origin: DVec3, step: DVec3, n: usize) {
+            let want: Vec<[u32; 4]> = (0..n)
+                .map(|i| bits3(&f.sample_grad64(origin + step * i as f64)))
+                .collect();
+            let mut out = vec![Grad3::new(f32::NAN, Vec3::NAN); n];
+            f.fill_row_grad(origin, step, &mut out);
+            let got: Vec<_> = out.iter().map(bits3).collect();
+            assert_eq!(got, want, "fill_row_grad at {origin} step {step}");
+            for level in supported() {
+                out.fill(Grad3::new(f32::NAN, Vec3::NAN));
+                f.row_grad3(origin, step, &mut out, |nz, o, st, scale, off, row| {
+                    fill_line_grad3_at(nz, level, o, st, scale, off, row);
+                });
+                let got: Vec<_> = out.iter().map(bits3).collect();
+                assert_eq!(got, want, "{level:?} at {origin} step {step}");
+            }
+        }
+
+        /// Ordinary, negative, huge (~1e9), beyond-f32 and non-finite
+        /// coordinates, and both zeros.
+        fn coord() -> impl Strategy<Value = f64> {
+            prop_oneof![
+                6 => -50.0f64..50.0,
+                2 => -3e9f64..3e9,
+                1 => prop_oneof![1e39f64..1e40, -1e40f64..-1e39],
+                1 => prop_oneof![
+                    Just(0.0f64),
+                    Just(-0.0f64),
+                    Just(f64::NAN),
+                    Just(f64::INFINITY),
+                    Just(f64::NEG_INFINITY),
+                    Just(1e308),
+                ],
+            ]
+        }
+
+        fn step() -> impl Strategy<Value = f64> {
+            prop_oneof![
+                4 => -0.3f64..0.3,
+                2 => 0.001f64..0.02,
+                2 => -2.0f64..2.0,
+                1 => prop_oneof![Just(0.0f64), Just(-0.0f64), 1e8f64..1e10, Just(f64::NAN)],
+            ]
+        }
+
+        /// Every kind, octave count, lacunarity, gain, offsets mode (custom
+        /// offsets with negative zeros) and ridge setting.
+        fn params() -> impl Strategy<Value = FractalParams> {
+            (
+                0usize..3,
+                1u32..7,
+                prop_oneof![Just(1.0f64), Just(0.37), 0.01f64..4.0],
+                prop_oneof![Just(2.0f64), 1.5f64..3.0],
+                prop_oneof![Just(0.5f32), 0.3f32..1.0],
+                0usize..3,
+                proptest::collection::vec(
+                    prop_oneof![3 => -300.0f64..300.0, 1 => Just(-0.0f64), 1 => Just(0.0f64)],
+                    18,
+                ),
+                0.5f32..1.2,
+                prop_oneof![Just(2.0f32), 0.0f32..8.0],
+            )
+                .prop_map(|(k, oct, f, lac, gain, om, c, ro, rw)| {
+                    let offsets = match om {
+                        0 => Offsets::Zero,
+                        1 => Offsets::Random,
+                        _ => Offsets::Custom(
+                            c.chunks(3).map(|v| DVec3::new(v[0], v[1], v[2])).collect(),
+                        ),
+                    };
+                    FractalParams {
+                        ridge_offset: ro,
+                        ridge_weight: rw,
+                        ..FractalParams::new(KINDS[k], oct)
+                            .with_frequency(f)
+                            .with_lacunarity(lac)
+                            .with_gain(gain)
+                            .with_offsets(offsets)
+                    }
+                })
+        }
+
+        fn perlin<const D: usize>(amp: f32, freq: f64, period: u32) -> Perlin<D> {
+            Perlin::new(PerlinParams {
+                frequency: freq,
+                period: Period::splat(period),
+                value_amplitude: amp,
+                ..Default::default()
+            })
+            .unwrap()
+        }
+
+        proptest! {
+            #![proptest_config(ProptestConfig::with_cases(96))]
+            #[test]
+            fn grad_rows_2d_equal_per_point_bit_for_bit(
+                seed in 0u64..1000, params in params(), x0 in coord(), y in coord(),
+                dx in step(), n in 0usize..48, base in 0usize..4,
+                amp in prop_oneof![Just(0.0f32), 0.0f32..1.0], period in prop_oneof![Just(0u32), 1u32..9],
+                k in 0usize..6,
+            ) {
+                let o = DVec2::new(x0, y);
+                match base {
+                    0 | 1 => check2(&Fractal::new(perlin::<2>(amp, 1.0, period), Seed(seed), params).unwrap(), o, dx, n),
+                    2 => check2(&Fractal::new(ImprovedPerlin::<2>::new(ImprovedParams { period: Period::splat(period), ..Default::default() }).unwrap(), Seed(seed), params).unwrap(), o, dx, n),
+                    _ => check2(&Fractal::new(ValueNoise::<2>::new(ValueParams { interp: Interp::ALL[k], ..Default::default() }).unwrap(), Seed(seed), params).unwrap(), o, dx, n),
+                }
+            }
+
+            #[test]
+            fn grad_rows_3d_equal_per_point_bit_for_bit(
+                seed in 0u64..1000, params in params(), x0 in coord(), y in coord(),
+                z in coord(), dx in step(), sy in prop_oneof![3 => Just(0.0f64), 1 => Just(-0.0f64), 1 => -0.5f64..0.5],
+                sz in prop_oneof![3 => Just(0.0f64), 1 => Just(-0.0f64), 1 => -0.5f64..0.5],
+                n in 0usize..40, base in 0usize..3,
+                amp in prop_oneof![Just(0.0f32), 0.0f32..1.0], period in prop_oneof![Just(0u32), 1u32..9],
+                k in 0usize..6,
+            ) {
+                let (o, st) = (DVec3::new(x0, y, z), DVec3::new(dx, sy, sz));
+                match base {
+                    0 => check3(&Fractal::new(perlin::<3>(amp, 1.0, period), Seed(seed), params).unwrap(), o, st, n),
+                    1 => check3(&Fractal::new(ImprovedPerlin::<3>::new(ImprovedParams { period: Period::splat(period), ..Default::default() }).unwrap(), Seed(seed), params).unwrap(), o, st, n),
+                    _ => check3(&Fractal::new(ValueNoise::<3>::new(ValueParams { interp: Interp::ALL[k], ..Default::default() }).unwrap(), Seed(seed), params).unwrap(), o, st, n),
+                }
+            }
+        }
+
+        /// Rows over a tileable sum (lattice-aligned, across the period
+        /// seam), a long row (many kernel chunks), and rows through zeros
+        /// of the octave noises (integer points with zero offsets, where
+        /// turbulence's and ridged's sign is 0).
+        #[test]
+        fn tileable_long_and_zero_rows() {
+            let t = presets::fbm2_tileable(Seed(5), 4);
+            for y in [0.0, -0.0, 0.125, 3.9375, 4.0] {
+                check2(&t, DVec2::new(-4.0, y), 1.0 / 64.0, 600);
+            }
+            for kind in KINDS {
+                let z = FractalParams::new(kind, 5).with_offsets(Offsets::Zero);
+                let f = Fractal::new(perlin::<2>(0.0, 1.0, 0), Seed(3), z.clone()).unwrap();
+                check2(&f, DVec2::new(-3.0, 2.0), 0.5, 64);
+                check2(&f, DVec2::new(-0.0, -0.0), -0.0, 8);
+                let f = Fractal::new(perlin::<3>(0.0, 1.0, 0), Seed(3), z).unwrap();
+                check3(
+                    &f,
+                    DVec3::new(-3.0, 2.0, -0.0),
+                    DVec3::new(0.5, 0.0, -0.0),
+                    64,
+                );
+                let f = presets::perlin2(Seed(9), FractalParams::new(kind, 6)).unwrap();
+                check2(&f, DVec2::new(-123.4, 56.7), 0.013, 2048);
+            }
+        }
+
+        /// The row gradients are the analytic gradient: they agree with a
+        /// central finite difference of the row values (away from the
+        /// measure-zero kinks of turbulence and ridged).
+        #[test]
+        fn row_gradients_match_finite_differences() {
+            let h = 1e-5;
+            for kind in KINDS {
+                let f = presets::perlin2(Seed(8), FractalParams::new(kind, 4)).unwrap();
+                let (o, dx, n) = (DVec2::new(-2.3, 1.7), 0.021, 300);
+                let mut g = vec![Grad2::default(); n];
+                f.fill_row_grad(o, dx, &mut g);
+                let (mut lo, mut hi) = (vec![0.0; n], vec![0.0; n]);
+                f.fill_row(o - DVec2::X * h, dx, &mut lo);
+                f.fill_row(o + DVec2::X * h, dx, &mut hi);
+                let mut bad = 0;
+                for i in 0..n {
+                    let p = DVec2::new(o.x + i as f64 * dx, o.y);
+                    let fy = (Field2::sample64(&f, p + DVec2::Y * h)
+                        - Field2::sample64(&f, p - DVec2::Y * h))
+                        as f64
+                        / (2.0 * h);
+                    let fx = (hi[i] - lo[i]) as f64 / (2.0 * h);
+                    let fd = Vec2::new(fx as f32, fy as f32);
+                    if (fd - g[i].grad).length() > 2e-2 * (1.0 + fd.length()) {
+                        bad += 1;
+                    }
+                }
+                assert!(bad <= 3, "{kind:?}: {bad} of {n} row gradients disagree");
+            }
         }
     }
 }

@@ -70,8 +70,8 @@ pub(crate) fn node<const D: usize>(period: &Period<D>, cell: [i32; D], off: [i32
 /// methods `eval_grad(&self, [i32; D], [f32; D]) -> (f32, [f32; D])` (value
 /// and gradient in lattice units) and the fields `freq: f64`, `freq32: f32`.
 /// `lattice_field!($t, rows)` also routes the batch methods (`fill_row`,
-/// `fill_row_grad`, `fill_row_affine`, `fill_row_scaled`,
-/// `fill_row_affine_pre`) through the SIMD row kernels of
+/// `fill_row_grad`, `fill_row_grad_affine`, `fill_row_affine`,
+/// `fill_row_scaled`, `fill_row_affine_pre`) through the SIMD row kernels of
 /// `crate::simd::glue`.
 macro_rules! lattice_field {
     ($t:ident) => {
@@ -95,6 +95,16 @@ macro_rules! lattice_field {
                     out: &mut [$crate::field::Grad2],
                 ) {
                     $crate::simd::glue::fill_row_grad2(self, origin, dx, out)
+                }
+                fn fill_row_grad_affine(
+                    &self,
+                    origin: ::glam::DVec2,
+                    dx: f64,
+                    scale: f64,
+                    offset: ::glam::DVec2,
+                    out: &mut [$crate::field::Grad2],
+                ) {
+                    $crate::simd::glue::fill_row_grad_affine2(self, origin, dx, scale, offset, out)
                 }
                 fn fill_row_affine(
                     &self,
@@ -142,6 +152,16 @@ macro_rules! lattice_field {
                     out: &mut [$crate::field::Grad3],
                 ) {
                     $crate::simd::glue::fill_row_grad3(self, origin, step, out)
+                }
+                fn fill_row_grad_affine(
+                    &self,
+                    origin: ::glam::DVec3,
+                    step: ::glam::DVec3,
+                    scale: f64,
+                    offset: ::glam::DVec3,
+                    out: &mut [$crate::field::Grad3],
+                ) {
+                    $crate::simd::glue::fill_row_grad_affine3(self, origin, step, scale, offset, out)
                 }
                 fn fill_row_affine(
                     &self,

@@ -195,6 +195,54 @@ pub(crate) fn fill_row2_at<N: Rows2>(f: &N, level: Level, origin: DVec2, dx: f64
     }
 }
 
+/// Values and gradients of `line` through the 2D kernels at `level` into
+/// `out`; false (nothing written) when they do not apply.
+fn grad_line2<N: Rows2>(f: &N, level: Level, line: &Line<2>, out: &mut [Grad2]) -> bool {
+    let n = out.len();
+    with_grad_buf(3 * n, |buf| {
+        let (v, g) = buf.split_at_mut(n);
+        let (gx, gy) = g.split_at_mut(n);
+        let o = Out {
+            v: v.as_mut_ptr(),
+            g: Some([gx.as_mut_ptr(), gy.as_mut_ptr()]),
+        };
+        // SAFETY: the pointers cover `n` values each.
+        if !unsafe { f.rows2(level, line, n, o) } {
+            return false;
+        }
+        for (i, r) in out.iter_mut().enumerate() {
+            *r = Grad2::new(v[i], Vec2::new(gx[i], gy[i]));
+        }
+        true
+    })
+}
+
+thread_local! {
+    /// The value and gradient planes of [`grad_line2`] / [`grad_line3`],
+    /// reused across rows and octaves.
+    static GRAD_BUF: RefCell<Vec<f32>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Runs `f` on a per-thread buffer of `len` floats (contents unspecified;
+/// a fresh one if the buffer is in use).
+fn with_grad_buf<R>(len: usize, f: impl FnOnce(&mut [f32]) -> R) -> R {
+    let mut buf = GRAD_BUF
+        .with(|b| b.try_borrow_mut().map(|mut b| std::mem::take(&mut *b)))
+        .unwrap_or_default();
+    if buf.len() < len {
+        buf.resize(len, 0.0);
+    }
+    let r = f(&mut buf[..len]);
+    GRAD_BUF.with(|b| {
+        if let Ok(mut b) = b.try_borrow_mut() {
+            if b.len() < buf.len() {
+                *b = buf;
+            }
+        }
+    });
+    r
+}
+
 /// `fill_row_grad` at `level`.
 pub(crate) fn fill_row_grad2_at<N: Rows2>(
     f: &N,
@@ -203,25 +251,23 @@ pub(crate) fn fill_row_grad2_at<N: Rows2>(
     dx: f64,
     out: &mut [Grad2],
 ) {
-    let n = out.len();
-    if level > Level::Scalar {
-        let mut buf = vec![0.0f32; 3 * n];
-        let (v, g) = buf.split_at_mut(n);
-        let (gx, gy) = g.split_at_mut(n);
-        let o = Out {
-            v: v.as_mut_ptr(),
-            g: Some([gx.as_mut_ptr(), gy.as_mut_ptr()]),
-        };
-        // SAFETY: the pointers cover `n` values each.
-        if unsafe { f.rows2(level, &plain2(origin, dx), n, o) } {
-            for (i, r) in out.iter_mut().enumerate() {
-                *r = Grad2::new(v[i], Vec2::new(gx[i], gy[i]));
-            }
-            return;
-        }
+    if level > Level::Scalar && grad_line2(f, level, &plain2(origin, dx), out) {
+        return;
     }
     for (i, r) in out.iter_mut().enumerate() {
         *r = f.sample_grad64(DVec2::new(origin.x + i as f64 * dx, origin.y));
+    }
+}
+
+/// `fill_row_grad_affine` at `level`: `sample_grad64` at each point of
+/// `line` (the scalar reference loop for `Level::Scalar` or where kernels
+/// do not apply).
+pub(crate) fn fill_line_grad2_at<N: Rows2>(f: &N, level: Level, line: &Line<2>, out: &mut [Grad2]) {
+    if level > Level::Scalar && grad_line2(f, level, line, out) {
+        return;
+    }
+    for (i, r) in out.iter_mut().enumerate() {
+        *r = f.sample_grad64(DVec2::from_array(line.point(i)));
     }
 }
 
@@ -350,6 +396,29 @@ pub(crate) fn fill_scaled2_at<N: Rows2>(
     }
 }
 
+/// Values and gradients of `line` through the 3D kernels at `level` into
+/// `out`; false (nothing written) when they do not apply.
+fn grad_line3<N: Rows3>(f: &N, level: Level, line: &Line<3>, out: &mut [Grad3]) -> bool {
+    let n = out.len();
+    with_grad_buf(4 * n, |buf| {
+        let (v, g) = buf.split_at_mut(n);
+        let (gx, g) = g.split_at_mut(n);
+        let (gy, gz) = g.split_at_mut(n);
+        let o = Out {
+            v: v.as_mut_ptr(),
+            g: Some([gx.as_mut_ptr(), gy.as_mut_ptr(), gz.as_mut_ptr()]),
+        };
+        // SAFETY: the pointers cover `n` values each.
+        if !unsafe { f.rows3(level, line, n, o) } {
+            return false;
+        }
+        for (i, r) in out.iter_mut().enumerate() {
+            *r = Grad3::new(v[i], Vec3::new(gx[i], gy[i], gz[i]));
+        }
+        true
+    })
+}
+
 /// `fill_row_grad` at `level` for a 3D row.
 pub(crate) fn fill_row_grad3_at<N: Rows3>(
     f: &N,
@@ -358,28 +427,41 @@ pub(crate) fn fill_row_grad3_at<N: Rows3>(
     step: DVec3,
     out: &mut [Grad3],
 ) {
-    let n = out.len();
     if level > Level::Scalar {
         if let Some(line) = plain3(origin, step) {
-            let mut buf = vec![0.0f32; 4 * n];
-            let (v, g) = buf.split_at_mut(n);
-            let (gx, g) = g.split_at_mut(n);
-            let (gy, gz) = g.split_at_mut(n);
-            let o = Out {
-                v: v.as_mut_ptr(),
-                g: Some([gx.as_mut_ptr(), gy.as_mut_ptr(), gz.as_mut_ptr()]),
-            };
-            // SAFETY: the pointers cover `n` values each.
-            if unsafe { f.rows3(level, &line, n, o) } {
-                for (i, r) in out.iter_mut().enumerate() {
-                    *r = Grad3::new(v[i], Vec3::new(gx[i], gy[i], gz[i]));
-                }
+            if grad_line3(f, level, &line, out) {
                 return;
             }
         }
     }
     for (i, r) in out.iter_mut().enumerate() {
         *r = f.sample_grad64(origin + step * i as f64);
+    }
+}
+
+/// `fill_row_grad_affine` at `level` for 3D rows (kernels for rows along x
+/// only).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn fill_line_grad3_at<N: Rows3>(
+    f: &N,
+    level: Level,
+    origin: DVec3,
+    step: DVec3,
+    scale: f64,
+    offset: DVec3,
+    out: &mut [Grad3],
+) {
+    if level > Level::Scalar {
+        if let Some(mut line) = plain3(origin, step) {
+            line.scale = scale;
+            line.offset = offset.to_array();
+            if grad_line3(f, level, &line, out) {
+                return;
+            }
+        }
+    }
+    for (i, r) in out.iter_mut().enumerate() {
+        *r = f.sample_grad64((origin + step * i as f64) * scale + offset);
     }
 }
 
@@ -443,6 +525,25 @@ pub(crate) fn fill_row_grad2<N: Rows2>(f: &N, origin: DVec2, dx: f64, out: &mut 
     fill_row_grad2_at(f, active(), origin, dx, out);
 }
 
+/// `Field2::fill_row_grad_affine` of a kernel noise.
+pub(crate) fn fill_row_grad_affine2<N: Rows2>(
+    f: &N,
+    origin: DVec2,
+    dx: f64,
+    scale: f64,
+    offset: DVec2,
+    out: &mut [Grad2],
+) {
+    let line = Line {
+        origin: origin.to_array(),
+        dx,
+        pre: 1.0,
+        scale,
+        offset: offset.to_array(),
+    };
+    fill_line_grad2_at(f, active(), &line, out);
+}
+
 /// `Field3::fill_row` of a kernel noise.
 pub(crate) fn fill_row3<N: Rows3>(f: &N, origin: DVec3, step: DVec3, out: &mut [f32]) {
     fill_row3_at(f, active(), origin, step, out);
@@ -487,6 +588,18 @@ pub(crate) fn fill_row_scaled3<N: Rows3>(
 /// `Field3::fill_row_grad` of a kernel noise.
 pub(crate) fn fill_row_grad3<N: Rows3>(f: &N, origin: DVec3, step: DVec3, out: &mut [Grad3]) {
     fill_row_grad3_at(f, active(), origin, step, out);
+}
+
+/// `Field3::fill_row_grad_affine` of a kernel noise.
+pub(crate) fn fill_row_grad_affine3<N: Rows3>(
+    f: &N,
+    origin: DVec3,
+    step: DVec3,
+    scale: f64,
+    offset: DVec3,
+    out: &mut [Grad3],
+) {
+    fill_line_grad3_at(f, active(), origin, step, scale, offset, out);
 }
 
 fn fixed_lecture(f: f32) -> Fixed {
@@ -1123,6 +1236,37 @@ pub(crate) mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
+        /// Affine gradient rows (`fill_row_grad_affine`, the octaves of a
+        /// fractal sum's gradient row) at every level equal `sample_grad64`
+        /// at each affine point, values and gradients.
+        #[test]
+        fn affine_grad_rows_are_bit_identical(
+            seed in 0u64..1000, (x0, dx, _f, n) in row_strategy(), y in -1e3f64..1e3,
+            scale in prop_oneof![Just(1.0f64), 0.5f64..40.0], ox in -300.0f64..300.0,
+            negzero in proptest::bool::weighted(0.2), k in 0usize..6,
+        ) {
+            use crate::noise::value::ValueParams;
+            let y = if negzero { -0.0 } else { y };
+            let f2 = perlin::<2>(seed, 0.3, 0.7, 0);
+            let v2 = ValueNoise::<2>::new(ValueParams { seed: Seed(seed), frequency: 1.1, period: Period::splat(0), interp: Interp::ALL[k] }).unwrap();
+            let f3 = improved::<3>(seed, 1.3, 0);
+            let line = Line { origin: [x0, y], dx, pre: 1.0, scale, offset: [ox, -ox] };
+            let r2: Vec<_> = (0..n).map(|i| f2.sample_grad64(DVec2::from_array(line.point(i)))).collect();
+            let rv: Vec<_> = (0..n).map(|i| v2.sample_grad64(DVec2::from_array(line.point(i)))).collect();
+            let (o3, s3, off3) = (DVec3::new(x0, y, -y), DVec3::new(dx, 0.0, 0.0), DVec3::new(ox, 1.5, -ox));
+            let r3: Vec<_> = (0..n).map(|i| f3.sample_grad64((o3 + s3 * i as f64) * scale + off3)).collect();
+            for level in supported() {
+                let mut g = vec![Grad2::default(); n];
+                fill_line_grad2_at(&f2, level, &line, &mut g);
+                prop_assert_eq!(bits2(&g), bits2(&r2), "{:?}", level);
+                fill_line_grad2_at(&v2, level, &line, &mut g);
+                prop_assert_eq!(bits2(&g), bits2(&rv), "{:?}", level);
+                let mut g = vec![Grad3::default(); n];
+                fill_line_grad3_at(&f3, level, o3, s3, scale, off3, &mut g);
+                prop_assert_eq!(bits3(&g), bits3(&r3), "{:?}", level);
+            }
+        }
+
         #[test]
         fn value_rows_are_bit_identical(
             seed in 0u64..1000, period in prop_oneof![Just(0u32), 1u32..9],
