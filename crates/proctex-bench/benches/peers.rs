@@ -11,13 +11,12 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use proctex::field::{Field2, Field3};
-use proctex::fractal::sum::{Fractal, FractalParams, Offsets};
+use proctex::fractal::sum::FractalParams;
 use proctex::glam::{DVec2, DVec3};
 use proctex::noise::improved::{ImprovedParams, ImprovedPerlin2, ImprovedPerlin3};
 use proctex::noise::perlin::{Perlin2, Perlin3, PerlinParams};
 use proctex::noise::value::{ValueNoise2, ValueNoise3, ValueParams};
-use proctex::Seed;
-use proctex_bench::{FREQ, GRID2, GRID3, OCTAVES};
+use proctex_bench::{fractal2, FREQ, GRID2, GRID3, OCTAVES};
 use std::collections::BTreeMap;
 use std::hint::black_box;
 use std::sync::Mutex;
@@ -240,14 +239,7 @@ fn benches(c: &mut Criterion) {
     });
 
     // ---- fBm, 5 octaves of Perlin 2D
-    let fbm = Fractal::new(
-        Perlin2::new(PerlinParams::default()).unwrap(),
-        Seed(1),
-        FractalParams::fbm(OCTAVES)
-            .with_frequency(FREQ)
-            .with_offsets(Offsets::Random),
-    )
-    .unwrap();
+    let fbm = fractal2(FractalParams::fbm);
     run(c, "fbm5_perlin2d", "proctex", n2, || {
         fbm.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
         black_box(&out);
@@ -289,14 +281,7 @@ fn benches(c: &mut Criterion) {
 
     // ---- ridged multifractal, 5 octaves of Perlin 2D (the formulas differ
     // between crates: Musgrave's with weights in all three)
-    let ridged = Fractal::new(
-        Perlin2::new(PerlinParams::default()).unwrap(),
-        Seed(1),
-        FractalParams::ridged(OCTAVES)
-            .with_frequency(FREQ)
-            .with_offsets(Offsets::Random),
-    )
-    .unwrap();
+    let ridged = fractal2(FractalParams::ridged);
     run(c, "ridged5_perlin2d", "proctex", n2, || {
         ridged.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
         black_box(&out);

@@ -20,7 +20,7 @@
 //! same 2048 random points `rows` times (the benchmark's case).
 
 use proctex::field::{Field2, Field3, Grad2};
-use proctex::fractal::sum::{Fractal, FractalParams, Offsets};
+use proctex::fractal::sum::FractalParams;
 use proctex::glam::{DVec2, DVec3};
 use proctex::noise::gabor::{GaborNoise2, GaborParams};
 use proctex::noise::improved::{ImprovedParams, ImprovedPerlin2, ImprovedPerlin3};
@@ -28,8 +28,7 @@ use proctex::noise::perlin::{Perlin2, Perlin3, PerlinParams};
 use proctex::noise::sparse::{SparseNoise2, SparseNoise3, SparseParams};
 use proctex::noise::value::{ValueNoise2, ValueNoise3, ValueParams};
 use proctex::noise::white::{WhiteNoise2, WhiteParams};
-use proctex::Seed;
-use proctex_bench::{FREQ, GRID2, GRID3, OCTAVES};
+use proctex_bench::{fractal2, FREQ, GRID2, GRID3};
 use std::hint::black_box;
 
 fn main() {
@@ -56,28 +55,15 @@ fn main() {
             f.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
         }
         "fbm2d" | "ridged2d" | "turbulence2d" => {
-            let params = match kernel {
-                "fbm2d" => FractalParams::fbm(OCTAVES),
-                "ridged2d" => FractalParams::ridged(OCTAVES),
-                _ => FractalParams::turbulence(OCTAVES),
-            };
-            let f = Fractal::new(
-                Perlin2::new(PerlinParams::default()).unwrap(),
-                Seed(1),
-                params.with_frequency(FREQ).with_offsets(Offsets::Random),
-            )
-            .unwrap();
+            let f = fractal2(match kernel {
+                "fbm2d" => FractalParams::fbm,
+                "ridged2d" => FractalParams::ridged,
+                _ => FractalParams::turbulence,
+            });
             f.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
         }
         "fbm-grad" => {
-            let f = Fractal::new(
-                Perlin2::new(PerlinParams::default()).unwrap(),
-                Seed(1),
-                FractalParams::fbm(OCTAVES)
-                    .with_frequency(FREQ)
-                    .with_offsets(Offsets::Random),
-            )
-            .unwrap();
+            let f = fractal2(FractalParams::fbm);
             let mut g = vec![Grad2::default(); GRID2];
             for y in 0..rows {
                 f.fill_row_grad(DVec2::new(0.0, y as f64), 1.0, &mut g);

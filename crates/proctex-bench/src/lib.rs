@@ -14,6 +14,25 @@ pub const FREQ: f64 = 0.01;
 /// Number of fBm octaves.
 pub const OCTAVES: u32 = 5;
 
+/// The benchmark fractal of `kind` (`FractalParams::fbm(OCTAVES)` and the
+/// like): `OCTAVES` octaves of the default Perlin 2D at `FREQ`, random
+/// octave offsets, seed 1.
+#[must_use]
+pub fn fractal2(
+    kind: fn(u32) -> proctex::fractal::sum::FractalParams,
+) -> proctex::fractal::sum::Fractal<proctex::noise::perlin::Perlin2> {
+    use proctex::fractal::sum::{Fractal, Offsets};
+    use proctex::noise::perlin::{Perlin2, PerlinParams};
+    Fractal::new(
+        Perlin2::new(PerlinParams::default()).expect("default parameters"),
+        proctex::Seed(1),
+        kind(OCTAVES)
+            .with_frequency(FREQ)
+            .with_offsets(Offsets::Random),
+    )
+    .expect("valid constant parameters")
+}
+
 /// The stored layout `proctex bake` picks by default for a program's
 /// output: sRGB (or linear for data) RGB8 for colour, linear grey16 for
 /// scalars.

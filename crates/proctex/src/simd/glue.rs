@@ -155,12 +155,17 @@ pub(crate) trait Rows3: Field3 {
 }
 
 fn plain2(origin: DVec2, dx: f64) -> Line<2> {
+    line2(origin, dx, 1.0, 1.0, DVec2::ZERO)
+}
+
+/// The 2D line `((origin + i dx e_x) * pre) * scale + offset`.
+fn line2(origin: DVec2, dx: f64, pre: f64, scale: f64, offset: DVec2) -> Line<2> {
     Line {
         origin: origin.to_array(),
         dx,
-        pre: 1.0,
-        scale: 1.0,
-        offset: [0.0; 2],
+        pre,
+        scale,
+        offset: offset.to_array(),
     }
 }
 
@@ -479,14 +484,7 @@ pub(crate) fn fill_row_affine2<N: Rows2>(
     offset: DVec2,
     out: &mut [f32],
 ) {
-    let line = Line {
-        origin: origin.to_array(),
-        dx,
-        pre: 1.0,
-        scale,
-        offset: offset.to_array(),
-    };
-    fill_line2_at(f, active(), &line, out);
+    fill_line2_at(f, active(), &line2(origin, dx, 1.0, scale, offset), out);
 }
 
 /// `Field2::fill_row_affine_pre` of a kernel noise.
@@ -499,14 +497,7 @@ pub(crate) fn fill_row_affine_pre2<N: Rows2>(
     offset: DVec2,
     out: &mut [f32],
 ) {
-    let line = Line {
-        origin: origin.to_array(),
-        dx,
-        pre,
-        scale,
-        offset: offset.to_array(),
-    };
-    fill_line2_at(f, active(), &line, out);
+    fill_line2_at(f, active(), &line2(origin, dx, pre, scale, offset), out);
 }
 
 /// `Field2::fill_row_scaled` of a kernel noise.
@@ -534,14 +525,7 @@ pub(crate) fn fill_row_grad_affine2<N: Rows2>(
     offset: DVec2,
     out: &mut [Grad2],
 ) {
-    let line = Line {
-        origin: origin.to_array(),
-        dx,
-        pre: 1.0,
-        scale,
-        offset: offset.to_array(),
-    };
-    fill_line_grad2_at(f, active(), &line, out);
+    fill_line_grad2_at(f, active(), &line2(origin, dx, 1.0, scale, offset), out);
 }
 
 /// `Field3::fill_row` of a kernel noise.
