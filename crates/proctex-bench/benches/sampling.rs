@@ -263,6 +263,10 @@ fn benches(c: &mut Criterion) {
         // 8..DST-8) and over the whole image. At the edges the filters
         // differ: we clamp (repeat the edge texel), image and
         // fast_image_resize cut the kernel off and renormalise it.
+        // Computed again here, untimed, so the checks hold when a filter
+        // argument skipped the timed runs.
+        resample_into(&src, filter, clamp, &mut reused).unwrap();
+        resizer.resize(&fr_src, &mut dst, &opts).unwrap();
         let ours = resample(&src, DST, DST, filter, clamp).unwrap();
         assert!(ours == reused, "resample_into differs from resample");
         let theirs_img = imageops::resize(&src_img, DST as u32, DST as u32, ifilter);
