@@ -169,15 +169,32 @@ fn line2(origin: DVec2, dx: f64, pre: f64, scale: f64, offset: DVec2) -> Line<2>
     }
 }
 
-/// `fill_row_affine` at `level` (the scalar reference loop for
-/// `Level::Scalar` or where kernels do not apply).
-pub(crate) fn fill_line2_at<N: Rows2>(f: &N, level: Level, line: &Line<2>, out: &mut [f32]) {
+/// Values of `line` through the 2D kernels at `level` into `out`; false
+/// (nothing written) when they do not apply.
+fn value_line2<N: Rows2>(f: &N, level: Level, line: &Line<2>, out: &mut [f32]) -> bool {
     let o = Out {
         v: out.as_mut_ptr(),
         g: None,
     };
     // SAFETY: `o` points into `out`, `out.len()` values.
-    if level > Level::Scalar && unsafe { f.rows2(level, line, out.len(), o) } {
+    unsafe { f.rows2(level, line, out.len(), o) }
+}
+
+/// Values of `line` through the 3D kernels at `level` into `out`; false
+/// (nothing written) when they do not apply.
+fn value_line3<N: Rows3>(f: &N, level: Level, line: &Line<3>, out: &mut [f32]) -> bool {
+    let o = Out {
+        v: out.as_mut_ptr(),
+        g: None,
+    };
+    // SAFETY: `o` points into `out`, `out.len()` values.
+    unsafe { f.rows3(level, line, out.len(), o) }
+}
+
+/// `fill_row_affine` at `level` (the scalar reference loop for
+/// `Level::Scalar` or where kernels do not apply).
+pub(crate) fn fill_line2_at<N: Rows2>(f: &N, level: Level, line: &Line<2>, out: &mut [f32]) {
+    if level > Level::Scalar && value_line2(f, level, line, out) {
         return;
     }
     for (i, v) in out.iter_mut().enumerate() {
@@ -187,12 +204,7 @@ pub(crate) fn fill_line2_at<N: Rows2>(f: &N, level: Level, line: &Line<2>, out: 
 
 /// `fill_row` at `level`.
 pub(crate) fn fill_row2_at<N: Rows2>(f: &N, level: Level, origin: DVec2, dx: f64, out: &mut [f32]) {
-    let o = Out {
-        v: out.as_mut_ptr(),
-        g: None,
-    };
-    // SAFETY: as above.
-    if level > Level::Scalar && unsafe { f.rows2(level, &plain2(origin, dx), out.len(), o) } {
+    if level > Level::Scalar && value_line2(f, level, &plain2(origin, dx), out) {
         return;
     }
     for (i, v) in out.iter_mut().enumerate() {
@@ -279,12 +291,18 @@ pub(crate) fn fill_line_grad2_at<N: Rows2>(f: &N, level: Level, line: &Line<2>, 
 /// A 3D row along x, when `step` is one: y and z stay at `origin + 0.0`
 /// (as `origin + step * i` computes them).
 fn plain3(origin: DVec3, step: DVec3) -> Option<Line<3>> {
+    line3(origin, step, 1.0, 1.0, DVec3::ZERO)
+}
+
+/// The 3D line `((origin + i step) * pre) * scale + offset`, when `step`
+/// runs along x (as [`plain3`]).
+fn line3(origin: DVec3, step: DVec3, pre: f64, scale: f64, offset: DVec3) -> Option<Line<3>> {
     (step.y == 0.0 && step.z == 0.0).then_some(Line {
         origin: [origin.x, origin.y + 0.0, origin.z + 0.0],
         dx: step.x,
-        pre: 1.0,
-        scale: 1.0,
-        offset: [0.0; 3],
+        pre,
+        scale,
+        offset: offset.to_array(),
     })
 }
 
@@ -297,17 +315,10 @@ pub(crate) fn fill_row3_at<N: Rows3>(
     step: DVec3,
     out: &mut [f32],
 ) {
-    if level > Level::Scalar {
-        if let Some(line) = plain3(origin, step) {
-            let o = Out {
-                v: out.as_mut_ptr(),
-                g: None,
-            };
-            // SAFETY: `o` points into `out`.
-            if unsafe { f.rows3(level, &line, out.len(), o) } {
-                return;
-            }
-        }
+    if level > Level::Scalar
+        && plain3(origin, step).is_some_and(|line| value_line3(f, level, &line, out))
+    {
+        return;
     }
     for (i, v) in out.iter_mut().enumerate() {
         *v = f.sample64(origin + step * i as f64);
@@ -327,20 +338,11 @@ pub(crate) fn fill_line3_at<N: Rows3>(
     offset: DVec3,
     out: &mut [f32],
 ) {
-    if level > Level::Scalar {
-        if let Some(mut line) = plain3(origin, step) {
-            line.pre = pre;
-            line.scale = scale;
-            line.offset = offset.to_array();
-            let o = Out {
-                v: out.as_mut_ptr(),
-                g: None,
-            };
-            // SAFETY: `o` points into `out`.
-            if unsafe { f.rows3(level, &line, out.len(), o) } {
-                return;
-            }
-        }
+    if level > Level::Scalar
+        && line3(origin, step, pre, scale, offset)
+            .is_some_and(|line| value_line3(f, level, &line, out))
+    {
+        return;
     }
     for (i, v) in out.iter_mut().enumerate() {
         *v = f.sample64(((origin + step * i as f64) * pre) * scale + offset);
@@ -359,18 +361,11 @@ pub(crate) fn fill_scaled3_at<N: Rows3>(
     scale: f64,
     out: &mut [f32],
 ) {
-    if level > Level::Scalar {
-        if let Some(mut line) = plain3(origin, step) {
-            line.pre = scale;
-            let o = Out {
-                v: out.as_mut_ptr(),
-                g: None,
-            };
-            // SAFETY: `o` points into `out`.
-            if unsafe { f.rows3(level, &line, out.len(), o) } {
-                return;
-            }
-        }
+    if level > Level::Scalar
+        && line3(origin, step, scale, 1.0, DVec3::ZERO)
+            .is_some_and(|line| value_line3(f, level, &line, out))
+    {
+        return;
     }
     for (i, v) in out.iter_mut().enumerate() {
         *v = f.sample64((origin + step * i as f64) * scale);
@@ -386,14 +381,8 @@ pub(crate) fn fill_scaled2_at<N: Rows2>(
     scale: f64,
     out: &mut [f32],
 ) {
-    let mut line = plain2(origin, dx);
-    line.pre = scale;
-    let o = Out {
-        v: out.as_mut_ptr(),
-        g: None,
-    };
-    // SAFETY: `o` points into `out`.
-    if level > Level::Scalar && unsafe { f.rows2(level, &line, out.len(), o) } {
+    let line = line2(origin, dx, scale, 1.0, DVec2::ZERO);
+    if level > Level::Scalar && value_line2(f, level, &line, out) {
         return;
     }
     for (i, v) in out.iter_mut().enumerate() {
@@ -432,12 +421,10 @@ pub(crate) fn fill_row_grad3_at<N: Rows3>(
     step: DVec3,
     out: &mut [Grad3],
 ) {
-    if level > Level::Scalar {
-        if let Some(line) = plain3(origin, step) {
-            if grad_line3(f, level, &line, out) {
-                return;
-            }
-        }
+    if level > Level::Scalar
+        && plain3(origin, step).is_some_and(|line| grad_line3(f, level, &line, out))
+    {
+        return;
     }
     for (i, r) in out.iter_mut().enumerate() {
         *r = f.sample_grad64(origin + step * i as f64);
@@ -456,14 +443,11 @@ pub(crate) fn fill_line_grad3_at<N: Rows3>(
     offset: DVec3,
     out: &mut [Grad3],
 ) {
-    if level > Level::Scalar {
-        if let Some(mut line) = plain3(origin, step) {
-            line.scale = scale;
-            line.offset = offset.to_array();
-            if grad_line3(f, level, &line, out) {
-                return;
-            }
-        }
+    if level > Level::Scalar
+        && line3(origin, step, 1.0, scale, offset)
+            .is_some_and(|line| grad_line3(f, level, &line, out))
+    {
+        return;
     }
     for (i, r) in out.iter_mut().enumerate() {
         *r = f.sample_grad64((origin + step * i as f64) * scale + offset);
