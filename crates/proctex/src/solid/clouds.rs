@@ -247,11 +247,9 @@ mod tests {
         ];
         let c3 = Clouds::new(p, presets::perlin3(Seed(2), odd).unwrap(), sky_ramp()).unwrap();
         let sines = clouds(0.1);
+        crate::solid::test_rows::assert_rows_equal_points(&[&c3]);
         for (o, step, n) in rows3() {
-            let want3: Vec<Vec3> = (0..n).map(|i| c3.color(o + step * i as f64)).collect();
             let mut row = vec![Vec3::NAN; n];
-            c3.fill_row_rgb(o, step, &mut row);
-            assert_eq!(bits(&row), bits(&want3), "{o} {step} {n}");
             let (o2, dx) = (o.truncate(), step.x);
             let fields: [&dyn ColorField2; 3] = [&c2[0], &c2[1], &sines];
             for f in fields {

@@ -76,6 +76,19 @@ pub(crate) mod test_rows {
         v
     }
 
+    /// Asserts that each field's batch row equals its per-point colours bit
+    /// for bit on every row of [`rows3`].
+    pub(crate) fn assert_rows_equal_points(fields: &[&dyn crate::field::ColorField3]) {
+        for f in fields {
+            for (o, step, n) in rows3() {
+                let mut row = vec![Vec3::NAN; n];
+                f.fill_row_rgb(o, step, &mut row);
+                let want: Vec<Vec3> = (0..n).map(|i| f.color(o + step * i as f64)).collect();
+                assert_eq!(bits(&row), bits(&want), "{o} {step} {n}");
+            }
+        }
+    }
+
     /// The colours' bits, for exact comparison (NaN-safe).
     pub(crate) fn bits(c: &[Vec3]) -> Vec<[u32; 3]> {
         c.iter()

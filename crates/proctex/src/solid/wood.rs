@@ -334,18 +334,9 @@ mod tests {
     /// fractal-Perlin wood and the test field; rows as for marble).
     #[test]
     fn rows_equal_per_point_colours() {
-        use crate::solid::test_rows::{bits, rows3};
         let classic = Wood::classic(Seed(3));
         let sines = wood(WoodParams::default());
-        let fields: [&dyn ColorField3; 2] = [&classic, &sines];
-        for f in fields {
-            for (o, step, n) in rows3() {
-                let mut row = vec![Vec3::NAN; n];
-                f.fill_row_rgb(o, step, &mut row);
-                let want: Vec<Vec3> = (0..n).map(|i| f.color(o + step * i as f64)).collect();
-                assert_eq!(bits(&row), bits(&want), "{o} {step} {n}");
-            }
-        }
+        crate::solid::test_rows::assert_rows_equal_points(&[&classic, &sines]);
     }
 
     #[test]
