@@ -54,20 +54,14 @@ fn main() {
     println!("{name}: 4096 x {rows}, {threads} thread(s), band {BAND_ROWS} rows");
     pool.install(|| {
         timed("eval", || b.band_bytes(0, layout, &mut bytes));
+        // Both encoders read the evaluated bytes.
+        let copy = |y0: usize, o: &mut [u8]| {
+            o.copy_from_slice(&bytes[y0 * stride..y0 * stride + o.len()]);
+        };
         let mut out = Vec::new();
         timed("encode", || {
-            encode::write_png(
-                &mut out,
-                WIDTH,
-                rows,
-                layout,
-                BAND_ROWS,
-                &|y0, o| {
-                    o.copy_from_slice(&bytes[y0 * stride..y0 * stride + o.len()]);
-                },
-                &mut |_| {},
-            )
-            .expect("encode");
+            encode::write_png(&mut out, WIDTH, rows, layout, BAND_ROWS, &copy, &mut |_| {})
+                .expect("encode");
         });
         let size = out.len();
         out.clear();
@@ -82,9 +76,7 @@ fn main() {
                 rows,
                 layout,
                 BAND_ROWS,
-                &|y0, o| {
-                    o.copy_from_slice(&bytes[y0 * stride..y0 * stride + o.len()]);
-                },
+                &copy,
                 &mut |_| {},
             )
             .expect("png crate");
