@@ -93,6 +93,26 @@ transform = { translate = [0, 0.5, 0], rotate = [0, 10, 0], scale = 1 }
 material = { color = { texture = "uv-grid", mapping = "spherical" } }
 "#;
 
+/// Renders `scene.toml` in `dir` into `out.png` with the `extra`
+/// arguments, checks exit code 2 and returns the last `error:` line
+/// (`what` names the case in a failure).
+fn failing_render(dir: &Path, extra: &[&str], what: &str) -> String {
+    let out = proctex()
+        .current_dir(dir)
+        .args(["render", "scene.toml", "-o", "out.png", "--quiet"])
+        .args(extra)
+        .assert()
+        .code(2)
+        .get_output()
+        .clone();
+    let err = String::from_utf8_lossy(&out.stderr);
+    err.lines()
+        .rev()
+        .find(|l| l.starts_with("error:"))
+        .unwrap_or_else(|| panic!("no error line for {what}: {err}"))
+        .to_string()
+}
+
 /// Renders `BASE` with `from` replaced by `to` and checks: exit code 2, the
 /// message starts at `scene.toml:LINE:`, contains every `want`, and no
 /// output (or temporary) file is left.
@@ -105,19 +125,7 @@ fn bad(from: &str, to: &str, line: usize, want: &[&str]) {
         "version = 1\noutput = \"n\"\n[nodes.n]\ntype = \"perlin\"\nfrequncy = 2\n",
     )
     .unwrap();
-    let out = proctex()
-        .current_dir(dir.path())
-        .args(["render", "scene.toml", "-o", "out.png", "--quiet"])
-        .assert()
-        .code(2)
-        .get_output()
-        .clone();
-    let err = String::from_utf8_lossy(&out.stderr);
-    let last = err
-        .lines()
-        .rev()
-        .find(|l| l.starts_with("error:"))
-        .unwrap_or_else(|| panic!("no error line for {to}: {err}"));
+    let last = failing_render(dir.path(), &[], to);
     let at = format!("scene.toml:{line}:");
     assert!(last.contains(&at), "{to}: expected {at} in {last}");
     for w in want {
@@ -334,27 +342,7 @@ fn set_changes_the_output_like_an_edit() {
 fn bad_set(scene: &str, set: &str, want: &[&str]) {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("scene.toml"), scene).unwrap();
-    let out = proctex()
-        .current_dir(dir.path())
-        .args([
-            "render",
-            "scene.toml",
-            "-o",
-            "out.png",
-            "--quiet",
-            "--set",
-            set,
-        ])
-        .assert()
-        .code(2)
-        .get_output()
-        .clone();
-    let err = String::from_utf8_lossy(&out.stderr);
-    let last = err
-        .lines()
-        .rev()
-        .find(|l| l.starts_with("error:"))
-        .unwrap_or_else(|| panic!("no error line for {set}: {err}"));
+    let last = failing_render(dir.path(), &["--set", set], set);
     for w in want {
         assert!(last.contains(w), "{set}: expected `{w}` in {last}");
     }
