@@ -149,13 +149,16 @@ fn benches(c: &mut Criterion) {
         let (x, y) = pts[j as usize * side + i as usize];
         (x - 0.5, y - 0.5)
     };
-    warp_into_with(
-        &img,
-        mapping,
-        Interpolation::Bicubic,
-        Border::Replicate,
-        &mut warped,
-    );
+    let warp = |out: &mut Rgba32FImage| {
+        warp_into_with(
+            &img,
+            mapping,
+            Interpolation::Bicubic,
+            Border::Replicate,
+            out,
+        );
+    };
+    warp(&mut warped);
     let worst_bc = pts
         .iter()
         .zip(warped.pixels())
@@ -170,13 +173,7 @@ fn benches(c: &mut Criterion) {
         "bicubic disagrees with imageproc: {worst_bc}"
     );
     util::run(c, "sample", "imageproc-bicubic", 3, || {
-        warp_into_with(
-            &img,
-            mapping,
-            Interpolation::Bicubic,
-            Border::Replicate,
-            &mut warped,
-        );
+        warp(&mut warped);
         black_box(warped.as_raw());
     });
 
