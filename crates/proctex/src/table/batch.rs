@@ -110,23 +110,18 @@ pub(crate) fn many_at(
 ) {
     #[cfg(target_arch = "x86_64")]
     {
+        if level.min(simd::detected()) >= Level::Avx2 && bilinear::applies(t) {
+            // SAFETY: the CPU has AVX2 (the AVX2 level, or AVX-512F, which
+            // implies it); `applies` holds; `many` checked the lengths.
+            return unsafe { bilinear::rgba_avx2(t, pts, scale, out) };
+        }
         #[target_feature(enable = "avx512f")]
         unsafe fn avx512(t: &TableTexture, p: &[DVec2], s: [f64; 2], o: &mut [Vec4]) {
-            if bilinear::applies(t) {
-                // SAFETY: AVX-512F implies AVX2; `applies` holds.
-                unsafe { bilinear::rgba_avx2(t, p, s, o) };
-            } else {
-                run::<true>(t, p, s, o);
-            }
+            run::<true>(t, p, s, o);
         }
         #[target_feature(enable = "avx2")]
         unsafe fn avx2(t: &TableTexture, p: &[DVec2], s: [f64; 2], o: &mut [Vec4]) {
-            if bilinear::applies(t) {
-                // SAFETY: AVX2 is enabled here; `applies` holds.
-                unsafe { bilinear::rgba_avx2(t, p, s, o) };
-            } else {
-                run::<true>(t, p, s, o);
-            }
+            run::<true>(t, p, s, o);
         }
         #[target_feature(enable = "sse4.1")]
         unsafe fn sse41(t: &TableTexture, p: &[DVec2], s: [f64; 2], o: &mut [Vec4]) {
@@ -144,6 +139,16 @@ pub(crate) fn many_at(
         }
     }
     run::<false>(t, pts, scale, out);
+}
+
+/// The period the first tap index of an axis of `n` texels is reduced by:
+/// `n` for `repeat`, `2n` for `mirror`, 0 (none) otherwise.
+fn period(m: Wrap, n: usize) -> f64 {
+    match m {
+        Wrap::Repeat => n as f64,
+        Wrap::Mirror => 2.0 * n as f64,
+        _ => 0.0,
+    }
 }
 
 /// Monomorphises per channel count, filter kind and tap count.
@@ -353,11 +358,6 @@ fn blocks<const C: usize, const K: u8, const N: usize, const ROUND: bool>(
     let wrap = t.wrap();
     let data = tab.data();
     let stride = tab.width() * C;
-    let period = |m: Wrap, n: usize| match m {
-        Wrap::Repeat => n as f64,
-        Wrap::Mirror => 2.0 * n as f64,
-        _ => 0.0,
-    };
     let ax = Axis {
         scale: scale[0],
         period: period(wrap.u, w),

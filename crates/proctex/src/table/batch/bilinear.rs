@@ -41,7 +41,7 @@
 
 #![allow(unsafe_op_in_unsafe_fn)]
 
-use super::{blocks, Wrap, FAST, LINEAR};
+use super::{blocks, period, FAST, LINEAR};
 use crate::table::sampler::TableTexture;
 use glam::{DVec2, Vec4};
 use std::arch::x86_64::*;
@@ -49,7 +49,7 @@ use std::arch::x86_64::*;
 /// Groups of 4 points per block.
 const GROUPS: usize = 4;
 
-/// Whether the kernels apply: bilinear filter, 4 channels, and every texel
+/// Whether the kernel applies: bilinear filter, 4 channels, and every texel
 /// offset fits the 32-bit lanes (so tables are narrower than `2^29`).
 pub(super) fn applies(t: &TableTexture) -> bool {
     t.filter() == crate::table::Filter::Bilinear
@@ -81,8 +81,8 @@ struct Setup {
 
 /// The split of one block of 16 points: per group of 4, the texel offsets,
 /// the weights `[1 - f | f]` per axis, and which points are inside (bit
-/// `4k + l` for lane `l` of group `k`; lane `l` of a group is point
-/// `ORDER[l]`).
+/// `4k + l` for lane `l` of group `k`; lanes hold the group's points in
+/// the order 0, 2, 1, 3, see [`PAIRS`]).
 struct Block {
     off: [[i32; 4]; GROUPS],
     wx: [__m256; GROUPS],
@@ -90,9 +90,9 @@ struct Block {
     ok: u32,
 }
 
-/// The point in each lane of a group: `[x0 y0 x1 y1]`, `[x2 y2 x3 y3]`
-/// unpack to `[x0 x2 x1 x3]`, `[y0 y2 y1 y3]`.
-const ORDER: [usize; 4] = [0, 2, 1, 3];
+/// The lanes of a group's point pairs (0, 1) and (2, 3): `[x0 y0 x1 y1]`,
+/// `[x2 y2 x3 y3]` unpack to `[x0 x2 x1 x3]`, `[y0 y2 y1 y3]`.
+const PAIRS: [[usize; 2]; 2] = [[0, 2], [1, 3]];
 
 /// One axis of 4 points: the first tap (f64), the fraction, and the
 /// lanes that are inside (with `|x| < 2^30` when `P`, periodic).
@@ -170,19 +170,18 @@ pub(super) unsafe fn rgba_avx2(t: &TableTexture, pts: &[DVec2], scale: [f64; 2],
     let (tab, pad) = t.store();
     let [w, h] = t.size();
     let wrap = t.wrap();
-    let axis = |s: f64, m: Wrap, n: usize| Axis {
-        scale: s,
-        period: match m {
-            Wrap::Repeat => n as f64,
-            Wrap::Mirror => 2.0 * n as f64,
-            _ => 0.0,
-        },
-        last: n as f64 - 2.0,
-    };
     let stride = tab.width() * 4;
     let s = Setup {
-        x: axis(scale[0], wrap.u, w),
-        y: axis(scale[1], wrap.v, h),
+        x: Axis {
+            scale: scale[0],
+            period: period(wrap.u, w),
+            last: w as f64 - 2.0,
+        },
+        y: Axis {
+            scale: scale[1],
+            period: period(wrap.v, h),
+            last: h as f64 - 2.0,
+        },
         stride: stride as f64,
         base: (pad[1] * stride + pad[0] * 4) as f64,
     };
@@ -209,9 +208,6 @@ unsafe fn kernel<const PX: bool, const PY: bool>(
     let zero = _mm256_setzero_ps();
     // Spreads lane l of `[w0 | w1]` as `[w0 x4 | w1 x4]`.
     let spread = [0, 1, 2, 3].map(|l| _mm256_setr_epi32(l, l, l, l, l + 4, l + 4, l + 4, l + 4));
-    // The lanes of the point pairs (0, 1) and (2, 3).
-    let lane = |point: usize| ORDER.iter().position(|&q| q == point).unwrap_or(0);
-    let pairs = [[lane(0), lane(1)], [lane(2), lane(3)]];
     let p = pts.as_ptr().cast::<f64>();
     let o = out.as_mut_ptr().cast::<f32>();
     let mut b = Block {
@@ -227,7 +223,7 @@ unsafe fn kernel<const PX: bool, const PY: bool>(
             let g = blk * GROUPS + k;
             let ok = (b.ok >> (4 * k)) & 0xF;
             let (wx, wy) = (b.wx[k], b.wy[k]);
-            for (j, [la, lb]) in pairs.into_iter().enumerate() {
+            for (j, [la, lb]) in PAIRS.into_iter().enumerate() {
                 let i = 4 * g + 2 * j;
                 if ok >> la & ok >> lb & 1 == 0 {
                     // A point of the pair has a tap outside the table (or
@@ -296,8 +292,8 @@ unsafe fn lerp_rows(
     _mm256_mul_ps(_mm256_permutevar8x32_ps(wy, spread), rows)
 }
 
-/// The general block code for the points the kernels leave (out of line:
-/// keeps the kernels' registers free).
+/// The general block code for the points the kernel leaves (out of line:
+/// keeps the kernel's registers free).
 #[inline(never)]
 #[target_feature(enable = "avx2")]
 unsafe fn general(t: &TableTexture, pts: &[DVec2], scale: [f64; 2], out: &mut [Vec4]) {
@@ -307,7 +303,7 @@ unsafe fn general(t: &TableTexture, pts: &[DVec2], scale: [f64; 2], out: &mut [V
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::table::{Filter, Texture, WrapMode};
+    use crate::table::{Filter, Texture, Wrap, WrapMode};
 
     fn bits(v: Vec4) -> [u32; 4] {
         v.to_array().map(f32::to_bits)
