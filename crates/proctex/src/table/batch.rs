@@ -288,11 +288,19 @@ unsafe fn blend<const C: usize, const N: usize>(
     wy: [f32; N],
 ) -> Vec4 {
     // SAFETY: reads inside the footprint (caller).
-    let row = |j: usize| unsafe {
-        let r = p.add(j * stride);
-        let mut acc = wx[0] * load::<C>(r);
+    weigh(wx, wy, |i, j| unsafe {
+        load::<C>(p.add(j * stride + i * C))
+    })
+}
+
+/// `sum_j wy[j] * (sum_i wx[i] * tap(i, j))`: rows along x first, then
+/// along y, in the order of the definition (without its `0 +` starts).
+#[inline(always)]
+fn weigh<const N: usize>(wx: [f32; N], wy: [f32; N], tap: impl Fn(usize, usize) -> Vec4) -> Vec4 {
+    let row = |j: usize| {
+        let mut acc = wx[0] * tap(0, j);
         for (i, wi) in wx.iter().enumerate().skip(1) {
-            acc += *wi * load::<C>(r.add(i * C));
+            acc += *wi * tap(i, j);
         }
         acc
     };
@@ -445,18 +453,7 @@ fn blocks<const C: usize, const K: u8, const N: usize, const ROUND: bool>(
                     }
                     _ => border,
                 };
-                let row = |j: usize| {
-                    let mut acc = wx[0] * tap(0, j);
-                    for (i, wi) in wx.iter().enumerate().skip(1) {
-                        acc += *wi * tap(i, j);
-                    }
-                    acc
-                };
-                let mut acc = wy[0] * row(0);
-                for (j, wj) in wy.iter().enumerate().skip(1) {
-                    acc += *wj * row(j);
-                }
-                acc
+                weigh(wx, wy, tap)
             };
             // The definition starts its sums at +0.0: this gives its bits.
             *o = v + Vec4::ZERO;
