@@ -36,7 +36,7 @@ fn benches(c: &mut Criterion) {
     let frame = bake::frame(scale, SIDE, SIDE);
     let hand = Slice {
         field: Marble::classic(Seed(0)),
-        z: 0.0,
+        at: 0.0,
     };
     util::run(c, "marble-512", "hand-written", 4, || {
         black_box(pool.install(|| render_color(&hand, SIDE as usize, SIDE as usize, frame)));

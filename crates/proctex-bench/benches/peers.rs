@@ -10,8 +10,8 @@
 //! noise), and allocates its output; it is listed beside the closest kernel.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use proctex::field::{Field2, Field3};
-use proctex::fractal::sum::FractalParams;
+use proctex::field::Field;
+use proctex::fractal::FractalParams;
 use proctex::glam::{DVec2, DVec3};
 use proctex::noise::improved::{ImprovedParams, ImprovedPerlin2, ImprovedPerlin3};
 use proctex::noise::perlin::{Perlin2, Perlin3, PerlinParams};
@@ -73,7 +73,7 @@ fn grid3(out: &mut [f32], mut f: impl FnMut(f64, f64, f64) -> f32) {
     }
 }
 
-fn ours_grid3(f: &impl Field3, out: &mut [f32]) {
+fn ours_grid3(f: &impl Field<DVec3>, out: &mut [f32]) {
     let [w, h, _] = GRID3;
     for (z, slab) in out.chunks_mut(w * h).enumerate() {
         f.fill_grid(DVec3::new(0.0, 0.0, z as f64), DVec3::X, DVec3::Y, w, slab);
@@ -94,7 +94,7 @@ fn benches(c: &mut Criterion) {
     })
     .unwrap();
     run(c, "perlin2d", "proctex", n2, || {
-        ours.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+        ours.fill_grid(DVec2::ZERO, DVec2::X, DVec2::Y, GRID2, &mut out);
         black_box(&out);
     });
     let nr = noise::Perlin::new(1);
@@ -166,7 +166,7 @@ fn benches(c: &mut Criterion) {
     })
     .unwrap();
     run(c, "improved2d", "proctex", n2, || {
-        imp2.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+        imp2.fill_grid(DVec2::ZERO, DVec2::X, DVec2::Y, GRID2, &mut out);
         black_box(&out);
     });
     run(c, "improved2d", "noise", n2, || {
@@ -195,7 +195,7 @@ fn benches(c: &mut Criterion) {
     })
     .unwrap();
     run(c, "value2d", "proctex", n2, || {
-        val.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+        val.fill_grid(DVec2::ZERO, DVec2::X, DVec2::Y, GRID2, &mut out);
         black_box(&out);
     });
     let nv = noise::Value::new(1);
@@ -241,7 +241,7 @@ fn benches(c: &mut Criterion) {
     // ---- fBm, 5 octaves of Perlin 2D
     let fbm = fractal2(FractalParams::fbm);
     run(c, "fbm5_perlin2d", "proctex", n2, || {
-        fbm.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+        fbm.fill_grid(DVec2::ZERO, DVec2::X, DVec2::Y, GRID2, &mut out);
         black_box(&out);
     });
     let nf = noise::Fbm::<noise::Perlin>::new(1)
@@ -283,7 +283,7 @@ fn benches(c: &mut Criterion) {
     // between crates: Musgrave's with weights in all three)
     let ridged = fractal2(FractalParams::ridged);
     run(c, "ridged5_perlin2d", "proctex", n2, || {
-        ridged.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+        ridged.fill_grid(DVec2::ZERO, DVec2::X, DVec2::Y, GRID2, &mut out);
         black_box(&out);
     });
     let nrm = noise::RidgedMulti::<noise::Perlin>::new(1)

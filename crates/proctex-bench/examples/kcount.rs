@@ -19,8 +19,8 @@
 //! (`interpolate_many`) sample a 256 x 256 RGBA f32 table (clamp) at the
 //! same 2048 random points `rows` times (the benchmark's case).
 
-use proctex::field::{Field2, Field3, Grad2};
-use proctex::fractal::sum::FractalParams;
+use proctex::field::{Field, Grad2, Line};
+use proctex::fractal::FractalParams;
 use proctex::glam::{DVec2, DVec3};
 use proctex::noise::gabor::{GaborNoise2, GaborParams};
 use proctex::noise::improved::{ImprovedParams, ImprovedPerlin2, ImprovedPerlin3};
@@ -44,7 +44,7 @@ fn main() {
                 ..Default::default()
             })
             .unwrap();
-            f.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+            f.fill_grid(DVec2::ZERO, DVec2::X, DVec2::Y, GRID2, &mut out);
         }
         "value2d" => {
             let f = ValueNoise2::new(ValueParams {
@@ -52,7 +52,7 @@ fn main() {
                 ..Default::default()
             })
             .unwrap();
-            f.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+            f.fill_grid(DVec2::ZERO, DVec2::X, DVec2::Y, GRID2, &mut out);
         }
         "fbm2d" | "ridged2d" | "turbulence2d" => {
             let f = fractal2(match kernel {
@@ -60,13 +60,13 @@ fn main() {
                 "ridged2d" => FractalParams::ridged,
                 _ => FractalParams::turbulence,
             });
-            f.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+            f.fill_grid(DVec2::ZERO, DVec2::X, DVec2::Y, GRID2, &mut out);
         }
         "fbm-grad" => {
             let f = fractal2(FractalParams::fbm);
             let mut g = vec![Grad2::default(); GRID2];
             for y in 0..rows {
-                f.fill_row_grad(DVec2::new(0.0, y as f64), 1.0, &mut g);
+                f.sample_line_grad(&Line::along_x(DVec2::new(0.0, y as f64), 1.0), &mut g);
                 black_box(&g);
             }
         }
@@ -76,7 +76,7 @@ fn main() {
                 ..Default::default()
             })
             .unwrap();
-            f.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+            f.fill_grid(DVec2::ZERO, DVec2::X, DVec2::Y, GRID2, &mut out);
         }
         "white2d" => {
             // One cell per sample (pixels), the hash-per-sample case.
@@ -85,7 +85,7 @@ fn main() {
                 ..Default::default()
             })
             .unwrap();
-            f.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+            f.fill_grid(DVec2::ZERO, DVec2::X, DVec2::Y, GRID2, &mut out);
         }
         "perlin2d_d" => {
             let f = Perlin2::new(PerlinParams {
@@ -94,7 +94,7 @@ fn main() {
                 ..Default::default()
             })
             .unwrap();
-            f.fill_grid(DVec2::ZERO, DVec2::ONE, GRID2, &mut out);
+            f.fill_grid(DVec2::ZERO, DVec2::X, DVec2::Y, GRID2, &mut out);
         }
         "improved3d" | "value3d" => {
             let o = &mut out[..w3 * rows];
@@ -129,7 +129,7 @@ fn main() {
         // 1/256 field unit per sample (the presets' scale at 2048^2):
         // `_point` samples one point at a time (no impulse cache).
         "sparse2d" | "sparse2d_point" | "gabor2d" | "gabor2d_point" => {
-            let f: Box<dyn Field2> = if kernel.starts_with("sparse") {
+            let f: Box<dyn Field<DVec2>> = if kernel.starts_with("sparse") {
                 Box::new(SparseNoise2::new(SparseParams::default()).unwrap())
             } else {
                 Box::new(GaborNoise2::new(GaborParams::default()).unwrap())
@@ -142,7 +142,7 @@ fn main() {
                         *v = f.sample64(DVec2::new(o.x + i as f64 * step, o.y));
                     }
                 } else {
-                    f.fill_row(o, step, row);
+                    f.sample_line(&Line::along_x(o, step), row);
                 }
             }
         }

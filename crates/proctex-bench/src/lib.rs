@@ -19,9 +19,9 @@ pub const OCTAVES: u32 = 5;
 /// octave offsets, seed 1.
 #[must_use]
 pub fn fractal2(
-    kind: fn(u32) -> proctex::fractal::sum::FractalParams,
-) -> proctex::fractal::sum::Fractal<proctex::noise::perlin::Perlin2> {
-    use proctex::fractal::sum::{Fractal, Offsets};
+    kind: fn(u32) -> proctex::fractal::FractalParams,
+) -> proctex::fractal::Fractal<proctex::noise::perlin::Perlin2> {
+    use proctex::fractal::{Fractal, Offsets};
     use proctex::noise::perlin::{Perlin2, PerlinParams};
     Fractal::new(
         Perlin2::new(PerlinParams::default()).expect("default parameters"),

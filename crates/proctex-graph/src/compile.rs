@@ -13,6 +13,7 @@ use crate::error::{Diags, ErrorKind, GraphError};
 use crate::parse::{Arg, Graph, Node};
 use crate::spec::ValueType;
 use glam::{DVec2, DVec3, Vec2, Vec3};
+use proctex::field::Line;
 use proctex::{Period, Seed};
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -51,6 +52,10 @@ pub struct Rows {
     /// Domain z of the row: `None` for the file's `z` (image bakes), `Some`
     /// when the program is evaluated at 3D points ([`Solid`]).
     pub z: Option<f64>,
+    /// Explicit base points (arbitrary-point evaluation): when not empty,
+    /// sample `i` is at `base[i]` instead of `(x0 + i dx, y)`, its `z`
+    /// taken from the point when `z` is `Some` (solids).
+    pub base: Vec<DVec3>,
 }
 
 impl Rows {
@@ -640,10 +645,20 @@ struct BaseOp {
 impl Op for BaseOp {
     fn run(&self, r: &mut Rows) {
         let mut o = r.take_p(self.out);
-        let y = r.y + self.off.y;
-        let z = r.z.unwrap_or(self.z);
-        for (i, p) in o.iter_mut().enumerate() {
-            *p = DVec3::new(r.x0 + i as f64 * r.dx + self.off.x, y, z);
+        if r.base.is_empty() {
+            let y = r.y + self.off.y;
+            let z = r.z.unwrap_or(self.z);
+            for (i, p) in o.iter_mut().enumerate() {
+                *p = DVec3::new(r.x0 + i as f64 * r.dx + self.off.x, y, z);
+            }
+        } else {
+            // The one-sample row at `q` (`x0 = q.x`, `dx = 0`), point by
+            // point: `(q.x + 0 * 0) + off.x`, bit for bit.
+            let solid = r.z.is_some();
+            for (p, q) in o.iter_mut().zip(&r.base) {
+                let z = if solid { q.z } else { self.z };
+                *p = DVec3::new((q.x + 0.0) + self.off.x, q.y + self.off.y, z);
+            }
         }
         r.p[self.out] = o;
     }
@@ -853,6 +868,7 @@ impl Program {
             dx: 0.0,
             y: 0.0,
             z: None,
+            base: Vec::new(),
         };
         for &i in &self.s_grad {
             r.sg[i] = vec![Vec2::ZERO; len];
@@ -887,6 +903,59 @@ impl Program {
     /// Evaluates one row and writes linear RGB (scalars as grey) into `out`.
     pub fn row_rgb(&self, rows: &mut Rows, x0: f64, dx: f64, y: f64, out: &mut [Vec3]) {
         self.run_row(rows, x0, dx, y);
+        self.read_rgb(rows, out);
+    }
+
+    /// Evaluates one row of a scalar output (colours give their luminance).
+    pub fn row_scalar(&self, rows: &mut Rows, x0: f64, dx: f64, y: f64, out: &mut [f32]) {
+        self.run_row(rows, x0, dx, y);
+        self.read_scalar(rows, out);
+    }
+
+    /// Evaluates the program at arbitrary base points (`(x, y)` of each
+    /// point; `z` too when `solid`) in chunks through a per-thread scratch,
+    /// and writes linear RGB (scalars as grey). Equals evaluating each point
+    /// alone bit for bit.
+    pub fn points_rgb(&self, points: &[DVec3], solid: bool, out: &mut [Vec3]) {
+        self.points_with(
+            points,
+            solid,
+            |prog, r, o: &mut [Vec3]| prog.read_rgb(r, o),
+            out,
+        );
+    }
+
+    /// [`Program::points_rgb`] for a scalar output (colours give their
+    /// luminance).
+    pub fn points_scalar(&self, points: &[DVec3], solid: bool, out: &mut [f32]) {
+        self.points_with(
+            points,
+            solid,
+            |prog, r, o: &mut [f32]| prog.read_scalar(r, o),
+            out,
+        );
+    }
+
+    fn points_with<T>(
+        &self,
+        points: &[DVec3],
+        solid: bool,
+        read: impl Fn(&Program, &Rows, &mut [T]),
+        out: &mut [T],
+    ) {
+        const CHUNK: usize = 256;
+        for (pts, out) in points.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
+            self.with_scratch(pts.len(), solid.then_some(0.0), |r| {
+                r.base.clear();
+                r.base.extend_from_slice(pts);
+                self.run_row(r, 0.0, 0.0, 0.0);
+                read(self, r, out);
+                r.base.clear();
+            });
+        }
+    }
+
+    fn read_rgb(&self, rows: &Rows, out: &mut [Vec3]) {
         match self.output.ty {
             ValueType::Color => out.copy_from_slice(&rows.c[self.output.idx][..out.len()]),
             _ => {
@@ -897,9 +966,7 @@ impl Program {
         }
     }
 
-    /// Evaluates one row of a scalar output (colours give their luminance).
-    pub fn row_scalar(&self, rows: &mut Rows, x0: f64, dx: f64, y: f64, out: &mut [f32]) {
-        self.run_row(rows, x0, dx, y);
+    fn read_scalar(&self, rows: &Rows, out: &mut [f32]) {
         match self.output.ty {
             ValueType::Color => {
                 for (o, c) in out.iter_mut().zip(&rows.c[self.output.idx]) {
@@ -910,20 +977,29 @@ impl Program {
         }
     }
 
-    /// Runs `f` on a one-sample scratch of this program with `z` set, reused
-    /// from a per-thread cache instead of allocated per call (single-point
-    /// sampling: the renderer). A scratch is only ever reused by the
-    /// program that made it, and every op overwrites its output slot in
-    /// full, so the results equal those of a fresh [`Program::scratch`].
+    /// Runs `f` on a one-sample scratch of this program with `z` set (see
+    /// [`Program::with_scratch`]).
     fn with_point_scratch<T>(&self, z: Option<f64>, f: impl FnOnce(&mut Rows) -> T) -> T {
+        self.with_scratch(1, z, f)
+    }
+
+    /// Runs `f` on a `len`-sample scratch of this program with `z` set,
+    /// reused from a per-thread cache instead of allocated per call
+    /// (single-point and point-batch sampling: the renderer, the Python
+    /// API). A scratch is only ever reused by the program that made it, for
+    /// the same length, and every op overwrites its output slot in full, so
+    /// the results equal those of a fresh [`Program::scratch`].
+    fn with_scratch<T>(&self, len: usize, z: Option<f64>, f: impl FnOnce(&mut Rows) -> T) -> T {
         // Take the scratch out (no borrow is held while `f` runs, so a
         // program sampling another program inside an op stays sound).
         let cached = POINT_SCRATCH.with(|c| {
             let mut c = c.try_borrow_mut().ok()?;
-            let k = c.iter().position(|(id, _)| *id == self.id)?;
+            let k = c
+                .iter()
+                .position(|(id, r)| *id == self.id && r.len == len)?;
             Some(c.remove(k).1)
         });
-        let mut r = cached.unwrap_or_else(|| self.scratch(1));
+        let mut r = cached.unwrap_or_else(|| self.scratch(len));
         r.z = z;
         let v = f(&mut r);
         POINT_SCRATCH.with(|c| {
@@ -961,22 +1037,41 @@ impl Program {
     }
 }
 
+/// A line the program's rows take exactly: along x with no scale or
+/// offset (the row formula `(x0 + i dx) + 0.0` equals the per-point
+/// `(p.x + 0.0) + 0.0` of its points bit for bit).
+fn row_line(line: &Line<DVec2>) -> Option<(f64, f64, f64)> {
+    (line.is_along_x() && line.pre == 1.0 && line.scale == 1.0 && line.offset_is_none())
+        .then_some((line.origin.x, line.step.x, line.origin.y))
+}
+
 /// A compiled program is a colour field (scalar outputs as grey): rows are
-/// evaluated through the op list, single points through a one-sample row.
-impl proctex::ColorField2 for Program {
+/// evaluated through the op list, other lines and point sets through the
+/// point batch ([`Program::points_rgb`]).
+impl proctex::ColorField<DVec2> for Program {
     fn color(&self, p: DVec2) -> Vec3 {
         let mut out = [Vec3::ZERO];
         self.with_point_scratch(None, |r| self.row_rgb(r, p.x, 0.0, p.y, &mut out));
         out[0]
     }
-    fn fill_row_rgb(&self, origin: DVec2, dx: f64, out: &mut [Vec3]) {
-        let mut r = self.scratch(out.len());
-        self.row_rgb(&mut r, origin.x, dx, origin.y, out);
+    fn color_line(&self, line: &Line<DVec2>, out: &mut [Vec3]) {
+        if let Some((x0, dx, y)) = row_line(line) {
+            let mut r = self.scratch(out.len());
+            self.row_rgb(&mut r, x0, dx, y, out);
+        } else {
+            let pts: Vec<DVec3> = (0..out.len()).map(|i| line.point(i).extend(0.0)).collect();
+            self.points_rgb(&pts, false, out);
+        }
+    }
+    fn color_points(&self, points: &[DVec2], out: &mut [Vec3]) {
+        let pts: Vec<DVec3> = points.iter().map(|p| p.extend(0.0)).collect();
+        let n = out.len().min(pts.len());
+        self.points_rgb(&pts[..n], false, &mut out[..n]);
     }
 }
 
 /// A compiled program is a scalar field (colour outputs give luminance).
-impl proctex::Field2 for Program {
+impl proctex::Field<DVec2> for Program {
     fn sample(&self, p: glam::Vec2) -> f32 {
         self.sample64(p.as_dvec2())
     }
@@ -985,9 +1080,19 @@ impl proctex::Field2 for Program {
         self.with_point_scratch(None, |r| self.row_scalar(r, p.x, 0.0, p.y, &mut out));
         out[0]
     }
-    fn fill_row(&self, origin: DVec2, dx: f64, out: &mut [f32]) {
-        let mut r = self.scratch(out.len());
-        self.row_scalar(&mut r, origin.x, dx, origin.y, out);
+    fn sample_line(&self, line: &Line<DVec2>, out: &mut [f32]) {
+        if let Some((x0, dx, y)) = row_line(line) {
+            let mut r = self.scratch(out.len());
+            self.row_scalar(&mut r, x0, dx, y, out);
+        } else {
+            let pts: Vec<DVec3> = (0..out.len()).map(|i| line.point(i).extend(0.0)).collect();
+            self.points_scalar(&pts, false, out);
+        }
+    }
+    fn sample_points(&self, points: &[DVec2], out: &mut [f32]) {
+        let pts: Vec<DVec3> = points.iter().map(|p| p.extend(0.0)).collect();
+        let n = out.len().min(pts.len());
+        self.points_scalar(&pts[..n], false, &mut out[..n]);
     }
 }
 
@@ -999,10 +1104,10 @@ impl proctex::Field2 for Program {
 /// in all three axes, so an object looks carved from the block (lecture 3).
 ///
 /// Outputs as for [`Program`]: colour outputs in linear RGB, scalar outputs
-/// as grey ([`proctex::ColorField3`]); the scalar view
-/// ([`proctex::Field3`]) gives a scalar output's value, or a colour's
-/// Rec. 709 luminance. Gradients are central differences (step
-/// [`proctex::field::FD_STEP`]).
+/// as grey ([`proctex::ColorField`]); the scalar view ([`proctex::Field`])
+/// gives a scalar output's value, or a colour's Rec. 709 luminance.
+/// Gradients are central differences (step [`proctex::field::FD_STEP`]).
+/// Lines and point sets go through the point batch.
 pub struct Solid(pub Program);
 
 impl Solid {
@@ -1011,15 +1116,23 @@ impl Solid {
     }
 }
 
-impl proctex::ColorField3 for Solid {
+impl proctex::ColorField<DVec3> for Solid {
     fn color(&self, p: DVec3) -> Vec3 {
         let mut out = [Vec3::ZERO];
         self.eval(p, |prog, r| prog.row_rgb(r, p.x, 0.0, p.y, &mut out));
         out[0]
     }
+    fn color_line(&self, line: &Line<DVec3>, out: &mut [Vec3]) {
+        let pts: Vec<DVec3> = (0..out.len()).map(|i| line.point(i)).collect();
+        self.0.points_rgb(&pts, true, out);
+    }
+    fn color_points(&self, points: &[DVec3], out: &mut [Vec3]) {
+        let n = out.len().min(points.len());
+        self.0.points_rgb(&points[..n], true, &mut out[..n]);
+    }
 }
 
-impl proctex::Field3 for Solid {
+impl proctex::Field<DVec3> for Solid {
     fn sample(&self, p: Vec3) -> f32 {
         self.sample64(p.as_dvec3())
     }
@@ -1028,13 +1141,21 @@ impl proctex::Field3 for Solid {
         self.eval(p, |prog, r| prog.row_scalar(r, p.x, 0.0, p.y, &mut out));
         out[0]
     }
+    fn sample_line(&self, line: &Line<DVec3>, out: &mut [f32]) {
+        let pts: Vec<DVec3> = (0..out.len()).map(|i| line.point(i)).collect();
+        self.0.points_scalar(&pts, true, out);
+    }
+    fn sample_points(&self, points: &[DVec3], out: &mut [f32]) {
+        let n = out.len().min(points.len());
+        self.0.points_scalar(&points[..n], true, &mut out[..n]);
+    }
 }
 
 #[cfg(test)]
 mod solid_tests {
     use super::*;
     use crate::Graph;
-    use proctex::{ColorField3, Field3};
+    use proctex::{ColorField, Field};
 
     const SRC: &str = r#"
 version = 1
@@ -1069,7 +1190,7 @@ input = "p"
     /// solid's `z` must not leak into the image view), and a nested call.
     #[test]
     fn point_sampling_reuses_scratch_without_changing_results() {
-        use proctex::{ColorField2, Field2};
+        use proctex::{ColorField, Field};
         let marble = crate::Graph::parse(
             "m.toml",
             "version = 1\noutput = \"m\"\nz = 0.25\n[nodes.m]\ntype = \"marble\"\n",
@@ -1096,7 +1217,7 @@ input = "p"
             let mut r = p.scratch(1);
             let mut v = [0.0f32];
             p.row_scalar(&mut r, q.x, 0.0, q.y, &mut v);
-            assert_eq!(Field2::sample64(p, q).to_bits(), v[0].to_bits());
+            assert_eq!(Field::<DVec2>::sample64(p, q).to_bits(), v[0].to_bits());
         }
         let s = Solid(Program::compile(&g, None, Options::default()).unwrap());
         assert_eq!(s.sample64(DVec3::new(0.3, 0.4, -1.5)), -1.5);

@@ -6,7 +6,7 @@ use glam::Vec4;
 use glam::{DMat3, DVec2, DVec3, Vec3};
 use proctex::color::ramp::{Interpolation, Ramp};
 use proctex::fractal::escape::{EscapeColor, Julia, Mandelbrot};
-use proctex::fractal::sum::{Fractal, FractalParams};
+use proctex::fractal::{Fractal, FractalParams};
 use proctex::interp::Interp;
 use proctex::mapping::{BoxMapping, Cylindrical, Mapping, Planar, Spherical};
 use proctex::noise::gabor::{GaborNoise2, GaborOrientation, GaborParams};
@@ -25,7 +25,7 @@ use proctex::spectral::fourier::{FourierParams, FourierTexture2, SpectrumShape, 
 use proctex::table::{
     BitDepth, ColorSpace, Filter, ImageFormat, SaveOptions, TableTexture, Wrap, WrapMode,
 };
-use proctex::{ColorField2, ColorField3, Field2, Field3, Seed};
+use proctex::{ColorField, Field, Seed};
 use proctex_graph::bake::{frame, Bake};
 use proctex_graph::{Graph, Options, Program};
 use std::collections::BTreeSet;
@@ -184,11 +184,11 @@ fn cases() -> Vec<(&'static str, String, Reference, f32)> {
     v.push(("fourier", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"fourier\", seed = 5, size = 64, tile = 2, shape = \"annulus\", f_lo = 3, f_hi = 9, filter = \"bspline\" }".into(), Box::new(move |p| s(ft.sample64(xy(p)))), 0.0));
     // Patterns.
     let c = Checker::new(0.5, 0.1).unwrap();
-    v.push(("checker", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"checker\", size = 0.5, edge = 0.1, dims = 3 }".into(), Box::new(move |p| s(Field3::sample64(&c, p))), 0.0));
+    v.push(("checker", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"checker\", size = 0.5, edge = 0.1, dims = 3 }".into(), Box::new(move |p| s(Field::<DVec3>::sample64(&c, p))), 0.0));
     let st = Stripes::new(DVec3::new(1.0, 0.5, 0.0), 0.7, 0.3, 0.1)
         .unwrap()
         .with_phase(0.2);
-    v.push(("stripes", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"stripes\", direction = [1, 0.5, 0], period = 0.7, duty = 0.3, edge = 0.1, phase = 0.2 }".into(), Box::new(move |p| s(Field2::sample64(&st, xy(p)))), 0.0));
+    v.push(("stripes", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"stripes\", direction = [1, 0.5, 0], period = 0.7, duty = 0.3, edge = 0.1, phase = 0.2 }".into(), Box::new(move |p| s(Field::<DVec2>::sample64(&st, xy(p)))), 0.0));
     let b = Bricks::new(DVec2::new(0.8, 0.3), 0.05, 0.5, 0.01).unwrap();
     v.push(("bricks", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"bricks\", width = 0.8, height = 0.3, mortar = 0.05, edge = 0.01 }".into(), Box::new(move |p| s(b.sample64(xy(p)))), 0.0));
     // Solid building blocks and solids.
@@ -220,7 +220,7 @@ fn cases() -> Vec<(&'static str, String, Reference, f32)> {
     v.push((
         "clouds",
         "[nodes.out]\ntype = \"clouds\"".into(),
-        Box::new(move |p| ColorField2::color(&clouds, xy(p))),
+        Box::new(move |p| ColorField::<DVec2>::color(&clouds, xy(p))),
         0.0,
     ));
     let m = EscapeColor::<Mandelbrot>::mandelbrot_classic();
@@ -428,7 +428,7 @@ fn table_cases(v: &mut Vec<(&'static str, String, Reference, f32)>) {
         Filter::Bilinear,
         WrapMode::default(),
     );
-    v.push(("gray_scott", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"gray_scott\", seed = 2, feed = 0.03, kill = 0.062, steps = 40, width = 12, height = 10, seeds = 3, filter = \"bilinear\" }".into(), Box::new(move |p| s(Field2::sample64(&gst, xy(p)))), 0.0));
+    v.push(("gray_scott", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"gray_scott\", seed = 2, feed = 0.03, kill = 0.062, steps = 40, width = 12, height = 10, seeds = 3, filter = \"bilinear\" }".into(), Box::new(move |p| s(Field::<DVec2>::sample64(&gst, xy(p)))), 0.0));
     let tu = Turing {
         s: 0.0125,
         steps: 30,
@@ -441,7 +441,7 @@ fn table_cases(v: &mut Vec<(&'static str, String, Reference, f32)>) {
         Filter::BSpline,
         WrapMode::uniform(Wrap::Clamp),
     );
-    v.push(("turing", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"turing\", s = 0.0125, steps = 30, width = 9, height = 11, wrap = \"clamp\" }".into(), Box::new(move |p| s(Field2::sample64(&tut, xy(p)))), 0.0));
+    v.push(("turing", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"turing\", s = 0.0125, steps = 30, width = 9, height = 11, wrap = \"clamp\" }".into(), Box::new(move |p| s(Field::<DVec2>::sample64(&tut, xy(p)))), 0.0));
     // Mappings feed a 2D table: the texture on the solid.
     let table = || {
         TableTexture::new(

@@ -5,7 +5,7 @@
 
 use crate::texture::UvGrid;
 use glam::{DVec2, Vec4};
-use proctex::field::ColorField2;
+use proctex::field::ColorField;
 use proctex::table::Texture;
 
 /// The [`UvGrid`] pattern as a `size x size` RGB table (texel centres

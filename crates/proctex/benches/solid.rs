@@ -3,9 +3,9 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use glam::{DVec2, DVec3};
-use proctex::field::{ColorField2, ColorField3, Field2};
+use proctex::field::{ColorField, Field};
 use proctex::fractal::escape::EscapeColor;
-use proctex::fractal::sum::presets;
+use proctex::fractal::presets;
 use proctex::solid::{clouds::Clouds, marble::Marble, wood::Wood};
 use proctex::Seed;
 
@@ -24,7 +24,7 @@ fn tile2(c: &mut Criterion, name: &str, f: impl Fn(DVec2) -> f32) {
 }
 
 fn benches(c: &mut Criterion) {
-    let one = presets::perlin2(Seed(1), proctex::fractal::sum::FractalParams::fbm(1)).unwrap();
+    let one = presets::perlin2(Seed(1), proctex::fractal::FractalParams::fbm(1)).unwrap();
     tile2(c, "fbm2_1oct_4096", |p| one.sample64(p));
     let base = one.octave_noise(0).unwrap().clone();
     tile2(c, "perlin2_4096", |p| base.sample64(p));
@@ -40,7 +40,9 @@ fn benches(c: &mut Criterion) {
         marble.color(DVec3::new(p.x, p.y, 0.0)).x
     });
     let clouds = Clouds::classic(Seed(1));
-    tile2(c, "clouds_4096", |p| ColorField2::color(&clouds, p).x);
+    tile2(c, "clouds_4096", |p| {
+        ColorField::<DVec2>::color(&clouds, p).x
+    });
     let m = EscapeColor::mandelbrot_classic();
     tile2(c, "mandelbrot_4096", |p| m.color(p / 4.0).x);
 }

@@ -10,7 +10,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use glam::{DVec2, DVec3};
-use proctex::field::{Field2, Field3};
+use proctex::field::Field;
 use proctex::noise::gabor::{GaborNoise2, GaborParams};
 use proctex::noise::perlin::{Perlin2, Perlin3, PerlinParams};
 use proctex::noise::sparse::{KernelEval, SparseNoise2, SparseNoise3, SparseParams};
@@ -21,11 +21,17 @@ use std::time::Duration;
 const SIDE: usize = 256;
 const STEP: f64 = 16.0 / SIDE as f64;
 
-fn grid2(f: &dyn Field2, out: &mut [f32]) {
-    f.fill_grid(DVec2::splat(0.5 * STEP), DVec2::splat(STEP), SIDE, out);
+fn grid2(f: &dyn Field<DVec2>, out: &mut [f32]) {
+    f.fill_grid(
+        DVec2::splat(0.5 * STEP),
+        DVec2::new((DVec2::splat(STEP)).x, 0.0),
+        DVec2::new(0.0, (DVec2::splat(STEP)).y),
+        SIDE,
+        out,
+    );
 }
 
-fn grid3(f: &dyn Field3, out: &mut [f32]) {
+fn grid3(f: &dyn Field<DVec3>, out: &mut [f32]) {
     let o = DVec3::new(0.5 * STEP, 0.5 * STEP, 0.37);
     f.fill_grid(o, DVec3::X * STEP, DVec3::Y * STEP, SIDE, out);
 }

@@ -3,14 +3,15 @@
 //!
 //! `cargo run --release -p proctex --example solid_preview [DIR]`
 
+use glam::DVec2;
 use proctex::color::linear_to_srgb8;
-use proctex::field::{ColorField2, Grey, Slice};
+use proctex::field::{ColorField, Grey, Slice};
 use proctex::fractal::escape::EscapeColor;
 use proctex::pattern::{Bricks, Checker, Stripes};
 use proctex::raster::{render_color, Frame};
 use std::path::Path;
 
-fn save(dir: &Path, name: &str, field: &dyn ColorField2, scale: f64, size: usize) {
+fn save(dir: &Path, name: &str, field: &dyn ColorField<DVec2>, scale: f64, size: usize) {
     let px = render_color(field, size, size, Frame::unit(scale));
     let mut buf = Vec::with_capacity(size * size * 3);
     for c in px {
@@ -79,7 +80,7 @@ fn main() {
 }
 
 fn solid(dir: &Path, n: usize) {
-    use proctex::fractal::sum::presets as fp;
+    use proctex::fractal::presets as fp;
     use proctex::Seed;
     let s = Seed(0);
     let signed = |f| Grey {
@@ -107,7 +108,7 @@ fn solid(dir: &Path, n: usize) {
         "wood",
         &Slice {
             field: Wood::classic(s),
-            z: 0.0,
+            at: 0.0,
         },
         1.0,
         n,
@@ -117,7 +118,7 @@ fn solid(dir: &Path, n: usize) {
         "wood2",
         &Slice {
             field: Wood::classic(s),
-            z: 0.0,
+            at: 0.0,
         },
         2.0,
         n,
@@ -127,14 +128,14 @@ fn solid(dir: &Path, n: usize) {
         "marble",
         &Slice {
             field: Marble::classic(s),
-            z: 0.0,
+            at: 0.0,
         },
         4.0,
         n,
     );
 }
 
-fn stats(name: &str, f: &dyn proctex::Field2) {
+fn stats(name: &str, f: &dyn proctex::Field<DVec2>) {
     let (mut lo, mut hi, mut sum, mut sum2) = (f32::MAX, f32::MIN, 0.0f64, 0.0f64);
     let m = 200;
     for j in 0..m {
@@ -156,7 +157,7 @@ fn stats(name: &str, f: &dyn proctex::Field2) {
 
 #[allow(dead_code)]
 pub fn sweep(dir: &Path) {
-    use proctex::fractal::sum::{presets as fp, FractalParams};
+    use proctex::fractal::{presets as fp, FractalParams};
     for o in [0.5f32, 0.6, 0.7, 0.8] {
         let mut p = FractalParams::ridged(6);
         p.ridge_offset = o;
@@ -167,7 +168,7 @@ pub fn sweep(dir: &Path) {
 
 #[allow(dead_code)]
 pub fn sweep2(dir: &Path) {
-    use proctex::fractal::sum::presets as fp;
+    use proctex::fractal::presets as fp;
     use proctex::solid::marble::{vein_ramp, Marble, MarbleParams};
     use proctex::solid::wood::{ring_ramp, Wood, WoodParams};
     use proctex::Seed;
@@ -191,7 +192,7 @@ pub fn sweep2(dir: &Path) {
         save(
             dir,
             &format!("marble{i}"),
-            &Slice { field: m, z: 0.0 },
+            &Slice { field: m, at: 0.0 },
             4.0,
             256,
         );
@@ -219,7 +220,7 @@ pub fn sweep2(dir: &Path) {
         save(
             dir,
             &format!("wood{i}"),
-            &Slice { field: w, z: 0.0 },
+            &Slice { field: w, at: 0.0 },
             1.0,
             256,
         );

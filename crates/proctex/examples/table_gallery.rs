@@ -5,7 +5,7 @@
 
 use glam::{DAffine3, DVec2, DVec3, Vec3, Vec4};
 use proctex::color::srgb::srgb_to_linear;
-use proctex::field::ColorField2;
+use proctex::field::ColorField;
 use proctex::mapping::{BoxMapping, Cylindrical, Mapping, Planar, Spherical, Triplanar};
 use proctex::table::{
     encode, BitDepth, ColorSpace, Filter, ImageFormat, MipMap, SaveOptions, TableTexture, Texture,

@@ -14,6 +14,24 @@ pub const PX: u32 = 0x8DA6_B343;
 pub const PY: u32 = 0xD816_3841;
 /// Multiplier for the z coordinate.
 pub const PZ: u32 = 0xCB1A_B31F;
+/// Multiplier for the w coordinate (4D lattices).
+pub const PW: u32 = 0xA3B1_95A1;
+
+/// The multipliers of the axes, in order.
+pub const AXIS_MUL: [u32; 4] = [PX, PY, PZ, PW];
+
+/// Hash of a D-dimensional cell: `lowbias32(seed ^ x*PX ^ y*PY ^ z*PZ ^
+/// w*PW)` over the first `D <= 4` axes; equal to [`hash2`] / [`hash3`] for
+/// `D = 2, 3`.
+#[inline(always)]
+#[must_use]
+pub fn hash_cell<const D: usize>(seed: u32, c: [i32; D]) -> u32 {
+    let mut h = seed;
+    for i in 0..D {
+        h ^= (c[i] as u32).wrapping_mul(AXIS_MUL[i]);
+    }
+    lowbias32(h)
+}
 
 /// Wellons' `lowbias32` finaliser: a bijection on `u32` with good avalanche.
 #[inline(always)]

@@ -1,7 +1,7 @@
 //! Splitting a point into an integer lattice cell and a fractional offset,
 //! and wrapping cells for periodic (tileable) variants.
 //!
-//! Lattice noises never see raw coordinates: they see a [`Cell2`]/[`Cell3`]
+//! Lattice noises never see raw coordinates: they see a [`Cell`]
 //! (wrapping `i32` cell index plus `f32` fraction in `[0, 1)`). The f64 entry
 //! points split in double precision, so at `|x| ~ 1e9` the fraction still has
 //! ~24 bits of detail; the cell index wraps modulo 2^32 (the field repeats with
@@ -12,28 +12,19 @@
 //! lattice origin), which every lattice noise documents as its NaN behaviour:
 //! finite output (0 for gradient noises), never a panic.
 
-use glam::{DVec2, DVec3, IVec2, IVec3, Vec2, Vec3};
-
-/// A 2D point as lattice cell + fraction.
+/// A point split into a wrapping `i32` lattice cell and an `f32` fraction
+/// in `[0, 1)` per axis (`D` axes).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Cell2 {
-    /// Integer cell (the lattice node at the lower-left corner).
-    pub cell: IVec2,
-    /// Offset inside the cell, each component in `[0, 1)`.
-    pub frac: Vec2,
+pub struct Cell<const D: usize> {
+    /// The cell index (`floor`), wrapped modulo 2^32.
+    pub cell: [i32; D],
+    /// The fraction `q - floor(q)` in `[0, 1)`.
+    pub frac: [f32; D],
 }
 
-/// A 3D point as lattice cell + fraction.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Cell3 {
-    /// Integer cell.
-    pub cell: IVec3,
-    /// Offset inside the cell, each component in `[0, 1)`.
-    pub frac: Vec3,
-}
-
+/// The split of one f32 coordinate (non-finite: the origin).
 #[inline(always)]
-fn split32(x: f32) -> (i32, f32) {
+pub(crate) fn split32(x: f32) -> (i32, f32) {
     if !x.is_finite() {
         return (0, 0.0);
     }
@@ -48,8 +39,10 @@ fn split32(x: f32) -> (i32, f32) {
     ((f as i64) as i32, fr)
 }
 
+/// The split of one f64 coordinate in double precision (non-finite: the
+/// origin).
 #[inline(always)]
-fn split64(x: f64) -> (i32, f32) {
+pub(crate) fn split64(x: f64) -> (i32, f32) {
     if !x.is_finite() {
         return (0, 0.0);
     }
@@ -63,56 +56,27 @@ fn split64(x: f64) -> (i32, f32) {
     (c as i32, fr)
 }
 
-impl Cell2 {
-    /// Splits an f32 point.
+impl<const D: usize> Cell<D> {
+    /// Splits an f32 point (each axis independently; NaN/inf -> 0).
     #[inline(always)]
     #[must_use]
-    pub fn from_f32(p: Vec2) -> Self {
-        let (cx, fx) = split32(p.x);
-        let (cy, fy) = split32(p.y);
-        Cell2 {
-            cell: IVec2::new(cx, cy),
-            frac: Vec2::new(fx, fy),
+    pub fn from_f32(p: [f32; D]) -> Self {
+        let s = p.map(split32);
+        Cell {
+            cell: s.map(|c| c.0),
+            frac: s.map(|c| c.1),
         }
     }
 
-    /// Splits an f64 point (full precision of the fraction at large `|p|`).
+    /// Splits an f64 point in double precision (full fraction detail at
+    /// `|x| ~ 1e9`; NaN/inf -> 0).
     #[inline(always)]
     #[must_use]
-    pub fn from_f64(p: DVec2) -> Self {
-        let (cx, fx) = split64(p.x);
-        let (cy, fy) = split64(p.y);
-        Cell2 {
-            cell: IVec2::new(cx, cy),
-            frac: Vec2::new(fx, fy),
-        }
-    }
-}
-
-impl Cell3 {
-    /// Splits an f32 point.
-    #[inline(always)]
-    #[must_use]
-    pub fn from_f32(p: Vec3) -> Self {
-        let (cx, fx) = split32(p.x);
-        let (cy, fy) = split32(p.y);
-        let (cz, fz) = split32(p.z);
-        Cell3 {
-            cell: IVec3::new(cx, cy, cz),
-            frac: Vec3::new(fx, fy, fz),
-        }
-    }
-
-    /// Splits an f64 point.
-    #[inline(always)]
-    #[must_use]
-    pub fn from_f64(p: DVec3) -> Self {
-        let (cx, fx) = split64(p.x);
-        let (cy, fy) = split64(p.y);
-        let (cz, fz) = split64(p.z);
-        Cell3 {
-            cell: IVec3::new(cx, cy, cz),
-            frac: Vec3::new(fx, fy, fz),
+    pub fn from_f64(p: [f64; D]) -> Self {
+        let s = p.map(split64);
+        Cell {
+            cell: s.map(|c| c.0),
+            frac: s.map(|c| c.1),
         }
     }
 }
@@ -162,61 +126,43 @@ impl<const D: usize> Period<D> {
     }
 }
 
-/// Wraps a 2D cell.
-#[inline(always)]
-#[must_use]
-pub fn wrap2(period: &Period<2>, c: IVec2) -> IVec2 {
-    IVec2::new(period.wrap(0, c.x), period.wrap(1, c.y))
-}
-
-/// Wraps a 3D cell.
-#[inline(always)]
-#[must_use]
-pub fn wrap3(period: &Period<3>, c: IVec3) -> IVec3 {
-    IVec3::new(
-        period.wrap(0, c.x),
-        period.wrap(1, c.y),
-        period.wrap(2, c.z),
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn split_basic() {
-        let c = Cell2::from_f32(Vec2::new(1.25, -0.75));
-        assert_eq!(c.cell, IVec2::new(1, -1));
-        assert_eq!(c.frac, Vec2::new(0.25, 0.25));
+        let c = Cell::from_f32([1.25, -0.75]);
+        assert_eq!(c.cell, [1, -1]);
+        assert_eq!(c.frac, [0.25, 0.25]);
     }
 
     #[test]
     fn split_tiny_negative_stays_in_unit_interval() {
-        let c = Cell2::from_f32(Vec2::new(-1e-12, 0.0));
-        assert!(c.frac.x < 1.0 && c.frac.x >= 0.0);
-        let c = Cell2::from_f64(DVec2::new(-1e-30, 0.0));
-        assert!(c.frac.x < 1.0 && c.frac.x >= 0.0);
+        let c = Cell::from_f32([-1e-12, 0.0]);
+        assert!(c.frac[0] < 1.0 && c.frac[0] >= 0.0);
+        let c = Cell::from_f64([-1e-30, 0.0]);
+        assert!(c.frac[0] < 1.0 && c.frac[0] >= 0.0);
     }
 
     #[test]
     fn split_large_f64_keeps_fraction() {
-        let c = Cell3::from_f64(DVec3::new(1e9 + 0.375, -1e9 - 0.25, 0.5));
-        assert_eq!(c.cell.x, 1_000_000_000);
-        assert_eq!(c.frac.x, 0.375);
-        assert_eq!(c.cell.y, -1_000_000_001);
-        assert_eq!(c.frac.y, 0.75);
+        let c = Cell::from_f64([1e9 + 0.375, -1e9 - 0.25, 0.5]);
+        assert_eq!(c.cell[0], 1_000_000_000);
+        assert_eq!(c.frac[0], 0.375);
+        assert_eq!(c.cell[1], -1_000_000_001);
+        assert_eq!(c.frac[1], 0.75);
     }
 
     #[test]
     fn non_finite_goes_to_origin() {
         for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-            let c = Cell2::from_f64(DVec2::new(v, v));
-            assert_eq!(c.cell, IVec2::ZERO);
-            assert_eq!(c.frac, Vec2::ZERO);
+            let c = Cell::from_f64([v, v]);
+            assert_eq!(c.cell, [0, 0]);
+            assert_eq!(c.frac, [0.0, 0.0]);
         }
-        let c = Cell3::from_f32(Vec3::new(f32::NAN, 2.5, f32::INFINITY));
-        assert_eq!(c.cell, IVec3::new(0, 2, 0));
+        let c = Cell::from_f32([f32::NAN, 2.5, f32::INFINITY]);
+        assert_eq!(c.cell, [0, 2, 0]);
     }
 
     #[test]

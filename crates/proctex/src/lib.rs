@@ -5,8 +5,8 @@
 //! scalar or a linear-RGB colour.
 //!
 //! ```
-//! use proctex::field::{Field2, FnField2};
-//! let f = FnField2(|p: glam::DVec2| (p.x + p.y) as f32);
+//! use proctex::field::{Field, FnField};
+//! let f = FnField(|p: glam::DVec2| (p.x + p.y) as f32);
 //! assert_eq!(f.sample(glam::Vec2::new(1.0, 2.0)), 3.0);
 //! ```
 //!
@@ -34,6 +34,7 @@ pub mod field;
 pub mod fractal;
 pub mod hash;
 pub mod interp;
+pub(crate) mod kernel;
 pub mod lattice;
 pub mod mapping;
 pub mod noise;
@@ -46,7 +47,7 @@ pub mod solid;
 pub mod spectral;
 pub mod table;
 
-pub use field::{ColorField2, ColorField3, Field2, Field3, Grad2, Grad3, Reseed};
+pub use field::{ColorField, Field, Grad, Grad2, Grad3, Grad4, Line, Point, Reseed};
 pub use glam;
-pub use lattice::{Cell2, Cell3, Period};
+pub use lattice::{Cell, Period};
 pub use seed::Seed;

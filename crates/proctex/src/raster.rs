@@ -10,7 +10,7 @@
 //! Rows are distributed over rayon's threads; each pixel depends only on its
 //! own coordinates, so the buffer is bit-identical for any thread count.
 
-use crate::field::{ColorField2, Field2};
+use crate::field::{ColorField, Field, Line};
 use glam::{DVec2, Vec3};
 use rayon::prelude::*;
 
@@ -52,7 +52,7 @@ impl Frame {
 
 /// Renders a scalar field into a row-major `width x height` buffer.
 #[must_use]
-pub fn render_scalar<F: Field2 + ?Sized>(
+pub fn render_scalar<F: Field<DVec2> + ?Sized>(
     field: &F,
     width: usize,
     height: usize,
@@ -65,14 +65,14 @@ pub fn render_scalar<F: Field2 + ?Sized>(
     let step = frame.step(width, height);
     out.par_chunks_mut(width).enumerate().for_each(|(j, row)| {
         let o = frame.pixel_center(0, j, width, height);
-        field.fill_row(o, step.x, row);
+        field.sample_line(&Line::along_x(o, step.x), row);
     });
     out
 }
 
 /// Renders a colour field into a row-major `width x height` linear-RGB buffer.
 #[must_use]
-pub fn render_color<F: ColorField2 + ?Sized>(
+pub fn render_color<F: ColorField<DVec2> + ?Sized>(
     field: &F,
     width: usize,
     height: usize,
@@ -85,7 +85,7 @@ pub fn render_color<F: ColorField2 + ?Sized>(
     let step = frame.step(width, height);
     out.par_chunks_mut(width).enumerate().for_each(|(j, row)| {
         let o = frame.pixel_center(0, j, width, height);
-        field.fill_row_rgb(o, step.x, row);
+        field.color_line(&Line::along_x(o, step.x), row);
     });
     out
 }
@@ -93,7 +93,7 @@ pub fn render_color<F: ColorField2 + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::field::FnField2;
+    use crate::field::FnField;
 
     #[test]
     fn pixel_centres() {
@@ -104,7 +104,7 @@ mod tests {
 
     #[test]
     fn same_output_for_any_thread_count() {
-        let f = FnField2(|p: DVec2| (p.x.sin() * p.y.cos()) as f32);
+        let f = FnField(|p: DVec2| (p.x.sin() * p.y.cos()) as f32);
         let a = rayon::ThreadPoolBuilder::new()
             .num_threads(1)
             .build()

@@ -1,22 +1,21 @@
-//! Adapters that sample library fields ([`Field2`], [`Field3`],
-//! [`ColorField3`]) at a node's domain points times its frequency. Every
+//! Adapters that sample library fields ([`Field`] and [`ColorField`] over
+//! 2D or 3D points) at a node's domain points times its frequency. Every
 //! library texture node compiles to one of these.
 
 use crate::compile::{Args, Builder, Op, Rows};
 use glam::{DVec2, DVec3, Vec2, Vec3};
-use proctex::{ColorField2, ColorField3, Field2, Field3, Grad2, Grad3};
+use proctex::field::{Line, Point};
+use proctex::{ColorField, Field, Grad, Grad3};
 
-/// Samples a library field (any of [`Field2`], [`Field3`], [`ColorField2`],
-/// [`ColorField3`], through [`Library`]) at the domain points times the
-/// frequency: `(p.x, p.y) * f` for the planar fields, `p * f` for the
-/// solid ones.
+/// Samples a library field (a scalar or colour [`Field`] of 2D or 3D
+/// points, through [`Library`]) at the domain points times the frequency:
+/// `(p.x, p.y) * f` for the planar fields, `p * f` for the solid ones.
 ///
-/// A row whose points are exactly `origin + i * step` bit for bit
-/// (`affine2`/`affine3`) goes to the field's batch path (`fill_row`,
-/// `fill_row_rgb`, `fill_row_grad`: the SIMD kernels), which gives the
-/// per-point results bit for bit; other rows (warped, rotated in 2D,
-/// non-finite) and a frequency slot (a scale varying per sample) are
-/// sampled point by point.
+/// A row whose points are exactly a [`Line`] bit for bit ([`exact_line`])
+/// goes to the field's line batch (the SIMD row kernels); any other row
+/// (warped, rotated, non-finite, or scaled by a frequency slot varying per
+/// sample) goes to its point batch. Both give the per-point results bit for
+/// bit.
 pub struct Sample<F: ?Sized> {
     /// The field.
     pub field: Box<F>,
@@ -30,17 +29,43 @@ pub struct Sample<F: ?Sized> {
 }
 
 /// Samples a 2D field at `(p.x, p.y) * frequency`.
-pub type Sample2 = Sample<dyn Field2>;
+pub type Sample2 = Sample<dyn Field<DVec2>>;
 /// Samples a 3D field at `p * frequency`.
-pub type Sample3 = Sample<dyn Field3>;
+pub type Sample3 = Sample<dyn Field<DVec3>>;
 /// Samples a planar colour field at `(p.x, p.y) * frequency`.
-pub type SampleColor2 = Sample<dyn ColorField2>;
+pub type SampleColor2 = Sample<dyn ColorField<DVec2>>;
 /// Samples a solid colour field at `p * frequency`.
-pub type SampleColor3 = Sample<dyn ColorField3>;
+pub type SampleColor3 = Sample<dyn ColorField<DVec3>>;
 
-/// What [`Sample`] needs from a library field: the dimension (how a domain
-/// point is read, which row form is exact) and the value type (which slot
-/// pool it writes).
+/// A point type a node's 3D domain points are read as: planar fields read
+/// `(x, y)`, solid ones the whole point.
+pub trait Domain: Point {
+    /// The field's point for a domain point.
+    fn from_domain(p: DVec3) -> Self;
+    /// A gradient as a 3D vector (`z` 0 for planar fields).
+    fn grad3(g: Self::G) -> Vec3;
+}
+
+impl Domain for DVec2 {
+    fn from_domain(p: DVec3) -> Self {
+        p.truncate()
+    }
+    fn grad3(g: Vec2) -> Vec3 {
+        g.extend(0.0)
+    }
+}
+
+impl Domain for DVec3 {
+    fn from_domain(p: DVec3) -> Self {
+        p
+    }
+    fn grad3(g: Vec3) -> Vec3 {
+        g
+    }
+}
+
+/// What [`Sample`] needs from a library field: the value type (which slot
+/// pool it writes) and its batch entries at domain points.
 pub trait Library: Send + Sync {
     /// `f32` for scalar fields, linear RGB for colour fields.
     type V: Copy;
@@ -49,21 +74,12 @@ pub trait Library: Send + Sync {
     const HAS_GRAD: bool = false;
     /// The slot pool the values go to.
     fn pool(r: &mut Rows) -> &mut Vec<Vec<Self::V>>;
-    /// The value at a domain point (planar fields read `(x, y)`).
-    fn at(&self, p: DVec3) -> Self::V;
-    /// The batch path: fills `out` and returns true when `p` is an exact
-    /// row of this dimension; false (nothing written) otherwise.
-    fn row(&self, p: &[DVec3], dx: f64, out: &mut [Self::V]) -> bool;
-    /// Value and gradient (2D fields: `z` component 0) at a domain point;
-    /// only called when [`Library::HAS_GRAD`].
-    fn grad_at(&self, p: DVec3) -> Grad3 {
-        let _ = p;
-        Grad3::default()
-    }
-    /// The batch form of [`Library::grad_at`], as [`Library::row`].
-    fn grad_row(&self, p: &[DVec3], dx: f64, out: &mut [Grad3]) -> bool {
+    /// Values at the domain points `p` (a row with base step `dx`).
+    fn values(&self, p: &[DVec3], dx: f64, out: &mut [Self::V]);
+    /// Values and gradients (planar fields: `z` component 0) at `p`; only
+    /// called when [`Library::HAS_GRAD`].
+    fn grads(&self, p: &[DVec3], dx: f64, out: &mut [Grad3]) {
         let _ = (p, dx, out);
-        false
     }
     /// Whether the field's gradient is analytic (colour fields: never).
     fn analytic(&self) -> bool {
@@ -71,94 +87,48 @@ pub trait Library: Send + Sync {
     }
 }
 
-impl Library for dyn Field2 {
+/// The field's points for domain points.
+fn points<P: Domain>(p: &[DVec3]) -> Vec<P> {
+    p.iter().map(|&q| P::from_domain(q)).collect()
+}
+
+impl<P: Domain> Library for dyn Field<P> {
     type V = f32;
     const HAS_GRAD: bool = true;
     fn pool(r: &mut Rows) -> &mut Vec<Vec<f32>> {
         &mut r.s
     }
-    fn at(&self, p: DVec3) -> f32 {
-        self.sample64(p.truncate())
-    }
-    fn row(&self, p: &[DVec3], dx: f64, out: &mut [f32]) -> bool {
-        affine2(p, dx)
-            .map(|(o, d)| self.fill_row(o, d, out))
-            .is_some()
-    }
-    fn grad_at(&self, p: DVec3) -> Grad3 {
-        let g = self.sample_grad64(p.truncate());
-        Grad3::new(g.value, g.grad.extend(0.0))
-    }
-    fn grad_row(&self, p: &[DVec3], dx: f64, out: &mut [Grad3]) -> bool {
-        let Some((o, d)) = affine2(p, dx) else {
-            return false;
-        };
-        let mut g = vec![Grad2::default(); out.len()];
-        self.fill_row_grad(o, d, &mut g);
-        for (o, g) in out.iter_mut().zip(g) {
-            *o = Grad3::new(g.value, g.grad.extend(0.0));
+    fn values(&self, p: &[DVec3], dx: f64, out: &mut [f32]) {
+        match exact_line::<P>(p, dx) {
+            Some(line) => self.sample_line(&line, out),
+            None => self.sample_points(&points::<P>(p), out),
         }
-        true
+    }
+    fn grads(&self, p: &[DVec3], dx: f64, out: &mut [Grad3]) {
+        let mut g = vec![Grad::<P::G>::default(); out.len()];
+        match exact_line::<P>(p, dx) {
+            Some(line) => self.sample_line_grad(&line, &mut g),
+            None => self.sample_points_grad(&points::<P>(p), &mut g),
+        }
+        for (o, g) in out.iter_mut().zip(g) {
+            *o = Grad3::new(g.value, P::grad3(g.grad));
+        }
     }
     fn analytic(&self) -> bool {
         self.has_analytic_gradient()
     }
 }
 
-impl Library for dyn Field3 {
-    type V = f32;
-    const HAS_GRAD: bool = true;
-    fn pool(r: &mut Rows) -> &mut Vec<Vec<f32>> {
-        &mut r.s
-    }
-    fn at(&self, p: DVec3) -> f32 {
-        self.sample64(p)
-    }
-    fn row(&self, p: &[DVec3], dx: f64, out: &mut [f32]) -> bool {
-        affine3(p, dx)
-            .map(|(o, d)| self.fill_row(o, d, out))
-            .is_some()
-    }
-    fn grad_at(&self, p: DVec3) -> Grad3 {
-        self.sample_grad64(p)
-    }
-    fn grad_row(&self, p: &[DVec3], dx: f64, out: &mut [Grad3]) -> bool {
-        affine3(p, dx)
-            .map(|(o, d)| self.fill_row_grad(o, d, out))
-            .is_some()
-    }
-    fn analytic(&self) -> bool {
-        self.has_analytic_gradient()
-    }
-}
-
-impl Library for dyn ColorField2 {
+impl<P: Domain> Library for dyn ColorField<P> {
     type V = Vec3;
     fn pool(r: &mut Rows) -> &mut Vec<Vec<Vec3>> {
         &mut r.c
     }
-    fn at(&self, p: DVec3) -> Vec3 {
-        self.color(p.truncate())
-    }
-    fn row(&self, p: &[DVec3], dx: f64, out: &mut [Vec3]) -> bool {
-        affine2(p, dx)
-            .map(|(o, d)| self.fill_row_rgb(o, d, out))
-            .is_some()
-    }
-}
-
-impl Library for dyn ColorField3 {
-    type V = Vec3;
-    fn pool(r: &mut Rows) -> &mut Vec<Vec<Vec3>> {
-        &mut r.c
-    }
-    fn at(&self, p: DVec3) -> Vec3 {
-        self.color(p)
-    }
-    fn row(&self, p: &[DVec3], dx: f64, out: &mut [Vec3]) -> bool {
-        affine3(p, dx)
-            .map(|(o, d)| self.fill_row_rgb(o, d, out))
-            .is_some()
+    fn values(&self, p: &[DVec3], dx: f64, out: &mut [Vec3]) {
+        match exact_line::<P>(p, dx) {
+            Some(line) => self.color_line(&line, out),
+            None => self.color_points(&points::<P>(p), out),
+        }
     }
 }
 
@@ -173,53 +143,29 @@ fn chain(g: DVec3, s: f64, p: DVec3, j: &[DVec3; 2], ds: Vec2) -> Vec2 {
     )
 }
 
-/// Bitwise equality of two f64 that are also finite (so `-0.0 != 0.0` and
-/// NaN never matches: such rows take the per-point path).
-#[inline]
-fn same(a: f64, b: f64) -> bool {
-    a.is_finite() && a.to_bits() == b.to_bits()
-}
-
-/// Candidate steps of a row of points: the base row's step `(dx, 0, 0)` and
-/// the difference of the first two points.
-fn steps(p: &[DVec3], dx: f64) -> [DVec3; 2] {
-    let d = if p.len() > 1 {
-        p[1] - p[0]
+/// The [`Line`] whose points are the row's domain points read as `P`,
+/// **bit for bit**, trying the base row's step `(dx, 0, 0)` and the
+/// difference of the first two points; `None` after warps, non-dyadic
+/// transforms or non-finite points (the row then goes to the point batch,
+/// which gives the same values: this only picks the faster path).
+pub(crate) fn exact_line<P: Domain>(p: &[DVec3], dx: f64) -> Option<Line<P>> {
+    let o = P::from_domain(*p.first()?);
+    let diff = if p.len() > 1 {
+        P::from_domain(p[1]) - o
     } else {
-        DVec3::ZERO
+        P::default()
     };
-    [DVec3::new(dx, 0.0, 0.0), d]
-}
-
-/// `Some((origin, step))` when `p[i] == origin + step * i` holds **bit for
-/// bit** for every `i` (the formula of [`Field3::fill_row`] and
-/// [`ColorField3::fill_row_rgb`]), so the batch path (SIMD row kernels)
-/// gives exactly the per-point results; `None` after warps or non-dyadic
-/// transforms, which then sample point by point.
-pub(crate) fn affine3(p: &[DVec3], dx: f64) -> Option<(DVec3, DVec3)> {
-    let o = *p.first()?;
-    steps(p, dx).into_iter().find_map(|d| {
-        p.iter()
-            .enumerate()
-            .all(|(i, q)| {
-                let e = o + d * i as f64;
-                same(q.x, e.x) && same(q.y, e.y) && same(q.z, e.z)
-            })
-            .then_some((o, d))
-    })
-}
-
-/// 2D form of [`affine3`]: the step must be along x (the formula of
-/// [`Field2::fill_row`]: `(origin.x + i * dx, origin.y)`).
-pub(crate) fn affine2(p: &[DVec3], dx: f64) -> Option<(DVec2, f64)> {
-    let o = *p.first()?;
-    steps(p, dx).into_iter().find_map(|d| {
-        (d.y == 0.0
-            && p.iter()
+    let same = |a: P, b: P| {
+        (0..P::DIM).all(|k| a.axis(k).is_finite() && a.axis(k).to_bits() == b.axis(k).to_bits())
+    };
+    [P::from_domain(DVec3::new(dx, 0.0, 0.0)), diff]
+        .into_iter()
+        .map(|d| Line::new(o, d))
+        .find(|l| {
+            p.iter()
                 .enumerate()
-                .all(|(i, q)| same(q.x, o.x + i as f64 * d.x) && same(q.y, o.y)))
-        .then_some((o.truncate(), d.x))
-    })
+                .all(|(i, q)| same(P::from_domain(*q), l.point(i)))
+        })
 }
 
 impl<F: Library + ?Sized> Op for Sample<F> {
@@ -227,18 +173,13 @@ impl<F: Library + ?Sized> Op for Sample<F> {
         let mut o = std::mem::take(&mut F::pool(r)[self.out]);
         let p = &r.p[self.pts];
         match self.freq {
-            None => {
-                if !self.field.row(p, r.dx, &mut o) {
-                    for (v, q) in o.iter_mut().zip(p) {
-                        *v = self.field.at(*q);
-                    }
-                }
-            }
+            None => self.field.values(p, r.dx, &mut o),
             Some(f) => {
                 let f = &r.s[f];
-                for (i, v) in o.iter_mut().enumerate() {
-                    *v = self.field.at(p[i] * f64::from(f[i]));
-                }
+                let q: Vec<DVec3> = p.iter().zip(f).map(|(p, &f)| *p * f64::from(f)).collect();
+                // Scaled points are no row the kernels know: `dx` 0 makes
+                // only a bit-exact difference step count as a line.
+                self.field.values(&q, 0.0, &mut o);
             }
         }
         F::pool(r)[self.out] = o;
@@ -251,17 +192,20 @@ impl<F: Library + ?Sized> Op for Sample<F> {
         let mut go = r.take_sg(self.out);
         let (p, j) = (&r.p[self.pts], &r.pj[self.pts]);
         let mut g = vec![Grad3::default(); o.len()];
-        // Without a frequency slot the field sees `p * 1.0 == p`: the batch
-        // path applies to exact rows.
-        let batch = self.freq.is_none() && self.field.grad_row(p, r.dx, &mut g);
+        match self.freq {
+            // Without a frequency slot the field sees `p * 1.0 == p`.
+            None => self.field.grads(p, r.dx, &mut g),
+            Some(f) => {
+                let f = &r.s[f];
+                let q: Vec<DVec3> = p.iter().zip(f).map(|(p, &f)| *p * f64::from(f)).collect();
+                self.field.grads(&q, 0.0, &mut g);
+            }
+        }
         for i in 0..o.len() {
             let (s, ds) = match self.freq {
                 None => (1.0, Vec2::ZERO),
                 Some(f) => (f64::from(r.s[f][i]), r.sg[f][i]),
             };
-            if !batch {
-                g[i] = self.field.grad_at(p[i] * s);
-            }
             o[i] = g[i].value;
             go[i] = chain(g[i].grad.as_dvec3(), s, p[i], &j[i], ds);
         }
@@ -296,7 +240,7 @@ fn push<'g, F: Library + ?Sized + 'static>(
 ///
 /// # Errors
 /// When the node has no `domain`.
-pub fn sample2(b: &mut Builder, a: &Args, field: Box<dyn Field2>) -> Result<usize, String> {
+pub fn sample2(b: &mut Builder, a: &Args, field: Box<dyn Field<DVec2>>) -> Result<usize, String> {
     push(b, a, field, Builder::scalar)
 }
 
@@ -304,7 +248,7 @@ pub fn sample2(b: &mut Builder, a: &Args, field: Box<dyn Field2>) -> Result<usiz
 ///
 /// # Errors
 /// When the node has no `domain`.
-pub fn sample3(b: &mut Builder, a: &Args, field: Box<dyn Field3>) -> Result<usize, String> {
+pub fn sample3(b: &mut Builder, a: &Args, field: Box<dyn Field<DVec3>>) -> Result<usize, String> {
     push(b, a, field, Builder::scalar)
 }
 
@@ -315,7 +259,7 @@ pub fn sample3(b: &mut Builder, a: &Args, field: Box<dyn Field3>) -> Result<usiz
 pub fn sample_color3(
     b: &mut Builder,
     a: &Args,
-    field: Box<dyn ColorField3>,
+    field: Box<dyn ColorField<DVec3>>,
 ) -> Result<usize, String> {
     push(b, a, field, Builder::color)
 }
@@ -327,7 +271,7 @@ pub fn sample_color3(
 pub fn sample_color2(
     b: &mut Builder,
     a: &Args,
-    field: Box<dyn ColorField2>,
+    field: Box<dyn ColorField<DVec2>>,
 ) -> Result<usize, String> {
     push(b, a, field, Builder::color)
 }
@@ -336,6 +280,7 @@ pub fn sample_color2(
 mod tests {
     use super::*;
     use proctex::noise::perlin::{Perlin2, Perlin3, PerlinParams};
+    use proctex::Grad2;
 
     fn row(x0: f64, dx: f64, y: f64, n: usize) -> Vec<DVec3> {
         (0..n)
@@ -344,7 +289,7 @@ mod tests {
     }
 
     #[test]
-    fn affine_rows_are_recognised_exactly() {
+    fn exact_lines_are_recognised_bit_for_bit() {
         // Base rows (any dx, dyadic or not) match with the base step.
         for (x0, dx) in [
             (0.5 / 4096.0, 1.0 / 4096.0),
@@ -352,35 +297,43 @@ mod tests {
             (-7.3, 0.013),
         ] {
             let p = row(x0, dx, 0.7, 37);
-            assert_eq!(affine2(&p, dx), Some((DVec2::new(x0, 0.7), dx)));
-            let (o, d) = affine3(&p, dx).unwrap();
-            assert_eq!((o, d), (p[0], DVec3::new(dx, 0.0, 0.0)));
+            let l = exact_line::<DVec2>(&p, dx).unwrap();
+            assert_eq!(
+                (l.origin, l.step),
+                (DVec2::new(x0, 0.7), DVec2::new(dx, 0.0))
+            );
+            let l = exact_line::<DVec3>(&p, dx).unwrap();
+            assert_eq!((l.origin, l.step), (p[0], DVec3::new(dx, 0.0, 0.0)));
         }
-        // A rotated row: y varies, so 2D has no batch form; 3D finds the
-        // difference step only if it reproduces every point bit for bit.
+        // A rotated row is a line along its difference step when that step
+        // reproduces every point bit for bit (here: dyadic).
         let rot: Vec<DVec3> = (0..16)
             .map(|i| DVec3::new(0.25 * i as f64, 0.5 * i as f64, 0.0))
             .collect();
-        assert_eq!(affine2(&rot, 0.1), None);
         assert_eq!(
-            affine3(&rot, 0.1),
-            Some((DVec3::ZERO, DVec3::new(0.25, 0.5, 0.0)))
+            exact_line::<DVec2>(&rot, 0.1).map(|l| l.step),
+            Some(DVec2::new(0.25, 0.5))
         );
-        // A warped row, NaN, and a -0.0 where +0.0 is expected are refused.
+        assert_eq!(
+            exact_line::<DVec3>(&rot, 0.1).map(|l| l.step),
+            Some(DVec3::new(0.25, 0.5, 0.0))
+        );
+        // A warped row and NaN are refused (they take the point batch).
         let mut warped = row(0.0, 0.5, 1.0, 8);
         warped[5].x += 1e-9;
-        assert_eq!(affine2(&warped, 0.5), None);
-        assert_eq!(affine3(&warped, 0.5), None);
+        assert!(exact_line::<DVec2>(&warped, 0.5).is_none());
+        assert!(exact_line::<DVec3>(&warped, 0.5).is_none());
         let mut nan = row(0.0, 0.5, 1.0, 8);
         nan[3].y = f64::NAN;
-        assert_eq!(affine2(&nan, 0.5), None);
-        // `-0.0 + 0 * dx` is `+0.0`: the batch formula would not reproduce
-        // the first point's sign bit, so the row is sampled per point.
-        let zero = vec![DVec3::new(-0.0, 0.0, 0.0), DVec3::new(0.5, 0.0, 0.0)];
-        assert_eq!(affine2(&zero, 0.5), None);
-        let negz = vec![DVec3::new(0.0, 0.0, 0.0), DVec3::new(0.5, -0.0, 0.0)];
-        assert_eq!(affine2(&negz, 0.5), None);
-        assert_eq!(affine2(&[], 0.5), None);
+        assert!(exact_line::<DVec2>(&nan, 0.5).is_none());
+        // Axes with step 0 keep the origin's sign, so a `-0.0` row is a
+        // line; a moving axis starting at `-0.0` is not (`-0.0 + 0 * dx`
+        // is `+0.0`).
+        let zero = vec![DVec3::new(0.0, -0.0, 0.0), DVec3::new(0.5, -0.0, 0.0)];
+        assert!(exact_line::<DVec2>(&zero, 0.5).is_some());
+        let moving = vec![DVec3::new(-0.0, 0.0, 0.0), DVec3::new(0.5, 0.0, 0.0)];
+        assert!(exact_line::<DVec2>(&moving, 0.5).is_none());
+        assert!(exact_line::<DVec2>(&[], 0.5).is_none());
     }
 
     /// The batch path taken for affine rows equals per-point sampling bit
@@ -410,6 +363,7 @@ mod tests {
             dx,
             y: 0.0,
             z: None,
+            base: Vec::new(),
         };
         Sample2 {
             field: Box::new(f2),
@@ -489,6 +443,7 @@ mod tests {
             dx,
             y: 0.0,
             z: None,
+            base: Vec::new(),
         }
     }
 
@@ -505,7 +460,7 @@ mod tests {
     fn colour_ops_equal_per_point_colours() {
         use proctex::solid::{clouds::Clouds, marble::Marble, wood::Wood};
         use proctex::Seed;
-        type Make = fn() -> Box<dyn ColorField3>;
+        type Make = fn() -> Box<dyn ColorField<DVec3>>;
         let solids: [(&str, Make); 2] = [
             ("marble", || Box::new(Marble::classic(Seed(3)))),
             ("wood", || Box::new(Wood::classic(Seed(4)))),

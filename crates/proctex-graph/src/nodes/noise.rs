@@ -11,13 +11,15 @@
 use super::field::{Sample2, Sample3};
 use crate::compile::{Args, Builder};
 use crate::spec::{p, NodeSpec, ParamSpec, Tiling, ValueType};
-use proctex::fractal::sum::{Fractal, FractalKind, FractalParams, Offsets};
+use glam::{DVec2, DVec3};
+use proctex::field::{Dim, Dims, Line, Point, PointOf};
+use proctex::fractal::{Fractal, FractalKind, FractalParams, Offsets};
 use proctex::interp::Interp;
 use proctex::noise::improved::{ImprovedParams, ImprovedPerlin};
 use proctex::noise::perlin::{Perlin, PerlinParams};
 use proctex::noise::value::{ValueNoise, ValueParams};
 use proctex::noise::white::{TableWhiteNoise, WhiteNoise, WhiteParams};
-use proctex::{Field2, Field3, Grad2, Grad3, Period, Reseed, Seed};
+use proctex::{Field, Grad, Period, Reseed, Seed};
 
 /// Any lattice noise of dimension `D` (so fractal sums can take any basis).
 #[derive(Clone, Debug)]
@@ -58,121 +60,46 @@ impl<const D: usize> Reseed for Basis<D> {
     }
 }
 
-impl Field2 for Basis<2> {
-    fn sample(&self, p: glam::Vec2) -> f32 {
+/// Every entry forwards to the variant, so the batch entries reach its
+/// SIMD kernels with one dispatch per call.
+impl<const D: usize> Field<PointOf<D>> for Basis<D>
+where
+    Dim<D>: Dims,
+{
+    fn sample(&self, p: <PointOf<D> as Point>::F32) -> f32 {
         each!(self, n => n.sample(p))
     }
-    fn sample64(&self, p: glam::DVec2) -> f32 {
+    fn sample64(&self, p: PointOf<D>) -> f32 {
         each!(self, n => n.sample64(p))
     }
-    fn sample_grad(&self, p: glam::Vec2) -> Grad2 {
+    fn sample_grad(&self, p: <PointOf<D> as Point>::F32) -> Grad<<PointOf<D> as Point>::G> {
         each!(self, n => n.sample_grad(p))
     }
-    fn sample_grad64(&self, p: glam::DVec2) -> Grad2 {
+    fn sample_grad64(&self, p: PointOf<D>) -> Grad<<PointOf<D> as Point>::G> {
         each!(self, n => n.sample_grad64(p))
     }
     fn has_analytic_gradient(&self) -> bool {
-        each!(self, n => Field2::has_analytic_gradient(n))
+        each!(self, n => n.has_analytic_gradient())
     }
-    fn fill_row(&self, origin: glam::DVec2, dx: f64, out: &mut [f32]) {
-        each!(self, n => n.fill_row(origin, dx, out))
+    fn sample_line(&self, line: &Line<PointOf<D>>, out: &mut [f32]) {
+        each!(self, n => n.sample_line(line, out))
     }
-    // The batch forms reach the SIMD row kernels (fractal octaves use the
-    // affine rows), one dispatch per row.
-    fn fill_row_grad(&self, origin: glam::DVec2, dx: f64, out: &mut [Grad2]) {
-        each!(self, n => n.fill_row_grad(origin, dx, out))
-    }
-    fn fill_row_grad_affine(
+    fn sample_line_grad(
         &self,
-        origin: glam::DVec2,
-        dx: f64,
-        scale: f64,
-        offset: glam::DVec2,
-        out: &mut [Grad2],
+        line: &Line<PointOf<D>>,
+        out: &mut [Grad<<PointOf<D> as Point>::G>],
     ) {
-        each!(self, n => n.fill_row_grad_affine(origin, dx, scale, offset, out))
+        each!(self, n => n.sample_line_grad(line, out))
     }
-    fn fill_row_affine(
+    fn sample_points(&self, points: &[PointOf<D>], out: &mut [f32]) {
+        each!(self, n => n.sample_points(points, out))
+    }
+    fn sample_points_grad(
         &self,
-        origin: glam::DVec2,
-        dx: f64,
-        scale: f64,
-        offset: glam::DVec2,
-        out: &mut [f32],
+        points: &[PointOf<D>],
+        out: &mut [Grad<<PointOf<D> as Point>::G>],
     ) {
-        each!(self, n => n.fill_row_affine(origin, dx, scale, offset, out))
-    }
-    fn fill_row_scaled(&self, origin: glam::DVec2, dx: f64, scale: f64, out: &mut [f32]) {
-        each!(self, n => n.fill_row_scaled(origin, dx, scale, out))
-    }
-    fn fill_row_affine_pre(
-        &self,
-        origin: glam::DVec2,
-        dx: f64,
-        pre: f64,
-        scale: f64,
-        offset: glam::DVec2,
-        out: &mut [f32],
-    ) {
-        each!(self, n => n.fill_row_affine_pre(origin, dx, pre, scale, offset, out))
-    }
-}
-
-impl Field3 for Basis<3> {
-    fn sample(&self, p: glam::Vec3) -> f32 {
-        each!(self, n => n.sample(p))
-    }
-    fn sample64(&self, p: glam::DVec3) -> f32 {
-        each!(self, n => n.sample64(p))
-    }
-    fn sample_grad(&self, p: glam::Vec3) -> Grad3 {
-        each!(self, n => n.sample_grad(p))
-    }
-    fn sample_grad64(&self, p: glam::DVec3) -> Grad3 {
-        each!(self, n => n.sample_grad64(p))
-    }
-    fn has_analytic_gradient(&self) -> bool {
-        each!(self, n => Field3::has_analytic_gradient(n))
-    }
-    fn fill_row(&self, origin: glam::DVec3, step: glam::DVec3, out: &mut [f32]) {
-        each!(self, n => n.fill_row(origin, step, out))
-    }
-    fn fill_row_grad(&self, origin: glam::DVec3, step: glam::DVec3, out: &mut [Grad3]) {
-        each!(self, n => n.fill_row_grad(origin, step, out))
-    }
-    fn fill_row_grad_affine(
-        &self,
-        origin: glam::DVec3,
-        step: glam::DVec3,
-        scale: f64,
-        offset: glam::DVec3,
-        out: &mut [Grad3],
-    ) {
-        each!(self, n => n.fill_row_grad_affine(origin, step, scale, offset, out))
-    }
-    fn fill_row_affine(
-        &self,
-        origin: glam::DVec3,
-        step: glam::DVec3,
-        scale: f64,
-        offset: glam::DVec3,
-        out: &mut [f32],
-    ) {
-        each!(self, n => n.fill_row_affine(origin, step, scale, offset, out))
-    }
-    fn fill_row_scaled(&self, origin: glam::DVec3, step: glam::DVec3, scale: f64, out: &mut [f32]) {
-        each!(self, n => n.fill_row_scaled(origin, step, scale, out))
-    }
-    fn fill_row_affine_pre(
-        &self,
-        origin: glam::DVec3,
-        step: glam::DVec3,
-        pre: f64,
-        scale: f64,
-        offset: glam::DVec3,
-        out: &mut [f32],
-    ) {
-        each!(self, n => n.fill_row_affine_pre(origin, step, pre, scale, offset, out))
+        each!(self, n => n.sample_points_grad(points, out))
     }
 }
 
@@ -259,8 +186,8 @@ fn basis<const D: usize>(
 fn sampled(
     b: &mut Builder,
     a: &Args,
-    make2: &dyn Fn(f64, Period<2>) -> Result<Box<dyn Field2>, String>,
-    make3: &dyn Fn(f64, Period<3>) -> Result<Box<dyn Field3>, String>,
+    make2: &dyn Fn(f64, Period<2>) -> Result<Box<dyn Field<DVec2>>, String>,
+    make3: &dyn Fn(f64, Period<3>) -> Result<Box<dyn Field<DVec3>>, String>,
 ) -> Result<usize, String> {
     let pts = a.slot("domain")?;
     let (freq, scale_slot) = match a.constant("frequency") {
@@ -342,7 +269,7 @@ fn build_fractal(kind: FractalKind) -> impl Fn(&mut Builder, &Args) -> Result<us
             return Err(format!("--tileable: lacunarity {lac} is not a whole number, so the octaves cannot share a period"));
         }
         let name = a.text("basis").to_owned();
-        let e = |e: proctex::fractal::sum::FractalError| e.to_string();
+        let e = |e: proctex::fractal::FractalError| e.to_string();
         sampled(
             b,
             a,

@@ -1706,7 +1706,7 @@ enum Source {
 /// A solid scalar texture read as a plain field (no footprint), for fog.
 struct ScalarAsField(Arc<dyn crate::texture::ScalarTex3>);
 
-impl proctex::field::Field3 for ScalarAsField {
+impl proctex::field::Field<DVec3> for ScalarAsField {
     fn sample(&self, p: glam::Vec3) -> f32 {
         self.sample64(p.as_dvec3())
     }

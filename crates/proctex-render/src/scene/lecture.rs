@@ -16,7 +16,7 @@ use crate::texture::{
     Bump, ColorParam, FilteredChecker, Mapping, MappingKind, NormalMap, ScalarParam, TableTex,
 };
 use glam::{DAffine3, DMat3, DVec2, DVec3, Vec3, Vec4};
-use proctex::field::Field3;
+use proctex::field::Field;
 use proctex::table::{Filter, Texture, Wrap, WrapMode};
 use proctex::Seed;
 use std::sync::Arc;
@@ -51,7 +51,7 @@ struct FogDensity {
     x0: f64,
 }
 
-impl Field3 for FogDensity {
+impl Field<DVec3> for FogDensity {
     fn sample(&self, p: glam::Vec3) -> f32 {
         self.sample64(p.as_dvec3())
     }

@@ -14,7 +14,7 @@ use crate::light::Light;
 use crate::material::Material;
 use crate::shape::{LocalHit, Shape};
 use glam::{DAffine3, DVec3, Vec3};
-use proctex::field::Field3;
+use proctex::field::Field;
 use std::sync::Arc;
 
 /// One object: a shape placed by a transform, with a material.
@@ -77,7 +77,7 @@ pub struct Fog {
     /// The region (world space).
     pub region: Aabb,
     /// Density at a point (values below 0 count as 0).
-    pub density: Arc<dyn Field3>,
+    pub density: Arc<dyn Field<DVec3>>,
     /// World space to the density field's space.
     pub texture_from_world: DAffine3,
     /// Extinction per world unit at density 1.

@@ -19,7 +19,7 @@ use super::{
     ColorTex2, ColorTex3, FilteredChecker, Luminance, PointSampled, ScalarTex2, ScalarTex3, UvGrid,
 };
 
-use glam::Vec3;
+use glam::{DVec2, Vec3};
 use proctex::Seed;
 use std::sync::Arc;
 
@@ -193,7 +193,7 @@ pub fn lookup_2d(name: &str, seed: Seed) -> Result<Tex2, LookupError> {
             message: e.to_string(),
             suggestion: None,
         })?;
-    let color: Arc<PointSampled<Box<dyn proctex::ColorField2>>> =
+    let color: Arc<PointSampled<Box<dyn proctex::ColorField<DVec2>>>> =
         Arc::new(PointSampled(built.color));
     let scalar: Arc<dyn ScalarTex2> = match built.scalar {
         Some(s) => Arc::new(PointSampled(s)),
@@ -261,11 +261,12 @@ mod tests {
 
     #[test]
     fn wood_and_marble_solids_are_the_core_solids() {
-        use proctex::ColorField3;
+        use proctex::ColorField;
         for (name, core) in [
             (
                 "wood",
-                Box::new(proctex::solid::wood::Wood::classic(Seed(5))) as Box<dyn ColorField3>,
+                Box::new(proctex::solid::wood::Wood::classic(Seed(5)))
+                    as Box<dyn ColorField<DVec3>>,
             ),
             (
                 "marble",

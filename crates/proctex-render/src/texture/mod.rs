@@ -30,7 +30,7 @@ pub use table::TableTex;
 pub use uvgrid::UvGrid;
 
 use glam::{DAffine3, DVec2, DVec3, Vec3};
-use proctex::field::{ColorField2, ColorField3, Field2, Field3, Grad2, Grad3};
+use proctex::field::{ColorField, Field, Grad2, Grad3};
 
 /// What a texture sees of a shading point, all in object space.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -154,19 +154,19 @@ pub trait ScalarTex3: Send + Sync {
 #[derive(Clone, Debug)]
 pub struct PointSampled<F>(pub F);
 
-impl<F: ColorField2> ColorTex2 for PointSampled<F> {
+impl<F: ColorField<DVec2>> ColorTex2 for PointSampled<F> {
     fn color(&self, tc: &TexCoord2) -> Vec3 {
         self.0.color(tc.st)
     }
 }
 
-impl<F: ColorField3> ColorTex3 for PointSampled<F> {
+impl<F: ColorField<DVec3>> ColorTex3 for PointSampled<F> {
     fn color(&self, tc: &TexCoord3) -> Vec3 {
         self.0.color(tc.p)
     }
 }
 
-impl<F: Field2> ScalarTex2 for PointSampled<F> {
+impl<F: Field<DVec2>> ScalarTex2 for PointSampled<F> {
     fn value(&self, tc: &TexCoord2) -> f32 {
         self.0.sample64(tc.st)
     }
@@ -175,7 +175,7 @@ impl<F: Field2> ScalarTex2 for PointSampled<F> {
     }
 }
 
-impl<F: Field3> ScalarTex3 for PointSampled<F> {
+impl<F: Field<DVec3>> ScalarTex3 for PointSampled<F> {
     fn value(&self, tc: &TexCoord3) -> f32 {
         self.0.sample64(tc.p)
     }
@@ -223,11 +223,11 @@ pub fn solid_coord(texture_from_object: &DAffine3, ctx: &TexCtx) -> TexCoord3 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use proctex::field::FnField2;
+    use proctex::field::FnField;
 
     #[test]
     fn point_sampling_reads_the_field_at_st() {
-        let f = PointSampled(FnField2(|p: DVec2| (p.x * 2.0 + p.y) as f32));
+        let f = PointSampled(FnField(|p: DVec2| (p.x * 2.0 + p.y) as f32));
         let tc = TexCoord2 {
             st: DVec2::new(1.0, 3.0),
             ..TexCoord2::default()

@@ -236,7 +236,7 @@ fn surface_from_st(tc: &super::TexCoord2, ctx: &TexCtx) -> (DVec3, DVec3) {
 mod tests {
     use super::super::PointSampled;
     use super::*;
-    use proctex::field::FnField2;
+    use proctex::field::FnField;
 
     fn plane_ctx(u: f64, v: f64) -> TexCtx {
         // The renderer's plane: P = (u, 0, -v), normal +y.
@@ -255,7 +255,7 @@ mod tests {
         let bump = Bump {
             height: ScalarParam::Mapped {
                 mapping: Mapping::UV,
-                tex: Arc::new(PointSampled(FnField2(|p: DVec2| p.x as f32))),
+                tex: Arc::new(PointSampled(FnField(|p: DVec2| p.x as f32))),
                 range: (0.0, 1.0),
             },
             strength: 1.0,
@@ -267,7 +267,7 @@ mod tests {
         let bump_t = Bump {
             height: ScalarParam::Mapped {
                 mapping: Mapping::UV,
-                tex: Arc::new(PointSampled(FnField2(|p: DVec2| p.y as f32))),
+                tex: Arc::new(PointSampled(FnField(|p: DVec2| p.y as f32))),
                 range: (0.0, 1.0),
             },
             strength: 1.0,
@@ -283,9 +283,7 @@ mod tests {
         let bump = Bump {
             height: ScalarParam::Solid {
                 texture_from_object: DAffine3::IDENTITY,
-                tex: Arc::new(PointSampled(proctex::field::FnField3(|p: DVec3| {
-                    p.x as f32
-                }))),
+                tex: Arc::new(PointSampled(proctex::field::FnField(|p: DVec3| p.x as f32))),
                 range: (0.0, 1.0),
             },
             strength: 0.5,
@@ -318,7 +316,7 @@ mod tests {
     }
 
     struct ConstColor(Vec3);
-    impl proctex::field::ColorField2 for ConstColor {
+    impl proctex::field::ColorField<DVec2> for ConstColor {
         fn color(&self, _: DVec2) -> Vec3 {
             self.0
         }
@@ -328,7 +326,7 @@ mod tests {
     fn remapped_scalars() {
         let p = ScalarParam::Mapped {
             mapping: Mapping::UV,
-            tex: Arc::new(PointSampled(FnField2(|p: DVec2| p.x as f32))),
+            tex: Arc::new(PointSampled(FnField(|p: DVec2| p.x as f32))),
             range: (0.2, 0.6),
         };
         let c = plane_ctx(0.5, 0.0);

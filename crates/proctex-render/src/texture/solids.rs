@@ -7,9 +7,9 @@
 
 use super::library::Tex3;
 use super::{ColorTex3, ScalarTex3, TexCoord3};
-use glam::Vec3;
-use proctex::field::{ColorField3, Grad3};
-use proctex::fractal::sum::{presets, Fractal};
+use glam::{DVec3, Vec3};
+use proctex::field::{ColorField, Grad3};
+use proctex::fractal::{presets, Fractal};
 use proctex::noise::perlin::Perlin3;
 use proctex::solid::clouds::{sky_ramp, CloudParams, Clouds};
 use proctex::Seed;
@@ -28,10 +28,10 @@ struct FilteredFractal {
 
 impl ScalarTex3 for FilteredFractal {
     fn value(&self, tc: &TexCoord3) -> f32 {
-        self.f.sample_filtered3(tc.p, tc.width()) * self.scale + self.offset
+        self.f.sample_filtered(tc.p, tc.width()) * self.scale + self.offset
     }
     fn grad(&self, tc: &TexCoord3) -> Grad3 {
-        let g = self.f.sample_grad_filtered3(tc.p, tc.width());
+        let g = self.f.sample_grad_filtered(tc.p, tc.width());
         Grad3::new(g.value * self.scale + self.offset, g.grad * self.scale)
     }
 }
@@ -45,13 +45,13 @@ impl ColorTex3 for FilteredFractal {
 /// A colour-only solid texture; its scalar is the luminance.
 struct ColorSolid<C>(C);
 
-impl<C: ColorField3> ColorTex3 for ColorSolid<C> {
+impl<C: ColorField<DVec3>> ColorTex3 for ColorSolid<C> {
     fn color(&self, tc: &TexCoord3) -> Vec3 {
         self.0.color(tc.p)
     }
 }
 
-impl<C: ColorField3> ScalarTex3 for ColorSolid<C> {
+impl<C: ColorField<DVec3>> ScalarTex3 for ColorSolid<C> {
     fn value(&self, tc: &TexCoord3) -> f32 {
         let c = self.0.color(tc.p);
         0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
@@ -97,7 +97,7 @@ fn luminance(c: Vec3) -> f32 {
     0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
 }
 
-fn colour<C: ColorField3 + 'static>(c: C) -> Tex3 {
+fn colour<C: ColorField<DVec3> + 'static>(c: C) -> Tex3 {
     let t = Arc::new(ColorSolid(c));
     Tex3 {
         color: t.clone(),

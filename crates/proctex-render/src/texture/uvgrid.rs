@@ -4,7 +4,7 @@
 //! glance whether a mapping mirrors or rotates the image.
 
 use glam::{DVec2, Vec3};
-use proctex::field::ColorField2;
+use proctex::field::ColorField;
 
 /// The uv test grid on the unit square, repeating outside it.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -12,7 +12,7 @@ pub struct UvGrid;
 
 const CELLS: f64 = 4.0;
 
-impl ColorField2 for UvGrid {
+impl ColorField<DVec2> for UvGrid {
     fn color(&self, p: DVec2) -> Vec3 {
         if !p.is_finite() {
             return Vec3::ZERO;

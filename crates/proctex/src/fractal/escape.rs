@@ -26,7 +26,7 @@
 //! preset can show the interesting region in the unit square.
 
 use crate::color::ramp::{Interpolation, Ramp};
-use crate::field::{ColorField2, Field2};
+use crate::field::{ColorField, Field};
 use glam::{DAffine2, DVec2, Vec2, Vec3};
 
 /// Parameters shared by the Mandelbrot and Julia sets.
@@ -164,7 +164,7 @@ fn normalised(e: Escape, max_iter: u32) -> f32 {
 
 /// The Mandelbrot set: pixel `c`, `z_0 = 0`.
 ///
-/// As a [`Field2`]: the normalised smooth iteration count `mu / max_iter` in
+/// As a [`Field<DVec2>`]: the normalised smooth iteration count `mu / max_iter` in
 /// `[0, 1)` outside the set and exactly **1 inside**. Non-finite input counts
 /// as inside (1). The gradient is the default finite difference.
 ///
@@ -212,7 +212,7 @@ impl EscapeSet for Mandelbrot {
 
 /// A Julia set: pixel `z_0`, fixed constant `c`.
 ///
-/// As a [`Field2`]: like [`Mandelbrot`], `mu / max_iter` in `[0, 1)` outside
+/// As a [`Field<DVec2>`]: like [`Mandelbrot`], `mu / max_iter` in `[0, 1)` outside
 /// and 1 inside. Julia sets of `z^2 + c` are point-symmetric:
 /// `f(z) == f(-z)` exactly.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -265,7 +265,7 @@ impl EscapeSet for Julia {
 
 macro_rules! escape_field {
     ($t:ty) => {
-        impl Field2 for $t {
+        impl Field<DVec2> for $t {
             fn sample(&self, p: Vec2) -> f32 {
                 self.sample64(p.as_dvec2())
             }
@@ -356,7 +356,7 @@ impl EscapeColor<Julia> {
     }
 }
 
-impl<S: EscapeSet> ColorField2 for EscapeColor<S> {
+impl<S: EscapeSet> ColorField<DVec2> for EscapeColor<S> {
     fn color(&self, p: DVec2) -> Vec3 {
         match self.set.escape(p) {
             Escape::Inside => self.interior,
@@ -392,9 +392,9 @@ mod tests {
             m.escape(DVec2::new(1.0, 0.0)),
             Escape::Escaped { n: 3, .. }
         ));
-        assert_eq!(Field2::sample64(&m, DVec2::ZERO), 1.0);
-        assert_eq!(Field2::sample64(&m, DVec2::NAN), 1.0);
-        let v = Field2::sample64(&m, DVec2::new(2.0, 2.0));
+        assert_eq!(Field::<DVec2>::sample64(&m, DVec2::ZERO), 1.0);
+        assert_eq!(Field::<DVec2>::sample64(&m, DVec2::NAN), 1.0);
+        let v = Field::<DVec2>::sample64(&m, DVec2::new(2.0, 2.0));
         assert!((0.0..0.01).contains(&v), "{v}");
     }
 
@@ -442,8 +442,12 @@ mod tests {
                 (f64::from(k) * 0.618).fract() * 3.2 - 1.6,
                 (f64::from(k) * 0.414).fract() * 2.4 - 1.2,
             );
-            let a = Field2::sample64(&j, z);
-            assert_eq!(a.to_bits(), Field2::sample64(&j, -z).to_bits(), "{z}");
+            let a = Field::<DVec2>::sample64(&j, z);
+            assert_eq!(
+                a.to_bits(),
+                Field::<DVec2>::sample64(&j, -z).to_bits(),
+                "{z}"
+            );
             if a == 1.0 {
                 inside += 1;
             }
@@ -459,7 +463,10 @@ mod tests {
         for y in 0..64 {
             for x in 0..64 {
                 let p = DVec2::new((f64::from(x) + 0.5) / 64.0, (f64::from(y) + 0.5) / 64.0);
-                for v in [Field2::sample64(&m, p), Field2::sample64(&j, p)] {
+                for v in [
+                    Field::<DVec2>::sample64(&m, p),
+                    Field::<DVec2>::sample64(&j, p),
+                ] {
                     assert!((0.0..=1.0).contains(&v));
                     saw_inside |= v == 1.0;
                     saw_out |= v < 1.0;

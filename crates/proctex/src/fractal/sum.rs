@@ -7,8 +7,8 @@
 //! sum_i a_i * Noise_i(f_i * p + offset_i),   f_i = f_0 * F^i,   a_i = A^-i = gain^i
 //! ```
 //!
-//! [`Fractal`] implements that sum over any scalar noise `N` ([`Field2`] or
-//! [`Field3`]) with three shapes ([`FractalKind`]):
+//! [`Fractal`] implements that sum over any scalar noise `N` ([`Field<DVec2>`] or
+//! [`Field<DVec3>`]) with three shapes ([`FractalKind`]):
 //! - **fBm**: the signed sum above, divided by `sum_i a_i`. If the base noise
 //!   is in `[-1, 1]`, the result is in `[-1, 1]`.
 //! - **turbulence** (Perlin's): the sum of `a_i * |Noise_i|`, divided by
@@ -45,7 +45,7 @@
 //! holds bit for bit.
 //!
 //! # Antialiasing
-//! [`Fractal::sample_filtered2`] and friends take a filter width (the domain
+//! [`Fractal::sample_filtered`] and [`Fractal::sample_grad_filtered`] take a filter width (the domain
 //! distance between neighbouring samples) and drop the octaves whose frequency
 //! exceeds the Nyquist limit `1 / (2 width)`, fading the last one in, as pbrt's
 //! `FBm`/`Turbulence` do; dropped octaves are replaced by their mean
@@ -54,265 +54,52 @@
 //! # Non-finite input
 //! A NaN or infinite coordinate gives 0 with a zero gradient.
 
-use crate::field::{Field2, Field3, Grad2, Grad3, Reseed};
+use super::params::{FractalKind, FractalParams, Offsets};
+use super::FractalError;
+use crate::field::{Field, Grad, GradVec, Line, Point, Reseed};
 use crate::hash::lowbias32 as hash32;
 use crate::seed::Seed;
-use glam::{DVec2, DVec3, Vec2, Vec3};
-use std::ops::{Add, Mul};
+use glam::DVec4;
 use std::sync::OnceLock;
 
-/// The largest number of octaves a [`Fractal`] accepts.
-pub const MAX_OCTAVES: u32 = 16;
-
-/// The shape of the fractal sum (see the [module docs](self)).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-#[non_exhaustive]
-pub enum FractalKind {
-    /// Signed sum (fractional Brownian motion). Range `[-1, 1]`.
-    #[default]
-    Fbm,
-    /// Sum of absolute values (Perlin's turbulence). Range `[0, 1]`.
-    Turbulence,
-    /// Musgrave's ridged multifractal. Range `[0, 1]`.
-    Ridged,
-}
-
-/// Per-octave shifts of the octave coordinates.
-#[derive(Clone, Debug, PartialEq, Default)]
-#[non_exhaustive]
-pub enum Offsets {
-    /// No shifts. Gradient noises are then 0 at every point where all octave
-    /// lattices meet (integer points for lacunarity 2), which can show.
-    Zero,
-    /// Pseudo-random shifts derived from the seed, per axis in `[0, 256)` and
-    /// multiples of 1/256 (exact in `f64`, so periodic sums stay bit-exact).
-    /// Octave 0 is never shifted, so the sum's lattice stays aligned with the
-    /// base noise's.
-    #[default]
-    Random,
-    /// Explicit shifts, one per octave (at least [`FractalParams::octaves`]
-    /// entries; a 2D field uses `x, y`). Finite values only.
-    Custom(Vec<DVec3>),
-}
-
-/// Parameters of a fractal sum.
-///
-/// Defaults: fBm, 6 octaves, base frequency 1, lacunarity 2, gain 0.5,
-/// random offsets, ridge offset 1, ridge weight 2.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FractalParams {
-    /// fBm, turbulence or ridged.
-    pub kind: FractalKind,
-    /// Number of octaves, `1..=16` ([`MAX_OCTAVES`]).
-    pub octaves: u32,
-    /// Frequency of octave 0 (`f_0`), finite and `> 0`. Integer values keep
-    /// periodic base noises periodic.
-    pub frequency: f64,
-    /// Lacunarity `F`: frequency ratio between octaves, in `(1, 16]`.
-    /// Sensible: 2 (or about 1.9-2.1 to hide lattice alignment; integers keep
-    /// periodic base noises periodic).
-    pub lacunarity: f64,
-    /// Gain `1/A`: amplitude ratio between octaves, in `(0, 1]`. 0.5 gives
-    /// classic 1/f noise; larger is rougher.
-    pub gain: f32,
-    /// Per-octave coordinate shifts.
-    pub offsets: Offsets,
-    /// Ridged only: the offset `o` in `max(o - |n|, 0)`, in `[0.1, 2]`; the
-    /// ridges are sharpest when `o` is about the base noise's typical peak
-    /// `|n|` (1 for a noise spread over `[-1, 1]`, ~0.7 for Perlin noise).
-    pub ridge_offset: f32,
-    /// Ridged only: Musgrave's gain `g` feeding each octave's signal into the
-    /// next octave's weight, in `[0, 8]`; 2 is his suggestion.
-    pub ridge_weight: f32,
-}
-
-impl Default for FractalParams {
-    fn default() -> Self {
-        FractalParams {
-            kind: FractalKind::Fbm,
-            octaves: 6,
-            frequency: 1.0,
-            lacunarity: 2.0,
-            gain: 0.5,
-            offsets: Offsets::Random,
-            ridge_offset: 1.0,
-            ridge_weight: 2.0,
-        }
-    }
-}
-
-impl FractalParams {
-    /// Default parameters for `kind` with `octaves` octaves.
-    #[must_use]
-    pub fn new(kind: FractalKind, octaves: u32) -> Self {
-        FractalParams {
-            kind,
-            octaves,
-            ..Default::default()
-        }
-    }
-
-    /// fBm with `octaves` octaves and the other defaults.
-    #[must_use]
-    pub fn fbm(octaves: u32) -> Self {
-        Self::new(FractalKind::Fbm, octaves)
-    }
-
-    /// Turbulence with `octaves` octaves and the other defaults.
-    #[must_use]
-    pub fn turbulence(octaves: u32) -> Self {
-        Self::new(FractalKind::Turbulence, octaves)
-    }
-
-    /// Ridged multifractal with `octaves` octaves and the other defaults.
-    #[must_use]
-    pub fn ridged(octaves: u32) -> Self {
-        Self::new(FractalKind::Ridged, octaves)
-    }
-
-    /// The same parameters with another base frequency.
-    #[must_use]
-    pub fn with_frequency(mut self, frequency: f64) -> Self {
-        self.frequency = frequency;
-        self
-    }
-
-    /// The same parameters with other offsets.
-    #[must_use]
-    pub fn with_offsets(mut self, offsets: Offsets) -> Self {
-        self.offsets = offsets;
-        self
-    }
-
-    /// The same parameters with another lacunarity.
-    #[must_use]
-    pub fn with_lacunarity(mut self, lacunarity: f64) -> Self {
-        self.lacunarity = lacunarity;
-        self
-    }
-
-    /// The same parameters with another gain.
-    #[must_use]
-    pub fn with_gain(mut self, gain: f32) -> Self {
-        self.gain = gain;
-        self
-    }
-
-    /// Checks every parameter against its documented range.
-    ///
-    /// # Errors
-    /// The first parameter out of range, as a [`FractalError`].
-    pub fn validate(&self) -> Result<(), FractalError> {
-        if !(1..=MAX_OCTAVES).contains(&self.octaves) {
-            return Err(FractalError::Octaves(self.octaves));
-        }
-        if !(self.frequency.is_finite() && self.frequency > 0.0) {
-            return Err(FractalError::Frequency(self.frequency));
-        }
-        if !(self.lacunarity > 1.0 && self.lacunarity <= 16.0) {
-            return Err(FractalError::Lacunarity(self.lacunarity));
-        }
-        if !(self.gain > 0.0 && self.gain <= 1.0) {
-            return Err(FractalError::Gain(self.gain));
-        }
-        if !(0.1..=2.0).contains(&self.ridge_offset) {
-            return Err(FractalError::RidgeOffset(self.ridge_offset));
-        }
-        if !(0.0..=8.0).contains(&self.ridge_weight) {
-            return Err(FractalError::RidgeWeight(self.ridge_weight));
-        }
-        if let Offsets::Custom(v) = &self.offsets {
-            if v.len() < self.octaves as usize {
-                return Err(FractalError::TooFewOffsets {
-                    given: v.len(),
-                    octaves: self.octaves,
-                });
-            }
-            if let Some(i) = v.iter().position(|o| !o.is_finite()) {
-                return Err(FractalError::NonFiniteOffset(i));
-            }
-        }
-        Ok(())
-    }
-}
-
-/// A fractal-sum parameter outside its allowed range.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum FractalError {
-    /// `octaves` must be in `1..=16`.
-    #[error("octaves = {0}: must be in 1..=16")]
-    Octaves(u32),
-    /// `frequency` must be finite and positive.
-    #[error("frequency = {0}: must be finite and > 0")]
-    Frequency(f64),
-    /// `lacunarity` must be in `(1, 16]`.
-    #[error("lacunarity = {0}: must be in (1, 16]")]
-    Lacunarity(f64),
-    /// `gain` must be in `(0, 1]`.
-    #[error("gain = {0}: must be in (0, 1]")]
-    Gain(f32),
-    /// `ridge_offset` must be in `[0.1, 2]`.
-    #[error("ridge_offset = {0}: must be in [0.1, 2]")]
-    RidgeOffset(f32),
-    /// `ridge_weight` must be in `[0, 8]`.
-    #[error("ridge_weight = {0}: must be in [0, 8]")]
-    RidgeWeight(f32),
-    /// Custom offsets need one entry per octave.
-    #[error("offsets: {given} given, need one per octave ({octaves})")]
-    TooFewOffsets {
-        /// Number of offsets given.
-        given: usize,
-        /// Number of octaves.
-        octaves: u32,
-    },
-    /// A custom offset is NaN or infinite.
-    #[error("offsets[{0}] is not finite")]
-    NonFiniteOffset(usize),
-}
-
 #[derive(Clone, Debug)]
-struct Octave<N> {
-    noise: N,
-    freq: f64,
-    amp: f32,
-    offset: DVec3,
+pub(super) struct Octave<N> {
+    pub noise: N,
+    pub freq: f64,
+    pub amp: f32,
+    /// Added to the octave coordinates (the first `DIM` components).
+    pub offset: DVec4,
 }
 
 /// A fractal sum of a noise (fBm, turbulence or ridged multifractal).
 ///
-/// Implements [`Field2`] when `N: Field2` and [`Field3`] when `N: Field3`.
-/// Output range: see [`FractalKind`] (assuming the base noise is in
-/// `[-1, 1]`; in general fBm is bounded by the base noise's bound `B`,
+/// Implements [`Field<P>`] whenever the base noise `N` does, for any
+/// dimension. Output range: see [`FractalKind`] (assuming the base noise is
+/// in `[-1, 1]`; in general fBm is bounded by the base noise's bound `B`,
 /// turbulence by `[0, B]`).
 ///
 /// ```
-/// use proctex::fractal::sum::{Fractal, FractalParams};
-/// use proctex::field::{Field2, Reseed};
+/// use proctex::fractal::{Fractal, FractalParams};
+/// use proctex::field::{Field, Reseed};
 /// use proctex::Seed;
 /// # #[derive(Clone)] struct Sine(f64);
 /// # impl Reseed for Sine { fn reseed(&self, s: Seed) -> Self { Sine((s.0 % 7) as f64) } }
-/// # impl Field2 for Sine { fn sample(&self, p: glam::Vec2) -> f32 { (p.x as f64 + self.0).sin() as f32 } }
+/// # impl Field<glam::DVec2> for Sine { fn sample(&self, p: glam::Vec2) -> f32 { (p.x as f64 + self.0).sin() as f32 } }
 /// let fbm = Fractal::new(Sine(0.0), Seed(1), FractalParams::fbm(5)).unwrap();
 /// let v = fbm.sample(glam::Vec2::new(0.3, 0.7));
 /// assert!((-1.0..=1.0).contains(&v));
 /// ```
 #[derive(Clone, Debug)]
 pub struct Fractal<N> {
-    octaves: Vec<Octave<N>>,
-    params: FractalParams,
+    pub(super) octaves: Vec<Octave<N>>,
+    pub(super) params: FractalParams,
     seed: Seed,
     /// `1 / sum a_i` (times `1 / o^2` for ridged).
-    norm: f32,
+    pub(super) norm: f32,
     /// Mean of the per-octave term (`|n|` or `(o - |n|)^2`) of the base noise,
     /// used for octaves dropped by the filtered path; estimated on first use.
     mean_term: OnceLock<f32>,
 }
-
-/// Anything a gradient can be: `Vec2` or `Vec3`.
-trait GradVec: Copy + Default + Add<Output = Self> + Mul<f32, Output = Self> {}
-impl GradVec for Vec2 {}
-impl GradVec for Vec3 {}
 
 #[inline]
 fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
@@ -333,15 +120,15 @@ impl<N: Reseed> Fractal<N> {
         let mut amp_sum = 0.0f32;
         for i in 0..params.octaves {
             let offset = match &params.offsets {
-                Offsets::Zero => DVec3::ZERO,
-                Offsets::Random if i == 0 => DVec3::ZERO,
+                Offsets::Zero => DVec4::ZERO,
+                Offsets::Random if i == 0 => DVec4::ZERO,
                 Offsets::Random => {
                     let s = seed.derive(1000 + u64::from(i)).hash32();
                     let c =
                         |k: u32| f64::from(hash32(s ^ k.wrapping_mul(0x9E37_79B9)) >> 16) / 256.0;
-                    DVec3::new(c(1), c(2), c(3))
+                    DVec4::new(c(1), c(2), c(3), c(4))
                 }
-                Offsets::Custom(v) => v[i as usize],
+                Offsets::Custom(v) => v[i as usize].extend(0.0),
             };
             octaves.push(Octave {
                 noise: noise.reseed(seed.derive(u64::from(i))),
@@ -401,10 +188,16 @@ impl<N> Fractal<N> {
         n.clamp(0.0, all)
     }
 
-    /// The core of every evaluation: combines per-octave values and
-    /// gradients. `keep` is the (fractional) number of octaves to evaluate;
-    /// `octave(i)` returns octave `i`'s noise value and its gradient with
-    /// respect to `p` (already multiplied by `f_i`).
+    /// The octave coordinates of `p`: `p * f_i + offset_i`.
+    #[inline]
+    pub(super) fn octave_point<P: Point>(o: &Octave<N>, p: P) -> P {
+        p * o.freq + P::from_dvec4(o.offset)
+    }
+
+    /// The core of every per-point evaluation: combines per-octave values
+    /// and gradients. `keep` is the (fractional) number of octaves to
+    /// evaluate; `octave(i)` returns octave `i`'s noise value and its
+    /// gradient with respect to `p` (already multiplied by `f_i`).
     #[inline]
     fn combine<G: GradVec>(
         &self,
@@ -434,14 +227,13 @@ impl<N> Fractal<N> {
         }
         (acc.sum * self.norm, acc.grad * self.norm)
     }
-
     /// Adds octave `i` (noise value `n`, gradient `dn` already times `f_i`,
     /// real-noise weight `w_real`, mean term for the rest) to one sample's
     /// running state: the single formula of every gradient path, per point
-    /// ([`Fractal::combine`]) and per row ([`Fractal::sum_grad_rows`]).
+    /// ([`Fractal::combine`]) and per row (`rows.rs`).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn add_octave<G: GradVec>(
+    pub(super) fn add_octave<G: GradVec>(
         &self,
         i: usize,
         oct: &Octave<N>,
@@ -509,90 +301,11 @@ impl<N> Fractal<N> {
 /// One sample's running state in the octave loop: the sum and its gradient,
 /// and (ridged) the previous octave's signal and its gradient. Starts at 0.
 #[derive(Clone, Copy, Default)]
-struct Acc<G> {
-    sum: f32,
-    grad: G,
-    prev_s: f32,
-    prev_ds: G,
-}
-
-/// A value-and-gradient sample (`Grad2`, `Grad3`) split into its parts.
-trait GradSample: Copy + Default {
-    type G: GradVec;
-    fn parts(self) -> (f32, Self::G);
-    fn from_parts(value: f32, grad: Self::G) -> Self;
-}
-
-impl GradSample for Grad2 {
-    type G = Vec2;
-    #[inline(always)]
-    fn parts(self) -> (f32, Vec2) {
-        (self.value, self.grad)
-    }
-    #[inline(always)]
-    fn from_parts(value: f32, grad: Vec2) -> Self {
-        Grad2::new(value, grad)
-    }
-}
-
-impl GradSample for Grad3 {
-    type G = Vec3;
-    #[inline(always)]
-    fn parts(self) -> (f32, Vec3) {
-        (self.value, self.grad)
-    }
-    #[inline(always)]
-    fn from_parts(value: f32, grad: Vec3) -> Self {
-        Grad3::new(value, grad)
-    }
-}
-
-impl<N> Fractal<N> {
-    /// The batch gradient path: each octave's row of values and gradients
-    /// from `octave_row` (the base noise's `fill_row_grad_affine`, i.e. its
-    /// SIMD kernel, at the octave points `p * f_i + offset_i`), folded
-    /// sample by sample through [`Fractal::add_octave`] with every octave
-    /// kept, as [`Fractal::combine`] does per point; so the result equals
-    /// `sample_grad64` bit for bit. Samples where `finite(i)` is false (a
-    /// non-finite row point) are 0 with a zero gradient, as per point.
-    fn sum_grad_rows<R: GradSample>(
-        &self,
-        out: &mut [R],
-        mut octave_row: impl FnMut(&Octave<N>, &mut [R]),
-        finite: impl Fn(usize) -> bool,
-    ) {
-        // `out` holds each octave's row; the states start at 0 (`combine`)
-        // and take octave 0 as they are built (no separate zeroing pass).
-        let mut acc: Vec<Acc<R::G>> = Vec::with_capacity(out.len());
-        for (i, oct) in self.octaves.iter().enumerate() {
-            octave_row(oct, out);
-            // `combine` with every octave kept: weight 1, mean term 0.
-            let f = oct.freq as f32;
-            let add = |a: &mut Acc<R::G>, r: &R| {
-                let (n, dn) = r.parts();
-                self.add_octave(i, oct, 1.0, 0.0, n, dn * f, a);
-            };
-            if i == 0 {
-                acc.extend(out.iter().map(|r| {
-                    let mut a = Acc::default();
-                    add(&mut a, r);
-                    a
-                }));
-            } else {
-                for (a, r) in acc.iter_mut().zip(&*out) {
-                    add(a, r);
-                }
-            }
-        }
-        acc.resize(out.len(), Acc::default());
-        for (k, (o, a)) in out.iter_mut().zip(&acc).enumerate() {
-            *o = if finite(k) {
-                R::from_parts(a.sum * self.norm, a.grad * self.norm)
-            } else {
-                R::default()
-            };
-        }
-    }
+pub(super) struct Acc<G> {
+    pub sum: f32,
+    pub grad: G,
+    pub prev_s: f32,
+    pub prev_ds: G,
 }
 
 impl<N: Reseed> Reseed for Fractal<N> {
@@ -607,93 +320,16 @@ impl<N: Reseed> Reseed for Fractal<N> {
 }
 
 /// Fixed, irrational-ish sample positions for estimating the mean octave term.
-fn mean_probe(k: u32) -> DVec3 {
+fn mean_probe(k: u32) -> DVec4 {
     let h =
         |s: u32| f64::from(hash32(k.wrapping_mul(3).wrapping_add(s)) >> 8) / f64::from(1u32 << 24);
-    DVec3::new(h(0), h(1), h(2)) * 64.0
+    DVec4::new(h(0), h(1), h(2), h(3)) * 64.0
 }
 
 const MEAN_PROBES: u32 = 512;
 
-impl<N: Field2 + Reseed> Fractal<N> {
-    /// The value at `p`, keeping only the octaves a filter of `width` domain
-    /// units can represent (see [`Fractal::octaves_for_width`]); same range as
-    /// [`Field2::sample64`].
-    #[must_use]
-    pub fn sample_filtered2(&self, p: DVec2, width: f64) -> f32 {
-        self.eval2(p, self.octaves_for_width(width), false).value
-    }
-
-    /// Value and gradient at `p` with the octave limit of
-    /// [`Fractal::sample_filtered2`].
-    #[must_use]
-    pub fn sample_grad_filtered2(&self, p: DVec2, width: f64) -> Grad2 {
-        self.eval2(p, self.octaves_for_width(width), true)
-    }
-
-    fn eval2(&self, p: DVec2, keep: f64, want_grad: bool) -> Grad2 {
-        if !p.is_finite() {
-            return Grad2::constant(0.0);
-        }
-        let mean = if keep < f64::from(self.params.octaves) {
-            *self
-                .mean_term
-                .get_or_init(|| self.estimate_mean(|n, q| n.sample64(q.truncate())))
-        } else {
-            0.0
-        };
-        let (v, g) = self.combine(keep, mean, |o| {
-            let q = p * o.freq + o.offset.truncate();
-            if want_grad {
-                let r = o.noise.sample_grad64(q);
-                (r.value, r.grad * o.freq as f32)
-            } else {
-                (o.noise.sample64(q), Vec2::ZERO)
-            }
-        });
-        Grad2::new(v, g)
-    }
-}
-
-impl<N: Field2 + Reseed> Fractal<N> {
-    /// [`Field2::fill_row_grad`] with the octave rows from `octave_row` (the
-    /// base noise's `fill_row_grad_affine`; tests pass a SIMD-level-forced
-    /// one).
-    fn row_grad2(
-        &self,
-        origin: DVec2,
-        dx: f64,
-        out: &mut [Grad2],
-        octave_row: impl Fn(&N, DVec2, f64, f64, DVec2, &mut [Grad2]),
-    ) {
-        self.sum_grad_rows(
-            out,
-            |o, row| octave_row(&o.noise, origin, dx, o.freq, o.offset.truncate(), row),
-            |i| DVec2::new(origin.x + i as f64 * dx, origin.y).is_finite(),
-        );
-    }
-}
-
-impl<N: Field3 + Reseed> Fractal<N> {
-    /// [`Field3::fill_row_grad`] with the octave rows from `octave_row`, as
-    /// [`Fractal::row_grad2`].
-    fn row_grad3(
-        &self,
-        origin: DVec3,
-        step: DVec3,
-        out: &mut [Grad3],
-        octave_row: impl Fn(&N, DVec3, DVec3, f64, DVec3, &mut [Grad3]),
-    ) {
-        self.sum_grad_rows(
-            out,
-            |o, row| octave_row(&o.noise, origin, step, o.freq, o.offset, row),
-            |i| (origin + step * i as f64).is_finite(),
-        );
-    }
-}
-
 impl<N> Fractal<N> {
-    fn estimate_mean(&self, sample: impl Fn(&N, DVec3) -> f32) -> f32 {
+    fn estimate_mean(&self, sample: impl Fn(&N, DVec4) -> f32) -> f32 {
         let o = self.params.ridge_offset;
         let noise = &self.octaves[0].noise;
         let mut acc = 0.0f64;
@@ -707,346 +343,97 @@ impl<N> Fractal<N> {
         }
         (acc / f64::from(MEAN_PROBES)) as f32
     }
-}
 
-impl<N: Field3 + Reseed> Fractal<N> {
-    /// The value at `p`, keeping only the octaves a filter of `width` domain
-    /// units can represent (see [`Fractal::octaves_for_width`]).
-    #[must_use]
-    pub fn sample_filtered3(&self, p: DVec3, width: f64) -> f32 {
-        self.eval3(p, self.octaves_for_width(width), false).value
-    }
-
-    /// Value and gradient at `p` with the octave limit of
-    /// [`Fractal::sample_filtered3`].
-    #[must_use]
-    pub fn sample_grad_filtered3(&self, p: DVec3, width: f64) -> Grad3 {
-        self.eval3(p, self.octaves_for_width(width), true)
-    }
-
-    fn eval3(&self, p: DVec3, keep: f64, want_grad: bool) -> Grad3 {
+    /// Value (and gradient when `want_grad`) at `p` with `keep` octaves.
+    fn eval<P: Point>(&self, p: P, keep: f64, want_grad: bool) -> Grad<P::G>
+    where
+        N: Field<P>,
+    {
         if !p.is_finite() {
-            return Grad3::constant(0.0);
+            return Grad::constant(0.0);
         }
         let mean = if keep < f64::from(self.params.octaves) {
             *self
                 .mean_term
-                .get_or_init(|| self.estimate_mean(|n, q| n.sample64(q)))
+                .get_or_init(|| self.estimate_mean(|n, q| n.sample64(P::from_dvec4(q))))
         } else {
             0.0
         };
         let (v, g) = self.combine(keep, mean, |o| {
-            let q = p * o.freq + o.offset;
+            let q = Self::octave_point(o, p);
             if want_grad {
                 let r = o.noise.sample_grad64(q);
                 (r.value, r.grad * o.freq as f32)
             } else {
-                (o.noise.sample64(q), Vec3::ZERO)
+                (o.noise.sample64(q), P::G::default())
             }
         });
-        Grad3::new(v, g)
+        Grad::new(v, g)
+    }
+
+    /// The value at `p`, keeping only the octaves a filter of `width` domain
+    /// units can represent (see [`Fractal::octaves_for_width`]); same range as
+    /// [`Field::sample64`].
+    #[must_use]
+    pub fn sample_filtered<P: Point>(&self, p: P, width: f64) -> f32
+    where
+        N: Field<P>,
+    {
+        self.eval(p, self.octaves_for_width(width), false).value
+    }
+
+    /// Value and gradient at `p` with the octave limit of
+    /// [`Fractal::sample_filtered`].
+    #[must_use]
+    pub fn sample_grad_filtered<P: Point>(&self, p: P, width: f64) -> Grad<P::G>
+    where
+        N: Field<P>,
+    {
+        self.eval(p, self.octaves_for_width(width), true)
     }
 }
 
-impl<N> Fractal<N> {
-    /// The batch path: sums whole octave rows (each from the base noise's
-    /// `fill_row_affine`, i.e. its SIMD kernel) in the order and with the
-    /// operations of [`Fractal::combine`] with every octave kept, so the
-    /// result equals the per-sample path bit for bit. Ridged carries each
-    /// sample's previous signal in a second row. The per-sample loops are
-    /// plain arithmetic and selects, which the compiler vectorises.
-    fn sum_rows(&self, out: &mut [f32], mut octave_row: impl FnMut(&Octave<N>, &mut [f32])) {
-        let o = self.params.ridge_offset;
-        let g = self.params.ridge_weight;
-        // `combine` with every octave kept: weight 1, mean term 0 (unused).
-        let (w_real, mean_term) = (1.0f32, 0.0f32);
-        let ridged = self.params.kind == FractalKind::Ridged;
-        let n_out = out.len();
-        let mut bufs = ROW_BUFS
-            .with(|b| b.try_borrow_mut().map(|mut b| std::mem::take(&mut *b)))
-            .unwrap_or_default();
-        bufs.resize(if ridged { 2 * n_out } else { n_out }, 0.0);
-        let (row, prev) = bufs.split_at_mut(n_out);
-        if self.octaves.is_empty() {
-            out.fill(0.0);
-        }
-        for (i, oct) in self.octaves.iter().enumerate() {
-            octave_row(oct, row);
-            if i == 0 {
-                // The sum starts at 0, as in `combine`.
-                out.fill(0.0);
-            }
-            match self.params.kind {
-                FractalKind::Fbm => {
-                    let a = oct.amp * w_real;
-                    for (s, &n) in out.iter_mut().zip(&*row) {
-                        *s += a * n;
-                    }
-                }
-                FractalKind::Turbulence => {
-                    for (s, &n) in out.iter_mut().zip(&*row) {
-                        let t = w_real * n.abs() + (1.0 - w_real) * mean_term;
-                        *s += oct.amp * t;
-                    }
-                }
-                FractalKind::Ridged => {
-                    for ((s, &n), ps) in out.iter_mut().zip(&*row).zip(prev.iter_mut()) {
-                        let r = (o - n.abs()).max(0.0);
-                        let term = w_real * r * r + (1.0 - w_real) * mean_term;
-                        // `combine`'s clamp exactly (`clamp` keeps `-0.0`).
-                        #[allow(clippy::manual_clamp)]
-                        let w = if i == 0 {
-                            1.0
-                        } else {
-                            let x = g * *ps;
-                            if x <= 0.0 {
-                                0.0
-                            } else if x >= 1.0 {
-                                1.0
-                            } else {
-                                x
-                            }
-                        };
-                        let sig = w * term;
-                        *s += oct.amp * sig;
-                        *ps = sig;
-                    }
-                }
-            }
-        }
-        for s in out.iter_mut() {
-            *s *= self.norm;
-        }
-        ROW_BUFS.with(|b| {
-            if let Ok(mut b) = b.try_borrow_mut() {
-                *b = bufs;
-            }
-        });
+impl<P: Point, N: Field<P> + Reseed> Field<P> for Fractal<N> {
+    fn sample(&self, p: P::F32) -> f32 {
+        self.sample64(P::from_f32(p))
     }
-}
-
-thread_local! {
-    /// Octave-row buffers of [`Fractal::sum_rows`], reused across rows.
-    static ROW_BUFS: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) };
-}
-
-impl<N: Field2 + Reseed> Field2 for Fractal<N> {
-    fn sample(&self, p: Vec2) -> f32 {
-        self.sample64(p.as_dvec2())
+    fn sample64(&self, p: P) -> f32 {
+        self.eval(p, f64::from(self.params.octaves), false).value
     }
-    fn fill_row(&self, origin: DVec2, dx: f64, out: &mut [f32]) {
-        self.sum_rows(out, |o, row| {
-            o.noise
-                .fill_row_affine(origin, dx, o.freq, o.offset.truncate(), row)
-        });
-        // Non-finite points give 0; the row is monotone, so finite ends
-        // mean every point is finite.
-        let last = out.len().saturating_sub(1) as f64;
-        if !(origin.is_finite() && (origin.x + last * dx).is_finite()) {
-            for (i, v) in out.iter_mut().enumerate() {
-                if !DVec2::new(origin.x + i as f64 * dx, origin.y).is_finite() {
-                    *v = 0.0;
-                }
-            }
-        }
+    fn sample_grad(&self, p: P::F32) -> Grad<P::G> {
+        self.sample_grad64(P::from_f32(p))
     }
-    /// Each octave row through the base noise's `fill_row_affine_pre`
-    /// (`((x * scale) * f_i + offset_i)`, what `sample64(x * scale)`
-    /// computes per octave), summed as in `fill_row`.
-    fn fill_row_scaled(&self, origin: DVec2, dx: f64, scale: f64, out: &mut [f32]) {
-        self.sum_rows(out, |o, row| {
-            o.noise
-                .fill_row_affine_pre(origin, dx, scale, o.freq, o.offset.truncate(), row)
-        });
-        let at = |i: usize| DVec2::new(origin.x + i as f64 * dx, origin.y) * scale;
-        let last = out.len().saturating_sub(1);
-        if !(at(0).is_finite() && at(last).is_finite()) {
-            for (i, v) in out.iter_mut().enumerate() {
-                if !at(i).is_finite() {
-                    *v = 0.0;
-                }
-            }
-        }
-    }
-    fn sample64(&self, p: DVec2) -> f32 {
-        self.eval2(p, f64::from(self.params.octaves), false).value
-    }
-    fn sample_grad(&self, p: Vec2) -> Grad2 {
-        self.sample_grad64(p.as_dvec2())
-    }
-    fn sample_grad64(&self, p: DVec2) -> Grad2 {
-        self.eval2(p, f64::from(self.params.octaves), true)
-    }
-    /// Value and gradient rows, `out[i] = sample_grad64(origin + i * (dx,
-    /// 0))` bit for bit (every kind, offsets, NaN/inf/huge points; at every
-    /// SIMD level): each octave's row of values and gradients comes from the
-    /// base noise's [`Field2::fill_row_grad_affine`] (the SIMD kernels of
-    /// the kernel noises) at `p * f_i + offset_i`, and the rows are combined
-    /// sample by sample with the per-point path's own code.
-    fn fill_row_grad(&self, origin: DVec2, dx: f64, out: &mut [Grad2]) {
-        self.row_grad2(origin, dx, out, |n, o, dx, s, off, row| {
-            n.fill_row_grad_affine(o, dx, s, off, row)
-        });
+    fn sample_grad64(&self, p: P) -> Grad<P::G> {
+        self.eval(p, f64::from(self.params.octaves), true)
     }
     fn has_analytic_gradient(&self) -> bool {
         self.octaves[0].noise.has_analytic_gradient()
     }
-}
-
-impl<N: Field3 + Reseed> Field3 for Fractal<N> {
-    fn sample(&self, p: Vec3) -> f32 {
-        self.sample64(p.as_dvec3())
+    /// Each octave's row from the base noise's own line (its SIMD kernel)
+    /// at `point(i) * f_i + offset_i` when that composes exactly
+    /// ([`Line::then_affine`]), else from its point batch; summed with the
+    /// per-point path's operations in its order (bit-identical).
+    fn sample_line(&self, line: &Line<P>, out: &mut [f32]) {
+        self.sum_line(
+            line,
+            out,
+            |n, l, row| n.sample_line(l, row),
+            |n, q, row| n.sample_points(q, row),
+        );
     }
-    fn fill_row(&self, origin: DVec3, step: DVec3, out: &mut [f32]) {
-        self.sum_rows(out, |o, row| {
-            o.noise.fill_row_affine(origin, step, o.freq, o.offset, row)
-        });
-        let last = out.len().saturating_sub(1) as f64;
-        if !(origin.is_finite() && (origin + step * last).is_finite()) {
-            for (i, v) in out.iter_mut().enumerate() {
-                if !(origin + step * i as f64).is_finite() {
-                    *v = 0.0;
-                }
-            }
-        }
+    fn sample_line_grad(&self, line: &Line<P>, out: &mut [Grad<P::G>]) {
+        self.sum_line_grad(
+            line,
+            out,
+            |n, l, row| n.sample_line_grad(l, row),
+            |n, q, row| n.sample_points_grad(q, row),
+        );
     }
-    /// As the 2D `fill_row_scaled`.
-    fn fill_row_scaled(&self, origin: DVec3, step: DVec3, scale: f64, out: &mut [f32]) {
-        self.sum_rows(out, |o, row| {
-            o.noise
-                .fill_row_affine_pre(origin, step, scale, o.freq, o.offset, row)
-        });
-        let at = |i: usize| (origin + step * i as f64) * scale;
-        let last = out.len().saturating_sub(1);
-        if !(at(0).is_finite() && at(last).is_finite()) {
-            for (i, v) in out.iter_mut().enumerate() {
-                if !at(i).is_finite() {
-                    *v = 0.0;
-                }
-            }
-        }
+    fn sample_points(&self, points: &[P], out: &mut [f32]) {
+        self.sum_points(points, out, |n, q, row| n.sample_points(q, row));
     }
-    fn sample64(&self, p: DVec3) -> f32 {
-        self.eval3(p, f64::from(self.params.octaves), false).value
-    }
-    fn sample_grad(&self, p: Vec3) -> Grad3 {
-        self.sample_grad64(p.as_dvec3())
-    }
-    fn sample_grad64(&self, p: DVec3) -> Grad3 {
-        self.eval3(p, f64::from(self.params.octaves), true)
-    }
-    /// Value and gradient rows along any `step`, `out[i] =
-    /// sample_grad64(origin + i * step)` bit for bit; as the 2D
-    /// `fill_row_grad` (octave rows from [`Field3::fill_row_grad_affine`]).
-    fn fill_row_grad(&self, origin: DVec3, step: DVec3, out: &mut [Grad3]) {
-        self.row_grad3(origin, step, out, |n, o, step, s, off, row| {
-            n.fill_row_grad_affine(o, step, s, off, row)
-        });
-    }
-    fn has_analytic_gradient(&self) -> bool {
-        self.octaves[0].noise.has_analytic_gradient()
-    }
-}
-
-/// Ready-made fractal sums of the lecture's Perlin noise, for presets.
-///
-/// All use Perlin gradient noise ([`Perlin2`]/[`Perlin3`], frequency 1,
-/// classic `d = 0`), lacunarity 2, gain 0.5 and random per-octave offsets.
-/// Features are about one domain unit wide at octave 0: show about `[0, 4]^2`.
-///
-/// [`Perlin2`]: crate::noise::perlin::Perlin2
-/// [`Perlin3`]: crate::noise::perlin::Perlin3
-pub mod presets {
-    use super::{Fractal, FractalKind, FractalParams, Offsets};
-    use crate::lattice::Period;
-    use crate::noise::perlin::{Perlin, PerlinParams};
-    use crate::seed::Seed;
-
-    fn perlin<const D: usize>(period: Period<D>) -> Perlin<D> {
-        Perlin::new(PerlinParams {
-            period,
-            ..Default::default()
-        })
-        .expect("valid constant parameters")
-    }
-
-    /// A fractal sum of 2D Perlin noise with `params`.
-    ///
-    /// # Errors
-    /// [`super::FractalError`] for bad parameters.
-    pub fn perlin2(
-        seed: Seed,
-        params: FractalParams,
-    ) -> Result<Fractal<Perlin<2>>, super::FractalError> {
-        Fractal::new(perlin(Period::NONE), seed, params)
-    }
-
-    /// A fractal sum of 3D Perlin noise with `params`.
-    ///
-    /// # Errors
-    /// [`super::FractalError`] for bad parameters.
-    pub fn perlin3(
-        seed: Seed,
-        params: FractalParams,
-    ) -> Result<Fractal<Perlin<3>>, super::FractalError> {
-        Fractal::new(perlin(Period::NONE), seed, params)
-    }
-
-    fn kind2(kind: FractalKind, octaves: u32, seed: Seed) -> Fractal<Perlin<2>> {
-        perlin2(seed, FractalParams::new(kind, octaves)).expect("valid constant parameters")
-    }
-
-    /// 2D fBm, 6 octaves, in `[-1, 1]` (typically within `[-0.6, 0.6]`).
-    #[must_use]
-    pub fn fbm2(seed: Seed) -> Fractal<Perlin<2>> {
-        kind2(FractalKind::Fbm, 6, seed)
-    }
-
-    /// 2D turbulence, 6 octaves, in `[0, 1]` (typically below 0.6).
-    #[must_use]
-    pub fn turbulence2(seed: Seed) -> Fractal<Perlin<2>> {
-        kind2(FractalKind::Turbulence, 6, seed)
-    }
-
-    /// 2D ridged multifractal, 6 octaves, ridge offset 0.7 (matched to
-    /// Perlin noise's typical peak), in `[0, 1]`.
-    #[must_use]
-    pub fn ridged2(seed: Seed) -> Fractal<Perlin<2>> {
-        let mut params = FractalParams::ridged(6);
-        params.ridge_offset = 0.7;
-        perlin2(seed, params).expect("valid constant parameters")
-    }
-
-    /// 2D fBm, 6 octaves, tileable with period `period` domain units on both
-    /// axes (integer, `>= 1`; 0 is taken as 1): an image of `[0, period]^2`
-    /// tiles seamlessly, and `f(p + period) == f(p)` bit for bit wherever the
-    /// octave coordinates are exact in `f64` (e.g. pixel centres of a
-    /// power-of-two image).
-    #[must_use]
-    pub fn fbm2_tileable(seed: Seed, period: u32) -> Fractal<Perlin<2>> {
-        let params = FractalParams::fbm(6).with_offsets(Offsets::Random);
-        Fractal::new(perlin(Period::splat(period.max(1))), seed, params)
-            .expect("valid constant parameters")
-    }
-
-    /// 3D fBm, `octaves` octaves (clamped to `1..=16`).
-    #[must_use]
-    pub fn fbm3(seed: Seed, octaves: u32) -> Fractal<Perlin<3>> {
-        perlin3(
-            seed,
-            FractalParams::fbm(octaves.clamp(1, super::MAX_OCTAVES)),
-        )
-        .expect("valid parameters")
-    }
-
-    /// 3D turbulence, `octaves` octaves (clamped to `1..=16`).
-    #[must_use]
-    pub fn turbulence3(seed: Seed, octaves: u32) -> Fractal<Perlin<3>> {
-        perlin3(
-            seed,
-            FractalParams::turbulence(octaves.clamp(1, super::MAX_OCTAVES)),
-        )
-        .expect("valid parameters")
+    fn sample_points_grad(&self, points: &[P], out: &mut [Grad<P::G>]) {
+        self.sum_points_grad(points, out, |n, q, row| n.sample_points_grad(q, row));
     }
 }
 
@@ -1055,7 +442,9 @@ pub(crate) mod test_field {
     //! A smooth, seedable, optionally periodic test noise in `[-1, 1]`:
     //! a mean of sines of the lattice-wrapped coordinate.
     use super::*;
-    use crate::lattice::{Cell2, Cell3};
+    use crate::field::{Field, Grad2, Grad3, Reseed};
+    use crate::lattice::Cell;
+    use glam::{DVec2, DVec3, Vec2, Vec3};
     use std::f64::consts::TAU;
 
     /// `(sin(kx X + a) + sin(ky Y + b) + sin(kx Y + kz X + c)) / 3` with
@@ -1114,18 +503,18 @@ pub(crate) mod test_field {
         }
     }
 
-    impl Field2 for Sines {
+    impl Field<DVec2> for Sines {
         fn sample(&self, p: Vec2) -> f32 {
-            Field2::sample64(self, p.as_dvec2())
+            Field::<DVec2>::sample64(self, p.as_dvec2())
         }
         fn sample64(&self, p: DVec2) -> f32 {
-            Field2::sample_grad64(self, p).value
+            Field::<DVec2>::sample_grad64(self, p).value
         }
         fn sample_grad64(&self, p: DVec2) -> Grad2 {
-            let c = Cell2::from_f64(p);
+            let c = Cell::from_f64(p.to_array());
             let (v, g) = self.eval(
-                self.wrap(c.cell.x, c.frac.x),
-                self.wrap(c.cell.y, c.frac.y),
+                self.wrap(c.cell[0], c.frac[0]),
+                self.wrap(c.cell[1], c.frac[1]),
                 0.0,
             );
             Grad2::new(v, g.truncate().as_vec2())
@@ -1135,19 +524,19 @@ pub(crate) mod test_field {
         }
     }
 
-    impl Field3 for Sines {
+    impl Field<DVec3> for Sines {
         fn sample(&self, p: Vec3) -> f32 {
-            Field3::sample64(self, p.as_dvec3())
+            Field::<DVec3>::sample64(self, p.as_dvec3())
         }
         fn sample64(&self, p: DVec3) -> f32 {
-            Field3::sample_grad64(self, p).value
+            Field::<DVec3>::sample_grad64(self, p).value
         }
         fn sample_grad64(&self, p: DVec3) -> Grad3 {
-            let c = Cell3::from_f64(p);
+            let c = Cell::from_f64(p.to_array());
             let (v, g) = self.eval(
-                self.wrap(c.cell.x, c.frac.x),
-                self.wrap(c.cell.y, c.frac.y),
-                self.wrap(c.cell.z, c.frac.z),
+                self.wrap(c.cell[0], c.frac[0]),
+                self.wrap(c.cell[1], c.frac[1]),
+                self.wrap(c.cell[2], c.frac[2]),
             );
             Grad3::new(v, g.as_vec3())
         }
@@ -1161,6 +550,8 @@ pub(crate) mod test_field {
 mod tests {
     use super::test_field::Sines;
     use super::*;
+    use crate::field::{Grad2, Grad3};
+    use glam::{DVec2, DVec3, Vec2, Vec3};
 
     fn sines(period: u32) -> Sines {
         Sines {
@@ -1234,7 +625,10 @@ mod tests {
         let f = Fractal::new(sines(0), Seed(5), FractalParams::fbm(1)).unwrap();
         let base = sines(0).reseed(Seed(5).derive(0));
         for p in points2(200, 20.0) {
-            assert_eq!(Field2::sample64(&f, p), Field2::sample64(&base, p));
+            assert_eq!(
+                Field::<DVec2>::sample64(&f, p),
+                Field::<DVec2>::sample64(&base, p)
+            );
         }
     }
 
@@ -1250,10 +644,13 @@ mod tests {
                 let n = sines(0).reseed(Seed(9).derive(i as u64));
                 let a = 0.6f64.powi(i as i32);
                 assert!((f64::from(oct.amp) - a).abs() < 1e-6);
-                want += a * f64::from(Field3::sample64(&n, p * 2.5f64.powi(i as i32) + oct.offset));
+                want += a * f64::from(Field::<DVec3>::sample64(
+                    &n,
+                    p * 2.5f64.powi(i as i32) + oct.offset.truncate(),
+                ));
                 amp_sum += a;
             }
-            let got = Field3::sample64(&f, p);
+            let got = Field::<DVec3>::sample64(&f, p);
             assert!(
                 (f64::from(got) - want / amp_sum).abs() < 1e-5,
                 "{got} vs {}",
@@ -1273,7 +670,7 @@ mod tests {
             .unwrap();
             let (mut lo, mut hi) = (f32::MAX, f32::MIN);
             for p in points2(20_000, 200.0) {
-                let v = Field2::sample64(&f, p);
+                let v = Field::<DVec2>::sample64(&f, p);
                 lo = lo.min(v);
                 hi = hi.max(v);
             }
@@ -1287,7 +684,7 @@ mod tests {
         }
     }
 
-    fn check_grad2<F: Field2>(f: &F, tol: f32) {
+    fn check_grad2<F: Field<DVec2>>(f: &F, tol: f32) {
         let h = 1e-4;
         for p in points2(300, 8.0) {
             let g = f.sample_grad64(p);
@@ -1313,7 +710,7 @@ mod tests {
     fn gradients_match_finite_differences_2d() {
         for kind in KINDS {
             let f = Fractal::new(sines(0), Seed(4), FractalParams::new(kind, 4)).unwrap();
-            assert!(Field2::has_analytic_gradient(&f));
+            assert!(Field::<DVec2>::has_analytic_gradient(&f));
             check_grad2(&f, 2e-2);
         }
     }
@@ -1325,9 +722,10 @@ mod tests {
             let f = Fractal::new(sines(0), Seed(4), FractalParams::new(kind, 4)).unwrap();
             let mut bad = 0;
             for p in points3(300, 8.0) {
-                let g = Field3::sample_grad64(&f, p);
+                let g = Field::<DVec3>::sample_grad64(&f, p);
                 let d = |e: DVec3| {
-                    ((Field3::sample64(&f, p + e * h) - Field3::sample64(&f, p - e * h)) as f64
+                    ((Field::<DVec3>::sample64(&f, p + e * h)
+                        - Field::<DVec3>::sample64(&f, p - e * h)) as f64
                         / (2.0 * h)) as f32
                 };
                 let fd = Vec3::new(d(DVec3::X), d(DVec3::Y), d(DVec3::Z));
@@ -1356,8 +754,8 @@ mod tests {
                             DVec2::new(0.0, -8.0),
                             DVec2::new(12.0, 4.0),
                         ] {
-                            let a = Field2::sample_grad64(&f, p);
-                            let b = Field2::sample_grad64(&f, p + shift);
+                            let a = Field::<DVec2>::sample_grad64(&f, p);
+                            let b = Field::<DVec2>::sample_grad64(&f, p + shift);
                             assert_eq!(
                                 a.value.to_bits(),
                                 b.value.to_bits(),
@@ -1379,10 +777,10 @@ mod tests {
         let mut differ = 0;
         for p in points2(100, 50.0) {
             assert_eq!(
-                Field2::sample64(&a, p).to_bits(),
-                Field2::sample64(&b, p).to_bits()
+                Field::<DVec2>::sample64(&a, p).to_bits(),
+                Field::<DVec2>::sample64(&b, p).to_bits()
             );
-            if Field2::sample64(&a, p) != Field2::sample64(&c, p) {
+            if Field::<DVec2>::sample64(&a, p) != Field::<DVec2>::sample64(&c, p) {
                 differ += 1;
             }
         }
@@ -1390,7 +788,10 @@ mod tests {
         // Reseed gives the same field as building with that seed.
         let r = a.reseed(Seed(2));
         for p in points2(50, 50.0) {
-            assert_eq!(Field2::sample64(&r, p), Field2::sample64(&c, p));
+            assert_eq!(
+                Field::<DVec2>::sample64(&r, p),
+                Field::<DVec2>::sample64(&c, p)
+            );
         }
     }
 
@@ -1403,11 +804,11 @@ mod tests {
                 DVec2::new(f64::INFINITY, 0.0),
                 DVec2::new(0.0, f64::NEG_INFINITY),
             ] {
-                assert_eq!(Field2::sample64(&f, p), 0.0);
-                assert_eq!(Field2::sample_grad64(&f, p), Grad2::constant(0.0));
-                assert_eq!(f.sample_filtered2(p, 0.1), 0.0);
+                assert_eq!(Field::<DVec2>::sample64(&f, p), 0.0);
+                assert_eq!(Field::<DVec2>::sample_grad64(&f, p), Grad2::constant(0.0));
+                assert_eq!(f.sample_filtered(p, 0.1), 0.0);
             }
-            assert_eq!(Field3::sample64(&f, DVec3::NAN), 0.0);
+            assert_eq!(Field::<DVec3>::sample64(&f, DVec3::NAN), 0.0);
         }
     }
 
@@ -1415,7 +816,7 @@ mod tests {
     fn large_coordinates_stay_finite_and_in_range() {
         let f = Fractal::new(sines(0), Seed(1), FractalParams::fbm(8)).unwrap();
         for k in 0..100 {
-            let v = Field2::sample64(&f, DVec2::new(1e9 + k as f64 * 0.013, -3e8));
+            let v = Field::<DVec2>::sample64(&f, DVec2::new(1e9 + k as f64 * 0.013, -3e8));
             assert!(v.is_finite() && v.abs() <= 1.0);
         }
     }
@@ -1431,17 +832,21 @@ mod tests {
         assert_eq!(f.octaves_for_width(10.0), 0.0);
         for p in points2(100, 10.0) {
             // A tiny footprint is the unfiltered sum; a huge one is the mean (0 for fBm).
-            assert_eq!(f.sample_filtered2(p, 1e-9), Field2::sample64(&f, p));
-            assert_eq!(f.sample_filtered2(p, 1e3), 0.0);
+            assert_eq!(f.sample_filtered(p, 1e-9), Field::<DVec2>::sample64(&f, p));
+            assert_eq!(f.sample_filtered(p, 1e3), 0.0);
             // Exactly 5 octaves = the sum of octaves 0..5 (fade of octave 5 is 0).
             let want: f32 = (0..5)
                 .map(|i| {
                     let o = &f.octaves[i];
-                    o.amp * Field2::sample64(&o.noise, p * o.freq + o.offset.truncate())
+                    o.amp
+                        * Field::<DVec2>::sample64(
+                            &o.noise,
+                            p * o.freq + DVec2::new(o.offset.x, o.offset.y),
+                        )
                 })
                 .sum::<f32>()
                 * f.norm;
-            assert!((f.sample_filtered2(p, 1.0 / 64.0) - want).abs() < 1e-6);
+            assert!((f.sample_filtered(p, 1.0 / 64.0) - want).abs() < 1e-6);
         }
     }
 
@@ -1451,7 +856,7 @@ mod tests {
         let n = 4000;
         let mean = |w: f64| {
             points2(n, 100.0)
-                .map(|p| f64::from(f.sample_filtered2(p, w)))
+                .map(|p| f64::from(f.sample_filtered(p, w)))
                 .sum::<f64>()
                 / n as f64
         };
@@ -1460,7 +865,7 @@ mod tests {
         assert!((m_all - m_flat).abs() < 0.03, "{m_all} {m_flat}");
         // The fully filtered value is constant (the mean term).
         let p = DVec2::new(0.3, 0.4);
-        assert!((f.sample_filtered2(p, 100.0) - f.mean_term.get().unwrap()).abs() < 1e-6);
+        assert!((f.sample_filtered(p, 100.0) - f.mean_term.get().unwrap()).abs() < 1e-6);
     }
 
     proptest::proptest! {
@@ -1480,7 +885,7 @@ mod tests {
                 let params = FractalParams { kind, octaves, lacunarity, gain, ridge_offset, ridge_weight, ..Default::default() };
                 let f = Fractal::new(sines(0), Seed(7), params).unwrap();
                 let p = DVec2::new(x, y);
-                for v in [Field2::sample64(&f, p), f.sample_filtered2(p, width)] {
+                for v in [Field::<DVec2>::sample64(&f, p), f.sample_filtered(p, width)] {
                     match kind {
                         FractalKind::Fbm => proptest::prop_assert!((-1.0..=1.0).contains(&v), "{kind:?} {v}"),
                         _ => proptest::prop_assert!((0.0..=1.0 + 1e-6).contains(&v), "{kind:?} {v}"),
@@ -1492,28 +897,30 @@ mod tests {
 
     // The same properties on the real lattice noise (lecture Perlin).
     mod with_perlin {
-        use super::super::presets;
         use super::*;
+        use crate::fractal::presets;
 
         #[test]
         fn perlin_sums_have_fd_gradients() {
             for kind in KINDS {
                 let f = presets::perlin2(Seed(8), FractalParams::new(kind, 4)).unwrap();
                 let f3 = presets::perlin3(Seed(8), FractalParams::new(kind, 4)).unwrap();
-                assert!(Field2::has_analytic_gradient(&f));
+                assert!(Field::<DVec2>::has_analytic_gradient(&f));
                 let h = 1e-5;
                 let mut bad = 0;
                 for (p2, p3) in points2(300, 6.0).zip(points3(300, 6.0)) {
-                    let g = Field2::sample_grad64(&f, p2).grad;
+                    let g = Field::<DVec2>::sample_grad64(&f, p2).grad;
                     let d2 = |e: DVec2| {
-                        ((Field2::sample64(&f, p2 + e * h) - Field2::sample64(&f, p2 - e * h))
+                        ((Field::<DVec2>::sample64(&f, p2 + e * h)
+                            - Field::<DVec2>::sample64(&f, p2 - e * h))
                             as f64
                             / (2.0 * h)) as f32
                     };
                     let fd = Vec2::new(d2(DVec2::X), d2(DVec2::Y));
-                    let g3 = Field3::sample_grad64(&f3, p3).grad;
+                    let g3 = Field::<DVec3>::sample_grad64(&f3, p3).grad;
                     let d3 = |e: DVec3| {
-                        ((Field3::sample64(&f3, p3 + e * h) - Field3::sample64(&f3, p3 - e * h))
+                        ((Field::<DVec3>::sample64(&f3, p3 + e * h)
+                            - Field::<DVec3>::sample64(&f3, p3 - e * h))
                             as f64
                             / (2.0 * h)) as f32
                     };
@@ -1537,7 +944,7 @@ mod tests {
                 let f = presets::perlin2(Seed(2), FractalParams::new(kind, 5)).unwrap();
                 let (mut lo, mut hi) = (f32::MAX, f32::MIN);
                 for p in points2(20_000, 300.0) {
-                    let v = Field2::sample64(&f, p);
+                    let v = Field::<DVec2>::sample64(&f, p);
                     lo = lo.min(v);
                     hi = hi.max(v);
                 }
@@ -1556,9 +963,9 @@ mod tests {
             for j in 0..32 {
                 for i in 0..32 {
                     let p = DVec2::new((f64::from(i) + 0.5) / 8.0, (f64::from(j) + 0.5) / 8.0);
-                    let a = Field2::sample_grad64(&f, p);
+                    let a = Field::<DVec2>::sample_grad64(&f, p);
                     for shift in [DVec2::new(4.0, 0.0), DVec2::new(-8.0, 4.0)] {
-                        let b = Field2::sample_grad64(&f, p + shift);
+                        let b = Field::<DVec2>::sample_grad64(&f, p + shift);
                         assert_eq!(a.value.to_bits(), b.value.to_bits(), "{p}");
                         assert_eq!(a.grad, b.grad);
                     }
@@ -1576,9 +983,9 @@ mod tests {
             for k in 0..n {
                 let p = DVec2::new(f64::from(k % 64) * 0.37, f64::from(k / 64) * 0.37);
                 let (va, vb, vc) = (
-                    Field2::sample64(&a, p),
-                    Field2::sample64(&b, p),
-                    Field2::sample64(&c, p),
+                    Field::<DVec2>::sample64(&a, p),
+                    Field::<DVec2>::sample64(&b, p),
+                    Field::<DVec2>::sample64(&c, p),
                 );
                 assert_eq!(va.to_bits(), vb.to_bits());
                 let (va, vc) = (f64::from(va), f64::from(vc));
@@ -1600,12 +1007,13 @@ mod tests {
     /// `sample_grad64`, bit for bit, at every SIMD level.
     mod grad_rows {
         use super::*;
+        use crate::field::Line;
         use crate::interp::Interp;
         use crate::lattice::Period;
         use crate::noise::improved::{ImprovedParams, ImprovedPerlin};
         use crate::noise::perlin::{Perlin, PerlinParams};
         use crate::noise::value::{ValueNoise, ValueParams};
-        use crate::simd::glue::{fill_line_grad2_at, fill_line_grad3_at, Line, Rows2, Rows3};
+        use crate::simd::lattice::line_grad_at;
         use crate::simd::supported;
         use proptest::prelude::*;
 
@@ -1622,48 +1030,80 @@ mod tests {
             ]
         }
 
-        /// The row at every level (octave rows forced to that level) and
-        /// through the public `fill_row_grad` equals `sample_grad64` per
+        /// Lattice noises whose kernel description the level-forced rows
+        /// take.
+        trait Kern<const D: usize> {
+            fn kern(&self) -> &crate::kernel::Lattice<D>;
+        }
+        impl<const D: usize> Kern<D> for Perlin<D> {
+            fn kern(&self) -> &crate::kernel::Lattice<D> {
+                self.kernel()
+            }
+        }
+        impl<const D: usize> Kern<D> for ImprovedPerlin<D> {
+            fn kern(&self) -> &crate::kernel::Lattice<D> {
+                self.kernel()
+            }
+        }
+        impl<const D: usize> Kern<D> for ValueNoise<D> {
+            fn kern(&self) -> &crate::kernel::Lattice<D> {
+                self.kernel()
+            }
+        }
+
+        /// The line at every level (octave rows forced to that level) and
+        /// through the public `sample_line_grad` equals `sample_grad64` per
         /// point.
-        fn check2<N: Rows2 + Reseed>(f: &Fractal<N>, origin: DVec2, dx: f64, n: usize) {
+        fn check2<N: Kern<2> + Field<DVec2> + Reseed>(
+            f: &Fractal<N>,
+            origin: DVec2,
+            dx: f64,
+            n: usize,
+        ) {
+            let line = Line::along_x(origin, dx);
             let want: Vec<[u32; 3]> = (0..n)
-                .map(|i| bits2(&f.sample_grad64(DVec2::new(origin.x + i as f64 * dx, origin.y))))
+                .map(|i| bits2(&f.sample_grad64(line.point(i))))
                 .collect();
             let mut out = vec![Grad2::new(f32::NAN, Vec2::NAN); n];
-            f.fill_row_grad(origin, dx, &mut out);
+            f.sample_line_grad(&line, &mut out);
             let got: Vec<_> = out.iter().map(bits2).collect();
-            assert_eq!(got, want, "fill_row_grad at {origin} dx {dx}");
+            assert_eq!(got, want, "sample_line_grad at {origin} dx {dx}");
             for level in supported() {
                 out.fill(Grad2::new(f32::NAN, Vec2::NAN));
-                f.row_grad2(origin, dx, &mut out, |nz, o, dx, scale, off, row| {
-                    let line = Line {
-                        origin: o.to_array(),
-                        dx,
-                        pre: 1.0,
-                        scale,
-                        offset: off.to_array(),
-                    };
-                    fill_line_grad2_at(nz, level, &line, row);
-                });
+                f.sum_line_grad(
+                    &line,
+                    &mut out,
+                    |nz, l, row| line_grad_at(nz.kern(), level, &l.to_d(), row),
+                    |nz, q, row| nz.sample_points_grad(q, row),
+                );
                 let got: Vec<_> = out.iter().map(bits2).collect();
                 assert_eq!(got, want, "{level:?} at {origin} dx {dx}");
             }
         }
 
-        /// As [`check2`] for 3D rows along `step`.
-        fn check3<N: Rows3 + Reseed>(f: &Fractal<N>, origin: DVec3, step: DVec3, n: usize) {
+        /// As [`check2`] for 3D lines along `step`.
+        fn check3<N: Kern<3> + Field<DVec3> + Reseed>(
+            f: &Fractal<N>,
+            origin: DVec3,
+            step: DVec3,
+            n: usize,
+        ) {
+            let line = Line::new(origin, step);
             let want: Vec<[u32; 4]> = (0..n)
-                .map(|i| bits3(&f.sample_grad64(origin + step * i as f64)))
+                .map(|i| bits3(&f.sample_grad64(line.point(i))))
                 .collect();
             let mut out = vec![Grad3::new(f32::NAN, Vec3::NAN); n];
-            f.fill_row_grad(origin, step, &mut out);
+            f.sample_line_grad(&line, &mut out);
             let got: Vec<_> = out.iter().map(bits3).collect();
-            assert_eq!(got, want, "fill_row_grad at {origin} step {step}");
+            assert_eq!(got, want, "sample_line_grad at {origin} step {step}");
             for level in supported() {
                 out.fill(Grad3::new(f32::NAN, Vec3::NAN));
-                f.row_grad3(origin, step, &mut out, |nz, o, st, scale, off, row| {
-                    fill_line_grad3_at(nz, level, o, st, scale, off, row);
-                });
+                f.sum_line_grad(
+                    &line,
+                    &mut out,
+                    |nz, l, row| line_grad_at(nz.kern(), level, &l.to_d(), row),
+                    |nz, q, row| nz.sample_points_grad(q, row),
+                );
                 let got: Vec<_> = out.iter().map(bits3).collect();
                 assert_eq!(got, want, "{level:?} at {origin} step {step}");
             }
@@ -1784,6 +1224,7 @@ mod tests {
         /// turbulence's and ridged's sign is 0).
         #[test]
         fn tileable_long_and_zero_rows() {
+            use crate::fractal::presets;
             let t = presets::fbm2_tileable(Seed(5), 4);
             for y in [0.0, -0.0, 0.125, 3.9375, 4.0] {
                 check2(&t, DVec2::new(-4.0, y), 1.0 / 64.0, 600);
@@ -1810,20 +1251,22 @@ mod tests {
         /// measure-zero kinks of turbulence and ridged).
         #[test]
         fn row_gradients_match_finite_differences() {
+            use crate::fractal::presets;
             let h = 1e-5;
             for kind in KINDS {
                 let f = presets::perlin2(Seed(8), FractalParams::new(kind, 4)).unwrap();
                 let (o, dx, n) = (DVec2::new(-2.3, 1.7), 0.021, 300);
                 let mut g = vec![Grad2::default(); n];
-                f.fill_row_grad(o, dx, &mut g);
+                let step = DVec2::new(dx, 0.0);
+                f.sample_line_grad(&Line::new(o, step), &mut g);
                 let (mut lo, mut hi) = (vec![0.0; n], vec![0.0; n]);
-                f.fill_row(o - DVec2::X * h, dx, &mut lo);
-                f.fill_row(o + DVec2::X * h, dx, &mut hi);
+                f.fill_row(o - DVec2::X * h, step, &mut lo);
+                f.fill_row(o + DVec2::X * h, step, &mut hi);
                 let mut bad = 0;
                 for i in 0..n {
                     let p = DVec2::new(o.x + i as f64 * dx, o.y);
-                    let fy = (Field2::sample64(&f, p + DVec2::Y * h)
-                        - Field2::sample64(&f, p - DVec2::Y * h))
+                    let fy = (Field::<DVec2>::sample64(&f, p + DVec2::Y * h)
+                        - Field::<DVec2>::sample64(&f, p - DVec2::Y * h))
                         as f64
                         / (2.0 * h);
                     let fx = (hi[i] - lo[i]) as f64 / (2.0 * h);

@@ -9,8 +9,8 @@
 
 use super::cube::Face;
 use super::{finite, TexCoord, Transform};
-use crate::field::ColorField2;
-use glam::{DAffine3, DVec3, Vec3};
+use crate::field::ColorField;
+use glam::{DAffine3, DVec2, DVec3, Vec3};
 
 /// Triplanar blending of three planar projections.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -93,7 +93,7 @@ impl Triplanar {
 
     /// The blended colour of `tex` (sampled at each projection's `uv`).
     #[must_use]
-    pub fn color<T: ColorField2 + ?Sized>(&self, tex: &T, p: DVec3, n: DVec3) -> Vec3 {
+    pub fn color<T: ColorField<DVec2> + ?Sized>(&self, tex: &T, p: DVec3, n: DVec3) -> Vec3 {
         self.projections(p, n)
             .iter()
             .filter(|(_, w)| *w > 0.0)
@@ -131,7 +131,7 @@ mod tests {
     #[test]
     fn axis_normal_equals_box_mapping() {
         struct Uv;
-        impl ColorField2 for Uv {
+        impl ColorField<DVec2> for Uv {
             fn color(&self, p: DVec2) -> Vec3 {
                 Vec3::new(p.x as f32, p.y as f32, 0.0)
             }
@@ -152,7 +152,7 @@ mod tests {
     #[test]
     fn blend_is_continuous_in_the_normal() {
         let tex = crate::field::Grey {
-            field: crate::field::FnField2(|p: DVec2| (p.x * 3.0).sin() as f32 + p.y as f32),
+            field: crate::field::FnField(|p: DVec2| (p.x * 3.0).sin() as f32 + p.y as f32),
             scale: 1.0,
             offset: 0.0,
         };

@@ -31,14 +31,15 @@
 //! [`SPARSE_STD`] = 1/3 for every parameter set. No tight bound; see
 //! [`GaborNoise2::bound`]. Analytic gradient. NaN/infinite input gives 0.
 
-use crate::field::{Field2, Grad2, Reseed};
-use crate::hash::{hash2, CellRng};
-use crate::lattice::{wrap2, Cell2, Period};
-use crate::noise::impulses::{Cached, Impulses};
-use crate::noise::sparse::{axis_gap2, simpson, KernelTable, Poisson, MAX_DENSITY, SPARSE_STD};
+use crate::field::{Field, Grad2, Line, Reseed};
+use crate::hash::{hash_cell, CellRng};
+use crate::kernel::node;
+use crate::lattice::{Cell, Period};
+use crate::noise::impulses::{visit, Cached, Impulses};
+use crate::noise::sparse::{simpson, KernelTable, Poisson, MAX_DENSITY, SPARSE_STD};
 use crate::seed::Seed;
 use crate::spectral::error::{check_range, SpectralError};
-use glam::{DVec2, IVec2, Vec2};
+use glam::{DVec2, Vec2};
 use std::f64::consts::{PI, TAU};
 
 /// Largest accepted ratio `frequency / bandwidth`.
@@ -185,7 +186,7 @@ pub(crate) fn bessel_j0(x: f64) -> f64 {
 ///
 /// ```
 /// use proctex::noise::gabor::{GaborNoise2, GaborOrientation, GaborParams};
-/// use proctex::{Field2, Seed};
+/// use proctex::{Field, Seed};
 /// let p = GaborParams {
 ///     orientation: GaborOrientation::Fixed(0.5),
 ///     seed: Seed(3),
@@ -264,42 +265,27 @@ impl GaborNoise2 {
     fn eval_with<const GRAD: bool>(
         &self,
         p: DVec2,
-        src: &mut impl Impulses<IVec2, 5>,
+        src: &mut impl Impulses<[i32; 2], 5>,
     ) -> (f32, Vec2) {
         if !p.is_finite() {
             return (0.0, Vec2::ZERO);
         }
-        let c = Cell2::from_f64(p * self.inv_radius);
-        let f = c.frac;
+        let c = Cell::from_f64((p * self.inv_radius).to_array());
         let mut v = 0.0f32;
         let mut g = Vec2::ZERO;
-        for oy in -1..=1 {
-            let gy = axis_gap2(f.y, oy);
-            for ox in -1..=1 {
-                if axis_gap2(f.x, ox) + gy >= 1.0 {
-                    continue;
-                }
-                let cell = IVec2::new(c.cell.x.wrapping_add(ox), c.cell.y.wrapping_add(oy));
-                let base = Vec2::new(f.x - ox as f32, f.y - oy as f32);
-                src.each(cell, |&[x, y, a, wx, wy]| {
-                    let omega = Vec2::new(wx, wy);
-                    let d = Vec2::new(base.x - x, base.y - y);
-                    let s = d.dot(d);
-                    if s < 1.0 {
-                        if GRAD {
-                            let (e, de) = self.table.lookup(s);
-                            let (sn, cs) = (self.k_f * omega.dot(d)).sin_cos();
-                            v += a * e * cs;
-                            g += a * ((2.0 * de * cs) * d - (e * sn * self.k_f) * omega);
-                        } else {
-                            // `sin_cos` is `(sin, cos)`: the same bits.
-                            let e = self.table.lookup_value(s);
-                            v += a * e * (self.k_f * omega.dot(d)).cos();
-                        }
-                    }
-                });
+        visit(c, src, |[dx, dy], s, &[_, _, a, wx, wy]| {
+            let (omega, d) = (Vec2::new(wx, wy), Vec2::new(dx, dy));
+            if GRAD {
+                let (e, de) = self.table.lookup(s);
+                let (sn, cs) = (self.k_f * omega.dot(d)).sin_cos();
+                v += a * e * cs;
+                g += a * ((2.0 * de * cs) * d - (e * sn * self.k_f) * omega);
+            } else {
+                // `sin_cos` is `(sin, cos)`: the same bits.
+                let e = self.table.lookup_value(s);
+                v += a * e * (self.k_f * omega.dot(d)).cos();
             }
-        }
+        });
         (v * self.norm, g * self.norm)
     }
 
@@ -312,7 +298,7 @@ impl GaborNoise2 {
     }
 
     /// `out[i] = value at point(i)`, the impulses cached along the row
-    /// (bit-identical to [`Field2::sample64`]). Unlike sparse convolution
+    /// (bit-identical to [`Field::<DVec2>::sample64`]). Unlike sparse convolution
     /// it does not gather a [`crate::noise::impulses::Block`]: its cost is
     /// the `cos` per hit, and the gathered form measured 10% more
     /// instructions.
@@ -322,6 +308,16 @@ impl GaborNoise2 {
             *o = self.eval_with::<false>(point(i), &mut src).0;
         }
     }
+
+    /// Values and gradients at `point(i)`, the impulses cached along the
+    /// points.
+    fn fill_points_grad(&self, point: impl Fn(usize) -> DVec2, out: &mut [Grad2]) {
+        let mut src = Cached::new(self.draw());
+        for (i, o) in out.iter_mut().enumerate() {
+            let (v, g) = self.eval_with::<true>(point(i), &mut src);
+            *o = Grad2::new(v, g * self.inv_radius as f32);
+        }
+    }
 }
 
 /// Draws the impulses `[x, y, a, omega_x, omega_y]` of a cell.
@@ -329,13 +325,13 @@ struct Draw<'a> {
     noise: &'a GaborNoise2,
 }
 
-impl Impulses<IVec2, 5> for Draw<'_> {
+impl Impulses<[i32; 2], 5> for Draw<'_> {
     #[inline(always)]
-    fn each(&mut self, cell: IVec2, mut f: impl FnMut(&[f32; 5])) {
+    fn each(&mut self, cell: [i32; 2], mut f: impl FnMut(&[f32; 5])) {
         let n = self.noise;
         let isotropic = matches!(n.params.orientation, GaborOrientation::Isotropic);
-        let cell = wrap2(&n.params.period, cell);
-        let mut rng = CellRng::new(hash2(n.seed32, cell.x, cell.y));
+        let cell = node(&n.params.period, cell, [0; 2]);
+        let mut rng = CellRng::new(hash_cell(n.seed32, cell));
         let count = n.poisson.sample(rng.next_u32());
         for _ in 0..count {
             let x = rng.next_unit();
@@ -355,7 +351,7 @@ impl Impulses<IVec2, 5> for Draw<'_> {
     }
 }
 
-impl Field2 for GaborNoise2 {
+impl Field<DVec2> for GaborNoise2 {
     fn sample(&self, p: Vec2) -> f32 {
         self.eval(p.as_dvec2()).0
     }
@@ -372,22 +368,19 @@ impl Field2 for GaborNoise2 {
     fn has_analytic_gradient(&self) -> bool {
         true
     }
-    fn fill_row(&self, origin: DVec2, dx: f64, out: &mut [f32]) {
-        self.fill_points(|i| DVec2::new(origin.x + i as f64 * dx, origin.y), out);
+    fn sample_line(&self, line: &Line<DVec2>, out: &mut [f32]) {
+        self.fill_points(|i| line.point(i), out);
     }
-    fn fill_row_affine(&self, origin: DVec2, dx: f64, scale: f64, offset: DVec2, out: &mut [f32]) {
-        self.fill_points(
-            |i| DVec2::new(origin.x + i as f64 * dx, origin.y) * scale + offset,
-            out,
-        );
+    fn sample_line_grad(&self, line: &Line<DVec2>, out: &mut [Grad2]) {
+        self.fill_points_grad(|i| line.point(i), out);
     }
-    fn fill_row_grad(&self, origin: DVec2, dx: f64, out: &mut [Grad2]) {
-        let mut src = Cached::new(self.draw());
-        for (i, o) in out.iter_mut().enumerate() {
-            let p = DVec2::new(origin.x + i as f64 * dx, origin.y);
-            let (v, g) = self.eval_with::<true>(p, &mut src);
-            *o = Grad2::new(v, g * self.inv_radius as f32);
-        }
+    fn sample_points(&self, points: &[DVec2], out: &mut [f32]) {
+        let n = out.len().min(points.len());
+        self.fill_points(|i| points[i], &mut out[..n]);
+    }
+    fn sample_points_grad(&self, points: &[DVec2], out: &mut [Grad2]) {
+        let n = out.len().min(points.len());
+        self.fill_points_grad(|i| points[i], &mut out[..n]);
     }
 }
 
@@ -419,12 +412,12 @@ mod tests {
                     let o = DVec2::new(x0, y);
                     let pt = |i: usize| DVec2::new(x0 + i as f64 * dx, y);
                     let mut row = vec![0.0; 100];
-                    n.fill_row(o, dx, &mut row);
+                    n.sample_line(&Line::along_x(o, dx), &mut row);
                     let mut aff = vec![0.0; 100];
                     let (k, off) = (2.3, DVec2::new(0.25, -5.0));
-                    n.fill_row_affine(o, dx, k, off, &mut aff);
+                    n.sample_line(&Line::along_x(o, dx).then_affine(k, off).unwrap(), &mut aff);
                     let mut grad = vec![Grad2::constant(0.0); 100];
-                    n.fill_row_grad(o, dx, &mut grad);
+                    n.sample_line_grad(&Line::along_x(o, dx), &mut grad);
                     for i in 0..100 {
                         assert_eq!(
                             row[i].to_bits(),

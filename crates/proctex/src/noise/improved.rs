@@ -31,10 +31,9 @@
 //!
 //! Non-finite input (after scaling) returns `0` with zero gradient.
 
-use super::common::{check_frequency, hash_cell, lattice_field, node, NoiseError};
-use super::perlin::gradient_core;
+use super::{check_frequency, lattice_field, NoiseError};
 use crate::field::Reseed;
-use crate::interp;
+use crate::kernel::{Kind, Lattice};
 use crate::lattice::Period;
 use crate::seed::Seed;
 
@@ -71,7 +70,7 @@ impl<const D: usize> Default for ImprovedParams<D> {
 ///
 /// ```
 /// use proctex::noise::improved::{ImprovedParams, ImprovedPerlin2};
-/// use proctex::field::Field2;
+/// use proctex::field::Field;
 /// let n = ImprovedPerlin2::new(ImprovedParams { frequency: 8.0, ..Default::default() }).unwrap();
 /// let g = n.sample_grad(glam::Vec2::new(0.3, 0.7));
 /// assert!(g.value.abs() <= 1.0);
@@ -79,73 +78,13 @@ impl<const D: usize> Default for ImprovedParams<D> {
 #[derive(Clone, Debug)]
 pub struct ImprovedPerlin<const D: usize> {
     params: ImprovedParams<D>,
-    pub(crate) seed32: u32,
-    pub(crate) freq: f64,
-    pub(crate) freq32: f32,
-    pub(crate) norm: f32,
+    kernel: Lattice<D>,
 }
 
 /// 2D improved Perlin noise.
 pub type ImprovedPerlin2 = ImprovedPerlin<2>;
 /// 3D improved Perlin noise.
 pub type ImprovedPerlin3 = ImprovedPerlin<3>;
-
-#[inline(always)]
-fn sign(bit: u32) -> f32 {
-    if bit == 0 {
-        1.0
-    } else {
-        -1.0
-    }
-}
-
-/// The 2D gradient of a node hash: index `i = h >> 29`; bit 2 picks axis
-/// (`(s, 0)` / `(0, s)` by bit 1) or diagonal (`(s0, s1) / sqrt 2`), bits 0
-/// and 1 the signs.
-#[inline(always)]
-#[must_use]
-pub fn gradient2(h: u32) -> [f32; 2] {
-    let i = h >> 29;
-    let (s0, s1) = (sign(i & 1), sign(i & 2));
-    if i & 4 == 0 {
-        if i & 2 == 0 {
-            [s0, 0.0]
-        } else {
-            [0.0, s0]
-        }
-    } else {
-        let r = std::f32::consts::FRAC_1_SQRT_2;
-        [s0 * r, s1 * r]
-    }
-}
-
-/// The 3D gradient of a node hash: index `i = ((h >> 8) * 12) >> 24` in
-/// `0..12`; `i < 4`: `(s0, s1, 0)`, `i < 8`: `(s0, 0, s1)`, else
-/// `(0, s0, s1)`, with signs from bits 0 and 1 of `i`.
-#[inline(always)]
-#[must_use]
-pub fn gradient3(h: u32) -> [f32; 3] {
-    let i = ((h >> 8) * 12) >> 24;
-    let (s0, s1) = (sign(i & 1), sign(i & 2));
-    if i < 4 {
-        [s0, s1, 0.0]
-    } else if i < 8 {
-        [s0, 0.0, s1]
-    } else {
-        [0.0, s0, s1]
-    }
-}
-
-#[inline(always)]
-fn gradient<const D: usize>(h: u32) -> [f32; D] {
-    let mut g = [0.0; D];
-    if D == 2 {
-        g.copy_from_slice(&gradient2(h));
-    } else {
-        g.copy_from_slice(&gradient3(h)[..D]);
-    }
-    g
-}
 
 impl<const D: usize> ImprovedPerlin<D> {
     /// An improved Perlin noise with the given parameters.
@@ -159,28 +98,21 @@ impl<const D: usize> ImprovedPerlin<D> {
 
     fn build(params: ImprovedParams<D>) -> Self {
         let raw = if D == 2 { RAW_BOUND_2D } else { RAW_BOUND_3D };
-        ImprovedPerlin {
-            params,
-            seed32: params.seed.hash32(),
+        let kernel = Lattice {
+            kind: Kind::Improved,
+            seed: params.seed.hash32(),
             freq: params.frequency,
             freq32: params.frequency as f32,
+            period: params.period,
             norm: 1.0 / raw,
-        }
+        };
+        ImprovedPerlin { params, kernel }
     }
 
     /// The parameters this noise was built with.
     #[must_use]
     pub fn params(&self) -> &ImprovedParams<D> {
         &self.params
-    }
-
-    /// Value and lattice-unit gradient on one cell.
-    #[inline(always)]
-    fn eval_grad(&self, cell: [i32; D], frac: [f32; D]) -> (f32, [f32; D]) {
-        let (seed, period) = (self.seed32, &self.params.period);
-        let corner = |off: [i32; D]| (gradient::<D>(hash_cell(seed, node(period, cell, off))), 0.0);
-        let (v, g) = gradient_core(frac, interp::quintic, corner);
-        (v * self.norm, g.map(|x| x * self.norm))
     }
 }
 
@@ -193,14 +125,18 @@ impl<const D: usize> Reseed for ImprovedPerlin<D> {
     }
 }
 
-lattice_field!(ImprovedPerlin, rows);
+lattice_field!(ImprovedPerlin);
 
 #[cfg(test)]
 mod tests {
-    use super::super::common::testutil::stencil_inside;
     use super::super::perlin::gradient_tests::*;
     use super::*;
-    use crate::field::{Field2, Field3};
+    use crate::field::Field;
+    use crate::kernel::gradient::{
+        improved_gradient as gradient, improved_gradient2 as gradient2,
+        improved_gradient3 as gradient3,
+    };
+    use crate::noise::testutil::stencil_inside;
     use glam::{DVec2, DVec3, Vec2};
     use proptest::prelude::*;
 
@@ -339,7 +275,7 @@ mod tests {
         fn batch_equals_pointwise(seed in 0u64..1000, ox in -9.0f64..9.0, step in 0.01f64..0.4) {
             let (a, b) = (mk::<2>(seed, 2.0), mk::<3>(seed, 2.0));
             let mut out = vec![0.0; 20];
-            a.fill_grid(DVec2::new(ox, -ox), DVec2::splat(step), 5, &mut out);
+            a.fill_grid(DVec2::new(ox, -ox), DVec2::new(step, 0.0), DVec2::new(0.0, step), 5, &mut out);
             for (i, v) in out.iter().enumerate() {
                 let p = DVec2::new(ox + (i % 5) as f64 * step, -ox + (i / 5) as f64 * step);
                 prop_assert_eq!(*v, a.sample64(p));

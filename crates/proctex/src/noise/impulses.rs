@@ -15,7 +15,7 @@
 //! results: the row paths (`fill_row*`) are bit-identical to per-point
 //! sampling (tested in each noise).
 
-use glam::{IVec2, IVec3};
+use crate::lattice::Cell;
 
 /// Cells kept by a [`Cached`] source (a power of two).
 pub(crate) const SLOTS: usize = 64;
@@ -26,25 +26,17 @@ pub(crate) trait CellKey: Copy + PartialEq {
     fn slot(self) -> usize;
 }
 
-impl CellKey for IVec2 {
+impl<const D: usize> CellKey for [i32; D] {
     #[inline(always)]
     fn slot(self) -> usize {
-        // Consecutive x (a row) map to consecutive slots; rows above and
-        // below land a third of the table away.
-        (self.x as u32).wrapping_add((self.y as u32).wrapping_mul(21)) as usize & (SLOTS - 1)
-    }
-}
-
-impl CellKey for IVec3 {
-    #[inline(always)]
-    fn slot(self) -> usize {
-        // Base 3: the 27 cells around a point get 27 distinct slots, and a
-        // step of one cell along any axis only reuses slots of cells the
-        // block has left.
-        (self.x as u32)
-            .wrapping_add((self.y as u32).wrapping_mul(3))
-            .wrapping_add((self.z as u32).wrapping_mul(9)) as usize
-            & (SLOTS - 1)
+        // 2D: x + 21 y; 3D: x + 3 y + 9 z (the mixes the rows were tuned on).
+        const MUL: [[u32; 3]; 2] = [[1, 21, 0], [1, 3, 9]];
+        let m = &MUL[(D >= 3) as usize];
+        let mut h = 0u32;
+        for (a, &c) in self.iter().enumerate().take(3) {
+            h = h.wrapping_add((c as u32).wrapping_mul(m[a]));
+        }
+        h as usize & (SLOTS - 1)
     }
 }
 
@@ -190,6 +182,90 @@ impl<K: CellKey, const S: usize, const D: usize> Block<K, S, D> {
     }
 }
 
+/// Visits every impulse within reach (distance below 1 cell) of the point
+/// split as `c`: the `3^D` cells around it (axis 0 fastest), skipping cells
+/// entirely out of reach, calling `f(d, |d|^2, impulse)` with the offset `d`
+/// from the impulse to the point (cell units). Sums run in axis order, so
+/// every caller's result is fixed bit for bit.
+#[inline(always)]
+pub(crate) fn visit<const D: usize, const S: usize>(
+    c: Cell<D>,
+    src: &mut impl Impulses<[i32; D], S>,
+    mut f: impl FnMut([f32; D], f32, &[f32; S]),
+) {
+    let fr = c.frac;
+    for k in 0..cells(D) {
+        let (cell, off) = neighbour(c.cell, k);
+        if out_of_reach(fr, off) {
+            continue;
+        }
+        // Offset of the point from the neighbouring cell's corner.
+        let base: [f32; D] = std::array::from_fn(|a| fr[a] - off[a] as f32);
+        src.each(cell, |imp| {
+            let d: [f32; D] = std::array::from_fn(|a| base[a] - imp[a]);
+            let mut s = d[0] * d[0];
+            for x in &d[1..] {
+                s += x * x;
+            }
+            if s < 1.0 {
+                f(d, s, imp);
+            }
+        });
+    }
+}
+
+/// Squared distance from a fraction `f` in `[0, 1)` to the neighbouring cell
+/// at offset `o` in `{-1, 0, 1}` along one axis.
+#[inline(always)]
+pub(crate) fn axis_gap2(f: f32, o: i32) -> f32 {
+    match o {
+        -1 => f * f,
+        0 => 0.0,
+        _ => (1.0 - f) * (1.0 - f),
+    }
+}
+
+/// The cells visited around a point: `3^D` (axis 0 fastest).
+pub(crate) const fn cells(d: usize) -> usize {
+    3usize.pow(d as u32)
+}
+
+/// Neighbour `k` of `cell` (axis 0 fastest) and its offset.
+#[inline(always)]
+pub(crate) fn neighbour<const D: usize>(cell: [i32; D], k: usize) -> ([i32; D], [i32; D]) {
+    let off: [i32; D] = std::array::from_fn(|a| (k / 3usize.pow(a as u32) % 3) as i32 - 1);
+    (std::array::from_fn(|a| cell[a].wrapping_add(off[a])), off)
+}
+
+/// Whether neighbour `off` of the point at fraction `f` lies entirely out of
+/// reach (squared gap to it at least 1), summed from the last axis down:
+/// `gap_0 + (gap_1 + (.. gap_{D-1}))`.
+#[inline(always)]
+pub(crate) fn out_of_reach<const D: usize>(f: [f32; D], off: [i32; D]) -> bool {
+    let mut g = axis_gap2(f[D - 1], off[D - 1]);
+    for a in (0..D - 1).rev() {
+        g = axis_gap2(f[a], off[a]) + g;
+    }
+    g >= 1.0
+}
+
+/// Calls `f(j)` for every `j` with `dist[j] < 1`, in increasing order: a
+/// branch-free compare into 32-bit masks, then one call per set bit (most
+/// impulses of a block miss).
+#[inline(always)]
+pub(crate) fn for_hits(dist: &[f32], mut f: impl FnMut(usize)) {
+    for (c, chunk) in dist.chunks(32).enumerate() {
+        let mut bits = 0u32;
+        for (l, &s) in chunk.iter().enumerate() {
+            bits |= u32::from(s < 1.0) << l;
+        }
+        while bits != 0 {
+            f(c * 32 + bits.trailing_zeros() as usize);
+            bits &= bits - 1;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -199,11 +275,11 @@ mod tests {
         draws: usize,
     }
 
-    impl Impulses<IVec2, 3> for Counting {
-        fn each(&mut self, cell: IVec2, mut f: impl FnMut(&[f32; 3])) {
+    impl Impulses<[i32; 2], 3> for Counting {
+        fn each(&mut self, cell: [i32; 2], mut f: impl FnMut(&[f32; 3])) {
             self.draws += 1;
-            for k in 0..cell.x.rem_euclid(5) {
-                f(&[cell.x as f32, cell.y as f32, k as f32]);
+            for k in 0..cell[0].rem_euclid(5) {
+                f(&[cell[0] as f32, cell[1] as f32, k as f32]);
             }
         }
         fn max_count(&self) -> usize {
@@ -211,7 +287,7 @@ mod tests {
         }
     }
 
-    fn collect(src: &mut impl Impulses<IVec2, 3>, cell: IVec2) -> Vec<[f32; 3]> {
+    fn collect(src: &mut impl Impulses<[i32; 2], 3>, cell: [i32; 2]) -> Vec<[f32; 3]> {
         let mut v = Vec::new();
         src.each(cell, |i| v.push(*i));
         v
@@ -222,13 +298,13 @@ mod tests {
         let mut direct = Counting { draws: 0 };
         let mut cached = Cached::new(Counting { draws: 0 });
         // A row's access pattern, then jumps that collide in the table.
-        let mut cells: Vec<IVec2> = (0..200)
-            .flat_map(|i| (-1..=1).map(move |d| IVec2::new(i / 3 + d, 7)))
+        let mut cells: Vec<[i32; 2]> = (0..200)
+            .flat_map(|i| (-1..=1).map(move |d| [i / 3 + d, 7]))
             .collect();
-        cells.extend((0..50).map(|i| IVec2::new(i * SLOTS as i32, i % 3)));
-        cells.extend([IVec2::new(i32::MIN, i32::MAX), IVec2::new(i32::MAX, 0)]);
+        cells.extend((0..50).map(|i| [i * SLOTS as i32, i % 3]));
+        cells.extend([[i32::MIN, i32::MAX], [i32::MAX, 0]]);
         for &c in &cells {
-            assert_eq!(collect(&mut cached, c), collect(&mut direct, c), "{c}");
+            assert_eq!(collect(&mut cached, c), collect(&mut direct, c), "{c:?}");
         }
         // The row part hit the cache: far fewer draws than visits.
         assert_eq!(direct.draws, cells.len());

@@ -1,8 +1,13 @@
 //! Noise functions (lecture 8): white noise, lattice value noise, Perlin
 //! gradient noise (the lecture's form and Perlin 2002), Lewis sparse
 //! convolution and Gabor noise.
+//!
+//! The lattice noises (white, value, Perlin, improved Perlin) validate their
+//! parameters and hand a small description of themselves
+//! (`crate::kernel::Lattice`) down to the kernel layer, which evaluates it
+//! per point (the scalar reference) and over lines and point sets (the SIMD
+//! kernels of `crate::simd`, bit-identical to the reference).
 
-pub(crate) mod common;
 pub mod gabor;
 pub mod improved;
 pub(crate) mod impulses;
@@ -11,4 +16,128 @@ pub mod sparse;
 pub mod value;
 pub mod white;
 
-pub use common::NoiseError;
+#[cfg(test)]
+mod golden;
+#[cfg(test)]
+pub(crate) mod testutil;
+
+pub use gabor::{GaborNoise2, GaborParams};
+pub use improved::{ImprovedParams, ImprovedPerlin, ImprovedPerlin2, ImprovedPerlin3};
+pub use perlin::{Perlin, Perlin2, Perlin3, PerlinParams};
+pub use sparse::{KernelEval, RadialKernel, SparseNoise2, SparseNoise3, SparseParams};
+pub use value::{ValueNoise, ValueNoise2, ValueNoise3, ValueParams};
+pub use white::{
+    TableWhiteNoise, TableWhiteNoise2, TableWhiteNoise3, WhiteNoise, WhiteNoise2, WhiteNoise3,
+    WhiteParams,
+};
+
+/// An invalid noise parameter.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum NoiseError {
+    /// A numeric parameter is outside its allowed range.
+    #[error("noise parameter `{name}` = {value} is out of range: allowed {allowed}")]
+    OutOfRange {
+        /// The parameter's field name.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+}
+
+/// Smallest and largest accepted frequency: the range of positive normal f32
+/// values, so the f32 entry point's scale is neither 0 nor infinite.
+pub const FREQUENCY_RANGE: (f64, f64) = (f32::MIN_POSITIVE as f64, f32::MAX as f64);
+
+/// Checks a frequency (domain scale, lattice cells per field unit).
+pub(crate) fn check_frequency(frequency: f64) -> Result<(), NoiseError> {
+    if (FREQUENCY_RANGE.0..=FREQUENCY_RANGE.1).contains(&frequency) {
+        Ok(())
+    } else {
+        Err(NoiseError::OutOfRange {
+            name: "frequency",
+            value: frequency,
+            allowed: "finite, 1.2e-38 <= frequency <= 3.4e38",
+        })
+    }
+}
+
+/// Implements `Field<PointOf<D>>` for a lattice noise `$t<D>` (every
+/// dimension at once) from its field `kernel: Lattice<D>`: the per-point
+/// entries go to the kernel's scalar reference, the batch entries to the
+/// SIMD layer (`crate::simd::lattice`).
+macro_rules! lattice_field {
+    ($t:ident) => {
+        impl<const D: usize> $crate::field::Field<$crate::field::PointOf<D>> for $t<D>
+        where
+            $crate::field::Dim<D>: $crate::field::Dims,
+        {
+            #[inline]
+            fn sample(&self, p: <$crate::field::PointOf<D> as $crate::field::Point>::F32) -> f32 {
+                self.kernel.sample32($crate::field::arr32(p))
+            }
+            #[inline]
+            fn sample64(&self, p: $crate::field::PointOf<D>) -> f32 {
+                self.kernel.sample64($crate::field::arr(p))
+            }
+            #[inline]
+            fn sample_grad(
+                &self,
+                p: <$crate::field::PointOf<D> as $crate::field::Point>::F32,
+            ) -> $crate::field::Grad<<$crate::field::PointOf<D> as $crate::field::Point>::G> {
+                let (v, g) = self.kernel.grad32($crate::field::arr32(p));
+                $crate::field::Grad::new(v, $crate::field::GradVec::from_fn(|a| g[a]))
+            }
+            #[inline]
+            fn sample_grad64(
+                &self,
+                p: $crate::field::PointOf<D>,
+            ) -> $crate::field::Grad<<$crate::field::PointOf<D> as $crate::field::Point>::G> {
+                let (v, g) = self.kernel.grad64($crate::field::arr(p));
+                $crate::field::Grad::new(v, $crate::field::GradVec::from_fn(|a| g[a]))
+            }
+            fn has_analytic_gradient(&self) -> bool {
+                true
+            }
+            fn sample_line(
+                &self,
+                line: &$crate::field::Line<$crate::field::PointOf<D>>,
+                out: &mut [f32],
+            ) {
+                $crate::simd::lattice::line(&self.kernel, &line.to_d(), out);
+            }
+            fn sample_line_grad(
+                &self,
+                line: &$crate::field::Line<$crate::field::PointOf<D>>,
+                out: &mut [$crate::field::Grad<
+                    <$crate::field::PointOf<D> as $crate::field::Point>::G,
+                >],
+            ) {
+                $crate::simd::lattice::line_grad(&self.kernel, &line.to_d(), out);
+            }
+            fn sample_points(&self, points: &[$crate::field::PointOf<D>], out: &mut [f32]) {
+                $crate::simd::lattice::points(&self.kernel, points, out);
+            }
+            fn sample_points_grad(
+                &self,
+                points: &[$crate::field::PointOf<D>],
+                out: &mut [$crate::field::Grad<
+                    <$crate::field::PointOf<D> as $crate::field::Point>::G,
+                >],
+            ) {
+                $crate::simd::lattice::points_grad(&self.kernel, points, out);
+            }
+        }
+
+        impl<const D: usize> $t<D> {
+            /// The kernel description (tests compare levels on it).
+            #[allow(dead_code)]
+            pub(crate) fn kernel(&self) -> &$crate::kernel::Lattice<D> {
+                &self.kernel
+            }
+        }
+    };
+}
+pub(crate) use lattice_field;

@@ -43,9 +43,10 @@
 //! See also [`super::improved`] (Perlin 2002) for the faster, more common
 //! variant.
 
-use super::common::{check_frequency, hash_cell, lattice_field, node, NoiseError};
+use super::{check_frequency, lattice_field, NoiseError};
 use crate::field::Reseed;
-use crate::hash::CellRng;
+use crate::kernel::gradient::lecture_term_bound;
+use crate::kernel::{Kind, Lattice};
 use crate::lattice::Period;
 use crate::seed::Seed;
 
@@ -83,7 +84,7 @@ impl<const D: usize> Default for PerlinParams<D> {
 ///
 /// ```
 /// use proctex::noise::perlin::{Perlin3, PerlinParams};
-/// use proctex::field::Field3;
+/// use proctex::field::Field;
 /// let n = Perlin3::new(PerlinParams { frequency: 4.0, ..Default::default() }).unwrap();
 /// // Classic gradient noise vanishes at the lattice nodes.
 /// assert_eq!(n.sample(glam::Vec3::new(0.25, 0.5, 1.0)), 0.0);
@@ -91,114 +92,13 @@ impl<const D: usize> Default for PerlinParams<D> {
 #[derive(Clone, Debug)]
 pub struct Perlin<const D: usize> {
     params: PerlinParams<D>,
-    pub(crate) seed32: u32,
-    pub(crate) freq: f64,
-    pub(crate) freq32: f32,
-    pub(crate) norm: f32,
+    kernel: Lattice<D>,
 }
 
 /// 2D lecture Perlin noise.
 pub type Perlin2 = Perlin<2>;
 /// 3D lecture Perlin noise.
 pub type Perlin3 = Perlin<3>;
-
-/// Rejection draws before giving up on a gradient (probability of reaching it
-/// is below 1e-40; then the gradient is the x axis).
-const MAX_TRIES: usize = 64;
-
-/// The maximum over the cell of `sum_n W_n(q) |q - n|`: `sqrt(D) / 2`.
-#[must_use]
-pub fn gradient_term_bound(d: usize) -> f32 {
-    (d as f32).sqrt() * 0.5
-}
-
-/// The lecture's weight `w(t) = 2|t|^3 - 3t^2 + 1` and its derivative
-/// `6 t (|t| - 1)`, for `|t| <= 1`.
-#[inline(always)]
-#[must_use]
-pub fn lecture_weight(t: f32) -> (f32, f32) {
-    let a = t.abs();
-    (a * a * (2.0 * a - 3.0) + 1.0, 6.0 * t * (a - 1.0))
-}
-
-/// Weights of the two nodes (offsets 0 and 1) on one axis at fraction `f`.
-#[inline(always)]
-pub(crate) fn lecture_weights(f: f32) -> ([f32; 2], [f32; 2]) {
-    let (w0, d0) = lecture_weight(f);
-    let (w1, d1) = lecture_weight(f - 1.0);
-    ([w0, w1], [d0, d1])
-}
-
-/// A node's unit gradient (by rejection in the unit ball) and value
-/// (`amplitude * uniform[-1, 1]`), drawn from the stream seeded by `h`.
-#[inline(always)]
-pub(crate) fn lecture_node<const D: usize>(h: u32, amplitude: f32) -> ([f32; D], f32) {
-    let mut rng = CellRng::new(h);
-    let mut g = [0.0f32; D];
-    let mut found = false;
-    for _ in 0..MAX_TRIES {
-        for x in g.iter_mut() {
-            *x = rng.next_signed();
-        }
-        let mut r2 = g[0] * g[0];
-        for x in &g[1..] {
-            r2 += x * x;
-        }
-        // Rejecting a tiny ball around 0 too keeps the directions uniform
-        // and the normalisation accurate.
-        if r2 <= 1.0 && r2 > 1e-6 {
-            let inv = 1.0 / r2.sqrt();
-            for x in g.iter_mut() {
-                *x *= inv;
-            }
-            found = true;
-            break;
-        }
-    }
-    if !found {
-        g = [0.0; D];
-        g[0] = 1.0;
-    }
-    (g, rng.next_signed() * amplitude)
-}
-
-/// The gradient-noise sum on one cell, shared with improved Perlin: value and
-/// lattice-unit gradient of `sum_c W_c (d_c + g_c . (frac - c))` over the
-/// `2^D` corners `c`, where `weights(f)` gives the two per-axis weights (for
-/// offsets 0 and 1) with their derivatives and `corner(c)` the corner's
-/// gradient and value. Corners are visited with axis 0 fastest; all sums and
-/// products run in axis order (fixed, for bit-identical SIMD ports).
-#[inline(always)]
-pub(crate) fn gradient_core<const D: usize>(
-    frac: [f32; D],
-    weights: impl Fn(f32) -> ([f32; 2], [f32; 2]),
-    corner: impl Fn([i32; D]) -> ([f32; D], f32),
-) -> (f32, [f32; D]) {
-    let k: [([f32; 2], [f32; 2]); D] = std::array::from_fn(|a| weights(frac[a]));
-    let mut value = 0.0f32;
-    let mut grad = [0.0f32; D];
-    for c in 0..(1usize << D) {
-        let o: [usize; D] = std::array::from_fn(|a| (c >> a) & 1);
-        let (g, d) = corner(std::array::from_fn(|a| o[a] as i32));
-        let mut kn = d;
-        for a in 0..D {
-            kn += g[a] * (frac[a] - o[a] as f32);
-        }
-        let mut w = k[0].0[o[0]];
-        for a in 1..D {
-            w *= k[a].0[o[a]];
-        }
-        value += w * kn;
-        for (j, gj) in grad.iter_mut().enumerate() {
-            let mut wj = if j == 0 { k[0].1[o[0]] } else { k[0].0[o[0]] };
-            for a in 1..D {
-                wj *= if a == j { k[a].1[o[a]] } else { k[a].0[o[a]] };
-            }
-            *gj += wj * kn + w * g[j];
-        }
-    }
-    (value, grad)
-}
 
 impl<const D: usize> Perlin<D> {
     /// A lecture Perlin noise with the given parameters.
@@ -220,13 +120,17 @@ impl<const D: usize> Perlin<D> {
     }
 
     fn build(params: PerlinParams<D>) -> Self {
-        Perlin {
-            params,
-            seed32: params.seed.hash32(),
+        let kernel = Lattice {
+            kind: Kind::Perlin {
+                amp: params.value_amplitude,
+            },
+            seed: params.seed.hash32(),
             freq: params.frequency,
             freq32: params.frequency as f32,
-            norm: 1.0 / (params.value_amplitude + gradient_term_bound(D)),
-        }
+            period: params.period,
+            norm: 1.0 / (params.value_amplitude + lecture_term_bound(D)),
+        };
+        Perlin { params, kernel }
     }
 
     /// The parameters this noise was built with.
@@ -239,21 +143,7 @@ impl<const D: usize> Perlin<D> {
     /// sum onto `[-1, 1]`.
     #[must_use]
     pub fn normalisation(&self) -> f32 {
-        self.norm
-    }
-
-    /// Value and lattice-unit gradient on one cell.
-    #[inline(always)]
-    fn eval_grad(&self, cell: [i32; D], frac: [f32; D]) -> (f32, [f32; D]) {
-        let (seed, period, amp) = (
-            self.seed32,
-            &self.params.period,
-            self.params.value_amplitude,
-        );
-        let corner =
-            |off: [i32; D]| lecture_node::<D>(hash_cell(seed, node(period, cell, off)), amp);
-        let (v, g) = gradient_core(frac, lecture_weights, corner);
-        (v * self.norm, g.map(|x| x * self.norm))
+        self.kernel.norm
     }
 }
 
@@ -266,13 +156,13 @@ impl<const D: usize> Reseed for Perlin<D> {
     }
 }
 
-lattice_field!(Perlin, rows);
+lattice_field!(Perlin);
 
 /// Shared tests of the two gradient noises (used by `improved` too).
 #[cfg(test)]
 pub(crate) mod gradient_tests {
-    use super::super::common::testutil::*;
-    use crate::field::{Field2, Field3, Reseed};
+    use crate::field::{Field, Reseed};
+    use crate::noise::testutil::*;
     use crate::seed::Seed;
     use glam::{DVec2, DVec3, Vec2, Vec3};
 
@@ -280,8 +170,8 @@ pub(crate) mod gradient_tests {
     /// Returns the observed max |n| in 2D and 3D.
     pub fn common_properties<A, B>(mk2: impl Fn(u64) -> A, mk3: impl Fn(u64) -> B) -> (f32, f32)
     where
-        A: Field2 + Reseed,
-        B: Field3 + Reseed,
+        A: Field<DVec2> + Reseed,
+        B: Field<DVec3> + Reseed,
     {
         let (a1, a2, b1, b2) = (mk2(1), mk2(2), mk3(1), mk3(2));
         let (g1, g2) = (grid2(&a1, 256, 0.71), grid2(&a2, 256, 0.71));
@@ -319,7 +209,7 @@ pub(crate) mod gradient_tests {
     /// Analytic gradient vs a central difference (f64 path) at `p`, in 2D
     /// and 3D, plus value/gradient consistency between entry points. The
     /// caller picks `p` with [`stencil_inside`].
-    pub fn gradient_matches(f2: &impl Field2, f3: &impl Field3, p: DVec3) {
+    pub fn gradient_matches(f2: &impl Field<DVec2>, f3: &impl Field<DVec3>, p: DVec3) {
         let g = f3.sample_grad64(p);
         assert_eq!(g.value, f3.sample64(p));
         for (a, e) in [DVec3::X, DVec3::Y, DVec3::Z].into_iter().enumerate() {
@@ -350,7 +240,12 @@ pub(crate) mod gradient_tests {
     /// Periodic variants: bit-identical value and gradient one period away,
     /// on a dyadic (lattice-aligned) grid. `shift2`/`shift3` are the periods
     /// in field units.
-    pub fn tiles(f2: &impl Field2, shift2: [f64; 2], f3: &impl Field3, shift3: [f64; 3]) {
+    pub fn tiles(
+        f2: &impl Field<DVec2>,
+        shift2: [f64; 2],
+        f3: &impl Field<DVec3>,
+        shift3: [f64; 3],
+    ) {
         for i in 0..200 {
             let p = DVec2::new((i % 37) as f64 / 16.0 - 1.0, (i * 5 % 64) as f64 / 32.0);
             for (a, s) in shift2.iter().enumerate() {
@@ -409,10 +304,15 @@ pub(crate) mod gradient_tests {
 
 #[cfg(test)]
 mod tests {
-    use super::super::common::testutil::stencil_inside;
     use super::gradient_tests::*;
     use super::*;
-    use crate::field::{Field2, Field3};
+    use crate::field::Field;
+    use crate::hash::hash_cell;
+    use crate::kernel::gradient::{
+        gradient_core, lecture_node, lecture_term_bound as gradient_term_bound, lecture_weight,
+        lecture_weights,
+    };
+    use crate::noise::testutil::stencil_inside;
     use glam::{DVec2, DVec3, Vec2, Vec3};
     use proptest::prelude::*;
 
@@ -455,7 +355,7 @@ mod tests {
         }
         assert_eq!(nz, n);
         // The node value is the corner's d: read it back through the core.
-        let h = hash_cell(a.seed32, [4, -2]);
+        let h = hash_cell(a.kernel().seed, [4, -2]);
         let (_, d) = lecture_node::<2>(h, 0.5);
         assert_eq!(a.sample(Vec2::new(4.0, -2.0)), d * a.normalisation());
     }
@@ -602,7 +502,7 @@ mod tests {
         fn batch_equals_pointwise(seed in 0u64..1000, ox in -9.0f64..9.0, step in 0.01f64..0.4) {
             let (a, b) = (mk::<2>(seed, 0.3, 2.0), mk::<3>(seed, 0.3, 2.0));
             let mut out = vec![0.0; 20];
-            a.fill_grid(DVec2::new(ox, -ox), DVec2::splat(step), 5, &mut out);
+            a.fill_grid(DVec2::new(ox, -ox), DVec2::new(step, 0.0), DVec2::new(0.0, step), 5, &mut out);
             for (i, v) in out.iter().enumerate() {
                 let p = DVec2::new(ox + (i % 5) as f64 * step, -ox + (i / 5) as f64 * step);
                 prop_assert_eq!(*v, a.sample64(p));

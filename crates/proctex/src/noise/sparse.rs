@@ -18,7 +18,7 @@
 //! `16 lambda` impulse tests per sample instead of at most `9 lambda`.
 //!
 //!
-//! Rows ([`Field2::fill_row`] and friends) replay the impulses of the cells
+//! Rows ([`Field::<DVec2>::fill_row`] and friends) replay the impulses of the cells
 //! already visited from a small cache instead of drawing them again for every
 //! neighbouring sample (same numbers in the same order, so rows equal
 //! per-point sampling bit for bit), and skip the gradient when only values
@@ -59,13 +59,15 @@
 //! # Non-finite input
 //! A NaN or infinite coordinate gives value 0 and gradient 0.
 
-use crate::field::{Field2, Field3, Grad2, Grad3, Reseed};
-use crate::hash::{hash2, hash3, CellRng};
-use crate::lattice::{wrap2, wrap3, Cell2, Cell3, Period};
-use crate::noise::impulses::{Block, Cached, Impulses};
+use crate::field::{arr, Dim, Dims, Field, Grad, GradVec, Line, Point, PointOf, Reseed};
+use crate::hash::{hash_cell, CellRng};
+use crate::kernel::node;
+use crate::lattice::{Cell, Period};
+use crate::noise::impulses::{
+    cells, for_hits, neighbour, out_of_reach, visit, Block, Cached, Impulses,
+};
 use crate::seed::Seed;
 use crate::spectral::error::{check_range, SpectralError};
-use glam::{DVec2, DVec3, IVec2, IVec3, Vec2, Vec3};
 use std::f64::consts::PI;
 use std::sync::Arc;
 
@@ -380,49 +382,27 @@ impl Core {
     }
 }
 
-/// Draws the impulses `[x, y, a]` of a 2D cell (the raw index is wrapped by
-/// the period first).
-struct Draw2<'a> {
+/// Draws the impulses of a cell: `D` coordinates in `[0, 1)` then the
+/// amplitude, stored as `[c_0, .., c_{D-1}, a, ..]` (the raw index is
+/// wrapped by the period first).
+struct Draw<'a, const D: usize> {
     core: &'a Core,
-    period: &'a Period<2>,
+    period: &'a Period<D>,
 }
 
-impl Impulses<IVec2, 3> for Draw2<'_> {
+impl<const D: usize> Impulses<[i32; D], 4> for Draw<'_, D> {
     #[inline(always)]
-    fn each(&mut self, cell: IVec2, mut f: impl FnMut(&[f32; 3])) {
-        let cell = wrap2(self.period, cell);
-        let mut rng = CellRng::new(hash2(self.core.seed32, cell.x, cell.y));
+    fn each(&mut self, cell: [i32; D], mut f: impl FnMut(&[f32; 4])) {
+        let cell = node(self.period, cell, [0; D]);
+        let mut rng = CellRng::new(hash_cell(self.core.seed32, cell));
         let count = self.core.poisson.sample(rng.next_u32());
         for _ in 0..count {
-            let x = rng.next_unit();
-            let y = rng.next_unit();
-            let a = rng.next_signed();
-            f(&[x, y, a]);
-        }
-    }
-    fn max_count(&self) -> usize {
-        self.core.poisson.max_count() as usize
-    }
-}
-
-/// Draws the impulses `[x, y, z, a]` of a 3D cell.
-struct Draw3<'a> {
-    core: &'a Core,
-    period: &'a Period<3>,
-}
-
-impl Impulses<IVec3, 4> for Draw3<'_> {
-    #[inline(always)]
-    fn each(&mut self, cell: IVec3, mut f: impl FnMut(&[f32; 4])) {
-        let cell = wrap3(self.period, cell);
-        let mut rng = CellRng::new(hash3(self.core.seed32, cell.x, cell.y, cell.z));
-        let count = self.core.poisson.sample(rng.next_u32());
-        for _ in 0..count {
-            let x = rng.next_unit();
-            let y = rng.next_unit();
-            let z = rng.next_unit();
-            let a = rng.next_signed();
-            f(&[x, y, z, a]);
+            let mut imp = [0.0f32; 4];
+            for c in &mut imp[..D] {
+                *c = rng.next_unit();
+            }
+            imp[D] = rng.next_signed();
+            f(&imp);
         }
     }
     fn max_count(&self) -> usize {
@@ -441,43 +421,38 @@ pub(crate) fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
     s * h / 3.0
 }
 
-/// Squared distance from a fraction `f` in `[0, 1)` to the neighbouring cell
-/// at offset `o` in `{-1, 0, 1}` along one axis.
-#[inline(always)]
-pub(crate) fn axis_gap2(f: f32, o: i32) -> f32 {
-    match o {
-        -1 => f * f,
-        0 => 0.0,
-        _ => (1.0 - f) * (1.0 - f),
-    }
-}
-
-/// Lewis sparse convolution noise over the plane.
+/// Lewis sparse convolution noise over the plane (`D = 2`) or space
+/// (`D = 3`).
 ///
 /// Output: mean 0, standard deviation [`SPARSE_STD`] (1/3) for every density;
-/// no tight bound (see [`SparseNoise2::bound`]). Gradient: analytic, in
+/// no tight bound (see [`SparseNoise::bound`]). Gradient: analytic, in
 /// value units per field unit.
 ///
 /// ```
 /// use proctex::noise::sparse::{SparseNoise2, SparseParams};
-/// use proctex::{Field2, Seed};
+/// use proctex::{Field, Seed};
 /// let n = SparseNoise2::new(SparseParams { seed: Seed(1), ..Default::default() }).unwrap();
 /// let v = n.sample(glam::Vec2::new(0.3, 4.5));
 /// assert!(v.abs() < n.bound());
 /// ```
 #[derive(Clone, Debug)]
-pub struct SparseNoise2 {
+pub struct SparseNoise<const D: usize> {
     core: Core,
-    params: SparseParams<2>,
+    params: SparseParams<D>,
 }
 
-impl SparseNoise2 {
+/// 2D sparse convolution noise.
+pub type SparseNoise2 = SparseNoise<2>;
+/// 3D sparse convolution noise.
+pub type SparseNoise3 = SparseNoise<3>;
+
+impl<const D: usize> SparseNoise<D> {
     /// The noise for `params` (periodic when `params.period` is).
     ///
     /// # Errors
     /// [`SpectralError::OutOfRange`] when a parameter is out of range.
-    pub fn new(params: SparseParams<2>) -> Result<Self, SpectralError> {
-        Ok(SparseNoise2 {
+    pub fn new(params: SparseParams<D>) -> Result<Self, SpectralError> {
+        Ok(SparseNoise {
             core: Core::new(&params)?,
             params,
         })
@@ -485,7 +460,7 @@ impl SparseNoise2 {
 
     /// The parameters.
     #[must_use]
-    pub fn params(&self) -> &SparseParams<2> {
+    pub fn params(&self) -> &SparseParams<D> {
         &self.params
     }
 
@@ -493,7 +468,7 @@ impl SparseNoise2 {
     /// maximum count of impulses, all of weight 1 at the centre).
     #[must_use]
     pub fn bound(&self) -> f32 {
-        self.core.bound(9)
+        self.core.bound(cells(D) as u32)
     }
 
     /// The value and gradient in cell units (before the `1 / R` chain rule;
@@ -501,357 +476,144 @@ impl SparseNoise2 {
     #[inline(always)]
     fn eval_with<const GRAD: bool>(
         &self,
-        p: DVec2,
-        src: &mut impl Impulses<IVec2, 3>,
-    ) -> (f32, Vec2) {
-        if !p.is_finite() {
-            return (0.0, Vec2::ZERO);
+        p: [f64; D],
+        src: &mut impl Impulses<[i32; D], 4>,
+    ) -> (f32, [f32; D]) {
+        if !p.iter().all(|x| x.is_finite()) {
+            return (0.0, [0.0; D]);
         }
-        let c = Cell2::from_f64(p * self.core.inv_radius);
-        let f = c.frac;
+        let c = Cell::from_f64(p.map(|x| x * self.core.inv_radius));
         let mut v = 0.0f32;
-        let mut g = Vec2::ZERO;
-        for oy in -1..=1 {
-            let gy = axis_gap2(f.y, oy);
-            for ox in -1..=1 {
-                if axis_gap2(f.x, ox) + gy >= 1.0 {
-                    continue;
+        let mut g = [0.0f32; D];
+        visit(c, src, |d, s, imp| {
+            let a = imp[D];
+            let (h, dh) = self.core.profile_for::<GRAD>(s);
+            v += a * h;
+            if GRAD {
+                let w = 2.0 * a * dh;
+                for (gk, dk) in g.iter_mut().zip(d) {
+                    *gk += w * dk;
                 }
-                let cell = IVec2::new(c.cell.x.wrapping_add(ox), c.cell.y.wrapping_add(oy));
-                // Offset of the point from the neighbouring cell's corner.
-                let base = Vec2::new(f.x - ox as f32, f.y - oy as f32);
-                src.each(cell, |&[x, y, a]| {
-                    let d = Vec2::new(base.x - x, base.y - y);
-                    let s = d.dot(d);
-                    if s < 1.0 {
-                        let (h, dh) = self.core.profile_for::<GRAD>(s);
-                        v += a * h;
-                        if GRAD {
-                            g += (2.0 * a * dh) * d;
-                        }
-                    }
-                });
             }
-        }
-        (v * self.core.norm, g * self.core.norm)
+        });
+        (v * self.core.norm, g.map(|x| x * self.core.norm))
     }
 
-    fn draw(&self) -> Draw2<'_> {
-        Draw2 {
+    fn draw(&self) -> Draw<'_, D> {
+        Draw {
             core: &self.core,
             period: &self.params.period,
         }
     }
 
-    fn eval(&self, p: DVec2) -> (f32, Vec2) {
-        self.eval_with::<true>(p, &mut self.draw())
+    /// Value and field-unit gradient at `p`, with impulses from `src`.
+    #[inline]
+    fn grad_with(&self, p: [f64; D], src: &mut impl Impulses<[i32; D], 4>) -> (f32, [f32; D]) {
+        let (v, g) = self.eval_with::<true>(p, src);
+        (v, g.map(|x| x * self.core.inv_radius as f32))
     }
 
-    /// `out[i] = value at point(i)`: the impulses cached along the row and
-    /// gathered per centre cell into a [`Block`], the distances to all of
-    /// them in one vectorised pass, then the hits summed in the per-point
-    /// order (so each value equals [`Field2::sample64`] bit for bit).
-    fn fill_points(&self, point: impl Fn(usize) -> DVec2, out: &mut [f32]) {
+    /// `out[i] = value at point(i)`: the impulses cached along the points
+    /// and gathered per centre cell into a [`Block`], the distances to all
+    /// of them in one vectorised pass, then the hits summed in the per-point
+    /// order (so each value equals `sample64` bit for bit).
+    fn fill_points(&self, point: impl Fn(usize) -> [f64; D], out: &mut [f32]) {
         let mut src = Cached::new(self.draw());
-        let mut blk = Block::<IVec2, 3, 2>::new();
+        let mut blk = Block::<[i32; D], 4, D>::new();
         let mut dist = Vec::new();
         for (i, o) in out.iter_mut().enumerate() {
             let p = point(i);
-            if !p.is_finite() {
+            if !p.iter().all(|x| x.is_finite()) {
                 *o = 0.0;
                 continue;
             }
-            let c = Cell2::from_f64(p * self.core.inv_radius);
+            let c = Cell::from_f64(p.map(|x| x * self.core.inv_radius));
             let f = c.frac;
-            blk.gather(c.cell, |k| neighbour2(c.cell, k), &mut src);
-            let mut skip = [false; 9];
-            for (k, sk) in skip.iter_mut().enumerate() {
-                let (ox, oy) = (k as i32 % 3 - 1, k as i32 / 3 - 1);
-                *sk = axis_gap2(f.x, ox) + axis_gap2(f.y, oy) >= 1.0;
-            }
-            let n = blk.len();
-            dist.resize(n, 0.0f32);
-            let (ox, oy) = (&blk.off[0][..n], &blk.off[1][..n]);
-            let (x, y, a) = (&blk.cols[0][..n], &blk.cols[1][..n], &blk.cols[2][..n]);
-            for j in 0..n {
-                let dx = (f.x - ox[j]) - x[j];
-                let dy = (f.y - oy[j]) - y[j];
-                dist[j] = dx * dx + dy * dy;
-            }
-            let mut v = 0.0f32;
-            for_hits(&dist, |j| {
-                if !skip[usize::from(blk.cell[j])] {
-                    v += a[j] * self.core.profile_value(dist[j]);
-                }
-            });
-            *o = v * self.core.norm;
-        }
-    }
-}
-
-/// Calls `f(j)` for every `j` with `dist[j] < 1`, in increasing order: a
-/// branch-free compare into 32-bit masks, then one call per set bit (most
-/// impulses of a block miss).
-#[inline(always)]
-fn for_hits(dist: &[f32], mut f: impl FnMut(usize)) {
-    for (c, chunk) in dist.chunks(32).enumerate() {
-        let mut bits = 0u32;
-        for (l, &s) in chunk.iter().enumerate() {
-            bits |= u32::from(s < 1.0) << l;
-        }
-        while bits != 0 {
-            f(c * 32 + bits.trailing_zeros() as usize);
-            bits &= bits - 1;
-        }
-    }
-}
-
-/// Neighbour `k` (visiting order: `y` outer, `x` inner) of `cell`.
-#[inline(always)]
-fn neighbour2(cell: IVec2, k: usize) -> (IVec2, [i32; 2]) {
-    let (ox, oy) = (k as i32 % 3 - 1, k as i32 / 3 - 1);
-    (
-        IVec2::new(cell.x.wrapping_add(ox), cell.y.wrapping_add(oy)),
-        [ox, oy],
-    )
-}
-
-/// Neighbour `k` (visiting order: `z`, then `y`, then `x`) of `cell`.
-#[inline(always)]
-fn neighbour3(cell: IVec3, k: usize) -> (IVec3, [i32; 3]) {
-    let k = k as i32;
-    let (ox, oy, oz) = (k % 3 - 1, k / 3 % 3 - 1, k / 9 - 1);
-    (
-        IVec3::new(
-            cell.x.wrapping_add(ox),
-            cell.y.wrapping_add(oy),
-            cell.z.wrapping_add(oz),
-        ),
-        [ox, oy, oz],
-    )
-}
-
-impl Field2 for SparseNoise2 {
-    fn sample(&self, p: Vec2) -> f32 {
-        self.eval(p.as_dvec2()).0
-    }
-    fn sample64(&self, p: DVec2) -> f32 {
-        self.eval(p).0
-    }
-    fn sample_grad(&self, p: Vec2) -> Grad2 {
-        self.sample_grad64(p.as_dvec2())
-    }
-    fn sample_grad64(&self, p: DVec2) -> Grad2 {
-        let (v, g) = self.eval(p);
-        Grad2::new(v, g * self.core.inv_radius as f32)
-    }
-    fn has_analytic_gradient(&self) -> bool {
-        true
-    }
-    fn fill_row(&self, origin: DVec2, dx: f64, out: &mut [f32]) {
-        self.fill_points(|i| DVec2::new(origin.x + i as f64 * dx, origin.y), out);
-    }
-    fn fill_row_affine(&self, origin: DVec2, dx: f64, scale: f64, offset: DVec2, out: &mut [f32]) {
-        self.fill_points(
-            |i| DVec2::new(origin.x + i as f64 * dx, origin.y) * scale + offset,
-            out,
-        );
-    }
-    fn fill_row_grad(&self, origin: DVec2, dx: f64, out: &mut [Grad2]) {
-        let mut src = Cached::new(self.draw());
-        for (i, o) in out.iter_mut().enumerate() {
-            let p = DVec2::new(origin.x + i as f64 * dx, origin.y);
-            let (v, g) = self.eval_with::<true>(p, &mut src);
-            *o = Grad2::new(v, g * self.core.inv_radius as f32);
-        }
-    }
-}
-
-impl Reseed for SparseNoise2 {
-    fn reseed(&self, seed: Seed) -> Self {
-        let mut n = self.clone();
-        n.params.seed = seed;
-        n.core.seed32 = seed.hash32();
-        n
-    }
-}
-
-/// Lewis sparse convolution noise over space. Same conventions as
-/// [`SparseNoise2`]: mean 0, standard deviation 1/3, analytic gradient.
-#[derive(Clone, Debug)]
-pub struct SparseNoise3 {
-    core: Core,
-    params: SparseParams<3>,
-}
-
-impl SparseNoise3 {
-    /// The noise for `params` (periodic when `params.period` is).
-    ///
-    /// # Errors
-    /// [`SpectralError::OutOfRange`] when a parameter is out of range.
-    pub fn new(params: SparseParams<3>) -> Result<Self, SpectralError> {
-        Ok(SparseNoise3 {
-            core: Core::new(&params)?,
-            params,
-        })
-    }
-
-    /// The parameters.
-    #[must_use]
-    pub fn params(&self) -> &SparseParams<3> {
-        &self.params
-    }
-
-    /// A hard (loose) bound on `|value|`.
-    #[must_use]
-    pub fn bound(&self) -> f32 {
-        self.core.bound(27)
-    }
-
-    /// The value and gradient in cell units (zero gradient unless `GRAD`).
-    #[inline(always)]
-    fn eval_with<const GRAD: bool>(
-        &self,
-        p: DVec3,
-        src: &mut impl Impulses<IVec3, 4>,
-    ) -> (f32, Vec3) {
-        if !p.is_finite() {
-            return (0.0, Vec3::ZERO);
-        }
-        let c = Cell3::from_f64(p * self.core.inv_radius);
-        let f = c.frac;
-        let mut v = 0.0f32;
-        let mut g = Vec3::ZERO;
-        for oz in -1..=1 {
-            let gz = axis_gap2(f.z, oz);
-            for oy in -1..=1 {
-                let gyz = axis_gap2(f.y, oy) + gz;
-                if gyz >= 1.0 {
-                    continue;
-                }
-                for ox in -1..=1 {
-                    if axis_gap2(f.x, ox) + gyz >= 1.0 {
-                        continue;
-                    }
-                    let cell = IVec3::new(
-                        c.cell.x.wrapping_add(ox),
-                        c.cell.y.wrapping_add(oy),
-                        c.cell.z.wrapping_add(oz),
-                    );
-                    let base = Vec3::new(f.x - ox as f32, f.y - oy as f32, f.z - oz as f32);
-                    src.each(cell, |&[x, y, z, a]| {
-                        let d = Vec3::new(base.x - x, base.y - y, base.z - z);
-                        let s = d.dot(d);
-                        if s < 1.0 {
-                            let (h, dh) = self.core.profile_for::<GRAD>(s);
-                            v += a * h;
-                            if GRAD {
-                                g += (2.0 * a * dh) * d;
-                            }
-                        }
-                    });
-                }
-            }
-        }
-        (v * self.core.norm, g * self.core.norm)
-    }
-
-    fn draw(&self) -> Draw3<'_> {
-        Draw3 {
-            core: &self.core,
-            period: &self.params.period,
-        }
-    }
-
-    fn eval(&self, p: DVec3) -> (f32, Vec3) {
-        self.eval_with::<true>(p, &mut self.draw())
-    }
-
-    /// `out[i] = value at point(i)`, as [`SparseNoise2`]'s rows do.
-    fn fill_points(&self, point: impl Fn(usize) -> DVec3, out: &mut [f32]) {
-        let mut src = Cached::new(self.draw());
-        let mut blk = Block::<IVec3, 4, 3>::new();
-        let mut dist = Vec::new();
-        for (i, o) in out.iter_mut().enumerate() {
-            let p = point(i);
-            if !p.is_finite() {
-                *o = 0.0;
-                continue;
-            }
-            let c = Cell3::from_f64(p * self.core.inv_radius);
-            let f = c.frac;
-            blk.gather(c.cell, |k| neighbour3(c.cell, k), &mut src);
+            blk.gather(c.cell, |k| neighbour(c.cell, k), &mut src);
             let mut skip = [false; 27];
-            for (k, sk) in skip.iter_mut().enumerate() {
-                let k = k as i32;
-                let (ox, oy, oz) = (k % 3 - 1, k / 3 % 3 - 1, k / 9 - 1);
-                // The per-point loops' sums: (gap_y + gap_z) first.
-                let gyz = axis_gap2(f.y, oy) + axis_gap2(f.z, oz);
-                *sk = axis_gap2(f.x, ox) + gyz >= 1.0;
+            for (k, sk) in skip.iter_mut().enumerate().take(cells(D)) {
+                *sk = out_of_reach(f, neighbour(c.cell, k).1);
             }
             let n = blk.len();
             dist.resize(n, 0.0f32);
-            let [ox, oy, oz] = &blk.off;
-            let (ox, oy, oz) = (&ox[..n], &oy[..n], &oz[..n]);
-            let [x, y, z, a] = &blk.cols;
-            let (x, y, z, a) = (&x[..n], &y[..n], &z[..n], &a[..n]);
             for j in 0..n {
-                let dx = (f.x - ox[j]) - x[j];
-                let dy = (f.y - oy[j]) - y[j];
-                let dz = (f.z - oz[j]) - z[j];
-                dist[j] = dx * dx + dy * dy + dz * dz;
+                let d = (f[0] - blk.off[0][j]) - blk.cols[0][j];
+                let mut s = d * d;
+                for a in 1..D {
+                    let d = (f[a] - blk.off[a][j]) - blk.cols[a][j];
+                    s += d * d;
+                }
+                dist[j] = s;
             }
+            let amp = &blk.cols[D][..n];
             let mut v = 0.0f32;
             for_hits(&dist, |j| {
                 if !skip[usize::from(blk.cell[j])] {
-                    v += a[j] * self.core.profile_value(dist[j]);
+                    v += amp[j] * self.core.profile_value(dist[j]);
                 }
             });
             *o = v * self.core.norm;
         }
     }
-}
 
-impl Field3 for SparseNoise3 {
-    fn sample(&self, p: Vec3) -> f32 {
-        self.eval(p.as_dvec3()).0
-    }
-    fn sample64(&self, p: DVec3) -> f32 {
-        self.eval(p).0
-    }
-    fn sample_grad(&self, p: Vec3) -> Grad3 {
-        self.sample_grad64(p.as_dvec3())
-    }
-    fn sample_grad64(&self, p: DVec3) -> Grad3 {
-        let (v, g) = self.eval(p);
-        Grad3::new(v, g * self.core.inv_radius as f32)
-    }
-    fn has_analytic_gradient(&self) -> bool {
-        true
-    }
-    fn fill_row(&self, origin: DVec3, step: DVec3, out: &mut [f32]) {
-        self.fill_points(|i| origin + step * i as f64, out);
-    }
-    fn fill_row_affine(
-        &self,
-        origin: DVec3,
-        step: DVec3,
-        scale: f64,
-        offset: DVec3,
-        out: &mut [f32],
-    ) {
-        self.fill_points(|i| (origin + step * i as f64) * scale + offset, out);
-    }
-    fn fill_row_grad(&self, origin: DVec3, step: DVec3, out: &mut [Grad3]) {
+    /// `out[i] = (value, gradient) at point(i)`, with the impulses cached
+    /// along the points.
+    fn fill_points_grad<G: GradVec>(&self, point: impl Fn(usize) -> [f64; D], out: &mut [Grad<G>]) {
         let mut src = Cached::new(self.draw());
         for (i, o) in out.iter_mut().enumerate() {
-            let (v, g) = self.eval_with::<true>(origin + step * i as f64, &mut src);
-            *o = Grad3::new(v, g * self.core.inv_radius as f32);
+            let (v, g) = self.grad_with(point(i), &mut src);
+            *o = Grad::new(v, G::from_fn(|a| g[a]));
         }
     }
 }
 
-impl Reseed for SparseNoise3 {
+impl<const D: usize> Field<PointOf<D>> for SparseNoise<D>
+where
+    Dim<D>: Dims,
+{
+    fn sample(&self, p: <PointOf<D> as Point>::F32) -> f32 {
+        self.sample64(PointOf::<D>::from_f32(p))
+    }
+    fn sample64(&self, p: PointOf<D>) -> f32 {
+        self.eval_with::<false>(arr(p), &mut self.draw()).0
+    }
+    fn sample_grad(&self, p: <PointOf<D> as Point>::F32) -> Grad<<PointOf<D> as Point>::G> {
+        self.sample_grad64(PointOf::<D>::from_f32(p))
+    }
+    fn sample_grad64(&self, p: PointOf<D>) -> Grad<<PointOf<D> as Point>::G> {
+        let (v, g) = self.grad_with(arr(p), &mut self.draw());
+        Grad::new(v, GradVec::from_fn(|a| g[a]))
+    }
+    fn has_analytic_gradient(&self) -> bool {
+        true
+    }
+    fn sample_line(&self, line: &Line<PointOf<D>>, out: &mut [f32]) {
+        let l = line.to_d::<D>();
+        self.fill_points(|i| l.point(i), out);
+    }
+    fn sample_line_grad(
+        &self,
+        line: &Line<PointOf<D>>,
+        out: &mut [Grad<<PointOf<D> as Point>::G>],
+    ) {
+        let l = line.to_d::<D>();
+        self.fill_points_grad(|i| l.point(i), out);
+    }
+    fn sample_points(&self, points: &[PointOf<D>], out: &mut [f32]) {
+        let n = out.len().min(points.len());
+        self.fill_points(|i| arr(points[i]), &mut out[..n]);
+    }
+    fn sample_points_grad(
+        &self,
+        points: &[PointOf<D>],
+        out: &mut [Grad<<PointOf<D> as Point>::G>],
+    ) {
+        let n = out.len().min(points.len());
+        self.fill_points_grad(|i| arr(points[i]), &mut out[..n]);
+    }
+}
+
+impl<const D: usize> Reseed for SparseNoise<D> {
     fn reseed(&self, seed: Seed) -> Self {
         let mut n = self.clone();
         n.params.seed = seed;
@@ -863,6 +625,8 @@ impl Reseed for SparseNoise3 {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+    use crate::field::{Grad2, Grad3};
+    use glam::{DVec2, DVec3, Vec2};
 
     fn noise2(density: f32, eval: KernelEval) -> SparseNoise2 {
         SparseNoise2::new(SparseParams {
@@ -1098,12 +862,12 @@ pub(crate) mod tests {
                     let o = DVec2::new(x0, y);
                     let pt = |i: usize| DVec2::new(x0 + i as f64 * dx, y);
                     let mut row = vec![0.0; 150];
-                    n.fill_row(o, dx, &mut row);
+                    n.sample_line(&Line::along_x(o, dx), &mut row);
                     let mut aff = vec![0.0; 150];
                     let (k, off) = (1.7, DVec2::new(-0.4, 9.1));
-                    n.fill_row_affine(o, dx, k, off, &mut aff);
+                    n.sample_line(&Line::along_x(o, dx).then_affine(k, off).unwrap(), &mut aff);
                     let mut grad = vec![Grad2::constant(0.0); 150];
-                    n.fill_row_grad(o, dx, &mut grad);
+                    n.sample_line_grad(&Line::along_x(o, dx), &mut grad);
                     for i in 0..150 {
                         assert_eq!(
                             row[i].to_bits(),
@@ -1139,14 +903,14 @@ pub(crate) mod tests {
                     DVec3::new(dx, 0.0, 0.0),
                     DVec3::new(dx, 0.3 * dx, -0.7 * dx),
                 ] {
-                    let pt = |i: usize| o + step * i as f64;
+                    let pt = |i: usize| Line::new(o, step).point(i);
                     let mut row = vec![0.0; 120];
                     n.fill_row(o, step, &mut row);
                     let mut aff = vec![0.0; 120];
                     let (k, off) = (0.6, DVec3::new(3.0, -2.0, 0.5));
-                    n.fill_row_affine(o, step, k, off, &mut aff);
+                    n.sample_line(&Line::new(o, step).then_affine(k, off).unwrap(), &mut aff);
                     let mut grad = vec![Grad3::constant(0.0); 120];
-                    n.fill_row_grad(o, step, &mut grad);
+                    n.sample_line_grad(&Line::new(o, step), &mut grad);
                     for i in 0..120 {
                         assert_eq!(row[i].to_bits(), n.sample64(pt(i)).to_bits());
                         assert_eq!(aff[i].to_bits(), n.sample64(pt(i) * k + off).to_bits());

@@ -30,10 +30,10 @@
 //! [`ValueNoise::bound`] returns the documented bound. Non-finite input
 //! (after scaling) returns `0` with zero gradient.
 
-use super::common::{check_frequency, hash_cell, lattice_field, node, NoiseError};
+use super::{check_frequency, lattice_field, NoiseError};
 use crate::field::Reseed;
-use crate::hash::to_signed_unit;
-use crate::interp::{self, Interp};
+use crate::interp::Interp;
+use crate::kernel::{Kind, Lattice};
 use crate::lattice::Period;
 use crate::seed::Seed;
 
@@ -68,7 +68,7 @@ impl<const D: usize> Default for ValueParams<D> {
 /// ```
 /// use proctex::noise::value::{ValueNoise2, ValueParams};
 /// use proctex::interp::Interp;
-/// use proctex::field::Field2;
+/// use proctex::field::Field;
 /// let n = ValueNoise2::new(ValueParams { interp: Interp::BSpline, frequency: 4.0, ..Default::default() })
 ///     .unwrap();
 /// let g = n.sample_grad(glam::Vec2::new(0.3, 0.7));
@@ -77,112 +77,13 @@ impl<const D: usize> Default for ValueParams<D> {
 #[derive(Clone, Debug)]
 pub struct ValueNoise<const D: usize> {
     params: ValueParams<D>,
-    pub(crate) seed32: u32,
-    pub(crate) freq: f64,
-    pub(crate) freq32: f32,
+    kernel: Lattice<D>,
 }
 
 /// 2D lattice value noise.
 pub type ValueNoise2 = ValueNoise<2>;
 /// 3D lattice value noise.
 pub type ValueNoise3 = ValueNoise<3>;
-
-/// The tensor-product reconstruction on one cell: value and gradient (in
-/// lattice units) of `sum_n prod_a w_a * v(n)`, where `kernel(t)` gives a
-/// kernel's first-node offset, weights and derivative weights, and
-/// `node_value(off)` the value of node `cell + off`.
-///
-/// Nodes are visited with axis 0 fastest; products run from axis 0 up. The
-/// order is fixed so a SIMD port reproduces it bit for bit.
-#[inline(always)]
-pub(crate) fn value_core<const D: usize, const T: usize>(
-    frac: [f32; D],
-    kernel: impl Fn(f32) -> (i32, [f32; T], [f32; T]),
-    node_value: impl Fn([i32; D]) -> f32,
-) -> (f32, [f32; D]) {
-    let k: [(i32, [f32; T], [f32; T]); D] = std::array::from_fn(|a| kernel(frac[a]));
-    let mut value = 0.0f32;
-    let mut grad = [0.0f32; D];
-    for j in 0..T.pow(D as u32) {
-        let mut idx = [0usize; D];
-        let mut r = j;
-        for i in idx.iter_mut() {
-            *i = r % T;
-            r /= T;
-        }
-        let v = node_value(std::array::from_fn(|a| k[a].0 + idx[a] as i32));
-        let mut w = k[0].1[idx[0]];
-        for a in 1..D {
-            w *= k[a].1[idx[a]];
-        }
-        value += w * v;
-        for (g, gs) in grad.iter_mut().enumerate() {
-            let mut wg = if g == 0 {
-                k[0].2[idx[0]]
-            } else {
-                k[0].1[idx[0]]
-            };
-            for a in 1..D {
-                wg *= if a == g {
-                    k[a].2[idx[a]]
-                } else {
-                    k[a].1[idx[a]]
-                };
-            }
-            *gs += wg * v;
-        }
-    }
-    (value, grad)
-}
-
-/// Each kernel in the `(first, w, dw)` form [`value_core`] takes.
-macro_rules! dispatch {
-    ($interp:expr, $frac:expr, $node:expr) => {
-        match $interp {
-            Interp::Nearest => value_core::<D, 1>($frac, interp::nearest, $node),
-            Interp::Linear => value_core::<D, 2>(
-                $frac,
-                |t| {
-                    let (w, d) = interp::linear(t);
-                    (0, w, d)
-                },
-                $node,
-            ),
-            Interp::Smoothstep => value_core::<D, 2>(
-                $frac,
-                |t| {
-                    let (w, d) = interp::smoothstep(t);
-                    (0, w, d)
-                },
-                $node,
-            ),
-            Interp::Quintic => value_core::<D, 2>(
-                $frac,
-                |t| {
-                    let (w, d) = interp::quintic(t);
-                    (0, w, d)
-                },
-                $node,
-            ),
-            Interp::CatmullRom => value_core::<D, 4>(
-                $frac,
-                |t| {
-                    let (w, d) = interp::catmull_rom(t);
-                    (-1, w, d)
-                },
-                $node,
-            ),
-            Interp::BSpline => value_core::<D, 4>(
-                $frac,
-                |t| {
-                    let (w, d) = interp::bspline(t);
-                    (-1, w, d)
-                },
-                $node,
-            ),
-        }
-    };
-}
 
 impl<const D: usize> ValueNoise<D> {
     /// A value noise with the given parameters.
@@ -195,12 +96,15 @@ impl<const D: usize> ValueNoise<D> {
     }
 
     fn build(params: ValueParams<D>) -> Self {
-        ValueNoise {
-            params,
-            seed32: params.seed.hash32(),
+        let kernel = Lattice {
+            kind: Kind::Value(params.interp),
+            seed: params.seed.hash32(),
             freq: params.frequency,
             freq32: params.frequency as f32,
-        }
+            period: params.period,
+            norm: 1.0,
+        };
+        ValueNoise { params, kernel }
     }
 
     /// The parameters this noise was built with.
@@ -215,14 +119,6 @@ impl<const D: usize> ValueNoise<D> {
     pub fn bound(&self) -> f32 {
         self.params.interp.overshoot().powi(D as i32)
     }
-
-    /// Value and lattice-unit gradient on one cell.
-    #[inline(always)]
-    fn eval_grad(&self, cell: [i32; D], frac: [f32; D]) -> (f32, [f32; D]) {
-        let (seed, period) = (self.seed32, &self.params.period);
-        let node_value = |off: [i32; D]| to_signed_unit(hash_cell(seed, node(period, cell, off)));
-        dispatch!(self.params.interp, frac, node_value)
-    }
 }
 
 impl<const D: usize> Reseed for ValueNoise<D> {
@@ -234,14 +130,14 @@ impl<const D: usize> Reseed for ValueNoise<D> {
     }
 }
 
-lattice_field!(ValueNoise, rows);
+lattice_field!(ValueNoise);
 
 #[cfg(test)]
 mod tests {
-    use super::super::common::testutil::*;
     use super::super::white::{WhiteNoise2, WhiteParams};
     use super::*;
-    use crate::field::{Field2, Field3};
+    use crate::field::Field;
+    use crate::noise::testutil::*;
     use glam::{DVec2, DVec3};
     use proptest::prelude::*;
 
@@ -342,12 +238,10 @@ mod tests {
     }
 
     fn dispatch_test2(k: Interp, frac: [f32; 2], f: impl Fn([i32; 2]) -> f32) -> (f32, [f32; 2]) {
-        const D: usize = 2;
-        dispatch!(k, frac, f)
+        crate::kernel::value::value_interp(k, frac, f)
     }
     fn dispatch_test3(k: Interp, frac: [f32; 3], f: impl Fn([i32; 3]) -> f32) -> (f32, [f32; 3]) {
-        const D: usize = 3;
-        dispatch!(k, frac, f)
+        crate::kernel::value::value_interp(k, frac, f)
     }
 
     #[test]
@@ -494,7 +388,7 @@ mod tests {
             let a = n2(seed, k, 1.3);
             let a2 = n2(seed + 1, k, 1.3).reseed(Seed(seed));
             let mut out = vec![0.0; 24];
-            a.fill_grid(DVec2::new(ox, oy), DVec2::splat(step), 6, &mut out);
+            a.fill_grid(DVec2::new(ox, oy), DVec2::new(step, 0.0), DVec2::new(0.0, step), 6, &mut out);
             for (i, v) in out.iter().enumerate() {
                 let p = DVec2::new(ox + (i % 6) as f64 * step, oy + (i / 6) as f64 * step);
                 prop_assert_eq!(*v, a.sample64(p));

@@ -3,7 +3,7 @@
 //! White noise has an unbounded spectrum: values in different cells are
 //! uncorrelated. It is piecewise constant (constant inside each cell of side
 //! `1 / frequency`, discontinuous across cell faces), so its gradient is zero
-//! almost everywhere; [`Field2::sample_grad`](crate::field::Field2::sample_grad)
+//! almost everywhere; [`Field::<DVec2>::sample_grad`](crate::field::Field<DVec2>::sample_grad)
 //! returns exactly that (zero), and `has_analytic_gradient()` is `true`.
 //!
 //! Two implementations:
@@ -29,10 +29,11 @@
 //!
 //! Non-finite input (after scaling) returns `0` with zero gradient.
 
-use super::common::{check_frequency, hash_cell, lattice_field, node, NoiseError};
-use crate::field::Reseed;
-use crate::hash::{to_signed_unit, CellRng};
-use crate::lattice::Period;
+use super::{check_frequency, lattice_field, NoiseError};
+use crate::field::{arr, arr32, Dim, Dims, Field, Grad, GradVec, Point, PointOf, Reseed};
+use crate::hash::CellRng;
+use crate::kernel::{node, Kind, Lattice};
+use crate::lattice::{Cell, Period};
 use crate::seed::Seed;
 
 /// Length of each permutation table `Ind[axis]` of the table method (2^8, so
@@ -70,7 +71,7 @@ impl<const D: usize> Default for WhiteParams<D> {
 ///
 /// ```
 /// use proctex::noise::white::{WhiteNoise2, WhiteParams};
-/// use proctex::field::Field2;
+/// use proctex::field::Field;
 /// let n = WhiteNoise2::new(WhiteParams { frequency: 8.0, ..Default::default() }).unwrap();
 /// let v = n.sample(glam::Vec2::new(0.3, 0.7));
 /// assert!((-1.0..=1.0).contains(&v));
@@ -78,9 +79,7 @@ impl<const D: usize> Default for WhiteParams<D> {
 #[derive(Clone, Debug)]
 pub struct WhiteNoise<const D: usize> {
     params: WhiteParams<D>,
-    pub(crate) seed32: u32,
-    pub(crate) freq: f64,
-    pub(crate) freq32: f32,
+    kernel: Lattice<D>,
 }
 
 /// 2D integer-hash white noise.
@@ -99,25 +98,21 @@ impl<const D: usize> WhiteNoise<D> {
     }
 
     fn build(params: WhiteParams<D>) -> Self {
-        WhiteNoise {
-            params,
-            seed32: params.seed.hash32(),
+        let kernel = Lattice {
+            kind: Kind::White,
+            seed: params.seed.hash32(),
             freq: params.frequency,
             freq32: params.frequency as f32,
-        }
+            period: params.period,
+            norm: 1.0,
+        };
+        WhiteNoise { params, kernel }
     }
 
     /// The parameters this noise was built with.
     #[must_use]
     pub fn params(&self) -> &WhiteParams<D> {
         &self.params
-    }
-
-    /// Value (in `[-1, 1]`) and zero gradient of the cell.
-    #[inline(always)]
-    fn eval_grad(&self, cell: [i32; D], _frac: [f32; D]) -> (f32, [f32; D]) {
-        let c = node(&self.params.period, cell, [0; D]);
-        (to_signed_unit(hash_cell(self.seed32, c)), [0.0; D])
     }
 }
 
@@ -216,14 +211,44 @@ impl<const D: usize> Reseed for TableWhiteNoise<D> {
     }
 }
 
-lattice_field!(WhiteNoise, rows);
-lattice_field!(TableWhiteNoise);
+lattice_field!(WhiteNoise);
+
+/// The table method has no kernel: every entry point samples per point
+/// (the batch entries are the trait's defaults).
+impl<const D: usize> Field<PointOf<D>> for TableWhiteNoise<D>
+where
+    Dim<D>: Dims,
+{
+    fn sample(&self, p: <PointOf<D> as Point>::F32) -> f32 {
+        let q: [f32; D] = arr32(p).map(|x| x * self.freq32);
+        if !q.iter().all(|x| x.is_finite()) {
+            return 0.0;
+        }
+        self.eval_grad(Cell::from_f32(q).cell, [0.0; D]).0
+    }
+    fn sample64(&self, p: PointOf<D>) -> f32 {
+        let q: [f64; D] = arr(p).map(|x| x * self.freq);
+        if !q.iter().all(|x| x.is_finite()) {
+            return 0.0;
+        }
+        self.eval_grad(Cell::from_f64(q).cell, [0.0; D]).0
+    }
+    fn sample_grad64(&self, p: PointOf<D>) -> Grad<<PointOf<D> as Point>::G> {
+        Grad::new(self.sample64(p), GradVec::from_fn(|_| 0.0))
+    }
+    fn sample_grad(&self, p: <PointOf<D> as Point>::F32) -> Grad<<PointOf<D> as Point>::G> {
+        Grad::new(self.sample(p), GradVec::from_fn(|_| 0.0))
+    }
+    fn has_analytic_gradient(&self) -> bool {
+        true
+    }
+}
 
 #[cfg(test)]
 mod tests {
-    use super::super::common::testutil::*;
     use super::*;
-    use crate::field::{Field2, Field3};
+    use crate::field::Field;
+    use crate::noise::testutil::*;
     use glam::{DVec2, DVec3, Vec2, Vec3};
 
     fn p2(seed: u64, freq: f64) -> WhiteParams<2> {

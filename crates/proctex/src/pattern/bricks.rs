@@ -2,7 +2,7 @@
 
 use super::stripes::SquareWave;
 use super::PatternError;
-use crate::field::{Field2, Grad2};
+use crate::field::{Field, Grad2};
 use glam::{DVec2, Vec2};
 
 /// Bricks laid in rows: 1 on a brick, 0 in the mortar joints.
@@ -15,7 +15,7 @@ use glam::{DVec2, Vec2};
 ///
 /// ```
 /// use proctex::pattern::Bricks;
-/// use proctex::field::Field2;
+/// use proctex::field::Field;
 /// let b = Bricks::classic();
 /// assert_eq!(b.sample(glam::Vec2::new(0.5, 0.25)), 1.0); // inside a brick
 /// assert_eq!(b.sample(glam::Vec2::new(0.0, 0.25)), 0.0); // a vertical joint
@@ -83,7 +83,7 @@ impl Bricks {
     }
 }
 
-impl Field2 for Bricks {
+impl Field<DVec2> for Bricks {
     fn sample(&self, p: Vec2) -> f32 {
         self.sample_grad64(p.as_dvec2()).value
     }

@@ -2,7 +2,7 @@
 
 use super::stripes::SquareWave;
 use super::PatternError;
-use crate::field::{Field2, Field3, Grad2, Grad3};
+use crate::field::{Field, Grad2, Grad3};
 use glam::{DVec2, DVec3, Vec2, Vec3};
 
 /// A checkerboard of cubes (3D) or squares (2D, the plane `z = 0` of the 3D
@@ -17,10 +17,12 @@ use glam::{DVec2, DVec3, Vec2, Vec3};
 ///
 /// ```
 /// use proctex::pattern::Checker;
-/// use proctex::field::Field2;
+/// use proctex::field::Field;
+/// use glam::{DVec2, DVec3};
 /// let c = Checker::new(1.0, 0.0).unwrap();
-/// assert_eq!(c.sample(glam::Vec2::new(0.5, 0.5)), 1.0);
-/// assert_eq!(c.sample(glam::Vec2::new(1.5, 0.5)), 0.0);
+/// // A checker is a field of 2D and of 3D points: the point type says which.
+/// assert_eq!(c.sample64(DVec2::new(0.5, 0.5)), 1.0);
+/// assert_eq!(c.sample64(DVec3::new(1.5, 0.5, 0.5)), 0.0);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Checker {
@@ -78,15 +80,15 @@ fn xor(a: (f64, f64), b: (f64, f64)) -> (f64, f64, f64) {
     )
 }
 
-impl Field2 for Checker {
+impl Field<DVec2> for Checker {
     fn sample(&self, p: Vec2) -> f32 {
-        Field2::sample_grad64(self, p.as_dvec2()).value
+        Field::<DVec2>::sample_grad64(self, p.as_dvec2()).value
     }
     fn sample64(&self, p: DVec2) -> f32 {
-        Field2::sample_grad64(self, p).value
+        Field::<DVec2>::sample_grad64(self, p).value
     }
     fn sample_grad(&self, p: Vec2) -> Grad2 {
-        Field2::sample_grad64(self, p.as_dvec2())
+        Field::<DVec2>::sample_grad64(self, p.as_dvec2())
     }
     fn sample_grad64(&self, p: DVec2) -> Grad2 {
         if !p.is_finite() {
@@ -101,15 +103,15 @@ impl Field2 for Checker {
     }
 }
 
-impl Field3 for Checker {
+impl Field<DVec3> for Checker {
     fn sample(&self, p: Vec3) -> f32 {
-        Field3::sample_grad64(self, p.as_dvec3()).value
+        Field::<DVec3>::sample_grad64(self, p.as_dvec3()).value
     }
     fn sample64(&self, p: DVec3) -> f32 {
-        Field3::sample_grad64(self, p).value
+        Field::<DVec3>::sample_grad64(self, p).value
     }
     fn sample_grad(&self, p: Vec3) -> Grad3 {
-        Field3::sample_grad64(self, p.as_dvec3())
+        Field::<DVec3>::sample_grad64(self, p.as_dvec3())
     }
     fn sample_grad64(&self, p: DVec3) -> Grad3 {
         if !p.is_finite() {
@@ -137,12 +139,12 @@ mod tests {
             for i in -6..6 {
                 let p = DVec2::new((i as f64 + 0.3) * 0.5, (j as f64 + 0.8) * 0.5);
                 let want = if (i + j) % 2 == 0 { 1.0 } else { 0.0 };
-                assert_eq!(Field2::sample64(&c, p), want, "{i} {j}");
-                assert_eq!(Field2::sample_grad64(&c, p).grad, Vec2::ZERO);
+                assert_eq!(Field::<DVec2>::sample64(&c, p), want, "{i} {j}");
+                assert_eq!(Field::<DVec2>::sample_grad64(&c, p).grad, Vec2::ZERO);
                 for k in -3..3 {
                     let q = p.extend((k as f64 + 0.5) * 0.5);
                     let want = if (i + j + k) % 2 == 0 { 1.0 } else { 0.0 };
-                    assert_eq!(Field3::sample64(&c, q), want, "{i} {j} {k}");
+                    assert_eq!(Field::<DVec3>::sample64(&c, q), want, "{i} {j} {k}");
                 }
             }
         }
@@ -152,11 +154,11 @@ mod tests {
     fn edges_nan_and_errors() {
         let c = Checker::classic();
         // Cells are half-open: [0, 1) belongs to cell 0.
-        assert_eq!(Field2::sample64(&c, DVec2::new(0.0, 0.0)), 1.0);
-        assert_eq!(Field2::sample64(&c, DVec2::new(1.0, 0.0)), 0.0);
-        assert_eq!(Field2::sample64(&c, DVec2::new(-1e-9, 0.5)), 0.0);
-        assert_eq!(Field2::sample64(&c, DVec2::new(f64::NAN, 0.5)), 0.0);
-        assert_eq!(Field3::sample64(&c, DVec3::INFINITY), 0.0);
+        assert_eq!(Field::<DVec2>::sample64(&c, DVec2::new(0.0, 0.0)), 1.0);
+        assert_eq!(Field::<DVec2>::sample64(&c, DVec2::new(1.0, 0.0)), 0.0);
+        assert_eq!(Field::<DVec2>::sample64(&c, DVec2::new(-1e-9, 0.5)), 0.0);
+        assert_eq!(Field::<DVec2>::sample64(&c, DVec2::new(f64::NAN, 0.5)), 0.0);
+        assert_eq!(Field::<DVec3>::sample64(&c, DVec3::INFINITY), 0.0);
         assert!(matches!(
             Checker::new(0.0, 0.0),
             Err(PatternError::Size { .. })
@@ -168,8 +170,8 @@ mod tests {
         // Large coordinates: cells still alternate.
         let x = 1e9;
         assert_ne!(
-            Field2::sample64(&c, DVec2::new(x + 0.5, 0.5)),
-            Field2::sample64(&c, DVec2::new(x + 1.5, 0.5))
+            Field::<DVec2>::sample64(&c, DVec2::new(x + 0.5, 0.5)),
+            Field::<DVec2>::sample64(&c, DVec2::new(x + 1.5, 0.5))
         );
     }
 
@@ -177,9 +179,9 @@ mod tests {
     fn smooth_checker_is_in_range_symmetric_and_has_fd_gradient() {
         let c = Checker::new(1.0, 0.3).unwrap();
         // At a corner all four cells meet: value 1/2.
-        assert!((Field2::sample64(&c, DVec2::ZERO) - 0.5).abs() < 1e-6);
-        assert_eq!(Field2::sample64(&c, DVec2::new(0.5, 0.5)), 1.0);
-        assert_eq!(Field2::sample64(&c, DVec2::new(1.5, 0.5)), 0.0);
+        assert!((Field::<DVec2>::sample64(&c, DVec2::ZERO) - 0.5).abs() < 1e-6);
+        assert_eq!(Field::<DVec2>::sample64(&c, DVec2::new(0.5, 0.5)), 1.0);
+        assert_eq!(Field::<DVec2>::sample64(&c, DVec2::new(1.5, 0.5)), 0.0);
         let h = 1e-4;
         for k in 0..300 {
             let p = DVec3::new(
@@ -187,24 +189,24 @@ mod tests {
                 (k as f64 * 0.61).sin() * 2.0,
                 (k as f64 * 0.29).cos(),
             );
-            let g = Field3::sample_grad64(&c, p);
+            let g = Field::<DVec3>::sample_grad64(&c, p);
             assert!((0.0..=1.0).contains(&g.value));
             for (e, gi) in [
                 (DVec3::X, g.grad.x),
                 (DVec3::Y, g.grad.y),
                 (DVec3::Z, g.grad.z),
             ] {
-                let fd = (f64::from(Field3::sample64(&c, p + e * h))
-                    - f64::from(Field3::sample64(&c, p - e * h)))
+                let fd = (f64::from(Field::<DVec3>::sample64(&c, p + e * h))
+                    - f64::from(Field::<DVec3>::sample64(&c, p - e * h)))
                     / (2.0 * h);
                 assert!(
                     (fd - f64::from(gi)).abs() < 1e-2 * (1.0 + fd.abs()),
                     "{p} {fd} {gi}"
                 );
             }
-            let g2 = Field2::sample_grad64(&c, p.truncate());
-            let fd = (f64::from(Field2::sample64(&c, p.truncate() + DVec2::X * h))
-                - f64::from(Field2::sample64(&c, p.truncate() - DVec2::X * h)))
+            let g2 = Field::<DVec2>::sample_grad64(&c, p.truncate());
+            let fd = (f64::from(Field::<DVec2>::sample64(&c, p.truncate() + DVec2::X * h))
+                - f64::from(Field::<DVec2>::sample64(&c, p.truncate() - DVec2::X * h)))
                 / (2.0 * h);
             assert!((fd - f64::from(g2.grad.x)).abs() < 1e-2 * (1.0 + fd.abs()));
         }

@@ -1,7 +1,7 @@
 //! Regular stripes in 2D and 3D (lecture 6): a square wave along a direction.
 
 use super::PatternError;
-use crate::field::{Field2, Field3, Grad2, Grad3};
+use crate::field::{Field, Grad2, Grad3};
 use glam::{DVec2, DVec3, Vec2, Vec3};
 
 #[inline]
@@ -80,11 +80,11 @@ impl SquareWave {
 ///
 /// ```
 /// use proctex::pattern::Stripes;
-/// use proctex::field::Field2;
-/// use glam::{DVec3, Vec2};
+/// use proctex::field::Field;
+/// use glam::{DVec2, DVec3};
 /// let s = Stripes::new(DVec3::X, 1.0, 0.5, 0.0).unwrap();
-/// assert_eq!(s.sample(Vec2::new(0.25, 9.0)), 1.0);
-/// assert_eq!(s.sample(Vec2::new(0.75, 9.0)), 0.0);
+/// assert_eq!(s.sample64(DVec2::new(0.25, 9.0)), 1.0);
+/// assert_eq!(s.sample64(DVec3::new(0.75, 9.0, 1.0)), 0.0);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Stripes {
@@ -139,7 +139,7 @@ impl Stripes {
     }
 }
 
-impl Field3 for Stripes {
+impl Field<DVec3> for Stripes {
     fn sample(&self, p: Vec3) -> f32 {
         self.eval(p.as_dvec3()).0
     }
@@ -147,7 +147,7 @@ impl Field3 for Stripes {
         self.eval(p).0
     }
     fn sample_grad(&self, p: Vec3) -> Grad3 {
-        Field3::sample_grad64(self, p.as_dvec3())
+        Field::<DVec3>::sample_grad64(self, p.as_dvec3())
     }
     fn sample_grad64(&self, p: DVec3) -> Grad3 {
         let (v, g) = self.eval(p);
@@ -158,7 +158,7 @@ impl Field3 for Stripes {
     }
 }
 
-impl Field2 for Stripes {
+impl Field<DVec2> for Stripes {
     fn sample(&self, p: Vec2) -> f32 {
         self.eval(p.as_dvec2().extend(0.0)).0
     }
@@ -166,7 +166,7 @@ impl Field2 for Stripes {
         self.eval(p.extend(0.0)).0
     }
     fn sample_grad(&self, p: Vec2) -> Grad2 {
-        Field2::sample_grad64(self, p.as_dvec2())
+        Field::<DVec2>::sample_grad64(self, p.as_dvec2())
     }
     fn sample_grad64(&self, p: DVec2) -> Grad2 {
         let (v, g) = self.eval(p.extend(0.0));
@@ -253,14 +253,23 @@ mod tests {
             let p = DVec2::new(k as f64 * 0.037 - 9.0, (k * 7 % 13) as f64 - 6.0);
             let t = (p.x + p.y) / (2.0 * 2f64.sqrt());
             let want = if t - t.floor() < 0.3 { 1.0 } else { 0.0 };
-            assert_eq!(Field2::sample64(&s, p), want, "{p}");
-            assert_eq!(Field2::sample_grad64(&s, p).grad, Vec2::ZERO);
+            assert_eq!(Field::<DVec2>::sample64(&s, p), want, "{p}");
+            assert_eq!(Field::<DVec2>::sample_grad64(&s, p).grad, Vec2::ZERO);
         }
         // 3D stripes ignore the perpendicular coordinates.
         let s3 = Stripes::new(DVec3::Z, 1.0, 0.5, 0.0).unwrap();
-        assert_eq!(Field3::sample64(&s3, DVec3::new(123.0, -4.0, 0.25)), 1.0);
-        assert_eq!(Field3::sample64(&s3, DVec3::new(-7.0, 9.0, 0.75)), 0.0);
-        assert_eq!(Field3::sample64(&s3, DVec3::new(f64::NAN, 9.0, 0.75)), 0.0);
+        assert_eq!(
+            Field::<DVec3>::sample64(&s3, DVec3::new(123.0, -4.0, 0.25)),
+            1.0
+        );
+        assert_eq!(
+            Field::<DVec3>::sample64(&s3, DVec3::new(-7.0, 9.0, 0.75)),
+            0.0
+        );
+        assert_eq!(
+            Field::<DVec3>::sample64(&s3, DVec3::new(f64::NAN, 9.0, 0.75)),
+            0.0
+        );
     }
 
     #[test]
@@ -271,10 +280,10 @@ mod tests {
         let h = 1e-4;
         for k in 0..200 {
             let p = DVec3::new(k as f64 * 0.0191, (k as f64 * 0.37).sin(), 0.2);
-            let g = Field3::sample_grad64(&s, p).grad.as_dvec3();
+            let g = Field::<DVec3>::sample_grad64(&s, p).grad.as_dvec3();
             for (e, gi) in [(DVec3::X, g.x), (DVec3::Y, g.y), (DVec3::Z, g.z)] {
-                let fd = (f64::from(Field3::sample64(&s, p + e * h))
-                    - f64::from(Field3::sample64(&s, p - e * h)))
+                let fd = (f64::from(Field::<DVec3>::sample64(&s, p + e * h))
+                    - f64::from(Field::<DVec3>::sample64(&s, p - e * h)))
                     / (2.0 * h);
                 assert!((fd - gi).abs() < 1e-2 * (1.0 + fd.abs()), "{p} {fd} {gi}");
             }

@@ -30,13 +30,13 @@
 //! small tables, and the per-sample loop only splits the coordinate, looks up
 //! its nodes with in-register permutes and blends. See the SIMD section of ARCHITECTURE.md.
 
-#![allow(unsafe_op_in_unsafe_fn)]
-
-pub(crate) mod glue;
-pub(crate) mod perlin;
-pub(crate) mod rows;
-pub(crate) mod value;
-pub(crate) mod vector;
+pub(crate) mod backend;
+pub(crate) mod blocks;
+pub(crate) mod gradient_rows;
+pub(crate) mod lattice;
+pub(crate) mod plan;
+pub(crate) mod taps;
+pub(crate) mod value_rows;
 
 use std::sync::OnceLock;
 
@@ -155,7 +155,7 @@ pub fn supported() -> Vec<Level> {
 
 /// Defines a dispatching entry point `unsafe $name(level, args..)` for the
 /// generic kernel `$imp::<B: Backend>(args..)`: one `#[target_feature]` copy
-/// per x86 level, the [`vector::Lane1`] copy for `Level::Scalar` and other
+/// per x86 level, the [`backend::Lane1`] copy for `Level::Scalar` and other
 /// targets. Unsafe only because kernels write through raw output pointers.
 macro_rules! entry {
     ($(#[$m:meta])* $vis:vis fn $name:ident = $imp:ident ($($p:ident : $t:ty),* $(,)?)) => {
@@ -164,16 +164,25 @@ macro_rules! entry {
         $vis unsafe fn $name(level: $crate::simd::Level, $($p: $t),*) {
             #[cfg(target_arch = "x86_64")]
             {
-                use $crate::simd::vector::{Avx2, Avx512, Sse41};
+                use $crate::simd::backend::{Avx2, Avx512, Sse41};
                 #[target_feature(enable = "avx512f")]
                 #[allow(clippy::too_many_arguments)]
-                unsafe fn avx512($($p: $t),*) { $imp::<Avx512>($($p),*) }
+                unsafe fn avx512($($p: $t),*) {
+                    // SAFETY: the caller's contract, at a level the caller checked.
+                    unsafe { $imp::<Avx512>($($p),*) }
+                }
                 #[target_feature(enable = "avx2,fma")]
                 #[allow(clippy::too_many_arguments)]
-                unsafe fn avx2($($p: $t),*) { $imp::<Avx2>($($p),*) }
+                unsafe fn avx2($($p: $t),*) {
+                    // SAFETY: the caller's contract, at a level the caller checked.
+                    unsafe { $imp::<Avx2>($($p),*) }
+                }
                 #[target_feature(enable = "sse4.1")]
                 #[allow(clippy::too_many_arguments)]
-                unsafe fn sse41($($p: $t),*) { $imp::<Sse41>($($p),*) }
+                unsafe fn sse41($($p: $t),*) {
+                    // SAFETY: the caller's contract, at a level the caller checked.
+                    unsafe { $imp::<Sse41>($($p),*) }
+                }
                 let level = level.min($crate::simd::detected());
                 // SAFETY: `level` is at most the detected level, so the CPU
                 // executes the enabled instructions.
@@ -187,7 +196,7 @@ macro_rules! entry {
                 }
             }
             // SAFETY: the one-lane backend is plain scalar code.
-            unsafe { $imp::<$crate::simd::vector::Lane1>($($p),*) }
+            unsafe { $imp::<$crate::simd::backend::Lane1>($($p),*) }
         }
     };
 }

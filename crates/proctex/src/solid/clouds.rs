@@ -14,11 +14,11 @@
 
 use super::SolidError;
 use crate::color::ramp::{Interpolation, Ramp};
-use crate::field::{ColorField2, ColorField3, Field2, Field3};
-use crate::fractal::sum::{presets, Fractal, FractalParams};
+use crate::field::{sample_line_scaled, sample_points_scaled, ColorField, Field, Line, Point};
+use crate::fractal::{presets, Fractal, FractalParams};
 use crate::noise::perlin::Perlin2;
 use crate::seed::Seed;
-use glam::{DVec2, DVec3, Vec3};
+use glam::Vec3;
 
 /// Parameters of [`Clouds`] (in the units of the noise's value).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -89,7 +89,7 @@ pub fn sky_ramp() -> Ramp {
     .expect("valid constant stops")
 }
 
-/// Clouds over the plane (`N: Field2`) or in space (`N: Field3`).
+/// Clouds over the plane (`N: Field<DVec2>`) or in space (`N: Field<DVec3>`).
 ///
 /// Output: linear RGB within the ramp's colours. NaN input gives the noise's
 /// NaN value mapped like any other.
@@ -142,34 +142,25 @@ impl Clouds<Fractal<Perlin2>> {
     }
 }
 
-impl<N: Field2> ColorField2 for Clouds<N> {
-    fn color(&self, p: DVec2) -> Vec3 {
+impl<P: Point, N: Field<P>> ColorField<P> for Clouds<N> {
+    fn color(&self, p: P) -> Vec3 {
         self.ramp
             .eval(self.density(self.noise.sample64(p * self.params.frequency)))
     }
-    /// The noise of the whole row from its [`Field2::fill_row_scaled`] (SIMD
-    /// kernels for a fractal sum of a kernel noise); equals
-    /// [`ColorField2::color`] bit for bit.
-    fn fill_row_rgb(&self, origin: DVec2, dx: f64, out: &mut [Vec3]) {
+    /// The noise of the whole line from its own line at frequency `f`
+    /// (SIMD kernels for a fractal sum of a kernel noise) when that
+    /// composes exactly, else from its point batch; equals
+    /// [`ColorField::color`] bit for bit.
+    fn color_line(&self, line: &Line<P>, out: &mut [Vec3]) {
         let mut v = vec![0.0f32; out.len()];
-        self.noise
-            .fill_row_scaled(origin, dx, self.params.frequency, &mut v);
+        sample_line_scaled(&self.noise, line, self.params.frequency, &mut v);
         for (o, v) in out.iter_mut().zip(v) {
             *o = self.ramp.eval(self.density(v));
         }
     }
-}
-
-impl<N: Field3> ColorField3 for Clouds<N> {
-    fn color(&self, p: DVec3) -> Vec3 {
-        self.ramp
-            .eval(self.density(self.noise.sample64(p * self.params.frequency)))
-    }
-    /// As the 2D `fill_row_rgb`.
-    fn fill_row_rgb(&self, origin: DVec3, step: DVec3, out: &mut [Vec3]) {
-        let mut v = vec![0.0f32; out.len()];
-        self.noise
-            .fill_row_scaled(origin, step, self.params.frequency, &mut v);
+    fn color_points(&self, points: &[P], out: &mut [Vec3]) {
+        let mut v = vec![0.0f32; out.len().min(points.len())];
+        sample_points_scaled(&self.noise, points, self.params.frequency, &mut v);
         for (o, v) in out.iter_mut().zip(v) {
             *o = self.ramp.eval(self.density(v));
         }
@@ -180,6 +171,7 @@ impl<N: Field3> ColorField3 for Clouds<N> {
 mod tests {
     use super::*;
     use crate::fractal::sum::test_field::Sines;
+    use glam::DVec2;
 
     fn clouds(threshold: f32) -> Clouds<Sines> {
         let p = CloudParams {
@@ -215,7 +207,7 @@ mod tests {
             (0..1000)
                 .filter(|&k| {
                     let p = DVec2::new(f64::from(k % 40) * 0.3, f64::from(k / 40) * 0.3);
-                    ColorField2::color(&c, p) != sky
+                    ColorField::<DVec2>::color(&c, p) != sky
                 })
                 .count()
         };
@@ -251,12 +243,12 @@ mod tests {
         for (o, step, n) in rows3() {
             let mut row = vec![Vec3::NAN; n];
             let (o2, dx) = (o.truncate(), step.x);
-            let fields: [&dyn ColorField2; 3] = [&c2[0], &c2[1], &sines];
+            let fields: [&dyn ColorField<DVec2>; 3] = [&c2[0], &c2[1], &sines];
             for f in fields {
                 let want: Vec<Vec3> = (0..n)
                     .map(|i| f.color(DVec2::new(o2.x + i as f64 * dx, o2.y)))
                     .collect();
-                f.fill_row_rgb(o2, dx, &mut row);
+                f.fill_row_rgb(o2, DVec2::new(dx, 0.0), &mut row);
                 assert_eq!(bits(&row), bits(&want), "{o2} {dx} {n}");
             }
         }

@@ -3,7 +3,7 @@
 //! plane (marble).
 
 use super::SolidError;
-use crate::field::{Field3, Grad3};
+use crate::field::{Field, Grad3};
 use glam::{DVec3, Vec3};
 
 /// Distance from a line (the trunk axis of wood): `D(p) = |p - a - ((p - a) . d) d|`.
@@ -66,7 +66,7 @@ impl AxisDistance {
     }
 }
 
-impl Field3 for AxisDistance {
+impl Field<DVec3> for AxisDistance {
     fn sample(&self, p: Vec3) -> f32 {
         self.eval(p.as_dvec3()).0 as f32
     }
@@ -129,7 +129,7 @@ impl PlaneDistance {
     }
 }
 
-impl Field3 for PlaneDistance {
+impl Field<DVec3> for PlaneDistance {
     fn sample(&self, p: Vec3) -> f32 {
         self.eval(p.as_dvec3()) as f32
     }

@@ -16,8 +16,8 @@
 use super::distance::PlaneDistance;
 use super::SolidError;
 use crate::color::ramp::{Interpolation, Ramp};
-use crate::field::{ColorField3, Field3};
-use crate::fractal::sum::{presets, Fractal};
+use crate::field::{sample_line_scaled, sample_points_scaled, ColorField, Field, Line};
+use crate::fractal::{presets, Fractal};
 use crate::noise::perlin::Perlin3;
 use crate::seed::Seed;
 use glam::{DVec3, Vec3};
@@ -100,7 +100,7 @@ pub fn vein_ramp() -> Ramp {
 
 /// Marble as a colour field over space (see the [module docs](self)).
 ///
-/// Generic over the turbulence type `N` (any [`Field3`], typically a
+/// Generic over the turbulence type `N` (any [`Field<DVec3>`], typically a
 /// turbulence sum in `[0, 1]`). Output: linear RGB within the ramp's colours.
 /// NaN input gives the ramp colour at 0.
 #[derive(Clone, Debug)]
@@ -110,7 +110,7 @@ pub struct Marble<N> {
     ramp: Ramp,
 }
 
-impl<N: Field3> Marble<N> {
+impl<N: Field<DVec3>> Marble<N> {
     /// Marble from its parameters, a turbulence field and a ramp over
     /// `[0, 1]` (e.g. [`vein_ramp`]).
     ///
@@ -159,7 +159,7 @@ impl Marble<Fractal<Perlin3>> {
     }
 }
 
-impl<N: Field3> Marble<N> {
+impl<N: Field<DVec3>> Marble<N> {
     /// The colour for a point and its turbulence value `t = Turb(f p)`:
     /// [`Marble::layer_at`] and [`Marble::vein_at`] with the noise given.
     #[inline]
@@ -175,19 +175,25 @@ impl<N: Field3> Marble<N> {
     }
 }
 
-impl<N: Field3> ColorField3 for Marble<N> {
+impl<N: Field<DVec3>> ColorField<DVec3> for Marble<N> {
     fn color(&self, p: DVec3) -> Vec3 {
         self.ramp.eval(self.vein_at(p))
     }
-    /// The turbulence of the whole row comes from its
-    /// [`Field3::fill_row_scaled`] (the SIMD kernels for a fractal sum of a
-    /// kernel noise); the colours equal [`Marble::color`] bit for bit.
-    fn fill_row_rgb(&self, origin: DVec3, step: DVec3, out: &mut [Vec3]) {
+    /// The turbulence of the whole line from the noise's own line at the
+    /// marble's frequency (the SIMD kernels for a fractal sum of a kernel
+    /// noise); the colours equal [`Marble::color`] bit for bit.
+    fn color_line(&self, line: &Line<DVec3>, out: &mut [Vec3]) {
         let mut t = vec![0.0f32; out.len()];
-        self.turb
-            .fill_row_scaled(origin, step, self.params.frequency, &mut t);
+        sample_line_scaled(&self.turb, line, self.params.frequency, &mut t);
         for (i, (o, t)) in out.iter_mut().zip(t).enumerate() {
-            *o = self.color_with(origin + step * i as f64, t);
+            *o = self.color_with(line.point(i), t);
+        }
+    }
+    fn color_points(&self, points: &[DVec3], out: &mut [Vec3]) {
+        let mut t = vec![0.0f32; out.len().min(points.len())];
+        sample_points_scaled(&self.turb, points, self.params.frequency, &mut t);
+        for ((o, t), &p) in out.iter_mut().zip(t).zip(points) {
+            *o = self.color_with(p, t);
         }
     }
 }
@@ -242,7 +248,8 @@ mod tests {
         for k in 0..100 {
             let p = DVec3::new(f64::from(k) * 0.05, (f64::from(k) * 0.3).cos(), 0.0);
             let want = params.veins * params.plane.eval(p)
-                + f64::from(params.k) * f64::from(Field3::sample64(&t, p * params.frequency));
+                + f64::from(params.k)
+                    * f64::from(Field::<DVec3>::sample64(&t, p * params.frequency));
             assert!((m.layer_at(p) - want).abs() < 1e-9);
             let v = m.vein_at(p);
             assert!((0.0..=1.0).contains(&v));

@@ -78,7 +78,7 @@ pub(crate) mod test_rows {
 
     /// Asserts that each field's batch row equals its per-point colours bit
     /// for bit on every row of [`rows3`].
-    pub(crate) fn assert_rows_equal_points(fields: &[&dyn crate::field::ColorField3]) {
+    pub(crate) fn assert_rows_equal_points(fields: &[&dyn crate::field::ColorField<DVec3>]) {
         for f in fields {
             for (o, step, n) in rows3() {
                 let mut row = vec![Vec3::NAN; n];

@@ -19,8 +19,8 @@
 use super::distance::AxisDistance;
 use super::SolidError;
 use crate::color::ramp::{Interpolation, Ramp};
-use crate::field::{ColorField3, Field3};
-use crate::fractal::sum::{presets, Fractal};
+use crate::field::{sample_line_scaled, ColorField, Field, Line};
+use crate::fractal::{presets, Fractal};
 use crate::noise::perlin::Perlin3;
 use crate::seed::Seed;
 use glam::{DVec3, Vec3};
@@ -135,7 +135,7 @@ pub fn ring_ramp() -> Ramp {
 
 /// Wood as a colour field over space (see the [module docs](self)).
 ///
-/// Generic over the noise type `N` (any [`Field3`], typically in `[-1, 1]`:
+/// Generic over the noise type `N` (any [`Field<DVec3>`], typically in `[-1, 1]`:
 /// a noise or a fractal sum). Output: linear RGB within the ramp's colours,
 /// darkened by at most `grain`. NaN input gives the ramp colour at 0.
 #[derive(Clone, Debug)]
@@ -147,7 +147,7 @@ pub struct Wood<N> {
     ramp: Ramp,
 }
 
-impl<N: Field3> Wood<N> {
+impl<N: Field<DVec3>> Wood<N> {
     /// Wood from its parameters, three noises (`Noise1`, `Noise2`, the grain
     /// noise; give them different seeds) and a ring ramp (make it periodic,
     /// e.g. [`ring_ramp`], for repeating rings).
@@ -238,25 +238,23 @@ impl Wood<Fractal<Perlin3>> {
     }
 }
 
-impl<N: Field3> ColorField3 for Wood<N> {
+impl<N: Field<DVec3>> ColorField<DVec3> for Wood<N> {
     fn color(&self, p: DVec3) -> Vec3 {
         let c = self.ramp.eval(self.rings_at(p));
         c * (1.0 - self.params.grain * self.grain_at(p))
     }
-    /// `Noise1` and `Noise2` of the whole row come from their
-    /// [`Field3::fill_row_scaled`] (SIMD kernels for fractal sums of kernel
-    /// noises); the grain's points are not a row along any axis the kernels
-    /// take, so it is sampled per point. Equals [`Wood::color`] bit for bit.
-    fn fill_row_rgb(&self, origin: DVec3, step: DVec3, out: &mut [Vec3]) {
+    /// `Noise1` and `Noise2` of the whole line come from the noises' own
+    /// lines at their frequencies (SIMD kernels for fractal sums of kernel
+    /// noises); the grain's points are not a line the kernels take, so it
+    /// is sampled per point. Equals [`Wood::color`] bit for bit.
+    fn color_line(&self, line: &Line<DVec3>, out: &mut [Vec3]) {
         let n = out.len();
         let mut buf = vec![0.0f32; 2 * n];
         let (n1, n2) = buf.split_at_mut(n);
-        self.noise1
-            .fill_row_scaled(origin, step, self.params.f1, n1);
-        self.noise2
-            .fill_row_scaled(origin, step, self.params.f2, n2);
+        sample_line_scaled(&self.noise1, line, self.params.f1, n1);
+        sample_line_scaled(&self.noise2, line, self.params.f2, n2);
         for (i, o) in out.iter_mut().enumerate() {
-            let p = origin + step * i as f64;
+            let p = line.point(i);
             let c = self.ramp.eval(self.rings_with(p, n1[i], n2[i]));
             *o = c * (1.0 - self.params.grain * self.grain_at(p));
         }
@@ -311,8 +309,8 @@ mod tests {
             let d = p0.axis.eval(p).0;
             let want = p0.rings
                 * d
-                * (1.0 + f64::from(p0.k1) * f64::from(Field3::sample64(&n(1), p * p0.f1)))
-                + f64::from(p0.k2) * f64::from(Field3::sample64(&n(2), p * p0.f2));
+                * (1.0 + f64::from(p0.k1) * f64::from(Field::<DVec3>::sample64(&n(1), p * p0.f1)))
+                + f64::from(p0.k2) * f64::from(Field::<DVec3>::sample64(&n(2), p * p0.f2));
             assert!((f64::from(w.rings_at(p)) - want).abs() < 1e-4);
         }
     }

@@ -29,9 +29,10 @@
 //! along its columns), counter-clockwise from +x, folded into `[0, pi)`
 //! because the power spectrum of a real field is symmetric.
 
-use crate::field::Field2;
+use crate::field::Field;
 use crate::raster::{render_scalar, Frame};
 use crate::spectral::error::SpectralError;
+use glam::DVec2;
 use rustfft::num_complex::Complex;
 use rustfft::FftPlanner;
 use std::f64::consts::PI;
@@ -148,7 +149,7 @@ impl PowerSpectrum {
     ///
     /// # Errors
     /// As [`PowerSpectrum::from_samples`].
-    pub fn of_field<F: Field2 + ?Sized>(
+    pub fn of_field<F: Field<DVec2> + ?Sized>(
         field: &F,
         frame: Frame,
         n: usize,
@@ -521,7 +522,7 @@ fn transpose<T: Copy>(src: &[T], dst: &mut [T], n: usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::field::FnField2;
+    use crate::field::FnField;
     use crate::hash::{hash2, to_signed_unit};
     use glam::DVec2;
 
@@ -632,7 +633,7 @@ mod tests {
 
     #[test]
     fn of_field_samples_pixel_centres() {
-        let f = FnField2(|p: DVec2| (2.0 * PI * 4.0 * p.x).sin() as f32);
+        let f = FnField(|p: DVec2| (2.0 * PI * 4.0 * p.x).sin() as f32);
         let ps = PowerSpectrum::of_field(&f, Frame::unit(2.0), 64, Window::Rectangular).unwrap();
         // 4 cycles per unit over 2 units: bin 8.
         assert!((ps.peak_frequency() - 4.0).abs() < 1e-9);

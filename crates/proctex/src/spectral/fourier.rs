@@ -33,7 +33,7 @@
 //! [`SpectralError::TooLarge`]. (3D grids are not offered: a 512^3 grid would
 //! need 1.5 GiB.)
 
-use crate::field::{Field2, Grad2, Reseed};
+use crate::field::{Field, Grad2, Reseed};
 use crate::hash::{hash2, to_unit};
 use crate::seed::Seed;
 use crate::spectral::analysis::fft2;
@@ -223,7 +223,7 @@ impl FourierParams {
 ///
 /// ```
 /// use proctex::spectral::fourier::{FourierParams, FourierTexture2};
-/// use proctex::{Field2, Seed};
+/// use proctex::{Field, Seed};
 /// let t = FourierTexture2::new(FourierParams { size: 64, seed: Seed(1), ..Default::default() })
 ///     .unwrap();
 /// let (lo, hi) = t.min_max();
@@ -397,7 +397,7 @@ fn synthesize(params: &FourierParams) -> Vec<f32> {
     out
 }
 
-impl Field2 for FourierTexture2 {
+impl Field<DVec2> for FourierTexture2 {
     fn sample(&self, p: Vec2) -> f32 {
         self.eval(p.as_dvec2()).value
     }

@@ -10,7 +10,7 @@
 //! sparse noises, whose angular spectrum is otherwise dominated by the few
 //! random kernels a small sample holds).
 
-use crate::field::Field2;
+use crate::field::Field;
 use crate::noise::gabor::{GaborNoise2, GaborOrientation, GaborParams};
 use crate::noise::perlin::{Perlin2, PerlinParams};
 use crate::noise::sparse::{SparseNoise2, SparseParams};
@@ -20,6 +20,7 @@ use crate::raster::Frame;
 use crate::seed::Seed;
 use crate::spectral::analysis::{PowerSpectrum, Window};
 use crate::spectral::fourier::{FourierParams, FourierTexture2, SpectrumShape};
+use glam::DVec2;
 
 const N: usize = 256;
 const SEEDS: u64 = 4;
@@ -33,7 +34,7 @@ const ANGLE_EXTENT: f64 = 64.0;
 const SECTORS: usize = 16;
 
 /// The mean spectrum over `SEEDS` seeds of the `N x N` sample of `[0, extent]^2`.
-fn spectrum<F: Field2>(extent: f64, make: impl Fn(Seed) -> F) -> PowerSpectrum {
+fn spectrum<F: Field<DVec2>>(extent: f64, make: impl Fn(Seed) -> F) -> PowerSpectrum {
     let v: Vec<_> = (0..SEEDS)
         .map(|s| {
             PowerSpectrum::of_field(&make(Seed(s + 1)), Frame::unit(extent), N, Window::Hann)

@@ -41,7 +41,7 @@ use super::filter::Taps;
 use super::prefilter::padded_index;
 use super::texture::Texture;
 use super::wrap::WrapMode;
-use crate::simd::{self, vector::Backend, Level};
+use crate::simd::{self, backend::Backend, Level};
 use glam::Vec4;
 use rayon::prelude::*;
 

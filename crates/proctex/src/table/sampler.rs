@@ -17,7 +17,7 @@ use super::filter::{Filter, Taps};
 use super::prefilter::{coefficient, padded_index, prefilter, Coefficients};
 use super::texture::{expand_rgba, Texture};
 use super::wrap::WrapMode;
-use crate::field::{ColorField2, Field2, Grad2};
+use crate::field::{ColorField, Field, Grad2};
 use glam::{DVec2, Vec2, Vec3, Vec4};
 
 /// Texel coordinates are clamped to `[-LIMIT, LIMIT]` (`2^52`).
@@ -39,8 +39,8 @@ pub struct TexelGrad {
 /// when the filter is [`Filter::BSpline`], computed once in the
 /// constructor).
 ///
-/// As a [`ColorField2`] it returns the RGB of [`TableTexture::sample`]
-/// (grey expanded to `(g, g, g)`); as a [`Field2`] channel 0 with its
+/// As a [`ColorField<DVec2>`] it returns the RGB of [`TableTexture::sample`]
+/// (grey expanded to `(g, g, g)`); as a [`Field<DVec2>`] channel 0 with its
 /// analytic gradient in texture units (`d/du`, `d/dv`). Point `p` is the
 /// texture coordinate `(u, v)` in both.
 #[derive(Clone, Debug)]
@@ -338,13 +338,13 @@ impl TableTexture {
     }
 }
 
-impl ColorField2 for TableTexture {
+impl ColorField<DVec2> for TableTexture {
     fn color(&self, p: DVec2) -> Vec3 {
         self.sample_rgba(p).truncate()
     }
 }
 
-impl Field2 for TableTexture {
+impl Field<DVec2> for TableTexture {
     fn sample(&self, p: Vec2) -> f32 {
         TableTexture::sample(self, p.as_dvec2()).x
     }
@@ -571,7 +571,7 @@ mod tests {
             let a = tt.sample(p).x;
             let b = tt.sample(p + DVec2::new(3.0, -2.0)).x;
             assert!((a - b).abs() < 1e-5, "{filter}");
-            assert_eq!(Field2::sample64(&tt, p), a);
+            assert_eq!(Field::<DVec2>::sample64(&tt, p), a);
             assert_eq!(tt.color(p), Vec3::splat(a));
         }
     }

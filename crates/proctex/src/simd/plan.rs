@@ -17,10 +17,8 @@
 //! [`plan`] computes them once per distinct row line into an [`XPlan`] kept
 //! in a small per-thread cache, and the per-row kernels only load them.
 
-#![allow(unsafe_op_in_unsafe_fn)]
-
-use super::perlin::{weights, Weights};
-use super::vector::{split_one, Backend, Lane1, RowX, SPLIT_LIMIT};
+use super::backend::{split_one, Backend, Lane1, RowX, SPLIT_LIMIT};
+use super::taps::{weights, Weights};
 use crate::interp;
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -164,27 +162,36 @@ pub(crate) struct XPlan {
 
 impl XPlan {
     /// Pointer to the weights of tap `t` from sample `i`.
+    ///
+    /// # Safety
+    /// `t` is below the plan's tap count and `i + LANES <= n` for the
+    /// `LANES` values the caller reads (a chunk inside the row).
     #[inline(always)]
-    pub(crate) fn w(&self, t: usize, i: usize) -> *const f32 {
+    pub(crate) unsafe fn w(&self, t: usize, i: usize) -> *const f32 {
         debug_assert!(t * self.n + i < self.w.len());
-        // SAFETY (of later reads): callers read at most `LANES` from a
-        // chunk start, inside the row.
+        // SAFETY: inside `self.w` by the caller's contract.
         unsafe { self.w.as_ptr().add(t * self.n + i) }
     }
 
     /// Pointer to the derivative weights of tap `t` from sample `i`.
+    ///
+    /// # Safety
+    /// As [`XPlan::w`].
     #[inline(always)]
-    pub(crate) fn dw(&self, t: usize, i: usize) -> *const f32 {
+    pub(crate) unsafe fn dw(&self, t: usize, i: usize) -> *const f32 {
         debug_assert!(t * self.n + i < self.dw.len());
-        // SAFETY: as for `w`.
+        // SAFETY: inside `self.dw` by the caller's contract.
         unsafe { self.dw.as_ptr().add(t * self.n + i) }
     }
 
     /// Pointer to the fractions from sample `i`.
+    ///
+    /// # Safety
+    /// `i + LANES <= n` for the `LANES` values the caller reads.
     #[inline(always)]
-    pub(crate) fn fx(&self, i: usize) -> *const f32 {
+    pub(crate) unsafe fn fx(&self, i: usize) -> *const f32 {
         debug_assert!(i < self.fx.len());
-        // SAFETY: as for `w`.
+        // SAFETY: inside `self.fx` by the caller's contract.
         unsafe { self.fx.as_ptr().add(i) }
     }
 }
@@ -193,63 +200,66 @@ impl XPlan {
 /// vectorised, the other weights by the scalar functions).
 #[inline(always)]
 unsafe fn build_impl<B: Backend>(x: &RowX, n: usize, kind: XKind) -> Option<XPlan> {
-    let range = RowRange::new(x, n)?;
-    let taps = kind.taps();
-    let l = B::LANES;
-    let nch = n / l;
-    let mut p = XPlan {
-        range,
-        n,
-        base: Vec::with_capacity(nch),
-        kl: vec![0; n],
-        fx: vec![0.0; n],
-        w: vec![0.0; taps * n],
-        dw: vec![0.0; taps * n],
-    };
-    let cmin = B::isplat(range.cmin.wrapping_sub(1));
-    for c in 0..nch {
-        let i0 = c * l;
-        let (cell, f) = B::split_row(x, i0);
-        B::istore(p.kl.as_mut_ptr().add(i0), B::isub(cell, cmin));
-        B::store(p.fx.as_mut_ptr().add(i0), f);
-        if let XKind::Two(k) = kind {
-            let (w, dw) = weights::<B>(k, f);
-            for t in 0..2 {
-                B::store(p.w.as_mut_ptr().add(t * n + i0), w[t]);
-                B::store(p.dw.as_mut_ptr().add(t * n + i0), dw[t]);
+    // SAFETY: the caller's contract: the CPU supports the backend's level and the plan, tables and outputs cover every sample accessed.
+    unsafe {
+        let range = RowRange::new(x, n)?;
+        let taps = kind.taps();
+        let l = B::LANES;
+        let nch = n / l;
+        let mut p = XPlan {
+            range,
+            n,
+            base: Vec::with_capacity(nch),
+            kl: vec![0; n],
+            fx: vec![0.0; n],
+            w: vec![0.0; taps * n],
+            dw: vec![0.0; taps * n],
+        };
+        let cmin = B::isplat(range.cmin.wrapping_sub(1));
+        for c in 0..nch {
+            let i0 = c * l;
+            let (cell, f) = B::split_row(x, i0);
+            B::istore(p.kl.as_mut_ptr().add(i0), B::isub(cell, cmin));
+            B::store(p.fx.as_mut_ptr().add(i0), f);
+            if let XKind::Two(k) = kind {
+                let (w, dw) = weights::<B>(k, f);
+                for t in 0..2 {
+                    B::store(p.w.as_mut_ptr().add(t * n + i0), w[t]);
+                    B::store(p.dw.as_mut_ptr().add(t * n + i0), dw[t]);
+                }
             }
         }
-    }
-    for i in nch * l..n {
-        let (cell, f) = split_one(x, i).unwrap_or((range.cmin, 0.0));
-        p.kl[i] = cell.wrapping_sub(range.cmin.wrapping_sub(1));
-        p.fx[i] = f;
-    }
-    let vector_weights = matches!(kind, XKind::Two(_));
-    for i in 0..n {
-        if !vector_weights || i >= nch * l {
-            let (first, w, dw) = kind.scalar(p.fx[i]);
-            p.kl[i] = p.kl[i].wrapping_add(first);
-            for t in 0..taps {
-                p.w[t * n + i] = w[t];
-                p.dw[t * n + i] = dw[t];
+        for i in nch * l..n {
+            let (cell, f) = split_one(x, i).unwrap_or((range.cmin, 0.0));
+            p.kl[i] = cell.wrapping_sub(range.cmin.wrapping_sub(1));
+            p.fx[i] = f;
+        }
+        let vector_weights = matches!(kind, XKind::Two(_));
+        for i in 0..n {
+            if !vector_weights || i >= nch * l {
+                let (first, w, dw) = kind.scalar(p.fx[i]);
+                p.kl[i] = p.kl[i].wrapping_add(first);
+                for t in 0..taps {
+                    p.w[t * n + i] = w[t];
+                    p.dw[t * n + i] = dw[t];
+                }
             }
         }
-    }
-    for c in 0..nch {
-        let i0 = c * l;
-        let (a, b) = (p.kl[i0], p.kl[i0 + l - 1]);
-        let lo = a.min(b);
-        if a.abs_diff(b) < l as u32 && lo >= 0 {
-            for k in &mut p.kl[i0..i0 + l] {
-                *k -= lo;
+        for c in 0..nch {
+            let i0 = c * l;
+            let (a, b) = (p.kl[i0], p.kl[i0 + l - 1]);
+            let lo = a.min(b);
+            if a.abs_diff(b) < l as u32 && lo >= 0 {
+                for k in &mut p.kl[i0..i0 + l] {
+                    *k -= lo;
+                }
+                p.base.push(lo as u32);
+            } else {
+                p.base.push(u32::MAX);
             }
-            p.base.push(lo as u32);
-        } else {
-            p.base.push(u32::MAX);
         }
+        Some(p)
     }
-    Some(p)
 }
 
 super::entry!(
@@ -259,7 +269,10 @@ super::entry!(
 
 #[inline(always)]
 unsafe fn build_into<B: Backend>(x: &RowX, n: usize, kind: XKind, out: &mut Option<XPlan>) {
-    *out = build_impl::<B>(x, n, kind);
+    // SAFETY: the caller's contract: the CPU supports the backend's level and the plan, tables and outputs cover every sample accessed.
+    unsafe {
+        *out = build_impl::<B>(x, n, kind);
+    }
 }
 
 /// What a plan depends on, compared exactly.
@@ -324,6 +337,13 @@ pub(crate) fn plan(level: super::Level, x: &RowX, n: usize, kind: XKind) -> Opti
     Some(p)
 }
 
+/// Output pointers: values, and optionally the gradient components.
+#[derive(Clone, Copy)]
+pub(crate) struct Out<const D: usize> {
+    pub v: *mut f32,
+    pub g: Option<[*mut f32; D]>,
+}
+
 /// A kernel run by [`run`]: `chunk::<B>(i0, m, kl)` fills samples
 /// `i0 .. i0 + B::LANES`, where sample `i0 + l` reads its first tap at
 /// table index `m + kl[l]`, `kl[l]` in `0..LANES`.
@@ -339,23 +359,29 @@ pub(crate) trait Chunk {
 /// into the `#[target_feature]` entry point.
 #[inline(always)]
 pub(crate) unsafe fn run<B: Backend, K: Chunk>(p: &XPlan, k: &mut K) {
-    let l = B::LANES;
-    for (c, &b) in p.base.iter().enumerate() {
-        let i0 = c * l;
-        if b != u32::MAX {
-            k.chunk::<B>(i0, b as usize, B::iload(p.kl.as_ptr().add(i0)));
-        } else {
-            slow(p, i0, i0 + l, k);
+    // SAFETY: the caller's contract: the CPU supports the backend's level and the plan, tables and outputs cover every sample accessed.
+    unsafe {
+        let l = B::LANES;
+        for (c, &b) in p.base.iter().enumerate() {
+            let i0 = c * l;
+            if b != u32::MAX {
+                k.chunk::<B>(i0, b as usize, B::iload(p.kl.as_ptr().add(i0)));
+            } else {
+                slow(p, i0, i0 + l, k);
+            }
         }
+        slow(p, p.base.len() * l, p.n, k);
     }
-    slow(p, p.base.len() * l, p.n, k);
 }
 
 /// Samples `a .. b` one by one through the one-lane kernel.
 #[inline(never)]
 unsafe fn slow<K: Chunk>(p: &XPlan, a: usize, b: usize, k: &mut K) {
-    for i in a..b {
-        k.chunk::<Lane1>(i, p.kl[i] as usize, 0);
+    // SAFETY: the caller's contract: the CPU supports the backend's level and the plan, tables and outputs cover every sample accessed.
+    unsafe {
+        for i in a..b {
+            k.chunk::<Lane1>(i, p.kl[i] as usize, 0);
+        }
     }
 }
 

@@ -1,0 +1,214 @@
+//! The parameters of a fractal sum: shape, octaves, frequency ratios,
+//! offsets, and their ranges.
+
+use glam::DVec3;
+
+/// The largest number of octaves a [`super::Fractal`] accepts.
+pub const MAX_OCTAVES: u32 = 16;
+
+/// The shape of the fractal sum (see the [module docs](self)).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum FractalKind {
+    /// Signed sum (fractional Brownian motion). Range `[-1, 1]`.
+    #[default]
+    Fbm,
+    /// Sum of absolute values (Perlin's turbulence). Range `[0, 1]`.
+    Turbulence,
+    /// Musgrave's ridged multifractal. Range `[0, 1]`.
+    Ridged,
+}
+
+/// Per-octave shifts of the octave coordinates.
+#[derive(Clone, Debug, PartialEq, Default)]
+#[non_exhaustive]
+pub enum Offsets {
+    /// No shifts. Gradient noises are then 0 at every point where all octave
+    /// lattices meet (integer points for lacunarity 2), which can show.
+    Zero,
+    /// Pseudo-random shifts derived from the seed, per axis in `[0, 256)` and
+    /// multiples of 1/256 (exact in `f64`, so periodic sums stay bit-exact).
+    /// Octave 0 is never shifted, so the sum's lattice stays aligned with the
+    /// base noise's.
+    #[default]
+    Random,
+    /// Explicit shifts, one per octave (at least [`FractalParams::octaves`]
+    /// entries; a 2D field uses `x, y`). Finite values only.
+    Custom(Vec<DVec3>),
+}
+
+/// Parameters of a fractal sum.
+///
+/// Defaults: fBm, 6 octaves, base frequency 1, lacunarity 2, gain 0.5,
+/// random offsets, ridge offset 1, ridge weight 2.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FractalParams {
+    /// fBm, turbulence or ridged.
+    pub kind: FractalKind,
+    /// Number of octaves, `1..=16` ([`MAX_OCTAVES`]).
+    pub octaves: u32,
+    /// Frequency of octave 0 (`f_0`), finite and `> 0`. Integer values keep
+    /// periodic base noises periodic.
+    pub frequency: f64,
+    /// Lacunarity `F`: frequency ratio between octaves, in `(1, 16]`.
+    /// Sensible: 2 (or about 1.9-2.1 to hide lattice alignment; integers keep
+    /// periodic base noises periodic).
+    pub lacunarity: f64,
+    /// Gain `1/A`: amplitude ratio between octaves, in `(0, 1]`. 0.5 gives
+    /// classic 1/f noise; larger is rougher.
+    pub gain: f32,
+    /// Per-octave coordinate shifts.
+    pub offsets: Offsets,
+    /// Ridged only: the offset `o` in `max(o - |n|, 0)`, in `[0.1, 2]`; the
+    /// ridges are sharpest when `o` is about the base noise's typical peak
+    /// `|n|` (1 for a noise spread over `[-1, 1]`, ~0.7 for Perlin noise).
+    pub ridge_offset: f32,
+    /// Ridged only: Musgrave's gain `g` feeding each octave's signal into the
+    /// next octave's weight, in `[0, 8]`; 2 is his suggestion.
+    pub ridge_weight: f32,
+}
+
+impl Default for FractalParams {
+    fn default() -> Self {
+        FractalParams {
+            kind: FractalKind::Fbm,
+            octaves: 6,
+            frequency: 1.0,
+            lacunarity: 2.0,
+            gain: 0.5,
+            offsets: Offsets::Random,
+            ridge_offset: 1.0,
+            ridge_weight: 2.0,
+        }
+    }
+}
+
+impl FractalParams {
+    /// Default parameters for `kind` with `octaves` octaves.
+    #[must_use]
+    pub fn new(kind: FractalKind, octaves: u32) -> Self {
+        FractalParams {
+            kind,
+            octaves,
+            ..Default::default()
+        }
+    }
+
+    /// fBm with `octaves` octaves and the other defaults.
+    #[must_use]
+    pub fn fbm(octaves: u32) -> Self {
+        Self::new(FractalKind::Fbm, octaves)
+    }
+
+    /// Turbulence with `octaves` octaves and the other defaults.
+    #[must_use]
+    pub fn turbulence(octaves: u32) -> Self {
+        Self::new(FractalKind::Turbulence, octaves)
+    }
+
+    /// Ridged multifractal with `octaves` octaves and the other defaults.
+    #[must_use]
+    pub fn ridged(octaves: u32) -> Self {
+        Self::new(FractalKind::Ridged, octaves)
+    }
+
+    /// The same parameters with another base frequency.
+    #[must_use]
+    pub fn with_frequency(mut self, frequency: f64) -> Self {
+        self.frequency = frequency;
+        self
+    }
+
+    /// The same parameters with other offsets.
+    #[must_use]
+    pub fn with_offsets(mut self, offsets: Offsets) -> Self {
+        self.offsets = offsets;
+        self
+    }
+
+    /// The same parameters with another lacunarity.
+    #[must_use]
+    pub fn with_lacunarity(mut self, lacunarity: f64) -> Self {
+        self.lacunarity = lacunarity;
+        self
+    }
+
+    /// The same parameters with another gain.
+    #[must_use]
+    pub fn with_gain(mut self, gain: f32) -> Self {
+        self.gain = gain;
+        self
+    }
+
+    /// Checks every parameter against its documented range.
+    ///
+    /// # Errors
+    /// The first parameter out of range, as a [`FractalError`].
+    pub fn validate(&self) -> Result<(), FractalError> {
+        if !(1..=MAX_OCTAVES).contains(&self.octaves) {
+            return Err(FractalError::Octaves(self.octaves));
+        }
+        if !(self.frequency.is_finite() && self.frequency > 0.0) {
+            return Err(FractalError::Frequency(self.frequency));
+        }
+        if !(self.lacunarity > 1.0 && self.lacunarity <= 16.0) {
+            return Err(FractalError::Lacunarity(self.lacunarity));
+        }
+        if !(self.gain > 0.0 && self.gain <= 1.0) {
+            return Err(FractalError::Gain(self.gain));
+        }
+        if !(0.1..=2.0).contains(&self.ridge_offset) {
+            return Err(FractalError::RidgeOffset(self.ridge_offset));
+        }
+        if !(0.0..=8.0).contains(&self.ridge_weight) {
+            return Err(FractalError::RidgeWeight(self.ridge_weight));
+        }
+        if let Offsets::Custom(v) = &self.offsets {
+            if v.len() < self.octaves as usize {
+                return Err(FractalError::TooFewOffsets {
+                    given: v.len(),
+                    octaves: self.octaves,
+                });
+            }
+            if let Some(i) = v.iter().position(|o| !o.is_finite()) {
+                return Err(FractalError::NonFiniteOffset(i));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A fractal-sum parameter outside its allowed range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FractalError {
+    /// `octaves` must be in `1..=16`.
+    #[error("octaves = {0}: must be in 1..=16")]
+    Octaves(u32),
+    /// `frequency` must be finite and positive.
+    #[error("frequency = {0}: must be finite and > 0")]
+    Frequency(f64),
+    /// `lacunarity` must be in `(1, 16]`.
+    #[error("lacunarity = {0}: must be in (1, 16]")]
+    Lacunarity(f64),
+    /// `gain` must be in `(0, 1]`.
+    #[error("gain = {0}: must be in (0, 1]")]
+    Gain(f32),
+    /// `ridge_offset` must be in `[0.1, 2]`.
+    #[error("ridge_offset = {0}: must be in [0.1, 2]")]
+    RidgeOffset(f32),
+    /// `ridge_weight` must be in `[0, 8]`.
+    #[error("ridge_weight = {0}: must be in [0, 8]")]
+    RidgeWeight(f32),
+    /// Custom offsets need one entry per octave.
+    #[error("offsets: {given} given, need one per octave ({octaves})")]
+    TooFewOffsets {
+        /// Number of offsets given.
+        given: usize,
+        /// Number of octaves.
+        octaves: u32,
+    },
+    /// A custom offset is NaN or infinite.
+    #[error("offsets[{0}] is not finite")]
+    NonFiniteOffset(usize),
+}
