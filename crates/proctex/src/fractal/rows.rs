@@ -103,6 +103,12 @@ impl<N> Fractal<N> {
             },
             |i| points[i].is_finite(),
         );
+        // (Points are not monotone: zero the non-finite ones explicitly.)
+        for (o, p) in out.iter_mut().zip(points) {
+            if !p.is_finite() {
+                *o = Grad::default();
+            }
+        }
     }
 
     /// The batch path: sums whole octave rows (each from the base noise's line or
@@ -217,8 +223,12 @@ impl<N> Fractal<N> {
             }
         }
         acc.resize(out.len(), Acc::default());
+        // Lines are monotone per axis: finite ends mean every point is
+        // finite, and the per-sample check is skipped.
+        let n = out.len();
+        let check = n > 0 && !(finite(0) && finite(n - 1));
         for (k, (o, a)) in out.iter_mut().zip(&acc).enumerate() {
-            *o = if finite(k) {
+            *o = if !check || finite(k) {
                 Grad::new(a.sum * self.norm, a.grad * self.norm)
             } else {
                 Grad::default()

@@ -15,6 +15,7 @@ pub(crate) struct BlockKey {
 }
 
 impl BlockKey {
+    #[inline(always)]
     fn slot(&self) -> usize {
         let n = &self.noise;
         let mut h = u64::from(n.tag) | u64::from(n.seed) << 8;
@@ -55,6 +56,7 @@ thread_local! {
 
 /// Runs `use_block` on the block for `key`, built with `build` if it is not
 /// cached.
+#[inline(always)]
 pub(crate) fn with_block(
     key: BlockKey,
     build: impl FnOnce() -> Vec<f32>,
@@ -90,6 +92,7 @@ pub(crate) fn with_block(
 /// each of `C` components, a table over the row's x nodes `cmin - 1 ..=
 /// cmax + 2` (index `m = x - cmin + 1`, filled by `node(m)`), padded to
 /// [`RowRange::table_len`].
+#[inline]
 pub(crate) fn node_block<const C: usize>(
     range: RowRange,
     mut node: impl FnMut(usize) -> [f32; C],

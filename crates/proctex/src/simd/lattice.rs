@@ -101,6 +101,7 @@ pub(crate) fn line_grad_at<const D: usize, G: GradVec>(
 
 /// Whether the row kernels can take `line` at `level` (they may still
 /// decline a line, e.g. one beyond the split range).
+#[inline]
 fn kernels_apply<const D: usize>(level: Level, line: &LineD<D>) -> bool {
     level > Level::Scalar && (D == 2 || D == 3) && line.is_along_x()
 }
@@ -139,8 +140,16 @@ fn grad_line<const D: usize, G: GradVec>(
         if !unsafe { rows(k, level, line, n, o) } {
             return false;
         }
-        for (i, r) in out.iter_mut().enumerate() {
-            *r = Grad::new(v[i], G::from_fn(|a| g[a * n + i]));
+        let (gx, rest) = g.split_at(n);
+        let (gy, gz) = rest.split_at(n);
+        if D == 2 {
+            for (((r, &v), &x), &y) in out.iter_mut().zip(&*v).zip(gx).zip(gy) {
+                *r = Grad::new(v, G::from_fn(|a| if a == 0 { x } else { y }));
+            }
+        } else {
+            for ((((r, &v), &x), &y), &z) in out.iter_mut().zip(&*v).zip(gx).zip(gy).zip(gz) {
+                *r = Grad::new(v, G::from_fn(|a| [x, y, z][a]));
+            }
         }
         true
     })
@@ -154,6 +163,7 @@ thread_local! {
 
 /// Runs `f` on a per-thread buffer of `len` floats (contents unspecified;
 /// a fresh one if the buffer is in use).
+#[inline(always)]
 fn with_grad_buf<R>(len: usize, f: impl FnOnce(&mut [f32]) -> R) -> R {
     let mut buf = GRAD_BUF
         .with(|b| b.try_borrow_mut().map(|mut b| std::mem::take(&mut *b)))
@@ -229,6 +239,7 @@ unsafe fn rows<const D: usize>(
 
 /// The splits of a line's fixed axes (1 and 2) as the scalar path computes
 /// them, `None` outside the split range.
+#[inline]
 fn fixed_axes<const D: usize>(line: &LineD<D>, freq: f64) -> Option<[(i32, f32); 2]> {
     let mut fixed = [(0i32, 0.0f32); 2];
     for k in 1..D {
@@ -238,6 +249,7 @@ fn fixed_axes<const D: usize>(line: &LineD<D>, freq: f64) -> Option<[(i32, f32);
 }
 
 /// The x coordinate of a line's samples before the split.
+#[inline]
 fn rowx<const D: usize>(line: &LineD<D>, freq: f64) -> RowX {
     RowX {
         x0: line.origin[0],
@@ -249,6 +261,7 @@ fn rowx<const D: usize>(line: &LineD<D>, freq: f64) -> RowX {
     }
 }
 
+#[inline]
 fn fixed_lecture(f: f32) -> Fixed {
     let (w, dw) = lecture_weights(f);
     Fixed {
@@ -258,6 +271,7 @@ fn fixed_lecture(f: f32) -> Fixed {
     }
 }
 
+#[inline]
 fn fixed_quintic(f: f32) -> Fixed {
     let (w, dw) = interp::quintic(f);
     Fixed {
@@ -280,6 +294,7 @@ struct GradNoise<const D: usize> {
 }
 
 impl<const D: usize> GradNoise<D> {
+    #[inline]
     fn new(k: &Lattice<D>, kind: Weights, amp: f32) -> Self {
         GradNoise {
             key: NoiseKey {
@@ -297,6 +312,7 @@ impl<const D: usize> GradNoise<D> {
         }
     }
 
+    #[inline]
     fn fixed(&self, f: f32) -> Fixed {
         match self.kind {
             Weights::Lecture => fixed_lecture(f),
@@ -305,11 +321,13 @@ impl<const D: usize> GradNoise<D> {
     }
 }
 
+#[inline]
 fn copy(dst: &mut [f32], src: &[f32]) {
     dst.copy_from_slice(src);
 }
 
 /// `dst = src * t` (the products the scalar sum forms).
+#[inline]
 fn scale(dst: &mut [f32], src: &[f32], t: f32) {
     for (d, s) in dst.iter_mut().zip(src) {
         *d = s * t;
@@ -406,12 +424,14 @@ unsafe fn grad_rows<const D: usize>(
     }
 }
 
+#[inline]
 fn period3<const D: usize>(p: &Period<D>) -> [u32; 3] {
     std::array::from_fn(|i| if i < D { p.0[i] } else { 0 })
 }
 
 /// The fixed-axis taps of a value-noise row: the first tap offset and the
 /// tap weights, as `value_core` computes them.
+#[inline]
 fn value_fixed(interp: Option<Interp>, f: f32) -> (i32, Fixed) {
     let (first, w, dw) = match interp {
         Some(k) => {
@@ -442,6 +462,12 @@ unsafe fn value_rows<const D: usize>(
     // SAFETY: forwarded from the caller (see `# Safety`).
     unsafe {
         let (seed, freq, freq32, period, tag) = (k.seed, k.freq, k.freq32, k.period, tag + D as u8);
+        let noise_key = NoiseKey {
+            tag,
+            seed,
+            period: period3(&period),
+            amp: 0,
+        };
         let kind = match interp {
             None => XKind::Cell,
             Some(Interp::Nearest) => XKind::Nearest,
@@ -475,12 +501,7 @@ unsafe fn value_rows<const D: usize>(
                     0
                 };
                 let key = BlockKey {
-                    noise: NoiseKey {
-                        tag,
-                        seed,
-                        period: period3(&period),
-                        amp: 0,
-                    },
+                    noise: noise_key,
                     range,
                     node: [y, z],
                 };

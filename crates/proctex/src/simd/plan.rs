@@ -32,6 +32,7 @@ pub(crate) struct RowRange {
     pub span: usize,
 }
 
+#[inline]
 fn cell64(r: &RowX, i: usize) -> Option<i64> {
     let q = r.q(i);
     if q.is_nan() || q.abs() >= SPLIT_LIMIT {
@@ -46,6 +47,7 @@ impl RowRange {
     /// The range of a row, or `None` when the fast path does not apply: a
     /// non-finite or huge coordinate, or more cells than `n + 2` (a row
     /// stepping more than a cell per sample, where tables do not pay).
+    #[inline]
     pub(crate) fn new(r: &RowX, n: usize) -> Option<RowRange> {
         if n == 0 {
             return None;
@@ -65,12 +67,14 @@ impl RowRange {
 
     /// Number of meaningful table entries per component: nodes
     /// `cmin - 1 ..= cmax + 2` (index `m = node - cmin + 1`).
+    #[inline]
     pub(crate) fn nodes(&self) -> usize {
         self.span + 4
     }
 
     /// Table length per component: [`RowRange::nodes`] plus padding for the
     /// windowed loads (`LANES` entries read from any tap's index).
+    #[inline]
     pub(crate) fn table_len(&self) -> usize {
         self.span + 4 + 20
     }
@@ -296,6 +300,7 @@ thread_local! {
 /// The plan of a row line at `level`, from the per-thread cache (rows of a
 /// grid and octave rows share it) or built; `None` when the fast path does
 /// not apply.
+#[inline(always)]
 pub(crate) fn plan(level: super::Level, x: &RowX, n: usize, kind: XKind) -> Option<Rc<XPlan>> {
     let key = PlanKey {
         x: [x.x0, x.dx, x.s, x.a, x.b, x.c].map(f64::to_bits),
@@ -391,6 +396,7 @@ thread_local! {
 
 /// Runs `f` with a per-thread scratch buffer of at least `len` initialised
 /// floats (contents unspecified). Re-entrant calls get a fresh buffer.
+#[inline(always)]
 pub(crate) fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [f32]) -> R) -> R {
     let mut buf = SCRATCH
         .with(|s| s.try_borrow_mut().map(|mut b| std::mem::take(&mut *b)))
