@@ -133,7 +133,7 @@ impl<const D: usize> LineD<D> {
 
 impl<P: Point> Line<P> {
     /// The same line with array coordinates (`D == P::DIM`).
-    pub(crate) fn to_d<const D: usize>(&self) -> LineD<D> {
+    pub(crate) fn to_d<const D: usize>(self) -> LineD<D> {
         LineD {
             origin: super::point::arr(self.origin),
             step: super::point::arr(self.step),

@@ -320,7 +320,10 @@ mod tests {
         f.sample_points(&pts, &mut out);
         assert_eq!(out, [-2.0, -1.5]);
         let mut g = [Grad3::default(); 2];
-        (&f).sample_points_grad(&pts, &mut g);
+        fn through<F: Field<DVec3>>(f: F, p: &[DVec3], g: &mut [Grad3]) {
+            f.sample_points_grad(p, g);
+        }
+        through(&f, &pts, &mut g);
         assert_eq!(g[1].value, -1.5);
         let a: Arc<dyn Field<DVec3>> = Arc::from(f);
         a.fill_row(DVec3::ZERO, DVec3::X, &mut out);

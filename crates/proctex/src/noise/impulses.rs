@@ -244,7 +244,8 @@ pub(crate) fn neighbour<const D: usize>(cell: [i32; D], k: usize) -> ([i32; D], 
 pub(crate) fn out_of_reach<const D: usize>(f: [f32; D], off: [i32; D]) -> bool {
     let mut g = axis_gap2(f[D - 1], off[D - 1]);
     for a in (0..D - 1).rev() {
-        g = axis_gap2(f[a], off[a]) + g;
+        // (IEEE addition commutes: the same bits as `gap_a + g`.)
+        g += axis_gap2(f[a], off[a]);
     }
     g >= 1.0
 }

@@ -517,6 +517,7 @@ impl<const D: usize> SparseNoise<D> {
     /// and gathered per centre cell into a [`Block`], the distances to all
     /// of them in one vectorised pass, then the hits summed in the per-point
     /// order (so each value equals `sample64` bit for bit).
+    #[allow(clippy::needless_range_loop)] // parallel columns of one block
     fn fill_points(&self, point: impl Fn(usize) -> [f64; D], out: &mut [f32]) {
         let mut src = Cached::new(self.draw());
         let mut blk = Block::<[i32; D], 4, D>::new();

@@ -126,69 +126,18 @@ where
     }
 }
 
-/// [`row_split`] compiled for AVX-512F (wider vectors, same operations).
-///
-/// # Safety
-/// The CPU must support AVX-512F.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-unsafe fn row_avx512<F>(
-    pa: [&[f32]; 3],
-    pb: [&[f32]; 3],
-    ra: &mut [f32],
-    rb: &mut [f32],
-    y: usize,
-    f: &F,
-) where
-    F: Fn(f32, f32, f32, f32, usize, usize) -> (f32, f32),
-{
-    row_split(pa, pb, ra, rb, y, f);
-}
-
-/// [`row_split`] compiled for AVX2 (FMA is never used: no contraction).
-///
-/// # Safety
-/// The CPU must support AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn row_avx2<F>(
-    pa: [&[f32]; 3],
-    pb: [&[f32]; 3],
-    ra: &mut [f32],
-    rb: &mut [f32],
-    y: usize,
-    f: &F,
-) where
-    F: Fn(f32, f32, f32, f32, usize, usize) -> (f32, f32),
-{
-    row_split(pa, pb, ra, rb, y, f);
-}
-
-/// One row of one step at SIMD `level` (all levels give the same bits:
-/// IEEE operations per lane, no FMA contraction in Rust).
-#[inline]
-fn step_row<F>(
-    level: crate::simd::Level,
-    pa: [&[f32]; 3],
-    pb: [&[f32]; 3],
-    ra: &mut [f32],
-    rb: &mut [f32],
-    y: usize,
-    f: &F,
-) where
-    F: Fn(f32, f32, f32, f32, usize, usize) -> (f32, f32),
-{
-    use crate::simd::Level;
-    match level {
-        // SAFETY: `active()` never reports a level the CPU lacks.
-        #[cfg(target_arch = "x86_64")]
-        Level::Avx512 => unsafe { row_avx512(pa, pb, ra, rb, y, f) },
-        // SAFETY: as above.
-        #[cfg(target_arch = "x86_64")]
-        Level::Avx2 => unsafe { row_avx2(pa, pb, ra, rb, y, f) },
-        _ => row_split(pa, pb, ra, rb, y, f),
-    }
-}
+crate::simd::multiversion!(
+    /// One row of one step at SIMD `level` (all levels give the same bits:
+    /// IEEE operations per lane, no FMA contraction in Rust).
+    fn step_row[F] = row_split(
+        pa: [&[f32]; 3],
+        pb: [&[f32]; 3],
+        ra: &mut [f32],
+        rb: &mut [f32],
+        y: usize,
+        f: &F,
+    ) where [F: Fn(f32, f32, f32, f32, usize, usize) -> (f32, f32)]
+);
 
 /// Two species on a periodic `width x height` grid.
 #[derive(Clone, Debug, PartialEq)]

@@ -31,11 +31,15 @@
 //! its nodes with in-register permutes and blends. See the SIMD section of ARCHITECTURE.md.
 
 pub(crate) mod backend;
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod bilinear;
 pub(crate) mod blocks;
 pub(crate) mod gradient_rows;
 pub(crate) mod lattice;
+pub(crate) mod mem;
 pub(crate) mod plan;
 pub(crate) mod taps;
+pub(crate) mod texels;
 pub(crate) mod value_rows;
 
 use std::sync::OnceLock;
@@ -201,6 +205,50 @@ macro_rules! entry {
     };
 }
 pub(crate) use entry;
+
+/// Defines a safe `$vis fn $name<generics>(level, args)` that runs the safe
+/// function `$imp(args)` compiled for the instruction set of `level`
+/// (`#[target_feature]` copies for AVX-512F, AVX2 and SSE4.1; `level` is
+/// first lowered to what the CPU supports, so the copies only run where
+/// their instructions exist), or as plain code for `Level::Scalar` and
+/// other targets. For loops the compiler vectorises itself (the
+/// reaction-diffusion step, the table batch's block code): every level
+/// performs the same IEEE operations (Rust never contracts to FMA), so
+/// every level gives the same bits. `$imp` should be `#[inline(always)]`,
+/// so that its body is compiled inside each copy.
+macro_rules! multiversion {
+    ($(#[$m:meta])* $vis:vis fn $name:ident [$($gen:tt)*] = $imp:ident ($($p:ident : $t:ty),* $(,)?) $(-> $ret:ty)? $(where [$($wc:tt)*])?) => {
+        $(#[$m])*
+        #[allow(clippy::too_many_arguments)]
+        $vis fn $name<$($gen)*>(level: $crate::simd::Level, $($p: $t),*) $(-> $ret)? $(where $($wc)*)? {
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx512f")]
+                #[allow(clippy::too_many_arguments)]
+                fn avx512<$($gen)*>($($p: $t),*) $(-> $ret)? $(where $($wc)*)? { $imp($($p),*) }
+                #[target_feature(enable = "avx2")]
+                #[allow(clippy::too_many_arguments)]
+                fn avx2<$($gen)*>($($p: $t),*) $(-> $ret)? $(where $($wc)*)? { $imp($($p),*) }
+                #[target_feature(enable = "sse4.1")]
+                #[allow(clippy::too_many_arguments)]
+                fn sse41<$($gen)*>($($p: $t),*) $(-> $ret)? $(where $($wc)*)? { $imp($($p),*) }
+                match level.min($crate::simd::detected()) {
+                    // SAFETY: the level is at most the detected one, so the
+                    // CPU executes the enabled instructions.
+                    $crate::simd::Level::Avx512 => return unsafe { avx512($($p),*) },
+                    // SAFETY: as above.
+                    $crate::simd::Level::Avx2 => return unsafe { avx2($($p),*) },
+                    // SAFETY: as above.
+                    $crate::simd::Level::Sse41 => return unsafe { sse41($($p),*) },
+                    _ => {}
+                }
+            }
+            let _ = level;
+            $imp($($p),*)
+        }
+    };
+}
+pub(crate) use multiversion;
 
 #[cfg(test)]
 mod tests {

@@ -49,16 +49,12 @@
 use super::sampler::TableTexture;
 use super::wrap::Wrap;
 use crate::interp;
+use crate::simd::texels::{blend, blend_block, load, weigh, FAST};
 use crate::simd::{self, Level};
 use glam::{DVec2, Vec4};
 
-#[cfg(target_arch = "x86_64")]
-mod bilinear;
-
 /// Points per block of the split stage.
 const BLOCK: usize = 16;
-/// Texel coordinates with `|x| < 2^30` take the batch path.
-const FAST: f64 = 1_073_741_824.0;
 /// `1.5 * 2^52`: added to an integer-valued f64 within `+-2^51`, leaves its
 /// two's complement in the low mantissa bits.
 const MAGIC: f64 = 6_755_399_441_055_744.0;
@@ -100,7 +96,9 @@ impl TableTexture {
     }
 }
 
-/// The batch kernel at `level` (lowered to what the CPU supports).
+/// The batch kernel at `level` (lowered to what the CPU supports): the
+/// hand-written bilinear RGBA kernel where it applies, else the block code
+/// compiled for the level.
 pub(crate) fn many_at(
     level: Level,
     t: &TableTexture,
@@ -109,36 +107,58 @@ pub(crate) fn many_at(
     out: &mut [Vec4],
 ) {
     #[cfg(target_arch = "x86_64")]
-    {
-        if level.min(simd::detected()) >= Level::Avx2 && bilinear::applies(t) {
-            // SAFETY: the CPU has AVX2 (the AVX2 level, or AVX-512F, which
-            // implies it); `applies` holds; `many` checked the lengths.
-            return unsafe { bilinear::rgba_avx2(t, pts, scale, out) };
-        }
-        #[target_feature(enable = "avx512f")]
-        unsafe fn avx512(t: &TableTexture, p: &[DVec2], s: [f64; 2], o: &mut [Vec4]) {
-            run::<true>(t, p, s, o);
-        }
-        #[target_feature(enable = "avx2")]
-        unsafe fn avx2(t: &TableTexture, p: &[DVec2], s: [f64; 2], o: &mut [Vec4]) {
-            run::<true>(t, p, s, o);
-        }
-        #[target_feature(enable = "sse4.1")]
-        unsafe fn sse41(t: &TableTexture, p: &[DVec2], s: [f64; 2], o: &mut [Vec4]) {
-            run::<true>(t, p, s, o);
-        }
-        // SAFETY: the level is at most the detected one, so the CPU runs
-        // the enabled instructions.
-        unsafe {
-            match level.min(simd::detected()) {
-                Level::Avx512 => return avx512(t, pts, scale, out),
-                Level::Avx2 => return avx2(t, pts, scale, out),
-                Level::Sse41 => return sse41(t, pts, scale, out),
-                _ => {}
-            }
+    if t.filter() == crate::table::Filter::Bilinear && t.texels().channels() == 4 {
+        let (tab, pad) = t.store();
+        let [w, h] = t.size();
+        let wrap = t.wrap();
+        let rgba = simd::bilinear::Rgba {
+            data: tab.data(),
+            stride: tab.width() * 4,
+            pad,
+            size: [w, h],
+            period: [period(wrap.u, w), period(wrap.v, h)],
+        };
+        let point = |i: usize| t.interpolate(pts[i].x * scale[0], pts[i].y * scale[1]);
+        let mut tail = |p: &[DVec2], o: &mut [Vec4]| bilinear_tail(level, t, p, scale, o);
+        if simd::bilinear::rgba(level, &rgba, pts, scale, out, &point, &mut tail) {
+            return;
         }
     }
-    run::<false>(t, pts, scale, out);
+    run_at(level, t, pts, scale, out);
+}
+
+/// `run::<true>` (rounded block sizes) at a SIMD level, `run::<false>` on
+/// the scalar path.
+#[inline(always)]
+fn run_level(t: &TableTexture, pts: &[DVec2], scale: [f64; 2], out: &mut [Vec4], vector: bool) {
+    if vector {
+        run::<true>(t, pts, scale, out);
+    } else {
+        run::<false>(t, pts, scale, out);
+    }
+}
+
+simd::multiversion!(
+    /// The block code compiled for `level`.
+    fn run_simd[] = run_level(t: &TableTexture, pts: &[DVec2], scale: [f64; 2], out: &mut [Vec4], vector: bool)
+);
+
+/// The block code at `level`.
+fn run_at(level: Level, t: &TableTexture, pts: &[DVec2], scale: [f64; 2], out: &mut [Vec4]) {
+    let vector = level.min(simd::detected()) > Level::Scalar;
+    run_simd(level, t, pts, scale, out, vector);
+}
+
+/// The bilinear block code for the points the kernel leaves (compiled for
+/// AVX2, the kernel's level).
+#[cfg(target_arch = "x86_64")]
+fn bilinear_tail(level: Level, t: &TableTexture, pts: &[DVec2], scale: [f64; 2], out: &mut [Vec4]) {
+    #[inline(always)]
+    fn tail(t: &TableTexture, pts: &[DVec2], scale: [f64; 2], out: &mut [Vec4]) {
+        blocks::<4, LINEAR, 2, true>(t, pts, scale, out);
+    }
+    simd::multiversion!(fn tail_at[] = tail(t: &TableTexture, pts: &[DVec2], scale: [f64; 2], out: &mut [Vec4]));
+    tail_at(level, t, pts, scale, out);
 }
 
 /// The period the first tap index of an axis of `n` texels is reduced by:
@@ -262,55 +282,6 @@ fn split<const K: u8, const ROUND: bool>(
     }
 }
 
-/// The texel of `C` channels at `p` as a 4-lane vector (unused lanes 0).
-///
-/// # Safety
-/// `p` must be valid for `C` reads.
-#[inline(always)]
-unsafe fn load<const C: usize>(p: *const f32) -> Vec4 {
-    let mut v = [0.0f32; 4];
-    // SAFETY: the caller guarantees `C` readable floats at `p`.
-    unsafe { std::ptr::copy_nonoverlapping(p, v.as_mut_ptr(), C) };
-    Vec4::from_array(v)
-}
-
-/// The `N x N` blend of the texels at `p` (row stride `stride` floats):
-/// rows along x first, then along y, in the order of the definition
-/// (without its `0 +` starts).
-///
-/// # Safety
-/// `p` must be valid for reads of the whole footprint.
-#[inline(always)]
-unsafe fn blend<const C: usize, const N: usize>(
-    p: *const f32,
-    stride: usize,
-    wx: [f32; N],
-    wy: [f32; N],
-) -> Vec4 {
-    // SAFETY: reads inside the footprint (caller).
-    weigh(wx, wy, |i, j| unsafe {
-        load::<C>(p.add(j * stride + i * C))
-    })
-}
-
-/// `sum_j wy[j] * (sum_i wx[i] * tap(i, j))`: rows along x first, then
-/// along y, in the order of the definition (without its `0 +` starts).
-#[inline(always)]
-fn weigh<const N: usize>(wx: [f32; N], wy: [f32; N], tap: impl Fn(usize, usize) -> Vec4) -> Vec4 {
-    let row = |j: usize| {
-        let mut acc = wx[0] * tap(0, j);
-        for (i, wi) in wx.iter().enumerate().skip(1) {
-            acc += *wi * tap(i, j);
-        }
-        acc
-    };
-    let mut acc = wy[0] * row(0);
-    for (j, wj) in wy.iter().enumerate().skip(1) {
-        acc += *wj * row(j);
-    }
-    acc
-}
-
 /// The stored indices of the `N` taps from `first` (already reduced by the
 /// axis period) on an axis of `n` logical texels; `index` maps a logical
 /// index for `clamp` and `border` (with the B-spline padding).
@@ -413,18 +384,11 @@ fn blocks<const C: usize, const K: u8, const N: usize, const ROUND: bool>(
                 .wrapping_add((fx as u32).wrapping_add(px).wrapping_mul(c32));
         }
         if all {
-            // SAFETY: every first tap satisfies `0 <= first <= n - N` on
-            // both axes, so each point's N x N footprint lies in the
-            // stored table (whose sides are the logical ones plus twice
-            // the padding).
-            let p = data.as_ptr();
-            for (l, o) in out.iter_mut().enumerate() {
-                let wx: [f32; N] = std::array::from_fn(|k| sx.w[k][l]);
-                let wy: [f32; N] = std::array::from_fn(|k| sy.w[k][l]);
-                debug_assert!(off[l] as usize + (N - 1) * (stride + C) + C <= data.len());
-                let v = unsafe { blend::<C, N>(p.add(off[l] as usize), stride, wx, wy) };
-                *o = v + Vec4::ZERO;
-            }
+            // Every first tap satisfies `0 <= first <= n - N` on both axes,
+            // so each point's N x N footprint lies in the stored table
+            // (whose sides are the logical ones plus twice the padding);
+            // `blend_block` checks the block's bounds once.
+            blend_block::<C, N, BLOCK>(data, &off, stride, &sx.w, &sy.w, out);
             continue;
         }
         for (l, o) in out.iter_mut().enumerate() {
@@ -438,18 +402,14 @@ fn blocks<const C: usize, const K: u8, const N: usize, const ROUND: bool>(
             let v = if (0..=lx).contains(&i64::from(fx)) && (0..=ly).contains(&i64::from(fy)) {
                 // Every tap inside: straight loads.
                 let base = (fy as usize + pad[1]) * stride + (fx as usize + pad[0]) * C;
-                assert!(base + (N - 1) * (stride + C) + C <= data.len());
-                // SAFETY: the footprint `data[base..]` checked above.
-                unsafe { blend::<C, N>(data.as_ptr().add(base), stride, wx, wy) }
+                blend::<C, N>(data, base, stride, wx, wy)
             } else {
                 let xs: [Option<usize>; N] = resolve(wrap.u, fx, w, |i| t.column(i, pad[0]));
                 let ys: [Option<usize>; N] = resolve(wrap.v, fy, h, |i| t.row(i, pad[1]));
                 let tap = |i: usize, j: usize| match (xs[i], ys[j]) {
                     (Some(x), Some(y)) => {
                         let o = y * stride + x * C;
-                        let s = &data[o..o + C];
-                        // SAFETY: `s` has `C` elements.
-                        unsafe { load::<C>(s.as_ptr()) }
+                        load::<C>(&data[o..o + C])
                     }
                     _ => border,
                 };
@@ -629,5 +589,130 @@ mod tests {
             WrapMode::default(),
         );
         tt.sample_many(&[DVec2::ZERO], &mut []);
+    }
+
+    /// The hand-written bilinear RGBA kernel (`simd::bilinear`).
+    mod bilinear {
+        use super::super::*;
+        use crate::table::{Filter, Texture, Wrap, WrapMode};
+
+        fn bits(v: Vec4) -> [u32; 4] {
+            v.to_array().map(f32::to_bits)
+        }
+
+        /// The kernel (where the CPU has AVX2) equals the per-point path bit
+        /// for bit on points over several periods, on blocks that take the
+        /// fast path (every point inside,
+        /// including texel centres and edges, their f64 neighbours and
+        /// fractions that round up to 1 in f32), on blocks with one point
+        /// outside, huge or not finite among inside ones (in every lane), and
+        /// on lengths that leave a tail; for every wrap mode pair, on tables
+        /// with zeros of both signs, with texel and texture coordinates (scale
+        /// 1 and the table size).
+        #[test]
+        fn bilinear_kernel_equals_pointwise_bit_for_bit() {
+            if !Level::Avx2.is_supported() {
+                eprintln!("bilinear kernel test skipped: this CPU has no AVX2");
+                return;
+            }
+            let mut s = 0x9E37_79B9_7F4A_7C15u64;
+            let mut next = move || {
+                s ^= s << 13;
+                s ^= s >> 7;
+                s ^= s << 17;
+                s
+            };
+            let mut unit = move || (next() >> 11) as f64 / (1u64 << 53) as f64;
+            for (w, h) in [(16, 13), (2, 2), (300, 5), (3, 64)] {
+                let tex = Texture::from_fn(w, h, 4, |x, y| {
+                    let k = (x * 7 + y * 13) % 11;
+                    let v = |c: usize| match (k + c) % 5 {
+                        0 => 0.0,
+                        1 => -0.0,
+                        j => (x as f32 - y as f32 * 0.37) * j as f32 * 0.125,
+                    };
+                    Vec4::new(v(0), v(1), v(2), v(3))
+                })
+                .unwrap();
+                let inside = |u: f64, n: usize| 0.5 + u * (n as f64 - 1.0);
+                let mut pts = Vec::new();
+                // Random points inside (the fast path when the group is).
+                for _ in 0..256 {
+                    pts.push(DVec2::new(inside(unit(), w), inside(unit(), h)));
+                }
+                // Random points over several periods (the periodic modes'
+                // conditional reduction and their floor division), and near
+                // [0, n) (edge taps wrap or clamp).
+                for span in [6.0, 1.1] {
+                    for _ in 0..256 {
+                        let c = |u: f64, n: usize| (u - 0.5) * span * n as f64 + 0.5 * n as f64;
+                        pts.push(DVec2::new(c(unit(), w), c(unit(), h)));
+                    }
+                }
+                // Texel centres and edges inside, and their f64 neighbours;
+                // just below a centre, t - floor(t) rounds up to 1 in f32.
+                let mut special = Vec::new();
+                for k in 0..w.max(h) {
+                    let b = k as f64 + 0.5;
+                    special.extend([b, b.next_up(), b.next_down(), k as f64 + 1.0, b - 1e-12]);
+                }
+                for (i, &x) in special.iter().enumerate() {
+                    let y = special[(i * 7 + 3) % special.len()];
+                    pts.push(DVec2::new(x.min(w as f64 - 0.5), y.min(h as f64 - 0.5)));
+                }
+                // One bad point among inside ones, in every lane of a block.
+                let bad = [
+                    -3.0,
+                    w as f64 + 4.0,
+                    f64::NAN,
+                    f64::INFINITY,
+                    2e9,
+                    -0.0,
+                    f64::NEG_INFINITY,
+                    1e300,
+                    FAST + 0.75,
+                    -FAST * 4.0,
+                ];
+                for (i, &b) in bad.iter().enumerate() {
+                    for lane in 0..16 {
+                        let mut blk: Vec<DVec2> = (0..16)
+                            .map(|_| DVec2::new(inside(unit(), w), inside(unit(), h)))
+                            .collect();
+                        blk[lane] = if i % 2 == 0 {
+                            DVec2::new(b, blk[lane].y)
+                        } else {
+                            DVec2::new(blk[lane].x, b)
+                        };
+                        pts.extend(blk);
+                    }
+                }
+                pts.extend((0..7).map(|_| DVec2::new(inside(unit(), w), inside(unit(), h))));
+                for u in Wrap::ALL {
+                    for v in Wrap::ALL {
+                        let mode = WrapMode {
+                            u,
+                            v,
+                            border: Vec4::new(0.5, -0.0, 2.0, -1.0),
+                        };
+                        let tt = TableTexture::new(tex.clone(), Filter::Bilinear, mode);
+                        for scale in [[1.0, 1.0], [w as f64, h as f64]] {
+                            let q: Vec<DVec2> = pts
+                                .iter()
+                                .map(|p| DVec2::new(p.x / scale[0], p.y / scale[1]))
+                                .collect();
+                            let want: Vec<[u32; 4]> = q
+                                .iter()
+                                .map(|p| bits(tt.interpolate(p.x * scale[0], p.y * scale[1])))
+                                .collect();
+                            let mut out = vec![Vec4::splat(7.0); q.len()];
+                            many_at(Level::Avx2, &tt, &q, scale, &mut out);
+                            for (i, o) in out.iter().enumerate() {
+                                assert_eq!(bits(*o), want[i], "{w}x{h} {u}/{v} at {}", q[i]);
+                            }
+                        }
+                    }
+                }
+            }
+        }
     }
 }

@@ -35,14 +35,12 @@
 //!   output once, which is the memory traffic that bounds the whole
 //!   resample.
 
-#![allow(unsafe_op_in_unsafe_fn)]
-
 use super::filter::Taps;
 use super::prefilter::padded_index;
 use super::texture::Texture;
 use super::wrap::WrapMode;
-use crate::simd::{self, backend::Backend, Level};
-use glam::Vec4;
+use crate::simd::texels::{combine, filter_row, Columns};
+use crate::simd::{self, Level};
 use rayon::prelude::*;
 
 /// What a grid reads: the stored table (the texels, or B-spline
@@ -130,33 +128,6 @@ fn grid_at(
     }
 }
 
-/// A zeroed buffer of `len` floats for an output about to be written whole.
-///
-/// A fresh buffer of many MiB costs more in page faults than a
-/// magnification costs in arithmetic (16k faults for a 2048 x 2048 RGBA f32
-/// output; on the virtual machine of the benchmarks each took 3-15 us). On
-/// Linux, buffers of 4 MiB or more are therefore advised to use transparent
-/// huge pages (`madvise(MADV_HUGEPAGE)`, where the system allows it), 512x
-/// fewer faults. The advice changes no contents, only the page size.
-pub(super) fn output_buffer(len: usize) -> Vec<f32> {
-    let v = vec![0.0f32; len];
-    #[cfg(target_os = "linux")]
-    if len * std::mem::size_of::<f32>() >= 4 << 20 {
-        const PAGE: usize = 4096;
-        let start = (v.as_ptr() as usize).next_multiple_of(PAGE);
-        let end = (v.as_ptr() as usize + len * std::mem::size_of::<f32>()) / PAGE * PAGE;
-        if end > start {
-            // SAFETY: the range lies inside `v`'s allocation and is page
-            // aligned; MADV_HUGEPAGE only changes how the kernel backs it
-            // (contents are kept). A failure (e.g. THP disabled) is harmless.
-            unsafe {
-                libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_HUGEPAGE);
-            }
-        }
-    }
-    v
-}
-
 /// Row key of the all-border row (a `None` row tap).
 const BORDER: usize = usize::MAX;
 
@@ -181,7 +152,6 @@ impl Grid<'_, '_> {
         let mut xs = vec![0usize; new_w * N];
         let mut wx = vec![0.0f32; new_w * N];
         let mut any_border = false;
-        let mut end = 0;
         for (i, (x, w)) in xs
             .chunks_exact_mut(N)
             .zip(wx.chunks_exact_mut(N))
@@ -196,10 +166,9 @@ impl Grid<'_, '_> {
                         stored_w
                     });
                 w[k] = t.w[k];
-                end = end.max((x[k] + 1) * C);
             }
         }
-        let cols = Columns { xs, wx, end };
+        let cols = Columns::<C, N>::new(xs, wx);
         // A stored row with one border texel appended, and the all-border row.
         let ext_len = (stored_w + 1) * C;
         let border_row: Vec<f32> = (0..ext_len).map(|e| border[e % C]).collect();
@@ -234,64 +203,16 @@ impl Grid<'_, '_> {
                             } else {
                                 &data[key * stride..][..stride]
                             };
-                            filter_x::<C, N>(row, &cols, dst);
+                            filter_row(row, &cols, dst);
                         });
                     }
                     let rows: [&[f32]; N] = std::array::from_fn(|k| cache.row(slots[k]));
                     let mut w = [0.0f32; N];
                     w.copy_from_slice(&t.w[..N]);
-                    // SAFETY: `combine` only reads and writes through the
-                    // slices it is given.
-                    unsafe { combine(self.level, orow, &rows, &w) };
+                    combine(self.level, orow, &rows, &w);
                 }
             });
     }
-}
-
-/// `out[i] = 0 + wx[i][0] row[xs[i][0]] + wx[i][1] row[xs[i][1]] + ...` per
-/// channel, for every output column `i` (the definition's per-row sum; for
-/// four channels in the `Vec4` operations of the per-point kernel).
-///
-/// # Panics
-/// If `cols.end` exceeds `row.len()`.
-#[inline]
-fn filter_x<const C: usize, const N: usize>(row: &[f32], cols: &Columns, out: &mut [f32]) {
-    let (xs, wx, end) = (&cols.xs[..], &cols.wx[..], cols.end);
-    // One bounds check for the row instead of one per tap.
-    assert!(end <= row.len(), "column index past the row");
-    let row = row.as_ptr();
-    for ((o, x), w) in out
-        .chunks_exact_mut(C)
-        .zip(xs.chunks_exact(N))
-        .zip(wx.chunks_exact(N))
-    {
-        if C == 4 {
-            let mut acc = Vec4::ZERO;
-            for k in 0..N {
-                // SAFETY: `x[k] * 4 + 4 <= end <= row.len()` (checked above).
-                let t = unsafe { std::ptr::read_unaligned(row.add(x[k] * 4).cast::<[f32; 4]>()) };
-                acc += w[k] * Vec4::from_array(t);
-            }
-            o.copy_from_slice(&acc.to_array()[..C]);
-        } else {
-            let mut acc = [0.0f32; C];
-            for k in 0..N {
-                for (c, a) in acc.iter_mut().enumerate() {
-                    // SAFETY: `x[k] * C + c < end <= row.len()`.
-                    *a += w[k] * unsafe { *row.add(x[k] * C + c) };
-                }
-            }
-            o.copy_from_slice(&acc);
-        }
-    }
-}
-
-/// Every output column's taps: stored column indices and weights (`N` per
-/// column), and the row length they read (`(max index + 1) * C`).
-struct Columns {
-    xs: Vec<usize>,
-    wx: Vec<f32>,
-    end: usize,
 }
 
 /// A few `x`-filtered rows keyed by stored row index, least recently used
@@ -336,60 +257,13 @@ impl RowCache {
     }
 }
 
-simd::entry!(
-    /// `out[e] = 0 + w[0] rows[0][e] + w[1] rows[1][e] + ...` (1, 2 or 4
-    /// rows, each at least `out.len()` long) at `level`.
-    fn combine = combine_impl(out: &mut [f32], rows: &[&[f32]], w: &[f32])
-);
-
-#[inline(always)]
-unsafe fn combine_impl<B: Backend>(out: &mut [f32], rows: &[&[f32]], w: &[f32]) {
-    match rows.len() {
-        1 => combine_n::<B, 1>(out, rows, w),
-        2 => combine_n::<B, 2>(out, rows, w),
-        _ => combine_n::<B, 4>(out, rows, w),
-    }
-}
-
-#[inline(always)]
-unsafe fn combine_n<B: Backend, const N: usize>(out: &mut [f32], rows: &[&[f32]], w: &[f32]) {
-    let n = out.len();
-    let mut p = [std::ptr::null::<f32>(); N];
-    let mut wv = [B::splat(0.0); N];
-    for k in 0..N {
-        assert!(rows[k].len() >= n);
-        p[k] = rows[k].as_ptr();
-        wv[k] = B::splat(w[k]);
-    }
-    let o = out.as_mut_ptr();
-    let zero = B::splat(0.0);
-    let mut e = 0;
-    while e + 2 * B::LANES <= n {
-        let (mut a, mut b) = (zero, zero);
-        for k in 0..N {
-            a = B::add(a, B::mul(wv[k], B::load(p[k].add(e))));
-            b = B::add(b, B::mul(wv[k], B::load(p[k].add(e + B::LANES))));
-        }
-        B::store(o.add(e), a);
-        B::store(o.add(e + B::LANES), b);
-        e += 2 * B::LANES;
-    }
-    while e < n {
-        let mut a = 0.0f32;
-        for k in 0..N {
-            a += w[k] * *p[k].add(e);
-        }
-        *o.add(e) = a;
-        e += 1;
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::table::filter::Filter;
     use crate::table::prefilter::prefilter;
     use crate::table::wrap::Wrap;
+    use glam::Vec4;
 
     /// Every SIMD level and band height (including bands of 1 row and
     /// caches that evict) gives the bits of the scalar level with one band.

@@ -15,10 +15,11 @@
 
 use super::error::TableError;
 use super::filter::Filter;
-use super::grid::{grid_into, output_buffer, Source};
+use super::grid::{grid_into, Source};
 use super::prefilter::prefilter;
 use super::texture::{check_size, Texture};
 use super::wrap::WrapMode;
+use crate::simd::mem::output_buffer;
 use rayon::prelude::*;
 
 /// Area-weighted box reduction to `new_w x new_h` (each no larger than the

@@ -225,7 +225,7 @@ impl TableTexture {
     /// (rayon); the result does not depend on the thread count.
     #[must_use]
     pub fn interpolate_grid(&self, new_w: usize, new_h: usize, sx: f64, sy: f64) -> Vec<f32> {
-        let mut out = super::grid::output_buffer(new_w * new_h * self.texels.channels());
+        let mut out = crate::simd::mem::output_buffer(new_w * new_h * self.texels.channels());
         self.interpolate_grid_into(new_w, new_h, sx, sy, &mut out);
         out
     }
