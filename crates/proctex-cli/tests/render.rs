@@ -403,7 +403,7 @@ fn set_bad_values_are_errors() {
     bad_set(
         &scene,
         "texture.t.n.frequency=0",
-        &["node `n`", "`frequency` = 0", "[0.000001, 1000000]"],
+        &["node `n`", "`frequency` = 0", "[1e-6, 1000000]"],
     );
     // A bare word is a node name (as for bake): a missing node.
     bad_set(

@@ -11,7 +11,7 @@
 
 use crate::error::{Diags, ErrorKind, GraphError};
 use crate::parse::{Arg, Graph, Node};
-use crate::spec::ValueType;
+use crate::spec::{ParamKind, ValueType};
 use glam::{DVec2, DVec3, Vec2, Vec3};
 use proctex::field::Line;
 use proctex::{Period, Seed};
@@ -150,11 +150,27 @@ pub struct Args<'a> {
 }
 
 impl Args<'_> {
-    fn idx(&self, name: &str) -> usize {
-        self.node.spec.param(name).map_or(usize::MAX, |(i, _)| i)
+    /// The index of parameter `name`, asserting that the node type declares
+    /// it with a kind `ok` accepts: a build function reading an undeclared
+    /// parameter, or reading one as the wrong kind (a vec3 as a colour), is
+    /// a bug, and fails loudly in every test that builds the node instead
+    /// of silently reading a default.
+    fn idx(&self, name: &str, ok: impl Fn(&ParamKind) -> bool) -> usize {
+        let spec = self.node.spec;
+        match spec.param(name) {
+            Some((i, p)) if ok(&p.kind) => i,
+            Some((_, p)) => panic!(
+                "internal: node type `{}` reads parameter `{name}` as the wrong kind (declared {:?})",
+                spec.name, p.kind
+            ),
+            None => panic!(
+                "internal: node type `{}` reads parameter `{name}`, which its spec does not declare",
+                spec.name
+            ),
+        }
     }
-    fn arg(&self, name: &str) -> Option<&Arg> {
-        self.node.args.get(self.idx(name))
+    fn arg(&self, name: &str, ok: impl Fn(&ParamKind) -> bool) -> Option<&Arg> {
+        self.node.args.get(self.idx(name, ok))
     }
     /// The node's name.
     #[must_use]
@@ -164,7 +180,7 @@ impl Args<'_> {
     /// Whether a parameter was left absent.
     #[must_use]
     pub fn is_absent(&self, name: &str) -> bool {
-        matches!(self.arg(name), Some(Arg::Absent) | None)
+        matches!(self.arg(name, |_| true), Some(Arg::Absent) | None)
     }
     /// The slot of a scalar/colour/domain parameter (constants get a slot
     /// filled once).
@@ -172,7 +188,13 @@ impl Args<'_> {
     /// # Errors
     /// When the parameter is not a slot (a bug in a node's spec).
     pub fn slot(&self, name: &str) -> Result<usize, String> {
-        match self.resolved.get(self.idx(name)) {
+        let i = self.idx(name, |k| {
+            matches!(
+                k,
+                ParamKind::Number { .. } | ParamKind::Color | ParamKind::Input(_)
+            )
+        });
+        match self.resolved.get(i) {
             Some(Resolved::Slot(s)) => Ok(s.idx),
             _ => Err(format!("internal: parameter `{name}` has no slot")),
         }
@@ -180,7 +202,9 @@ impl Args<'_> {
     /// The constant value of a number parameter (None when a node drives it).
     #[must_use]
     pub fn constant(&self, name: &str) -> Option<f64> {
-        match self.arg(name) {
+        match self.arg(name, |k| {
+            matches!(k, ParamKind::Number { .. } | ParamKind::Int { .. })
+        }) {
             Some(Arg::Num(x)) => Some(*x),
             Some(Arg::Int(x)) => Some(*x as f64),
             _ => None,
@@ -197,7 +221,7 @@ impl Args<'_> {
     /// An integer parameter.
     #[must_use]
     pub fn int(&self, name: &str) -> i64 {
-        match self.arg(name) {
+        match self.arg(name, |k| matches!(k, ParamKind::Int { .. })) {
             Some(Arg::Int(x)) => *x,
             Some(Arg::Num(x)) => *x as i64,
             _ => 0,
@@ -206,12 +230,17 @@ impl Args<'_> {
     /// A boolean parameter.
     #[must_use]
     pub fn flag(&self, name: &str) -> bool {
-        matches!(self.arg(name), Some(Arg::Bool(true)))
+        matches!(
+            self.arg(name, |k| matches!(k, ParamKind::Bool)),
+            Some(Arg::Bool(true))
+        )
     }
     /// A choice or text parameter.
     #[must_use]
     pub fn text(&self, name: &str) -> &str {
-        match self.arg(name) {
+        match self.arg(name, |k| {
+            matches!(k, ParamKind::Choice(_) | ParamKind::Text)
+        }) {
             Some(Arg::Text(s)) => s,
             _ => "",
         }
@@ -219,7 +248,7 @@ impl Args<'_> {
     /// A constant colour parameter (None when a node drives it).
     #[must_use]
     pub fn color_const(&self, name: &str) -> Option<Vec3> {
-        match self.arg(name) {
+        match self.arg(name, |k| matches!(k, ParamKind::Color)) {
             Some(Arg::Color(c)) => Some(Vec3::from_array(*c)),
             _ => None,
         }
@@ -227,7 +256,7 @@ impl Args<'_> {
     /// A vector parameter.
     #[must_use]
     pub fn vec3(&self, name: &str) -> DVec3 {
-        match self.arg(name) {
+        match self.arg(name, |k| matches!(k, ParamKind::Vec3)) {
             Some(Arg::Vec3(v)) => DVec3::from_array(*v),
             _ => DVec3::ZERO,
         }
@@ -235,7 +264,7 @@ impl Args<'_> {
     /// A matrix parameter (row-major).
     #[must_use]
     pub fn mat3(&self, name: &str) -> [f64; 9] {
-        match self.arg(name) {
+        match self.arg(name, |k| matches!(k, ParamKind::Mat3)) {
             Some(Arg::Mat3(m)) => *m,
             _ => [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
         }
@@ -243,7 +272,7 @@ impl Args<'_> {
     /// Ramp stops.
     #[must_use]
     pub fn stops(&self, name: &str) -> Vec<[f32; 4]> {
-        match self.arg(name) {
+        match self.arg(name, |k| matches!(k, ParamKind::Stops)) {
             Some(Arg::Stops(s)) => s.clone(),
             _ => Vec::new(),
         }
@@ -619,7 +648,12 @@ impl<'g> Builder<'g> {
     /// # Errors
     /// When the input fails to build (reported against its node).
     pub fn gradient_of(&mut self, args: &Args, name: &str) -> Result<(usize, bool), String> {
-        let i = args.idx(name);
+        let i = args.idx(name, |k| {
+            matches!(
+                k,
+                ParamKind::Number { .. } | ParamKind::Input(ValueType::Scalar)
+            )
+        });
         match args.node.args.get(i) {
             Some(Arg::Ref(t)) => self
                 .node_with_gradient(*t)

@@ -8,7 +8,7 @@
 
 use crate::error::{did_you_mean, Diags, ErrorKind, GraphError};
 use crate::registry;
-use crate::spec::{Default, NodeSpec, ParamKind, ValueType};
+use crate::spec::{DefaultValue, NodeSpec, ParamKind, ValueType};
 use std::collections::HashMap;
 use std::ops::Range;
 use toml::de::{DeTable, DeValue};
@@ -993,10 +993,10 @@ fn check_node<'a>(
                 }
             };
         let arg = match ps.kind {
-            ParamKind::Number { min, max, varying } => match as_number(v) {
-                Some(x) if x.is_finite() && x >= min && x <= max => Some(Arg::Num(x)),
+            ParamKind::Number { range: r, varying } => match as_number(v) {
+                Some(x) if r.contains(x) => Some(Arg::Num(x)),
                 Some(x) => {
-                    range(d, format!("{x}"), format!("[{min}, {max}] (finite)"));
+                    range(d, proctex::param::fmt_num(x), r.to_string());
                     None
                 }
                 None if varying => {
@@ -1171,7 +1171,7 @@ fn check_node<'a>(
         let a = match args[pi].take() {
             Some(a) => a,
             None => match ps.default {
-                Default::Required => {
+                DefaultValue::Required => {
                     if ok || !raws[i].entries.iter().any(|e| e.key == ps.name) {
                         d.push(
                             ErrorKind::MissingParam,
@@ -1187,14 +1187,14 @@ fn check_node<'a>(
                     ok = false;
                     Arg::Absent
                 }
-                Default::Num(x) => Arg::Num(x),
-                Default::Int(x) => Arg::Int(x),
-                Default::Bool(b) => Arg::Bool(b),
-                Default::Text(s) => Arg::Text(s.to_owned()),
-                Default::Color(c) => Arg::Color(c),
-                Default::Vec3(v) => Arg::Vec3(v),
-                Default::Coordinates => Arg::Coordinates,
-                Default::Absent => Arg::Absent,
+                DefaultValue::Num(x) => Arg::Num(x),
+                DefaultValue::Int(x) => Arg::Int(x),
+                DefaultValue::Bool(b) => Arg::Bool(b),
+                DefaultValue::Text(s) => Arg::Text(s.to_owned()),
+                DefaultValue::Color(c) => Arg::Color(c),
+                DefaultValue::Vec3(v) => Arg::Vec3(v),
+                DefaultValue::Coordinates => Arg::Coordinates,
+                DefaultValue::Absent => Arg::Absent,
             },
         };
         out.push(a);

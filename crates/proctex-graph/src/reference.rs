@@ -2,16 +2,16 @@
 //! `proctex nodes` and Markdown for `docs/nodes.md`.
 
 use crate::registry;
-use crate::spec::{Default, NodeSpec, ParamKind, Tiling};
+use crate::spec::{DefaultValue, NodeSpec, ParamKind, Tiling};
 use std::fmt::Write as _;
 
 fn kind(k: &ParamKind) -> String {
     match k {
-        ParamKind::Number { min, max, varying } => {
-            let r = if min.is_infinite() && max.is_infinite() {
+        ParamKind::Number { range, varying } => {
+            let r = if *range == proctex::Range::finite() {
                 String::new()
             } else {
-                format!(" in [{min}, {max}]")
+                format!(" in {range}")
             };
             format!(
                 "{}{r}",
@@ -40,17 +40,17 @@ fn kind(k: &ParamKind) -> String {
     }
 }
 
-fn default(d: &Default) -> String {
+fn default(d: &DefaultValue) -> String {
     match d {
-        Default::Required => "required".into(),
-        Default::Num(x) => format!("{x}"),
-        Default::Int(x) => format!("{x}"),
-        Default::Bool(b) => format!("{b}"),
-        Default::Text(s) => format!("\"{s}\""),
-        Default::Color(c) => format!("[{}, {}, {}]", c[0], c[1], c[2]),
-        Default::Vec3(v) => format!("[{}, {}, {}]", v[0], v[1], v[2]),
-        Default::Coordinates => "image coordinates".into(),
-        Default::Absent => "none".into(),
+        DefaultValue::Required => "required".into(),
+        DefaultValue::Num(x) => format!("{x}"),
+        DefaultValue::Int(x) => format!("{x}"),
+        DefaultValue::Bool(b) => format!("{b}"),
+        DefaultValue::Text(s) => format!("\"{s}\""),
+        DefaultValue::Color(c) => format!("[{}, {}, {}]", c[0], c[1], c[2]),
+        DefaultValue::Vec3(v) => format!("[{}, {}, {}]", v[0], v[1], v[2]),
+        DefaultValue::Coordinates => "image coordinates".into(),
+        DefaultValue::Absent => "none".into(),
     }
 }
 
@@ -156,16 +156,16 @@ pub fn markdown() -> String {
 #[cfg(test)]
 mod tests {
     /// `docs/nodes.md` is generated from the specs; this keeps it current.
-    /// Set `PROCTEX_UPDATE_DOCS=1` to rewrite it.
+    /// Set `PROCTEX_BLESS=1` to rewrite it.
     #[test]
     fn docs_nodes_md_is_up_to_date() {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/nodes.md");
         let want = super::markdown();
-        if std::env::var_os("PROCTEX_UPDATE_DOCS").is_some() {
+        if std::env::var_os("PROCTEX_BLESS").is_some() {
             std::fs::write(path, &want).unwrap();
         }
         let have = std::fs::read_to_string(path).unwrap_or_default();
-        assert!(have == want, "docs/nodes.md is stale: run `PROCTEX_UPDATE_DOCS=1 cargo test -p proctex-graph docs_nodes` or `proctex nodes --markdown > docs/nodes.md`");
+        assert!(have == want, "docs/nodes.md is stale: run `PROCTEX_BLESS=1 cargo test -p proctex-graph docs_nodes` or `proctex nodes --markdown > docs/nodes.md`");
     }
 
     #[test]

@@ -27,7 +27,7 @@ pub fn find(name: &str) -> Option<&'static NodeSpec> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spec::{Default, ParamKind};
+    use crate::spec::{DefaultValue, ParamKind};
 
     #[test]
     fn names_unique_and_specs_consistent() {
@@ -48,13 +48,13 @@ mod tests {
                 assert!(!p.doc.is_empty(), "{}.{}", s.name, p.name);
                 // Defaults lie inside the documented range.
                 match (p.kind, p.default) {
-                    (ParamKind::Number { min, max, .. }, Default::Num(x)) => {
+                    (ParamKind::Number { range, .. }, DefaultValue::Num(x)) => {
+                        assert!(range.contains(x), "{}.{}", s.name, p.name)
+                    }
+                    (ParamKind::Int { min, max }, DefaultValue::Int(x)) => {
                         assert!(x >= min && x <= max, "{}.{}", s.name, p.name)
                     }
-                    (ParamKind::Int { min, max }, Default::Int(x)) => {
-                        assert!(x >= min && x <= max, "{}.{}", s.name, p.name)
-                    }
-                    (ParamKind::Choice(o), Default::Text(t)) => {
+                    (ParamKind::Choice(o), DefaultValue::Text(t)) => {
                         assert!(o.contains(&t), "{}.{}", s.name, p.name)
                     }
                     _ => {}

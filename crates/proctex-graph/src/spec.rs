@@ -3,6 +3,7 @@
 //! (`docs/nodes.md`); nothing is listed twice by hand.
 
 use crate::compile::{Args, Builder};
+use proctex::Range;
 use std::fmt;
 
 /// The kind of value a node produces or an input expects.
@@ -32,10 +33,9 @@ pub enum ParamKind {
     /// A number in `[min, max]`; when `varying`, also a scalar node
     /// (by name or inline), so the parameter can vary in space.
     Number {
-        /// Smallest allowed constant.
-        min: f64,
-        /// Largest allowed constant.
-        max: f64,
+        /// The allowed constants (the library's own range for a library
+        /// parameter).
+        range: Range,
         /// Whether a node may drive it.
         varying: bool,
     },
@@ -66,7 +66,7 @@ pub enum ParamKind {
 
 /// A parameter's default.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Default {
+pub enum DefaultValue {
     /// The parameter must be given.
     Required,
     /// A number.
@@ -95,7 +95,7 @@ pub struct ParamSpec {
     /// What it accepts.
     pub kind: ParamKind,
     /// Its default.
-    pub default: Default,
+    pub default: DefaultValue,
     /// What it means, with a sensible value.
     pub doc: &'static str,
 }
@@ -152,43 +152,40 @@ impl NodeSpec {
 /// Shorthand constructors used by the node files.
 #[allow(dead_code)]
 pub(crate) mod p {
-    use super::{Default, ParamKind, ParamSpec, ValueType};
+    use super::{DefaultValue, ParamKind, ParamSpec, ValueType};
+    use proctex::Range;
 
     /// A varying number.
     pub const fn num(
         name: &'static str,
-        min: f64,
-        max: f64,
+        range: Range,
         default: f64,
         doc: &'static str,
     ) -> ParamSpec {
         ParamSpec {
             name,
             kind: ParamKind::Number {
-                min,
-                max,
+                range,
                 varying: true,
             },
-            default: Default::Num(default),
+            default: DefaultValue::Num(default),
             doc,
         }
     }
     /// A constant number.
     pub const fn cnum(
         name: &'static str,
-        min: f64,
-        max: f64,
+        range: Range,
         default: f64,
         doc: &'static str,
     ) -> ParamSpec {
         ParamSpec {
             name,
             kind: ParamKind::Number {
-                min,
-                max,
+                range,
                 varying: false,
             },
-            default: Default::Num(default),
+            default: DefaultValue::Num(default),
             doc,
         }
     }
@@ -197,11 +194,10 @@ pub(crate) mod p {
         ParamSpec {
             name,
             kind: ParamKind::Number {
-                min: f64::NEG_INFINITY,
-                max: f64::INFINITY,
+                range: Range::finite(),
                 varying: true,
             },
-            default: Default::Required,
+            default: DefaultValue::Required,
             doc,
         }
     }
@@ -216,16 +212,26 @@ pub(crate) mod p {
         ParamSpec {
             name,
             kind: ParamKind::Int { min, max },
-            default: Default::Int(default),
+            default: DefaultValue::Int(default),
             doc,
         }
+    }
+    /// An integer whose range is a library parameter's [`Range`] (closed
+    /// ends: integers from `min` to `max`).
+    pub const fn int_in(
+        name: &'static str,
+        range: Range,
+        default: i64,
+        doc: &'static str,
+    ) -> ParamSpec {
+        int(name, range.min as i64, range.max as i64, default, doc)
     }
     /// A boolean.
     pub const fn flag(name: &'static str, default: bool, doc: &'static str) -> ParamSpec {
         ParamSpec {
             name,
             kind: ParamKind::Bool,
-            default: Default::Bool(default),
+            default: DefaultValue::Bool(default),
             doc,
         }
     }
@@ -239,7 +245,7 @@ pub(crate) mod p {
         ParamSpec {
             name,
             kind: ParamKind::Choice(options),
-            default: Default::Text(default),
+            default: DefaultValue::Text(default),
             doc,
         }
     }
@@ -248,7 +254,7 @@ pub(crate) mod p {
         ParamSpec {
             name,
             kind: ParamKind::Input(t),
-            default: Default::Required,
+            default: DefaultValue::Required,
             doc,
         }
     }
@@ -256,7 +262,7 @@ pub(crate) mod p {
     pub const DOMAIN: ParamSpec = ParamSpec {
         name: "domain",
         kind: ParamKind::Input(ValueType::Points),
-        default: Default::Coordinates,
+        default: DefaultValue::Coordinates,
         doc: "the points to sample (a domain node); default: the image coordinates",
     };
     /// The `seed` every random node has.
@@ -266,18 +272,20 @@ pub(crate) mod p {
             min: 0,
             max: u32::MAX as i64,
         },
-        default: Default::Int(0),
+        default: DefaultValue::Int(0),
         doc: "per-node seed, added to the bake's --seed (0: the bake seed itself)",
     };
-    /// The `frequency` every sampling node has.
+    /// The `frequency` every sampling node has. Narrower than the library's
+    /// [`proctex::noise::FREQUENCY`] (any positive finite f32): a description
+    /// past 1e6 cells per unit samples nothing but f32 rounding, and below
+    /// 1e-6 a whole image falls in one cell; the playground's sliders use it.
     pub const FREQUENCY: ParamSpec = ParamSpec {
         name: "frequency",
         kind: ParamKind::Number {
-            min: 1e-6,
-            max: 1e6,
+            range: Range::closed(1e-6, 1e6),
             varying: true,
         },
-        default: Default::Num(1.0),
+        default: DefaultValue::Num(1.0),
         doc: "lattice cells per domain unit (the point is multiplied by it); may vary in space",
     };
     /// A colour.
@@ -285,7 +293,7 @@ pub(crate) mod p {
         ParamSpec {
             name,
             kind: ParamKind::Color,
-            default: Default::Color(default),
+            default: DefaultValue::Color(default),
             doc,
         }
     }
@@ -294,7 +302,7 @@ pub(crate) mod p {
         ParamSpec {
             name,
             kind: ParamKind::Vec3,
-            default: Default::Vec3(default),
+            default: DefaultValue::Vec3(default),
             doc,
         }
     }

@@ -490,3 +490,26 @@ fn every_node_type_matches_the_library() {
         "node types without a round-trip case: {missing:?}"
     );
 }
+
+/// `interior` colours the points that never escape (it was declared as a
+/// vector and read as a colour, so it was silently ignored).
+#[test]
+fn escape_interiors_take_the_given_colour() {
+    for ty in ["mandelbrot", "julia"] {
+        let src = format!(
+            "version = 1\noutput = \"out\"\n[nodes.out]\ntype = \"{ty}\"\ninterior = [1.0, 0.25, 0.0]\nc = [0.0, 0.0, 0.0]\n"
+        );
+        let src = if ty == "mandelbrot" {
+            src.replace("c = [0.0, 0.0, 0.0]\n", "")
+        } else {
+            src
+        };
+        let g = proctex_graph::Graph::parse("t.toml", &src, &[]).unwrap();
+        let p =
+            proctex_graph::Program::compile(&g, None, proctex_graph::Options::default()).unwrap();
+        // The domain's centre is the complex origin: inside both sets
+        // (the Julia set of c = 0 is the unit disc).
+        let v = ColorField::<DVec2>::color(&p, DVec2::new(0.5, 0.5));
+        assert_eq!(v, Vec3::new(1.0, 0.25, 0.0), "{ty}");
+    }
+}

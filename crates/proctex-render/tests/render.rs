@@ -3,7 +3,7 @@
 //!
 //! Golden hashes: SHA-256 of the 8-bit sRGB bytes. On a mismatch the image
 //! is written to `<target tmp>/golden-render/<name>.ppm`; set
-//! `PROCTEX_UPDATE_GOLDEN=1` to print the new hashes (then update the table
+//! `PROCTEX_BLESS=1` to print the new hashes (then update the table
 //! deliberately).
 
 use proctex_render::scene::presets;
@@ -82,7 +82,7 @@ fn golden_hashes_of_tiny_renders() {
             "4f51144526424b927c06c072f3424114736e8a125d8bab0eedfed099d5483011",
         ),
     ];
-    let update = std::env::var_os("PROCTEX_UPDATE_GOLDEN").is_some();
+    let update = std::env::var_os("PROCTEX_BLESS").is_some();
     let mut bad = Vec::new();
     for (name, want) in golden {
         let img = render_in(2, name, 48, 32, 2);

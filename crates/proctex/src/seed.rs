@@ -56,11 +56,23 @@ mod tests {
     use super::*;
 
     #[test]
-    fn derive_is_deterministic_and_distinct() {
-        let s = Seed(7);
-        assert_eq!(s.derive(3), s.derive(3));
-        assert_ne!(s.derive(3), s.derive(4));
-        assert_ne!(s.derive(0), s);
-        assert_ne!(Seed(1).hash32(), Seed(2).hash32());
+    fn derive_and_hash_are_pinned() {
+        // Known answers (computed independently from the SplitMix64
+        // definition): a change of the derivation changes every texture.
+        assert_eq!(Seed(7).derive(3), Seed(0xa796_98f2_a0cd_e86d));
+        assert_eq!(Seed(7).derive(4), Seed(0xb7d4_591b_d4c6_16ff));
+        assert_eq!(Seed(0).derive(0), Seed(0x88ce_4b48_a676_5bfc));
+        assert_eq!(Seed(1).hash32(), 0x1808_712d);
+        assert_eq!(Seed(2).hash32(), 0x8bcf_6310);
+    }
+
+    #[test]
+    fn derived_seeds_are_distinct() {
+        let mut seen = std::collections::HashSet::new();
+        for s in 0..64u64 {
+            for salt in 0..64u64 {
+                assert!(seen.insert(Seed(s).derive(salt)), "{s} {salt}");
+            }
+        }
     }
 }

@@ -2,7 +2,9 @@
 //! its generator: `scripts/scipy_map_coordinates_reference.py`).
 //!
 //! bilinear = order 1, bspline (interpolating, prefiltered) = order 3;
-//! `repeat` = mode `grid-wrap`, `mirror` = mode `reflect`. Tolerance 1e-4.
+//! `repeat` = mode `grid-wrap`, `mirror` = mode `reflect`. Tolerance 2.5e-7
+//! (f32 rounding of the texels and weights; measured: bilinear 9.7e-8,
+//! B-spline 2.4e-7).
 
 use proctex::table::{Filter, TableTexture, Texture, Wrap, WrapMode};
 
@@ -44,7 +46,7 @@ fn compare(filter: Filter, wrap: Wrap, column: usize) {
         worst = worst.max((got - p[column]).abs());
     }
     println!("{filter} {wrap}: max |proctex - scipy| = {worst:.2e}");
-    assert!(worst < 1e-4, "{filter} {wrap}: max error {worst}");
+    assert!(worst < 2.5e-7, "{filter} {wrap}: max error {worst}");
 }
 
 #[test]

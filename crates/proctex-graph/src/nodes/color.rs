@@ -2,9 +2,10 @@
 //! Colours are linear RGB; PNG output converts to sRGB.
 
 use crate::compile::{Args, Builder, Op, Rows};
-use crate::spec::{p, Default, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
+use crate::spec::{p, DefaultValue, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
 use glam::Vec3;
 use proctex::color::srgb_to_linear;
+use proctex::Range;
 
 /// Rec. 709 luminance of linear RGB.
 #[inline]
@@ -95,7 +96,7 @@ impl Op for ColorMix {
 const COLOR_IN: ParamSpec = ParamSpec {
     name: "input",
     kind: ParamKind::Input(ValueType::Color),
-    default: Default::Required,
+    default: DefaultValue::Required,
     doc: "the colour node",
 };
 
@@ -158,9 +159,9 @@ pub const SPECS: &[NodeSpec] = &[
         summary: "a colour from three scalars (linear r, g, b); constants give a flat colour",
         output: ValueType::Color,
         params: &[
-            p::num("r", -1e6, 1e6, 0.0, "red (linear, nominally [0, 1])"),
-            p::num("g", -1e6, 1e6, 0.0, "green"),
-            p::num("b", -1e6, 1e6, 0.0, "blue"),
+            p::num("r", Range::closed(-1e6, 1e6), 0.0, "red (linear, nominally [0, 1])"),
+            p::num("g", Range::closed(-1e6, 1e6), 0.0, "green"),
+            p::num("b", Range::closed(-1e6, 1e6), 0.0, "blue"),
         ],
         tiling: Tiling::Transparent,
         build: build_rgb,
@@ -173,8 +174,8 @@ pub const SPECS: &[NodeSpec] = &[
         output: ValueType::Color,
         params: &[
             p::num_req("input", "the scalar"),
-            p::num("scale", -1e6, 1e6, 1.0, "multiplier"),
-            p::num("offset", -1e6, 1e6, 0.0, "added after scaling"),
+            p::num("scale", Range::closed(-1e6, 1e6), 1.0, "multiplier"),
+            p::num("offset", Range::closed(-1e6, 1e6), 0.0, "added after scaling"),
             p::choice(
                 "space",
                 &["linear", "srgb"],
@@ -214,7 +215,7 @@ pub const SPECS: &[NodeSpec] = &[
         params: &[
             p::color("a", [0.0; 3], "first colour ([r, g, b] or a colour node)"),
             p::color("b", [1.0; 3], "second colour"),
-            p::num("t", -1e6, 1e6, 0.5, "blend factor (0 gives a, 1 gives b)"),
+            p::num("t", Range::closed(-1e6, 1e6), 0.5, "blend factor (0 gives a, 1 gives b)"),
         ],
         tiling: Tiling::Transparent,
         build: build_color_mix,

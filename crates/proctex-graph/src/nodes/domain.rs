@@ -5,8 +5,9 @@
 //! `transform(input point)`.
 
 use crate::compile::{Args, Builder, Op, Rows};
-use crate::spec::{p, Default, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
+use crate::spec::{p, DefaultValue, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
 use glam::{DMat3, DVec2, DVec3, Vec2};
+use proctex::Range;
 
 /// `p' = m p + t` over a point slot, with Jacobian `m J`.
 pub struct Affine {
@@ -112,7 +113,7 @@ impl Op for Coordinate {
 const IN: ParamSpec = ParamSpec {
     name: "input",
     kind: ParamKind::Input(ValueType::Points),
-    default: Default::Coordinates,
+    default: DefaultValue::Coordinates,
     doc: "the points to transform; default: the image coordinates",
 };
 
@@ -231,7 +232,7 @@ pub const SPECS: &[NodeSpec] = &[
         output: ValueType::Points,
         params: &[
             IN,
-            p::cnum("factor", -1e9, 1e9, 1.0, "uniform factor"),
+            p::cnum("factor", Range::closed(-1e9, 1e9), 1.0, "uniform factor"),
             p::vec3("axes", [1.0; 3], "per-axis factors [x, y, z], multiplied by `factor`"),
         ],
         tiling: Tiling::Transparent,
@@ -244,7 +245,7 @@ pub const SPECS: &[NodeSpec] = &[
         output: ValueType::Points,
         params: &[
             IN,
-            p::cnum("degrees", -1e6, 1e6, 0.0, "rotation angle in degrees"),
+            p::cnum("degrees", Range::closed(-1e6, 1e6), 0.0, "rotation angle in degrees"),
             p::vec3("axis", [0.0, 0.0, 1.0], "rotation axis (normalised; z rotates the image plane)"),
         ],
         tiling: Tiling::Never,
@@ -257,7 +258,7 @@ pub const SPECS: &[NodeSpec] = &[
         output: ValueType::Points,
         params: &[
             IN,
-            ParamSpec { name: "rows", kind: ParamKind::Mat3, default: Default::Required, doc: "the matrix, 9 numbers row by row" },
+            ParamSpec { name: "rows", kind: ParamKind::Mat3, default: DefaultValue::Required, doc: "the matrix, 9 numbers row by row" },
             p::vec3("offset", [0.0; 3], "translation added after the matrix"),
         ],
         tiling: Tiling::Never,
@@ -270,10 +271,10 @@ pub const SPECS: &[NodeSpec] = &[
         output: ValueType::Points,
         params: &[
             IN,
-            p::num("x", -1e9, 1e9, 0.0, "x displacement (usually a noise node)"),
-            p::num("y", -1e9, 1e9, 0.0, "y displacement (use another seed than x)"),
-            p::num("z", -1e9, 1e9, 0.0, "z displacement"),
-            p::cnum("amount", -1e9, 1e9, 1.0, "displacement scale in domain units"),
+            p::num("x", Range::closed(-1e9, 1e9), 0.0, "x displacement (usually a noise node)"),
+            p::num("y", Range::closed(-1e9, 1e9), 0.0, "y displacement (use another seed than x)"),
+            p::num("z", Range::closed(-1e9, 1e9), 0.0, "z displacement"),
+            p::cnum("amount", Range::closed(-1e9, 1e9), 1.0, "displacement scale in domain units"),
         ],
         tiling: Tiling::Transparent,
         build: build_warp,

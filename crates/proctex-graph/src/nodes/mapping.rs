@@ -14,7 +14,7 @@
 //! where `u` jumps. Not periodic: `--tileable` fails on these nodes.
 
 use crate::compile::{Args, Builder, Op, Rows};
-use crate::spec::{p, Default, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
+use crate::spec::{p, DefaultValue, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
 use glam::{DVec2, DVec3};
 use proctex::mapping::{BoxMapping, Cylindrical, Mapping, Planar, Spherical};
 
@@ -54,7 +54,7 @@ impl Op for MapOp {
 const IN: ParamSpec = ParamSpec {
     name: "input",
     kind: ParamKind::Input(ValueType::Points),
-    default: Default::Coordinates,
+    default: DefaultValue::Coordinates,
     doc: "the 3D points to map (texture space); default: the image coordinates (x, y, z)",
 };
 

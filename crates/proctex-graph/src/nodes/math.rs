@@ -6,6 +6,7 @@
 use crate::compile::{Args, Builder, Op, Rows};
 use crate::spec::{p, NodeSpec, Tiling, ValueType};
 use glam::Vec2;
+use proctex::Range;
 use std::marker::PhantomData;
 
 /// A pointwise function of `N` scalars with its partial derivatives.
@@ -261,7 +262,7 @@ pub const SPECS: &[NodeSpec] = &[
         category: "math",
         summary: "a constant (or a copy of another scalar)",
         output: ValueType::Scalar,
-        params: &[p::num("value", f64::NEG_INFINITY, f64::INFINITY, 0.0, "the value")],
+        params: &[p::num("value", Range::closed(f64::NEG_INFINITY, f64::INFINITY), 0.0, "the value")],
         tiling: Tiling::Transparent,
         build: |b, a| nary::<Copy1, 1>(b, a, ["value"]),
     },
@@ -312,7 +313,7 @@ pub const SPECS: &[NodeSpec] = &[
         category: "math",
         summary: "input limited to [min, max]",
         output: ValueType::Scalar,
-        params: &[X, p::num("min", f64::NEG_INFINITY, f64::INFINITY, 0.0, "lower bound"), p::num("max", f64::NEG_INFINITY, f64::INFINITY, 1.0, "upper bound")],
+        params: &[X, p::num("min", Range::closed(f64::NEG_INFINITY, f64::INFINITY), 0.0, "lower bound"), p::num("max", Range::closed(f64::NEG_INFINITY, f64::INFINITY), 1.0, "upper bound")],
         tiling: Tiling::Transparent,
         build: |b, a| nary::<Clamp, 3>(b, a, ["input", "min", "max"]),
     },
@@ -323,10 +324,10 @@ pub const SPECS: &[NodeSpec] = &[
         output: ValueType::Scalar,
         params: &[
             X,
-            p::num("from_min", f64::NEG_INFINITY, f64::INFINITY, -1.0, "source range start (e.g. -1 for signed noise)"),
-            p::num("from_max", f64::NEG_INFINITY, f64::INFINITY, 1.0, "source range end"),
-            p::num("to_min", f64::NEG_INFINITY, f64::INFINITY, 0.0, "target range start"),
-            p::num("to_max", f64::NEG_INFINITY, f64::INFINITY, 1.0, "target range end"),
+            p::num("from_min", Range::closed(f64::NEG_INFINITY, f64::INFINITY), -1.0, "source range start (e.g. -1 for signed noise)"),
+            p::num("from_max", Range::closed(f64::NEG_INFINITY, f64::INFINITY), 1.0, "source range end"),
+            p::num("to_min", Range::closed(f64::NEG_INFINITY, f64::INFINITY), 0.0, "target range start"),
+            p::num("to_max", Range::closed(f64::NEG_INFINITY, f64::INFINITY), 1.0, "target range end"),
         ],
         tiling: Tiling::Transparent,
         build: |b, a| nary::<Remap, 5>(b, a, ["input", "from_min", "from_max", "to_min", "to_max"]),
@@ -336,7 +337,7 @@ pub const SPECS: &[NodeSpec] = &[
         category: "math",
         summary: "a + (b - a) * t (linear interpolation; t is not clamped)",
         output: ValueType::Scalar,
-        params: &[A, B, p::num("t", f64::NEG_INFINITY, f64::INFINITY, 0.5, "blend factor: 0 gives a, 1 gives b")],
+        params: &[A, B, p::num("t", Range::closed(f64::NEG_INFINITY, f64::INFINITY), 0.5, "blend factor: 0 gives a, 1 gives b")],
         tiling: Tiling::Transparent,
         build: |b, a| nary::<Mix, 3>(b, a, ["a", "b", "t"]),
     },
@@ -347,10 +348,10 @@ pub const SPECS: &[NodeSpec] = &[
         output: ValueType::Scalar,
         params: &[
             X,
-            p::num("threshold", f64::NEG_INFINITY, f64::INFINITY, 0.0, "where the switch happens"),
-            p::num("edge", 0.0, 1e6, 0.0, "half-width of the smooth transition (0 = hard step)"),
-            p::num("below", f64::NEG_INFINITY, f64::INFINITY, 0.0, "value below the threshold"),
-            p::num("above", f64::NEG_INFINITY, f64::INFINITY, 1.0, "value above the threshold"),
+            p::num("threshold", Range::closed(f64::NEG_INFINITY, f64::INFINITY), 0.0, "where the switch happens"),
+            p::num("edge", Range::closed(0.0, 1e6), 0.0, "half-width of the smooth transition (0 = hard step)"),
+            p::num("below", Range::closed(f64::NEG_INFINITY, f64::INFINITY), 0.0, "value below the threshold"),
+            p::num("above", Range::closed(f64::NEG_INFINITY, f64::INFINITY), 1.0, "value above the threshold"),
         ],
         tiling: Tiling::Transparent,
         build: |b, a| nary::<Select, 5>(b, a, ["input", "threshold", "edge", "below", "above"]),

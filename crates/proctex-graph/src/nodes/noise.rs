@@ -311,10 +311,7 @@ const DIMS: ParamSpec = p::int(
     2,
     "2 samples (x, y); 3 samples the solid noise at (x, y, z)",
 );
-const VALUE_AMPLITUDE: ParamSpec = p::cnum(
-    "value_amplitude",
-    0.0,
-    1e6,
+const VALUE_AMPLITUDE: ParamSpec = p::cnum("value_amplitude", PerlinParams::<2>::VALUE_AMPLITUDE,
     0.0,
     "perlin basis: scale a of the node values d in [-a, a]; 0 is classic gradient noise (zero at the nodes)",
 );
@@ -353,19 +350,22 @@ macro_rules! fractal_spec {
                 DIMS,
                 PERIOD,
                 p::choice("basis", BASES, "perlin", "the noise summed over octaves"),
-                p::int("octaves", 1, 16, 6, "number of octaves"),
+                p::int_in(
+                    "octaves",
+                    FractalParams::OCTAVES,
+                    FractalParams::DEFAULT.octaves as i64,
+                    "number of octaves",
+                ),
                 p::cnum(
                     "lacunarity",
-                    1.000001,
-                    16.0,
-                    2.0,
+                    FractalParams::LACUNARITY,
+                    FractalParams::DEFAULT.lacunarity,
                     "frequency ratio F between octaves (whole numbers keep --tileable possible)",
                 ),
                 p::cnum(
                     "gain",
-                    1e-6,
-                    1.0,
-                    0.5,
+                    FractalParams::GAIN,
+                    FractalParams::DEFAULT.gain as f64,
                     "amplitude ratio 1/A between octaves (0.5: classic 1/f)",
                 ),
                 p::flag(
@@ -375,16 +375,14 @@ macro_rules! fractal_spec {
                 ),
                 p::cnum(
                     "ridge_offset",
-                    0.1,
-                    2.0,
-                    1.0,
+                    FractalParams::RIDGE_OFFSET,
+                    FractalParams::DEFAULT.ridge_offset as f64,
                     "ridged only: o in max(o - |n|, 0); about 0.7 for Perlin noise",
                 ),
                 p::cnum(
                     "ridge_weight",
-                    0.0,
-                    8.0,
-                    2.0,
+                    FractalParams::RIDGE_WEIGHT,
+                    FractalParams::DEFAULT.ridge_weight as f64,
                     "ridged only: Musgrave's signal feedback gain",
                 ),
                 VALUE_AMPLITUDE,

@@ -12,6 +12,7 @@
 use crate::compile::{Args, Builder, Op, Rows};
 use crate::spec::{p, NodeSpec, Tiling, ValueType};
 use glam::Vec3;
+use proctex::Range;
 
 struct NormalMap {
     h: usize,
@@ -64,8 +65,7 @@ pub const SPECS: &[NodeSpec] = &[NodeSpec {
         p::num_req("height", "the height field (a scalar node)"),
         p::cnum(
             "strength",
-            0.0,
-            1e6,
+            Range::closed(0.0, 1e6),
             1.0,
             "bump strength: multiplies the slope dh/dx in domain units",
         ),

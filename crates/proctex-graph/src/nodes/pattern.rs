@@ -5,7 +5,8 @@ use super::field::{sample2, sample3};
 use crate::compile::{Args, Builder};
 use crate::spec::{p, NodeSpec, Tiling, ValueType};
 use glam::DVec2;
-use proctex::pattern::{Bricks, Checker, Stripes};
+use proctex::pattern::{Bricks, Checker, SquareWave, Stripes};
+use proctex::Range;
 
 /// Fails under `--tileable` unless the domain's extent is a whole number
 /// of pattern periods on both axes.
@@ -80,8 +81,8 @@ pub const SPECS: &[NodeSpec] = &[
         output: ValueType::Scalar,
         params: &[
             p::DOMAIN,
-            p::cnum("size", 1e-9, 1e9, 1.0, "cell side in domain units"),
-            p::cnum("edge", 0.0, 1.0, 0.0, "smooth edge width as a fraction of a cell (0 = hard)"),
+            p::cnum("size", Range::positive(), 1.0, "cell side in domain units"),
+            p::cnum("edge", Checker::EDGE, 0.0, "smooth edge width as a fraction of a cell (0 = hard)"),
             p::int("dims", 2, 3, 2, "2: squares in the plane; 3: cubes in space"),
         ],
         tiling: Tiling::Variant,
@@ -95,10 +96,10 @@ pub const SPECS: &[NodeSpec] = &[
         params: &[
             p::DOMAIN,
             p::vec3("direction", [1.0, 0.0, 0.0], "the wave direction (normalised)"),
-            p::cnum("period", 1e-9, 1e9, 1.0, "stripe period in domain units"),
-            p::cnum("duty", 0.0, 1.0, 0.5, "fraction of a period covered by the stripe"),
-            p::cnum("edge", 0.0, 0.5, 0.0, "smooth edge width as a fraction of a period"),
-            p::cnum("phase", -1e9, 1e9, 0.0, "shift along the direction, in periods"),
+            p::cnum("period", Range::positive(), 1.0, "stripe period in domain units"),
+            p::cnum("duty", SquareWave::DUTY, 0.5, "fraction of a period covered by the stripe"),
+            p::cnum("edge", Range::closed(0.0, 0.5), 0.0, "smooth edge width as a fraction of a period"),
+            p::cnum("phase", Range::finite(), 0.0, "shift along the direction, in periods"),
             p::int("dims", 2, 3, 2, "2: uses (x, y); 3: uses (x, y, z)"),
         ],
         tiling: Tiling::Variant,
@@ -111,11 +112,11 @@ pub const SPECS: &[NodeSpec] = &[
         output: ValueType::Scalar,
         params: &[
             p::DOMAIN,
-            p::cnum("width", 1e-9, 1e9, 1.0, "brick width in domain units"),
-            p::cnum("height", 1e-9, 1e9, 0.5, "brick height"),
-            p::cnum("mortar", 0.0, 1e9, 0.05, "joint width (less than both sides)"),
-            p::cnum("row_offset", 0.0, 1.0, 0.5, "row shift in brick widths (0.5: running bond)"),
-            p::cnum("edge", 0.0, 1e9, 0.0, "joint edge softness in domain units (at most `mortar`)"),
+            p::cnum("width", Range::positive(), 1.0, "brick width in domain units"),
+            p::cnum("height", Range::positive(), 0.5, "brick height"),
+            p::cnum("mortar", Range::closed(0.0, 1e9), 0.05, "joint width (less than both sides)"),
+            p::cnum("row_offset", Bricks::ROW_OFFSET, 0.5, "row shift in brick widths (0.5: running bond)"),
+            p::cnum("edge", Range::closed(0.0, 1e9), 0.0, "joint edge softness in domain units (at most `mortar`)"),
         ],
         tiling: Tiling::Variant,
         build: build_bricks,

@@ -8,7 +8,7 @@
 
 use super::field::{sample3, sample_color2, sample_color3};
 use crate::compile::{Args, Builder, Op, Rows};
-use crate::spec::{p, Default, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
+use crate::spec::{p, DefaultValue, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
 use glam::{DVec2, DVec3, Vec3};
 use proctex::color::ramp::{Interpolation, Ramp};
 use proctex::color::{srgb8_to_linear, srgb_to_linear};
@@ -19,11 +19,12 @@ use proctex::solid::clouds::{sky_ramp, CloudParams, Clouds};
 use proctex::solid::marble::{vein_ramp, Marble, MarbleParams};
 use proctex::solid::wood::{ring_ramp, Wood, WoodParams};
 use proctex::solid::{AxisDistance, PlaneDistance};
+use proctex::Range;
 
 const STOPS: ParamSpec = ParamSpec {
     name: "stops",
     kind: ParamKind::Stops,
-    default: Default::Absent,
+    default: DefaultValue::Absent,
     doc: "ramp stops [[position, r, g, b], ...]; absent: the library's classic ramp",
 };
 const SPACE: ParamSpec = p::choice(
@@ -199,7 +200,7 @@ fn escape_params(a: &Args) -> Result<EscapeParams, String> {
 fn build_mandelbrot(b: &mut Builder, a: &Args) -> Result<usize, String> {
     b.not_tileable("an escape-time fractal is not periodic")?;
     let set = Mandelbrot::new(escape_params(a)?).map_err(err)?;
-    let interior = a.color_const("interior").unwrap_or(Vec3::ZERO);
+    let interior = a.vec3("interior").as_vec3();
     let c =
         EscapeColor::new(set, ramp(a, classic_palette)?, interior, a.num("cycle")?).map_err(err)?;
     sample_color2(b, a, Box::new(c))
@@ -209,7 +210,7 @@ fn build_julia(b: &mut Builder, a: &Args) -> Result<usize, String> {
     b.not_tileable("an escape-time fractal is not periodic")?;
     let k = a.vec3("c");
     let set = Julia::new(DVec2::new(k.x, k.y), escape_params(a)?).map_err(err)?;
-    let interior = a.color_const("interior").unwrap_or(Vec3::ZERO);
+    let interior = a.vec3("interior").as_vec3();
     let c =
         EscapeColor::new(set, ramp(a, classic_palette)?, interior, a.num("cycle")?).map_err(err)?;
     sample_color2(b, a, Box::new(c))
@@ -223,29 +224,37 @@ const PERIODIC: ParamSpec = p::flag(
 const INTERIOR: ParamSpec = ParamSpec {
     name: "interior",
     kind: ParamKind::Vec3,
-    default: Default::Vec3([0.0; 3]),
+    default: DefaultValue::Vec3([0.0; 3]),
     doc: "linear colour of points that never escape",
 };
 
 macro_rules! escape_common {
     () => {
         [
-            p::int("max_iter", 1, 1_000_000, 256, "iteration limit"),
+            p::int_in(
+                "max_iter",
+                EscapeParams::MAX_ITER,
+                EscapeParams::DEFAULT.max_iter as i64,
+                "iteration limit",
+            ),
             p::cnum(
                 "bailout",
-                2.0,
-                1e300,
+                EscapeParams::BAILOUT,
                 256.0,
                 "escape radius (256 gives smooth colouring)",
             ),
             p::cnum(
                 "span",
-                1e-300,
-                1e300,
+                Range::closed(1e-300, 1e300),
                 3.0,
                 "side of the complex-plane square shown by the unit square of the domain",
             ),
-            p::cnum("cycle", 1e-9, 1e9, 32.0, "iterations per ramp cycle"),
+            p::cnum(
+                "cycle",
+                EscapeParams::CYCLE,
+                32.0,
+                "iterations per ramp cycle",
+            ),
             STOPS,
             SPACE,
             INTERPOLATION,
@@ -287,11 +296,10 @@ const JULIA_PARAMS: &[ParamSpec] = &{
         ParamSpec {
             name: "span",
             kind: ParamKind::Number {
-                min: 1e-300,
-                max: 1e300,
+                range: Range::closed(1e-300, 1e300),
                 varying: false,
             },
-            default: Default::Num(3.2),
+            default: DefaultValue::Num(3.2),
             doc: "side of the complex-plane square shown by the unit square of the domain",
         },
         e[0],
@@ -344,17 +352,17 @@ pub const SPECS: &[NodeSpec] = &[
             p::SEED,
             p::vec3("axis_point", [0.5, 0.0, -0.35], "a point on the trunk axis"),
             p::vec3("axis_direction", [0.0, 1.0, 0.25], "the trunk direction"),
-            p::cnum("rings", 1e-9, 1e6, 12.0, "rings per domain unit"),
-            p::cnum("k1", 0.0, 1e3, 0.3, "relative distortion of the distance by Noise1"),
-            p::cnum("f1", 1e-9, 1e6, 1.0, "frequency of Noise1"),
-            p::cnum("k2", 0.0, 1e3, 0.15, "additive distortion by Noise2 (in rings)"),
-            p::cnum("f2", 1e-9, 1e6, 3.0, "frequency of Noise2"),
-            p::cnum("grain", 0.0, 1.0, 0.25, "darkening by the fibre grain (0: none)"),
-            p::cnum("grain_frequency", 1e-9, 1e6, 40.0, "grain frequency"),
-            p::cnum("grain_stretch", 1e-9, 1e6, 25.0, "grain elongation along the axis"),
-            p::int("octaves1", 1, 16, 3, "octaves of Noise1"),
-            p::int("octaves2", 1, 16, 3, "octaves of Noise2"),
-            p::int("grain_octaves", 1, 16, 2, "octaves of the grain noise"),
+            p::cnum("rings", WoodParams::RINGS, 12.0, "rings per domain unit"),
+            p::cnum("k1", WoodParams::K1, 0.3, "relative distortion of the distance by Noise1"),
+            p::cnum("f1", WoodParams::FREQUENCY, 1.0, "frequency of Noise1"),
+            p::cnum("k2", WoodParams::K2, 0.15, "additive distortion by Noise2 (in rings)"),
+            p::cnum("f2", WoodParams::FREQUENCY, 3.0, "frequency of Noise2"),
+            p::cnum("grain", WoodParams::GRAIN, 0.25, "darkening by the fibre grain (0: none)"),
+            p::cnum("grain_frequency", WoodParams::FREQUENCY, 40.0, "grain frequency"),
+            p::cnum("grain_stretch", WoodParams::GRAIN_STRETCH, 25.0, "grain elongation along the axis"),
+            p::int_in("octaves1", FractalParams::OCTAVES, 3, "octaves of Noise1"),
+            p::int_in("octaves2", FractalParams::OCTAVES, 3, "octaves of Noise2"),
+            p::int_in("grain_octaves", FractalParams::OCTAVES, 2, "octaves of the grain noise"),
             STOPS,
             SPACE,
             INTERPOLATION,
@@ -373,10 +381,10 @@ pub const SPECS: &[NodeSpec] = &[
             p::SEED,
             p::vec3("plane_point", [0.0; 3], "a point on the layer plane"),
             p::vec3("plane_normal", [1.0, 0.6, 0.3], "the layer plane normal"),
-            p::cnum("veins", 1e-9, 1e6, 1.1, "layers per domain unit"),
-            p::cnum("k", 0.0, 64.0, 2.0, "turbulence strength"),
-            p::cnum("frequency", 1e-9, 1e6, 0.7, "turbulence frequency"),
-            p::int("octaves", 1, 16, 6, "turbulence octaves"),
+            p::cnum("veins", MarbleParams::VEINS, 1.1, "layers per domain unit"),
+            p::cnum("k", MarbleParams::K, 2.0, "turbulence strength"),
+            p::cnum("frequency", MarbleParams::FREQUENCY, 0.7, "turbulence frequency"),
+            p::int_in("octaves", FractalParams::OCTAVES, 6, "turbulence octaves"),
             STOPS,
             SPACE,
             INTERPOLATION,
@@ -393,12 +401,12 @@ pub const SPECS: &[NodeSpec] = &[
         params: &[
             p::DOMAIN,
             p::SEED,
-            p::cnum("threshold", -1e6, 1e6, -0.05, "noise value where clouds begin"),
-            p::cnum("softness", 1e-6, 16.0, 0.45, "width of the soft edge"),
-            p::cnum("frequency", 1e-9, 1e6, 1.0, "noise frequency"),
-            p::int("octaves", 1, 16, 7, "fBm octaves"),
-            p::cnum("lacunarity", 1.000001, 16.0, 2.0, "fBm lacunarity"),
-            p::cnum("gain", 1e-6, 1.0, 0.5, "fBm gain"),
+            p::cnum("threshold", Range::finite(), -0.05, "noise value where clouds begin"),
+            p::cnum("softness", CloudParams::SOFTNESS, 0.45, "width of the soft edge"),
+            p::cnum("frequency", CloudParams::FREQUENCY, CloudParams::DEFAULT.frequency, "noise frequency"),
+            p::int_in("octaves", FractalParams::OCTAVES, 7, "fBm octaves"),
+            p::cnum("lacunarity", FractalParams::LACUNARITY, 2.0, "fBm lacunarity"),
+            p::cnum("gain", FractalParams::GAIN, 0.5, "fBm gain"),
             STOPS,
             SPACE,
             INTERPOLATION,

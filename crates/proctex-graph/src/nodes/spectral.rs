@@ -15,6 +15,7 @@ use proctex::noise::gabor::{GaborNoise2, GaborOrientation, GaborParams};
 use proctex::noise::sparse::{KernelEval, RadialKernel, SparseNoise2, SparseNoise3, SparseParams};
 use proctex::spectral::fourier::{FourierParams, FourierTexture2, SpectrumShape, TableFilter};
 use proctex::Period;
+use proctex::Range;
 
 /// The filter profile names accepted by `sparse`.
 pub const KERNELS: &[&str] = &["bump2", "bump3", "gaussian"];
@@ -62,7 +63,7 @@ fn build_sparse(b: &mut Builder, a: &Args) -> Result<usize, String> {
     let pts = a.slot("domain")?;
     let radius = a.constant("radius").unwrap_or(1.0);
     let per = grid_period(b, a, pts, f64::from(radius as f32))?;
-    let e = |e: proctex::spectral::error::SpectralError| e.to_string();
+    let e = |e: proctex::noise::NoiseError| e.to_string();
     let out = b.scalar();
     let base = |period: Period<2>| SparseParams::<2> {
         seed: a.seed(),
@@ -210,17 +211,11 @@ pub const SPECS: &[NodeSpec] = &[
                 "2 samples (x, y); 3 samples the solid noise at (x, y, z)",
             ),
             PERIOD,
-            p::cnum(
-                "density",
-                1e-6,
-                300.0,
+            p::cnum("density", SparseParams::<2>::DENSITY,
                 10.0,
                 "mean impulses per filter area (disc, or ball in 3D, of radius `radius`); 10 is the lecture's quality threshold",
             ),
-            p::cnum(
-                "radius",
-                1e-6,
-                1e6,
+            p::cnum("radius", SparseParams::<2>::RADIUS,
                 1.0,
                 "filter radius R in domain units, also the impulse cell side",
             ),
@@ -249,17 +244,11 @@ pub const SPECS: &[NodeSpec] = &[
             p::DOMAIN,
             p::SEED,
             PERIOD,
-            p::cnum(
-                "frequency",
-                0.0,
-                1e6,
+            p::cnum("frequency", Range::closed(0.0, 1e8),
                 4.0,
                 "peak frequency F0 in cycles per domain unit (at most 100 x bandwidth)",
             ),
-            p::cnum(
-                "bandwidth",
-                1e-6,
-                1e6,
+            p::cnum("bandwidth", GaborParams::BANDWIDTH,
                 2.0,
                 "bandwidth a (inverse Gaussian width) in cycles per unit; the kernel radius is sqrt(2)/a",
             ),
@@ -269,17 +258,11 @@ pub const SPECS: &[NodeSpec] = &[
                 "isotropic",
                 "isotropic: each impulse draws its own direction; fixed: every kernel oscillates along `angle`",
             ),
-            p::cnum(
-                "angle",
-                -1e3,
-                1e3,
+            p::cnum("angle", GaborParams::ORIENTATION,
                 0.0,
                 "fixed orientation only: direction in radians, counter-clockwise from +x",
             ),
-            p::cnum(
-                "density",
-                1e-6,
-                300.0,
+            p::cnum("density", GaborParams::DENSITY,
                 16.0,
                 "mean impulses per kernel disc",
             ),
@@ -296,18 +279,18 @@ pub const SPECS: &[NodeSpec] = &[
             p::DOMAIN,
             p::SEED,
             p::int("size", 2, 4096, 256, "table side in samples (the library's limits apply)"),
-            p::cnum("tile", 1e-6, 1e6, 1.0, "the table's period in domain units"),
+            p::cnum("tile", Range::closed(1e-6, 1e6), 1.0, "the table's period in domain units"),
             p::choice(
                 "shape",
                 &["power_law", "annulus", "gaussian"],
                 "power_law",
                 "power spectrum: power_law 1/f^beta, annulus f_lo..f_hi, gaussian bump at f0 of width sigma (cycles per tile)",
             ),
-            p::cnum("beta", -8.0, 8.0, 2.0, "power_law: spectral exponent beta"),
-            p::cnum("f_lo", 0.0, 1e6, 4.0, "annulus: inner radius (cycles per tile)"),
-            p::cnum("f_hi", 0.0, 1e6, 16.0, "annulus: outer radius (cycles per tile)"),
-            p::cnum("f0", 0.0, 1e6, 8.0, "gaussian: centre frequency (cycles per tile)"),
-            p::cnum("sigma", 1e-6, 1e6, 2.0, "gaussian: width (cycles per tile)"),
+            p::cnum("beta", SpectrumShape::BETA, 2.0, "power_law: spectral exponent beta"),
+            p::cnum("f_lo", SpectrumShape::FREQUENCY, 4.0, "annulus: inner radius (cycles per tile)"),
+            p::cnum("f_hi", SpectrumShape::FREQUENCY, 16.0, "annulus: outer radius (cycles per tile)"),
+            p::cnum("f0", SpectrumShape::FREQUENCY, 8.0, "gaussian: centre frequency (cycles per tile)"),
+            p::cnum("sigma", SpectrumShape::SIGMA, 2.0, "gaussian: width (cycles per tile)"),
             p::choice(
                 "filter",
                 &["bilinear", "bspline"],

@@ -20,7 +20,7 @@
 
 use super::field::Sample2;
 use crate::compile::{Args, Builder, Op, Rows};
-use crate::spec::{p, Default, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
+use crate::spec::{p, DefaultValue, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
 use glam::{DVec2, Vec4};
 use proctex::color::srgb_to_linear;
 use proctex::hash::{hash3, to_unit};
@@ -66,10 +66,9 @@ const BORDER: ParamSpec = p::color(
 
 /// The table side parameters of the reaction nodes.
 const fn side(name: &'static str, default: i64) -> ParamSpec {
-    p::int(
+    p::int_in(
         name,
-        3,
-        proctex::reaction::grid::MAX_SIDE as i64,
+        proctex::reaction::SIDE,
         default,
         "simulation grid = table size in texels (cost grows with width x height x steps)",
     )
@@ -395,29 +394,8 @@ fn build_turing(b: &mut Builder, a: &Args) -> Result<usize, String> {
     })
 }
 
-const GS: GrayScott = GrayScott {
-    feed: 0.035,
-    kill: 0.065,
-    du: 0.2,
-    dv: 0.1,
-    dt: 1.0,
-    steps: 6000,
-    width: 128,
-    height: 128,
-    seeds: 24,
-};
-
-const TU: Turing = Turing {
-    s: 0.05,
-    da: 0.25,
-    db: 0.0625,
-    beta: 12.0,
-    jitter: 0.1,
-    dt: 1.0,
-    steps: 8000,
-    width: 128,
-    height: 128,
-};
+const GS: GrayScott = GrayScott::DEFAULT;
+const TU: Turing = Turing::DEFAULT;
 
 const STEPS_DOC: &str = "explicit Euler steps (0 ..= 10000000; the pattern needs thousands)";
 const DT_DOC: &str = "time step; dt * max(diffusion) <= 3/8 and the reaction bound must hold (checked, named in the error)";
@@ -434,7 +412,7 @@ pub const SPECS: &[NodeSpec] = &[
             ParamSpec {
                 name: "path",
                 kind: ParamKind::Text,
-                default: Default::Required,
+                default: DefaultValue::Required,
                 doc: "the image file; a relative path is relative to the description file's folder",
             },
             filter("bilinear"),
@@ -474,15 +452,15 @@ pub const SPECS: &[NodeSpec] = &[
         params: &[
             p::DOMAIN,
             p::SEED,
-            p::cnum("feed", 0.0, 0.2, GS.feed, "feed rate F of u (spots 0.03, stripes 0.026, labyrinth 0.029)"),
-            p::cnum("kill", 0.0, 0.2, GS.kill, "kill rate k of v (spots 0.062, stripes 0.055, labyrinth 0.057)"),
-            p::cnum("du", 0.0, 10.0, GS.du, "diffusion rate of u, texels^2 per unit time"),
-            p::cnum("dv", 0.0, 10.0, GS.dv, "diffusion rate of v"),
-            p::cnum("dt", 1e-6, 10.0, GS.dt, DT_DOC),
-            p::int("steps", 0, 10_000_000, GS.steps as i64, STEPS_DOC),
+            p::cnum("feed", GrayScott::FEED, GS.feed, "feed rate F of u (spots 0.03, stripes 0.026, labyrinth 0.029)"),
+            p::cnum("kill", GrayScott::KILL, GS.kill, "kill rate k of v (spots 0.062, stripes 0.055, labyrinth 0.057)"),
+            p::cnum("du", GrayScott::DU, GS.du, "diffusion rate of u, texels^2 per unit time"),
+            p::cnum("dv", GrayScott::DV, GS.dv, "diffusion rate of v"),
+            p::cnum("dt", GrayScott::DT, GS.dt, DT_DOC),
+            p::int_in("steps", GrayScott::STEPS, GS.steps as i64, STEPS_DOC),
             side("width", GS.width as i64),
             side("height", GS.height as i64),
-            p::int("seeds", 1, 100_000, GS.seeds as i64, "number of initial squares of v"),
+            p::int_in("seeds", GrayScott::SEEDS, GS.seeds as i64, "number of initial squares of v"),
             filter("bspline"),
             WRAP,
             BORDER,
@@ -498,13 +476,13 @@ pub const SPECS: &[NodeSpec] = &[
         params: &[
             p::DOMAIN,
             p::SEED,
-            p::cnum("s", 1e-6, 1.0, TU.s, "reaction rate s (smaller: larger spots; 0.0125 leopard-like)"),
-            p::cnum("da", 0.0, 10.0, TU.da, "diffusion rate of a"),
-            p::cnum("db", 0.0, 10.0, TU.db, "diffusion rate of b"),
-            p::cnum("beta", 0.0, 100.0, TU.beta, "mean of the per-cell beta"),
-            p::cnum("jitter", 0.0, 10.0, TU.jitter, "half-width of the uniform beta jitter"),
-            p::cnum("dt", 1e-6, 10.0, TU.dt, DT_DOC),
-            p::int("steps", 0, 10_000_000, TU.steps as i64, STEPS_DOC),
+            p::cnum("s", Turing::S, TU.s, "reaction rate s (smaller: larger spots; 0.0125 leopard-like)"),
+            p::cnum("da", Turing::DA, TU.da, "diffusion rate of a"),
+            p::cnum("db", Turing::DB, TU.db, "diffusion rate of b"),
+            p::cnum("beta", Turing::BETA, TU.beta, "mean of the per-cell beta"),
+            p::cnum("jitter", Turing::JITTER, TU.jitter, "half-width of the uniform beta jitter"),
+            p::cnum("dt", Turing::DT, TU.dt, DT_DOC),
+            p::int_in("steps", Turing::STEPS, TU.steps as i64, STEPS_DOC),
             side("width", TU.width as i64),
             side("height", TU.height as i64),
             filter("bspline"),

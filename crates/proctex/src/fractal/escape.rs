@@ -27,6 +27,7 @@
 
 use crate::color::ramp::{Interpolation, Ramp};
 use crate::field::{ColorField, Field};
+use crate::param::{Range, RangeError};
 use glam::{DAffine2, DVec2, Vec2, Vec3};
 
 /// Parameters shared by the Mandelbrot and Julia sets.
@@ -43,13 +44,19 @@ pub struct EscapeParams {
     pub plane_from_domain: DAffine2,
 }
 
+impl EscapeParams {
+    /// The defaults ([`Default::default`] returns them), a constant so that
+    /// the description format's node specs read them.
+    pub const DEFAULT: Self = Self {
+        max_iter: 256,
+        bailout: 256.0,
+        plane_from_domain: DAffine2::IDENTITY,
+    };
+}
+
 impl Default for EscapeParams {
     fn default() -> Self {
-        EscapeParams {
-            max_iter: 256,
-            bailout: 256.0,
-            plane_from_domain: DAffine2::IDENTITY,
-        }
+        Self::DEFAULT
     }
 }
 
@@ -64,17 +71,20 @@ impl EscapeParams {
             * DAffine2::from_translation(DVec2::splat(-0.5))
     }
 
+    /// The range of [`EscapeParams::max_iter`].
+    pub const MAX_ITER: Range = Range::closed(1.0, 1e6);
+    /// The range of [`EscapeParams::bailout`].
+    pub const BAILOUT: Range = Range::closed(2.0, f64::MAX);
+    /// The range of a colour cycle length (iterations per ramp repeat).
+    pub const CYCLE: Range = Range::positive();
+
     /// Checks the parameters.
     ///
     /// # Errors
     /// [`EscapeError`] naming the first bad parameter.
     pub fn validate(&self) -> Result<(), EscapeError> {
-        if !(1..=1_000_000).contains(&self.max_iter) {
-            return Err(EscapeError::MaxIter(self.max_iter));
-        }
-        if !(self.bailout.is_finite() && self.bailout >= 2.0) {
-            return Err(EscapeError::Bailout(self.bailout));
-        }
+        Self::MAX_ITER.check("max_iter", f64::from(self.max_iter))?;
+        Self::BAILOUT.check("bailout", self.bailout)?;
         if !(self.plane_from_domain.matrix2.is_finite()
             && self.plane_from_domain.translation.is_finite())
         {
@@ -88,18 +98,13 @@ impl EscapeParams {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum EscapeError {
-    /// `max_iter` must be in `1..=1_000_000`.
-    #[error("max_iter = {0}: must be in 1..=1000000")]
-    MaxIter(u32),
-    /// `bailout` must be finite and `>= 2`.
-    #[error("bailout = {0}: must be finite and >= 2")]
-    Bailout(f64),
+    /// A numeric parameter is outside its range (see the `EscapeParams`
+    /// range constants).
+    #[error(transparent)]
+    Range(#[from] RangeError),
     /// The Julia constant must be finite.
     #[error("julia constant c must be finite")]
     Constant,
-    /// The colour cycle length must be finite and positive.
-    #[error("cycle = {0}: must be finite and > 0")]
-    Cycle(f64),
     /// The domain transform must be finite.
     #[error("plane_from_domain must be finite")]
     Transform,
@@ -297,11 +302,9 @@ impl<S: EscapeSet> EscapeColor<S> {
     /// iterations, a clamped one saturates past it).
     ///
     /// # Errors
-    /// [`EscapeError::Cycle`] unless `cycle` is finite and `> 0`.
+    /// [`EscapeError::Range`] unless `cycle` is finite and `> 0`.
     pub fn new(set: S, ramp: Ramp, interior: Vec3, cycle: f64) -> Result<Self, EscapeError> {
-        if !(cycle.is_finite() && cycle > 0.0) {
-            return Err(EscapeError::Cycle(cycle));
-        }
+        EscapeParams::CYCLE.check("cycle", cycle)?;
         Ok(EscapeColor {
             set,
             ramp,
@@ -498,12 +501,24 @@ mod tests {
             max_iter: 0,
             ..Default::default()
         };
-        assert_eq!(Mandelbrot::new(p), Err(EscapeError::MaxIter(0)));
+        assert!(matches!(
+            Mandelbrot::new(p),
+            Err(EscapeError::Range(RangeError {
+                name: "max_iter",
+                ..
+            }))
+        ));
         let p = EscapeParams {
             bailout: 1.0,
             ..Default::default()
         };
-        assert_eq!(Mandelbrot::new(p), Err(EscapeError::Bailout(1.0)));
+        assert!(matches!(
+            Mandelbrot::new(p),
+            Err(EscapeError::Range(RangeError {
+                name: "bailout",
+                ..
+            }))
+        ));
         assert_eq!(
             Julia::new(DVec2::NAN, EscapeParams::default()),
             Err(EscapeError::Constant)

@@ -1,6 +1,7 @@
 //! The parameters of a fractal sum: shape, octaves, frequency ratios,
 //! offsets, and their ranges.
 
+use crate::param::{Range, RangeError};
 use glam::DVec3;
 
 /// The largest number of octaves a [`super::Fractal`] accepts.
@@ -68,18 +69,24 @@ pub struct FractalParams {
     pub ridge_weight: f32,
 }
 
+impl FractalParams {
+    /// The defaults ([`Default::default`] returns them), a constant so that
+    /// the description format's node specs read them.
+    pub const DEFAULT: Self = Self {
+        kind: FractalKind::Fbm,
+        octaves: 6,
+        frequency: 1.0,
+        lacunarity: 2.0,
+        gain: 0.5,
+        offsets: Offsets::Random,
+        ridge_offset: 1.0,
+        ridge_weight: 2.0,
+    };
+}
+
 impl Default for FractalParams {
     fn default() -> Self {
-        FractalParams {
-            kind: FractalKind::Fbm,
-            octaves: 6,
-            frequency: 1.0,
-            lacunarity: 2.0,
-            gain: 0.5,
-            offsets: Offsets::Random,
-            ridge_offset: 1.0,
-            ridge_weight: 2.0,
-        }
+        Self::DEFAULT
     }
 }
 
@@ -140,29 +147,30 @@ impl FractalParams {
         self
     }
 
+    /// The range of [`FractalParams::octaves`]: `1..=16` ([`MAX_OCTAVES`]).
+    pub const OCTAVES: Range = Range::closed(1.0, MAX_OCTAVES as f64);
+    /// The range of [`FractalParams::frequency`]: finite and positive.
+    pub const FREQUENCY: Range = Range::positive();
+    /// The range of [`FractalParams::lacunarity`]: `(1, 16]`.
+    pub const LACUNARITY: Range = Range::open_closed(1.0, 16.0);
+    /// The range of [`FractalParams::gain`]: `(0, 1]`.
+    pub const GAIN: Range = Range::open_closed(0.0, 1.0);
+    /// The range of [`FractalParams::ridge_offset`]: `[0.1, 2]`.
+    pub const RIDGE_OFFSET: Range = Range::closed(0.1, 2.0);
+    /// The range of [`FractalParams::ridge_weight`]: `[0, 8]`.
+    pub const RIDGE_WEIGHT: Range = Range::closed(0.0, 8.0);
+
     /// Checks every parameter against its documented range.
     ///
     /// # Errors
     /// The first parameter out of range, as a [`FractalError`].
     pub fn validate(&self) -> Result<(), FractalError> {
-        if !(1..=MAX_OCTAVES).contains(&self.octaves) {
-            return Err(FractalError::Octaves(self.octaves));
-        }
-        if !(self.frequency.is_finite() && self.frequency > 0.0) {
-            return Err(FractalError::Frequency(self.frequency));
-        }
-        if !(self.lacunarity > 1.0 && self.lacunarity <= 16.0) {
-            return Err(FractalError::Lacunarity(self.lacunarity));
-        }
-        if !(self.gain > 0.0 && self.gain <= 1.0) {
-            return Err(FractalError::Gain(self.gain));
-        }
-        if !(0.1..=2.0).contains(&self.ridge_offset) {
-            return Err(FractalError::RidgeOffset(self.ridge_offset));
-        }
-        if !(0.0..=8.0).contains(&self.ridge_weight) {
-            return Err(FractalError::RidgeWeight(self.ridge_weight));
-        }
+        Self::OCTAVES.check("octaves", f64::from(self.octaves))?;
+        Self::FREQUENCY.check("frequency", self.frequency)?;
+        Self::LACUNARITY.check("lacunarity", self.lacunarity)?;
+        Self::GAIN.check("gain", f64::from(self.gain))?;
+        Self::RIDGE_OFFSET.check("ridge_offset", f64::from(self.ridge_offset))?;
+        Self::RIDGE_WEIGHT.check("ridge_weight", f64::from(self.ridge_weight))?;
         if let Offsets::Custom(v) = &self.offsets {
             if v.len() < self.octaves as usize {
                 return Err(FractalError::TooFewOffsets {
@@ -182,24 +190,10 @@ impl FractalParams {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum FractalError {
-    /// `octaves` must be in `1..=16`.
-    #[error("octaves = {0}: must be in 1..=16")]
-    Octaves(u32),
-    /// `frequency` must be finite and positive.
-    #[error("frequency = {0}: must be finite and > 0")]
-    Frequency(f64),
-    /// `lacunarity` must be in `(1, 16]`.
-    #[error("lacunarity = {0}: must be in (1, 16]")]
-    Lacunarity(f64),
-    /// `gain` must be in `(0, 1]`.
-    #[error("gain = {0}: must be in (0, 1]")]
-    Gain(f32),
-    /// `ridge_offset` must be in `[0.1, 2]`.
-    #[error("ridge_offset = {0}: must be in [0.1, 2]")]
-    RidgeOffset(f32),
-    /// `ridge_weight` must be in `[0, 8]`.
-    #[error("ridge_weight = {0}: must be in [0, 8]")]
-    RidgeWeight(f32),
+    /// A numeric parameter is outside its range (see the `FractalParams`
+    /// range constants).
+    #[error(transparent)]
+    Range(#[from] RangeError),
     /// Custom offsets need one entry per octave.
     #[error("offsets: {given} given, need one per octave ({octaves})")]
     TooFewOffsets {

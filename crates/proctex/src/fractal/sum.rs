@@ -583,28 +583,26 @@ mod tests {
     #[test]
     fn bad_params_are_named() {
         let e = |p: FractalParams| Fractal::new(sines(0), Seed(0), p).unwrap_err();
-        assert_eq!(e(FractalParams::fbm(0)), FractalError::Octaves(0));
-        assert_eq!(e(FractalParams::fbm(17)), FractalError::Octaves(17));
-        assert!(matches!(
-            e(FractalParams::fbm(3).with_lacunarity(1.0)),
-            FractalError::Lacunarity(_)
-        ));
-        assert!(matches!(
-            e(FractalParams::fbm(3).with_lacunarity(f64::NAN)),
-            FractalError::Lacunarity(_)
-        ));
-        assert!(matches!(
-            e(FractalParams::fbm(3).with_gain(0.0)),
-            FractalError::Gain(_)
-        ));
-        assert!(matches!(
-            e(FractalParams::fbm(3).with_gain(f32::NAN)),
-            FractalError::Gain(_)
-        ));
-        assert!(matches!(
-            e(FractalParams::fbm(3).with_frequency(-1.0)),
-            FractalError::Frequency(_)
-        ));
+        let range = |e: FractalError| match e {
+            FractalError::Range(r) => r.name,
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(range(e(FractalParams::fbm(0))), "octaves");
+        assert_eq!(range(e(FractalParams::fbm(17))), "octaves");
+        assert_eq!(
+            range(e(FractalParams::fbm(3).with_lacunarity(1.0))),
+            "lacunarity"
+        );
+        assert_eq!(
+            range(e(FractalParams::fbm(3).with_lacunarity(f64::NAN))),
+            "lacunarity"
+        );
+        assert_eq!(range(e(FractalParams::fbm(3).with_gain(0.0))), "gain");
+        assert_eq!(range(e(FractalParams::fbm(3).with_gain(f32::NAN))), "gain");
+        assert_eq!(
+            range(e(FractalParams::fbm(3).with_frequency(-1.0))),
+            "frequency"
+        );
         assert_eq!(
             e(FractalParams::fbm(3).with_offsets(Offsets::Custom(vec![DVec3::ZERO; 2]))),
             FractalError::TooFewOffsets {
@@ -616,7 +614,7 @@ mod tests {
             e(FractalParams::fbm(2).with_offsets(Offsets::Custom(vec![DVec3::ZERO, DVec3::NAN]))),
             FractalError::NonFiniteOffset(1)
         );
-        let msg = FractalError::Gain(2.0).to_string();
+        let msg = e(FractalParams::fbm(3).with_gain(2.0)).to_string();
         assert!(msg.contains("gain") && msg.contains("(0, 1]"), "{msg}");
     }
 
@@ -1014,7 +1012,6 @@ mod tests {
         use crate::noise::perlin::{Perlin, PerlinParams};
         use crate::noise::value::{ValueNoise, ValueParams};
         use crate::simd::lattice::line_grad_at;
-        use crate::simd::supported;
         use proptest::prelude::*;
 
         fn bits2(g: &Grad2) -> [u32; 3] {
@@ -1068,7 +1065,7 @@ mod tests {
             f.sample_line_grad(&line, &mut out);
             let got: Vec<_> = out.iter().map(bits2).collect();
             assert_eq!(got, want, "sample_line_grad at {origin} dx {dx}");
-            for level in supported() {
+            for level in crate::simd::tested_levels() {
                 out.fill(Grad2::new(f32::NAN, Vec2::NAN));
                 f.sum_line_grad(
                     &line,
@@ -1096,7 +1093,7 @@ mod tests {
             f.sample_line_grad(&line, &mut out);
             let got: Vec<_> = out.iter().map(bits3).collect();
             assert_eq!(got, want, "sample_line_grad at {origin} step {step}");
-            for level in supported() {
+            for level in crate::simd::tested_levels() {
                 out.fill(Grad3::new(f32::NAN, Vec3::NAN));
                 f.sum_line_grad(
                     &line,

@@ -37,8 +37,9 @@ use crate::kernel::node;
 use crate::lattice::{Cell, Period};
 use crate::noise::impulses::{visit, Cached, Impulses};
 use crate::noise::sparse::{simpson, KernelTable, Poisson, MAX_DENSITY, SPARSE_STD};
+use crate::noise::NoiseError;
+use crate::param::Range;
 use crate::seed::Seed;
-use crate::spectral::error::{check_range, SpectralError};
 use glam::{DVec2, Vec2};
 use std::f64::consts::{PI, TAU};
 
@@ -80,59 +81,52 @@ pub struct GaborParams {
     pub period: Period<2>,
 }
 
+impl GaborParams {
+    /// The defaults ([`Default::default`] returns them), a constant so that
+    /// the description format's node specs read them.
+    pub const DEFAULT: Self = Self {
+        seed: Seed(0),
+        frequency: 4.0,
+        bandwidth: 2.0,
+        orientation: GaborOrientation::Isotropic,
+        density: 16.0,
+        period: Period::NONE,
+    };
+}
+
 impl Default for GaborParams {
     fn default() -> Self {
-        GaborParams {
-            seed: Seed(0),
-            frequency: 4.0,
-            bandwidth: 2.0,
-            orientation: GaborOrientation::Isotropic,
-            density: 16.0,
-            period: Period::NONE,
-        }
+        Self::DEFAULT
     }
 }
 
 impl GaborParams {
+    /// The range of [`GaborParams::bandwidth`], cycles per unit.
+    pub const BANDWIDTH: Range = Range::open_closed(0.0, 1e6);
+    /// The range of [`GaborParams::density`], impulses per kernel disc.
+    pub const DENSITY: Range = Range::open_closed(0.0, MAX_DENSITY as f64);
+    /// The range of a fixed orientation angle, radians.
+    pub const ORIENTATION: Range = Range::closed(-1e6, 1e6);
+
+    /// The range of [`GaborParams::frequency`] for this bandwidth: `[0,
+    /// 100 * bandwidth]` cycles per unit.
+    #[must_use]
+    pub fn frequency_range(&self) -> Range {
+        Range::closed(0.0, f64::from(MAX_FREQUENCY_RATIO * self.bandwidth))
+    }
+
     /// Checks every parameter.
     ///
     /// # Errors
-    /// [`SpectralError::OutOfRange`] naming `bandwidth`, `frequency`,
-    /// `density` or `orientation`.
-    pub fn validate(&self) -> Result<(), SpectralError> {
-        check_range(
-            "bandwidth",
-            self.bandwidth as f64,
-            0.0,
-            1e6,
-            true,
-            "(0, 1e6] cycles per unit",
-        )?;
-        check_range(
-            "frequency",
-            self.frequency as f64,
-            0.0,
-            (MAX_FREQUENCY_RATIO * self.bandwidth) as f64,
-            false,
-            "[0, 100 * bandwidth] cycles per unit",
-        )?;
-        check_range(
-            "density",
-            self.density as f64,
-            0.0,
-            MAX_DENSITY as f64,
-            true,
-            "(0, 300] impulses per kernel disc",
-        )?;
+    /// [`NoiseError::Range`] naming `bandwidth`, `frequency`, `density` or
+    /// `orientation`.
+    pub fn validate(&self) -> Result<(), NoiseError> {
+        Self::BANDWIDTH.check("bandwidth", f64::from(self.bandwidth))?;
+        self.frequency_range()
+            .check("frequency", f64::from(self.frequency))?;
+        Self::DENSITY.check("density", f64::from(self.density))?;
         if let GaborOrientation::Fixed(a) = self.orientation {
-            check_range(
-                "orientation",
-                a as f64,
-                -1e6,
-                1e6,
-                false,
-                "a finite angle in radians",
-            )?;
+            Self::ORIENTATION.check("orientation", f64::from(a))?;
         }
         Ok(())
     }
@@ -213,8 +207,8 @@ impl GaborNoise2 {
     /// A non-periodic Gabor noise.
     ///
     /// # Errors
-    /// [`SpectralError::OutOfRange`] when a parameter is out of range.
-    pub fn new(params: GaborParams) -> Result<Self, SpectralError> {
+    /// [`NoiseError::Range`] when a parameter is out of range.
+    pub fn new(params: GaborParams) -> Result<Self, NoiseError> {
         params.validate()?;
         let radius = params.radius() as f64;
         let k_f = TAU * params.frequency as f64 * radius;

@@ -143,32 +143,11 @@ fn all() -> Vec<(String, Vec<u32>)> {
     out
 }
 
-/// FNV-1a hashes of the bits above. They pin every kernel bit for bit
-/// (the reference a SIMD port must reproduce). Regenerating them is a
-/// deliberate act: run with `PROCTEX_PRINT_NOISE_GOLDEN=1 -- --nocapture`
-/// and paste the printed table.
-const EXPECTED: [(&str, u64); 20] = [
-    ("white2", 0x0ca50c7208e70bd0),
-    ("table2", 0xb2c9abdc92900d85),
-    ("value2 nearest", 0x3b9dafa03136d963),
-    ("value2 linear", 0x388c1f6eb2f4a821),
-    ("value2 smoothstep", 0x488ddb4f610c1d72),
-    ("value2 quintic", 0x933f3de4b9b3dbcf),
-    ("value2 catmull-rom", 0x310483df20cbaa54),
-    ("value2 bspline", 0x748685b400c28f56),
-    ("perlin2", 0x923993846f9930f3),
-    ("improved2", 0x016008a415bd5f09),
-    ("white3", 0x79fd673743d529c0),
-    ("table3", 0x7d06fdd02259f088),
-    ("value3 nearest", 0xf8096cc963c9169c),
-    ("value3 linear", 0x22d85ab7fbea04ac),
-    ("value3 smoothstep", 0x836daf9bd02d9438),
-    ("value3 quintic", 0x8d170021861d1ee7),
-    ("value3 catmull-rom", 0xb0d6d3835aa1232a),
-    ("value3 bspline", 0xcbe42441fc3b9c70),
-    ("perlin3", 0x3fa8bb9a00abe4bb),
-    ("improved3", 0x7d026fb8f067f317),
-];
+/// FNV-1a hashes of the bits above, one `name<TAB>hash` line per kernel in
+/// `golden.txt`. They pin every kernel bit for bit (the reference a SIMD
+/// port must reproduce). Regenerating them is a deliberate act: run with
+/// `PROCTEX_BLESS=1`, which rewrites the file.
+const EXPECTED: &str = include_str!("golden.txt");
 
 #[test]
 fn kernels_are_pinned_bit_for_bit() {
@@ -181,13 +160,29 @@ fn kernels_are_pinned_bit_for_bit() {
             (n, h)
         })
         .collect();
-    if std::env::var_os("PROCTEX_PRINT_NOISE_GOLDEN").is_some() {
-        for (n, h) in &got {
-            println!("(\"{n}\", 0x{h:016x}),");
-        }
+    let text: String = got
+        .iter()
+        .map(|(n, h)| format!("{n}\t{h:016x}\n"))
+        .collect();
+    if std::env::var_os("PROCTEX_BLESS").is_some() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/src/noise/golden.txt");
+        std::fs::write(path, &text).unwrap();
+        return;
     }
-    assert_eq!(got.len(), EXPECTED.len());
-    for ((n, h), (en, eh)) in got.iter().zip(EXPECTED) {
-        assert_eq!((n.as_str(), *h), (en, eh), "noise {n} changed");
+    let expected: Vec<(&str, &str)> = EXPECTED
+        .lines()
+        .filter_map(|l| l.split_once('\t'))
+        .collect();
+    assert_eq!(
+        got.len(),
+        expected.len(),
+        "kernels added or removed: bless on purpose"
+    );
+    for ((n, h), (en, eh)) in got.iter().zip(expected) {
+        assert_eq!(
+            (n.as_str(), format!("{h:016x}")),
+            (en, eh.to_owned()),
+            "noise {n} changed"
+        );
     }
 }

@@ -90,7 +90,7 @@ impl<const D: usize> ImprovedPerlin<D> {
     /// An improved Perlin noise with the given parameters.
     ///
     /// # Errors
-    /// [`NoiseError::OutOfRange`] when `frequency` is outside its range.
+    /// [`NoiseError::Range`] when `frequency` is outside its range.
     pub fn new(params: ImprovedParams<D>) -> Result<Self, NoiseError> {
         check_frequency(params.frequency)?;
         Ok(Self::build(params))

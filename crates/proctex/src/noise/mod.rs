@@ -21,11 +21,13 @@ mod golden;
 #[cfg(test)]
 pub(crate) mod testutil;
 
+use crate::param::{Range, RangeError};
 pub use gabor::{GaborNoise2, GaborParams};
 pub use improved::{ImprovedParams, ImprovedPerlin, ImprovedPerlin2, ImprovedPerlin3};
 pub use perlin::{Perlin, Perlin2, Perlin3, PerlinParams};
 pub use sparse::{KernelEval, RadialKernel, SparseNoise2, SparseNoise3, SparseParams};
 pub use value::{ValueNoise, ValueNoise2, ValueNoise3, ValueParams};
+
 pub use white::{
     TableWhiteNoise, TableWhiteNoise2, TableWhiteNoise3, WhiteNoise, WhiteNoise2, WhiteNoise3,
     WhiteParams,
@@ -36,32 +38,18 @@ pub use white::{
 #[non_exhaustive]
 pub enum NoiseError {
     /// A numeric parameter is outside its allowed range.
-    #[error("noise parameter `{name}` = {value} is out of range: allowed {allowed}")]
-    OutOfRange {
-        /// The parameter's field name.
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-        /// The allowed range, in words.
-        allowed: &'static str,
-    },
+    #[error(transparent)]
+    Range(#[from] RangeError),
 }
 
-/// Smallest and largest accepted frequency: the range of positive normal f32
-/// values, so the f32 entry point's scale is neither 0 nor infinite.
-pub const FREQUENCY_RANGE: (f64, f64) = (f32::MIN_POSITIVE as f64, f32::MAX as f64);
+/// The frequency range of every lattice noise (lattice cells per field
+/// unit): the positive normal f32 values, so the f32 entry point's scale is
+/// neither 0 nor infinite.
+pub const FREQUENCY: Range = Range::closed(f32::MIN_POSITIVE as f64, f32::MAX as f64);
 
 /// Checks a frequency (domain scale, lattice cells per field unit).
 pub(crate) fn check_frequency(frequency: f64) -> Result<(), NoiseError> {
-    if (FREQUENCY_RANGE.0..=FREQUENCY_RANGE.1).contains(&frequency) {
-        Ok(())
-    } else {
-        Err(NoiseError::OutOfRange {
-            name: "frequency",
-            value: frequency,
-            allowed: "finite, 1.2e-38 <= frequency <= 3.4e38",
-        })
-    }
+    Ok(FREQUENCY.check("frequency", frequency)?)
 }
 
 /// Implements `Field<PointOf<D>>` for a lattice noise `$t<D>` (every

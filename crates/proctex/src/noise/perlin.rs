@@ -48,6 +48,7 @@ use crate::field::Reseed;
 use crate::kernel::gradient::lecture_term_bound;
 use crate::kernel::{Kind, Lattice};
 use crate::lattice::Period;
+use crate::param::Range;
 use crate::seed::Seed;
 
 /// Parameters of [`Perlin`].
@@ -65,6 +66,11 @@ pub struct PerlinParams<const D: usize> {
     /// component without hiding the gradient structure. Allowed: finite,
     /// `0 ..= 1e6`.
     pub value_amplitude: f32,
+}
+
+impl<const D: usize> PerlinParams<D> {
+    /// The range of [`PerlinParams::value_amplitude`].
+    pub const VALUE_AMPLITUDE: Range = Range::closed(0.0, 1e6);
 }
 
 impl<const D: usize> Default for PerlinParams<D> {
@@ -104,18 +110,12 @@ impl<const D: usize> Perlin<D> {
     /// A lecture Perlin noise with the given parameters.
     ///
     /// # Errors
-    /// [`NoiseError::OutOfRange`] when `frequency` or `value_amplitude` is
+    /// [`NoiseError::Range`] when `frequency` or `value_amplitude` is
     /// outside its range.
     pub fn new(params: PerlinParams<D>) -> Result<Self, NoiseError> {
         check_frequency(params.frequency)?;
-        let a = params.value_amplitude;
-        if !(0.0..=1e6).contains(&a) {
-            return Err(NoiseError::OutOfRange {
-                name: "value_amplitude",
-                value: f64::from(a),
-                allowed: "0 <= value_amplitude <= 1e6",
-            });
-        }
+        PerlinParams::<D>::VALUE_AMPLITUDE
+            .check("value_amplitude", f64::from(params.value_amplitude))?;
         Ok(Self::build(params))
     }
 
@@ -313,6 +313,7 @@ mod tests {
         lecture_weights,
     };
     use crate::noise::testutil::stencil_inside;
+    use crate::param::RangeError;
     use glam::{DVec2, DVec3, Vec2, Vec3};
     use proptest::prelude::*;
 
@@ -472,10 +473,10 @@ mod tests {
             .unwrap_err();
             assert!(matches!(
                 e,
-                NoiseError::OutOfRange {
+                NoiseError::Range(RangeError {
                     name: "value_amplitude",
                     ..
-                }
+                })
             ));
         }
         assert!(Perlin3::new(PerlinParams {

@@ -66,8 +66,9 @@ use crate::lattice::{Cell, Period};
 use crate::noise::impulses::{
     cells, for_hits, neighbour, out_of_reach, visit, Block, Cached, Impulses,
 };
+use crate::noise::NoiseError;
+use crate::param::Range;
 use crate::seed::Seed;
-use crate::spectral::error::{check_range, SpectralError};
 use std::f64::consts::PI;
 use std::sync::Arc;
 
@@ -169,34 +170,39 @@ pub struct SparseParams<const D: usize> {
     pub period: Period<D>,
 }
 
+impl<const D: usize> SparseParams<D> {
+    /// The defaults ([`Default::default`] returns them), a constant so that
+    /// the description format's node specs read them.
+    pub const DEFAULT: Self = Self {
+        seed: Seed(0),
+        density: 10.0,
+        radius: 1.0,
+        kernel: RadialKernel::Bump3,
+        eval: KernelEval::Table,
+        period: Period::NONE,
+    };
+}
+
 impl<const D: usize> Default for SparseParams<D> {
     fn default() -> Self {
-        SparseParams {
-            seed: Seed(0),
-            density: 10.0,
-            radius: 1.0,
-            kernel: RadialKernel::Bump3,
-            eval: KernelEval::Table,
-            period: Period::NONE,
-        }
+        Self::DEFAULT
     }
 }
 
 impl<const D: usize> SparseParams<D> {
+    /// The range of [`SparseParams::density`].
+    pub const DENSITY: Range = Range::open_closed(0.0, MAX_DENSITY as f64);
+    /// The range of [`SparseParams::radius`].
+    pub const RADIUS: Range = Range::open_closed(0.0, 1e6);
+
     /// Checks every parameter.
     ///
     /// # Errors
-    /// [`SpectralError::OutOfRange`] naming `density` or `radius`.
-    pub fn validate(&self) -> Result<(), SpectralError> {
-        check_range(
-            "density",
-            self.density as f64,
-            0.0,
-            MAX_DENSITY as f64,
-            true,
-            "(0, 300] impulses per filter area",
-        )?;
-        check_range("radius", self.radius as f64, 0.0, 1e6, true, "(0, 1e6]")
+    /// [`NoiseError::Range`] naming `density` or `radius`.
+    pub fn validate(&self) -> Result<(), NoiseError> {
+        Self::DENSITY.check("density", f64::from(self.density))?;
+        Self::RADIUS.check("radius", f64::from(self.radius))?;
+        Ok(())
     }
 }
 
@@ -313,7 +319,7 @@ struct Core {
 }
 
 impl Core {
-    fn new<const D: usize>(params: &SparseParams<D>) -> Result<Self, SpectralError> {
+    fn new<const D: usize>(params: &SparseParams<D>) -> Result<Self, NoiseError> {
         params.validate()?;
         let dim = D;
         let kernel = params.kernel;
@@ -450,8 +456,8 @@ impl<const D: usize> SparseNoise<D> {
     /// The noise for `params` (periodic when `params.period` is).
     ///
     /// # Errors
-    /// [`SpectralError::OutOfRange`] when a parameter is out of range.
-    pub fn new(params: SparseParams<D>) -> Result<Self, SpectralError> {
+    /// [`NoiseError::Range`] when a parameter is out of range.
+    pub fn new(params: SparseParams<D>) -> Result<Self, NoiseError> {
         Ok(SparseNoise {
             core: Core::new(&params)?,
             params,

@@ -89,7 +89,7 @@ impl<const D: usize> ValueNoise<D> {
     /// A value noise with the given parameters.
     ///
     /// # Errors
-    /// [`NoiseError::OutOfRange`] when `frequency` is outside its range.
+    /// [`NoiseError::Range`] when `frequency` is outside its range.
     pub fn new(params: ValueParams<D>) -> Result<Self, NoiseError> {
         check_frequency(params.frequency)?;
         Ok(Self::build(params))

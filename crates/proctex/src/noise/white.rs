@@ -91,7 +91,7 @@ impl<const D: usize> WhiteNoise<D> {
     /// A white noise with the given parameters.
     ///
     /// # Errors
-    /// [`NoiseError::OutOfRange`] when `frequency` is outside its range.
+    /// [`NoiseError::Range`] when `frequency` is outside its range.
     pub fn new(params: WhiteParams<D>) -> Result<Self, NoiseError> {
         check_frequency(params.frequency)?;
         Ok(Self::build(params))
@@ -146,7 +146,7 @@ impl<const D: usize> TableWhiteNoise<D> {
     /// A table white noise; the tables are drawn from `params.seed`.
     ///
     /// # Errors
-    /// [`NoiseError::OutOfRange`] when `frequency` is outside its range.
+    /// [`NoiseError::Range`] when `frequency` is outside its range.
     pub fn new(params: WhiteParams<D>) -> Result<Self, NoiseError> {
         check_frequency(params.frequency)?;
         Ok(Self::build(params))
@@ -444,10 +444,10 @@ mod tests {
             let e = WhiteNoise2::new(p2(0, f)).unwrap_err();
             assert!(matches!(
                 e,
-                NoiseError::OutOfRange {
+                NoiseError::Range(crate::param::RangeError {
                     name: "frequency",
                     ..
-                }
+                })
             ));
             assert!(TableWhiteNoise3::new(p3(0, f)).is_err());
         }

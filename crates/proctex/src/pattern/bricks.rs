@@ -3,6 +3,7 @@
 use super::stripes::SquareWave;
 use super::PatternError;
 use crate::field::{Field, Grad2};
+use crate::param::{End, Range};
 use glam::{DVec2, Vec2};
 
 /// Bricks laid in rows: 1 on a brick, 0 in the mortar joints.
@@ -30,42 +31,27 @@ pub struct Bricks {
 }
 
 impl Bricks {
+    /// The range of the row offset, in brick widths.
+    pub const ROW_OFFSET: Range = Range::closed(0.0, 1.0);
+
     /// Bricks of `size` (domain units), joints `mortar` wide (less than both
     /// sides), rows shifted by `row_offset` brick widths (`[0, 1]`, 0.5 is
     /// running bond), joint edges `edge` domain units wide (`[0, mortar]`).
     ///
     /// # Errors
-    /// [`PatternError::Size`], [`PatternError::Range`] or
-    /// [`PatternError::Edge`] naming the parameter.
+    /// [`PatternError::Range`] naming the parameter and its range.
     pub fn new(size: DVec2, mortar: f64, row_offset: f64, edge: f64) -> Result<Self, PatternError> {
-        for (name, v) in [("width", size.x), ("height", size.y)] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(PatternError::Size { name, value: v });
-            }
-        }
+        Range::positive().check("width", size.x)?;
+        Range::positive().check("height", size.y)?;
         let min_side = size.x.min(size.y);
-        if !(mortar >= 0.0 && mortar < min_side) {
-            return Err(PatternError::Range {
-                name: "mortar",
-                value: mortar,
-                range: "[0, min(width, height))",
-            });
-        }
-        if !(0.0..=1.0).contains(&row_offset) {
-            return Err(PatternError::Range {
-                name: "row_offset",
-                value: row_offset,
-                range: "[0, 1]",
-            });
-        }
-        let max_edge = mortar.min(min_side - mortar);
-        if !(0.0..=max_edge).contains(&edge) {
-            return Err(PatternError::Edge {
-                name: "edge",
-                value: edge,
-                max: max_edge,
-            });
-        }
+        // [0, min(width, height)).
+        let mortar_range = Range {
+            max_end: End::Open,
+            ..Range::closed(0.0, min_side)
+        };
+        mortar_range.check("mortar", mortar)?;
+        Self::ROW_OFFSET.check("row_offset", row_offset)?;
+        Range::closed(0.0, mortar.min(min_side - mortar)).check("edge", edge)?;
         let wave = |side: f64| SquareWave::new((1.0 - mortar / side) as f32, edge / side);
         Ok(Bricks {
             size,
@@ -141,22 +127,31 @@ mod tests {
     fn brick_params_are_checked() {
         assert!(matches!(
             Bricks::new(DVec2::new(0.0, 1.0), 0.1, 0.5, 0.0),
-            Err(PatternError::Size { name: "width", .. })
+            Err(PatternError::Range(crate::param::RangeError {
+                name: "width",
+                ..
+            }))
         ));
         assert!(matches!(
             Bricks::new(DVec2::ONE, 1.0, 0.5, 0.0),
-            Err(PatternError::Range { name: "mortar", .. })
+            Err(PatternError::Range(crate::param::RangeError {
+                name: "mortar",
+                ..
+            }))
         ));
         assert!(matches!(
             Bricks::new(DVec2::ONE, 0.1, 1.5, 0.0),
-            Err(PatternError::Range {
+            Err(PatternError::Range(crate::param::RangeError {
                 name: "row_offset",
                 ..
-            })
+            }))
         ));
         assert!(matches!(
             Bricks::new(DVec2::ONE, 0.1, 0.5, 0.2),
-            Err(PatternError::Edge { .. })
+            Err(PatternError::Range(crate::param::RangeError {
+                name: "edge",
+                ..
+            }))
         ));
     }
 

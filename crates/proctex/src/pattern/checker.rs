@@ -3,6 +3,7 @@
 use super::stripes::SquareWave;
 use super::PatternError;
 use crate::field::{Field, Grad2, Grad3};
+use crate::param::Range;
 use glam::{DVec2, DVec3, Vec2, Vec3};
 
 /// A checkerboard of cubes (3D) or squares (2D, the plane `z = 0` of the 3D
@@ -31,26 +32,17 @@ pub struct Checker {
 }
 
 impl Checker {
+    /// The range of the edge width, in cells.
+    pub const EDGE: Range = Range::closed(0.0, 1.0);
+
     /// Cells of side `size` (domain units, `> 0`), with smooth edges `edge`
     /// cells wide (`[0, 1]`; `0` = hard edges).
     ///
     /// # Errors
-    /// [`PatternError::Size`] for a bad size, [`PatternError::Edge`] for a bad
-    /// edge width.
+    /// [`PatternError::Range`] for a bad size or edge width.
     pub fn new(size: f64, edge: f64) -> Result<Self, PatternError> {
-        if !(size.is_finite() && size > 0.0) {
-            return Err(PatternError::Size {
-                name: "size",
-                value: size,
-            });
-        }
-        if !(0.0..=1.0).contains(&edge) {
-            return Err(PatternError::Edge {
-                name: "edge",
-                value: edge,
-                max: 1.0,
-            });
-        }
+        Range::positive().check("size", size)?;
+        Self::EDGE.check("edge", edge)?;
         // One wave period covers two cells.
         let wave = SquareWave::new(0.5, edge * 0.5)?;
         Ok(Checker { size, wave })
@@ -161,11 +153,11 @@ mod tests {
         assert_eq!(Field::<DVec3>::sample64(&c, DVec3::INFINITY), 0.0);
         assert!(matches!(
             Checker::new(0.0, 0.0),
-            Err(PatternError::Size { .. })
+            Err(PatternError::Range(_))
         ));
         assert!(matches!(
             Checker::new(1.0, 1.5),
-            Err(PatternError::Edge { .. })
+            Err(PatternError::Range(_))
         ));
         // Large coordinates: cells still alternate.
         let x = 1e9;

@@ -14,6 +14,8 @@ pub mod bricks;
 pub mod checker;
 pub mod stripes;
 
+use crate::param::RangeError;
+
 pub use bricks::Bricks;
 pub use checker::Checker;
 pub use stripes::{SquareWave, Stripes};
@@ -22,38 +24,10 @@ pub use stripes::{SquareWave, Stripes};
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum PatternError {
-    /// A period or size must be finite and `> 0`.
-    #[error("{name} = {value}: must be finite and > 0")]
-    Size {
-        /// Which parameter.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-    },
-    /// The duty cycle must be in `[0, 1]`.
-    #[error("duty = {0}: must be in [0, 1]")]
-    Duty(f32),
-    /// The edge width must be in `[0, max]`.
-    #[error("{name} = {value}: must be in [0, {max}]")]
-    Edge {
-        /// Which parameter.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// The largest allowed value for the other parameters given.
-        max: f64,
-    },
+    /// A numeric parameter is outside its range.
+    #[error(transparent)]
+    Range(#[from] RangeError),
     /// A direction must be finite and non-zero.
     #[error("direction must be finite and non-zero")]
     Direction,
-    /// Another parameter must be finite and within its range.
-    #[error("{name} = {value}: must be finite and in {range}")]
-    Range {
-        /// Which parameter.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// The allowed range, as text.
-        range: &'static str,
-    },
 }

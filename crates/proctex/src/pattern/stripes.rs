@@ -2,6 +2,7 @@
 
 use super::PatternError;
 use crate::field::{Field, Grad2, Grad3};
+use crate::param::Range;
 use glam::{DVec2, DVec3, Vec2, Vec3};
 
 #[inline]
@@ -28,24 +29,18 @@ pub struct SquareWave {
 }
 
 impl SquareWave {
+    /// The range of the duty cycle.
+    pub const DUTY: Range = Range::closed(0.0, 1.0);
+
     /// A square wave with the given duty cycle (`[0, 1]`) and edge width
     /// (`[0, min(duty, 1 - duty)]`, in periods).
     ///
     /// # Errors
-    /// [`PatternError::Duty`] or [`PatternError::Edge`].
+    /// [`PatternError::Range`] for a bad duty cycle or edge width.
     pub fn new(duty: f32, edge: f64) -> Result<Self, PatternError> {
-        if !(0.0..=1.0).contains(&duty) {
-            return Err(PatternError::Duty(duty));
-        }
+        Self::DUTY.check("duty", f64::from(duty))?;
         let d = f64::from(duty);
-        let max = d.min(1.0 - d);
-        if !(0.0..=max).contains(&edge) {
-            return Err(PatternError::Edge {
-                name: "edge",
-                value: edge,
-                max,
-            });
-        }
+        Range::closed(0.0, d.min(1.0 - d)).check("edge", edge)?;
         Ok(SquareWave { duty: d, edge })
     }
 
@@ -101,16 +96,11 @@ impl Stripes {
     ///
     /// # Errors
     /// [`PatternError::Direction`] for a zero or non-finite direction,
-    /// [`PatternError::Size`] for a bad period, and the errors of
+    /// [`PatternError::Range`] for a bad period, and the errors of
     /// [`SquareWave::new`].
     pub fn new(direction: DVec3, period: f64, duty: f32, edge: f64) -> Result<Self, PatternError> {
         let dir = direction.try_normalize().ok_or(PatternError::Direction)?;
-        if !(period.is_finite() && period > 0.0) {
-            return Err(PatternError::Size {
-                name: "period",
-                value: period,
-            });
-        }
+        Range::positive().check("period", period)?;
         Ok(Stripes {
             dir,
             period,
@@ -218,18 +208,21 @@ mod tests {
 
     #[test]
     fn bad_wave_params() {
-        assert_eq!(SquareWave::new(1.5, 0.0), Err(PatternError::Duty(1.5)));
+        assert!(matches!(
+            SquareWave::new(1.5, 0.0),
+            Err(PatternError::Range(_))
+        ));
         assert!(matches!(
             SquareWave::new(f32::NAN, 0.0),
-            Err(PatternError::Duty(_))
+            Err(PatternError::Range(_))
         ));
         assert!(matches!(
             SquareWave::new(0.2, 0.3),
-            Err(PatternError::Edge { .. })
+            Err(PatternError::Range(_))
         ));
         assert!(matches!(
             SquareWave::new(0.5, -0.1),
-            Err(PatternError::Edge { .. })
+            Err(PatternError::Range(_))
         ));
         assert_eq!(
             Stripes::new(DVec3::ZERO, 1.0, 0.5, 0.0),
@@ -241,7 +234,7 @@ mod tests {
         );
         assert!(matches!(
             Stripes::new(DVec3::X, 0.0, 0.5, 0.0),
-            Err(PatternError::Size { .. })
+            Err(PatternError::Range(_))
         ));
     }
 

@@ -25,8 +25,9 @@
 //! to `[0, 1]` by [`normalised`] (robust percentiles).
 
 use super::grid::{check_size, State, DIFFUSION_LIMIT};
-use super::{check_bound, check_range, ReactionError};
+use super::{check_bound, ReactionError};
 use crate::hash::{hash2, to_signed_unit, CellRng};
+use crate::param::Range;
 use crate::seed::Seed;
 use crate::table::Texture;
 
@@ -53,36 +54,57 @@ pub struct GrayScott {
     pub seeds: u32,
 }
 
+impl GrayScott {
+    /// The defaults ([`Default::default`] returns them), a constant so that
+    /// the description format's node specs read them.
+    pub const DEFAULT: Self = Self {
+        feed: 0.035,
+        kill: 0.065,
+        du: 0.2,
+        dv: 0.1,
+        dt: 1.0,
+        steps: 6000,
+        width: 128,
+        height: 128,
+        seeds: 24,
+    };
+}
+
 impl Default for GrayScott {
     fn default() -> Self {
-        GrayScott {
-            feed: 0.035,
-            kill: 0.065,
-            du: 0.2,
-            dv: 0.1,
-            dt: 1.0,
-            steps: 6000,
-            width: 128,
-            height: 128,
-            seeds: 24,
-        }
+        Self::DEFAULT
     }
 }
 
 impl GrayScott {
+    /// The range of [`GrayScott::feed`].
+    pub const FEED: Range = Range::closed(0.0, 0.2);
+    /// The range of [`GrayScott::kill`].
+    pub const KILL: Range = Range::closed(0.0, 0.2);
+    /// The range of [`GrayScott::du`].
+    pub const DU: Range = Range::closed(0.0, 10.0);
+    /// The range of [`GrayScott::dv`].
+    pub const DV: Range = Range::closed(0.0, 10.0);
+    /// The range of [`GrayScott::dt`].
+    pub const DT: Range = Range::closed(1e-6, 10.0);
+    /// The range of [`GrayScott::steps`].
+    pub const STEPS: Range = Range::closed(0.0, 1e7);
+    /// The range of [`GrayScott::seeds`].
+    pub const SEEDS: Range = Range::closed(1.0, 1e5);
+
     /// Checks ranges and the stability bounds.
     ///
     /// # Errors
-    /// [`ReactionError::Parameter`] or [`ReactionError::Unstable`] naming
+    /// [`ReactionError::Range`] or [`ReactionError::Unstable`] naming
     /// the parameter or bound.
     pub fn validate(&self) -> Result<(), ReactionError> {
-        check_range("feed", self.feed, 0.0, 0.2, "0 ..= 0.2")?;
-        check_range("kill", self.kill, 0.0, 0.2, "0 ..= 0.2")?;
-        check_range("du", self.du, 0.0, 10.0, "0 ..= 10")?;
-        check_range("dv", self.dv, 0.0, 10.0, "0 ..= 10")?;
-        check_range("dt", self.dt, 1e-6, 10.0, "1e-6 ..= 10")?;
-        check_range("steps", self.steps as f64, 0.0, 1e7, "0 ..= 10000000")?;
-        check_range("seeds", self.seeds as f64, 1.0, 1e5, "1 ..= 100000")?;
+        Self::FEED.check("feed", self.feed)?;
+        Self::KILL.check("kill", self.kill)?;
+        Self::DU.check("du", self.du)?;
+        Self::DV.check("dv", self.dv)?;
+        Self::DT.check("dt", self.dt)?;
+        Self::STEPS.check("steps", self.steps as f64)?;
+        Self::SEEDS.check("seeds", self.seeds as f64)?;
         check_size(self.width, self.height)?;
         check_bound(
             "dt * max(du, dv)",
@@ -239,7 +261,7 @@ mod tests {
         .validate()
         .unwrap_err()
         .to_string();
-        assert!(e.contains("feed") && e.contains("0 ..= 0.2"), "{e}");
+        assert!(e.contains("`feed`") && e.contains("[0, 0.2]"), "{e}");
         assert!(GrayScott {
             width: 2,
             ..small()

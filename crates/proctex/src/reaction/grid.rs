@@ -207,9 +207,8 @@ impl State {
 
 /// Validates a grid size.
 pub(crate) fn check_size(width: usize, height: usize) -> Result<(), ReactionError> {
-    let allowed = "3 ..= 4096";
-    super::check_range("width", width as f64, 3.0, MAX_SIDE as f64, allowed)?;
-    super::check_range("height", height as f64, 3.0, MAX_SIDE as f64, allowed)
+    super::SIDE.check("width", width as f64)?;
+    Ok(super::SIDE.check("height", height as f64)?)
 }
 
 #[cfg(test)]
@@ -313,10 +312,7 @@ mod tests {
                 }
                 (a, b) = (na, nb);
             }
-            for level in crate::simd::Level::ALL
-                .into_iter()
-                .filter(|l| l.is_supported())
-            {
+            for level in crate::simd::tested_levels() {
                 let (pa, pb) = (rows_of(&a0, w, h, 1 % h), rows_of(&b0, w, h, 1 % h));
                 let (mut ra, mut rb) = (vec![0.0; w], vec![0.0; w]);
                 let (mut qa, mut qb) = (vec![0.0; w], vec![0.0; w]);

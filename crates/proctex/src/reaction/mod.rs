@@ -45,15 +45,8 @@ pub use turing::Turing;
 #[non_exhaustive]
 pub enum ReactionError {
     /// A parameter is outside its allowed range.
-    #[error("reaction-diffusion parameter {name} = {value} is out of range; allowed: {allowed}")]
-    Parameter {
-        /// The parameter (`feed`, `width`, ...).
-        name: &'static str,
-        /// The value given.
-        value: f64,
-        /// The allowed range.
-        allowed: &'static str,
-    },
+    #[error(transparent)]
+    Range(#[from] crate::param::RangeError),
     /// The explicit scheme would be unstable for these parameters.
     #[error(
         "unstable reaction-diffusion parameters: {bound} is {value:.4}, must be <= {limit} ({why})"
@@ -76,24 +69,8 @@ pub enum ReactionError {
     },
 }
 
-/// Checks `lo <= value <= hi` (and finite).
-pub(crate) fn check_range(
-    name: &'static str,
-    value: f64,
-    lo: f64,
-    hi: f64,
-    allowed: &'static str,
-) -> Result<(), ReactionError> {
-    if value.is_finite() && value >= lo && value <= hi {
-        Ok(())
-    } else {
-        Err(ReactionError::Parameter {
-            name,
-            value,
-            allowed,
-        })
-    }
-}
+/// The range of a grid side (`width`, `height`): `[3, 4096]`.
+pub const SIDE: crate::param::Range = crate::param::Range::closed(3.0, grid::MAX_SIDE as f64);
 
 /// Checks `value <= limit`.
 pub(crate) fn check_bound(

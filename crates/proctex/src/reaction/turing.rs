@@ -20,8 +20,9 @@
 
 use super::gray_scott::normalised;
 use super::grid::{check_size, State, DIFFUSION_LIMIT};
-use super::{check_bound, check_range, ReactionError};
+use super::{check_bound, ReactionError};
 use crate::hash::{hash2, to_signed_unit};
+use crate::param::Range;
 use crate::seed::Seed;
 use crate::table::Texture;
 
@@ -48,35 +49,56 @@ pub struct Turing {
     pub height: usize,
 }
 
+impl Turing {
+    /// The defaults ([`Default::default`] returns them), a constant so that
+    /// the description format's node specs read them.
+    pub const DEFAULT: Self = Self {
+        s: 0.05,
+        da: 0.25,
+        db: 0.0625,
+        beta: 12.0,
+        jitter: 0.1,
+        dt: 1.0,
+        steps: 8000,
+        width: 128,
+        height: 128,
+    };
+}
+
 impl Default for Turing {
     fn default() -> Self {
-        Turing {
-            s: 0.05,
-            da: 0.25,
-            db: 0.0625,
-            beta: 12.0,
-            jitter: 0.1,
-            dt: 1.0,
-            steps: 8000,
-            width: 128,
-            height: 128,
-        }
+        Self::DEFAULT
     }
 }
 
 impl Turing {
+    /// The range of [`Turing::s`].
+    pub const S: Range = Range::closed(1e-6, 1.0);
+    /// The range of [`Turing::da`].
+    pub const DA: Range = Range::closed(0.0, 10.0);
+    /// The range of [`Turing::db`].
+    pub const DB: Range = Range::closed(0.0, 10.0);
+    /// The range of [`Turing::beta`].
+    pub const BETA: Range = Range::closed(0.0, 100.0);
+    /// The range of [`Turing::jitter`].
+    pub const JITTER: Range = Range::closed(0.0, 10.0);
+    /// The range of [`Turing::dt`].
+    pub const DT: Range = Range::closed(1e-6, 10.0);
+    /// The range of [`Turing::steps`].
+    pub const STEPS: Range = Range::closed(0.0, 1e7);
+
     /// Checks ranges and the stability bounds.
     ///
     /// # Errors
-    /// [`ReactionError::Parameter`] or [`ReactionError::Unstable`].
+    /// [`ReactionError::Range`] or [`ReactionError::Unstable`].
     pub fn validate(&self) -> Result<(), ReactionError> {
-        check_range("s", self.s, 1e-6, 1.0, "1e-6 ..= 1")?;
-        check_range("da", self.da, 0.0, 10.0, "0 ..= 10")?;
-        check_range("db", self.db, 0.0, 10.0, "0 ..= 10")?;
-        check_range("beta", self.beta, 0.0, 100.0, "0 ..= 100")?;
-        check_range("jitter", self.jitter, 0.0, 10.0, "0 ..= 10")?;
-        check_range("dt", self.dt, 1e-6, 10.0, "1e-6 ..= 10")?;
-        check_range("steps", self.steps as f64, 0.0, 1e7, "0 ..= 10000000")?;
+        Self::S.check("s", self.s)?;
+        Self::DA.check("da", self.da)?;
+        Self::DB.check("db", self.db)?;
+        Self::BETA.check("beta", self.beta)?;
+        Self::JITTER.check("jitter", self.jitter)?;
+        Self::DT.check("dt", self.dt)?;
+        Self::STEPS.check("steps", self.steps as f64)?;
         check_size(self.width, self.height)?;
         check_bound(
             "dt * max(da, db)",

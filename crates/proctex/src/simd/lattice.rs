@@ -557,7 +557,6 @@ pub(crate) mod tests {
         WhiteParams,
     };
     use crate::seed::Seed;
-    use crate::simd::supported;
     use glam::{DVec2, DVec3, Vec2, Vec3};
     use proptest::prelude::*;
 
@@ -592,7 +591,7 @@ pub(crate) mod tests {
                 Grad::new(v, G::from_fn(|a| g[a]))
             })
             .collect();
-        for level in supported() {
+        for level in crate::simd::tested_levels() {
             let mut out = vec![f32::NAN; n];
             line_at(k, level, line, &mut out);
             assert_eq!(fbits(&out), reference, "{level:?} values");

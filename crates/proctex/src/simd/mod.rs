@@ -157,6 +157,26 @@ pub fn supported() -> Vec<Level> {
         .collect()
 }
 
+/// The levels the SIMD tests compare (every level this CPU supports),
+/// saying on stderr which levels they cannot run here, so a missing level is
+/// a visible skip rather than a silent comparison of the scalar path with
+/// itself.
+#[cfg(test)]
+pub(crate) fn tested_levels() -> Vec<Level> {
+    let missing: Vec<&str> = Level::ALL
+        .into_iter()
+        .filter(|l| !l.is_supported())
+        .map(Level::name)
+        .collect();
+    if !missing.is_empty() {
+        eprintln!(
+            "SIMD tests skip levels this CPU lacks: {}",
+            missing.join(", ")
+        );
+    }
+    supported()
+}
+
 /// Defines a dispatching entry point `unsafe $name(level, args..)` for the
 /// generic kernel `$imp::<B: Backend>(args..)`: one `#[target_feature]` copy
 /// per x86 level, the [`backend::Lane1`] copy for `Level::Scalar` and other

@@ -17,6 +17,7 @@ use crate::color::ramp::{Interpolation, Ramp};
 use crate::field::{sample_line_scaled, sample_points_scaled, ColorField, Field, Line, Point};
 use crate::fractal::{presets, Fractal, FractalParams};
 use crate::noise::perlin::Perlin2;
+use crate::param::Range;
 use crate::seed::Seed;
 use glam::Vec3;
 
@@ -32,43 +33,36 @@ pub struct CloudParams {
     pub frequency: f64,
 }
 
+impl CloudParams {
+    /// The defaults ([`Default::default`] returns them), a constant so that
+    /// the description format's node specs read them.
+    pub const DEFAULT: Self = Self {
+        threshold: -0.05,
+        softness: 0.45,
+        frequency: 1.0,
+    };
+}
+
 impl Default for CloudParams {
     fn default() -> Self {
-        CloudParams {
-            threshold: -0.05,
-            softness: 0.45,
-            frequency: 1.0,
-        }
+        Self::DEFAULT
     }
 }
 
 impl CloudParams {
+    /// The range of [`CloudParams::softness`].
+    pub const SOFTNESS: Range = Range::open_closed(0.0, 16.0);
+    /// The range of [`CloudParams::frequency`].
+    pub const FREQUENCY: Range = Range::open_closed(0.0, 1e6);
+
     /// Checks every parameter against its documented range.
     ///
     /// # Errors
     /// [`SolidError::Range`] naming the first bad parameter.
     pub fn validate(&self) -> Result<(), SolidError> {
-        if !self.threshold.is_finite() {
-            return Err(SolidError::Range {
-                name: "threshold",
-                value: f64::from(self.threshold),
-                range: "finite",
-            });
-        }
-        if !(self.softness > 0.0 && self.softness <= 16.0) {
-            return Err(SolidError::Range {
-                name: "softness",
-                value: f64::from(self.softness),
-                range: "(0, 16]",
-            });
-        }
-        if !(self.frequency.is_finite() && self.frequency > 0.0 && self.frequency <= 1e6) {
-            return Err(SolidError::Range {
-                name: "frequency",
-                value: self.frequency,
-                range: "(0, 1e6]",
-            });
-        }
+        Range::finite().check("threshold", f64::from(self.threshold))?;
+        Self::SOFTNESS.check("softness", f64::from(self.softness))?;
+        Self::FREQUENCY.check("frequency", self.frequency)?;
         Ok(())
     }
 }
@@ -271,10 +265,10 @@ mod tests {
         .unwrap_err();
         assert!(matches!(
             e,
-            SolidError::Range {
+            SolidError::Range(crate::param::RangeError {
                 name: "softness",
                 ..
-            }
+            })
         ));
     }
 }

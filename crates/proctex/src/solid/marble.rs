@@ -19,6 +19,7 @@ use crate::color::ramp::{Interpolation, Ramp};
 use crate::field::{sample_line_scaled, sample_points_scaled, ColorField, Field, Line};
 use crate::fractal::{presets, Fractal};
 use crate::noise::perlin::Perlin3;
+use crate::param::Range;
 use crate::seed::Seed;
 use glam::{DVec3, Vec3};
 
@@ -51,32 +52,21 @@ impl Default for MarbleParams {
 }
 
 impl MarbleParams {
+    /// The range of [`MarbleParams::veins`].
+    pub const VEINS: Range = Range::open_closed(0.0, 1e6);
+    /// The range of [`MarbleParams::k`].
+    pub const K: Range = Range::closed(0.0, 64.0);
+    /// The range of [`MarbleParams::frequency`].
+    pub const FREQUENCY: Range = Range::open_closed(0.0, 1e6);
+
     /// Checks every parameter against its documented range.
     ///
     /// # Errors
     /// [`SolidError::Range`] naming the first bad parameter.
     pub fn validate(&self) -> Result<(), SolidError> {
-        if !(self.veins.is_finite() && self.veins > 0.0 && self.veins <= 1e6) {
-            return Err(SolidError::Range {
-                name: "veins",
-                value: self.veins,
-                range: "(0, 1e6]",
-            });
-        }
-        if !(0.0..=64.0).contains(&self.k) {
-            return Err(SolidError::Range {
-                name: "k",
-                value: f64::from(self.k),
-                range: "[0, 64]",
-            });
-        }
-        if !(self.frequency.is_finite() && self.frequency > 0.0 && self.frequency <= 1e6) {
-            return Err(SolidError::Range {
-                name: "frequency",
-                value: self.frequency,
-                range: "(0, 1e6]",
-            });
-        }
+        Self::VEINS.check("veins", self.veins)?;
+        Self::K.check("k", f64::from(self.k))?;
+        Self::FREQUENCY.check("frequency", self.frequency)?;
         Ok(())
     }
 }
@@ -306,21 +296,21 @@ mod tests {
         };
         assert!(matches!(
             e(MarbleParams { veins: -1.0, ..d }),
-            SolidError::Range { name: "veins", .. }
+            SolidError::Range(crate::param::RangeError { name: "veins", .. })
         ));
         assert!(matches!(
             e(MarbleParams { k: f32::NAN, ..d }),
-            SolidError::Range { name: "k", .. }
+            SolidError::Range(crate::param::RangeError { name: "k", .. })
         ));
         assert!(matches!(
             e(MarbleParams {
                 frequency: f64::INFINITY,
                 ..d
             }),
-            SolidError::Range {
+            SolidError::Range(crate::param::RangeError {
                 name: "frequency",
                 ..
-            }
+            })
         ));
     }
 }

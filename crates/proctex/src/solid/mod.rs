@@ -24,16 +24,9 @@ pub enum SolidError {
     /// A point must be finite.
     #[error("{0} must be finite")]
     Point(&'static str),
-    /// A numeric parameter is out of range.
-    #[error("{name} = {value}: must be finite and in {range}")]
-    Range {
-        /// Which parameter.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// The allowed range, as text.
-        range: &'static str,
-    },
+    /// A numeric parameter is outside its range.
+    #[error(transparent)]
+    Range(#[from] crate::param::RangeError),
 }
 
 /// Rows for the batch-equals-per-point tests of the solid textures.

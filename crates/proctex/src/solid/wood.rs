@@ -22,6 +22,7 @@ use crate::color::ramp::{Interpolation, Ramp};
 use crate::field::{sample_line_scaled, ColorField, Field, Line};
 use crate::fractal::{presets, Fractal};
 use crate::noise::perlin::Perlin3;
+use crate::param::Range;
 use crate::seed::Seed;
 use glam::{DVec3, Vec3};
 
@@ -70,46 +71,32 @@ impl Default for WoodParams {
 }
 
 impl WoodParams {
+    /// The range of [`WoodParams::rings`].
+    pub const RINGS: Range = Range::open_closed(0.0, 1e6);
+    /// The range of [`WoodParams::k1`].
+    pub const K1: Range = Range::closed(0.0, 4.0);
+    /// The range of [`WoodParams::k2`].
+    pub const K2: Range = Range::closed(0.0, 16.0);
+    /// The range of the frequencies `f1`, `f2` and `grain_frequency`.
+    pub const FREQUENCY: Range = Range::open_closed(0.0, 1e6);
+    /// The range of [`WoodParams::grain`].
+    pub const GRAIN: Range = Range::closed(0.0, 1.0);
+    /// The range of [`WoodParams::grain_stretch`].
+    pub const GRAIN_STRETCH: Range = Range::closed(1.0, 1e3);
+
     /// Checks every parameter against its documented range.
     ///
     /// # Errors
     /// [`SolidError::Range`] naming the first bad parameter.
     pub fn validate(&self) -> Result<(), SolidError> {
-        let check =
-            |name: &'static str, v: f64, lo: f64, hi: f64, lo_open: bool, range: &'static str| {
-                let ok = v.is_finite() && v <= hi && if lo_open { v > lo } else { v >= lo };
-                if ok {
-                    Ok(())
-                } else {
-                    Err(SolidError::Range {
-                        name,
-                        value: v,
-                        range,
-                    })
-                }
-            };
-        check("rings", self.rings, 0.0, 1e6, true, "(0, 1e6]")?;
-        check("k1", f64::from(self.k1), 0.0, 4.0, false, "[0, 4]")?;
-        check("f1", self.f1, 0.0, 1e6, true, "(0, 1e6]")?;
-        check("k2", f64::from(self.k2), 0.0, 16.0, false, "[0, 16]")?;
-        check("f2", self.f2, 0.0, 1e6, true, "(0, 1e6]")?;
-        check("grain", f64::from(self.grain), 0.0, 1.0, false, "[0, 1]")?;
-        check(
-            "grain_frequency",
-            self.grain_frequency,
-            0.0,
-            1e6,
-            true,
-            "(0, 1e6]",
-        )?;
-        check(
-            "grain_stretch",
-            self.grain_stretch,
-            1.0,
-            1e3,
-            false,
-            "[1, 1e3]",
-        )?;
+        Self::RINGS.check("rings", self.rings)?;
+        Self::K1.check("k1", f64::from(self.k1))?;
+        Self::FREQUENCY.check("f1", self.f1)?;
+        Self::K2.check("k2", f64::from(self.k2))?;
+        Self::FREQUENCY.check("f2", self.f2)?;
+        Self::GRAIN.check("grain", f64::from(self.grain))?;
+        Self::FREQUENCY.check("grain_frequency", self.grain_frequency)?;
+        Self::GRAIN_STRETCH.check("grain_stretch", self.grain_stretch)?;
         Ok(())
     }
 }
@@ -349,28 +336,28 @@ mod tests {
         let d = WoodParams::default();
         assert!(matches!(
             e(WoodParams { rings: 0.0, ..d }),
-            SolidError::Range { name: "rings", .. }
+            SolidError::Range(crate::param::RangeError { name: "rings", .. })
         ));
         assert!(matches!(
             e(WoodParams { k1: -1.0, ..d }),
-            SolidError::Range { name: "k1", .. }
+            SolidError::Range(crate::param::RangeError { name: "k1", .. })
         ));
         assert!(matches!(
             e(WoodParams {
                 grain: f32::NAN,
                 ..d
             }),
-            SolidError::Range { name: "grain", .. }
+            SolidError::Range(crate::param::RangeError { name: "grain", .. })
         ));
         assert!(matches!(
             e(WoodParams {
                 grain_stretch: 0.5,
                 ..d
             }),
-            SolidError::Range {
+            SolidError::Range(crate::param::RangeError {
                 name: "grain_stretch",
                 ..
-            }
+            })
         ));
     }
 }

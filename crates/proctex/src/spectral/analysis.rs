@@ -30,6 +30,7 @@
 //! because the power spectrum of a real field is symmetric.
 
 use crate::field::Field;
+use crate::param::Range;
 use crate::raster::{render_scalar, Frame};
 use crate::spectral::error::SpectralError;
 use glam::DVec2;
@@ -94,7 +95,7 @@ impl PowerSpectrum {
     /// # Errors
     /// [`SpectralError::BadShape`] if `samples.len() != n * n` or `n < 4`;
     /// [`SpectralError::TooLarge`] if `n > MAX_ANALYSIS_SIZE`;
-    /// [`SpectralError::OutOfRange`] if `dx` is not positive and finite.
+    /// [`SpectralError::Range`] if `dx` is not positive and finite.
     pub fn from_samples(
         samples: &[f32],
         n: usize,
@@ -119,7 +120,7 @@ impl PowerSpectrum {
                 ),
             });
         }
-        crate::spectral::error::check_range("dx", dx, 0.0, f64::MAX, true, "(0, inf)")?;
+        Range::open_closed(0.0, f64::MAX).check("dx", dx)?;
         // Non-finite samples count as the mean (they never propagate).
         let finite = samples.iter().filter(|v| v.is_finite());
         let count = finite.clone().count().max(1);

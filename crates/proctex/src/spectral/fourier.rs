@@ -35,9 +35,10 @@
 
 use crate::field::{Field, Grad2, Reseed};
 use crate::hash::{hash2, to_unit};
+use crate::param::Range;
 use crate::seed::Seed;
 use crate::spectral::analysis::fft2;
-use crate::spectral::error::{check_range, SpectralError};
+use crate::spectral::error::SpectralError;
 use glam::{DVec2, Vec2};
 use rustfft::num_complex::Complex;
 use std::sync::Arc;
@@ -103,39 +104,25 @@ impl SpectrumShape {
         }
     }
 
+    /// The range of the power-law exponent `beta`.
+    pub const BETA: Range = Range::closed(0.0, 6.0);
+    /// The range of the band edges and centres, cycles per unit.
+    pub const FREQUENCY: Range = Range::closed(0.0, 1e9);
+    /// The range of the Gaussian's width, cycles per unit.
+    pub const SIGMA: Range = Range::open_closed(0.0, 1e9);
+
     fn validate(&self) -> Result<(), SpectralError> {
         match *self {
-            SpectrumShape::PowerLaw { beta } => {
-                check_range("beta", beta as f64, 0.0, 6.0, false, "[0, 6]")
-            }
+            SpectrumShape::PowerLaw { beta } => Ok(Self::BETA.check("beta", beta as f64)?),
             SpectrumShape::Annulus { f_lo, f_hi } => {
-                check_range(
-                    "f_lo",
-                    f_lo as f64,
-                    0.0,
-                    1e9,
-                    false,
-                    "[0, 1e9] cycles per unit",
-                )?;
-                check_range(
-                    "f_hi",
-                    f_hi as f64,
-                    f_lo as f64,
-                    1e9,
-                    true,
-                    "(f_lo, 1e9] cycles per unit",
-                )
+                Self::FREQUENCY.check("f_lo", f_lo as f64)?;
+                // (f_lo, 1e9]
+                Ok(Range::open_closed(f_lo as f64, Self::FREQUENCY.max)
+                    .check("f_hi", f_hi as f64)?)
             }
             SpectrumShape::Gaussian { f0, sigma } => {
-                check_range("f0", f0 as f64, 0.0, 1e9, false, "[0, 1e9] cycles per unit")?;
-                check_range(
-                    "sigma",
-                    sigma as f64,
-                    0.0,
-                    1e9,
-                    true,
-                    "(0, 1e9] cycles per unit",
-                )
+                Self::FREQUENCY.check("f0", f0 as f64)?;
+                Ok(Self::SIGMA.check("sigma", sigma as f64)?)
             }
         }
     }
@@ -186,7 +173,7 @@ impl FourierParams {
     ///
     /// # Errors
     /// [`SpectralError::TooLarge`] for a grid over the memory limit;
-    /// [`SpectralError::OutOfRange`] naming `size`, `period`, `beta`,
+    /// [`SpectralError::Range`] naming `size`, `period`, `beta`,
     /// `f_lo`, `f_hi`, `f0` or `sigma`.
     pub fn validate(&self) -> Result<(), SpectralError> {
         let bytes = (self.size as u64)
@@ -201,15 +188,8 @@ impl FourierParams {
                 range: "[4, 9459]",
             });
         }
-        check_range(
-            "size",
-            self.size as f64,
-            MIN_GRID as f64,
-            9459.0,
-            false,
-            "[4, 9459]",
-        )?;
-        check_range("period", self.period, 0.0, 1e9, true, "(0, 1e9]")?;
+        Range::closed(MIN_GRID as f64, 9459.0).check("size", self.size as f64)?;
+        Range::open_closed(0.0, 1e9).check("period", self.period)?;
         self.shape.validate()
     }
 }

@@ -532,7 +532,7 @@ mod tests {
                             let tt = TableTexture::new(tex.clone(), filter, mode);
                             let want: Vec<[u32; 4]> =
                                 pts.iter().map(|p| bits(tt.interpolate(p.x, p.y))).collect();
-                            for level in simd::supported() {
+                            for level in crate::simd::tested_levels() {
                                 let mut out = vec![Vec4::splat(9.0); pts.len()];
                                 many_at(level, &tt, &pts, [1.0, 1.0], &mut out);
                                 for (i, o) in out.iter().enumerate() {

@@ -290,7 +290,7 @@ mod tests {
                 let taps = |x: f64| filter.taps(x);
                 let mut want = vec![0.0; nw * nh * 4];
                 grid_at(Level::Scalar, nh, &src, &taps, [nw, nh], step, &mut want);
-                for level in simd::supported() {
+                for level in crate::simd::tested_levels() {
                     for band in [1, 3, 16] {
                         let mut got = vec![1.0; nw * nh * 4];
                         grid_at(level, band, &src, &taps, [nw, nh], step, &mut got);
