@@ -280,7 +280,7 @@ pub struct Builder<'g> {
 }
 
 /// Inputs that their node compiles itself (via [`Builder::gradient_of`]).
-const LAZY: &[(&str, &str)] = &[("normal_map", "height")];
+const LAZY: &[(&str, &str)] = &[("normal_map", "height"), ("gradient", "height")];
 
 /// Deepest reference chain accepted.
 const MAX_DEPTH: usize = 512;

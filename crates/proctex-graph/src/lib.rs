@@ -28,7 +28,9 @@
 //! Module map: [`spec`] (node descriptions), [`registry`] (all node types),
 //! [`parse`] (TOML to a checked [`Graph`]), [`compile`] (the evaluator),
 //! [`nodes`] (one file per node category), [`bake`] (parallel row bands),
-//! [`mod@reference`] (the generated node reference), [`error`].
+//! [`mod@reference`] (the generated node reference), [`error`], [`window`]
+//! (tile-exact windows of a virtual image), [`gradient`] (a scalar output's
+//! gradient as an output).
 
 #![warn(missing_docs)]
 
@@ -36,11 +38,13 @@ pub mod bake;
 pub mod compile;
 pub mod encode;
 pub mod error;
+pub mod gradient;
 pub mod nodes;
 pub mod parse;
 pub mod reference;
 pub mod registry;
 pub mod spec;
+pub mod window;
 
 pub use compile::{Options, Program, Solid};
 pub use error::{ErrorKind, GraphError, Problem};
