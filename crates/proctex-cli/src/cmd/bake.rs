@@ -53,6 +53,20 @@ pub struct Args {
     /// No progress bar.
     #[arg(short, long)]
     pub quiet: bool,
+    /// Bake only the pixels X0..X0+W, Y0..Y0+H (row 0 at the top) of the
+    /// --virtual-size image, bit-identical to the same pixels of the full
+    /// bake (for tiles baked by separate jobs); needs --virtual-size.
+    #[arg(long, value_name = "X0,Y0,W,H", requires = "virtual_size")]
+    pub window: Option<String>,
+    /// Size WxH of the whole (virtual) image a --window is cut from; each
+    /// side up to 4294967295 (the window itself as --size).
+    #[arg(
+        long = "virtual-size",
+        value_name = "WxH",
+        requires = "window",
+        conflicts_with = "size"
+    )]
+    pub virtual_size: Option<String>,
 }
 
 /// A progress bar over image rows (hidden when stderr is not a terminal).
@@ -116,13 +130,102 @@ pub fn run(args: Args) -> Result<(), CliError> {
         texture::load_preset(&args.name, &args.set)?
     };
     let scale = check_scale(args.scale.unwrap_or(graph.scale))?;
-    let frame = texture::frame(scale, w, h);
+    let window = window(&args, format)?;
+    // A window's frame and tile extent are those of the virtual image.
+    let (vw, vh) = window.map_or((w, h), |(vw, vh, _)| (vw, vh));
+    let frame = texture::frame(scale, vw, vh);
     let tile = args.tileable.then_some(frame.size);
     let program = texture::compile(&graph, args.output.as_deref(), args.seed, tile)?;
     let out = AtomicFile::create(&args.out)?;
+    if let Some((vw, vh, win)) = window {
+        let bake =
+            proctex_graph::window::WindowBake::new(&program, vw, vh, frame, win).map_err(|e| {
+                CliError::Invalid {
+                    option: "--window",
+                    message: e.to_string(),
+                }
+            })?;
+        let enc = texture::encoding(&program);
+        return with_threads(args.threads, || {
+            write(&bake, enc, format, depth, out, args.quiet)
+        })?;
+    }
     let bake = proctex_graph::bake::Bake::new(&program, w, h, frame);
     let enc = texture::encoding(&program);
     with_threads(args.threads, || {
         write(&bake, enc, format, depth, out, args.quiet)
     })?
+}
+
+/// `--window X0,Y0,W,H` of `--virtual-size WxH`: the virtual size and the
+/// window, checked (the window lies inside and fits the format like a
+/// `--size`).
+fn window(
+    args: &Args,
+    format: Format,
+) -> Result<Option<(u32, u32, proctex_graph::window::Window)>, CliError> {
+    let (Some(text), Some(vsize)) = (&args.window, &args.virtual_size) else {
+        return Ok(None);
+    };
+    let unbounded = crate::output::SizeLimit {
+        max_side: u32::MAX,
+        max_pixels: u64::MAX,
+        bytes_per_pixel: 0,
+        reason: "",
+    };
+    let (vw, vh) = crate::output::parse_size(vsize, &unbounded).map_err(|e| match e {
+        CliError::Invalid { message, .. } => CliError::Invalid {
+            option: "--virtual-size",
+            message,
+        },
+        e => e,
+    })?;
+    let bad = |message: String| CliError::Invalid {
+        option: "--window",
+        message,
+    };
+    let v: Vec<u32> = text
+        .split(',')
+        .map(|t| t.trim().parse::<u32>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| {
+            bad(format!(
+                "'{text}' is not X0,Y0,W,H with non-negative integers"
+            ))
+        })?;
+    let [x0, y0, width, height] = v[..] else {
+        return Err(bad(format!("'{text}' is not X0,Y0,W,H (four numbers)")));
+    };
+    let win = proctex_graph::window::Window {
+        x0,
+        y0,
+        width,
+        height,
+    };
+    win.check(vw, vh).map_err(|e| bad(e.to_string()))?;
+    crate::output::parse_size(&format!("{width}x{height}"), &format.size_limit()).map_err(|e| {
+        match e {
+            CliError::Invalid { message, .. } => bad(message),
+            e => e,
+        }
+    })?;
+    Ok(Some((vw, vh, win)))
+}
+
+impl BandSource for proctex_graph::window::WindowBake<'_> {
+    fn width(&self) -> usize {
+        proctex_graph::window::WindowBake::width(self)
+    }
+    fn height(&self) -> usize {
+        proctex_graph::window::WindowBake::height(self)
+    }
+    fn band_rgb(&self, y0: usize, out: &mut [glam::Vec3]) {
+        proctex_graph::window::WindowBake::band_rgb(self, y0, out);
+    }
+    fn band_scalar(&self, y0: usize, out: &mut [f32]) {
+        proctex_graph::window::WindowBake::band_scalar(self, y0, out);
+    }
+    fn band_bytes(&self, y0: usize, layout: proctex_graph::encode::Layout, out: &mut [u8]) {
+        proctex_graph::window::WindowBake::band_bytes(self, y0, layout, out);
+    }
 }
