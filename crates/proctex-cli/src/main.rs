@@ -42,6 +42,8 @@ enum Command {
     Render(cmd::render::Args),
     /// Analyse presets' power spectra: sample, log spectrum, radial profile.
     Spectrum(cmd::spectrum::Args),
+    /// Edit a description in the browser with a live preview (local web app).
+    Serve(cmd::serve::Args),
 }
 
 fn main() -> ExitCode {
@@ -56,6 +58,7 @@ fn main() -> ExitCode {
         Command::Resample(a) => cmd::resample::run(a),
         Command::Render(a) => cmd::render::run(a),
         Command::Spectrum(a) => cmd::spectrum::run(a),
+        Command::Serve(a) => cmd::serve::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -113,10 +113,57 @@ pub fn to_srgb8(pixels: &[Vec3]) -> Vec<u8> {
 /// bytes with [`commit_bytes`](Self::commit_bytes).
 pub struct AtomicFile {
     target: PathBuf,
-    tmp: PathBuf,
+    /// The temporary file (None for an in-memory output).
+    tmp: Option<PathBuf>,
     /// `Some` until `commit` takes it.
-    file: Option<BufWriter<std::fs::File>>,
+    file: Option<Sink>,
+    /// Where an in-memory output's bytes go on commit.
+    memory: Option<MemoryOutput>,
     done: bool,
+}
+
+/// Where the bytes of an [`AtomicFile`] go: its temporary file, or memory
+/// (`proctex serve` exports: the same encoders, no file written).
+pub enum Sink {
+    /// The buffered temporary file.
+    File(BufWriter<std::fs::File>),
+    /// A growing buffer.
+    Memory(std::io::Cursor<Vec<u8>>),
+}
+
+impl Write for Sink {
+    fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+        match self {
+            Sink::File(f) => f.write(b),
+            Sink::Memory(m) => m.write(b),
+        }
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        match self {
+            Sink::File(f) => f.flush(),
+            Sink::Memory(m) => m.flush(),
+        }
+    }
+}
+
+impl std::io::Seek for Sink {
+    fn seek(&mut self, pos: std::io::SeekFrom) -> std::io::Result<u64> {
+        match self {
+            Sink::File(f) => f.seek(pos),
+            Sink::Memory(m) => m.seek(pos),
+        }
+    }
+}
+
+/// The bytes an in-memory [`AtomicFile`] committed.
+#[derive(Clone, Default)]
+pub struct MemoryOutput(std::sync::Arc<std::sync::Mutex<Option<Vec<u8>>>>);
+
+impl MemoryOutput {
+    /// The committed bytes (None if the output was never committed).
+    pub fn take(&self) -> Option<Vec<u8>> {
+        self.0.lock().ok()?.take()
+    }
 }
 
 impl AtomicFile {
@@ -145,10 +192,29 @@ impl AtomicFile {
         })?;
         Ok(AtomicFile {
             target: target.to_path_buf(),
-            tmp,
-            file: Some(BufWriter::with_capacity(1 << 20, f)),
+            tmp: Some(tmp),
+            file: Some(Sink::File(BufWriter::with_capacity(1 << 20, f))),
+            memory: None,
             done: false,
         })
+    }
+
+    /// An output kept in memory: the same writers and checks as a file
+    /// named `target` (used in messages), but [`commit`](Self::commit) hands
+    /// the bytes to the returned [`MemoryOutput`] and nothing is written to
+    /// disk.
+    pub fn in_memory(target: &Path) -> (Self, MemoryOutput) {
+        let mem = MemoryOutput::default();
+        (
+            AtomicFile {
+                target: target.to_path_buf(),
+                tmp: None,
+                file: Some(Sink::Memory(std::io::Cursor::new(Vec::new()))),
+                memory: Some(mem.clone()),
+                done: false,
+            },
+            mem,
+        )
     }
 
     /// The final path.
@@ -156,8 +222,8 @@ impl AtomicFile {
         &self.target
     }
 
-    /// The (buffered) writer of the temporary file.
-    pub fn writer(&mut self) -> &mut BufWriter<std::fs::File> {
+    /// The (buffered) writer of the temporary file (or the memory buffer).
+    pub fn writer(&mut self) -> &mut Sink {
         // `file` is only taken by `commit`, which consumes `self`.
         self.file
             .as_mut()
@@ -178,11 +244,21 @@ impl AtomicFile {
     /// [`CliError::Write`] if flushing, syncing or renaming fails (the
     /// temporary file is then removed).
     pub fn commit(mut self) -> Result<(), CliError> {
-        if let Some(f) = self.file.take() {
-            let f = f.into_inner().map_err(|e| self.err(e.into_error()))?;
-            f.sync_all().map_err(|e| self.err(e))?;
+        match self.file.take() {
+            Some(Sink::File(f)) => {
+                let f = f.into_inner().map_err(|e| self.err(e.into_error()))?;
+                f.sync_all().map_err(|e| self.err(e))?;
+            }
+            Some(Sink::Memory(m)) => {
+                if let Some(Ok(mut slot)) = self.memory.as_ref().map(|o| o.0.lock()) {
+                    *slot = Some(m.into_inner());
+                }
+            }
+            None => {}
         }
-        std::fs::rename(&self.tmp, &self.target).map_err(|e| self.err(e))?;
+        if let Some(tmp) = &self.tmp {
+            std::fs::rename(tmp, &self.target).map_err(|e| self.err(e))?;
+        }
         self.done = true;
         Ok(())
     }
@@ -204,7 +280,9 @@ impl Drop for AtomicFile {
         if !self.done {
             // Close before removing (needed on some platforms).
             self.file = None;
-            let _ = std::fs::remove_file(&self.tmp);
+            if let Some(tmp) = &self.tmp {
+                let _ = std::fs::remove_file(tmp);
+            }
         }
     }
 }

@@ -532,9 +532,14 @@ impl App {
     /// The command-line source and a note on how it relates to the text.
     fn command_source(&self, text: &str) -> (String, String, Option<String>) {
         match &self.doc {
-            Doc::Preset { name, text: orig } => {
-                if text == orig {
-                    (name.clone(), name.clone(), None)
+            Doc::Preset { name, .. } => {
+                // Any preset's own text (the browser may have opened another).
+                let same = proctex_presets::all()
+                    .iter()
+                    .find(|p| proctex_presets::source(p.name) == Some(text))
+                    .map(|p| p.name.to_owned());
+                if let Some(p) = same {
+                    (p.clone(), p, None)
                 } else {
                     let f = format!("{name}-edited.toml");
                     (

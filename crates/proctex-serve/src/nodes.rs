@@ -8,6 +8,14 @@ use proctex_graph::spec::Default as D;
 use proctex_graph::{registry, Graph, NodeSpec, ParamKind, ParamSpec};
 use serde_json::{json, Value};
 
+/// A byte range of `src` in UTF-16 code units (the editor's positions).
+fn u16_range(src: &str, r: &std::ops::Range<usize>) -> [usize; 2] {
+    [
+        crate::diag::utf16_offset(src, r.start),
+        crate::diag::utf16_offset(src, r.end),
+    ]
+}
+
 fn finite(x: f64) -> Value {
     if x.is_finite() {
         json!(x)
@@ -108,12 +116,14 @@ pub fn panel(g: &Graph) -> Value {
                         "value": value,
                         "given": span.is_some(),
                         "span": span.as_ref().map(|s| [s.start, s.end]),
+                        "range16": span.as_ref().map(|s| u16_range(&g.src, s)),
                     })
                 })
                 .collect();
             json!({
                 "name": n.name,
                 "type": n.spec.name,
+                "range16": u16_range(&g.src, &n.span),
                 "inline": n.name.contains('.') && g.node(n.name.split('.').next().unwrap_or("")).is_some(),
                 "params": params,
             })

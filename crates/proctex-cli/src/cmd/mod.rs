@@ -7,6 +7,7 @@ pub mod nodes;
 pub mod normalmap;
 pub mod render;
 pub mod resample;
+pub mod serve;
 pub mod show;
 pub mod spectrum;
 
