@@ -101,7 +101,7 @@ function docDom(spec, p) {
   return el;
 }
 
-export function createEditor(parent, { text, specs, onChange, onSave }) {
+export function createEditor(parent, { text, specs, onChange }) {
   const byName = new Map(specs.map((s) => [s.name, s]));
 
   const complete = (ctx) => {
@@ -182,7 +182,6 @@ export function createEditor(parent, { text, specs, onChange, onSave }) {
         syntaxHighlighting(highlight),
         theme,
         keymap.of([
-          { key: 'Mod-s', preventDefault: true, run: () => { onSave(); return true; } },
           ...closeBracketsKeymap, ...defaultKeymap, ...searchKeymap, ...historyKeymap,
           ...completionKeymap, ...lintKeymap, indentWithTab,
         ]),

@@ -43,6 +43,8 @@ const S = {
   abort: null,
   editAt: null,
   editTimes: new Map(),
+  firstAt: new Map(),
+  problemCount: 0,
   metrics: [],
   frames: 0,
   lastFrame: null,
@@ -118,12 +120,16 @@ function viewTarget() {
 }
 
 function texReq(w, h, gen, target = viewTarget()) {
-  return { session: S.session, gen, text: text(), width: w, height: h, ...options(), ...target };
+  const auto_range = S.view === 'height' && $('auto-range').checked;
+  return { session: S.session, gen, text: text(), width: w, height: h, auto_range, ...options(), ...target };
 }
 
 // ---- problems -------------------------------------------------------------
 
 function setProblems(problems) {
+  // Nothing to clear: leave the editor alone (a transaction per frame).
+  if (!problems.length && S.problemCount === 0) return;
+  S.problemCount = problems.length;
   showProblems(editor, problems);
   const list = $('problems');
   list.textContent = '';
@@ -166,12 +172,12 @@ function setStale(on, why = '') {
 function schedule() {
   if (S.scheduled) return;
   S.scheduled = true;
-  // Coalesce the changes of one event-loop turn (a paste, a multi-cursor
-  // edit, a replaced document): one request each turn, none delayed.
-  setTimeout(() => {
+  // Coalesce the changes of one event-loop task (a paste, a multi-cursor
+  // edit, a replaced document): one request each, none delayed.
+  queueMicrotask(() => {
     S.scheduled = false;
     refresh();
-  }, 0);
+  });
 }
 
 function outputsFrom(p) {
@@ -197,9 +203,10 @@ function outputsFrom(p) {
   }
 }
 
-function present(f, { coarse, logical, gen }) {
+function present(f, { coarse, logical, gen, aux = false }) {
   const h = f.header;
   stage.show(f.pixels, h.width, h.height, { logical, tiled: S.tiled, tileable: true });
+  const shownAt = performance.now();
   S.good = true;
   setStale(false);
   if (h.panel) {
@@ -208,25 +215,48 @@ function present(f, { coarse, logical, gen }) {
   }
   setProblems([]);
   S.frames += 1;
-  S.lastFrame = { gen, width: h.width, height: h.height, coarse, view: S.view };
-  if (coarse) return;
+  S.lastFrame = { gen, width: h.width, height: h.height, coarse, view: aux ? 'aux' : S.view };
+  if (coarse) {
+    recordCoarse(gen);
+    return;
+  }
   S.lastEncoding = h.encoding;
   S.lastDepth = h.depth;
   S.lastSize = logical;
   drawHistogram($('histogram'), h.stats);
   histText(h);
+  recordFull(gen, h, shownAt);
+}
+
+// Edit-to-pixels times, from the editor's change to the animation frame
+// after the picture was drawn: the first new pixels (the coarse picture if
+// one came) and the full-size picture.
+function recordCoarse(gen) {
   const t0 = S.editTimes.get(gen);
+  if (t0 === undefined) return;
   requestAnimationFrame(() => {
-    if (t0 !== undefined) {
-      const t = performance.now();
-      S.metrics.push({ gen, ms: t - t0, server: h.ms.total, render: h.ms.render, coarse: !!S.coarseAt });
-      performance.measure(`edit-to-pixels ${gen}`, { start: t0, end: t });
-      S.editTimes.delete(gen);
-    }
+    if (!S.firstAt.has(gen)) S.firstAt.set(gen, performance.now());
   });
 }
 
-// A readout line from parts: strings, { b: text } (bold), { warn: text }.
+function recordFull(gen, h, shownAt) {
+  const t0 = S.editTimes.get(gen);
+  if (t0 === undefined) return;
+  requestAnimationFrame(() => {
+    const t = performance.now();
+    const first = S.firstAt.has(gen) ? S.firstAt.get(gen) : t;
+    S.metrics.push({
+      gen, ms: t - t0, first: first - t0, server: h.ms.total, render: h.ms.render, coarse: S.firstAt.has(gen),
+      // Where the time went: until the full request left, its round trip,
+      // drawing, and the rest until the frame.
+      phases: { send: S.sentAt - t0, trip: S.recvAt - S.sentAt, draw: shownAt - S.recvAt, rest: t - shownAt },
+    });
+    performance.measure(`edit-to-pixels ${gen}`, { start: t0, end: t });
+    S.editTimes.delete(gen);
+    S.firstAt.delete(gen);
+  });
+}
+
 function line(parent, parts) {
   const d = document.createElement('div');
   for (const p of parts) {
@@ -247,7 +277,7 @@ function histText(h) {
   const el = $('hist-text');
   el.textContent = '';
   line(el, [{ b: h.output }, ` · ${h.encoding} · PNG default ${kind} · ${h.width}×${h.height}`]);
-  line(el, [`min ${s.min.map(fmt).join(' ')}   max ${s.max.map(fmt).join(' ')}`]);
+  line(el, [`min ${s.min.map(fmt).join(' ')}   max ${s.max.map(fmt).join(' ')}${h.auto_range ? '   (shown stretched: min black, max white)' : ''}`]);
   if (s.clipped > 0) {
     const pct = (100 * s.clipped_share).toFixed(s.clipped_share < 0.001 ? 3 : 1);
     line(el, [{ warn: `⚠ ${pct}% of pixels lie outside [0, 1]: an 8- or 16-bit PNG clips them (EXR and NPY keep them)` }]);
@@ -289,7 +319,7 @@ async function refresh() {
       // A small preview for the problems, the panel and the histogram.
       const f = await postFrame('/api/preview', texReq(COARSE, COARSE, gen), signal);
       if (gen !== S.rgen) return;
-      present(f, { coarse: false, logical: [COARSE, COARSE], gen });
+      present(f, { coarse: false, logical: [COARSE, COARSE], gen, aux: true });
       if (S.view === 'spectrum') await spectrum(gen, signal);
       else await view3d(gen, signal);
     } else {
@@ -306,7 +336,9 @@ async function refresh() {
         tc = S.coarseAt - t0;
         $('busy').textContent = `${w} px…`;
       }
+      S.sentAt = performance.now();
       const f = await postFrame('/api/preview', texReq(w, h, gen), signal);
+      S.recvAt = performance.now();
       if (gen !== S.rgen) return;
       present(f, { coarse: false, logical: [w, h], gen });
       S.lastFullMs = f.header.ms.total;
@@ -329,6 +361,8 @@ async function spectrum(gen, signal) {
   if (gen !== S.rgen) return;
   const h = f.header;
   stage.show(f.pixels, h.width, h.height, { logical: [h.width, h.height], tiled: false, tileable: false });
+  S.frames += 1;
+  S.lastFrame = { gen, width: h.width, height: h.height, coarse: false, view: 'spectrum' };
   const sum = h.summary;
   $('profile').hidden = false;
   drawProfile($('profile'), sum);
@@ -348,13 +382,35 @@ async function view3d(gen, signal) {
   };
   for (let pass = 0; pass < 4; pass++) {
     const t = performance.now();
-    const f = await postFrame('/api/render3d', { ...texReq(COARSE, COARSE, gen, { output: S.output || null, normal: null }), ...opts, pass }, signal);
+    let f;
+    try {
+      f = await postFrame('/api/render3d', { ...texReq(COARSE, COARSE, gen, { output: S.output || null, normal: null }), ...opts, pass }, signal);
+    } catch (e) {
+      // A refinement past the time limit: keep the last pass on screen.
+      if (pass > 0 && e.body && e.body.timeout && gen === S.rgen) {
+        S.lastFrame = { ...S.lastFrame, coarse: false, skipped: pass };
+        $('busy').hidden = true;
+        $('probe').textContent = `${opts.shape}, ${opts.mapping} mapping · pass ${pass + 1} of 4 would take longer than the ${S.limits.time} s limit: showing pass ${pass}`;
+        return;
+      }
+      throw e;
+    }
     if (gen !== S.rgen) return;
     const h = f.header;
     stage.show(f.pixels, h.width, h.height, { logical: [480, 360], tiled: false, tileable: false });
+    S.frames += 1;
+    S.lastFrame = { gen, width: h.width, height: h.height, coarse: !h.last, view: '3d', pass };
     $('busy').textContent = h.last ? '' : `pass ${pass + 2}/4…`;
     $('timing').textContent = `3D pass ${pass + 1}/4 ${h.width}×${h.height} ${(performance.now() - t).toFixed(0)} ms`;
     $('probe').textContent = `${opts.shape}, ${opts.mapping} mapping, repeat ${opts.repeat}, bump ${opts.bump} · pass ${pass + 1} of 4${h.last ? ' (4 samples per pixel)' : ''}`;
+    // The last pass costs four times the one before: skip it when that
+    // would not fit in the time limit.
+    if (pass === 2 && 4 * h.ms > 800 * S.limits.time) {
+      S.lastFrame = { ...S.lastFrame, coarse: false, skipped: 3 };
+      $('busy').hidden = true;
+      $('probe').textContent += ` · the 4-sample pass would take about ${((4 * h.ms) / 1000).toFixed(0)} s, over the ${S.limits.time} s limit: skipped`;
+      break;
+    }
   }
   status(`ready · ${S.mode} ${S.name}`);
 }
@@ -499,7 +555,6 @@ async function openPresets() {
       b.className = 'preset';
       b.dataset.name = p.name;
       const img = document.createElement('img');
-      img.loading = 'lazy';
       img.alt = p.name;
       img.src = `/api/thumb/${encodeURIComponent(p.name)}.png`;
       const n = document.createElement('span');
@@ -630,7 +685,6 @@ async function main() {
       updateDirty();
       schedule();
     },
-    onSave: save,
   });
   stage = new Stage($('canvas'), $('stage'));
   panel = new Panel($('panel'), {
@@ -642,7 +696,7 @@ async function main() {
   for (const b of document.querySelectorAll('#views .tab')) b.addEventListener('click', () => setView(b.dataset.view));
   $('output').addEventListener('change', () => { S.output = $('output').value; refresh(); });
   $('tiled').addEventListener('change', () => { S.tiled = $('tiled').checked; stage.redraw(S.tiled); });
-  for (const id of ['seed', 'size', 'scale', 'tileable', 'normal-convention', 'shape', 'mapping']) $(id).addEventListener('change', () => refresh());
+  for (const id of ['seed', 'size', 'scale', 'tileable', 'normal-convention', 'shape', 'mapping', 'auto-range']) $(id).addEventListener('change', () => refresh());
   for (const id of ['normal-strength', 'repeat', 'bump']) {
     $(id).addEventListener('input', () => { $(`${id}-v`).textContent = $(id).value; refresh(); });
   }
@@ -676,6 +730,13 @@ async function main() {
     $('banner').hidden = true;
     updateDirty();
     toast('Keeping your edits: Save overwrites the file on disk');
+  });
+  // Ctrl+S saves wherever the focus is (the editor has its own binding).
+  window.addEventListener('keydown', (e) => {
+    if ((e.ctrlKey || e.metaKey) && !e.altKey && !e.shiftKey && e.key.toLowerCase() === 's') {
+      e.preventDefault();
+      save();
+    }
   });
   window.addEventListener('beforeunload', (e) => {
     if (S.mode === 'file' && dirty()) e.preventDefault();

@@ -5,7 +5,7 @@ export class Stage {
   constructor(canvas, container) {
     this.canvas = canvas;
     this.container = container;
-    this.src = document.createElement('canvas');
+    this.img = null;
     this.w = 0;
     this.h = 0;
     this.logical = [512, 512];
@@ -17,9 +17,7 @@ export class Stage {
   // Draws RGBA `pixels` (w x h). `logical` is the size the picture stands
   // for (a coarse preview is shown at the full preview's size).
   show(pixels, w, h, { logical = [w, h], tiled = false, tileable = true } = {}) {
-    this.src.width = w;
-    this.src.height = h;
-    this.src.getContext('2d').putImageData(new ImageData(pixels, w, h), 0, 0);
+    this.img = new ImageData(pixels, w, h);
     this.w = w;
     this.h = h;
     this.logical = logical;
@@ -28,15 +26,18 @@ export class Stage {
   }
 
   redraw(tiled = this.tiled) {
+    if (!this.img) return;
     this.tiled = tiled && this.tileable;
     const k = this.tiled ? 2 : 1;
     const c = this.canvas;
-    c.width = this.w * k;
-    c.height = this.h * k;
+    // Resizing a canvas reallocates it: only when the size changes.
+    if (c.width !== this.w * k || c.height !== this.h * k) {
+      c.width = this.w * k;
+      c.height = this.h * k;
+    }
     const g = c.getContext('2d');
-    g.imageSmoothingEnabled = false;
     for (let j = 0; j < k; j++) {
-      for (let i = 0; i < k; i++) g.drawImage(this.src, i * this.w, j * this.h);
+      for (let i = 0; i < k; i++) g.putImageData(this.img, i * this.w, j * this.h);
     }
     this.layout();
   }

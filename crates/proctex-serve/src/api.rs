@@ -5,7 +5,7 @@ use crate::cancel::{Channel, Stop, Token};
 use crate::diag::Diagnostic;
 use crate::export::{self, ExportError, ExportJob, Exporter, Format, JobOptions};
 use crate::file::{SaveError, Watched};
-use crate::http::{send, Policy, Resp};
+use crate::http::{Policy, Resp};
 use crate::texture::{self, Cache, Context, Encoding, Failure, NormalReq, TexReq};
 use crate::{assets, edit, nodes, paths, preview, render3d, spectrum, Limits};
 use serde::Deserialize;
@@ -70,7 +70,10 @@ fn parse_body<T: serde::de::DeserializeOwned>(v: Value) -> Result<T, Resp> {
 fn stopped(s: Stop) -> Resp {
     match s {
         Stop::Superseded => Resp::json(409, &json!({"superseded": true, "error": s.to_string()})),
-        Stop::TimedOut(_) => Resp::json(422, &json!({"timeout": true, "error": s.to_string(), "problems": []})),
+        Stop::TimedOut(_) => Resp::json(
+            422,
+            &json!({"timeout": true, "error": s.to_string(), "problems": []}),
+        ),
     }
 }
 
@@ -166,7 +169,9 @@ impl App {
         let id = id?;
         if id.is_empty()
             || id.len() > 64
-            || !id.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'-' || b == b'_')
+            || !id
+                .bytes()
+                .all(|b| b.is_ascii_alphanumeric() || b == b'-' || b == b'_')
         {
             return None;
         }
@@ -178,7 +183,11 @@ impl App {
     }
 
     /// A token for `req` on `channel` (a newer generation cancels it).
-    fn token(&self, req: &TexReq, channel: &'static str) -> Result<(Option<Arc<Session>>, Token), Resp> {
+    fn token(
+        &self,
+        req: &TexReq,
+        channel: &'static str,
+    ) -> Result<(Option<Arc<Session>>, Token), Resp> {
         let s = self.session(req.session.as_deref());
         let t = match (&s, req.gen) {
             (Some(s), Some(gen)) => {
@@ -204,22 +213,31 @@ impl App {
         }
     }
 
-    /// Answers one request.
-    pub fn handle(&self, mut rq: tiny_http::Request) {
-        if let Err(r) = self.policy.admit(&rq) {
-            return send(rq, r);
-        }
-        let url = rq.url().to_owned();
-        let path = url.split(['?', '#']).next().unwrap_or("/").to_owned();
-        let resp = if *rq.method() == tiny_http::Method::Post {
-            match self.policy.read_json(&mut rq) {
-                Ok(body) => self.post(&path, body),
-                Err(r) => r,
-            }
-        } else {
-            self.get(&path)
+    /// The request policy (Host, Origin, body size).
+    pub fn policy(&self) -> &Policy {
+        &self.policy
+    }
+
+    /// Answers one admitted request: `body` is the POST body (already
+    /// within the size limit).
+    pub fn route(&self, method: &hyper::Method, path: &str, body: Option<&[u8]>) -> Resp {
+        let t0 = Instant::now();
+        let resp = match body {
+            Some(b) if *method == hyper::Method::POST => match serde_json::from_slice(b) {
+                Ok(v) => self.post(path, v),
+                Err(e) => bad(format!("the body is not valid JSON: {e}")),
+            },
+            _ => self.get(path),
         };
-        send(rq, resp);
+        if std::env::var_os("PROCTEX_SERVE_LOG").is_some() {
+            eprintln!(
+                "{method} {path} -> {} ({} bytes, {:.1} ms)",
+                resp.status,
+                resp.body.len(),
+                t0.elapsed().as_secs_f64() * 1e3
+            );
+        }
+        resp
     }
 
     fn get(&self, path: &str) -> Resp {
@@ -253,7 +271,10 @@ impl App {
                         None => Resp::error(404, format!("no preset `{name}`")),
                     };
                 }
-                if let Some(name) = path.strip_prefix("/api/thumb/").and_then(|n| n.strip_suffix(".png")) {
+                if let Some(name) = path
+                    .strip_prefix("/api/thumb/")
+                    .and_then(|n| n.strip_suffix(".png"))
+                {
                     return self.thumbnail(name);
                 }
                 if let Some(rel) = path.strip_prefix("/files/") {
@@ -284,7 +305,12 @@ impl App {
             Doc::Preset { name, text } => ("preset", name.clone(), text.clone(), None),
             Doc::File(w) => {
                 let s = w.poll();
-                ("file", w.display().to_owned(), s.text.clone().unwrap_or_default(), Some(s))
+                (
+                    "file",
+                    w.display().to_owned(),
+                    s.text.clone().unwrap_or_default(),
+                    Some(s),
+                )
             }
         };
         Resp::json(
@@ -326,7 +352,8 @@ impl App {
             };
             let t1 = Instant::now();
             let compile_ms = (t1 - t0).as_secs_f64() * 1e3;
-            let pv = match preview::render(&c, w, h, &token) {
+            let auto = req.auto_range && c.encoding == Encoding::Scalar;
+            let pv = match preview::render(&c, w, h, &token, auto) {
                 Ok(p) => p,
                 Err(stop) => return stopped(stop),
             };
@@ -339,6 +366,7 @@ impl App {
                 "depth": c.encoding.default_depth(),
                 "stats": pv.stats,
                 "scale": c.scale,
+                "auto_range": auto,
                 "panel": nodes::panel(&c.graph),
                 "ms": {"compile": (compile_ms * 10.0).round() / 10.0, "render": ms(t1), "total": ms(t0)},
             });
@@ -462,7 +490,12 @@ impl App {
                 .outputs
                 .iter()
                 .find(|o| o.name == "height" && o.ty == proctex_graph::ValueType::Scalar)
-                .or_else(|| graph.outputs.iter().find(|o| o.ty == proctex_graph::ValueType::Scalar))
+                .or_else(|| {
+                    graph
+                        .outputs
+                        .iter()
+                        .find(|o| o.ty == proctex_graph::ValueType::Scalar)
+                })
                 .map(|o| o.name.clone());
             let key = format!(
                 "{}\u{0}{:?}\u{0}{:?}\u{0}{}\u{0}{solid}",
@@ -477,7 +510,13 @@ impl App {
             let textures = match cached {
                 Some(t) => t,
                 None => {
-                    match render3d::textures(&graph, tex.output.as_deref(), height.as_deref(), tex.seed, solid) {
+                    match render3d::textures(
+                        &graph,
+                        tex.output.as_deref(),
+                        height.as_deref(),
+                        tex.seed,
+                        solid,
+                    ) {
                         Ok(t) => {
                             let t = Arc::new(t);
                             if let Some(s) = &s {
@@ -514,7 +553,10 @@ impl App {
 
     fn save(&self, req: SaveReq) -> Resp {
         let Doc::File(w) = &self.doc else {
-            return Resp::error(404, "serving a preset: there is no file to save (download the text instead)");
+            return Resp::error(
+                404,
+                "serving a preset: there is no file to save (download the text instead)",
+            );
         };
         match w.save(&req.text, &req.base) {
             Ok(s) => Resp::json(200, &json!({"version": s.version, "hash": s.hash})),
@@ -568,7 +610,11 @@ impl App {
 
     fn options<'a>(req: &'a ExportReq) -> JobOptions<'a> {
         JobOptions {
-            output: req.tex.output.as_deref().or_else(|| req.tex.normal.as_ref().and_then(|n| n.height.as_deref())),
+            output: req
+                .tex
+                .output
+                .as_deref()
+                .or_else(|| req.tex.normal.as_ref().and_then(|n| n.height.as_deref())),
             normal: req.tex.normal.as_ref(),
             width: req.tex.width,
             height: req.tex.height,
@@ -582,12 +628,16 @@ impl App {
 
     fn check_export(&self, req: &ExportReq) -> Result<(), Resp> {
         texture::check_frame(&req.tex, self.limits.export_side).map_err(|m| {
-            bad(format!("{m}; bake larger images with the command line shown"))
+            bad(format!(
+                "{m}; bake larger images with the command line shown"
+            ))
         })?;
         match (req.format, req.depth) {
             (_, None) | (Format::Png, Some(8 | 16)) => Ok(()),
             (Format::Png, Some(d)) => Err(bad(format!("PNG depth {d} is not 8 or 16"))),
-            (_, Some(_)) => Err(bad("only PNG output has a bit depth (EXR and NPY are 32-bit float)")),
+            (_, Some(_)) => Err(bad(
+                "only PNG output has a bit depth (EXR and NPY are 32-bit float)",
+            )),
         }
     }
 
@@ -635,7 +685,10 @@ impl App {
         };
         match self.pool.install(|| self.exporter.export(&job)) {
             Ok(bytes) => Resp::bytes(200, req.format.mime(), bytes)
-                .with("Content-Disposition", format!("attachment; filename=\"{name}\""))
+                .with(
+                    "Content-Disposition",
+                    format!("attachment; filename=\"{name}\""),
+                )
                 .with("X-Proctex-Command", command),
             Err(ExportError::Graph(e)) => Resp::json(
                 422,
@@ -648,7 +701,7 @@ impl App {
 
     fn thumbnail(&self, name: &str) -> Resp {
         if let Some(png) = lock(&self.thumbs).get(name) {
-            return Resp::bytes(200, "image/png", png.to_vec()).with("Cache-Control", "max-age=3600");
+            return Resp::bytes(200, "image/png", png.to_vec()).with("Cache-Control", "no-cache");
         }
         let Some(text) = proctex_presets::source(name) else {
             return Resp::error(404, format!("no preset `{name}`"));
@@ -665,6 +718,7 @@ impl App {
             seed: 0,
             scale: None,
             tileable: false,
+            auto_range: false,
         };
         let ctx = Context {
             file: "preset.toml",
@@ -674,7 +728,7 @@ impl App {
         let token = Token::timed(self.limits.time);
         let png = self.pool.install(|| -> Result<Vec<u8>, String> {
             let c = texture::compile(&ctx, &req, SIDE, SIDE).map_err(|f| format!("{f:?}"))?;
-            let pv = preview::render(&c, SIDE, SIDE, &token).map_err(|s| s.to_string())?;
+            let pv = preview::render(&c, SIDE, SIDE, &token, false).map_err(|s| s.to_string())?;
             let mut out = Vec::new();
             let mut enc = png::Encoder::new(&mut out, SIDE, SIDE);
             enc.set_color(png::ColorType::Rgba);
@@ -687,7 +741,7 @@ impl App {
         match png {
             Ok(png) => {
                 lock(&self.thumbs).insert(name.to_owned(), Arc::new(png.clone()));
-                Resp::bytes(200, "image/png", png).with("Cache-Control", "max-age=3600")
+                Resp::bytes(200, "image/png", png).with("Cache-Control", "no-cache")
             }
             Err(m) => Resp::error(500, m),
         }
@@ -703,7 +757,12 @@ impl App {
                 return Resp::error(404, paths::PathError::NoFolder(rel).to_string());
             }
         };
-        let mime = match rel.rsplit('.').next().map(str::to_ascii_lowercase).as_deref() {
+        let mime = match rel
+            .rsplit('.')
+            .next()
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
             Some("png") => "image/png",
             Some("jpg" | "jpeg") => "image/jpeg",
             Some("exr") => "image/x-exr",

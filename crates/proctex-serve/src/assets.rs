@@ -4,7 +4,11 @@
 
 macro_rules! dist {
     ($name:literal) => {
-        include_bytes!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../web/dist/", $name))
+        include_bytes!(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../web/dist/",
+            $name
+        ))
     };
 }
 

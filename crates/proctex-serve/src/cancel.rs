@@ -116,7 +116,10 @@ mod tests {
         assert_eq!(t1.stop(), Some(Stop::Superseded));
         assert_eq!(t2.stop(), None);
         // An old generation arriving late is refused at once.
-        assert_eq!(c.begin(1, Duration::from_secs(60)).unwrap_err(), Stop::Superseded);
+        assert_eq!(
+            c.begin(1, Duration::from_secs(60)).unwrap_err(),
+            Stop::Superseded
+        );
         // The same generation again (coarse then full preview) is allowed.
         assert!(c.begin(2, Duration::from_secs(60)).is_ok());
     }

@@ -141,7 +141,8 @@ mod tests {
 
     #[test]
     fn the_bake_diagnostics_carry_over() {
-        let text = "version = 1\noutput = \"n\"\n# \u{e9}\n[nodes.n]\ntype = \"perlin\"\nfrequncy = 4.0\n";
+        let text =
+            "version = 1\noutput = \"n\"\n# \u{e9}\n[nodes.n]\ntype = \"perlin\"\nfrequncy = 4.0\n";
         let e = proctex_graph::Graph::parse("t.toml", text, &[]).unwrap_err();
         let d = of_graph_error(&e, text);
         assert_eq!(d.len(), 1);

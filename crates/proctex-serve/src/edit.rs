@@ -51,8 +51,7 @@ fn find_node<'d>(nodes: &'d mut dyn TableLike, name: &str) -> Option<&'d mut dyn
     // every key that is a prefix of `name` at a dot boundary.
     let keys: Vec<String> = nodes.iter().map(|(k, _)| k.to_owned()).collect();
     let key = keys.into_iter().find(|k| {
-        name == k
-            || (name.starts_with(k.as_str()) && name.as_bytes().get(k.len()) == Some(&b'.'))
+        name == k || (name.starts_with(k.as_str()) && name.as_bytes().get(k.len()) == Some(&b'.'))
     })?;
     let rest = &name[key.len()..];
     let mut t = nodes.get_mut(&key)?.as_table_like_mut()?;
@@ -86,15 +85,24 @@ fn to_value(key: &str, kind: ParamKind, v: &Json) -> Result<Value, EditError> {
             }
             Value::from(x as i64)
         }
-        ParamKind::Bool => Value::from(v.as_bool().ok_or_else(|| bad(format!("expected true or false, got {v}")))?),
+        ParamKind::Bool => Value::from(
+            v.as_bool()
+                .ok_or_else(|| bad(format!("expected true or false, got {v}")))?,
+        ),
         ParamKind::Choice(options) => {
             let s = v.as_str().unwrap_or_default();
             if !options.contains(&s) {
-                return Err(bad(format!("expected one of {}, got {v}", options.join(", "))));
+                return Err(bad(format!(
+                    "expected one of {}, got {v}",
+                    options.join(", ")
+                )));
             }
             Value::from(s)
         }
-        ParamKind::Text => Value::from(v.as_str().ok_or_else(|| bad(format!("expected a string, got {v}")))?),
+        ParamKind::Text => Value::from(
+            v.as_str()
+                .ok_or_else(|| bad(format!("expected a string, got {v}")))?,
+        ),
         ParamKind::Color | ParamKind::Vec3 => {
             let a = v
                 .as_array()
@@ -107,7 +115,9 @@ fn to_value(key: &str, kind: ParamKind, v: &Json) -> Result<Value, EditError> {
             Value::Array(arr)
         }
         ParamKind::Mat3 | ParamKind::Stops | ParamKind::Input(_) => {
-            return Err(bad("this parameter is edited in the text, not from the panel".into()))
+            return Err(bad(
+                "this parameter is edited in the text, not from the panel".into(),
+            ))
         }
     })
 }
@@ -195,7 +205,10 @@ input = "layer"
         let out = set_param(SRC, "turb", "frequency", &json!(1.25)).unwrap();
         assert_eq!(
             changed_lines(SRC, &out),
-            [("frequency = 0.7    # cells per unit", "frequency = 1.25    # cells per unit")]
+            [(
+                "frequency = 0.7    # cells per unit",
+                "frequency = 1.25    # cells per unit"
+            )]
         );
         let out = set_param(SRC, "turb", "octaves", &json!(8)).unwrap();
         assert_eq!(changed_lines(SRC, &out), [("octaves = 6", "octaves = 8")]);
@@ -264,7 +277,11 @@ input = "layer"
             })
             .unwrap();
         let out = set_param(src, "n", choice.0, &json!(choice.1[choice.1.len() - 1])).unwrap();
-        assert!(out.contains(&format!("{} = \"{}\"", choice.0, choice.1[choice.1.len() - 1])));
+        assert!(out.contains(&format!(
+            "{} = \"{}\"",
+            choice.0,
+            choice.1[choice.1.len() - 1]
+        )));
         assert!(set_param(src, "n", choice.0, &json!("no-such-choice")).is_err());
     }
 }

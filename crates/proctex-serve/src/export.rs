@@ -171,7 +171,14 @@ pub fn shell_quote(s: &str) -> String {
 #[must_use]
 pub fn command_line(source: &str, out: &str, o: &JobOptions<'_>) -> String {
     let mut a: Vec<String> = vec!["proctex".into()];
-    a.push(if o.normal.is_some() { "normalmap" } else { "bake" }.into());
+    a.push(
+        if o.normal.is_some() {
+            "normalmap"
+        } else {
+            "bake"
+        }
+        .into(),
+    );
     a.push(shell_quote(source));
     a.push("-o".into());
     a.push(shell_quote(out));

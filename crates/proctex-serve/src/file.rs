@@ -50,7 +50,9 @@ pub struct Watched {
 #[non_exhaustive]
 pub enum SaveError {
     /// The file changed on disk since the browser loaded it.
-    #[error("the file changed on disk since it was loaded; reload it or overwrite it deliberately")]
+    #[error(
+        "the file changed on disk since it was loaded; reload it or overwrite it deliberately"
+    )]
     Conflict(Snapshot),
     /// Writing failed (the file on disk is unchanged).
     #[error("cannot save '{path}': {source} (the file on disk is unchanged)")]
@@ -85,7 +87,11 @@ fn read(path: &Path) -> (String, Option<String>, Option<String>) {
                 Err(_) => (h, None, Some("the file is not UTF-8 text".into())),
             }
         }
-        Err(e) => (MISSING.into(), None, Some(format!("cannot read the file: {e}"))),
+        Err(e) => (
+            MISSING.into(),
+            None,
+            Some(format!("cannot read the file: {e}")),
+        ),
     }
 }
 
@@ -274,7 +280,10 @@ mod tests {
         std::os::unix::fs::symlink(&real, &link).unwrap();
         let w = Watched::open(&link).unwrap();
         w.save("two", &hash(b"one")).unwrap();
-        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert!(std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink());
         assert_eq!(std::fs::read_to_string(&real).unwrap(), "two");
         let mode = std::fs::metadata(&real).unwrap().permissions().mode() & 0o777;
         assert_eq!(mode, 0o640);

@@ -16,7 +16,6 @@
 //! - a body larger than the limit is refused before it is read.
 
 use serde_json::Value;
-use std::io::Read;
 use std::net::{IpAddr, SocketAddr};
 
 /// A response waiting to be sent.
@@ -134,20 +133,20 @@ impl Policy {
         false
     }
 
-    /// `Err(response)` when `rq` must be refused.
+    /// `Err(response)` when a request with this method and these headers
+    /// must be refused.
     ///
     /// # Errors
     /// 403 for a foreign `Host` or a cross-origin state-changing request,
-    /// 405 for other methods, 415 for a non-JSON body, 413 for a body over
-    /// the limit.
-    pub fn admit(&self, rq: &tiny_http::Request) -> Result<(), Resp> {
+    /// 405 for other methods, 415 for a non-JSON body, 413 for a body
+    /// announced over the limit.
+    pub fn admit(&self, method: &hyper::Method, headers: &hyper::HeaderMap) -> Result<(), Resp> {
         let header = |name: &str| -> Option<String> {
-            rq.headers()
-                .iter()
-                .find(|h| h.field.as_str().as_str().eq_ignore_ascii_case(name))
-                .map(|h| h.value.as_str().to_owned())
+            headers
+                .get(name)
+                .map(|v| String::from_utf8_lossy(v.as_bytes()).into_owned())
         };
-        let host = header("Host").unwrap_or_default();
+        let host = header("host").unwrap_or_default();
         if !self.host_ok(&host) {
             return Err(Resp::error(
                 403,
@@ -157,84 +156,88 @@ impl Policy {
                 ),
             ));
         }
-        use tiny_http::Method;
-        match rq.method() {
-            Method::Get | Method::Head => return Ok(()),
-            Method::Post => {}
-            m => return Err(Resp::error(405, format!("method {m} is not allowed"))),
+        use hyper::Method;
+        match *method {
+            Method::GET | Method::HEAD => return Ok(()),
+            Method::POST => {}
+            ref m => return Err(Resp::error(405, format!("method {m} is not allowed"))),
         }
-        if let Some(origin) = header("Origin") {
+        if let Some(origin) = header("origin") {
             if !origin.eq_ignore_ascii_case(&format!("http://{}", host.trim())) {
                 return Err(Resp::error(
                     403,
-                    format!("refused: a request from origin `{origin}` may not change anything here"),
+                    format!(
+                        "refused: a request from origin `{origin}` may not change anything here"
+                    ),
                 ));
             }
         }
-        if let Some(site) = header("Sec-Fetch-Site") {
+        if let Some(site) = header("sec-fetch-site") {
             if site != "same-origin" && site != "none" {
-                return Err(Resp::error(403, format!("refused: a {site} request may not change anything here")));
+                return Err(Resp::error(
+                    403,
+                    format!("refused: a {site} request may not change anything here"),
+                ));
             }
         }
-        let json = header("Content-Type")
-            .map(|c| c.split(';').next().unwrap_or("").trim().eq_ignore_ascii_case("application/json"))
-            .unwrap_or(false);
+        let json = header("content-type").is_some_and(|c| {
+            c.split(';')
+                .next()
+                .unwrap_or("")
+                .trim()
+                .eq_ignore_ascii_case("application/json")
+        });
         if !json {
             return Err(Resp::error(415, "a request body must be application/json"));
         }
-        if rq.body_length().is_some_and(|n| n > self.body_limit) {
+        let announced = header("content-length").and_then(|n| n.trim().parse::<u64>().ok());
+        if announced.is_some_and(|n| n > self.body_limit as u64) {
             return Err(self.too_large());
         }
         Ok(())
     }
 
-    fn too_large(&self) -> Resp {
+    /// The 413 answer.
+    #[must_use]
+    pub fn too_large(&self) -> Resp {
         Resp::error(
             413,
             format!("request body over the limit of {} bytes", self.body_limit),
         )
     }
-
-    /// The request's body as JSON.
-    ///
-    /// # Errors
-    /// 413 over the limit, 400 for a body that is not JSON.
-    pub fn read_json(&self, rq: &mut tiny_http::Request) -> Result<Value, Resp> {
-        let mut body = Vec::new();
-        rq.as_reader()
-            .take(self.body_limit as u64 + 1)
-            .read_to_end(&mut body)
-            .map_err(|e| Resp::error(400, format!("cannot read the request body: {e}")))?;
-        if body.len() > self.body_limit {
-            return Err(self.too_large());
-        }
-        serde_json::from_slice(&body).map_err(|e| Resp::error(400, format!("the body is not valid JSON: {e}")))
-    }
 }
 
-/// Sends `r` with the headers every response carries.
-pub fn send(rq: tiny_http::Request, r: Resp) {
-    let mut resp = tiny_http::Response::from_data(r.body).with_status_code(r.status);
-    let mut add = |k: &str, v: &str| {
-        if let Ok(h) = tiny_http::Header::from_bytes(k.as_bytes(), v.as_bytes()) {
-            resp.add_header(h);
+/// `r` as a hyper response, with the headers every response carries. A
+/// header value that HTTP cannot carry (a control character) is left out.
+#[must_use]
+pub fn to_hyper(r: Resp) -> hyper::Response<http_body_util::Full<bytes::Bytes>> {
+    use hyper::header::{HeaderName, HeaderValue};
+    let mut resp = hyper::Response::new(http_body_util::Full::new(bytes::Bytes::from(r.body)));
+    *resp.status_mut() =
+        hyper::StatusCode::from_u16(r.status).unwrap_or(hyper::StatusCode::INTERNAL_SERVER_ERROR);
+    let h = resp.headers_mut();
+    let fixed = [
+        ("content-type", r.content_type.as_str()),
+        ("x-content-type-options", "nosniff"),
+        ("x-frame-options", "DENY"),
+        ("referrer-policy", "no-referrer"),
+        ("cross-origin-resource-policy", "same-origin"),
+        ("cache-control", "no-store"),
+    ];
+    for (k, v) in fixed
+        .iter()
+        .copied()
+        .chain(r.headers.iter().map(|(k, v)| (k.as_str(), v.as_str())))
+    {
+        if let (Ok(k), Ok(v)) = (
+            HeaderName::try_from(k),
+            HeaderValue::from_bytes(v.as_bytes()),
+        ) {
+            // Later values (a response's own Cache-Control) replace defaults.
+            h.insert(k, v);
         }
-    };
-    add("Content-Type", &r.content_type);
-    add("X-Content-Type-Options", "nosniff");
-    add("X-Frame-Options", "DENY");
-    add("Referrer-Policy", "no-referrer");
-    add("Cross-Origin-Resource-Policy", "same-origin");
-    let mut cache = false;
-    for (k, v) in &r.headers {
-        cache |= k.eq_ignore_ascii_case("Cache-Control");
-        add(k, v);
     }
-    if !cache {
-        add("Cache-Control", "no-store");
-    }
-    // A client that went away (an aborted preview) is not an error.
-    let _ = rq.respond(resp);
+    resp
 }
 
 #[cfg(test)]

@@ -49,7 +49,6 @@ pub mod texture;
 
 use std::net::{IpAddr, Ipv4Addr, SocketAddr, TcpListener};
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -57,8 +56,6 @@ use std::time::Duration;
 pub const DEFAULT_PORT: u16 = 7878;
 /// How many ports after [`DEFAULT_PORT`] are tried when it is taken.
 pub const PORT_TRIES: u16 = 20;
-/// Threads that take requests (renders run on the rayon pool).
-const WORKERS: usize = 8;
 
 /// What the server shows.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -165,15 +162,14 @@ pub enum ServeError {
 /// A bound server, not yet answering.
 pub struct Server {
     app: Arc<api::App>,
-    http: Arc<tiny_http::Server>,
+    listener: TcpListener,
     addr: SocketAddr,
 }
 
-/// A server running in background threads (see [`Server::spawn`]).
+/// A server running on a background thread (see [`Server::spawn`]).
 pub struct Handle {
-    http: Arc<tiny_http::Server>,
-    stop: Arc<AtomicBool>,
-    threads: Vec<std::thread::JoinHandle<()>>,
+    stop: Arc<tokio::sync::Notify>,
+    thread: Option<std::thread::JoinHandle<()>>,
     addr: SocketAddr,
 }
 
@@ -224,12 +220,14 @@ impl Server {
                     text: text.into(),
                 }
             }
-            Source::File(path) => api::Doc::File(file::Watched::open(path).map_err(|source| {
-                ServeError::Open {
-                    path: path.clone(),
-                    source,
-                }
-            })?),
+            Source::File(path) => {
+                api::Doc::File(
+                    file::Watched::open(path).map_err(|source| ServeError::Open {
+                        path: path.clone(),
+                        source,
+                    })?,
+                )
+            }
         };
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(cfg.threads)
@@ -244,14 +242,16 @@ impl Server {
             addr: cfg.host.to_string(),
             source,
         })?;
-        let http = tiny_http::Server::from_listener(listener, None).map_err(|e| ServeError::Bind {
-            addr: addr.to_string(),
-            source: std::io::Error::other(e.to_string()),
-        })?;
+        listener
+            .set_nonblocking(true)
+            .map_err(|source| ServeError::Bind {
+                addr: addr.to_string(),
+                source,
+            })?;
         let app = api::App::new(doc, pool, cfg.limits, cfg.exporter, addr);
         Ok(Server {
             app: Arc::new(app),
-            http: Arc::new(http),
+            listener,
             addr,
         })
     }
@@ -262,11 +262,14 @@ impl Server {
         self.addr
     }
 
-    /// The page's URL (`http://127.0.0.1:7878/`).
+    /// The page's URL (`http://127.0.0.1:7878/`); a server bound to every
+    /// interface (`0.0.0.0`, `::`) is given by its loopback address.
     #[must_use]
     pub fn url(&self) -> String {
         let host = match self.addr.ip() {
+            IpAddr::V6(v) if v.is_unspecified() => "[::1]".to_owned(),
             IpAddr::V6(v) => format!("[{v}]"),
+            IpAddr::V4(v) if v.is_unspecified() => Ipv4Addr::LOCALHOST.to_string(),
             IpAddr::V4(v) => v.to_string(),
         };
         format!("http://{host}:{}/", self.addr.port())
@@ -274,39 +277,116 @@ impl Server {
 
     /// Answers requests until the process ends.
     pub fn run(self) {
-        let h = self.spawn();
-        for t in h.threads {
+        let mut h = self.spawn();
+        if let Some(t) = h.thread.take() {
             let _ = t.join();
         }
     }
 
-    /// Answers requests on background threads.
+    /// Answers requests on a background thread (an I/O runtime with two
+    /// threads; each request's work runs on a blocking thread, renders on
+    /// the rayon pool).
     #[must_use]
     pub fn spawn(self) -> Handle {
-        let stop = Arc::new(AtomicBool::new(false));
-        let threads = (0..WORKERS)
-            .map(|i| {
-                let (http, app, stop) = (self.http.clone(), self.app.clone(), stop.clone());
-                std::thread::Builder::new()
-                    .name(format!("proctex-http-{i}"))
-                    .spawn(move || {
-                        while !stop.load(Ordering::SeqCst) {
-                            match http.recv() {
-                                Ok(rq) => app.handle(rq),
-                                Err(_) => break,
-                            }
-                        }
-                    })
-                    .expect("spawning a request thread")
+        let stop = Arc::new(tokio::sync::Notify::new());
+        let (app, listener, addr) = (self.app, self.listener, self.addr);
+        let notified = stop.clone();
+        let thread = std::thread::Builder::new()
+            .name("proctex-http".into())
+            .spawn(move || {
+                let rt = tokio::runtime::Builder::new_multi_thread()
+                    .worker_threads(IO_THREADS)
+                    .thread_name("proctex-http")
+                    .enable_all()
+                    .build();
+                match rt {
+                    Ok(rt) => rt.block_on(serve(app, listener, notified)),
+                    Err(e) => eprintln!("error: cannot start the HTTP runtime: {e}"),
+                }
             })
-            .collect();
+            .expect("spawning the HTTP thread");
         Handle {
-            http: self.http,
             stop,
-            threads,
-            addr: self.addr,
+            thread: Some(thread),
+            addr,
         }
     }
+}
+
+/// Threads of the I/O runtime.
+const IO_THREADS: usize = 2;
+/// Time a client has to send a request's headers.
+const HEADER_TIMEOUT: Duration = Duration::from_secs(30);
+
+async fn serve(app: Arc<api::App>, listener: TcpListener, stop: Arc<tokio::sync::Notify>) {
+    let listener = match tokio::net::TcpListener::from_std(listener) {
+        Ok(l) => l,
+        Err(e) => return eprintln!("error: cannot listen: {e}"),
+    };
+    loop {
+        let stream = tokio::select! {
+            _ = stop.notified() => return,
+            r = listener.accept() => match r {
+                Ok((s, _)) => s,
+                // Out of file descriptors and the like: wait and go on.
+                Err(_) => {
+                    tokio::time::sleep(Duration::from_millis(50)).await;
+                    continue;
+                }
+            },
+        };
+        let app = app.clone();
+        tokio::spawn(async move {
+            let svc = hyper::service::service_fn(move |rq| {
+                let app = app.clone();
+                async move { Ok::<_, std::convert::Infallible>(answer(app, rq).await) }
+            });
+            let _ = hyper::server::conn::http1::Builder::new()
+                .timer(hyper_util::rt::TokioTimer::new())
+                .header_read_timeout(HEADER_TIMEOUT)
+                .serve_connection(hyper_util::rt::TokioIo::new(stream), svc)
+                .await;
+        });
+    }
+}
+
+/// One request: admitted or refused by the policy, its body read within
+/// the limit, then routed on a blocking thread.
+async fn answer(
+    app: Arc<api::App>,
+    rq: hyper::Request<hyper::body::Incoming>,
+) -> hyper::Response<http_body_util::Full<bytes::Bytes>> {
+    use http_body_util::BodyExt;
+    let (parts, body) = rq.into_parts();
+    if let Err(r) = app.policy().admit(&parts.method, &parts.headers) {
+        return http::to_hyper(r);
+    }
+    let body = if parts.method == hyper::Method::POST {
+        let limit = app.policy().body_limit;
+        match http_body_util::Limited::new(body, limit).collect().await {
+            Ok(b) => Some(b.to_bytes()),
+            Err(e)
+                if e.downcast_ref::<http_body_util::LengthLimitError>()
+                    .is_some() =>
+            {
+                return http::to_hyper(app.policy().too_large());
+            }
+            Err(e) => {
+                return http::to_hyper(http::Resp::error(
+                    400,
+                    format!("cannot read the request body: {e}"),
+                ))
+            }
+        }
+    } else {
+        None
+    };
+    let path = parts.uri.path().to_owned();
+    let method = parts.method;
+    let r = tokio::task::spawn_blocking(move || app.route(&method, &path, body.as_deref()))
+        .await
+        .unwrap_or_else(|_| http::Resp::error(500, "internal error"));
+    http::to_hyper(r)
 }
 
 impl Handle {
@@ -316,13 +396,10 @@ impl Handle {
         self.addr
     }
 
-    /// Stops answering and waits for the request threads.
-    pub fn stop(self) {
-        self.stop.store(true, Ordering::SeqCst);
-        for _ in &self.threads {
-            self.http.unblock();
-        }
-        for t in self.threads {
+    /// Stops accepting connections and waits for the server thread.
+    pub fn stop(mut self) {
+        self.stop.notify_one();
+        if let Some(t) = self.thread.take() {
             let _ = t.join();
         }
     }

@@ -173,7 +173,10 @@ mod tests {
             .unwrap();
         assert_eq!(k["value"], 2.0);
         assert_eq!(k["given"], true);
-        let [s, e] = [k["span"][0].as_u64().unwrap(), k["span"][1].as_u64().unwrap()];
+        let [s, e] = [
+            k["span"][0].as_u64().unwrap(),
+            k["span"][1].as_u64().unwrap(),
+        ];
         assert_eq!(&src[s as usize..e as usize], "2.0");
         assert_eq!(p["outputs"][0]["name"], "color");
     }

@@ -112,7 +112,10 @@ mod tests {
         let d = tempfile::tempdir().unwrap();
         let dir = d.path().canonicalize().unwrap();
         std::fs::create_dir(dir.join("sub")).unwrap();
-        assert!(matches!(resolve_in(&dir, "../x"), Err(PathError::Parent(_))));
+        assert!(matches!(
+            resolve_in(&dir, "../x"),
+            Err(PathError::Parent(_))
+        ));
         assert!(matches!(
             resolve_in(&dir, "sub/../../x"),
             Err(PathError::Parent(_))

@@ -97,11 +97,19 @@ pub fn layout(enc: Encoding) -> Layout {
     }
 }
 
-/// Renders `c` at `width x height`.
+/// Renders `c` at `width x height`; with `auto_range`, a scalar output is
+/// shown stretched from its smallest to its largest finite value (the
+/// statistics still describe the stored values).
 ///
 /// # Errors
 /// [`Stop`] when the token stops the render.
-pub fn render(c: &Compiled, width: u32, height: u32, token: &Token) -> Result<Preview, Stop> {
+pub fn render(
+    c: &Compiled,
+    width: u32,
+    height: u32,
+    token: &Token,
+    auto_range: bool,
+) -> Result<Preview, Stop> {
     let (w, h) = (width as usize, height as usize);
     let frame = c.frame(width, height);
     let step = frame.step(w, h);
@@ -109,55 +117,84 @@ pub fn render(c: &Compiled, width: u32, height: u32, token: &Token) -> Result<Pr
     let lay = layout(enc);
     let p = &c.program;
     let mut rgba = vec![255u8; w * h * 4];
-    struct Scratch {
-        rows: proctex_graph::compile::Rows,
-        rgb: Vec<Vec3>,
-        grey: Vec<f32>,
-        bytes: Vec<u8>,
-    }
-    let stats: Vec<Option<RowStats>> = rgba
-        .par_chunks_mut(w * 4)
-        .enumerate()
-        .map_init(
-            || Scratch {
-                rows: p.scratch(w),
-                rgb: vec![Vec3::ZERO; w],
-                grey: vec![0.0; w],
-                bytes: vec![0; w * 3],
-            },
-            |s, (j, line)| {
-                if token.stop().is_some() {
-                    return None;
-                }
-                let o = frame.pixel_center(0, j, w, h);
-                let mut st = RowStats::EMPTY;
-                if enc == Encoding::Scalar {
-                    p.row_scalar(&mut s.rows, o.x, step.x, o.y, &mut s.grey);
-                    lay.encode_scalar(&s.grey, &mut s.bytes[..w]);
-                    for (px, (&b, &v)) in line.chunks_exact_mut(4).zip(s.bytes.iter().zip(&s.grey)) {
-                        px[..3].fill(b);
+    let merge = |stats: Vec<Option<RowStats>>| -> Result<RowStats, Stop> {
+        token.check()?;
+        stats
+            .into_iter()
+            .map(|s| s.ok_or(Stop::Superseded))
+            .try_fold(RowStats::EMPTY, |a, s| s.map(|s| a.merge(s)))
+    };
+    let total = if enc == Encoding::Scalar {
+        // Values first (the stretch needs their range), then the bytes.
+        let mut vals = vec![0.0f32; w * h];
+        let stats: Vec<Option<RowStats>> = vals
+            .par_chunks_mut(w)
+            .enumerate()
+            .map_init(
+                || p.scratch(w),
+                |rows, (j, line)| {
+                    if token.stop().is_some() {
+                        return None;
+                    }
+                    let o = frame.pixel_center(0, j, w, h);
+                    p.row_scalar(rows, o.x, step.x, o.y, line);
+                    let mut st = RowStats::EMPTY;
+                    for &v in line.iter() {
                         st.add(&[v]);
                     }
-                } else {
-                    p.row_rgb(&mut s.rows, o.x, step.x, o.y, &mut s.rgb);
-                    lay.encode_rgb(&s.rgb, &mut s.bytes);
+                    Some(st)
+                },
+            )
+            .collect();
+        let total = merge(stats)?;
+        let stretch = (auto_range && total.max[0] > total.min[0])
+            .then(|| (total.min[0], 1.0 / (total.max[0] - total.min[0])));
+        rgba.par_chunks_mut(w * 4)
+            .zip(vals.par_chunks(w))
+            .for_each_init(
+                || vec![0u8; w],
+                |bytes, (line, v)| {
+                    match stretch {
+                        Some((lo, k)) => {
+                            for (b, &x) in bytes.iter_mut().zip(v) {
+                                *b = proctex_graph::encode::unorm8((x - lo) * k);
+                            }
+                        }
+                        None => lay.encode_scalar(v, bytes),
+                    }
+                    for (px, &b) in line.chunks_exact_mut(4).zip(bytes.iter()) {
+                        px[..3].fill(b);
+                    }
+                },
+            );
+        total
+    } else {
+        let stats: Vec<Option<RowStats>> = rgba
+            .par_chunks_mut(w * 4)
+            .enumerate()
+            .map_init(
+                || (p.scratch(w), vec![Vec3::ZERO; w], vec![0u8; w * 3]),
+                |(rows, rgb, bytes), (j, line)| {
+                    if token.stop().is_some() {
+                        return None;
+                    }
+                    let o = frame.pixel_center(0, j, w, h);
+                    p.row_rgb(rows, o.x, step.x, o.y, rgb);
+                    lay.encode_rgb(rgb, bytes);
+                    let mut st = RowStats::EMPTY;
                     for (px, (b, v)) in line
                         .chunks_exact_mut(4)
-                        .zip(s.bytes.chunks_exact(3).zip(&s.rgb))
+                        .zip(bytes.chunks_exact(3).zip(rgb.iter()))
                     {
                         px[..3].copy_from_slice(b);
                         st.add(&[v.x, v.y, v.z]);
                     }
-                }
-                Some(st)
-            },
-        )
-        .collect();
-    token.check()?;
-    let total = stats
-        .into_iter()
-        .map(|s| s.ok_or(Stop::Superseded))
-        .try_fold(RowStats::EMPTY, |a, s| s.map(|s| a.merge(s)))?;
+                    Some(st)
+                },
+            )
+            .collect();
+        merge(stats)?
+    };
     let channels = lay.channels as usize;
     let mut bins = vec![vec![0u32; 256]; channels];
     for px in rgba.chunks_exact(4) {
@@ -217,8 +254,11 @@ pub fn probe(c: &Compiled, width: u32, height: u32, x: u32, y: u32) -> (Vec<f32>
 /// The domain point of pixel `(x, y)`'s centre.
 #[must_use]
 pub fn pixel_point(c: &Compiled, width: u32, height: u32, x: u32, y: u32) -> [f64; 2] {
-    let o = c
-        .frame(width, height)
-        .pixel_center(x as usize, y as usize, width as usize, height as usize);
+    let o = c.frame(width, height).pixel_center(
+        x as usize,
+        y as usize,
+        width as usize,
+        height as usize,
+    );
     [o.x, o.y]
 }

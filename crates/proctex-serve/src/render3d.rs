@@ -29,7 +29,8 @@ use serde::Deserialize;
 use std::sync::Arc;
 
 /// The passes: width, height, samples per pixel.
-pub const PASSES: [(u32, u32, u32); 4] = [(120, 90, 1), (240, 180, 1), (480, 360, 1), (480, 360, 4)];
+pub const PASSES: [(u32, u32, u32); 4] =
+    [(120, 90, 1), (240, 180, 1), (480, 360, 1), (480, 360, 4)];
 
 /// The object shown.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, Hash)]
@@ -209,9 +210,7 @@ fn scene(tex: &Textures, opts: &Options3d, scale: f64, token: &Token) -> Result<
             ),
         ),
         ShapeKind::Cube => (
-            Shape::Cuboid(
-                Cuboid::try_new(DVec3::splat(-0.75), DVec3::splat(0.75)).map_err(rerr)?,
-            ),
+            Shape::Cuboid(Cuboid::try_new(DVec3::splat(-0.75), DVec3::splat(0.75)).map_err(rerr)?),
             Transform::try_from_srt(DVec3::ONE, DVec3::new(-20.0, 35.0, 0.0), DVec3::ZERO)
                 .map_err(rerr)?,
             Camera::try_new(DVec3::new(0.0, 0.9, 3.8), DVec3::ZERO, DVec3::Y, 36.0),
@@ -286,8 +285,7 @@ fn scene(tex: &Textures, opts: &Options3d, scale: f64, token: &Token) -> Result<
         camera,
         lights: vec![
             Light::try_point(DVec3::new(-3.0, 4.5, 4.5), Vec3::splat(38.0)).map_err(rerr)?,
-            Light::try_directional(DVec3::new(1.0, -0.6, -1.0), Vec3::splat(0.25))
-                .map_err(rerr)?,
+            Light::try_directional(DVec3::new(1.0, -0.6, -1.0), Vec3::splat(0.25)).map_err(rerr)?,
         ],
         objects: vec![Object::new("object", shape, transform, material)],
         ambient: Vec3::splat(0.06),

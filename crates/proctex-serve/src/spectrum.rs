@@ -66,13 +66,19 @@ pub fn analyse(c: &Compiled, token: &Token) -> Result<(Vec<u8>, Summary), Stop> 
     let log = spectrum.log_image();
     let (lo, hi) = log
         .iter()
-        .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
     // Show the top 8 decades; a flat spectrum (a constant) is black.
     let lo = lo.max(hi - 8.0);
     let span = (hi - lo).max(1e-6);
     let mut rgba = Vec::with_capacity(n * n * 4);
     for v in log {
-        let t = if hi > lo { ((v - lo) / span).clamp(0.0, 1.0) } else { 0.0 };
+        let t = if hi > lo {
+            ((v - lo) / span).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         rgba.extend(inferno(t));
     }
     let profile: Vec<[f64; 2]> = spectrum

@@ -79,6 +79,10 @@ pub struct TexReq {
     /// Bake the periodic variant (`--tileable`).
     #[serde(default)]
     pub tileable: bool,
+    /// Show a scalar stretched from its minimum to its maximum instead of
+    /// as stored (`[0, 1]`, clipped): a display option, it changes no value.
+    #[serde(default)]
+    pub auto_range: bool,
 }
 
 /// How a compiled output's values are stored (as `proctex bake` stores
@@ -189,7 +193,10 @@ pub fn parse(ctx: &Context<'_>, text: &str) -> Result<Graph, Vec<Diagnostic>> {
                             span(s),
                             format!("node `{}` (image): {e}", n.name),
                             "this path",
-                            Some("the playground reads images from the description's folder only".into()),
+                            Some(
+                                "the playground reads images from the description's folder only"
+                                    .into(),
+                            ),
                         ));
                     }
                 }
@@ -250,7 +257,10 @@ pub fn check_frame(req: &TexReq, max_side: u32) -> Result<(), String> {
     }
     if let Some(n) = &req.normal {
         if !(n.strength.is_finite() && (0.0..=1e6).contains(&n.strength)) {
-            return Err(format!("normal-map strength {} is not in [0, 1e6]", n.strength));
+            return Err(format!(
+                "normal-map strength {} is not in [0, 1e6]",
+                n.strength
+            ));
         }
         if n.convention != "opengl" && n.convention != "directx" {
             return Err(format!(

@@ -270,16 +270,29 @@ fn cross_origin_state_changes_are_refused() {
     ];
     for h in refused {
         let resp = raw(r.addr, "POST", "/api/save", h, body.as_bytes());
-        assert!(resp.status == 403 || resp.status == 415, "{h:?}: {}", resp.status);
+        assert!(
+            resp.status == 403 || resp.status == 415,
+            "{h:?}: {}",
+            resp.status
+        );
         assert_eq!(std::fs::read_to_string(&file).unwrap(), MARBLE, "{h:?}");
     }
     // Same origin (or no Origin at all: not a browser) is allowed.
     let resp = raw(r.addr, "POST", "/api/save", &[], body.as_bytes());
     assert_eq!(resp.status, 200, "{}", String::from_utf8_lossy(&resp.body));
-    assert_eq!(std::fs::read_to_string(&file).unwrap(), "version = 1\n# written\n");
+    assert_eq!(
+        std::fs::read_to_string(&file).unwrap(),
+        "version = 1\n# written\n"
+    );
     let base = proctex_serve::file::hash(b"version = 1\n# written\n");
     let body = json!({"text": MARBLE, "base": base}).to_string();
-    let resp = raw(r.addr, "POST", "/api/save", &[("Origin", "")], body.as_bytes());
+    let resp = raw(
+        r.addr,
+        "POST",
+        "/api/save",
+        &[("Origin", "")],
+        body.as_bytes(),
+    );
     assert_eq!(resp.status, 200);
     // Other methods are refused.
     assert_eq!(raw(r.addr, "PUT", "/api/save", &[], b"").status, 405);
@@ -323,7 +336,10 @@ fn request_bodies_are_capped() {
     );
     assert_eq!(resp.status, 413);
     // A body within the limit but not JSON.
-    assert_eq!(raw(r.addr, "POST", "/api/preview", &[], b"{nope").status, 400);
+    assert_eq!(
+        raw(r.addr, "POST", "/api/preview", &[], b"{nope").status,
+        400
+    );
 }
 
 #[test]
@@ -344,7 +360,10 @@ fn preview_sizes_are_capped() {
         &json!({"text": MARBLE, "width": 8192, "height": 8192, "format": "png"}),
     );
     assert_eq!(resp.status, 400);
-    assert!(resp.json()["error"].as_str().unwrap().contains("command line"));
+    assert!(resp.json()["error"]
+        .as_str()
+        .unwrap()
+        .contains("command line"));
 }
 
 /// Sparse convolution in 3D at the densest setting: about 10 us a sample,
@@ -374,7 +393,10 @@ fn a_render_over_the_time_limit_is_cut_off() {
     assert_eq!(resp.status, 422, "{}", String::from_utf8_lossy(&resp.body));
     assert_eq!(resp.json()["timeout"], true);
     // A cheap description still renders.
-    assert_eq!(post(&r, "/api/preview", &preview_body(MARBLE, 64)).status, 200);
+    assert_eq!(
+        post(&r, "/api/preview", &preview_body(MARBLE, 64)).status,
+        200
+    );
 }
 
 #[test]
@@ -386,7 +408,10 @@ fn a_reaction_diffusion_too_long_for_the_limit_is_refused_before_it_runs() {
     let p = &resp.json()["problems"][0];
     assert_eq!(p["kind"], "Serve");
     assert_eq!(p["line"], 7);
-    assert!(p["message"].as_str().unwrap().contains("cell updates"), "{p}");
+    assert!(
+        p["message"].as_str().unwrap().contains("cell updates"),
+        "{p}"
+    );
 }
 
 #[test]
@@ -465,7 +490,12 @@ fn image_nodes_read_from_the_folder_only() {
     let (h, px) = resp.frame();
     assert_eq!(h["width"], 8);
     assert_eq!(px.len(), 8 * 8 * 4);
-    for bad in ["../secret.png", "/etc/passwd", "link.png", "sub/../../secret.png"] {
+    for bad in [
+        "../secret.png",
+        "/etc/passwd",
+        "link.png",
+        "sub/../../secret.png",
+    ] {
         let resp = post(&r, "/api/preview", &preview_body(&image_text(bad), 8));
         assert_eq!(resp.status, 422, "{bad}");
         let p = &resp.json()["problems"][0];
@@ -478,7 +508,11 @@ fn image_nodes_read_from_the_folder_only() {
     }
     // A preset has no folder: no image can be read at all.
     let p = start(Source::Preset("marble".into()), Limits::default());
-    let resp = post(&p, "/api/preview", &preview_body(&image_text("/etc/passwd"), 8));
+    let resp = post(
+        &p,
+        "/api/preview",
+        &preview_body(&image_text("/etc/passwd"), 8),
+    );
     assert_eq!(resp.status, 422);
 }
 
@@ -495,8 +529,14 @@ fn no_endpoint_writes_anything_but_the_served_file() {
         ("/api/preview", json!({})),
         ("/api/probe", json!({"x": 3, "y": 4})),
         ("/api/spectrum", json!({})),
-        ("/api/render3d", json!({"shape": "cube", "mapping": "box", "pass": 0})),
-        ("/api/export", json!({"format": "png", "path": "../evil.png"})),
+        (
+            "/api/render3d",
+            json!({"shape": "cube", "mapping": "box", "pass": 0}),
+        ),
+        (
+            "/api/export",
+            json!({"format": "png", "path": "../evil.png"}),
+        ),
         ("/api/export", json!({"format": "exr"})),
         ("/api/command", json!({"format": "npy"})),
     ] {
@@ -505,7 +545,12 @@ fn no_endpoint_writes_anything_but_the_served_file() {
             b[k] = v.clone();
         }
         let resp = post(&r, path, &b);
-        assert_eq!(resp.status, 200, "{path}: {}", String::from_utf8_lossy(&resp.body));
+        assert_eq!(
+            resp.status,
+            200,
+            "{path}: {}",
+            String::from_utf8_lossy(&resp.body)
+        );
     }
     let resp = post(
         &r,
@@ -513,7 +558,14 @@ fn no_endpoint_writes_anything_but_the_served_file() {
         &json!({"text": text, "node": "m", "param": "veins", "value": 2.0}),
     );
     assert_eq!(resp.status, 200);
-    for p in ["/api/state", "/api/nodes", "/api/presets", "/api/file", "/api/thumb/fbm.png", "/"] {
+    for p in [
+        "/api/state",
+        "/api/nodes",
+        "/api/presets",
+        "/api/file",
+        "/api/thumb/fbm.png",
+        "/",
+    ] {
         assert_eq!(get(&r, p).status, 200, "{p}");
     }
     // Nothing changed on disk so far.
@@ -530,7 +582,13 @@ fn no_endpoint_writes_anything_but_the_served_file() {
     assert_eq!(std::fs::read_to_string(&file).unwrap(), text);
     let after: Vec<(String, Vec<u8>)> = listing(&r.dir)
         .into_iter()
-        .map(|(n, b)| if n == "a.toml" { (n, MARBLE.as_bytes().to_vec()) } else { (n, b) })
+        .map(|(n, b)| {
+            if n == "a.toml" {
+                (n, MARBLE.as_bytes().to_vec())
+            } else {
+                (n, b)
+            }
+        })
         .collect();
     assert_eq!(after, before_dir);
     assert_eq!(listing(&parent), before_parent);
@@ -573,7 +631,10 @@ fn external_edits_show_in_the_file_endpoint() {
     std::fs::write(&file, "version = 1\n").unwrap();
     let v2 = get(&r, "/api/file").json();
     assert_eq!(v2["text"], "version = 1\n");
-    assert_eq!(v2["version"].as_u64(), v1["version"].as_u64().map(|v| v + 1));
+    assert_eq!(
+        v2["version"].as_u64(),
+        v1["version"].as_u64().map(|v| v + 1)
+    );
     assert_ne!(v2["hash"], v1["hash"]);
     let state = get(&r, "/api/state").json();
     assert_eq!(state["mode"], "file");
@@ -597,7 +658,10 @@ fn problems_are_the_bake_diagnostics() {
     assert_eq!(p["column"], e.problems[0].column);
     assert_eq!(p["location"], e.problems[0].location);
     assert_eq!(p["help"], "did you mean `octaves`?");
-    let (from, to) = (p["from"].as_u64().unwrap() as usize, p["to"].as_u64().unwrap() as usize);
+    let (from, to) = (
+        p["from"].as_u64().unwrap() as usize,
+        p["to"].as_u64().unwrap() as usize,
+    );
     assert_eq!(&text[from..to], "octavs");
 }
 
@@ -630,7 +694,12 @@ fn preview_pixels_are_the_8_bit_bake_and_the_probe_agrees() {
     let bins = h["stats"]["bins"].as_array().unwrap();
     assert_eq!(bins.len(), 3);
     for b in bins {
-        let n: u64 = b.as_array().unwrap().iter().map(|v| v.as_u64().unwrap()).sum();
+        let n: u64 = b
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_u64().unwrap())
+            .sum();
         assert_eq!(n, 48 * 48);
     }
     assert_eq!(h["stats"]["clipped"], 0);
@@ -665,6 +734,14 @@ fn clipping_is_counted_and_the_probe_gives_the_gradient() {
     assert_eq!(h["depth"], 16);
     assert_eq!(h["stats"]["clipped"], 64 * 32);
     assert_eq!(h["stats"]["clipped_share"], 0.5);
+    // Stretched for display: black to white, the statistics unchanged.
+    let mut b = preview_body(text, 64);
+    b["auto_range"] = json!(true);
+    let resp = post(&r, "/api/preview", &b);
+    let (h2, px) = resp.frame();
+    assert_eq!(h2["auto_range"], true);
+    assert_eq!(h2["stats"]["clipped"], 64 * 32);
+    assert_eq!((px[0], px[63 * 4]), (0, 255));
     let mut b = preview_body(text, 64);
     b["x"] = json!(32);
     b["y"] = json!(10);
@@ -685,7 +762,10 @@ fn the_panel_edit_rewrites_one_value() {
     );
     assert_eq!(resp.status, 200);
     let out = resp.json()["text"].as_str().unwrap().to_owned();
-    assert_eq!(out, MARBLE.replace("frequency = 0.7   # cells", "frequency = 1.5   # cells"));
+    assert_eq!(
+        out,
+        MARBLE.replace("frequency = 0.7   # cells", "frequency = 1.5   # cells")
+    );
     let resp = post(
         &r,
         "/api/set",
@@ -704,7 +784,12 @@ fn spectrum_and_3d_frames() {
     assert_eq!(px.len(), 256 * 256 * 4);
     assert!(h["summary"]["profile"].as_array().unwrap().len() > 10);
     assert!(h["summary"]["peak"].as_f64().unwrap() > 0.0);
-    for (shape, mapping) in [("sphere", "uv"), ("plane", "planar"), ("cube", "box"), ("sphere", "solid")] {
+    for (shape, mapping) in [
+        ("sphere", "uv"),
+        ("plane", "planar"),
+        ("cube", "box"),
+        ("sphere", "solid"),
+    ] {
         let mut b = preview_body(fbm, 64);
         b["shape"] = json!(shape);
         b["mapping"] = json!(mapping);
@@ -712,9 +797,15 @@ fn spectrum_and_3d_frames() {
         b["pass"] = json!(0);
         let resp = post(&r, "/api/render3d", &b);
         let (h, px) = resp.frame();
-        assert_eq!((h["width"].as_u64(), h["height"].as_u64()), (Some(120), Some(90)));
+        assert_eq!(
+            (h["width"].as_u64(), h["height"].as_u64()),
+            (Some(120), Some(90))
+        );
         // Not a blank image: the object and the backdrop differ.
-        let lum: Vec<u32> = px.chunks_exact(4).map(|c| u32::from(c[0]) + u32::from(c[1]) + u32::from(c[2])).collect();
+        let lum: Vec<u32> = px
+            .chunks_exact(4)
+            .map(|c| u32::from(c[0]) + u32::from(c[1]) + u32::from(c[2]))
+            .collect();
         let (lo, hi) = (lum.iter().min().unwrap(), lum.iter().max().unwrap());
         assert!(hi - lo > 100, "{shape} {mapping}: {lo}..{hi}");
     }
@@ -728,7 +819,12 @@ fn spectrum_and_3d_frames() {
 fn presets_thumbnails_and_assets() {
     let r = start(Source::Preset("wood".into()), Limits::default());
     let list = get(&r, "/api/presets").json();
-    let names: Vec<&str> = list.as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
+    let names: Vec<&str> = list
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap())
+        .collect();
     assert!(names.contains(&"marble") && names.contains(&"reaction-spots"));
     let p = get(&r, "/api/presets/marble").json();
     assert_eq!(p["text"], proctex_presets::source("marble").unwrap());
@@ -742,7 +838,10 @@ fn presets_thumbnails_and_assets() {
     assert_eq!(state["name"], "wood");
     assert_eq!(state["text"], proctex_presets::source("wood").unwrap());
     let page = get(&r, "/");
-    assert!(page.header("Content-Security-Policy").unwrap().contains("default-src 'none'"));
+    assert!(page
+        .header("Content-Security-Policy")
+        .unwrap()
+        .contains("default-src 'none'"));
     assert!(String::from_utf8_lossy(&page.body).contains("/app.js"));
     for a in ["/app.js", "/app.css", "/licenses.txt", "/favicon.svg"] {
         let resp = get(&r, a);

@@ -143,8 +143,15 @@ impl Exporter for CliExporter {
             bake: &bake,
             token: &job.token,
         };
-        super::bake::write(&src, texture::encoding(&program), format, job.depth, out, true)
-            .map_err(failed)?;
+        super::bake::write(
+            &src,
+            texture::encoding(&program),
+            format,
+            job.depth,
+            out,
+            true,
+        )
+        .map_err(failed)?;
         if let Some(stop) = job.token.stop() {
             return Err(ExportError::Stopped(stop));
         }
@@ -176,7 +183,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
     } else {
         args.host.parse().map_err(|_| CliError::Invalid {
             option: "--host",
-            message: format!("'{}' is not an IP address (e.g. 127.0.0.1 or ::1)", args.host),
+            message: format!(
+                "'{}' is not an IP address (e.g. 127.0.0.1 or ::1)",
+                args.host
+            ),
         })?
     };
     if !(args.time_limit.is_finite() && args.time_limit > 0.0 && args.time_limit <= 86_400.0) {

@@ -1,0 +1,275 @@
+// The page in headless Chromium against the real `proctex serve`: typing,
+// errors, the panel, the views, export, presets and the watched file.
+// Screenshots of every step go to web/e2e/screens/.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import {
+  launch, folder, example, serve, bake, open, waitFrame, lastGen, canvasHash,
+  editorText, clickLine, shot,
+} from './helpers.mjs';
+
+let browser;
+let dir;
+let server;
+const marble = example('marble.toml');
+
+before(async () => {
+  browser = await launch();
+});
+
+after(async () => {
+  if (server) server.stop();
+  if (browser) await browser.close();
+});
+
+async function fresh(files = { 'marble.toml': marble }, args = ['marble.toml']) {
+  if (server) server.stop();
+  dir = folder(files);
+  server = await serve(args, dir);
+  return open(browser, server.url);
+}
+
+test('typing an edit changes the preview pixels', async () => {
+  const { page, errors } = await fresh();
+  await shot(page, '01-start');
+  const before = await canvasHash(page);
+  assert.equal(before.width, 512);
+  const gen = await lastGen(page);
+  await clickLine(page, 'octaves = 6');
+  await page.keyboard.press('Backspace');
+  await page.keyboard.type('2');
+  await waitFrame(page, gen);
+  const afterEdit = await canvasHash(page);
+  assert.notEqual(afterEdit.hash, before.hash, 'the picture changed');
+  assert.match(await editorText(page), /octaves = 2/);
+  assert.equal(await page.isVisible('#dirty'), true, 'unsaved edits are marked');
+  await shot(page, '02-edit');
+  assert.deepEqual(errors, []);
+});
+
+test('a typo shows the error at its line and keeps the last good picture', async () => {
+  const { page } = await fresh();
+  const good = await canvasHash(page);
+  const lines = (await editorText(page)).split('\n');
+  const lineNo = lines.findIndex((l) => l.startsWith('frequency')) + 1;
+  await clickLine(page, 'frequency = 0.7');
+  await page.keyboard.press('Home');
+  await page.keyboard.press('ArrowRight');
+  await page.keyboard.press('ArrowRight');
+  await page.keyboard.press('ArrowRight');
+  await page.keyboard.press('ArrowRight');
+  await page.keyboard.press('ArrowRight');
+  await page.keyboard.press('Delete'); // frequency -> frequncy
+  const item = page.locator('#problems li[data-line]');
+  await item.first().waitFor({ timeout: 30000 });
+  assert.equal(await item.count(), 1);
+  assert.equal(await item.first().getAttribute('data-line'), String(lineNo));
+  assert.match(await item.first().textContent(), new RegExp(`^${lineNo}:1`));
+  assert.match(await item.first().textContent(), /unknown key `frequncy`/);
+  assert.match(await item.first().textContent(), /did you mean `frequency`\?/);
+  // The underline covers the misspelt key.
+  const underline = page.locator('.cm-lintRange-error');
+  await underline.first().waitFor();
+  assert.equal(await underline.first().textContent(), 'frequncy');
+  assert.equal(await page.isVisible('#stale'), true);
+  assert.equal((await canvasHash(page)).hash, good.hash, 'the last good picture stays');
+  await shot(page, '03-typo');
+  // Clicking the problem selects the span.
+  await item.first().click();
+  const sel = await page.evaluate(() => {
+    const v = window.__proctex.editor;
+    const r = v.state.selection.main;
+    return v.state.sliceDoc(r.from, r.to);
+  });
+  assert.equal(sel, 'frequncy');
+  // Undo: the problems go away and a new picture comes.
+  const gen = await lastGen(page);
+  await page.keyboard.press('Control+z');
+  await waitFrame(page, gen);
+  await page.locator('#problems li.ok').waitFor();
+  assert.equal(await page.isVisible('#stale'), false);
+});
+
+test('moving a slider rewrites that value in the text and nothing else', async () => {
+  const { page } = await fresh();
+  const before = await editorText(page);
+  const row = page.locator('.node', { has: page.locator('.head .name', { hasText: /^turb$/ }) })
+    .locator('.param', { has: page.locator('.label', { hasText: /^octaves$/ }) });
+  const slider = row.locator('input[type=range]');
+  const gen = await lastGen(page);
+  await slider.focus();
+  await page.keyboard.press('ArrowRight');
+  await waitFrame(page, gen);
+  const after = await editorText(page);
+  const changed = before.split('\n').map((l, i) => [l, after.split('\n')[i]]).filter(([a, b]) => a !== b);
+  assert.deepEqual(changed, [['octaves = 6', 'octaves = 7']]);
+  assert.equal(await row.locator('input[type=number]').inputValue(), '7');
+  await shot(page, '04-slider');
+  // A parameter left at its default is added to its node.
+  const gainRow = page.locator('.node', { has: page.locator('.head .name', { hasText: /^turb$/ }) })
+    .locator('.param', { has: page.locator('.label', { hasText: /^gain$/ }) });
+  const box = gainRow.locator('input[type=number]');
+  await box.fill('0.4');
+  await box.press('Tab');
+  await page.waitForFunction(() => /octaves = 7\ngain = 0.4\n/.test(window.__proctex.text()));
+  assert.match(await editorText(page), /\n# Turb: 6 octaves of \|Perlin noise\| in 3D\.\n/, 'comments survive');
+});
+
+test('the tiled view repeats the picture 2x2', async () => {
+  const { page } = await fresh();
+  await page.check('#tiled');
+  const q = await page.evaluate(() => {
+    const c = document.getElementById('canvas');
+    const g = c.getContext('2d');
+    const w = c.width / 2;
+    const h = c.height / 2;
+    const at = (x, y) => Array.from(g.getImageData(x, y, w, h).data);
+    const a = at(0, 0);
+    return { width: c.width, height: c.height, same: [at(w, 0), at(0, h), at(w, h)].every((b) => b.every((v, i) => v === a[i])) };
+  });
+  assert.equal(q.width, 1024);
+  assert.equal(q.height, 1024);
+  assert.equal(q.same, true);
+  await shot(page, '05-tiled');
+  await page.uncheck('#tiled');
+  assert.equal((await canvasHash(page)).width, 512);
+});
+
+test('an exported PNG equals the file proctex bake writes', async () => {
+  const { page } = await fresh();
+  await page.click('#open-export');
+  await page.waitForFunction(() => document.getElementById('export-cmd').textContent.length > 0);
+  const cmd = await page.textContent('#export-cmd');
+  assert.equal(cmd, 'proctex bake marble.toml -o marble.png --size 512x512');
+  await shot(page, '06-export');
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-go')]);
+  assert.equal(download.suggestedFilename(), 'marble.png');
+  const got = join(dir, 'downloaded.png');
+  await download.saveAs(got);
+  bake(dir, ['bake', 'marble.toml', '-o', 'baked.png', '--size', '512x512', '-q']);
+  assert.ok(readFileSync(got).equals(readFileSync(join(dir, 'baked.png'))), 'the download is byte for byte the bake');
+  // 16-bit, a seed and the height output: still the bake's bytes.
+  await page.keyboard.press('Escape');
+  await page.fill('#seed', '5');
+  const gen = await lastGen(page);
+  await page.locator('#seed').dispatchEvent('change');
+  await waitFrame(page, gen);
+  await page.selectOption('#output', 'height');
+  await waitFrame(page, gen + 1);
+  await page.click('#open-export');
+  await page.check('input[name=kind][value=png16]');
+  const want = 'proctex bake marble.toml -o marble-height.png --size 512x512 --seed 5 --output height';
+  await page.waitForFunction((w) => document.getElementById('export-cmd').textContent === w, want);
+  const [d2] = await Promise.all([page.waitForEvent('download'), page.click('#export-go')]);
+  await d2.saveAs(join(dir, 'downloaded16.png'));
+  bake(dir, ['bake', 'marble.toml', '-o', 'baked16.png', '--size', '512x512', '--seed', '5', '--output', 'height', '-q']);
+  assert.ok(readFileSync(join(dir, 'downloaded16.png')).equals(readFileSync(join(dir, 'baked16.png'))));
+});
+
+test('an edit saved by another editor reloads the page; with unsaved edits it asks', async () => {
+  const { page } = await fresh();
+  const file = join(dir, 'marble.toml');
+  let gen = await lastGen(page);
+  const before = await canvasHash(page);
+  writeFileSync(file, marble.replace('octaves = 6', 'octaves = 3'));
+  await page.waitForFunction(() => /octaves = 3/.test(window.__proctex.text()), null, { timeout: 30000 });
+  await waitFrame(page, gen);
+  assert.notEqual((await canvasHash(page)).hash, before.hash, 'the preview follows the file');
+  assert.equal(await page.isVisible('#dirty'), false, 'a reload leaves no unsaved edits');
+  assert.equal(await page.isVisible('#banner'), false);
+  await shot(page, '07-reloaded');
+  // Now with an unsaved edit in the browser.
+  await clickLine(page, 'octaves = 3');
+  await page.keyboard.type('  # mine');
+  writeFileSync(file, marble.replace('octaves = 6', 'octaves = 4'));
+  await page.locator('#banner').waitFor({ timeout: 30000 });
+  assert.match(await page.textContent('#banner-text'), /changed on disk, and the editor has unsaved edits/);
+  assert.equal(await page.isVisible('#banner-load'), true);
+  assert.equal(await page.isVisible('#banner-keep'), true);
+  assert.match(await editorText(page), /octaves = 3  # mine/, 'the browser copy is kept until the user chooses');
+  await shot(page, '08-conflict');
+  // Keep mine, then Save overwrites the file deliberately.
+  await page.click('#banner-keep');
+  await page.keyboard.press('Control+s');
+  await page.waitForFunction(() => document.getElementById('dirty').hidden);
+  assert.equal(readFileSync(file, 'utf8'), await editorText(page));
+  // Load the disk version after another external edit.
+  await clickLine(page, 'octaves = 3');
+  await page.keyboard.type('!');
+  writeFileSync(file, marble.replace('octaves = 6', 'octaves = 5'));
+  await page.locator('#banner').waitFor({ timeout: 30000 });
+  gen = await lastGen(page);
+  await page.click('#banner-load');
+  assert.equal(await editorText(page), marble.replace('octaves = 6', 'octaves = 5'));
+  await waitFrame(page, gen);
+});
+
+test('a save is refused when the file changed underneath, and the file is kept', async () => {
+  const { page } = await fresh();
+  const file = join(dir, 'marble.toml');
+  await clickLine(page, 'octaves = 6');
+  await page.keyboard.type(' # edited');
+  // Change the file and save at once, before the page's next poll sees it.
+  writeFileSync(file, '# replaced\n' + marble);
+  await page.keyboard.press('Control+s');
+  await page.locator('#banner').waitFor({ timeout: 30000 });
+  assert.match(await page.textContent('#banner-text'), /changed on disk/);
+  assert.equal(readFileSync(file, 'utf8'), '# replaced\n' + marble);
+});
+
+test('presets open in the editor from the browser with thumbnails', async () => {
+  const { page } = await fresh({}, ['wood']);
+  await page.click('#open-presets');
+  const card = page.locator('.preset[data-name=fbm]');
+  await card.waitFor();
+  await page.waitForFunction(() => {
+    const imgs = [...document.querySelectorAll('#preset-grid img')].slice(0, 6);
+    return imgs.length === 6 && imgs.every((i) => i.complete && i.naturalWidth === 96);
+  }, null, { timeout: 60000 });
+  await shot(page, '09-presets');
+  const gen = await lastGen(page);
+  await card.click();
+  const fbm = await page.evaluate(async () => (await (await fetch('/api/presets/fbm')).json()).text);
+  assert.equal(await editorText(page), fbm);
+  await waitFrame(page, gen);
+  await page.click('#open-export');
+  await page.waitForFunction(() => /proctex bake fbm/.test(document.getElementById('export-cmd').textContent));
+});
+
+test('views: height, normal map, probe, spectrum and 3D', async () => {
+  const { page, errors } = await fresh();
+  let gen = await lastGen(page);
+  await page.click('[data-view=height]');
+  await waitFrame(page, gen);
+  // The probe: value and gradient under the cursor.
+  const box = await page.locator('#canvas').boundingBox();
+  await page.mouse.move(box.x + box.width * 0.3, box.y + box.height * 0.6);
+  await page.waitForFunction(() => /∇/.test(document.getElementById('probe').textContent), null, { timeout: 30000 });
+  assert.match(await page.textContent('#probe'), /pixel \(\d+, \d+\)/);
+  assert.match(await page.textContent('#hist-text'), /height/);
+  await shot(page, '10-height-probe');
+  gen = await lastGen(page);
+  await page.click('[data-view=normal]');
+  await waitFrame(page, gen);
+  await shot(page, '11-normal');
+  gen = await lastGen(page);
+  await page.click('[data-view=spectrum]');
+  await waitFrame(page, gen, 'spectrum');
+  assert.equal(await page.isVisible('#profile'), true);
+  assert.match(await page.textContent('#probe'), /peak at/);
+  await shot(page, '12-spectrum');
+  gen = await lastGen(page);
+  await page.click('[data-view="3d"]');
+  const f = await waitFrame(page, gen, '3d');
+  assert.equal(f.width, 480);
+  await shot(page, '13-3d-sphere');
+  gen = await lastGen(page);
+  await page.selectOption('#shape', 'cube');
+  await page.selectOption('#mapping', 'solid');
+  await waitFrame(page, gen + 1, '3d');
+  await shot(page, '14-3d-cube');
+  assert.deepEqual(errors, []);
+});
