@@ -273,3 +273,27 @@ test('views: height, normal map, probe, spectrum and 3D', async () => {
   await shot(page, '14-3d-cube');
   assert.deepEqual(errors, []);
 });
+
+test('an image node reads, and shows, files from the folder only', async () => {
+  const text = 'version = 1\noutput = "i"\n\n[nodes.i]\ntype = "image"\npath = "stone.png"\nfilter = "nearest"\n';
+  if (server) server.stop();
+  dir = folder({ 'tex.toml': text });
+  bake(dir, ['bake', 'checker', '-o', 'stone.png', '--size', '16', '-q']);
+  server = await serve(['tex.toml'], dir);
+  const { page } = await open(browser, server.url);
+  const thumb = page.locator('.param .file-thumb');
+  await page.waitForFunction(() => {
+    const i = document.querySelector('.param .file-thumb');
+    return i && i.complete && i.naturalWidth === 16;
+  }, null, { timeout: 30000 });
+  assert.equal(await thumb.count(), 1);
+  await shot(page, '15-image-node');
+  // A path out of the folder is a problem at its line, and nothing is read.
+  await clickLine(page, 'path = "stone.png"');
+  for (let k = 0; k < '"stone.png"'.length; k++) await page.keyboard.press('Backspace');
+  await page.keyboard.type('"../stone.png"');
+  const item = page.locator('#problems li[data-line]');
+  await item.first().waitFor({ timeout: 30000 });
+  assert.equal(await item.first().getAttribute('data-line'), '6');
+  assert.match(await item.first().textContent(), /leaves the description's folder/);
+});

@@ -211,6 +211,22 @@ export class Panel {
       set = (q) => {
         if (Array.isArray(q.value)) boxes.forEach((b, i) => { if (document.activeElement !== b) b.value = q.value[i]; });
       };
+    } else if (node.type === 'image' && ps.name === 'path') {
+      // The image file, as the server serves it from the description's
+      // folder (nothing for a path outside it, or with a preset).
+      const img = el('img', 'file-thumb');
+      img.alt = '';
+      img.addEventListener('error', () => { img.hidden = true; });
+      img.addEventListener('load', () => { img.hidden = false; });
+      const t = el('span', 'ro');
+      ctl.append(img, t);
+      set = (q) => {
+        if (typeof q.value !== 'string' || t.textContent === q.value) return;
+        t.textContent = q.value;
+        t.title = q.value;
+        img.src = `/files/${q.value.split('/').map(encodeURIComponent).join('/')}`;
+      };
+      reset.style.display = 'none';
     } else {
       const t = el('span', 'ro');
       ctl.append(t);

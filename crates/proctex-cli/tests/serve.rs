@@ -464,3 +464,20 @@ fn a_browser_that_cannot_be_opened_is_a_warning() {
     assert!(line.contains("http://127.0.0.1:"), "{line}");
     assert!(err.contains("warning: cannot open a browser"), "{err}");
 }
+
+#[test]
+fn an_export_over_the_time_limit_is_cut_off() {
+    let d = tempfile::tempdir().unwrap();
+    // --time-limit 0.05: exports get 0.3 s; this would take minutes.
+    let s = serve(&["marble", "--time-limit", "0.05"], d.path());
+    let slow = "version = 1\noutput = \"n\"\n[nodes.n]\ntype = \"sparse\"\ndims = 3\ndensity = 300.0\nradius = 0.05\n";
+    let (status, _, body) = post(
+        &s,
+        "/api/export",
+        &json!({"text": slow, "width": 2048, "height": 2048, "format": "png"}),
+    );
+    assert_eq!(status, 422, "{}", String::from_utf8_lossy(&body));
+    let v: Value = serde_json::from_slice(&body).unwrap();
+    assert_eq!(v["timeout"], true);
+    assert!(v["error"].as_str().unwrap().contains("cut off"));
+}

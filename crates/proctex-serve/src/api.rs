@@ -530,16 +530,18 @@ impl App {
             };
             let scale = tex.scale.unwrap_or(graph.scale);
             match render3d::render_pass(&textures, &req.opts, scale, &token) {
-                Ok(Ok((rgba, w, h))) => Resp::frame(
+                Ok(p) => Resp::frame(
                     &json!({
-                        "width": w, "height": h, "gen": tex.gen, "pass": req.opts.pass,
+                        "width": p.width, "height": p.height, "gen": tex.gen, "pass": req.opts.pass,
                         "last": req.opts.pass + 1 == render3d::PASSES.len(),
                         "ms": ms(t0),
                     }),
-                    &rgba,
+                    &p.rgba,
                 ),
-                Ok(Err(stop)) => stopped(stop),
-                Err(m) => Resp::json(422, &json!({"error": m, "problems": []})),
+                Err(render3d::PassError::Stopped(stop)) => stopped(stop),
+                Err(render3d::PassError::Scene(m)) => {
+                    Resp::json(422, &json!({"error": m, "problems": []}))
+                }
             }
         })
     }

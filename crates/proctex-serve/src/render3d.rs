@@ -299,19 +299,38 @@ fn scene(tex: &Textures, opts: &Options3d, scale: f64, token: &Token) -> Result<
     })
 }
 
-/// Renders pass `opts.pass`: RGBA bytes and the pass size.
+/// One rendered pass.
+pub struct Pass {
+    /// RGBA bytes, row 0 on top.
+    pub rgba: Vec<u8>,
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+}
+
+/// Why a pass has no picture.
+#[derive(Debug)]
+pub enum PassError {
+    /// Stopped by its token.
+    Stopped(Stop),
+    /// The scene could not be built (a message).
+    Scene(String),
+}
+
+/// Renders pass `opts.pass`.
 ///
 /// # Errors
-/// `Ok(Err(stop))` when stopped, `Err(message)` for a scene that cannot be
-/// built.
+/// [`PassError::Stopped`] when the token stopped it, [`PassError::Scene`]
+/// for a scene that cannot be built.
 pub fn render_pass(
     tex: &Textures,
     opts: &Options3d,
     scale: f64,
     token: &Token,
-) -> Result<Result<(Vec<u8>, u32, u32), Stop>, String> {
+) -> Result<Pass, PassError> {
     let (w, h, spp) = PASSES[opts.pass.min(PASSES.len() - 1)];
-    let scene = scene(tex, opts, scale, token)?;
+    let scene = scene(tex, opts, scale, token).map_err(PassError::Scene)?;
     let img = render(
         &scene,
         &RenderOptions {
@@ -322,9 +341,9 @@ pub fn render_pass(
         },
         None,
     )
-    .map_err(rerr)?;
+    .map_err(|e| PassError::Scene(rerr(e)))?;
     if let Some(stop) = token.stop() {
-        return Ok(Err(stop));
+        return Err(PassError::Stopped(stop));
     }
     let rgb = img.to_srgb8();
     let mut rgba = Vec::with_capacity(rgb.len() / 3 * 4);
@@ -332,5 +351,9 @@ pub fn render_pass(
         rgba.extend_from_slice(px);
         rgba.push(255);
     }
-    Ok(Ok((rgba, w, h)))
+    Ok(Pass {
+        rgba,
+        width: w,
+        height: h,
+    })
 }
