@@ -130,7 +130,7 @@ export async function editorText(page) {
 // Clicks at the end of the first editor line containing `needle`.
 export async function clickLine(page, needle) {
   const line = page.locator('.cm-line', { hasText: needle }).first();
-  await line.click();
+  await line.click({ position: { x: 4, y: 6 } });
   await page.keyboard.press('End');
 }
 

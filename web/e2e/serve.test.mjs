@@ -297,3 +297,41 @@ test('an image node reads, and shows, files from the folder only', async () => {
   assert.equal(await item.first().getAttribute('data-line'), '6');
   assert.match(await item.first().textContent(), /leaves the description's folder/);
 });
+
+test('the editor completes node types and keys and shows parameter docs', async () => {
+  const { page } = await fresh();
+  await clickLine(page, 'octaves = 6');
+  await page.keyboard.press('Enter');
+  await page.keyboard.type('lacu');
+  const option = page.locator('.cm-tooltip-autocomplete li');
+  await option.first().waitFor({ timeout: 10000 });
+  assert.match(await option.first().textContent(), /^lacunarity/);
+  // CodeMirror ignores Enter for 75 ms after typing (no accidental accept).
+  await page.waitForTimeout(300);
+  await page.keyboard.press('Enter');
+  assert.match(await editorText(page), /\nlacunarity = \n/);
+  await page.keyboard.press('Control+z');
+  await page.keyboard.press('Control+z');
+  // Node types after `type = "`.
+  await clickLine(page, 'type = "turbulence"');
+  for (let k = 0; k < 'turbulence"'.length; k++) await page.keyboard.press('Backspace');
+  await page.keyboard.type('ridg');
+  await option.first().waitFor({ timeout: 10000 });
+  assert.match(await option.first().textContent(), /^ridged/);
+  await page.keyboard.press('Escape');
+  // The doc of a key under the mouse (the text put back first).
+  while (!/type = "turbulence"/.test(await editorText(page))) await page.keyboard.press('Control+z');
+  const at = await page.evaluate(() => {
+    const v = window.__proctex.editor;
+    const i = v.state.doc.toString().indexOf('space = "srgb8"') + 2;
+    v.dispatch({ selection: { anchor: i }, scrollIntoView: true });
+    const c = v.coordsAtPos(i);
+    return { x: c.left + 1, y: (c.top + c.bottom) / 2 };
+  });
+  await page.mouse.move(at.x - 20, at.y);
+  await page.mouse.move(at.x, at.y, { steps: 4 });
+  const doc = page.locator('.cm-param-doc');
+  await doc.waitFor({ timeout: 10000 });
+  assert.match(await doc.textContent(), /^space one of /);
+  await shot(page, '16-editor-help');
+});

@@ -181,6 +181,8 @@ export function createEditor(parent, { text, specs, onChange }) {
         StreamLanguage.define(toml),
         syntaxHighlighting(highlight),
         theme,
+        // Long inline tables and comments wrap: the editor column is narrow.
+        EditorView.lineWrapping,
         keymap.of([
           ...closeBracketsKeymap, ...defaultKeymap, ...searchKeymap, ...historyKeymap,
           ...completionKeymap, ...lintKeymap, indentWithTab,

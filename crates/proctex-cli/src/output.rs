@@ -471,4 +471,22 @@ mod tests {
         assert!(matches!(e, CliError::Write { .. }), "{e}");
         assert!(AtomicFile::create(Path::new("/")).is_err(), "no file name");
     }
+
+    #[test]
+    fn an_in_memory_output_writes_no_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("x.exr");
+        let (mut f, mem) = AtomicFile::in_memory(&target);
+        f.writer().write_all(b"abcd").unwrap();
+        std::io::Seek::seek(f.writer(), std::io::SeekFrom::Start(1)).unwrap();
+        f.writer().write_all(b"X").unwrap();
+        f.commit().unwrap();
+        assert_eq!(mem.take().as_deref(), Some(&b"aXcd"[..]));
+        assert!(!target.exists());
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+        // Not committed: no bytes.
+        let (f, mem) = AtomicFile::in_memory(&target);
+        drop(f);
+        assert_eq!(mem.take(), None);
+    }
 }

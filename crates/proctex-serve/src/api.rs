@@ -80,8 +80,6 @@ fn stopped(s: Stop) -> Resp {
 fn failure(f: Failure) -> Resp {
     match f {
         Failure::Problems(p) => Resp::json(422, &json!({ "problems": p })),
-        Failure::Bad(m) => bad(m),
-        Failure::Stopped(s) => stopped(s),
     }
 }
 
@@ -788,8 +786,6 @@ impl std::fmt::Debug for Failure {
                 let m: Vec<&str> = p.iter().map(|d: &Diagnostic| d.message.as_str()).collect();
                 write!(f, "{}", m.join("; "))
             }
-            Failure::Bad(m) => f.write_str(m),
-            Failure::Stopped(s) => write!(f, "{s}"),
         }
     }
 }

@@ -4,7 +4,6 @@
 //! per-session cache so the coarse and the full preview, the probe and the
 //! 3D passes of one edit compile once.
 
-use crate::cancel::Stop;
 use crate::diag::{self, Diagnostic};
 use crate::paths;
 use proctex::raster::Frame;
@@ -143,13 +142,10 @@ impl Compiled {
 }
 
 /// Why a request could not be compiled.
+#[non_exhaustive]
 pub enum Failure {
     /// The description has problems (shown inline).
     Problems(Vec<Diagnostic>),
-    /// The request itself is malformed (a bad size, scale, ...).
-    Bad(String),
-    /// Stopped (superseded or past the time limit).
-    Stopped(Stop),
 }
 
 /// What the server serves: a preset (no folder) or a file in a folder.
