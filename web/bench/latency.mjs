@@ -102,6 +102,8 @@ for (const [name, preset, re, value] of CASES) {
     first_p95: +pct(first, 95).toFixed(1),
     server_p50: +pct(server, 50).toFixed(1),
     coarse_first: runs.filter((r) => r.coarse).length,
+    // Medians of where the time went (see recordFull in src/main.js).
+    phases_p50: Object.fromEntries(['send', 'trip', 'draw', 'rest'].map((k) => [k, +pct(runs.map((r) => r.phases[k]), 50).toFixed(1)])),
   });
   await page.close();
   srv.stop();
