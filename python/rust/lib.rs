@@ -82,7 +82,7 @@ fn preset_source(name: &str) -> PyResult<(String, String)> {
 /// dicts (see `proctex.nodes`).
 #[pyfunction]
 fn nodes(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
-    use proctex_graph::spec::{Default, ParamKind};
+    use proctex_graph::spec::{DefaultValue as Default, ParamKind};
     let out = PyList::empty(py);
     for spec in proctex_graph::registry::all() {
         let d = PyDict::new(py);
@@ -104,9 +104,11 @@ fn nodes(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
             q.set_item("name", p.name)?;
             q.set_item("doc", p.doc)?;
             let kind = match p.kind {
-                ParamKind::Number { min, max, varying } => {
-                    q.set_item("min", min)?;
-                    q.set_item("max", max)?;
+                ParamKind::Number { range, varying } => {
+                    q.set_item("min", range.min)?;
+                    q.set_item("max", range.max)?;
+                    q.set_item("min_open", range.min_end == proctex::param::End::Open)?;
+                    q.set_item("max_open", range.max_end == proctex::param::End::Open)?;
                     q.set_item("varying", varying)?;
                     "number"
                 }
