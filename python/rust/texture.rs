@@ -4,7 +4,8 @@
 use crate::{empty_f32, guarded, pool, DescriptionError};
 use glam::{DVec3, Vec3};
 use numpy::{PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
-use proctex_graph::window::{virtual_frame, Window, WindowBake};
+use proctex_graph::bake::Bake;
+use proctex_graph::window::{virtual_frame, Window};
 use proctex_graph::{Graph, GraphError, Options, Program};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -380,7 +381,7 @@ impl NativeTexture {
             py.detach(|| {
                 guarded(|| {
                     pool.install(|| {
-                        let b = WindowBake::new(program, vw, vh, frame, win)
+                        let b = Bake::window(program, vw, vh, frame, win)
                             .expect("window checked above");
                         if color {
                             b.band_rgb(0, as_rgb(buf));

@@ -14,8 +14,8 @@
 mod util;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use proctex_graph::bake::{self, Bake};
-use proctex_graph::encode::{self, Layout};
+use proctex::encode::{self, Layout};
+use proctex_graph::bake::Bake;
 use proctex_graph::{Graph, Options, Program};
 use std::hint::black_box;
 use std::time::Instant;
@@ -53,7 +53,7 @@ fn benches(c: &mut Criterion) {
     let mut sizes = Vec::new();
     for name in PRESETS {
         let (p, scale) = program(name);
-        let frame = bake::frame(scale, SIDE, SIDE);
+        let frame = proctex::raster::Frame::of_image(scale, SIDE, SIDE);
         let b = Bake::new(&p, SIDE, SIDE, frame);
         let lay = proctex_bench::bake_layout(&p);
         let stride = SIDE as usize * lay.bytes_per_pixel();
@@ -161,7 +161,12 @@ fn benches(c: &mut Criterion) {
         println!("full 4096x4096 bakes (one run each):");
         for name in PRESETS {
             let (p, scale) = program(name);
-            let b = Bake::new(&p, SIDE, SIDE, bake::frame(scale, SIDE, SIDE));
+            let b = Bake::new(
+                &p,
+                SIDE,
+                SIDE,
+                proctex::raster::Frame::of_image(scale, SIDE, SIDE),
+            );
             let mut times = Vec::new();
             let mut files = Vec::new();
             for t in [1, 2] {

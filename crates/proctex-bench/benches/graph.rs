@@ -14,7 +14,7 @@ use proctex::field::Slice;
 use proctex::raster::render_color;
 use proctex::solid::marble::Marble;
 use proctex::Seed;
-use proctex_graph::bake::{self, Bake};
+use proctex_graph::bake::Bake;
 use proctex_graph::{Graph, Options, Program};
 use std::hint::black_box;
 
@@ -33,7 +33,7 @@ fn benches(c: &mut Criterion) {
         "docs/examples/marble.toml",
         include_str!("../../../docs/examples/marble.toml"),
     );
-    let frame = bake::frame(scale, SIDE, SIDE);
+    let frame = proctex::raster::Frame::of_image(scale, SIDE, SIDE);
     let hand = Slice {
         field: Marble::classic(Seed(0)),
         at: 0.0,
@@ -45,7 +45,12 @@ fn benches(c: &mut Criterion) {
     util::run(c, "marble-512", "graph-preset", 4, || {
         black_box(pool.install(|| b.image_rgb()));
     });
-    let b = Bake::new(&nodes, SIDE, SIDE, bake::frame(nodes_scale, SIDE, SIDE));
+    let b = Bake::new(
+        &nodes,
+        SIDE,
+        SIDE,
+        proctex::raster::Frame::of_image(nodes_scale, SIDE, SIDE),
+    );
     util::run(c, "marble-512", "graph-nodes", 4, || {
         black_box(pool.install(|| b.image_rgb()));
     });

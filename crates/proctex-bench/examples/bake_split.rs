@@ -15,8 +15,8 @@
 //! and process CPU seconds (user + system, from `/proc/self/stat`, so
 //! rayon's idle spinning counts too).
 
-use proctex_graph::bake::{self, Bake};
-use proctex_graph::encode;
+use proctex::encode;
+use proctex_graph::bake::Bake;
 use proctex_graph::{Graph, Options, Program};
 use std::hint::black_box;
 use std::time::Instant;
@@ -44,7 +44,12 @@ fn main() {
     let g = Graph::parse(&format!("{name}.toml"), src, &[]).expect("parses");
     let p = Program::compile(&g, None, Options::default()).expect("compiles");
     let layout = proctex_bench::bake_layout(&p);
-    let b = Bake::new(&p, WIDTH, WIDTH, bake::frame(g.scale, WIDTH, WIDTH));
+    let b = Bake::new(
+        &p,
+        WIDTH,
+        WIDTH,
+        proctex::raster::Frame::of_image(g.scale, WIDTH, WIDTH),
+    );
     let stride = WIDTH as usize * layout.bytes_per_pixel();
     let mut bytes = vec![0u8; rows as usize * stride];
     let pool = rayon::ThreadPoolBuilder::new()

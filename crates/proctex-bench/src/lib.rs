@@ -37,8 +37,8 @@ pub fn fractal2(
 /// output: sRGB (or linear for data) RGB8 for colour, linear grey16 for
 /// scalars.
 #[must_use]
-pub fn bake_layout(p: &proctex_graph::Program) -> proctex_graph::encode::Layout {
-    use proctex_graph::encode::Layout;
+pub fn bake_layout(p: &proctex_graph::Program) -> proctex::encode::Layout {
+    use proctex::encode::Layout;
     if p.is_color() {
         Layout {
             channels: 3,

@@ -4,7 +4,6 @@
 
 use crate::error::CliError;
 use glam::Vec3;
-use proctex::color::linear_to_srgb8;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
@@ -86,19 +85,6 @@ pub fn parse_size(s: &str, limit: &SizeLimit) -> Result<(u32, u32), CliError> {
     }
     // Both fit in u32: max_side is a u32.
     Ok((w as u32, h as u32))
-}
-
-/// Converts a linear-RGB buffer to 8-bit sRGB bytes.
-pub fn to_srgb8(pixels: &[Vec3]) -> Vec<u8> {
-    let mut out = Vec::with_capacity(pixels.len() * 3);
-    for p in pixels {
-        out.extend([
-            linear_to_srgb8(p.x),
-            linear_to_srgb8(p.y),
-            linear_to_srgb8(p.z),
-        ]);
-    }
-    out
 }
 
 /// An output file written atomically: bytes go to a temporary file beside
@@ -287,26 +273,29 @@ impl Drop for AtomicFile {
     }
 }
 
-/// Encodes 8-bit RGB as PNG in memory.
-pub fn encode_png_rgb8(
+/// A linear-RGB image as an 8-bit sRGB PNG in memory (renders, galleries),
+/// through the one PNG writer, [`proctex::encode`].
+pub fn png_srgb8(
     path: &Path,
     width: u32,
     height: u32,
-    rgb: &[u8],
+    pixels: &[Vec3],
 ) -> Result<Vec<u8>, CliError> {
-    use image::ImageEncoder;
-    let mut buf = Vec::new();
-    image::codecs::png::PngEncoder::new_with_quality(
-        &mut buf,
-        image::codecs::png::CompressionType::Fast,
-        image::codecs::png::FilterType::Adaptive,
-    )
-    .write_image(rgb, width, height, image::ExtendedColorType::Rgb8)
-    .map_err(|e| CliError::Encode {
+    proctex::encode::png_srgb8(width, height, pixels).map_err(|e| encode_error(path, e))
+}
+
+/// 8-bit RGB samples that are already sRGB (pictures with text drawn into
+/// them) as a PNG in memory.
+pub fn png_rgb8(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<Vec<u8>, CliError> {
+    proctex::encode::png_bytes(width, height, proctex::encode::Layout::SRGB8, rgb)
+        .map_err(|e| encode_error(path, e))
+}
+
+fn encode_error(path: &Path, e: png::EncodingError) -> CliError {
+    CliError::Encode {
         path: path.to_path_buf(),
         message: e.to_string(),
-    })?;
-    Ok(buf)
+    }
 }
 
 /// Checks that `path` names a PNG (for the commands that only write PNG;

@@ -12,7 +12,7 @@ use crate::error::CliError;
 pub use crate::output::AtomicFile;
 use crate::output::SizeLimit;
 use glam::Vec3;
-use proctex_graph::encode::Layout;
+use proctex::encode::Layout;
 use rayon::prelude::*;
 use std::io::Write;
 use std::path::Path;
@@ -138,7 +138,7 @@ fn bands(width: usize, height: usize) -> impl Iterator<Item = (usize, usize)> {
 /// converted in parallel band by band ([`BandSource::band_bytes`]), and
 /// each band is filtered and compressed in parallel segments (fdeflate, the
 /// `png` crate's fast mode) while the next one is evaluated
-/// ([`proctex_graph::encode::write_png`]).
+/// ([`proctex::encode::write_png`]).
 pub fn write_png(
     src: &dyn BandSource,
     enc: Encoding,
@@ -154,7 +154,7 @@ pub fn write_png(
         srgb: enc == Encoding::Color,
     };
     let rows = (BAND_PIXELS / w.max(1)).clamp(1, h.max(1));
-    proctex_graph::encode::write_png(
+    proctex::encode::write_png(
         out.writer(),
         w as u32,
         h as u32,

@@ -4,7 +4,6 @@
 use crate::error::CliError;
 use crate::stream::Encoding;
 use glam::DVec2;
-use proctex::raster::Frame;
 use proctex_graph::{Graph, Options, Program};
 use std::path::Path;
 
@@ -44,11 +43,6 @@ pub fn preset_source(name: &str) -> Result<(&'static str, &'static str), CliErro
         message: format!("preset '{}' has no description file", preset.name),
     })?;
     Ok((preset.name, src))
-}
-
-/// The domain frame of a `width x height` image of extent `scale`.
-pub fn frame(scale: f64, width: u32, height: u32) -> Frame {
-    proctex_graph::bake::frame(scale, width, height)
 }
 
 /// Compiles an output of a graph.

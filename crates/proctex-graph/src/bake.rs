@@ -9,61 +9,86 @@
 //! position, so the output is bit-identical for any thread count.
 
 use crate::compile::{Program, Rows};
-use crate::encode::Layout;
-use glam::{DVec2, Vec3};
+use crate::window::{Window, WindowError};
+use glam::{DVec3, Vec3};
+use proctex::encode::Layout;
 use proctex::raster::Frame;
-use rayon::prelude::*;
 
-/// The frame the CLI uses: height spans `scale`, width `scale * w / h`.
-#[must_use]
-pub fn frame(scale: f64, width: u32, height: u32) -> Frame {
-    Frame {
-        origin: DVec2::ZERO,
-        size: DVec2::new(scale * f64::from(width) / f64::from(height.max(1)), scale),
-    }
-}
-
-/// One worker's buffers: the program's row scratch and an output row.
+/// One worker's buffers.
 struct Scratch {
     rows: Rows,
     rgb: Vec<Vec3>,
     grey: Vec<f32>,
 }
 
-/// A program bound to an image size.
+/// A program bound to an image size, or to a window of a virtual image
+/// (see [`crate::window`]).
 pub struct Bake<'p> {
     program: &'p Program,
-    width: usize,
-    height: usize,
+    virtual_width: u32,
+    virtual_height: u32,
     frame: Frame,
+    window: Window,
 }
 
 impl<'p> Bake<'p> {
-    /// Bakes `program` at `width x height` over `frame`.
+    /// Bakes the whole `width x height` image of `program` over `frame`.
     #[must_use]
     pub fn new(program: &'p Program, width: u32, height: u32, frame: Frame) -> Self {
         Bake {
             program,
-            width: width as usize,
-            height: height as usize,
+            virtual_width: width,
+            virtual_height: height,
             frame,
+            window: Window::full(width, height),
         }
     }
 
-    /// Image width in pixels.
+    /// Bakes `window` of the `virtual_width x virtual_height` image of
+    /// `program` over `frame` (the frame of the *virtual* image, see
+    /// [`crate::window::virtual_frame`]).
+    ///
+    /// # Errors
+    /// [`WindowError`] when the window does not fit.
+    pub fn window(
+        program: &'p Program,
+        virtual_width: u32,
+        virtual_height: u32,
+        frame: Frame,
+        window: Window,
+    ) -> Result<Self, WindowError> {
+        window.check(virtual_width, virtual_height)?;
+        Ok(Bake {
+            program,
+            virtual_width,
+            virtual_height,
+            frame,
+            window,
+        })
+    }
+
+    /// Window width in pixels.
     #[must_use]
     pub fn width(&self) -> usize {
-        self.width
+        self.window.width as usize
     }
 
-    /// Image height in pixels.
+    /// Window height in pixels.
     #[must_use]
     pub fn height(&self) -> usize {
-        self.height
+        self.window.height as usize
     }
 
-    /// Runs `row(scratch, x0, dx, y, line)` for rows `y0..` of `out`, whose
-    /// rows are `stride` elements long, in parallel chunks of whole rows.
+    /// The window of the virtual image this bake covers (the whole image
+    /// for [`Bake::new`]).
+    #[must_use]
+    pub fn rect(&self) -> Window {
+        self.window
+    }
+
+    /// Runs `row(scratch, y, line)` for window rows `y0..` of `out` (rows
+    /// `stride` elements long), in parallel chunks of whole rows, with the
+    /// scratch set up for the row's points (`y` is the row's domain y).
     fn rows<T: Send>(
         &self,
         y0: usize,
@@ -71,84 +96,94 @@ impl<'p> Bake<'p> {
         stride: usize,
         row: impl Fn(&mut Scratch, f64, f64, f64, &mut [T]) + Sync,
     ) {
-        if self.width == 0 || stride == 0 || out.is_empty() {
-            return;
-        }
-        let n = out.len() / stride;
-        // A few chunks per worker: an even split, yet small enough for work
-        // stealing to balance unequal rows and a worker that is compressing.
-        let chunks = 4 * rayon::current_num_threads().max(1);
-        let per = n.div_ceil(chunks).max(1);
-        let step = self.frame.step(self.width, self.height);
-        out.par_chunks_mut(per * stride)
-            .enumerate()
-            .for_each(|(c, chunk)| {
-                let mut scratch = Scratch {
-                    rows: self.program.scratch(self.width),
-                    rgb: Vec::new(),
-                    grey: Vec::new(),
-                };
-                for (k, line) in chunk.chunks_mut(stride).enumerate() {
-                    let j = y0 + c * per + k;
-                    let o = self.frame.pixel_center(0, j, self.width, self.height);
-                    row(&mut scratch, o.x, step.x, o.y, line);
+        let w = self.width();
+        let (vw, vh) = (self.virtual_width as usize, self.virtual_height as usize);
+        let whole_rows = self.window.x0 == 0 && self.window.width == self.virtual_width;
+        let x0 = self.window.x0 as usize;
+        // The full bake's rows: first centre and step of virtual row j.
+        proctex::raster::par_rows(
+            self.frame,
+            (vw, vh),
+            self.window.y0 as usize + y0,
+            out,
+            stride,
+            || Scratch {
+                rows: self.program.scratch(w),
+                rgb: Vec::new(),
+                grey: Vec::new(),
+            },
+            |s, o, dx, line| {
+                if whole_rows {
+                    row(s, o.x, dx, o.y, line);
+                } else {
+                    // The full bake's points `o.x + i * dx` at the global
+                    // column i (not `first + k * dx`, which rounds
+                    // differently).
+                    s.rows.base.clear();
+                    s.rows
+                        .base
+                        .extend((x0..x0 + w).map(|i| DVec3::new(o.x + i as f64 * dx, o.y, 0.0)));
+                    row(s, 0.0, dx, o.y, line);
+                    s.rows.base.clear();
                 }
-            });
+            },
+        );
     }
 
-    /// Fills `out` (a multiple of `width` long) with linear RGB of rows
-    /// `y0..`, scalar outputs as grey.
+    /// Fills `out` (a multiple of the window width long) with linear RGB of
+    /// window rows `y0..` (relative to the window), scalars as grey.
     pub fn band_rgb(&self, y0: usize, out: &mut [Vec3]) {
         let p = self.program;
-        self.rows(y0, out, self.width, |s, x, dx, y, line| {
+        self.rows(y0, out, self.width(), |s, x, dx, y, line| {
             p.row_rgb(&mut s.rows, x, dx, y, line);
         });
     }
 
-    /// Fills `out` with the scalar output of rows `y0..` (colours give
-    /// their luminance).
+    /// Fills `out` with the scalar output of window rows `y0..` (colours
+    /// give their luminance).
     pub fn band_scalar(&self, y0: usize, out: &mut [f32]) {
         let p = self.program;
-        self.rows(y0, out, self.width, |s, x, dx, y, line| {
+        self.rows(y0, out, self.width(), |s, x, dx, y, line| {
             p.row_scalar(&mut s.rows, x, dx, y, line);
         });
     }
 
-    /// Fills `out` with the stored bytes of rows `y0..` in `layout`
-    /// (`width * layout.bytes_per_pixel()` bytes a row): an RGB layout
+    /// Fills `out` with the stored bytes of window rows `y0..` in `layout`
+    /// (`width * layout.bytes_per_pixel()` bytes a row):     /// an RGB layout
     /// stores the colour output (scalars as grey), a one-channel layout the
     /// scalar output (colours give their luminance). Evaluation and
     /// conversion run together, row by row, on every worker.
     pub fn band_bytes(&self, y0: usize, layout: Layout, out: &mut [u8]) {
         let p = self.program;
-        let stride = self.width * layout.bytes_per_pixel();
+        let w = self.width();
+        let stride = w * layout.bytes_per_pixel();
         if layout.channels == 1 {
             self.rows(y0, out, stride, |s, x, dx, y, line| {
-                s.grey.resize(self.width, 0.0);
+                s.grey.resize(w, 0.0);
                 p.row_scalar(&mut s.rows, x, dx, y, &mut s.grey);
                 layout.encode_scalar(&s.grey, line);
             });
         } else {
             self.rows(y0, out, stride, |s, x, dx, y, line| {
-                s.rgb.resize(self.width, Vec3::ZERO);
+                s.rgb.resize(w, Vec3::ZERO);
                 p.row_rgb(&mut s.rows, x, dx, y, &mut s.rgb);
                 layout.encode_rgb(&s.rgb, line);
             });
         }
     }
 
-    /// The whole image as linear RGB.
+    /// The whole window as linear RGB, row-major.
     #[must_use]
     pub fn image_rgb(&self) -> Vec<Vec3> {
-        let mut v = vec![Vec3::ZERO; self.width * self.height];
+        let mut v = vec![Vec3::ZERO; self.width() * self.height()];
         self.band_rgb(0, &mut v);
         v
     }
 
-    /// The whole image as scalars.
+    /// The whole window as scalars, row-major.
     #[must_use]
     pub fn image_scalar(&self) -> Vec<f32> {
-        let mut v = vec![0.0; self.width * self.height];
+        let mut v = vec![0.0; self.width() * self.height()];
         self.band_scalar(0, &mut v);
         v
     }

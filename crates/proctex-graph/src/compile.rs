@@ -9,6 +9,7 @@
 //! is compiled four more times on shifted coordinates and a central
 //! difference (step [`proctex::field::FD_STEP`]) is used instead.
 
+use crate::error::BuildError;
 use crate::error::{Diags, ErrorKind, GraphError};
 use crate::parse::{Arg, Graph, Node};
 use crate::spec::{ParamKind, ValueType};
@@ -187,7 +188,7 @@ impl Args<'_> {
     ///
     /// # Errors
     /// When the parameter is not a slot (a bug in a node's spec).
-    pub fn slot(&self, name: &str) -> Result<usize, String> {
+    pub fn slot(&self, name: &str) -> Result<usize, BuildError> {
         let i = self.idx(name, |k| {
             matches!(
                 k,
@@ -196,7 +197,9 @@ impl Args<'_> {
         });
         match self.resolved.get(i) {
             Some(Resolved::Slot(s)) => Ok(s.idx),
-            _ => Err(format!("internal: parameter `{name}` has no slot")),
+            _ => Err(BuildError::Invalid(format!(
+                "internal: parameter `{name}` has no slot"
+            ))),
         }
     }
     /// The constant value of a number parameter (None when a node drives it).
@@ -214,9 +217,9 @@ impl Args<'_> {
     ///
     /// # Errors
     /// When a node drives it.
-    pub fn num(&self, name: &str) -> Result<f64, String> {
+    pub fn num(&self, name: &str) -> Result<f64, BuildError> {
         self.constant(name)
-            .ok_or_else(|| format!("`{name}` must be a constant here"))
+            .ok_or_else(|| BuildError::Invalid(format!("`{name}` must be a constant here")))
     }
     /// An integer parameter.
     #[must_use]
@@ -302,7 +305,7 @@ pub struct Builder<'g> {
     depth: usize,
     /// Tile extent of each point slot (None: not periodic).
     p_extent: Vec<Option<DVec2>>,
-    errors: Vec<(usize, ErrorKind, String)>,
+    errors: Vec<(usize, ErrorKind, BuildError)>,
     current: usize,
     /// Tables computed at compile time, per node (see [`Builder::cached`]).
     cache: HashMap<usize, Arc<dyn std::any::Any + Send + Sync>>,
@@ -384,26 +387,29 @@ impl<'g> Builder<'g> {
     /// # Errors
     /// When the domain is not periodic, the frequency varies, or
     /// `frequency * extent` is not an integer.
-    pub fn period2(&self, args: &Args, p: usize) -> Result<Period<2>, String> {
+    pub fn period2(&self, args: &Args, p: usize) -> Result<Period<2>, BuildError> {
         if !self.tiling() {
             return Ok(Period::NONE);
         }
         let Some(ext) = self.extent(p) else {
-            return Err("--tileable: its domain is not periodic (a rotation, matrix or non-periodic warp feeds it)".into());
+            return Err(BuildError::NotTileable(
+                "its domain is not periodic (a rotation, matrix or non-periodic warp feeds it)"
+                    .into(),
+            ));
         };
         let Some(f) = args.constant("frequency") else {
-            return Err(
-                "--tileable: its frequency varies in space, so it cannot be periodic".into(),
-            );
+            return Err(BuildError::NotTileable(
+                "its frequency varies in space, so it cannot be periodic".into(),
+            ));
         };
         let mut out = [0u32; 2];
         for (k, e) in [ext.x, ext.y].into_iter().enumerate() {
             let cells = f * e;
             let r = cells.round();
             if (cells - r).abs() > 1e-6 * r.max(1.0) || !(1.0..=f64::from(u32::MAX)).contains(&r) {
-                return Err(format!(
-                    "--tileable: frequency {f} x domain extent {e} = {cells} lattice cells is not a whole number; choose a frequency that makes it one"
-                ));
+                return Err(BuildError::NotTileable(format!(
+                    "frequency {f} x domain extent {e} = {cells} lattice cells is not a whole number; choose a frequency that makes it one"
+                )));
             }
             out[k] = r as u32;
         }
@@ -415,7 +421,7 @@ impl<'g> Builder<'g> {
     ///
     /// # Errors
     /// As [`Builder::period2`].
-    pub fn period3(&self, args: &Args, p: usize) -> Result<Period<3>, String> {
+    pub fn period3(&self, args: &Args, p: usize) -> Result<Period<3>, BuildError> {
         let p2 = self.period2(args, p)?;
         Ok(Period([p2.0[0], p2.0[1], 0]))
     }
@@ -435,16 +441,16 @@ impl<'g> Builder<'g> {
     /// # Errors
     /// What `make` returns (not cached, so every variant reports it; the
     /// duplicates are merged when reported).
-    pub fn cached<T: Send + Sync + 'static>(
+    pub fn cached<T: Send + Sync + 'static, E: Into<BuildError>>(
         &mut self,
-        make: impl FnOnce() -> Result<T, String>,
-    ) -> Result<Arc<T>, String> {
+        make: impl FnOnce() -> Result<T, E>,
+    ) -> Result<Arc<T>, BuildError> {
         if let Some(v) = self.cache.get(&self.current) {
             if let Ok(t) = Arc::clone(v).downcast::<T>() {
                 return Ok(t);
             }
         }
-        let t = Arc::new(make()?);
+        let t = Arc::new(make().map_err(Into::into)?);
         self.cache.insert(self.current, t.clone());
         Ok(t)
     }
@@ -453,9 +459,11 @@ impl<'g> Builder<'g> {
     ///
     /// # Errors
     /// Under `--tileable`.
-    pub fn not_tileable(&self, why: &str) -> Result<(), String> {
+    pub fn not_tileable(&self, why: &str) -> Result<(), BuildError> {
         if self.tiling() {
-            Err(format!("--tileable: this node cannot be periodic ({why})"))
+            Err(BuildError::NotTileable(format!(
+                "this node cannot be periodic ({why})"
+            )))
         } else {
             Ok(())
         }
@@ -489,7 +497,7 @@ impl<'g> Builder<'g> {
             self.errors.push((
                 n,
                 ErrorKind::Build,
-                format!("references nest deeper than {MAX_DEPTH} nodes"),
+                BuildError::Invalid(format!("references nest deeper than {MAX_DEPTH} nodes")),
             ));
             self.depth -= 1;
             return Err(());
@@ -562,13 +570,12 @@ impl<'g> Builder<'g> {
                 ty: node.spec.output,
                 idx,
             }),
-            Err(m) => {
-                let kind = if m.starts_with("--tileable") {
-                    ErrorKind::NotTileable
-                } else {
-                    ErrorKind::Build
+            Err(e) => {
+                let kind = match e {
+                    BuildError::NotTileable(_) => ErrorKind::NotTileable,
+                    _ => ErrorKind::Build,
                 };
-                self.errors.push((n, kind, m));
+                self.errors.push((n, kind, e));
                 Err(())
             }
         }
@@ -647,7 +654,7 @@ impl<'g> Builder<'g> {
     ///
     /// # Errors
     /// When the input fails to build (reported against its node).
-    pub fn gradient_of(&mut self, args: &Args, name: &str) -> Result<(usize, bool), String> {
+    pub fn gradient_of(&mut self, args: &Args, name: &str) -> Result<(usize, bool), BuildError> {
         let i = args.idx(name, |k| {
             matches!(
                 k,
@@ -657,7 +664,7 @@ impl<'g> Builder<'g> {
         match args.node.args.get(i) {
             Some(Arg::Ref(t)) => self
                 .node_with_gradient(*t)
-                .map_err(|()| String::from("\u{0}")),
+                .map_err(|()| BuildError::InputFailed),
             Some(Arg::Num(x)) => {
                 let prev = self.variant;
                 self.variant = Variant::Grad;
@@ -665,7 +672,9 @@ impl<'g> Builder<'g> {
                 self.variant = prev;
                 Ok((s, true))
             }
-            _ => Err(format!("internal: `{name}` is not a scalar input")),
+            _ => Err(BuildError::Invalid(format!(
+                "internal: `{name}` is not a scalar input"
+            ))),
         }
     }
 }
@@ -828,23 +837,19 @@ impl Program {
         let r = b.node(out.node);
         if r.is_err() || !b.errors.is_empty() {
             let mut seen = std::collections::HashSet::new();
-            for (n, kind, m) in std::mem::take(&mut b.errors) {
-                if m == "\u{0}" {
-                    continue;
-                }
+            for (n, kind, e) in std::mem::take(&mut b.errors) {
                 let node = &graph.nodes[n];
-                // `@key: message` points at the value of `key`.
-                let (span, label, m) = match m
-                    .strip_prefix('@')
-                    .and_then(|t| t.split_once(": "))
-                    .and_then(|(k, rest)| {
-                        let (pi, _) = node.spec.param(k)?;
+                // An error at a key points at that key's value.
+                let at = match &e {
+                    BuildError::InputFailed => continue,
+                    BuildError::At { key, source } => node.spec.param(key).and_then(|(pi, _)| {
                         let sp = node.arg_spans.get(pi).cloned().flatten()?;
-                        Some((sp, format!("this `{k}`"), rest.to_owned()))
-                    }) {
-                    Some(t) => t,
-                    None => (node.span.clone(), "this node".to_owned(), m),
+                        Some((sp, format!("this `{key}`"), chain(source)))
+                    }),
+                    _ => None,
                 };
+                let (span, label, m) =
+                    at.unwrap_or_else(|| (node.span.clone(), "this node".to_owned(), chain(&e)));
                 if !seen.insert((span.start, m.clone())) {
                     continue;
                 }
@@ -1263,4 +1268,20 @@ input = "p"
             s.0.with_point_scratch(Some(1.0), |_| inner.color(DVec2::new(0.1, 0.2)));
         assert_eq!(v, Vec3::splat(0.25));
     }
+}
+
+/// An error's message followed by those of its sources that add something
+/// (a library error wrapping an I/O error names both).
+fn chain(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut m = e.to_string();
+    let mut src = e.source();
+    while let Some(s) = src {
+        let t = s.to_string();
+        if !m.contains(&t) {
+            m.push_str(": ");
+            m.push_str(&t);
+        }
+        src = s.source();
+    }
+    m
 }

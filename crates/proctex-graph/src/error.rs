@@ -37,6 +37,71 @@ pub enum ErrorKind {
     Override,
 }
 
+/// Why a node's build function refused its arguments (see
+/// [`crate::spec::BuildFn`]). The compiler turns it into a [`Problem`] at
+/// the node: [`BuildError::NotTileable`] as [`ErrorKind::NotTileable`],
+/// the others as [`ErrorKind::Build`].
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum BuildError {
+    /// A library constructor rejected the parameters; its error (a
+    /// [`proctex::RangeError`] naming the parameter and range, a
+    /// [`proctex::table::TableError`] naming the file, ...) is the source.
+    #[error(transparent)]
+    Library(Box<dyn std::error::Error + Send + Sync + 'static>),
+    /// The node cannot be made periodic under `--tileable` (the reason).
+    #[error("--tileable: {0}")]
+    NotTileable(String),
+    /// Any other refusal, named in words.
+    #[error("{0}")]
+    Invalid(String),
+    /// The problem lies in the value of parameter `key` (the report points
+    /// at that value rather than at the node).
+    #[error("`{key}`: {source}")]
+    At {
+        /// The parameter.
+        key: &'static str,
+        /// What is wrong with it.
+        source: Box<BuildError>,
+    },
+    /// A node this one reads failed and has been reported already.
+    #[error("an input failed")]
+    InputFailed,
+}
+
+impl BuildError {
+    /// `self`, located at parameter `key`.
+    #[must_use]
+    pub fn at(self, key: &'static str) -> Self {
+        BuildError::At {
+            key,
+            source: Box::new(self),
+        }
+    }
+}
+
+macro_rules! library_errors {
+    ($($t:ty),*) => {$(
+        impl From<$t> for BuildError {
+            fn from(e: $t) -> Self {
+                BuildError::Library(Box::new(e))
+            }
+        }
+    )*};
+}
+library_errors!(
+    proctex::RangeError,
+    proctex::noise::NoiseError,
+    proctex::pattern::PatternError,
+    proctex::solid::SolidError,
+    proctex::fractal::FractalError,
+    proctex::fractal::escape::EscapeError,
+    proctex::reaction::ReactionError,
+    proctex::spectral::SpectralError,
+    proctex::table::TableError,
+    proctex::color::ramp::RampError
+);
+
 /// One problem in a description file.
 #[derive(Debug, Clone, thiserror::Error, Diagnostic)]
 #[error("{location}: {message}")]

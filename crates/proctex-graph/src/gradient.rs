@@ -23,6 +23,7 @@
 //! ```
 
 use crate::compile::{Args, Builder, Op, Rows};
+use crate::error::BuildError;
 use crate::error::{Diags, ErrorKind, GraphError};
 use crate::parse::{Arg, Graph, Node, Output};
 use crate::spec::{p, NodeSpec, Tiling, ValueType};
@@ -43,7 +44,7 @@ impl Op for GradientOut {
     }
 }
 
-fn build(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let (h, _analytic) = b.gradient_of(a, "height")?;
     let out = b.color();
     b.push(GradientOut { h, out });

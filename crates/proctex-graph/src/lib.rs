@@ -9,7 +9,8 @@
 //! evaluated a row at a time.
 //!
 //! ```
-//! use proctex_graph::{Graph, Program, Options, bake::{Bake, frame}};
+//! use proctex_graph::{Graph, Program, Options, bake::Bake};
+//! use proctex::raster::Frame;
 //! let src = r#"
 //! version = 1
 //! output = "g"
@@ -21,7 +22,7 @@
 //! "#;
 //! let graph = Graph::parse("ramp.toml", src, &[]).unwrap();
 //! let program = Program::compile(&graph, None, Options::default()).unwrap();
-//! let px = Bake::new(&program, 4, 4, frame(graph.scale, 4, 4)).image_rgb();
+//! let px = Bake::new(&program, 4, 4, Frame::of_image(graph.scale, 4, 4)).image_rgb();
 //! assert_eq!(px[0].x, 0.125); // pixel centre x = 0.5 / 4
 //! ```
 //!
@@ -36,7 +37,6 @@
 
 pub mod bake;
 pub mod compile;
-pub mod encode;
 pub mod error;
 pub mod gradient;
 pub mod nodes;
@@ -47,6 +47,6 @@ pub mod spec;
 pub mod window;
 
 pub use compile::{Options, Program, Solid};
-pub use error::{ErrorKind, GraphError, Problem};
+pub use error::{BuildError, ErrorKind, GraphError, Problem};
 pub use parse::{Graph, Override};
 pub use spec::{NodeSpec, ParamKind, ParamSpec, ValueType};

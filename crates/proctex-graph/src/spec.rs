@@ -3,6 +3,7 @@
 //! (`docs/nodes.md`); nothing is listed twice by hand.
 
 use crate::compile::{Args, Builder};
+use crate::error::BuildError;
 use proctex::Range;
 use std::fmt;
 
@@ -112,7 +113,7 @@ pub enum Tiling {
 }
 
 /// Builds a node's evaluator ops; see [`crate::compile`].
-pub type BuildFn = fn(&mut Builder, &Args) -> Result<usize, String>;
+pub type BuildFn = fn(&mut Builder, &Args) -> Result<usize, BuildError>;
 
 /// The description of one node type.
 #[derive(Clone, Copy)]

@@ -26,25 +26,21 @@
 //! ```
 //! use proctex_graph::{Graph, Program, Options};
 //! use proctex_graph::bake::Bake;
-//! use proctex_graph::window::{virtual_frame, Window, WindowBake};
+//! use proctex_graph::window::{virtual_frame, Window};
 //! let src = "version = 1\noutput = \"n\"\n[nodes.n]\ntype = \"fbm\"\noctaves = 3\n";
 //! let graph = Graph::parse("n.toml", src, &[]).unwrap();
 //! let program = Program::compile(&graph, None, Options::default()).unwrap();
 //! let frame = virtual_frame(graph.scale, 64, 48);
 //! let full = Bake::new(&program, 64, 48, frame).image_scalar();
 //! let win = Window { x0: 10, y0: 7, width: 20, height: 5 };
-//! let tile = WindowBake::new(&program, 64, 48, frame, win).unwrap().image_scalar();
+//! let tile = Bake::window(&program, 64, 48, frame, win).unwrap().image_scalar();
 //! for (k, v) in tile.iter().enumerate() {
 //!     let (i, j) = (10 + k % 20, 7 + k / 20);
 //!     assert_eq!(v.to_bits(), full[j * 64 + i].to_bits());
 //! }
 //! ```
 
-use crate::compile::{Program, Rows};
-use crate::encode::Layout;
-use glam::{DVec3, Vec3};
 use proctex::raster::Frame;
-use rayon::prelude::*;
 
 /// A rectangle of pixels of a virtual image: columns `x0..x0 + width`,
 /// rows `y0..y0 + height` (row 0 at the top).
@@ -122,183 +118,21 @@ impl Window {
 
 /// The frame of a virtual `width x height` image at `scale` (height spans
 /// `scale`, width `scale * width / height`): the same as
-/// [`crate::bake::frame`], named here because a window must use the frame
+/// [`proctex::raster::Frame::of_image`], named here because a window must use the frame
 /// of the *virtual* image, and so must `--tileable`'s tile extent
 /// (`frame.size`).
 #[must_use]
 pub fn virtual_frame(scale: f64, width: u32, height: u32) -> Frame {
-    crate::bake::frame(scale, width, height)
-}
-
-/// One worker's buffers.
-struct Scratch {
-    rows: Rows,
-    rgb: Vec<Vec3>,
-    grey: Vec<f32>,
-}
-
-/// A program bound to a window of a virtual image.
-pub struct WindowBake<'p> {
-    program: &'p Program,
-    virtual_width: u32,
-    virtual_height: u32,
-    frame: Frame,
-    window: Window,
-}
-
-impl<'p> WindowBake<'p> {
-    /// Bakes `window` of the `virtual_width x virtual_height` image of
-    /// `program` over `frame` (the frame of the *virtual* image, see
-    /// [`virtual_frame`]).
-    ///
-    /// # Errors
-    /// [`WindowError`] when the window does not fit.
-    pub fn new(
-        program: &'p Program,
-        virtual_width: u32,
-        virtual_height: u32,
-        frame: Frame,
-        window: Window,
-    ) -> Result<Self, WindowError> {
-        window.check(virtual_width, virtual_height)?;
-        Ok(WindowBake {
-            program,
-            virtual_width,
-            virtual_height,
-            frame,
-            window,
-        })
-    }
-
-    /// Window width in pixels.
-    #[must_use]
-    pub fn width(&self) -> usize {
-        self.window.width as usize
-    }
-
-    /// Window height in pixels.
-    #[must_use]
-    pub fn height(&self) -> usize {
-        self.window.height as usize
-    }
-
-    /// The window.
-    #[must_use]
-    pub fn window(&self) -> Window {
-        self.window
-    }
-
-    /// Runs `row(scratch, y, line)` for window rows `y0..` of `out` (rows
-    /// `stride` elements long), in parallel chunks of whole rows, with the
-    /// scratch set up for the row's points (`y` is the row's domain y).
-    fn rows<T: Send>(
-        &self,
-        y0: usize,
-        out: &mut [T],
-        stride: usize,
-        row: impl Fn(&mut Scratch, f64, f64, f64, &mut [T]) + Sync,
-    ) {
-        let w = self.width();
-        if w == 0 || stride == 0 || out.is_empty() {
-            return;
-        }
-        let (vw, vh) = (self.virtual_width as usize, self.virtual_height as usize);
-        let n = out.len() / stride;
-        let chunks = 4 * rayon::current_num_threads().max(1);
-        let per = n.div_ceil(chunks).max(1);
-        let step = self.frame.step(vw, vh);
-        let whole_rows = self.window.x0 == 0 && self.window.width == self.virtual_width;
-        let x0 = self.window.x0 as usize;
-        out.par_chunks_mut(per * stride)
-            .enumerate()
-            .for_each(|(c, chunk)| {
-                let mut s = Scratch {
-                    rows: self.program.scratch(w),
-                    rgb: Vec::new(),
-                    grey: Vec::new(),
-                };
-                for (k, line) in chunk.chunks_mut(stride).enumerate() {
-                    let j = self.window.y0 as usize + y0 + c * per + k;
-                    // The full bake's row: first centre and step of row j.
-                    let o = self.frame.pixel_center(0, j, vw, vh);
-                    if whole_rows {
-                        row(&mut s, o.x, step.x, o.y, line);
-                    } else {
-                        // The full bake's points `o.x + i * dx` at the global
-                        // column i (not `first + k * dx`, which rounds
-                        // differently).
-                        s.rows.base.clear();
-                        s.rows.base.extend(
-                            (x0..x0 + w).map(|i| DVec3::new(o.x + i as f64 * step.x, o.y, 0.0)),
-                        );
-                        row(&mut s, 0.0, step.x, o.y, line);
-                        s.rows.base.clear();
-                    }
-                }
-            });
-    }
-
-    /// Fills `out` (a multiple of the window width long) with linear RGB of
-    /// window rows `y0..` (relative to the window), scalars as grey.
-    pub fn band_rgb(&self, y0: usize, out: &mut [Vec3]) {
-        let p = self.program;
-        self.rows(y0, out, self.width(), |s, x, dx, y, line| {
-            p.row_rgb(&mut s.rows, x, dx, y, line);
-        });
-    }
-
-    /// Fills `out` with the scalar output of window rows `y0..` (colours
-    /// give their luminance).
-    pub fn band_scalar(&self, y0: usize, out: &mut [f32]) {
-        let p = self.program;
-        self.rows(y0, out, self.width(), |s, x, dx, y, line| {
-            p.row_scalar(&mut s.rows, x, dx, y, line);
-        });
-    }
-
-    /// Fills `out` with the stored bytes of window rows `y0..` in `layout`,
-    /// as [`crate::bake::Bake::band_bytes`] does for whole rows.
-    pub fn band_bytes(&self, y0: usize, layout: Layout, out: &mut [u8]) {
-        let p = self.program;
-        let w = self.width();
-        let stride = w * layout.bytes_per_pixel();
-        if layout.channels == 1 {
-            self.rows(y0, out, stride, |s, x, dx, y, line| {
-                s.grey.resize(w, 0.0);
-                p.row_scalar(&mut s.rows, x, dx, y, &mut s.grey);
-                layout.encode_scalar(&s.grey, line);
-            });
-        } else {
-            self.rows(y0, out, stride, |s, x, dx, y, line| {
-                s.rgb.resize(w, Vec3::ZERO);
-                p.row_rgb(&mut s.rows, x, dx, y, &mut s.rgb);
-                layout.encode_rgb(&s.rgb, line);
-            });
-        }
-    }
-
-    /// The whole window as linear RGB, row-major.
-    #[must_use]
-    pub fn image_rgb(&self) -> Vec<Vec3> {
-        let mut v = vec![Vec3::ZERO; self.width() * self.height()];
-        self.band_rgb(0, &mut v);
-        v
-    }
-
-    /// The whole window as scalars, row-major.
-    #[must_use]
-    pub fn image_scalar(&self) -> Vec<f32> {
-        let mut v = vec![0.0; self.width() * self.height()];
-        self.band_scalar(0, &mut v);
-        v
-    }
+    proctex::raster::Frame::of_image(scale, width, height)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::bake::Bake;
+    use crate::Program;
     use crate::{Graph, Options};
+    use proctex::encode::Layout;
 
     fn compile(src: &str, tile: Option<glam::DVec2>) -> (Graph, Program) {
         let g = Graph::parse("w.toml", src, &[]).unwrap();
@@ -353,7 +187,7 @@ mod tests {
                         width: w,
                         height: h,
                     };
-                    let b = WindowBake::new(&p, vw, vh, frame, win).unwrap();
+                    let b = Bake::window(&p, vw, vh, frame, win).unwrap();
                     let (wr, wg) = (b.image_rgb(), b.image_scalar());
                     for k in 0..(w * h) as usize {
                         let (i, j) = (x0 as usize + k % w as usize, y0 as usize + k / w as usize);
@@ -421,10 +255,10 @@ mod tests {
                 height: 1,
             },
         ] {
-            let e = WindowBake::new(&p, 10, 10, f, w).err().unwrap();
+            let e = Bake::window(&p, 10, 10, f, w).err().unwrap();
             assert!(e.to_string().contains("does not fit a 10x10 image"), "{e}");
         }
-        assert!(WindowBake::new(&p, 10, 10, f, Window::full(10, 10)).is_ok());
+        assert!(Bake::window(&p, 10, 10, f, Window::full(10, 10)).is_ok());
     }
 
     /// Huge virtual images: a window far from the origin of a 2^31-wide
@@ -444,9 +278,7 @@ mod tests {
             width: 40,
             height: 3,
         };
-        let got = WindowBake::new(&p, vw, vh, frame, win)
-            .unwrap()
-            .image_scalar();
+        let got = Bake::window(&p, vw, vh, frame, win).unwrap().image_scalar();
         let step = frame.step(vw as usize, vh as usize);
         for (k, v) in got.iter().enumerate() {
             let (i, j) = (win.x0 as usize + k % 40, win.y0 as usize + k / 40);

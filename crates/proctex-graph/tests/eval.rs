@@ -5,7 +5,7 @@
 use glam::{DVec2, Vec3};
 use proctex::raster::Frame;
 use proctex::Seed;
-use proctex_graph::bake::{frame, Bake};
+use proctex_graph::bake::Bake;
 use proctex_graph::{ErrorKind, Graph, Options, Program};
 use proptest::prelude::*;
 
@@ -57,7 +57,7 @@ strength = 1
 #[test]
 fn analytic_gradients_match_central_differences() {
     let n = 32;
-    let fr = frame(2.0, n, n);
+    let fr = Frame::of_image(2.0, n, n);
     let a = Bake::new(&compile(HEIGHT, Some("analytic"), None).unwrap(), n, n, fr).image_rgb();
     let f = Bake::new(&compile(HEIGHT, Some("fd"), None).unwrap(), n, n, fr).image_rgb();
     let grad = |c: Vec3| {
@@ -107,7 +107,7 @@ b = { type = "mul", a = 0.3, b = { type = "value", frequency = 4, domain = { typ
 #[test]
 fn tileable_bakes_have_no_seam() {
     let n = 96;
-    let fr = frame(3.0, n as u32, n as u32);
+    let fr = Frame::of_image(3.0, n as u32, n as u32);
     let tiled = Bake::new(
         &compile(TILE, None, Some(fr.size)).unwrap(),
         n as u32,
@@ -174,7 +174,7 @@ fn tileable_fails_naming_the_node() {
 #[test]
 fn same_pixels_for_any_thread_count() {
     let p = compile(TILE, None, None).unwrap();
-    let fr = frame(3.0, 37, 23);
+    let fr = Frame::of_image(3.0, 37, 23);
     let run = |t| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(t)
@@ -210,7 +210,7 @@ proptest! {
             Ok(g) => {
                 let _ = g.outputs.len();
                 if let Ok(p) = Program::compile(&g, None, Options::default()) {
-                    let _ = Bake::new(&p, 4, 3, frame(g.scale, 4, 3)).image_rgb();
+                    let _ = Bake::new(&p, 4, 3, Frame::of_image(g.scale, 4, 3)).image_rgb();
                 }
             }
             Err(e) => {

@@ -16,6 +16,7 @@ use proctex::noise::sparse::{RadialKernel, SparseNoise2, SparseNoise3, SparsePar
 use proctex::noise::value::{ValueNoise, ValueParams};
 use proctex::noise::white::{TableWhiteNoise, WhiteNoise, WhiteParams};
 use proctex::pattern::{Bricks, Checker, Stripes};
+use proctex::raster::Frame;
 use proctex::reaction::{GrayScott, Turing};
 use proctex::solid::clouds::Clouds;
 use proctex::solid::marble::Marble;
@@ -26,7 +27,7 @@ use proctex::table::{
     BitDepth, ColorSpace, Filter, ImageFormat, SaveOptions, TableTexture, Wrap, WrapMode,
 };
 use proctex::{ColorField, Field, Seed};
-use proctex_graph::bake::{frame, Bake};
+use proctex_graph::bake::Bake;
 use proctex_graph::{Graph, Options, Program};
 use std::collections::BTreeSet;
 
@@ -50,7 +51,7 @@ fn check(what: &str, body: &str, reference: Reference, tol: f32) {
         },
     )
     .unwrap_or_else(|e| panic!("{what}: {}", e.plain()));
-    let fr = frame(SCALE, N, N);
+    let fr = Frame::of_image(SCALE, N, N);
     let img = Bake::new(&p, N, N, fr).image_rgb();
     for j in 0..N as usize {
         for i in 0..N as usize {
@@ -366,7 +367,7 @@ fn cases() -> Vec<(&'static str, String, Reference, f32)> {
     v.push(("channel", format!("[nodes.out]\ntype = \"grey\"\ninput = {{ type = \"channel\", input = \"c\", channel = \"b\" }}\n{col}"), Box::new(move |p| s(p.y as f32)), 0.0));
     v.push(("luminance", format!("[nodes.out]\ntype = \"grey\"\ninput = {{ type = \"luminance\", input = \"c\" }}\n{col}"), Box::new(move |p| {
         let c = cref(p);
-        s(0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z)
+        s(proctex::color::luminance(c))
     }), 1e-6));
     v.push(("grey", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"coordinate\" }\nscale = 0.25\noffset = 0.1\nspace = \"srgb\"".into(), Box::new(move |p| s(proctex::color::srgb_to_linear(x(p) * 0.25 + 0.1))), 0.0));
     // Normal map of Perlin noise, from the analytic gradient.

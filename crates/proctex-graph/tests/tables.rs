@@ -7,7 +7,7 @@ use glam::{DVec2, Vec3};
 use proctex::raster::Frame;
 use proctex::table::{BitDepth, ColorSpace, ImageFormat, SaveOptions};
 use proctex::Seed;
-use proctex_graph::bake::{frame, Bake};
+use proctex_graph::bake::Bake;
 use proctex_graph::{ErrorKind, Graph, GraphError, Options, Program};
 
 fn compile_graph(g: &Graph, out: Option<&str>, tile: Option<DVec2>) -> Result<Program, GraphError> {
@@ -45,7 +45,7 @@ seeds = 4
 #[test]
 fn reaction_tables_tile_over_whole_tiles() {
     let n = 48u32;
-    let fr = frame(2.0, n, n);
+    let fr = Frame::of_image(2.0, n, n);
     let p = compile(REACTION, Some(fr.size)).unwrap();
     let img = Bake::new(&p, n, n, fr).image_scalar();
     let shifted = Frame {
@@ -215,7 +215,7 @@ fn relative_image_paths_resolve_against_the_description_folder() {
     let g = Graph::parse_file(&desc, &[]).unwrap();
     assert_eq!(g.base_dir.as_deref(), Some(dir.as_path()));
     let p = compile_graph(&g, None, None).unwrap();
-    let img = Bake::new(&p, 4, 4, frame(1.0, 4, 4)).image_rgb();
+    let img = Bake::new(&p, 4, 4, Frame::of_image(1.0, 4, 4)).image_rgb();
     let want = proctex::table::load(&dir.join("tex/a.png"), None)
         .unwrap()
         .texture;
@@ -266,7 +266,7 @@ strength = 0.05
 "#;
     let g = Graph::parse("g.toml", src, &[]).unwrap();
     let n = 24;
-    let fr = frame(1.0, n, n);
+    let fr = Frame::of_image(1.0, n, n);
     let a = Bake::new(
         &compile_graph(&g, Some("analytic"), None).unwrap(),
         n,

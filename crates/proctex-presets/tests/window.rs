@@ -5,7 +5,7 @@
 //! domain extent `scale * W / H` and tile period depend on the image size).
 
 use proctex_graph::bake::Bake;
-use proctex_graph::window::{virtual_frame, Window, WindowBake};
+use proctex_graph::window::{virtual_frame, Window};
 use proctex_graph::{ErrorKind, Options, Program};
 
 fn bits(v: &[glam::Vec3]) -> Vec<[u32; 3]> {
@@ -42,7 +42,7 @@ fn every_preset_window_equals_the_full_bake() {
                             width: xs[tx + 1] - xs[tx],
                             height: ys[ty + 1] - ys[ty],
                         };
-                        let b = WindowBake::new(&program, vw, vh, frame, win).unwrap();
+                        let b = Bake::window(&program, vw, vh, frame, win).unwrap();
                         let (wr, wg) = (bits(&b.image_rgb()), b.image_scalar());
                         let w = win.width as usize;
                         for (k, (c, s)) in wr.iter().zip(&wg).enumerate() {

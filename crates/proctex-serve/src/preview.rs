@@ -10,7 +10,7 @@
 use crate::cancel::{Stop, Token};
 use crate::texture::{Compiled, Encoding};
 use glam::Vec3;
-use proctex_graph::encode::Layout;
+use proctex::encode::Layout;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -157,7 +157,7 @@ pub fn render(
                     match stretch {
                         Some((lo, k)) => {
                             for (b, &x) in bytes.iter_mut().zip(v) {
-                                *b = proctex_graph::encode::unorm8((x - lo) * k);
+                                *b = proctex::encode::unorm8((x - lo) * k);
                             }
                         }
                         None => lay.encode_scalar(v, bytes),

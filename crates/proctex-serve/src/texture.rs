@@ -137,7 +137,7 @@ impl Compiled {
     /// The frame of a `width x height` image (as `proctex bake`).
     #[must_use]
     pub fn frame(&self, width: u32, height: u32) -> Frame {
-        proctex_graph::bake::frame(self.scale, width, height)
+        proctex::raster::Frame::of_image(self.scale, width, height)
     }
 }
 
@@ -357,7 +357,7 @@ pub fn compile(
         ),
         None => req.output.clone(),
     };
-    let frame = proctex_graph::bake::frame(scale, width, height);
+    let frame = proctex::raster::Frame::of_image(scale, width, height);
     let program = Program::compile(
         &graph,
         output.as_deref(),

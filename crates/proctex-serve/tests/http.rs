@@ -676,8 +676,9 @@ fn preview_pixels_are_the_8_bit_bake_and_the_probe_agrees() {
     // The same bytes as the 8-bit PNG rows of `proctex bake`.
     let g = proctex_graph::Graph::parse("m.toml", MARBLE, &[]).unwrap();
     let p = proctex_graph::Program::compile(&g, None, proctex_graph::Options::default()).unwrap();
-    let bake = proctex_graph::bake::Bake::new(&p, 48, 48, proctex_graph::bake::frame(4.0, 48, 48));
-    let layout = proctex_graph::encode::Layout {
+    let bake =
+        proctex_graph::bake::Bake::new(&p, 48, 48, proctex::raster::Frame::of_image(4.0, 48, 48));
+    let layout = proctex::encode::Layout {
         channels: 3,
         depth: 8,
         srgb: true,

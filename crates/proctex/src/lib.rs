@@ -30,6 +30,7 @@
 
 pub mod bump;
 pub mod color;
+pub mod encode;
 pub mod field;
 pub mod fractal;
 pub mod hash;
@@ -53,3 +54,9 @@ pub use glam;
 pub use lattice::{Cell, Period};
 pub use param::{Range, RangeError};
 pub use seed::Seed;
+
+/// The README's code blocks, compiled and run as doctests so the library
+/// example there stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;

@@ -33,6 +33,18 @@ impl Frame {
         }
     }
 
+    /// The frame of a `width x height` image whose height spans `scale`
+    /// (its width `scale * width / height`: square pixels), from the
+    /// origin: what `proctex bake`, `gallery`, `spectrum`, the playground
+    /// and the Python package show.
+    #[must_use]
+    pub fn of_image(scale: f64, width: u32, height: u32) -> Self {
+        Frame {
+            origin: DVec2::ZERO,
+            size: DVec2::new(scale * f64::from(width) / f64::from(height.max(1)), scale),
+        }
+    }
+
     /// The domain point sampled by the centre of pixel `(i, j)`.
     #[must_use]
     pub fn pixel_center(&self, i: usize, j: usize, width: usize, height: usize) -> DVec2 {
@@ -50,6 +62,43 @@ impl Frame {
     }
 }
 
+/// The one parallel row loop every rasteriser runs on (these functions,
+/// the graph's bakes, windows and the playground's previews): calls
+/// `row(scratch, centre, dx, line)` for each row `y0 + k` of `out` (rows of
+/// `stride` elements), where `centre` is the domain point of the row's
+/// first pixel centre in the `width x height` image of `frame` and `dx` the
+/// step between pixel centres. Rows are split into contiguous chunks, a few
+/// per rayon worker (an even split, yet small enough for work stealing to
+/// balance rows of unequal cost), each with one `scratch()`. Every pixel is a
+/// pure function of its position, so `out` is bit-identical for any thread
+/// count.
+pub fn par_rows<T: Send, S>(
+    frame: Frame,
+    (width, height): (usize, usize),
+    y0: usize,
+    out: &mut [T],
+    stride: usize,
+    scratch: impl Fn() -> S + Sync,
+    row: impl Fn(&mut S, DVec2, f64, &mut [T]) + Sync,
+) {
+    if width == 0 || stride == 0 || out.is_empty() {
+        return;
+    }
+    let n = out.len() / stride;
+    let chunks = 4 * rayon::current_num_threads().max(1);
+    let per = n.div_ceil(chunks).max(1);
+    let step = frame.step(width, height);
+    out.par_chunks_mut(per * stride)
+        .enumerate()
+        .for_each(|(c, chunk)| {
+            let mut s = scratch();
+            for (k, line) in chunk.chunks_mut(stride).enumerate() {
+                let o = frame.pixel_center(0, y0 + c * per + k, width, height);
+                row(&mut s, o, step.x, line);
+            }
+        });
+}
+
 /// Renders a scalar field into a row-major `width x height` buffer.
 #[must_use]
 pub fn render_scalar<F: Field<DVec2> + ?Sized>(
@@ -59,14 +108,17 @@ pub fn render_scalar<F: Field<DVec2> + ?Sized>(
     frame: Frame,
 ) -> Vec<f32> {
     let mut out = vec![0.0f32; width * height];
-    if width == 0 {
-        return out;
-    }
-    let step = frame.step(width, height);
-    out.par_chunks_mut(width).enumerate().for_each(|(j, row)| {
-        let o = frame.pixel_center(0, j, width, height);
-        field.sample_line(&Line::along_x(o, step.x), row);
-    });
+    par_rows(
+        frame,
+        (width, height),
+        0,
+        &mut out,
+        width,
+        || (),
+        |(), o, dx, row| {
+            field.sample_line(&Line::along_x(o, dx), row);
+        },
+    );
     out
 }
 
@@ -79,14 +131,17 @@ pub fn render_color<F: ColorField<DVec2> + ?Sized>(
     frame: Frame,
 ) -> Vec<Vec3> {
     let mut out = vec![Vec3::ZERO; width * height];
-    if width == 0 {
-        return out;
-    }
-    let step = frame.step(width, height);
-    out.par_chunks_mut(width).enumerate().for_each(|(j, row)| {
-        let o = frame.pixel_center(0, j, width, height);
-        field.color_line(&Line::along_x(o, step.x), row);
-    });
+    par_rows(
+        frame,
+        (width, height),
+        0,
+        &mut out,
+        width,
+        || (),
+        |(), o, dx, row| {
+            field.color_line(&Line::along_x(o, dx), row);
+        },
+    );
     out
 }
 

@@ -133,24 +133,18 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let window = window(&args, format)?;
     // A window's frame and tile extent are those of the virtual image.
     let (vw, vh) = window.map_or((w, h), |(vw, vh, _)| (vw, vh));
-    let frame = texture::frame(scale, vw, vh);
+    let frame = proctex::raster::Frame::of_image(scale, vw, vh);
     let tile = args.tileable.then_some(frame.size);
     let program = texture::compile(&graph, args.output.as_deref(), args.seed, tile)?;
     let out = AtomicFile::create(&args.out)?;
-    if let Some((vw, vh, win)) = window {
-        let bake =
-            proctex_graph::window::WindowBake::new(&program, vw, vh, frame, win).map_err(|e| {
-                CliError::Invalid {
-                    option: "--window",
-                    message: e.to_string(),
-                }
-            })?;
-        let enc = texture::encoding(&program);
-        return with_threads(args.threads, || {
-            write(&bake, enc, format, depth, out, args.quiet)
-        })?;
-    }
-    let bake = proctex_graph::bake::Bake::new(&program, w, h, frame);
+    let bake = match window {
+        Some((vw, vh, win)) => proctex_graph::bake::Bake::window(&program, vw, vh, frame, win)
+            .map_err(|e| CliError::Invalid {
+                option: "--window",
+                message: e.to_string(),
+            })?,
+        None => proctex_graph::bake::Bake::new(&program, w, h, frame),
+    };
     let enc = texture::encoding(&program);
     with_threads(args.threads, || {
         write(&bake, enc, format, depth, out, args.quiet)
@@ -210,22 +204,4 @@ fn window(
         }
     })?;
     Ok(Some((vw, vh, win)))
-}
-
-impl BandSource for proctex_graph::window::WindowBake<'_> {
-    fn width(&self) -> usize {
-        proctex_graph::window::WindowBake::width(self)
-    }
-    fn height(&self) -> usize {
-        proctex_graph::window::WindowBake::height(self)
-    }
-    fn band_rgb(&self, y0: usize, out: &mut [glam::Vec3]) {
-        proctex_graph::window::WindowBake::band_rgb(self, y0, out);
-    }
-    fn band_scalar(&self, y0: usize, out: &mut [f32]) {
-        proctex_graph::window::WindowBake::band_scalar(self, y0, out);
-    }
-    fn band_bytes(&self, y0: usize, layout: proctex_graph::encode::Layout, out: &mut [u8]) {
-        proctex_graph::window::WindowBake::band_bytes(self, y0, layout, out);
-    }
 }

@@ -2,7 +2,7 @@
 
 use super::{render_preset, with_threads};
 use crate::error::CliError;
-use crate::output::{encode_png_rgb8, parse_size, to_srgb8, AtomicFile, SizeLimit};
+use crate::output::{parse_size, png_srgb8, AtomicFile, SizeLimit};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -45,7 +45,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         eprintln!("[{}/{}] {}", i + 1, total, p.name);
         let out = AtomicFile::create(&path)?;
         let pixels = with_threads(args.threads, || render_preset(p, args.seed, w, h, None))??;
-        out.commit_bytes(&encode_png_rgb8(&path, w, h, &to_srgb8(&pixels))?)?;
+        out.commit_bytes(&png_srgb8(&path, w, h, &pixels)?)?;
         let _ = writeln!(
             html,
             "<figure><img src=\"{file}\" width=\"{w}\" height=\"{h}\" alt=\"{name}\"><figcaption><b>{name}</b>: {summary}\
@@ -82,7 +82,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 option: "SCENE",
                 message: e.to_string(),
             })?;
-        out.commit_bytes(&encode_png_rgb8(&path, sw, sh, &img.to_srgb8())?)?;
+        out.commit_bytes(&png_srgb8(&path, sw, sh, &img.pixels)?)?;
         let _ = writeln!(
             html,
             "<figure><img src=\"{file}\" width=\"{sw}\" height=\"{sh}\" alt=\"{name}\"><figcaption><b>{name}</b>: {summary}\

@@ -12,19 +12,9 @@ pub mod show;
 pub mod spectrum;
 
 use crate::error::CliError;
-use glam::{DVec2, Vec3};
-use proctex::raster::{render_color, Frame};
+use glam::Vec3;
+use proctex::raster::render_color;
 use proctex_presets::{BuildCtx, Preset};
-
-/// The domain rectangle an image of `width x height` shows for a preset:
-/// the image height spans `scale`, the width `scale * width / height`
-/// (square pixels).
-pub fn frame_for(scale: f64, width: u32, height: u32) -> Frame {
-    Frame {
-        origin: DVec2::ZERO,
-        size: DVec2::new(scale * width as f64 / height as f64, scale),
-    }
-}
 
 /// Validates `--scale`.
 pub fn check_scale(scale: f64) -> Result<f64, CliError> {
@@ -66,6 +56,6 @@ pub fn render_preset(
         &*built.color,
         width as usize,
         height as usize,
-        frame_for(scale, width, height),
+        proctex::raster::Frame::of_image(scale, width, height),
     ))
 }

@@ -71,7 +71,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         )
         .map_err(|e| CliError::Graph(Box::new(e)))?;
     let scale = check_scale(args.scale.unwrap_or(graph.scale))?;
-    let frame = texture::frame(scale, w, h);
+    let frame = proctex::raster::Frame::of_image(scale, w, h);
     let program = texture::compile(
         &graph,
         Some(&name),

@@ -3,7 +3,7 @@
 
 use super::with_threads;
 use crate::error::CliError;
-use crate::output::{check_png_path, encode_png_rgb8, parse_size, to_srgb8, AtomicFile, SizeLimit};
+use crate::output::{check_png_path, parse_size, png_srgb8, AtomicFile, SizeLimit};
 use proctex_render::{render, RenderError, RenderOptions};
 use std::path::PathBuf;
 
@@ -133,6 +133,6 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let img =
         with_threads(args.threads, || render(&scene, &opts, Some(&inc)))?.map_err(scene_error)?;
     bar.finish_and_clear();
-    let png = encode_png_rgb8(&args.output, w, h, &to_srgb8(&img.pixels))?;
+    let png = png_srgb8(&args.output, w, h, &img.pixels)?;
     file.commit_bytes(&png)
 }

@@ -8,7 +8,7 @@ use crate::output::AtomicFile;
 use crate::stream::{BandSource, Format};
 use crate::texture;
 use glam::Vec3;
-use proctex_graph::encode::Layout;
+use proctex::encode::Layout;
 use proctex_serve::cancel::Token;
 use proctex_serve::export::{ExportError, ExportJob, Exporter};
 use proctex_serve::{Config, Limits, ServeError, Server, Source};
@@ -128,7 +128,7 @@ impl Exporter for CliExporter {
             None => job.output.clone(),
         };
         let scale = check_scale(job.scale.unwrap_or(graph.scale)).map_err(failed)?;
-        let frame = texture::frame(scale, job.width, job.height);
+        let frame = proctex::raster::Frame::of_image(scale, job.width, job.height);
         let program = texture::compile(
             &graph,
             output.as_deref(),

@@ -13,7 +13,7 @@
 //! anisotropy, then `preset,frequency,power,count` rows of the radial profile
 //! (frequency in cycles per field unit, power per FFT bin).
 
-use super::{frame_for, with_threads};
+use super::with_threads;
 use crate::error::CliError;
 use crate::output::{check_png_path, AtomicFile};
 use proctex::color::linear_to_srgb8;
@@ -92,33 +92,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
             .collect::<Result<Vec<_>, CliError>>()
     })??;
     let canvas = compose(&analyses, n);
-    let png = encode_png_best(&args.output, canvas.w as u32, canvas.h as u32, &canvas.rgb)?;
+    let png = crate::output::png_rgb8(&args.output, canvas.w as u32, canvas.h as u32, &canvas.rgb)?;
     if let Some(f) = csv_file {
         f.commit_bytes(csv_text(&analyses, &args).as_bytes())?;
     }
     png_file.commit_bytes(&png)
-}
-
-/// PNG with the best compression (the picture is mostly flat areas and text).
-fn encode_png_best(
-    path: &std::path::Path,
-    w: u32,
-    h: u32,
-    rgb: &[u8],
-) -> Result<Vec<u8>, CliError> {
-    use image::ImageEncoder;
-    let mut buf = Vec::new();
-    image::codecs::png::PngEncoder::new_with_quality(
-        &mut buf,
-        image::codecs::png::CompressionType::Best,
-        image::codecs::png::FilterType::Adaptive,
-    )
-    .write_image(rgb, w, h, image::ExtendedColorType::Rgb8)
-    .map_err(|e| CliError::Encode {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    Ok(buf)
 }
 
 fn analyse(preset: &proctex_presets::Preset, args: &Args, n: usize) -> Result<Analysis, CliError> {
@@ -126,14 +104,14 @@ fn analyse(preset: &proctex_presets::Preset, args: &Args, n: usize) -> Result<An
         seed: proctex::Seed(args.seed),
     })?;
     let scale = super::check_scale(args.scale.unwrap_or(preset.scale))?;
-    let frame = frame_for(scale, n as u32, n as u32);
+    let frame = proctex::raster::Frame::of_image(scale, n as u32, n as u32);
     let colors = render_color(&*built.color, n, n, frame);
     // The analysed signal: the scalar field, or the colour's luminance.
     let samples = match &built.scalar {
         Some(s) => render_scalar(&**s, n, n, frame),
         None => colors
             .iter()
-            .map(|c| 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z)
+            .map(|&c| proctex::color::luminance(c))
             .collect(),
     };
     let spectrum = PowerSpectrum::from_samples(&samples, n, scale / n as f64, Window::Hann)

@@ -2,17 +2,13 @@
 //! Colours are linear RGB; PNG output converts to sRGB.
 
 use crate::compile::{Args, Builder, Op, Rows};
+use crate::error::BuildError;
 use crate::spec::{p, DefaultValue, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
 use glam::Vec3;
 use proctex::color::srgb_to_linear;
 use proctex::Range;
 
-/// Rec. 709 luminance of linear RGB.
-#[inline]
-#[must_use]
-pub fn luminance(c: Vec3) -> f32 {
-    0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
-}
+pub use proctex::color::luminance;
 
 struct Rgb {
     ch: [usize; 3],
@@ -100,14 +96,14 @@ const COLOR_IN: ParamSpec = ParamSpec {
     doc: "the colour node",
 };
 
-fn build_rgb(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_rgb(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let ch = [a.slot("r")?, a.slot("g")?, a.slot("b")?];
     let out = b.color();
     b.push(Rgb { ch, out });
     Ok(out)
 }
 
-fn build_grey(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_grey(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let (input, scale, offset) = (a.slot("input")?, a.slot("scale")?, a.slot("offset")?);
     let out = b.color();
     let srgb = a.text("space") == "srgb";
@@ -121,7 +117,7 @@ fn build_grey(b: &mut Builder, a: &Args) -> Result<usize, String> {
     Ok(out)
 }
 
-fn build_channel(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_channel(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let which = match a.text("channel") {
         "r" => 0,
         "g" => 1,
@@ -133,7 +129,7 @@ fn build_channel(b: &mut Builder, a: &Args) -> Result<usize, String> {
     Ok(out)
 }
 
-fn build_luminance(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_luminance(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let input = a.slot("input")?;
     let out = b.scalar();
     b.push(Channel {
@@ -144,7 +140,7 @@ fn build_luminance(b: &mut Builder, a: &Args) -> Result<usize, String> {
     Ok(out)
 }
 
-fn build_color_mix(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_color_mix(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let (x, y, t) = (a.slot("a")?, a.slot("b")?, a.slot("t")?);
     let out = b.color();
     b.push(ColorMix { a: x, b: y, t, out });

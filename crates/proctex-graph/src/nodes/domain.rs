@@ -5,6 +5,7 @@
 //! `transform(input point)`.
 
 use crate::compile::{Args, Builder, Op, Rows};
+use crate::error::BuildError;
 use crate::spec::{p, DefaultValue, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
 use glam::{DMat3, DVec2, DVec3, Vec2};
 use proctex::Range;
@@ -123,32 +124,36 @@ fn affine(
     m: DMat3,
     t: DVec3,
     extent: Option<DVec2>,
-) -> Result<usize, String> {
+) -> Result<usize, BuildError> {
     let input = a.slot("input")?;
     let out = b.points(extent);
     b.push(Affine { input, out, m, t });
     Ok(out)
 }
 
-fn build_translate(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_translate(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let e = b.extent(a.slot("input")?);
     affine(b, a, DMat3::IDENTITY, a.vec3("offset"), e)
 }
 
-fn build_scale(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_scale(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let s = a.vec3("axes") * a.num("factor")?;
     let e = b.extent(a.slot("input")?).map(|e| e * s.truncate().abs());
     if b.tiling() && (s.x == 0.0 || s.y == 0.0) {
-        return Err("--tileable: a zero scale on x or y cannot tile".into());
+        return Err(BuildError::NotTileable(
+            "a zero scale on x or y cannot tile".into(),
+        ));
     }
     affine(b, a, DMat3::from_diagonal(s), DVec3::ZERO, e)
 }
 
-fn build_rotate(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_rotate(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let deg = a.num("degrees")?;
     let axis = a.vec3("axis");
     if axis.length_squared() < 1e-24 {
-        return Err("`axis` must not be the zero vector".into());
+        return Err(BuildError::Invalid(
+            "`axis` must not be the zero vector".into(),
+        ));
     }
     let axis = axis.normalize();
     let m = DMat3::from_axis_angle(axis, deg.to_radians());
@@ -164,9 +169,9 @@ fn build_rotate(b: &mut Builder, a: &Args) -> Result<usize, String> {
         }),
         _ => {
             if b.tiling() {
-                return Err(
-                    "--tileable: only quarter turns about z keep a periodic domain periodic".into(),
-                );
+                return Err(BuildError::NotTileable(
+                    "only quarter turns about z keep a periodic domain periodic".into(),
+                ));
             }
             None
         }
@@ -180,14 +185,14 @@ fn build_rotate(b: &mut Builder, a: &Args) -> Result<usize, String> {
     affine(b, a, m, DVec3::ZERO, extent)
 }
 
-fn build_matrix(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_matrix(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     b.not_tileable("a general matrix does not keep the domain periodic")?;
     let m = a.mat3("rows");
     let m = DMat3::from_cols_array(&m).transpose();
     affine(b, a, m, a.vec3("offset"), None)
 }
 
-fn build_warp(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_warp(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let input = a.slot("input")?;
     let d = [a.slot("x")?, a.slot("y")?, a.slot("z")?];
     let e = b.extent(input);
@@ -201,7 +206,7 @@ fn build_warp(b: &mut Builder, a: &Args) -> Result<usize, String> {
     Ok(out)
 }
 
-fn build_coordinate(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_coordinate(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     b.not_tileable("a coordinate ramp is not periodic")?;
     let input = a.slot("domain")?;
     let axis = match a.text("axis") {

@@ -3,6 +3,7 @@
 //! library texture node compiles to one of these.
 
 use crate::compile::{Args, Builder, Op, Rows};
+use crate::error::BuildError;
 use glam::{DVec2, DVec3, Vec2, Vec3};
 use proctex::field::{Line, Point};
 use proctex::{ColorField, Field, Grad, Grad3};
@@ -224,7 +225,7 @@ fn push<'g, F: Library + ?Sized + 'static>(
     a: &Args,
     field: Box<F>,
     out: impl FnOnce(&mut Builder<'g>) -> usize,
-) -> Result<usize, String> {
+) -> Result<usize, BuildError> {
     let pts = a.slot("domain")?;
     let out = out(b);
     b.push(Sample {
@@ -240,7 +241,11 @@ fn push<'g, F: Library + ?Sized + 'static>(
 ///
 /// # Errors
 /// When the node has no `domain`.
-pub fn sample2(b: &mut Builder, a: &Args, field: Box<dyn Field<DVec2>>) -> Result<usize, String> {
+pub fn sample2(
+    b: &mut Builder,
+    a: &Args,
+    field: Box<dyn Field<DVec2>>,
+) -> Result<usize, BuildError> {
     push(b, a, field, Builder::scalar)
 }
 
@@ -248,7 +253,11 @@ pub fn sample2(b: &mut Builder, a: &Args, field: Box<dyn Field<DVec2>>) -> Resul
 ///
 /// # Errors
 /// When the node has no `domain`.
-pub fn sample3(b: &mut Builder, a: &Args, field: Box<dyn Field<DVec3>>) -> Result<usize, String> {
+pub fn sample3(
+    b: &mut Builder,
+    a: &Args,
+    field: Box<dyn Field<DVec3>>,
+) -> Result<usize, BuildError> {
     push(b, a, field, Builder::scalar)
 }
 
@@ -260,7 +269,7 @@ pub fn sample_color3(
     b: &mut Builder,
     a: &Args,
     field: Box<dyn ColorField<DVec3>>,
-) -> Result<usize, String> {
+) -> Result<usize, BuildError> {
     push(b, a, field, Builder::color)
 }
 
@@ -272,7 +281,7 @@ pub fn sample_color2(
     b: &mut Builder,
     a: &Args,
     field: Box<dyn ColorField<DVec2>>,
-) -> Result<usize, String> {
+) -> Result<usize, BuildError> {
     push(b, a, field, Builder::color)
 }
 

@@ -14,6 +14,7 @@
 //! where `u` jumps. Not periodic: `--tileable` fails on these nodes.
 
 use crate::compile::{Args, Builder, Op, Rows};
+use crate::error::BuildError;
 use crate::spec::{p, DefaultValue, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
 use glam::{DVec2, DVec3};
 use proctex::mapping::{BoxMapping, Cylindrical, Mapping, Planar, Spherical};
@@ -58,7 +59,7 @@ const IN: ParamSpec = ParamSpec {
     doc: "the 3D points to map (texture space); default: the image coordinates (x, y, z)",
 };
 
-fn push(b: &mut Builder, a: &Args, map: Box<dyn Mapping>) -> Result<usize, String> {
+fn push(b: &mut Builder, a: &Args, map: Box<dyn Mapping>) -> Result<usize, BuildError> {
     b.not_tileable("an inverse mapping is not periodic in the image")?;
     let input = a.slot("input")?;
     let out = b.points(None);
@@ -66,21 +67,21 @@ fn push(b: &mut Builder, a: &Args, map: Box<dyn Mapping>) -> Result<usize, Strin
     Ok(out)
 }
 
-fn build_planar(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_planar(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let o = a.vec3("offset");
     let m = Planar::new(a.vec3("s"), a.vec3("t")).with_offset(DVec2::new(o.x, o.y));
     push(b, a, Box::new(m))
 }
 
-fn build_cylindrical(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_cylindrical(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     push(b, a, Box::new(Cylindrical::new()))
 }
 
-fn build_spherical(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_spherical(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     push(b, a, Box::new(Spherical::new()))
 }
 
-fn build_box(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_box(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     push(b, a, Box::new(BoxMapping::new()))
 }
 

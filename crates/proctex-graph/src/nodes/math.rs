@@ -4,6 +4,7 @@
 //! `clamp` take the one-sided derivative of the branch they pick).
 
 use crate::compile::{Args, Builder, Op, Rows};
+use crate::error::BuildError;
 use crate::spec::{p, NodeSpec, Tiling, ValueType};
 use glam::Vec2;
 use proctex::Range;
@@ -71,7 +72,7 @@ fn nary<K: Kernel<N>, const N: usize>(
     b: &mut Builder,
     a: &Args,
     names: [&str; N],
-) -> Result<usize, String> {
+) -> Result<usize, BuildError> {
     let mut inputs = [0; N];
     for (i, n) in names.iter().enumerate() {
         inputs[i] = a.slot(n)?;

@@ -10,6 +10,7 @@
 
 use super::field::{Sample2, Sample3};
 use crate::compile::{Args, Builder};
+use crate::error::BuildError;
 use crate::spec::{p, NodeSpec, ParamSpec, Tiling, ValueType};
 use glam::{DVec2, DVec3};
 use proctex::field::{Dim, Dims, Line, Point, PointOf};
@@ -133,51 +134,35 @@ fn basis<const D: usize>(
     seed: Seed,
     frequency: f64,
     period: Period<D>,
-) -> Result<Basis<D>, String> {
-    let e = |e: proctex::noise::NoiseError| e.to_string();
+) -> Result<Basis<D>, BuildError> {
     Ok(match kind {
-        "perlin" => Basis::Perlin(
-            Perlin::new(PerlinParams {
-                seed,
-                frequency,
-                period,
-                value_amplitude: a.constant("value_amplitude").unwrap_or(0.0) as f32,
-            })
-            .map_err(e)?,
-        ),
-        "improved" => Basis::Improved(
-            ImprovedPerlin::new(ImprovedParams {
-                seed,
-                frequency,
-                period,
-            })
-            .map_err(e)?,
-        ),
-        "value" => Basis::Value(
-            ValueNoise::new(ValueParams {
-                seed,
-                frequency,
-                period,
-                interp: interp(a.text("interp")),
-            })
-            .map_err(e)?,
-        ),
-        "white" => Basis::White(
-            WhiteNoise::new(WhiteParams {
-                seed,
-                frequency,
-                period,
-            })
-            .map_err(e)?,
-        ),
-        _ => Basis::Table(
-            TableWhiteNoise::new(WhiteParams {
-                seed,
-                frequency,
-                period,
-            })
-            .map_err(e)?,
-        ),
+        "perlin" => Basis::Perlin(Perlin::new(PerlinParams {
+            seed,
+            frequency,
+            period,
+            value_amplitude: a.constant("value_amplitude").unwrap_or(0.0) as f32,
+        })?),
+        "improved" => Basis::Improved(ImprovedPerlin::new(ImprovedParams {
+            seed,
+            frequency,
+            period,
+        })?),
+        "value" => Basis::Value(ValueNoise::new(ValueParams {
+            seed,
+            frequency,
+            period,
+            interp: interp(a.text("interp")),
+        })?),
+        "white" => Basis::White(WhiteNoise::new(WhiteParams {
+            seed,
+            frequency,
+            period,
+        })?),
+        _ => Basis::Table(TableWhiteNoise::new(WhiteParams {
+            seed,
+            frequency,
+            period,
+        })?),
     })
 }
 
@@ -186,9 +171,9 @@ fn basis<const D: usize>(
 fn sampled(
     b: &mut Builder,
     a: &Args,
-    make2: &dyn Fn(f64, Period<2>) -> Result<Box<dyn Field<DVec2>>, String>,
-    make3: &dyn Fn(f64, Period<3>) -> Result<Box<dyn Field<DVec3>>, String>,
-) -> Result<usize, String> {
+    make2: &dyn Fn(f64, Period<2>) -> Result<Box<dyn Field<DVec2>>, BuildError>,
+    make3: &dyn Fn(f64, Period<3>) -> Result<Box<dyn Field<DVec3>>, BuildError>,
+) -> Result<usize, BuildError> {
     let pts = a.slot("domain")?;
     let (freq, scale_slot) = match a.constant("frequency") {
         Some(f) => (f, None),
@@ -198,7 +183,7 @@ fn sampled(
     let fixed = a.int("period");
     let fixed = u32::try_from(fixed).unwrap_or(0);
     if fixed != 0 && b.tiling() {
-        return Err("--tileable: this node has a fixed `period`; remove it (--tileable chooses the period) or bake without --tileable".into());
+        return Err(BuildError::NotTileable("this node has a fixed `period`; remove it (--tileable chooses the period) or bake without --tileable".into()));
     }
     if a.int("dims") == 3 {
         let per = if fixed != 0 {
@@ -230,7 +215,7 @@ fn sampled(
     Ok(out)
 }
 
-fn build_noise(kind: &'static str) -> impl Fn(&mut Builder, &Args) -> Result<usize, String> {
+fn build_noise(kind: &'static str) -> impl Fn(&mut Builder, &Args) -> Result<usize, BuildError> {
     move |b, a| {
         let seed = a.seed();
         sampled(
@@ -261,37 +246,32 @@ fn fractal_params(kind: FractalKind, a: &Args, frequency: f64) -> FractalParams 
     fp
 }
 
-fn build_fractal(kind: FractalKind) -> impl Fn(&mut Builder, &Args) -> Result<usize, String> {
+fn build_fractal(kind: FractalKind) -> impl Fn(&mut Builder, &Args) -> Result<usize, BuildError> {
     move |b, a| {
         let seed = a.seed();
         let lac = a.constant("lacunarity").unwrap_or(2.0);
         if b.tiling() && lac.fract() != 0.0 {
-            return Err(format!("--tileable: lacunarity {lac} is not a whole number, so the octaves cannot share a period"));
+            return Err(BuildError::NotTileable(format!(
+                "lacunarity {lac} is not a whole number, so the octaves cannot share a period"
+            )));
         }
         let name = a.text("basis").to_owned();
-        let e = |e: proctex::fractal::FractalError| e.to_string();
         sampled(
             b,
             a,
             &|f, per| {
-                Ok(Box::new(
-                    Fractal::new(
-                        basis::<2>(&name, a, seed, 1.0, per)?,
-                        seed,
-                        fractal_params(kind, a, f),
-                    )
-                    .map_err(e)?,
-                ))
+                Ok(Box::new(Fractal::new(
+                    basis::<2>(&name, a, seed, 1.0, per)?,
+                    seed,
+                    fractal_params(kind, a, f),
+                )?))
             },
             &|f, per| {
-                Ok(Box::new(
-                    Fractal::new(
-                        basis::<3>(&name, a, seed, 1.0, per)?,
-                        seed,
-                        fractal_params(kind, a, f),
-                    )
-                    .map_err(e)?,
-                ))
+                Ok(Box::new(Fractal::new(
+                    basis::<3>(&name, a, seed, 1.0, per)?,
+                    seed,
+                    fractal_params(kind, a, f),
+                )?))
             },
         )
     }

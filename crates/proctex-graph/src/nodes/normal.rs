@@ -10,6 +10,7 @@
 //! sRGB.
 
 use crate::compile::{Args, Builder, Op, Rows};
+use crate::error::BuildError;
 use crate::spec::{p, NodeSpec, Tiling, ValueType};
 use glam::Vec3;
 use proctex::Range;
@@ -37,7 +38,7 @@ impl Op for NormalMap {
     }
 }
 
-fn build(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let (h, _analytic) = b.gradient_of(a, "height")?;
     let strength = a.num("strength")? as f32;
     let sy = if a.text("convention") == "opengl" {

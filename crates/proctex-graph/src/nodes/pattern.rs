@@ -3,6 +3,7 @@
 
 use super::field::{sample2, sample3};
 use crate::compile::{Args, Builder};
+use crate::error::BuildError;
 use crate::spec::{p, NodeSpec, Tiling, ValueType};
 use glam::DVec2;
 use proctex::pattern::{Bricks, Checker, SquareWave, Stripes};
@@ -10,27 +11,27 @@ use proctex::Range;
 
 /// Fails under `--tileable` unless the domain's extent is a whole number
 /// of pattern periods on both axes.
-fn check_period(b: &Builder, a: &Args, period: DVec2) -> Result<(), String> {
+fn check_period(b: &Builder, a: &Args, period: DVec2) -> Result<(), BuildError> {
     if !b.tiling() {
         return Ok(());
     }
     let ext = b
         .extent(a.slot("domain")?)
-        .ok_or("--tileable: its domain is not periodic")?;
+        .ok_or_else(|| BuildError::NotTileable("its domain is not periodic".into()))?;
     for (e, per) in [(ext.x, period.x), (ext.y, period.y)] {
         let n = e / per;
         if (n - n.round()).abs() > 1e-9 * n.abs().max(1.0) || n.round() < 1.0 {
-            return Err(format!(
-                "--tileable: the image extent {e} is not a whole number of pattern periods ({per})"
-            ));
+            return Err(BuildError::NotTileable(format!(
+                "the image extent {e} is not a whole number of pattern periods ({per})"
+            )));
         }
     }
     Ok(())
 }
 
-fn build_checker(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_checker(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let size = a.num("size")?;
-    let c = Checker::new(size, a.num("edge")?).map_err(|e| e.to_string())?;
+    let c = Checker::new(size, a.num("edge")?)?;
     check_period(b, a, DVec2::splat(2.0 * size))?;
     if a.int("dims") == 3 {
         sample3(b, a, Box::new(c))
@@ -39,11 +40,10 @@ fn build_checker(b: &mut Builder, a: &Args) -> Result<usize, String> {
     }
 }
 
-fn build_stripes(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_stripes(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let dir = a.vec3("direction");
     let period = a.num("period")?;
-    let s = Stripes::new(dir, period, a.num("duty")? as f32, a.num("edge")?)
-        .map_err(|e| e.to_string())?
+    let s = Stripes::new(dir, period, a.num("duty")? as f32, a.num("edge")?)?
         .with_phase(a.num("phase")?);
     if b.tiling() {
         // Axis-aligned stripes tile when the extent holds whole periods.
@@ -54,7 +54,9 @@ fn build_stripes(b: &mut Builder, a: &Args) -> Result<usize, String> {
         } else if d.x == 0.0 && d.z == 0.0 {
             check_period(b, a, DVec2::new(ext.x, period))?;
         } else {
-            return Err("--tileable: only stripes along x or y can tile".into());
+            return Err(BuildError::NotTileable(
+                "only stripes along x or y can tile".into(),
+            ));
         }
     }
     if a.int("dims") == 3 {
@@ -64,10 +66,9 @@ fn build_stripes(b: &mut Builder, a: &Args) -> Result<usize, String> {
     }
 }
 
-fn build_bricks(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_bricks(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let size = DVec2::new(a.num("width")?, a.num("height")?);
-    let bricks = Bricks::new(size, a.num("mortar")?, a.num("row_offset")?, a.num("edge")?)
-        .map_err(|e| e.to_string())?;
+    let bricks = Bricks::new(size, a.num("mortar")?, a.num("row_offset")?, a.num("edge")?)?;
     check_period(b, a, DVec2::new(size.x, 2.0 * size.y))?;
     sample2(b, a, Box::new(bricks))
 }

@@ -8,6 +8,7 @@
 
 use super::field::{sample3, sample_color2, sample_color3};
 use crate::compile::{Args, Builder, Op, Rows};
+use crate::error::BuildError;
 use crate::spec::{p, DefaultValue, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
 use glam::{DVec2, DVec3, Vec3};
 use proctex::color::ramp::{Interpolation, Ramp};
@@ -42,7 +43,7 @@ const INTERPOLATION: ParamSpec = p::choice(
 
 /// The ramp described by `stops`/`space`/`interpolation`/`periodic`, or
 /// `classic` when `stops` is absent.
-fn ramp(a: &Args, classic: fn() -> Ramp) -> Result<Ramp, String> {
+fn ramp(a: &Args, classic: fn() -> Ramp) -> Result<Ramp, BuildError> {
     if a.is_absent("stops") {
         return Ok(classic());
     }
@@ -69,7 +70,7 @@ fn ramp(a: &Args, classic: fn() -> Ramp) -> Result<Ramp, String> {
     } else {
         Ramp::new(stops, interp)
     };
-    r.map_err(|e| e.to_string())
+    Ok(r?)
 }
 
 struct RampOp {
@@ -93,9 +94,11 @@ fn no_classic() -> Ramp {
         .unwrap_or_else(|_| classic_palette())
 }
 
-fn build_ramp(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_ramp(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     if a.is_absent("stops") {
-        return Err("`stops` is required, e.g. stops = [[0, 0, 0, 0], [1, 1, 1, 1]]".into());
+        return Err(BuildError::Invalid(
+            "`stops` is required, e.g. stops = [[0, 0, 0, 0], [1, 1, 1, 1]]".into(),
+        ));
     }
     let ramp = ramp(a, no_classic)?;
     let input = a.slot("input")?;
@@ -104,31 +107,27 @@ fn build_ramp(b: &mut Builder, a: &Args) -> Result<usize, String> {
     Ok(out)
 }
 
-fn build_axis(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_axis(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     b.not_tileable("a distance grows without bound")?;
-    let d = AxisDistance::new(a.vec3("point"), a.vec3("direction")).map_err(|e| e.to_string())?;
+    let d = AxisDistance::new(a.vec3("point"), a.vec3("direction"))?;
     sample3(b, a, Box::new(d))
 }
 
-fn build_plane(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_plane(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     b.not_tileable("a distance grows without bound")?;
-    let d = PlaneDistance::new(a.vec3("point"), a.vec3("normal")).map_err(|e| e.to_string())?;
+    let d = PlaneDistance::new(a.vec3("point"), a.vec3("normal"))?;
     sample3(b, a, Box::new(d))
-}
-
-fn err(e: impl std::fmt::Display) -> String {
-    e.to_string()
 }
 
 fn octaves(a: &Args, key: &str) -> u32 {
     a.int(key).clamp(1, 16) as u32
 }
 
-fn build_wood(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_wood(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     b.not_tileable("the rings grow with the distance to the trunk")?;
     let seed = a.seed();
     let params = WoodParams {
-        axis: AxisDistance::new(a.vec3("axis_point"), a.vec3("axis_direction")).map_err(err)?,
+        axis: AxisDistance::new(a.vec3("axis_point"), a.vec3("axis_direction"))?,
         rings: a.num("rings")?,
         k1: a.num("k1")? as f32,
         f1: a.num("f1")?,
@@ -145,15 +144,14 @@ fn build_wood(b: &mut Builder, a: &Args) -> Result<usize, String> {
         fbm(2, octaves(a, "octaves2")),
         fbm(3, octaves(a, "grain_octaves")),
         ramp(a, ring_ramp)?,
-    )
-    .map_err(err)?;
+    )?;
     sample_color3(b, a, Box::new(w))
 }
 
-fn build_marble(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_marble(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     b.not_tileable("the layers grow with the distance to the plane")?;
     let params = MarbleParams {
-        plane: PlaneDistance::new(a.vec3("plane_point"), a.vec3("plane_normal")).map_err(err)?,
+        plane: PlaneDistance::new(a.vec3("plane_point"), a.vec3("plane_normal"))?,
         veins: a.num("veins")?,
         k: a.num("k")? as f32,
         frequency: a.num("frequency")?,
@@ -162,12 +160,11 @@ fn build_marble(b: &mut Builder, a: &Args) -> Result<usize, String> {
         params,
         fp::turbulence3(a.seed(), octaves(a, "octaves")),
         ramp(a, vein_ramp)?,
-    )
-    .map_err(err)?;
+    )?;
     sample_color3(b, a, Box::new(m))
 }
 
-fn build_clouds(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_clouds(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let params = CloudParams {
         threshold: a.num("threshold")? as f32,
         softness: a.num("softness")? as f32,
@@ -179,16 +176,16 @@ fn build_clouds(b: &mut Builder, a: &Args) -> Result<usize, String> {
     let pts = a.slot("domain")?;
     if b.tiling() {
         // Periodic base noise: the fractal sum at frequency f over extent e.
-        return Err(format!(
-            "--tileable: clouds have no periodic variant here; build them from a tileable `fbm` and a `ramp` instead (domain slot {pts})"
-        ));
+        return Err(BuildError::NotTileable(format!(
+            "clouds have no periodic variant here; build them from a tileable `fbm` and a `ramp` instead (domain slot {pts})"
+        )));
     }
-    let fbm = fp::perlin2(a.seed(), fpar).map_err(err)?;
-    let c = Clouds::new(params, fbm, ramp(a, sky_ramp)?).map_err(err)?;
+    let fbm = fp::perlin2(a.seed(), fpar)?;
+    let c = Clouds::new(params, fbm, ramp(a, sky_ramp)?)?;
     sample_color2(b, a, Box::new(c))
 }
 
-fn escape_params(a: &Args) -> Result<EscapeParams, String> {
+fn escape_params(a: &Args) -> Result<EscapeParams, BuildError> {
     let c = a.vec3("center");
     Ok(EscapeParams {
         max_iter: a.int("max_iter") as u32,
@@ -197,22 +194,20 @@ fn escape_params(a: &Args) -> Result<EscapeParams, String> {
     })
 }
 
-fn build_mandelbrot(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_mandelbrot(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     b.not_tileable("an escape-time fractal is not periodic")?;
-    let set = Mandelbrot::new(escape_params(a)?).map_err(err)?;
+    let set = Mandelbrot::new(escape_params(a)?)?;
     let interior = a.vec3("interior").as_vec3();
-    let c =
-        EscapeColor::new(set, ramp(a, classic_palette)?, interior, a.num("cycle")?).map_err(err)?;
+    let c = EscapeColor::new(set, ramp(a, classic_palette)?, interior, a.num("cycle")?)?;
     sample_color2(b, a, Box::new(c))
 }
 
-fn build_julia(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_julia(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     b.not_tileable("an escape-time fractal is not periodic")?;
     let k = a.vec3("c");
-    let set = Julia::new(DVec2::new(k.x, k.y), escape_params(a)?).map_err(err)?;
+    let set = Julia::new(DVec2::new(k.x, k.y), escape_params(a)?)?;
     let interior = a.vec3("interior").as_vec3();
-    let c =
-        EscapeColor::new(set, ramp(a, classic_palette)?, interior, a.num("cycle")?).map_err(err)?;
+    let c = EscapeColor::new(set, ramp(a, classic_palette)?, interior, a.num("cycle")?)?;
     sample_color2(b, a, Box::new(c))
 }
 

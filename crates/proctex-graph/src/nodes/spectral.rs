@@ -10,6 +10,7 @@
 
 use super::field::{Sample2, Sample3};
 use crate::compile::{Args, Builder};
+use crate::error::BuildError;
 use crate::spec::{p, NodeSpec, ParamSpec, Tiling, ValueType};
 use proctex::noise::gabor::{GaborNoise2, GaborOrientation, GaborParams};
 use proctex::noise::sparse::{KernelEval, RadialKernel, SparseNoise2, SparseNoise3, SparseParams};
@@ -30,7 +31,7 @@ fn kernel(s: &str) -> RadialKernel {
 
 /// The impulse-grid period under `--tileable` for cells of side `cell`
 /// (`Period::NONE` otherwise), or the fixed `period` parameter.
-fn grid_period(b: &Builder, a: &Args, pts: usize, cell: f64) -> Result<Period<2>, String> {
+fn grid_period(b: &Builder, a: &Args, pts: usize, cell: f64) -> Result<Period<2>, BuildError> {
     let fixed = u32::try_from(a.int("period")).unwrap_or(0);
     if !b.tiling() {
         return Ok(if fixed != 0 {
@@ -40,30 +41,31 @@ fn grid_period(b: &Builder, a: &Args, pts: usize, cell: f64) -> Result<Period<2>
         });
     }
     if fixed != 0 {
-        return Err("--tileable: this node has a fixed `period`; remove it (--tileable chooses the period) or bake without --tileable".into());
+        return Err(BuildError::NotTileable("this node has a fixed `period`; remove it (--tileable chooses the period) or bake without --tileable".into()));
     }
     let Some(ext) = b.extent(pts) else {
-        return Err("--tileable: its domain is not periodic (a rotation, matrix or non-periodic warp feeds it)".into());
+        return Err(BuildError::NotTileable(
+            "its domain is not periodic (a rotation, matrix or non-periodic warp feeds it)".into(),
+        ));
     };
     let mut out = [0u32; 2];
     for (k, e) in [ext.x, ext.y].into_iter().enumerate() {
         let cells = e / cell;
         let r = cells.round();
         if (cells - r).abs() > 1e-6 * r.max(1.0) || !(1.0..=f64::from(u32::MAX)).contains(&r) {
-            return Err(format!(
-                "--tileable: domain extent {e} / cell side {cell} = {cells} impulse cells is not a whole number; choose a cell side that makes it one"
-            ));
+            return Err(BuildError::NotTileable(format!(
+                "domain extent {e} / cell side {cell} = {cells} impulse cells is not a whole number; choose a cell side that makes it one"
+            )));
         }
         out[k] = r as u32;
     }
     Ok(Period(out))
 }
 
-fn build_sparse(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_sparse(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let pts = a.slot("domain")?;
     let radius = a.constant("radius").unwrap_or(1.0);
     let per = grid_period(b, a, pts, f64::from(radius as f32))?;
-    let e = |e: proctex::noise::NoiseError| e.to_string();
     let out = b.scalar();
     let base = |period: Period<2>| SparseParams::<2> {
         seed: a.seed(),
@@ -86,8 +88,7 @@ fn build_sparse(b: &mut Builder, a: &Args) -> Result<usize, String> {
             kernel: q.kernel,
             eval: q.eval,
             period: Period([per.0[0], per.0[1], if b.tiling() { 0 } else { per.0[0] }]),
-        })
-        .map_err(e)?;
+        })?;
         b.push(Sample3 {
             field: Box::new(field),
             pts,
@@ -95,7 +96,7 @@ fn build_sparse(b: &mut Builder, a: &Args) -> Result<usize, String> {
             out,
         });
     } else {
-        let field = SparseNoise2::new(base(per)).map_err(e)?;
+        let field = SparseNoise2::new(base(per))?;
         b.push(Sample2 {
             field: Box::new(field),
             pts,
@@ -106,7 +107,7 @@ fn build_sparse(b: &mut Builder, a: &Args) -> Result<usize, String> {
     Ok(out)
 }
 
-fn build_gabor(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_gabor(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let pts = a.slot("domain")?;
     let mut params = GaborParams {
         seed: a.seed(),
@@ -121,7 +122,7 @@ fn build_gabor(b: &mut Builder, a: &Args) -> Result<usize, String> {
         period: Period::NONE,
     };
     params.period = grid_period(b, a, pts, f64::from(params.radius()))?;
-    let field = GaborNoise2::new(params).map_err(|e| e.to_string())?;
+    let field = GaborNoise2::new(params)?;
     let out = b.scalar();
     b.push(Sample2 {
         field: Box::new(field),
@@ -132,7 +133,7 @@ fn build_gabor(b: &mut Builder, a: &Args) -> Result<usize, String> {
     Ok(out)
 }
 
-fn build_fourier(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_fourier(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let pts = a.slot("domain")?;
     let c = |k: &str, d: f64| a.constant(k).unwrap_or(d) as f32;
     let shape = match a.text("shape") {
@@ -152,12 +153,17 @@ fn build_fourier(b: &mut Builder, a: &Args) -> Result<usize, String> {
     if b.tiling() {
         // Periodic by construction; the image must hold whole tiles.
         let Some(ext) = b.extent(pts) else {
-            return Err("--tileable: its domain is not periodic (a rotation, matrix or non-periodic warp feeds it)".into());
+            return Err(BuildError::NotTileable(
+                "its domain is not periodic (a rotation, matrix or non-periodic warp feeds it)"
+                    .into(),
+            ));
         };
         for e in [ext.x, ext.y] {
             let t = e / period;
             if (t - t.round()).abs() > 1e-6 * t.round().max(1.0) || t.round() < 1.0 {
-                return Err(format!("--tileable: domain extent {e} / tile {period} = {t} is not a whole number of tiles"));
+                return Err(BuildError::NotTileable(format!(
+                    "domain extent {e} / tile {period} = {t} is not a whole number of tiles"
+                )));
             }
         }
     }
@@ -174,7 +180,7 @@ fn build_fourier(b: &mut Builder, a: &Args) -> Result<usize, String> {
     };
     // The inverse FFT runs once per node, not once per compiled variant
     // (value, gradient, colour).
-    let field = b.cached(|| FourierTexture2::new(params).map_err(|e| e.to_string()))?;
+    let field = b.cached(|| FourierTexture2::new(params))?;
     let out = b.scalar();
     b.push(Sample2 {
         field: Box::new(field),

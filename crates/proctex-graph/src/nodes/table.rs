@@ -20,6 +20,7 @@
 
 use super::field::Sample2;
 use crate::compile::{Args, Builder, Op, Rows};
+use crate::error::BuildError;
 use crate::spec::{p, DefaultValue, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
 use glam::{DVec2, Vec4};
 use proctex::color::srgb_to_linear;
@@ -86,25 +87,25 @@ fn wrap_mode(a: &Args) -> WrapMode {
 
 /// Under `--tileable`: the table must repeat and the domain show whole
 /// tiles of side 1.
-fn check_tiles(b: &Builder, a: &Args, wrap: WrapMode) -> Result<(), String> {
+fn check_tiles(b: &Builder, a: &Args, wrap: WrapMode) -> Result<(), BuildError> {
     if !b.tiling() {
         return Ok(());
     }
     if wrap.u != Wrap::Repeat {
-        return Err(format!(
-            "--tileable: wrap = \"{}\" is not periodic; use wrap = \"repeat\" or bake without --tileable",
+        return Err(BuildError::NotTileable(format!(
+            "wrap = \"{}\" is not periodic; use wrap = \"repeat\" or bake without --tileable",
             wrap.u
-        ));
+        )));
     }
     let Some(ext) = b.extent(a.slot("domain")?) else {
-        return Err("--tileable: its domain is not periodic (a rotation, matrix, mapping or non-periodic warp feeds it)".into());
+        return Err(BuildError::NotTileable("its domain is not periodic (a rotation, matrix, mapping or non-periodic warp feeds it)".into()));
     };
     for e in [ext.x, ext.y] {
         let r = e.round();
         if (e - r).abs() > 1e-6 * r.max(1.0) || r < 1.0 {
-            return Err(format!(
-                "--tileable: domain extent {e} is not a whole number of table tiles (the table has period 1); scale the domain so it is"
-            ));
+            return Err(BuildError::NotTileable(format!(
+                "domain extent {e} is not a whole number of table tiles (the table has period 1); scale the domain so it is"
+            )));
         }
     }
     Ok(())
@@ -120,8 +121,8 @@ fn sample(
     a: &Args,
     scalar: bool,
     share: Option<String>,
-    make: impl FnOnce() -> Result<Texture, String>,
-) -> Result<usize, String> {
+    make: impl FnOnce() -> Result<Texture, BuildError>,
+) -> Result<usize, BuildError> {
     let wrap = wrap_mode(a);
     check_tiles(b, a, wrap)?;
     let filter = parse_filter(a);
@@ -221,19 +222,18 @@ impl Op for SampleTable {
 ///
 /// # Errors
 /// When `side` is not a valid table size.
-pub fn random_table(seed: Seed, side: usize) -> Result<Texture, String> {
+pub fn random_table(seed: Seed, side: usize) -> Result<Texture, proctex::table::TableError> {
     let s = seed.hash32();
     Texture::from_fn(side, side, 3, |x, y| {
         let c = |k: i32| srgb_to_linear(to_unit(hash3(s, x as i32, y as i32, k)));
         Vec4::new(c(0), c(1), c(2), 1.0)
     })
-    .map_err(|e| e.to_string())
 }
 
-fn build_random(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_random(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let side = usize::try_from(a.int("size")).unwrap_or(16);
     let seed = a.seed();
-    sample(b, a, false, None, || random_table(seed, side))
+    sample(b, a, false, None, || Ok(random_table(seed, side)?))
 }
 
 /// Resolves an image `path` against the description's folder.
@@ -241,20 +241,21 @@ fn build_random(b: &mut Builder, a: &Args) -> Result<usize, String> {
 /// # Errors
 /// A relative path when the description has no folder (a string or an
 /// embedded preset).
-fn resolve(base: Option<&Path>, path: &str) -> Result<std::path::PathBuf, String> {
+fn resolve(base: Option<&Path>, path: &str) -> Result<std::path::PathBuf, BuildError> {
     let p = Path::new(path);
     if p.is_absolute() {
         return Ok(p.to_path_buf());
     }
     match base {
         Some(dir) => Ok(dir.join(p)),
-        None => Err(format!(
-            "@path: relative image path '{path}' but this description has no folder to resolve it against (it was not read from a file); use an absolute path"
-        )),
+        None => Err(BuildError::Invalid(format!(
+            "relative image path '{path}' but this description has no folder to resolve it against (it was not read from a file); use an absolute path"
+        ))
+        .at("path")),
     }
 }
 
-fn build_image(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_image(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let path = resolve(b.base_dir(), a.text("path"))?;
     let space = match a.text("space") {
         "srgb" => Some(ColorSpace::Srgb),
@@ -264,20 +265,7 @@ fn build_image(b: &mut Builder, a: &Args) -> Result<usize, String> {
     sample(b, a, false, None, || {
         proctex::table::load(&path, space)
             .map(|img| img.texture)
-            .map_err(|e| {
-                use std::error::Error;
-                let mut m = e.to_string();
-                let mut src = e.source();
-                while let Some(s) = src {
-                    let t = s.to_string();
-                    if !m.contains(&t) {
-                        m.push_str(": ");
-                        m.push_str(&t);
-                    }
-                    src = s.source();
-                }
-                format!("@path: {m}")
-            })
+            .map_err(|e| BuildError::from(e).at("path"))
     })
 }
 
@@ -292,8 +280,8 @@ static RUNS: Mutex<Vec<(String, Weak<TableTexture>)>> = Mutex::new(Vec::new());
 /// computed by `make` unless a live one exists.
 fn shared(
     key: String,
-    make: impl FnOnce() -> Result<TableTexture, String>,
-) -> Result<Arc<TableTexture>, String> {
+    make: impl FnOnce() -> Result<TableTexture, BuildError>,
+) -> Result<Arc<TableTexture>, BuildError> {
     let live = |runs: &mut Vec<(String, Weak<TableTexture>)>| {
         runs.retain(|(_, w)| w.strong_count() > 0);
         runs.iter()
@@ -318,7 +306,7 @@ fn with_progress(
     name: &str,
     steps: u32,
     sim: impl FnOnce(&(dyn Fn(u32) + Sync)) -> Result<Texture, ReactionError>,
-) -> Result<Texture, String> {
+) -> Result<Texture, ReactionError> {
     use std::io::IsTerminal;
     let bar = if std::io::stderr().is_terminal() {
         indicatif::ProgressBar::new(u64::from(steps))
@@ -331,7 +319,7 @@ fn with_progress(
     bar.set_message(name.to_owned());
     let r = sim(&|done| bar.set_position(u64::from(done)));
     bar.finish_and_clear();
-    r.map_err(|e| e.to_string())
+    Ok(r?)
 }
 
 fn int_u32(a: &Args, k: &str) -> u32 {
@@ -374,23 +362,27 @@ fn turing_params(a: &Args) -> Turing {
     }
 }
 
-fn build_gray_scott(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_gray_scott(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let params = gray_scott_params(a);
-    params.validate().map_err(|e| e.to_string())?;
+    params.validate()?;
     let (seed, name) = (a.seed(), a.name().to_owned());
     let key = format!("{params:?} {seed:?}");
     sample(b, a, true, Some(key), || {
-        with_progress(&name, params.steps, |cb| params.table(seed, cb))
+        Ok(with_progress(&name, params.steps, |cb| {
+            params.table(seed, cb)
+        })?)
     })
 }
 
-fn build_turing(b: &mut Builder, a: &Args) -> Result<usize, String> {
+fn build_turing(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let params = turing_params(a);
-    params.validate().map_err(|e| e.to_string())?;
+    params.validate()?;
     let (seed, name) = (a.seed(), a.name().to_owned());
     let key = format!("{params:?} {seed:?}");
     sample(b, a, true, Some(key), || {
-        with_progress(&name, params.steps, |cb| params.table(seed, cb))
+        Ok(with_progress(&name, params.steps, |cb| {
+            params.table(seed, cb)
+        })?)
     })
 }
 
@@ -537,7 +529,10 @@ mod tests {
 
     #[test]
     fn relative_paths_need_a_folder() {
-        assert!(resolve(None, "a.png").unwrap_err().starts_with("@path: "));
+        assert!(matches!(
+            resolve(None, "a.png").unwrap_err(),
+            BuildError::At { key: "path", .. }
+        ));
         assert_eq!(
             resolve(Some(Path::new("dir")), "a.png").unwrap(),
             Path::new("dir/a.png")

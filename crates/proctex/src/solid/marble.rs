@@ -249,7 +249,7 @@ mod tests {
     #[test]
     fn marble_colours_are_grey_white_with_dark_veins() {
         let r = vein_ramp();
-        let lum = |c: Vec3| c.dot(Vec3::new(0.2126, 0.7152, 0.0722));
+        let lum = crate::color::luminance;
         assert!(lum(r.eval(0.0)) < 0.06);
         assert!(lum(r.eval(1.0)) > 0.85);
         let m = marble(MarbleParams::default());

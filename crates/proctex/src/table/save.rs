@@ -1,6 +1,7 @@
 //! Encoding texel tables as image files (the inverse of [`mod@super::load`]).
 //!
-//! PNG keeps 1 to 4 channels at 8 or 16 bits; JPEG is 8-bit grey or RGB
+//! PNG keeps 1 to 4 channels at 8 or 16 bits (through
+//! [`crate::encode`], the one PNG writer); JPEG is 8-bit grey or RGB
 //! (alpha dropped); OpenEXR stores 32-bit float RGB or RGBA (grey written
 //! as equal RGB, always linear: `space` is ignored). Integer formats clamp to `[0, 1]` (NaN -> 0) after the
 //! optional sRGB encoding of the colour channels; alpha is never encoded.
@@ -47,27 +48,14 @@ pub fn encode(tex: &Texture, opts: SaveOptions, path: &Path) -> Result<Vec<u8>, 
     let mut buf = Vec::new();
     match opts.format {
         ImageFormat::Png => {
-            use image::ExtendedColorType as C;
-            use image::ImageEncoder;
-            let (bytes, color) = if opts.depth == BitDepth::U8 {
-                let b: Vec<u8> = tex
-                    .data()
-                    .iter()
-                    .enumerate()
-                    .map(|(i, &v)| (enc(v, i % ch) * 255.0 + 0.5) as u8)
-                    .collect();
-                (b, [C::L8, C::La8, C::Rgb8, C::Rgba8][ch - 1])
-            } else {
-                let b: Vec<u8> = tex
-                    .data()
-                    .iter()
-                    .enumerate()
-                    .flat_map(|(i, &v)| ((enc(v, i % ch) * 65535.0 + 0.5) as u16).to_ne_bytes())
-                    .collect();
-                (b, [C::L16, C::La16, C::Rgb16, C::Rgba16][ch - 1])
+            let layout = crate::encode::Layout {
+                channels: ch as u8,
+                depth: if opts.depth == BitDepth::U8 { 8 } else { 16 },
+                srgb: opts.space == ColorSpace::Srgb,
             };
-            image::codecs::png::PngEncoder::new(&mut buf)
-                .write_image(&bytes, w as u32, h as u32, color)
+            let mut bytes = vec![0u8; w * h * layout.bytes_per_pixel()];
+            layout.encode_interleaved(tex.data(), &mut bytes);
+            buf = crate::encode::png_bytes(w as u32, h as u32, layout, &bytes)
                 .map_err(|e| err(e.to_string()))?;
         }
         ImageFormat::Jpeg => {

@@ -1,9 +1,13 @@
-//! Turning baked rows into stored pixels, and streaming them into a PNG.
+//! The output stage: turning linear values into stored samples, and
+//! streaming them into a PNG. Every PNG proctex writes (bakes, tables,
+//! renders, galleries, spectra, the playground's exports) goes through
+//! [`write_png`] or [`png_bytes`]; JPEG and OpenEXR go through the `image`
+//! and `exr` crates.
 //!
 //! A bake spends most of its time evaluating the texture; the rest is
 //! converting linear values to stored samples (sRGB or linear, 8 or 16
 //! bits), PNG row filtering and compression. Conversion runs per row inside
-//! the parallel evaluation ([`crate::bake::Bake::band_bytes`]). Filtering
+//! the parallel evaluation (`proctex_graph::bake::Bake::band_bytes`). Filtering
 //! and compression run in parallel too: a PNG's pixel data is one zlib
 //! stream, but deflate lets it be cut into blocks that each end on a byte
 //! boundary (a sync flush), and PNG filters look only at the row above, so
@@ -14,15 +18,16 @@
 //! written depend only on the pixels, never on the thread count or band
 //! size.
 
+use crate::color::{linear_to_srgb, linear_to_srgb8};
 use glam::Vec3;
-use proctex::color::{linear_to_srgb, linear_to_srgb8};
 use rayon::prelude::*;
 use std::io::Write;
 
 /// How linear values become stored samples.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Layout {
-    /// Samples per pixel: 1 (grey) or 3 (RGB).
+    /// Samples per pixel: 1 (grey), 2 (grey + alpha), 3 (RGB) or 4 (RGB +
+    /// alpha). Alpha is always stored linearly.
     pub channels: u8,
     /// Bits per sample: 8 or 16 (16-bit samples are big-endian, as PNG
     /// stores them).
@@ -33,6 +38,13 @@ pub struct Layout {
 }
 
 impl Layout {
+    /// 8-bit sRGB RGB: colour pictures.
+    pub const SRGB8: Layout = Layout {
+        channels: 3,
+        depth: 8,
+        srgb: true,
+    };
+
     /// Bytes per pixel (1 to 6).
     #[must_use]
     pub const fn bytes_per_pixel(&self) -> usize {
@@ -71,6 +83,29 @@ impl Layout {
                 k += self.put(t, c.y, &mut out[k..]);
                 k += self.put(t, c.z, &mut out[k..]);
             }
+        }
+    }
+
+    /// Encodes interleaved samples (`channels` per pixel, alpha last when
+    /// there is one) into `out`: colour samples as [`Self::encode_rgb`]
+    /// does, alpha linearly. Clamped to `[0, 1]`, NaN stores 0.
+    ///
+    /// # Panics
+    /// If `src.len()` is not a multiple of `channels` or `out` is shorter
+    /// than `src.len() / channels * bytes_per_pixel()`.
+    pub fn encode_interleaved(&self, src: &[f32], out: &mut [u8]) {
+        let t = Srgb8::get();
+        let ch = usize::from(self.channels);
+        assert!(ch > 0 && src.len() % ch == 0, "samples are whole pixels");
+        let alpha = if ch % 2 == 0 { ch - 1 } else { ch };
+        let linear = Layout {
+            srgb: false,
+            ..*self
+        };
+        let mut k = 0;
+        for (i, &v) in src.iter().enumerate() {
+            let l = if i % ch < alpha { self } else { &linear };
+            k += l.put(t, v, &mut out[k..]);
         }
     }
 
@@ -224,6 +259,54 @@ pub fn write_png<W: Write + Send>(
     }
 }
 
+/// A whole PNG in memory from stored samples (`width * height *
+/// layout.bytes_per_pixel()` bytes, as [`Layout`]'s encoders write them):
+/// for the small images (renders, galleries, spectra, tables) that need no
+/// streaming.
+///
+/// # Errors
+/// The encoder's error, or a `data` of the wrong length.
+pub fn png_bytes(
+    width: u32,
+    height: u32,
+    layout: Layout,
+    data: &[u8],
+) -> Result<Vec<u8>, png::EncodingError> {
+    let stride = width as usize * layout.bytes_per_pixel();
+    if data.len() != stride * height as usize {
+        return Err(png::EncodingError::IoError(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!(
+                "{} bytes of samples for a {width} x {height} image of {} bytes a pixel",
+                data.len(),
+                layout.bytes_per_pixel()
+            ),
+        )));
+    }
+    let mut out = Vec::new();
+    write_png(
+        &mut out,
+        width,
+        height,
+        layout,
+        256,
+        &|y0, rows| rows.copy_from_slice(&data[y0 * stride..y0 * stride + rows.len()]),
+        &mut |_| {},
+    )?;
+    Ok(out)
+}
+
+/// A linear-RGB image as an 8-bit sRGB PNG in memory.
+///
+/// # Errors
+/// As [`png_bytes`].
+pub fn png_srgb8(width: u32, height: u32, pixels: &[Vec3]) -> Result<Vec<u8>, png::EncodingError> {
+    let layout = Layout::SRGB8;
+    let mut data = vec![0u8; pixels.len() * 3];
+    layout.encode_rgb(pixels, &mut data);
+    png_bytes(width, height, layout, &data)
+}
+
 /// The PNG header chunks of `layout`.
 fn png_header<W: Write>(
     writer: W,
@@ -232,10 +315,11 @@ fn png_header<W: Write>(
     layout: Layout,
 ) -> Result<png::Writer<W>, png::EncodingError> {
     let mut e = png::Encoder::new(writer, width, height);
-    e.set_color(if layout.channels == 1 {
-        png::ColorType::Grayscale
-    } else {
-        png::ColorType::Rgb
+    e.set_color(match layout.channels {
+        1 => png::ColorType::Grayscale,
+        2 => png::ColorType::GrayscaleAlpha,
+        4 => png::ColorType::Rgba,
+        _ => png::ColorType::Rgb,
     });
     e.set_depth(if layout.depth == 16 {
         png::BitDepth::Sixteen
