@@ -72,9 +72,8 @@ function nodeAt(doc, pos) {
 
 function rangeText(kind) {
   if (!kind) return '';
-  const f = (x) => (x === null || x === undefined ? '∞' : String(x));
   switch (kind.type) {
-    case 'number': return `number in [${kind.min === null ? '-∞' : f(kind.min)}, ${f(kind.max)}]${kind.varying ? ', or a scalar node' : ''}`;
+    case 'number': return `number${kind.range ? ` in ${kind.range}` : ''}${kind.varying ? ', or a scalar node' : ''}`;
     case 'int': return `integer in [${kind.min}, ${kind.max}]`;
     case 'choice': return `one of ${kind.options.join(', ')}`;
     case 'input': return `a ${kind.of} node (name or inline table)`;

@@ -40,6 +40,10 @@ export function sliderRange(kind, v, def) {
   }
   const raw = (b - a) / 500;
   const step = Math.pow(10, Math.floor(Math.log10(raw || 1e-3)));
+  // An open end (gain in (0, 1], lacunarity in (1, 16]) is not a value:
+  // the slider stops one step inside it.
+  if (kind.min_open && a <= lo) a = lo + step;
+  if (kind.max_open && b >= hi) b = hi - step;
   return [a, b, step];
 }
 

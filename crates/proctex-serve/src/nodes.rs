@@ -25,14 +25,19 @@ fn finite(x: f64) -> Value {
 }
 
 /// A parameter's kind as JSON: `{"type": "number", "min", "max",
-/// "varying"}`, `{"type": "int", ...}`, `{"type": "choice", "options"}`, ...
+/// "min_open", "max_open", "range", "varying"}` (`range` as `proctex nodes`
+/// and the diagnostics print it, e.g. `"(0, 1]"`; null when any finite
+/// number is allowed), `{"type": "int", ...}`, `{"type": "choice",
+/// "options"}`, ...
 #[must_use]
 pub fn kind(k: &ParamKind) -> Value {
     match *k {
         ParamKind::Number { range, varying } => {
+            let text = (range != proctex::Range::finite()).then(|| range.to_string());
             json!({"type": "number", "min": finite(range.min), "max": finite(range.max),
                    "min_open": range.min_end == proctex::param::End::Open,
-                   "max_open": range.max_end == proctex::param::End::Open, "varying": varying})
+                   "max_open": range.max_end == proctex::param::End::Open,
+                   "range": text, "varying": varying})
         }
         ParamKind::Int { min, max } => json!({"type": "int", "min": min, "max": max}),
         ParamKind::Bool => json!({"type": "bool"}),
@@ -158,6 +163,45 @@ mod tests {
         assert_eq!(f["kind"]["type"], "number");
         assert_eq!(f["default"], 1.0);
         assert!(f["doc"].as_str().unwrap().contains("lattice"));
+    }
+
+    #[test]
+    fn number_ranges_say_which_ends_are_open() {
+        let v = all_specs();
+        let param = |node: &str, name: &str| {
+            let s = v
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|s| s["name"] == node)
+                .unwrap();
+            let p = s["params"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|p| p["name"] == name);
+            p.unwrap()["kind"].clone()
+        };
+        // fbm's gain is (0, 1]: 0 is not a value, 1 is.
+        let gain = param("fbm", "gain");
+        assert_eq!(
+            (
+                &gain["min"],
+                &gain["max"],
+                &gain["min_open"],
+                &gain["max_open"]
+            ),
+            (&json!(0.0), &json!(1.0), &json!(true), &json!(false))
+        );
+        assert_eq!(gain["range"], "(0, 1]");
+        // Any finite number: no range text (as `proctex nodes` prints it).
+        let offset = param("clouds", "threshold");
+        assert_eq!(offset["type"], "number");
+        assert_eq!(offset["range"], Value::Null);
+        assert_eq!(
+            (&offset["min_open"], &offset["max_open"]),
+            (&json!(false), &json!(false))
+        );
     }
 
     #[test]
