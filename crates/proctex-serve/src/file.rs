@@ -1,8 +1,9 @@
 //! File mode: the served description file, watched for external edits and
 //! saved atomically.
 //!
-//! The file is polled (size, modification time, and a SHA-256 of the
-//! content when either changes): simple, portable and cheap for one small
+//! The file is polled (size, modification time and inode, and a SHA-256
+//! of the content when any of them changes or the file was modified within
+//! two seconds of the last read): simple, portable and cheap for one small
 //! file; a new content hash increments [`Snapshot::version`]. Saving writes
 //! a temporary file in the same folder (`tempfile::NamedTempFile`), syncs
 //! it and renames it over the target, so a failed save leaves the old file
@@ -34,8 +35,28 @@ pub struct Snapshot {
 
 struct State {
     snap: Snapshot,
-    stamp: Option<(u64, SystemTime)>,
+    /// The file's stamp when it was last read.
+    stamp: Option<Stamp>,
+    /// When it was last read.
+    read_at: SystemTime,
 }
+
+/// What a poll compares before reading the file again: its size,
+/// modification time and (on Unix) inode, so an editor that saves by
+/// renaming a new file over the old one is seen even when size and time
+/// agree.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Stamp {
+    len: u64,
+    modified: SystemTime,
+    ino: u64,
+}
+
+/// A file modified less than this before it was read may have been
+/// written again within the same timestamp tick (coarse file-system
+/// clocks), unseen by its stamp: it is read again, as Git does with
+/// "racily clean" entries.
+const RACY: std::time::Duration = std::time::Duration::from_secs(2);
 
 /// A description file being served.
 pub struct Watched {
@@ -73,9 +94,17 @@ pub fn hash(bytes: &[u8]) -> String {
         .collect()
 }
 
-fn stamp(path: &Path) -> Option<(u64, SystemTime)> {
+fn stamp(path: &Path) -> Option<Stamp> {
     let m = std::fs::metadata(path).ok()?;
-    Some((m.len(), m.modified().ok()?))
+    #[cfg(unix)]
+    let ino = std::os::unix::fs::MetadataExt::ino(&m);
+    #[cfg(not(unix))]
+    let ino = 0;
+    Some(Stamp {
+        len: m.len(),
+        modified: m.modified().ok()?,
+        ino,
+    })
 }
 
 fn read(path: &Path) -> (String, Option<String>, Option<String>) {
@@ -108,6 +137,7 @@ impl Watched {
             .map(Path::to_path_buf)
             .unwrap_or_else(|| PathBuf::from("/"));
         let stamp = stamp(&canonical);
+        let read_at = SystemTime::now();
         let (h, text, error) = read(&canonical);
         if let Some(e) = error {
             return Err(std::io::Error::new(std::io::ErrorKind::InvalidData, e));
@@ -124,6 +154,7 @@ impl Watched {
                     error: None,
                 },
                 stamp,
+                read_at,
             }),
         })
     }
@@ -160,10 +191,12 @@ impl Watched {
 
     fn refresh(path: &Path, st: &mut State) {
         let now = stamp(path);
-        if now.is_some() && now == st.stamp {
+        let settled = |s: &Stamp| s.modified + RACY < st.read_at;
+        if now.is_some() && now == st.stamp && now.as_ref().is_some_and(settled) {
             return;
         }
         st.stamp = now;
+        st.read_at = SystemTime::now();
         let (h, text, error) = read(path);
         if h != st.snap.hash || error != st.snap.error {
             st.snap = Snapshot {
@@ -181,6 +214,17 @@ impl Watched {
     /// [`SaveError::Conflict`] (with the current snapshot) when the file
     /// changed; [`SaveError::Io`] when writing fails, leaving the old file.
     pub fn save(&self, text: &str, base: &str) -> Result<Snapshot, SaveError> {
+        self.save_with(text, base, |f, bytes| f.write_all(bytes))
+    }
+
+    /// [`Watched::save`] with the temporary file's content written by
+    /// `write` (the tests make it fail half-way).
+    fn save_with(
+        &self,
+        text: &str,
+        base: &str,
+        write: impl FnOnce(&mut std::fs::File, &[u8]) -> std::io::Result<()>,
+    ) -> Result<Snapshot, SaveError> {
         let mut st = self.lock();
         // Look at the disk itself, not at the last poll: an edit between two
         // polls must still be noticed.
@@ -203,7 +247,7 @@ impl Watched {
             .suffix(".tmp")
             .tempfile_in(&self.dir)
             .map_err(io)?;
-        tmp.write_all(text.as_bytes()).map_err(io)?;
+        write(tmp.as_file_mut(), text.as_bytes()).map_err(io)?;
         if let Ok(meta) = std::fs::metadata(&self.path) {
             // Keep the file's permissions (the temporary file is 0600).
             tmp.as_file()
@@ -213,6 +257,7 @@ impl Watched {
         tmp.as_file().sync_all().map_err(io)?;
         tmp.persist(&self.path).map_err(|e| io(e.error))?;
         st.stamp = stamp(&self.path);
+        st.read_at = SystemTime::now();
         let h = hash(text.as_bytes());
         if h != st.snap.hash || st.snap.error.is_some() {
             st.snap = Snapshot {
@@ -247,6 +292,39 @@ mod tests {
     }
 
     #[test]
+    fn a_same_size_rewrite_within_one_clock_tick_is_seen() {
+        // Written, read and rewritten with the same size within
+        // microseconds: size and modification time may both agree.
+        let d = tempfile::tempdir().unwrap();
+        let p = d.path().join("a.toml");
+        std::fs::write(&p, "one").unwrap();
+        let w = Watched::open(&p).unwrap();
+        std::fs::write(&p, "two").unwrap();
+        assert_eq!(w.poll().text.as_deref(), Some("two"));
+        std::fs::write(&p, "six").unwrap();
+        assert_eq!(w.poll().text.as_deref(), Some("six"));
+    }
+
+    #[test]
+    fn an_editor_that_saves_by_renaming_is_seen() {
+        // vim, VS Code and most editors write a new file and rename it
+        // over the old one: the path is watched, not the inode.
+        let d = tempfile::tempdir().unwrap();
+        let p = d.path().join("a.toml");
+        std::fs::write(&p, "one").unwrap();
+        let w = Watched::open(&p).unwrap();
+        let v = w.poll().version;
+        let tmp = d.path().join("a.toml~");
+        std::fs::write(&tmp, "two").unwrap();
+        std::fs::rename(&tmp, &p).unwrap();
+        let s = w.poll();
+        assert_eq!((s.text.as_deref(), s.version), (Some("two"), v + 1));
+        // And saving afterwards writes the renamed-in file.
+        w.save("three", &s.hash).unwrap();
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "three");
+    }
+
+    #[test]
     fn save_is_atomic_and_checks_the_base() {
         let d = tempfile::tempdir().unwrap();
         let p = d.path().join("a.toml");
@@ -266,6 +344,58 @@ mod tests {
         // No temporary file is left behind.
         let names: Vec<_> = std::fs::read_dir(d.path()).unwrap().collect();
         assert_eq!(names.len(), 1);
+    }
+
+    #[test]
+    fn a_save_that_fails_half_way_leaves_the_file_whole() {
+        let d = tempfile::tempdir().unwrap();
+        let p = d.path().join("a.toml");
+        std::fs::write(&p, "the original text").unwrap();
+        let w = Watched::open(&p).unwrap();
+        let base = w.poll().hash;
+        // The disk fills up after a few bytes of the new text.
+        let r = w.save_with("a new text, longer than the first", &base, |f, b| {
+            f.write_all(&b[..4])?;
+            Err(std::io::Error::other("no space left on device"))
+        });
+        match r {
+            Err(e @ SaveError::Io { .. }) => {
+                let m = e.to_string();
+                assert!(
+                    m.contains("no space left") && m.contains("unchanged"),
+                    "{m}"
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "the original text");
+        let names: Vec<_> = std::fs::read_dir(d.path()).unwrap().collect();
+        assert_eq!(names.len(), 1, "the temporary file is removed");
+        // The version the browser holds is still the one on disk: a retry
+        // with the same base succeeds.
+        assert_eq!(w.poll().hash, base);
+        w.save("a new text", &base).unwrap();
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "a new text");
+    }
+
+    #[test]
+    fn a_deleted_file_is_reported_and_saved_again_only_deliberately() {
+        let d = tempfile::tempdir().unwrap();
+        let p = d.path().join("a.toml");
+        std::fs::write(&p, "one").unwrap();
+        let w = Watched::open(&p).unwrap();
+        let base = w.poll().hash;
+        std::fs::remove_file(&p).unwrap();
+        let gone = w.poll();
+        assert_eq!(gone.hash, MISSING);
+        assert!(gone.text.is_none() && gone.error.is_some());
+        // Saving on the old base is a conflict (the page asks first) ...
+        assert!(matches!(w.save("two", &base), Err(SaveError::Conflict(_))));
+        assert!(!p.exists());
+        // ... and on the "missing" base it writes the file again.
+        let s = w.save("two", MISSING).unwrap();
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "two");
+        assert_eq!((s.hash, s.error), (hash(b"two"), None));
     }
 
     #[cfg(unix)]
