@@ -174,14 +174,23 @@ pub struct Handle {
 }
 
 fn bind(host: IpAddr, port: Option<u16>) -> Result<TcpListener, ServeError> {
-    let ports: Vec<u16> = match port {
-        Some(p) => vec![p],
-        None => (0..=PORT_TRIES)
-            .filter_map(|k| DEFAULT_PORT.checked_add(k))
-            .collect(),
-    };
+    match port {
+        Some(p) => bind_first(host, &[p]),
+        None => bind_first(host, &ports_from(DEFAULT_PORT)),
+    }
+}
+
+/// `first` and the [`PORT_TRIES`] ports after it (as far as `u16` goes).
+fn ports_from(first: u16) -> Vec<u16> {
+    (0..=PORT_TRIES)
+        .filter_map(|k| first.checked_add(k))
+        .collect()
+}
+
+/// The first of `ports` that can be bound.
+fn bind_first(host: IpAddr, ports: &[u16]) -> Result<TcpListener, ServeError> {
     let mut last = None;
-    for p in ports {
+    for &p in ports {
         match TcpListener::bind(SocketAddr::new(host, p)) {
             Ok(l) => return Ok(l),
             Err(e) => last = Some((SocketAddr::new(host, p), e)),
@@ -397,5 +406,56 @@ impl Handle {
         if let Some(t) = self.thread.take() {
             let _ = t.join();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_taken_port_moves_on_to_the_next_free_one() {
+        let lo = IpAddr::V4(Ipv4Addr::LOCALHOST);
+        // A port the system just gave out is taken; the one after it is
+        // usually free (try a few starting points in case it is not).
+        for _ in 0..20 {
+            let busy = TcpListener::bind((lo, 0)).unwrap();
+            let first = busy.local_addr().unwrap().port();
+            if first >= u16::MAX - PORT_TRIES {
+                continue;
+            }
+            let got = bind_first(lo, &ports_from(first)).unwrap();
+            let port = got.local_addr().unwrap().port();
+            assert!(
+                port > first && port <= first + PORT_TRIES,
+                "{first} -> {port}"
+            );
+            return;
+        }
+        panic!("no usable port range");
+    }
+
+    #[test]
+    fn every_port_taken_is_an_error_naming_the_last() {
+        let lo = IpAddr::V4(Ipv4Addr::LOCALHOST);
+        let busy: Vec<TcpListener> = (0..3)
+            .map(|_| TcpListener::bind((lo, 0)).unwrap())
+            .collect();
+        let ports: Vec<u16> = busy
+            .iter()
+            .map(|l| l.local_addr().unwrap().port())
+            .collect();
+        match bind_first(lo, &ports) {
+            Err(ServeError::Bind { addr, .. }) => {
+                assert_eq!(addr, format!("127.0.0.1:{}", ports[2]))
+            }
+            other => panic!("{:?}", other.map(|l| l.local_addr())),
+        }
+    }
+
+    #[test]
+    fn the_default_ports_are_a_fixed_run() {
+        assert_eq!(ports_from(DEFAULT_PORT), (7878..=7898).collect::<Vec<_>>());
+        assert_eq!(ports_from(u16::MAX - 1), vec![u16::MAX - 1, u16::MAX]);
     }
 }
