@@ -33,6 +33,16 @@ export function chromiumPath() {
   return p;
 }
 
+// Why the browser tests cannot run (no Chromium), or null.
+export function missingBrowser() {
+  try {
+    chromiumPath();
+    return null;
+  } catch (e) {
+    return e.message;
+  }
+}
+
 export async function launch() {
   return chromium.launch({
     executablePath: chromiumPath(),
@@ -87,9 +97,17 @@ export async function open(browser, url) {
   // Script errors only: a 422 (an invalid description, a render over the
   // time limit) or a 409 (a superseded preview) is the API working.
   page.on('console', (m) => { if (m.type() === 'error' && !m.text().startsWith('Failed to load resource')) errors.push(m.text()); });
+  // Works offline: every request the page makes goes to the server itself
+  // (downloads and images built in the page are blob: and data: URLs).
+  const origin = new URL(url).origin;
+  const external = [];
+  page.on('request', (r) => {
+    const u = r.url();
+    if (!u.startsWith(`${origin}/`) && !/^(blob|data):/.test(u)) external.push(u);
+  });
   await page.goto(url);
   await waitFrame(page, 0);
-  return { page, context, errors };
+  return { page, context, errors, external };
 }
 
 // Waits for a full (not coarse) frame of a generation after `gen`.

@@ -2,14 +2,23 @@
 // errors, the panel, the views, export, presets and the watched file.
 // Screenshots of every step go to web/e2e/screens/.
 
-import { test, before, after } from 'node:test';
+import { test as nodeTest, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import {
   launch, folder, example, serve, bake, open, waitFrame, lastGen, canvasHash,
-  editorText, clickLine, shot,
+  editorText, clickLine, shot, missingBrowser,
 } from './helpers.mjs';
+
+// Without Chromium every test is skipped, loudly (.ci/run installs it and
+// skips only when it cannot be installed).
+const noBrowser = missingBrowser();
+const test = noBrowser ? (name, fn) => nodeTest(name, { skip: noBrowser }, fn) : nodeTest;
+if (noBrowser) {
+  const bar = '='.repeat(78);
+  console.error(`${bar}\nSKIPPED: the browser tests of proctex serve did not run.\n${noBrowser}\n${bar}`);
+}
 
 let browser;
 let dir;
@@ -17,7 +26,7 @@ let server;
 const marble = example('marble.toml');
 
 before(async () => {
-  browser = await launch();
+  if (!noBrowser) browser = await launch();
 });
 
 after(async () => {
@@ -33,7 +42,7 @@ async function fresh(files = { 'marble.toml': marble }, args = ['marble.toml']) 
 }
 
 test('typing an edit changes the preview pixels', async () => {
-  const { page, errors } = await fresh();
+  const { page, errors, external } = await fresh();
   await shot(page, '01-start');
   const before = await canvasHash(page);
   assert.equal(before.width, 512);
@@ -48,6 +57,7 @@ test('typing an edit changes the preview pixels', async () => {
   assert.equal(await page.isVisible('#dirty'), true, 'unsaved edits are marked');
   await shot(page, '02-edit');
   assert.deepEqual(errors, []);
+  assert.deepEqual(external, [], 'nothing is fetched from anywhere but the server');
 });
 
 test('a typo shows the error at its line and keeps the last good picture', async () => {
@@ -116,6 +126,97 @@ test('moving a slider rewrites that value in the text and nothing else', async (
   await box.press('Tab');
   await page.waitForFunction(() => /octaves = 7\ngain = 0.4\n/.test(window.__proctex.text()));
   assert.match(await editorText(page), /\n# Turb: 6 octaves of \|Perlin noise\| in 3D\.\n/, 'comments survive');
+});
+
+test('an open end of a range is never a slider value; a choice is a drop-down', async () => {
+  const { page, errors } = await fresh();
+  const param = (node, name) => page.locator('.node', { has: page.locator('.head .name', { hasText: new RegExp(`^${node}$`) }) })
+    .locator('.param', { has: page.locator('.label', { hasText: new RegExp(`^${name}$`) }) });
+  // gain is in (0, 1]: the slider's left end is one step inside.
+  const gain = param('turb', 'gain').locator('input[type=range]');
+  assert.equal(Number(await gain.getAttribute('min')) > 0, true);
+  let gen = await lastGen(page);
+  await gain.focus();
+  await page.keyboard.press('Home');
+  await waitFrame(page, gen);
+  const g = Number(/\ngain = ([0-9.e-]+)\n/.exec(await editorText(page))[1]);
+  assert.ok(g > 0 && g < 0.01, `gain = ${g}`);
+  assert.equal(await page.locator('#problems li[data-line]').count(), 0, 'a valid value');
+  // lacunarity is in (1, 16]: likewise above 1.
+  const lac = param('turb', 'lacunarity').locator('input[type=range]');
+  assert.ok(Number(await lac.getAttribute('min')) > 1);
+  // The hover doc and the label give the range as `proctex nodes` does.
+  const specs = await page.evaluate(async () => (await (await fetch('/api/nodes')).json()));
+  const kind = specs.find((s) => s.name === 'turbulence').params.find((p) => p.name === 'gain').kind;
+  assert.deepEqual([kind.range, kind.min_open, kind.max_open], ['(0, 1]', true, false]);
+  // A choice: the drop-down lists the options and rewrites the value.
+  const before = await editorText(page);
+  const sel = param('marble', 'space').locator('select');
+  const options = specs.find((s) => s.name === 'ramp').params.find((p) => p.name === 'space').kind.options;
+  assert.deepEqual(await sel.evaluate((s) => [...s.options].map((o) => o.value)), options);
+  assert.equal(await sel.inputValue(), 'srgb8');
+  gen = await lastGen(page);
+  await sel.selectOption('linear');
+  await waitFrame(page, gen);
+  const after = await editorText(page);
+  const changed = before.split('\n').map((l, i) => [l, after.split('\n')[i]]).filter(([a, b]) => a !== b);
+  assert.deepEqual(changed, [['space = "srgb8"', 'space = "linear"']]);
+  await shot(page, '04b-choice');
+  assert.deepEqual(errors, []);
+});
+
+test('a slow preview shows a 128 px picture first, then the full one', async () => {
+  const { page } = await fresh();
+  const edit = async (from, to) => {
+    await clickLine(page, from);
+    await page.keyboard.press('Backspace');
+    await page.keyboard.type(to.slice(-1));
+  };
+  // As if the last full picture had taken 1 s: the next edit asks for
+  // 128 px first.
+  await page.evaluate(() => { window.__proctex.state.lastFullMs = 1000; });
+  let gen = await lastGen(page);
+  await edit('octaves = 6', 'octaves = 5');
+  await waitFrame(page, gen);
+  let log = await page.evaluate((g) => window.__proctex.state.frameLog.filter((f) => f.gen > g), gen);
+  assert.deepEqual(log.map((f) => [f.width, f.coarse]), [[128, true], [512, false]]);
+  assert.equal(new Set(log.map((f) => f.gen)).size, 1, 'both pictures belong to one edit');
+  // As if it had been fast: the full picture only.
+  await page.evaluate(() => { window.__proctex.state.lastFullMs = 1; });
+  gen = await lastGen(page);
+  await edit('octaves = 5', 'octaves = 4');
+  await waitFrame(page, gen);
+  log = await page.evaluate((g) => window.__proctex.state.frameLog.filter((f) => f.gen > g), gen);
+  assert.deepEqual(log.map((f) => [f.width, f.coarse]), [[512, false]]);
+});
+
+test('seed, size, scale and tileable change the picture and the command line', async () => {
+  const { page, errors } = await fresh();
+  const start = await canvasHash(page);
+  let gen = await lastGen(page);
+  await page.selectOption('#size', '256');
+  let f = await waitFrame(page, gen);
+  assert.deepEqual([f.width, f.height], [256, 256]);
+  const small = await canvasHash(page);
+  assert.equal(small.width, 256);
+  for (const [id, value] of [['#seed', '9'], ['#scale', '8']]) {
+    const was = await canvasHash(page);
+    gen = await lastGen(page);
+    await page.fill(id, value);
+    await page.locator(id).dispatchEvent('change');
+    await waitFrame(page, gen);
+    assert.notEqual((await canvasHash(page)).hash, was.hash, `${id} ${value} changes the picture`);
+  }
+  // marble cannot tile (a plane distance grows without bound): checking
+  // Tileable gives bake's --tileable problems, at their lines.
+  await page.check('#tileable');
+  await page.waitForFunction(() => /--tileable: this node cannot be periodic/.test(document.getElementById('problems').textContent));
+  assert.equal(await page.isVisible('#stale'), true);
+  await page.click('#open-export');
+  const want = 'proctex bake marble.toml -o marble.png --size 256x256 --seed 9 --scale 8 --tileable';
+  await page.waitForFunction((w) => document.getElementById('export-cmd').textContent === w, want);
+  assert.notEqual(small.hash, start.hash);
+  assert.deepEqual(errors, []);
 });
 
 test('the tiled view repeats the picture 2x2', async () => {
@@ -240,7 +341,7 @@ test('presets open in the editor from the browser with thumbnails', async () => 
 });
 
 test('views: height, normal map, probe, spectrum and 3D', async () => {
-  const { page, errors } = await fresh();
+  const { page, errors, external } = await fresh();
   let gen = await lastGen(page);
   await page.click('[data-view=height]');
   await waitFrame(page, gen);
@@ -264,7 +365,9 @@ test('views: height, normal map, probe, spectrum and 3D', async () => {
   gen = await lastGen(page);
   await page.click('[data-view="3d"]');
   const f = await waitFrame(page, gen, '3d');
-  assert.equal(f.width, 480);
+  // 480 px, unless the machine is so slow that the last passes would not
+  // fit in the time limit (then they are skipped, and say so).
+  assert.ok(f.width === 480 || (f.skipped && f.width >= 120), JSON.stringify(f));
   await shot(page, '13-3d-sphere');
   gen = await lastGen(page);
   await page.selectOption('#shape', 'cube');
@@ -272,6 +375,7 @@ test('views: height, normal map, probe, spectrum and 3D', async () => {
   await waitFrame(page, gen + 1, '3d');
   await shot(page, '14-3d-cube');
   assert.deepEqual(errors, []);
+  assert.deepEqual(external, []);
 });
 
 test('an image node reads, and shows, files from the folder only', async () => {

@@ -48,6 +48,7 @@ const S = {
   metrics: [],
   frames: 0,
   lastFrame: null,
+  frameLog: [],
   good: false,
   scheduled: false,
   setBusy: false,
@@ -216,6 +217,8 @@ function present(f, { coarse, logical, gen, aux = false }) {
   setProblems([]);
   S.frames += 1;
   S.lastFrame = { gen, width: h.width, height: h.height, coarse, view: aux ? 'aux' : S.view };
+  S.frameLog.push(S.lastFrame);
+  if (S.frameLog.length > 64) S.frameLog.shift();
   if (coarse) {
     recordCoarse(gen);
     return;
