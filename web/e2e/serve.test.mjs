@@ -438,4 +438,16 @@ test('the editor completes node types and keys and shows parameter docs', async 
   await doc.waitFor({ timeout: 10000 });
   assert.match(await doc.textContent(), /^space one of /);
   await shot(page, '16-editor-help');
+  // A number's range as `proctex nodes` prints it.
+  const at2 = await page.evaluate(() => {
+    const v = window.__proctex.editor;
+    const i = v.state.doc.toString().indexOf('frequency = 0.7') + 2;
+    const c = v.coordsAtPos(i);
+    return { x: c.left + 1, y: (c.top + c.bottom) / 2 };
+  });
+  await page.mouse.move(at2.x - 20, at2.y + 40);
+  await page.waitForFunction(() => !document.querySelector('.cm-param-doc'), null, { timeout: 10000 });
+  await page.mouse.move(at2.x, at2.y, { steps: 4 });
+  await page.waitForFunction(() => /^frequency /.test((document.querySelector('.cm-param-doc') || {}).textContent || ''), null, { timeout: 10000 });
+  assert.match(await doc.textContent(), /^frequency number in \[1e-6, 1000000\], or a scalar node; default 1/);
 });
