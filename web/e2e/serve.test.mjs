@@ -270,6 +270,35 @@ test('an exported PNG equals the file proctex bake writes', async () => {
   assert.ok(readFileSync(join(dir, 'downloaded16.png')).equals(readFileSync(join(dir, 'baked16.png'))));
 });
 
+test('EXR, NPY and normal-map downloads equal what the shown command writes', async () => {
+  const { page } = await fresh();
+  const gen = await lastGen(page);
+  await page.selectOption('#size', '128');
+  await waitFrame(page, gen);
+  await page.click('#open-export');
+  for (const kind of ['exr', 'npy', 'normal']) {
+    await page.check(`input[name=kind][value=${kind}]`);
+    const prefix = kind === 'normal' ? 'proctex normalmap marble.toml -o' : 'proctex bake marble.toml -o';
+    await page.waitForFunction(([p, k]) => {
+      const c = document.getElementById('export-cmd').textContent;
+      return c.startsWith(p) && (k === 'normal' || c.includes(`.${k} `));
+    }, [prefix, kind]);
+    const cmd = (await page.textContent('#export-cmd')).split(' ');
+    const [d] = await Promise.all([page.waitForEvent('download'), page.click('#export-go')]);
+    const got = join(dir, `downloaded-${kind}`);
+    await d.saveAs(got);
+    // Run the command line as shown (plain words here: no quoting needed),
+    // writing to another name.
+    const args = cmd.slice(1);
+    const out = args.indexOf('-o') + 1;
+    const name = args[out];
+    args[out] = `cmd-${name}`;
+    assert.equal(d.suggestedFilename(), name);
+    bake(dir, [...args, '-q']);
+    assert.ok(readFileSync(got).equals(readFileSync(join(dir, `cmd-${name}`))), `${kind}: ${cmd.join(' ')}`);
+  }
+});
+
 test('an edit saved by another editor reloads the page; with unsaved edits it asks', async () => {
   const { page } = await fresh();
   const file = join(dir, 'marble.toml');
