@@ -458,6 +458,36 @@ fn listening_beyond_loopback_warns() {
     assert!(!err.contains("warning"), "{err}");
 }
 
+#[cfg(all(unix, not(target_os = "macos")))]
+#[test]
+fn open_hands_the_url_to_the_system_browser() {
+    use std::os::unix::fs::PermissionsExt;
+    // A stand-in `xdg-open` that writes down what it was asked to open.
+    let d = tempfile::tempdir().unwrap();
+    let seen = d.path().join("opened");
+    let fake = d.path().join("xdg-open");
+    std::fs::write(
+        &fake,
+        format!("#!/bin/sh\nprintf '%s' \"$1\" > '{}'\n", seen.display()),
+    )
+    .unwrap();
+    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let path = format!("{}:/usr/bin:/bin", d.path().display());
+    let (line, err) = start_and_stop(&["marble", "--open"], &[("PATH", &path)]);
+    let url = line.split_whitespace().nth(2).unwrap();
+    assert!(url.starts_with("http://127.0.0.1:"), "{line}");
+    assert!(!err.contains("warning"), "{err}");
+    let mut opened = String::new();
+    for _ in 0..50 {
+        opened = std::fs::read_to_string(&seen).unwrap_or_default();
+        if !opened.is_empty() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    assert_eq!(opened, url);
+}
+
 #[test]
 fn a_browser_that_cannot_be_opened_is_a_warning() {
     let (line, err) = start_and_stop(&["marble", "--open"], &[("PATH", "/nonexistent")]);
