@@ -161,6 +161,9 @@ test('an open end of a range is never a slider value; a choice is a drop-down', 
   const after = await editorText(page);
   const changed = before.split('\n').map((l, i) => [l, after.split('\n')[i]]).filter(([a, b]) => a !== b);
   assert.deepEqual(changed, [['space = "srgb8"', 'space = "linear"']]);
+  // The sRGB-8 stops (up to 250) read as linear values: the histogram
+  // warns that a PNG would clip them.
+  assert.match(await page.textContent('#hist-text'), /⚠ 100\.0% of pixels lie outside \[0, 1\]: an 8- or 16-bit PNG clips them/);
   await shot(page, '04b-choice');
   assert.deepEqual(errors, []);
 });
