@@ -39,6 +39,10 @@ pub enum CliError {
         /// The cause.
         source: std::io::Error,
     },
+    /// A scene could not be loaded or rendered; [`CliError::report`] prints
+    /// a scene file's problem with the offending source.
+    #[error(transparent)]
+    Render(Box<proctex_render::RenderError>),
     /// Image encoding failed.
     #[error("cannot encode '{}': {message}", path.display())]
     Encode {
@@ -50,6 +54,54 @@ pub enum CliError {
 }
 
 impl CliError {
+    /// What `main` prints for this error: a report with the source text
+    /// for a problem in a scene or description file (the problem once,
+    /// with its file, line and column), else `error: ` and
+    /// [`CliError::chain_message`].
+    pub fn report(&self, color: bool) -> String {
+        use proctex_render::RenderError;
+        let theme = if color {
+            miette::GraphicalTheme::unicode()
+        } else {
+            miette::GraphicalTheme::unicode_nocolor()
+        };
+        match self {
+            CliError::Graph(e) => e.report(color),
+            CliError::Render(e) => match e.as_ref() {
+                RenderError::Scene(d) => {
+                    // The header is the one-line message (`error: FILE:LINE:COL:
+                    // ...`), unwrapped; the cause's text is part of it.
+                    let mut theme = theme;
+                    theme.characters.error = "error:".into();
+                    let mut s = String::new();
+                    let ok = miette::GraphicalReportHandler::new_themed(theme)
+                        .with_wrap_lines(false)
+                        .without_cause_chain()
+                        .render_report(&mut s, d.as_ref())
+                        .is_ok();
+                    if ok {
+                        s.trim_start().to_owned()
+                    } else {
+                        format!("error: {d}\n")
+                    }
+                }
+                RenderError::TextureGraph {
+                    location,
+                    key,
+                    name,
+                    source,
+                } => format!(
+                    "error: {location}: `{key}` = '{name}': the texture description has {} \
+                     problem(s):\n{}",
+                    source.problems.len().max(1),
+                    source.report(color)
+                ),
+                _ => format!("error: {}\n", self.chain_message()),
+            },
+            _ => format!("error: {}\n", self.chain_message()),
+        }
+    }
+
     /// The message with its cause chain on one line.
     pub fn chain_message(&self) -> String {
         use std::error::Error;

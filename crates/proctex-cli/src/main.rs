@@ -62,13 +62,9 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(error::CliError::Graph(e)) => {
+        Err(e) => {
             use std::io::IsTerminal;
             eprint!("{}", e.report(std::io::stderr().is_terminal()));
-            ExitCode::from(2)
-        }
-        Err(e) => {
-            eprintln!("error: {}", e.chain_message());
             ExitCode::from(2)
         }
     }

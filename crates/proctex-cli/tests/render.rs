@@ -94,8 +94,10 @@ material = { color = { texture = "uv-grid", mapping = "spherical" } }
 "#;
 
 /// Renders `scene.toml` in `dir` into `out.png` with the `extra`
-/// arguments, checks exit code 2 and returns the last `error:` line
-/// (`what` names the case in a failure).
+/// arguments, checks exit code 2 and that the problem is reported once
+/// (one `error:` line, which names the scene file's line and column; a
+/// texture description's problems follow it as a report), and returns the
+/// whole report (`what` names the case in a failure).
 fn failing_render(dir: &Path, extra: &[&str], what: &str) -> String {
     let out = proctex()
         .current_dir(dir)
@@ -105,12 +107,16 @@ fn failing_render(dir: &Path, extra: &[&str], what: &str) -> String {
         .code(2)
         .get_output()
         .clone();
-    let err = String::from_utf8_lossy(&out.stderr);
-    err.lines()
-        .rev()
-        .find(|l| l.starts_with("error:"))
-        .unwrap_or_else(|| panic!("no error line for {what}: {err}"))
-        .to_string()
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("error:")).collect();
+    assert_eq!(lines.len(), 1, "{what}: expected one error line in {err}");
+    let message = lines[0].trim_start_matches("error:").trim();
+    assert_eq!(
+        err.matches(message).count(),
+        1,
+        "{what}: the message is printed more than once: {err}"
+    );
+    err
 }
 
 /// Renders `BASE` with `from` replaced by `to` and checks: exit code 2, the
@@ -126,7 +132,7 @@ fn bad(from: &str, to: &str, line: usize, want: &[&str]) {
     )
     .unwrap();
     let last = failing_render(dir.path(), &[], to);
-    let at = format!("scene.toml:{line}:");
+    let at = format!("error: scene.toml:{line}:");
     assert!(last.contains(&at), "{to}: expected {at} in {last}");
     for w in want {
         assert!(last.contains(w), "{to}: expected `{w}` in {last}");
@@ -337,7 +343,7 @@ fn set_changes_the_output_like_an_edit() {
     }
 }
 
-/// Renders `scene.toml` with `set` and checks: exit 2, the last error line
+/// Renders `scene.toml` with `set` and checks: exit 2, the report
 /// contains every `want`, and only the scene file is left in the folder.
 fn bad_set(scene: &str, set: &str, want: &[&str]) {
     let dir = tempfile::tempdir().unwrap();

@@ -181,8 +181,11 @@ impl<'s> Diags<'s> {
     }
 }
 
-/// 1-based line and column (in chars) of byte `offset`.
-fn line_col(src: &str, offset: usize) -> (usize, usize) {
+/// 1-based line and column (in chars) of byte `offset`: an offset past the
+/// end counts as the end, one inside a multi-byte character as that
+/// character's start.
+#[must_use]
+pub fn line_col(src: &str, offset: usize) -> (usize, usize) {
     let mut off = offset.min(src.len());
     while !src.is_char_boundary(off) {
         off -= 1;
@@ -240,6 +243,9 @@ mod tests {
         assert_eq!(line_col(s, 3), (2, 1));
         assert_eq!(line_col(s, 7), (2, 4));
         assert_eq!(line_col(s, 8), (3, 1));
+        // Inside `é` (bytes 5..7): the character's start.
+        assert_eq!(line_col(s, 6), (2, 3));
+        assert_eq!(line_col(s, 100), (3, 2));
     }
 
     #[test]

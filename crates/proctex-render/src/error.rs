@@ -1,5 +1,9 @@
-//! The renderer's error type.
+//! The renderer's error types: [`RenderError`], and [`SceneDiagnostic`] for
+//! a problem at a place in a scene file. Causes from other crates (a mesh
+//! file, a preset, a texture description, an image, an I/O error) are kept
+//! as typed [`std::error::Error::source`]s.
 
+use miette::{NamedSource, SourceSpan};
 use std::path::PathBuf;
 
 /// Why a scene could not be built or rendered.
@@ -15,20 +19,23 @@ pub enum RenderError {
         message: String,
     },
     /// A mesh file could not be read.
-    #[error("cannot load mesh '{}': {message}", path.display())]
+    #[error("cannot load mesh '{}': {source}", path.display())]
     Mesh {
         /// The OBJ file.
         path: PathBuf,
         /// The cause.
-        message: String,
+        #[source]
+        source: crate::shape::MeshError,
     },
-    /// A texture could not be built or loaded.
-    #[error("texture '{name}': {message}")]
+    /// A texture name did not resolve, or its preset failed to build.
+    #[error("texture '{name}': {source}")]
     Texture {
-        /// The texture reference (preset name or file).
+        /// The texture reference (preset name).
         name: String,
-        /// The cause.
-        message: String,
+        /// The cause (a [`proctex_presets::PresetError`] when the preset
+        /// exists but does not build).
+        #[source]
+        source: crate::texture::library::LookupError,
     },
     /// A texture description (a TOML file or a graph embedded in the
     /// scene) has problems; `source` holds every problem with its file,
@@ -55,7 +62,7 @@ pub enum RenderError {
     /// A scene file is malformed; the diagnostic points at the offending span.
     #[error(transparent)]
     #[diagnostic(transparent)]
-    Scene(#[from] Box<crate::scene::file::SceneDiagnostic>),
+    Scene(#[from] Box<SceneDiagnostic>),
     /// No built-in scene has this name.
     #[error("unknown scene '{name}'{}; built-in scenes: {}", suggestion.as_ref().map(|s| format!(" (did you mean '{s}'?)")).unwrap_or_default(), available.join(", "))]
     UnknownScene {
@@ -66,6 +73,28 @@ pub enum RenderError {
         /// Every built-in name.
         available: Vec<&'static str>,
     },
+}
+
+/// A scene-file error at a place in the file.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+#[error("{location}: {message}")]
+pub struct SceneDiagnostic {
+    /// What is wrong (with a did-you-mean suggestion when there is one).
+    pub message: String,
+    /// `file:line:column` (1-based, the column in characters).
+    pub location: String,
+    #[source_code]
+    pub(crate) src: NamedSource<String>,
+    #[label("here")]
+    pub(crate) span: SourceSpan,
+    /// The allowed values, when the error is about a name.
+    #[help]
+    pub help: Option<String>,
+    /// The library error behind the message, when there is one (an
+    /// invalid radius, a mesh or image file that fails to load, an
+    /// unreadable description file); its text is part of `message`.
+    #[source]
+    pub cause: Option<Box<dyn std::error::Error + Send + Sync + 'static>>,
 }
 
 /// The first problem of a description with its help, and how many more.

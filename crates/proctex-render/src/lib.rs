@@ -31,6 +31,7 @@ pub mod error;
 pub mod geom;
 mod integrator;
 pub mod light;
+pub mod limits;
 pub mod material;
 pub mod render;
 pub mod scene;

@@ -16,8 +16,7 @@ use glam::{DVec2, Vec3};
 use proctex::hash::{hash3, to_unit};
 use rayon::prelude::*;
 
-/// Largest accepted samples per pixel.
-pub const MAX_SPP: u32 = 4096;
+pub use crate::limits::MAX_SPP;
 
 /// What to render.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -67,25 +67,8 @@ fn scene_error(e: RenderError) -> CliError {
             };
         }
     }
-    // Show the offending part of a scene file before the one-line message.
-    // (or of the texture description it refers to)
-    let mut s = String::new();
-    let shown = match &e {
-        RenderError::Scene(d) => miette::GraphicalReportHandler::new()
-            .render_report(&mut s, d.as_ref())
-            .is_ok(),
-        RenderError::TextureGraph { source, .. } => miette::GraphicalReportHandler::new()
-            .render_report(&mut s, source.as_ref())
-            .is_ok(),
-        _ => false,
-    };
-    if shown {
-        eprint!("{s}");
-    }
-    CliError::Invalid {
-        option: "SCENE",
-        message: e.to_string(),
-    }
+    // Printed once, by `main` (`CliError::report`).
+    CliError::Render(Box::new(e))
 }
 
 /// Renders one scene.
@@ -106,14 +89,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
         seed: args.seed,
     };
     // Validate the options and the output path before the expensive work.
-    if opts.spp == 0 || opts.spp > proctex_render::render::MAX_SPP {
+    let max_spp = proctex_render::limits::MAX_SPP;
+    if opts.spp == 0 || opts.spp > max_spp {
         return Err(CliError::Invalid {
             option: "--spp",
-            message: format!(
-                "{} is not in 1..={}",
-                opts.spp,
-                proctex_render::render::MAX_SPP
-            ),
+            message: format!("{} is not in 1..={max_spp}", opts.spp),
         });
     }
     let file = AtomicFile::create(&args.output)?;

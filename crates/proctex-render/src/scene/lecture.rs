@@ -24,7 +24,7 @@ use std::sync::Arc;
 fn solid(name: &str, seed: Seed) -> Result<Tex3, RenderError> {
     lookup_3d(name, seed).map_err(|e| RenderError::Texture {
         name: name.to_owned(),
-        message: e.message,
+        source: e,
     })
 }
 
@@ -150,11 +150,7 @@ pub(crate) fn lecture(seed: Seed) -> Result<Scene, RenderError> {
             ..plain(Vec3::new(0.85, 0.3, 0.02), 0.35, 35.0)
         },
     ));
-    let check = Arc::new(FilteredChecker {
-        a: Vec3::ONE,
-        b: Vec3::ZERO,
-        filtered: true,
-    });
+    let check = Arc::new(FilteredChecker::new(Vec3::ONE, Vec3::ZERO, true));
     let uv84 = Mapping::UV.with_st(DVec2::new(8.0, 4.0), DVec2::ZERO);
     objects.push(Object::new(
         "glossy and matte",
@@ -203,7 +199,7 @@ pub(crate) fn lecture(seed: Seed) -> Result<Scene, RenderError> {
         .or_else(|_| lookup_2d("reaction-stripes", seed))
         .map_err(|e| RenderError::Texture {
             name: "reaction-spots".into(),
-            message: e.message,
+            source: e,
         });
     let skin = match rd {
         Ok(t) => ColorParam::Mapped {

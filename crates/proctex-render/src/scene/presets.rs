@@ -103,7 +103,7 @@ pub(crate) fn plain(c: Vec3, ks: f32, shininess: f32) -> Material {
 pub(crate) fn mapped(name: &str, mapping: Mapping, seed: Seed) -> Result<ColorParam, RenderError> {
     let t = lookup_2d(name, seed).map_err(|e| RenderError::Texture {
         name: name.to_owned(),
-        message: e.message,
+        source: e,
     })?;
     Ok(ColorParam::Mapped {
         mapping,

@@ -20,8 +20,8 @@ use std::path::Path;
 #[non_exhaustive]
 pub enum MeshError {
     /// The OBJ file could not be read or parsed.
-    #[error("{0}")]
-    Load(String),
+    #[error(transparent)]
+    Load(#[from] tobj::LoadError),
     /// The mesh data is inconsistent.
     #[error("{0}")]
     Invalid(String),
@@ -106,8 +106,7 @@ impl Mesh {
             ignore_points: true,
             ignore_lines: true,
         };
-        let (models, _materials) =
-            tobj::load_obj(path, &opts).map_err(|e| MeshError::Load(e.to_string()))?;
+        let (models, _materials) = tobj::load_obj(path, &opts)?;
         let mut positions = Vec::new();
         let mut normals = Vec::new();
         let mut uvs = Vec::new();

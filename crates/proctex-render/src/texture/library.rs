@@ -41,14 +41,32 @@ pub struct Tex3 {
     pub scalar: Arc<dyn ScalarTex3>,
 }
 
-/// Why a name did not resolve: the message, with a suggestion if one is
-/// close.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct LookupError {
-    /// What went wrong.
-    pub message: String,
-    /// The closest known name.
-    pub suggestion: Option<String>,
+/// Why a texture name did not resolve.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum LookupError {
+    /// No texture has this name.
+    #[error("{message}")]
+    Unknown {
+        /// What went wrong (naming the available textures where useful).
+        message: String,
+        /// The closest known name.
+        suggestion: Option<String>,
+    },
+    /// The preset exists but does not build.
+    #[error(transparent)]
+    Build(#[from] proctex_presets::PresetError),
+}
+
+impl LookupError {
+    /// The closest known name, for an unknown one.
+    #[must_use]
+    pub fn suggestion(&self) -> Option<&str> {
+        match self {
+            LookupError::Unknown { suggestion, .. } => suggestion.as_deref(),
+            LookupError::Build(_) => None,
+        }
+    }
 }
 
 const OWN_2D: [&str; 3] = ["uv-grid", "checker", "checker-unfiltered"];
@@ -153,11 +171,7 @@ pub fn graph_3d(
 }
 
 fn checker(filtered: bool) -> Tex2 {
-    let c = FilteredChecker {
-        a: Vec3::splat(0.8),
-        b: Vec3::splat(0.05),
-        filtered,
-    };
+    let c = FilteredChecker::new(Vec3::splat(0.8), Vec3::splat(0.05), filtered);
     Tex2 {
         color: Arc::new(c),
         scalar: Arc::new(c),
@@ -182,17 +196,12 @@ pub fn lookup_2d(name: &str, seed: Seed) -> Result<Tex2, LookupError> {
     }
     let preset = proctex_presets::find(name).map_err(|_| {
         let names = names_2d();
-        LookupError {
+        LookupError::Unknown {
             message: format!("unknown texture '{name}'"),
             suggestion: proctex_presets::closest(name, &names).map(str::to_owned),
         }
     })?;
-    let built = preset
-        .instantiate(&proctex_presets::BuildCtx { seed })
-        .map_err(|e| LookupError {
-            message: e.to_string(),
-            suggestion: None,
-        })?;
+    let built = preset.instantiate(&proctex_presets::BuildCtx { seed })?;
     let color: Arc<PointSampled<Box<dyn proctex::ColorField<DVec2>>>> =
         Arc::new(PointSampled(built.color));
     let scalar: Arc<dyn ScalarTex2> = match built.scalar {
@@ -213,19 +222,14 @@ pub fn lookup_3d(name: &str, seed: Seed) -> Result<Tex3, LookupError> {
         return Ok(t);
     }
     let names = solid_names();
-    let preset = proctex_presets::find(name).map_err(|_| LookupError {
+    let preset = proctex_presets::find(name).map_err(|_| LookupError::Unknown {
         message: format!(
             "unknown solid texture '{name}'; available: {}",
             names.join(", ")
         ),
         suggestion: proctex_presets::closest(name, &names).map(str::to_owned),
     })?;
-    let built = preset
-        .instantiate_solid(&proctex_presets::BuildCtx { seed })
-        .map_err(|e| LookupError {
-            message: e.to_string(),
-            suggestion: None,
-        })?;
+    let built = preset.instantiate_solid(&proctex_presets::BuildCtx { seed })?;
     let color = Arc::new(PointSampled(built.color));
     let scalar: Arc<dyn ScalarTex3> = match built.scalar {
         Some(s) => Arc::new(PointSampled(s)),
@@ -253,10 +257,10 @@ mod tests {
         assert!(lookup_2d("uv-grid", Seed(0)).is_ok());
         assert!(lookup_2d("checker", Seed(0)).is_ok());
         let e = lookup_2d("uv-gird", Seed(0)).err().unwrap();
-        assert_eq!(e.suggestion.as_deref(), Some("uv-grid"));
+        assert_eq!(e.suggestion(), Some("uv-grid"));
         assert!(lookup_3d("no-such-solid", Seed(0)).is_err());
         let e = lookup_3d("marbel", Seed(0)).err().unwrap();
-        assert_eq!(e.suggestion.as_deref(), Some("marble"));
+        assert_eq!(e.suggestion(), Some("marble"));
     }
 
     #[test]

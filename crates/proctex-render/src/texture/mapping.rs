@@ -211,7 +211,7 @@ impl Mapping {
     pub fn map(&self, ctx: &TexCtx) -> TexCoord2 {
         let k = self.scale;
         let core = self.core.as_ref().map_or(&Core::Uv, |c| &c.1);
-        let (st, gs, gt) = match core {
+        let tc = match core {
             Core::Uv => {
                 let st = DVec2::new(ctx.uv.x, 1.0 - ctx.uv.y);
                 let dstdu = DVec2::new(1.0, 0.0);
@@ -231,25 +231,21 @@ impl Mapping {
                     dstdv: tc.dstdv * k,
                 };
             }
-            Core::Planar(m) => split(m.map(ctx.p, ctx.n)),
-            Core::Cylindrical(m) => split(m.map(ctx.p, ctx.n)),
-            Core::Spherical(m) => split(m.map(ctx.p, ctx.n)),
-            Core::Box(m) => split(m.map(ctx.p, ctx.n)),
+            Core::Planar(m) => m.map(ctx.p, ctx.n),
+            Core::Cylindrical(m) => m.map(ctx.p, ctx.n),
+            Core::Spherical(m) => m.map(ctx.p, ctx.n),
+            Core::Box(m) => m.map(ctx.p, ctx.n),
         };
-        // d(st)/dw = (du/dp . w, dv/dp . w) for an object-space vector w.
-        let d = |w: DVec3| DVec2::new(gs.dot(w), gt.dot(w)) * k;
+        // d(st)/dw for an object-space vector w, by the core's chain rule.
+        let d = |w: DVec3| tc.along(w) * k;
         TexCoord2 {
-            st: st * k + self.offset,
+            st: tc.uv * k + self.offset,
             dstdx: d(ctx.dpdx),
             dstdy: d(ctx.dpdy),
             dstdu: d(ctx.dpdu),
             dstdv: d(ctx.dpdv),
         }
     }
-}
-
-fn split(tc: proctex::mapping::TexCoord) -> (DVec2, DVec3, DVec3) {
-    (tc.uv, tc.du_dp, tc.dv_dp)
 }
 
 #[cfg(test)]

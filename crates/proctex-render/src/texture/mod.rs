@@ -11,7 +11,7 @@
 //! The texture traits here ([`ColorTex2`], [`ColorTex3`], [`ScalarTex2`],
 //! [`ScalarTex3`]) take the footprint, so filtered textures (mipmapped tables,
 //! fractal sums that drop octaves finer than the footprint, the analytic
-//! box-filtered [`FilteredChecker`]) can use it. Any plain proctex field
+//! core checker box-filtered as [`FilteredChecker`]) can use it. Any plain proctex field
 //! becomes such a texture through [`PointSampled`], which ignores the
 //! footprint (supersampling is then the only anti-aliasing).
 
@@ -30,6 +30,7 @@ pub use table::TableTex;
 pub use uvgrid::UvGrid;
 
 use glam::{DAffine3, DVec2, DVec3, Vec3};
+use proctex::color::luminance;
 use proctex::field::{ColorField, Field, Grad2, Grad3};
 
 /// What a texture sees of a shading point, all in object space.
@@ -187,10 +188,6 @@ impl<F: Field<DVec3>> ScalarTex3 for PointSampled<F> {
 /// A colour texture read as a scalar: its Rec. 709 luminance.
 #[derive(Clone, Debug)]
 pub struct Luminance<T>(pub T);
-
-fn luminance(c: Vec3) -> f32 {
-    0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
-}
 
 impl<T: ColorTex2> ScalarTex2 for Luminance<T> {
     fn value(&self, tc: &TexCoord2) -> f32 {

@@ -1,13 +1,16 @@
-//! The renderer's own solid (3D) textures: 3D clouds (lecture 8.7) and 3D
-//! fractal noises whose sums drop octaves finer than the footprint
-//! ([`Fractal::sample_filtered3`]), so distant solid surfaces and fog do not
-//! alias. Wood, marble and every other preset come from `proctex-presets`
+//! Solid (3D) textures built in code: 3D clouds (lecture 8.7) and the
+//! core's 3D fractal sums filtered by the footprint
+//! ([`Fractal::sample_filtered`] / [`Fractal::sample_grad_filtered`] drop
+//! the octaves finer than it), so distant solid surfaces and fog do not
+//! alias (the adapter here only hands them the footprint's width). Wood,
+//! marble and every other preset come from `proctex-presets`
 //! ([`super::library::lookup_3d`]); the presets' `clouds` description is a
 //! 2D node, so the 3D clouds stay here.
 
 use super::library::Tex3;
-use super::{ColorTex3, ScalarTex3, TexCoord3};
+use super::{ColorTex3, PointSampled, ScalarTex3, TexCoord3};
 use glam::{DVec3, Vec3};
+use proctex::color::luminance;
 use proctex::field::{ColorField, Grad3};
 use proctex::fractal::{presets, Fractal};
 use proctex::noise::perlin::Perlin3;
@@ -42,34 +45,6 @@ impl ColorTex3 for FilteredFractal {
     }
 }
 
-/// A colour-only solid texture; its scalar is the luminance.
-struct ColorSolid<C>(C);
-
-impl<C: ColorField<DVec3>> ColorTex3 for ColorSolid<C> {
-    fn color(&self, tc: &TexCoord3) -> Vec3 {
-        self.0.color(tc.p)
-    }
-}
-
-impl<C: ColorField<DVec3>> ScalarTex3 for ColorSolid<C> {
-    fn value(&self, tc: &TexCoord3) -> f32 {
-        let c = self.0.color(tc.p);
-        0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
-    }
-    fn grad(&self, tc: &TexCoord3) -> Grad3 {
-        let lum = |p| {
-            let c = self.0.color(p);
-            (0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z) as f64
-        };
-        let h = proctex::field::FD_STEP;
-        let d = |e: glam::DVec3| ((lum(tc.p + e * h) - lum(tc.p - e * h)) / (2.0 * h)) as f32;
-        Grad3::new(
-            lum(tc.p) as f32,
-            Vec3::new(d(glam::DVec3::X), d(glam::DVec3::Y), d(glam::DVec3::Z)),
-        )
-    }
-}
-
 /// A colour solid texture read as a scalar: its Rec. 709 luminance, with a
 /// central-difference gradient.
 pub(crate) struct LuminanceSolid<T: ?Sized>(pub Arc<T>);
@@ -93,15 +68,12 @@ impl<T: ColorTex3 + ?Sized> ScalarTex3 for LuminanceSolid<T> {
     }
 }
 
-fn luminance(c: Vec3) -> f32 {
-    0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
-}
-
+/// A colour-only solid field as a texture; its scalar is the luminance.
 fn colour<C: ColorField<DVec3> + 'static>(c: C) -> Tex3 {
-    let t = Arc::new(ColorSolid(c));
+    let color = Arc::new(PointSampled(c));
     Tex3 {
-        color: t.clone(),
-        scalar: t,
+        color: color.clone(),
+        scalar: Arc::new(LuminanceSolid(color)),
     }
 }
 

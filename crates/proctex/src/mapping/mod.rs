@@ -56,12 +56,18 @@ impl TexCoord {
     /// arguments of [`crate::table::MipMap::sample`]).
     #[must_use]
     pub fn footprint(&self, dpdx: DVec3, dpdy: DVec3) -> [f64; 4] {
-        [
-            self.du_dp.dot(dpdx),
-            self.dv_dp.dot(dpdx),
-            self.du_dp.dot(dpdy),
-            self.dv_dp.dot(dpdy),
-        ]
+        let (x, y) = (self.along(dpdx), self.along(dpdy));
+        [x.x, x.y, y.x, y.y]
+    }
+
+    /// The change of `(u, v)` when the world point moves by `w` (the chain
+    /// rule: `(du/dp . w, dv/dp . w)`): with `w = dP/dx` a pixel's
+    /// footprint, with `w = dP/du` a surface tangent's image in texture
+    /// space.
+    #[inline]
+    #[must_use]
+    pub fn along(&self, w: DVec3) -> DVec2 {
+        DVec2::new(self.du_dp.dot(w), self.dv_dp.dot(w))
     }
 }
 
@@ -207,6 +213,7 @@ mod tests {
             tc.footprint(DVec3::new(0.1, 0.2, 0.0), DVec3::new(0.0, 0.4, 1.0)),
             [0.2, 0.1, 0.0, 0.2]
         );
+        assert_eq!(tc.along(DVec3::new(0.1, 0.2, 5.0)), DVec2::new(0.2, 0.1));
     }
 
     #[test]

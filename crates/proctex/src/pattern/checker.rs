@@ -62,6 +62,59 @@ impl Checker {
     }
 }
 
+/// Box filtering (lecture 4: the exact pre-filter of a pattern over a
+/// pixel's footprint).
+impl Checker {
+    /// The mean of the hard-edged 2D checker (1 on even cells, 0 on odd)
+    /// over the axis-aligned box of extent `width` (domain units per axis,
+    /// the footprint) centred on `p`, in `[0, 1]`.
+    ///
+    /// Exact: the checker is `1/2 + 1/2 q(x) q(y)` with the square wave
+    /// `q = +1` on even cells and `-1` on odd ones; `q` integrates to the
+    /// triangle wave `Q`, so its mean over `[x - w/2, x + w/2]` is
+    /// `(Q(x + w/2) - Q(x - w/2)) / w`, and the separable product is the
+    /// product of the means. A width below `1e-9` cells (or non-finite)
+    /// on an axis samples that axis at `p`; a non-finite `p` gives the
+    /// mean, 1/2. The smooth edges of [`Checker::new`]'s `edge` are not
+    /// applied: the box already smooths every edge it covers.
+    ///
+    /// ```
+    /// use proctex::pattern::Checker;
+    /// use glam::DVec2;
+    /// let c = Checker::classic();
+    /// assert_eq!(c.box_filtered(DVec2::new(0.5, 0.5), DVec2::ZERO), 1.0);
+    /// // Two whole cells along x: half of each.
+    /// assert_eq!(c.box_filtered(DVec2::new(1.0, 0.5), DVec2::new(2.0, 0.0)), 0.5);
+    /// ```
+    #[must_use]
+    pub fn box_filtered(&self, p: DVec2, width: DVec2) -> f64 {
+        if !p.is_finite() {
+            return 0.5;
+        }
+        let (p, w) = (p / self.size, width / self.size);
+        0.5 + 0.5 * mean_square(p.x, w.x) * mean_square(p.y, w.y)
+    }
+}
+
+/// Integral of the checker's square wave (`+1` on even cells, `-1` on odd)
+/// from 0 to `x` cells: the triangle wave of period 2, range `[0, 1]`.
+fn tri(x: f64) -> f64 {
+    let u = x.rem_euclid(2.0);
+    if u < 1.0 {
+        u
+    } else {
+        2.0 - u
+    }
+}
+
+/// Mean of the square wave over `[x - w/2, x + w/2]` (cells), in `[-1, 1]`.
+fn mean_square(x: f64, w: f64) -> f64 {
+    if !(w.is_finite() && w > 1e-9) {
+        return if x.rem_euclid(2.0) < 1.0 { 1.0 } else { -1.0 };
+    }
+    ((tri(x + 0.5 * w) - tri(x - 0.5 * w)) / w).clamp(-1.0, 1.0)
+}
+
 #[inline]
 fn xor(a: (f64, f64), b: (f64, f64)) -> (f64, f64, f64) {
     // value, d/da, d/db
@@ -164,6 +217,66 @@ mod tests {
         assert_ne!(
             Field::<DVec2>::sample64(&c, DVec2::new(x + 0.5, 0.5)),
             Field::<DVec2>::sample64(&c, DVec2::new(x + 1.5, 0.5))
+        );
+    }
+
+    #[test]
+    fn box_filter_matches_brute_force_box_averages() {
+        for size in [1.0, 0.25] {
+            let c = Checker::new(size, 0.0).unwrap();
+            let n = 400;
+            for &(s, t, w) in &[
+                (0.3, 0.7, 0.5),
+                (1.9, -0.2, 1.3),
+                (5.5, 2.25, 3.7),
+                (0.1, 0.1, 0.05),
+            ] {
+                let (s, t, w) = (s * size, t * size, w * size);
+                let mut sum = 0.0;
+                for i in 0..n {
+                    for j in 0..n {
+                        let p = DVec2::new(
+                            s - w / 2.0 + (i as f64 + 0.5) * w / n as f64,
+                            t - w / 2.0 + (j as f64 + 0.5) * w / n as f64,
+                        );
+                        sum += f64::from(Field::<DVec2>::sample64(&c, p));
+                    }
+                }
+                let brute = sum / (n * n) as f64;
+                let exact = c.box_filtered(DVec2::new(s, t), DVec2::splat(w));
+                assert!(
+                    (exact - brute).abs() < 5e-3,
+                    "size {size} ({s}, {t}, {w}): {exact} vs {brute}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn box_filter_limits() {
+        let c = Checker::classic();
+        // Wide boxes average to 1/2, a zero box is the point sample.
+        assert!((c.box_filtered(DVec2::new(0.37, 0.81), DVec2::splat(40.0)) - 0.5).abs() < 0.02);
+        for p in [
+            DVec2::new(0.5, 0.5),
+            DVec2::new(1.5, 0.5),
+            DVec2::new(-0.5, 2.5),
+        ] {
+            assert_eq!(
+                c.box_filtered(p, DVec2::ZERO),
+                f64::from(Field::<DVec2>::sample64(&c, p)),
+                "{p}"
+            );
+        }
+        // A box only along x: y is point-sampled.
+        assert_eq!(
+            c.box_filtered(DVec2::new(1.0, 1.5), DVec2::new(2.0, 0.0)),
+            0.5
+        );
+        assert_eq!(c.box_filtered(DVec2::splat(f64::NAN), DVec2::ONE), 0.5);
+        assert_eq!(
+            c.box_filtered(DVec2::new(0.5, 0.5), DVec2::splat(f64::INFINITY)),
+            1.0
         );
     }
 
