@@ -11,9 +11,13 @@ import {
   editorText, clickLine, shot, missingBrowser,
 } from './helpers.mjs';
 
-// Without Chromium every test is skipped, loudly (.ci/run installs it and
-// skips only when it cannot be installed).
+// Without Chromium every test is skipped, loudly, on a developer's
+// machine; CI (.ci/run) installs Chromium and sets PROCTEX_REQUIRE_BROWSER,
+// so there a missing browser fails the run instead.
 const noBrowser = missingBrowser();
+if (noBrowser && process.env.PROCTEX_REQUIRE_BROWSER) {
+  throw new Error(`the browser tests must run here (PROCTEX_REQUIRE_BROWSER is set): ${noBrowser}`);
+}
 const test = noBrowser ? (name, fn) => nodeTest(name, { skip: noBrowser }, fn) : nodeTest;
 if (noBrowser) {
   const bar = '='.repeat(78);
