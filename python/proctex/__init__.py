@@ -74,7 +74,12 @@ def nodes() -> list[dict[str, Any]]:
     list of dicts with ``name``, ``kind`` (``number``, ``int``, ``bool``,
     ``choice``, ``text``, ``color``, ``vec3``, ``mat3``, ``stops``,
     ``input``), ``default`` (None when required or unused), ``required``,
-    ``doc`` and, by kind, ``min``/``max``/``varying``/``choices``/``input``."""
+    ``doc`` and, by kind: ``number``: ``min``, ``max`` (floats, possibly
+    infinite), ``min_open``, ``max_open`` (True when that end is excluded:
+    ``fbm``'s ``gain`` is in ``(0, 1]``, so ``min = 0.0, min_open =
+    True``) and ``varying`` (True when an input node may drive it);
+    ``int``: ``min``, ``max``; ``choice``: ``choices``; ``input``:
+    ``input`` (the input's type)."""
     return list(_proctex.nodes())
 
 

@@ -39,6 +39,16 @@ def test_nodes_describe_every_node_type(cli):
     assert (params["octaves"]["min"], params["octaves"]["max"]) == (1, 16)
     assert params["basis"]["kind"] == "choice" and "perlin" in params["basis"]["choices"]
     assert params["domain"]["default"] == "coordinates"
+    # Number ranges with their ends: gain is in (0, 1], frequency in [1e-6, 1e6].
+    gain = params["gain"]
+    assert gain["kind"] == "number" and (gain["min"], gain["max"]) == (0.0, 1.0)
+    assert (gain["min_open"], gain["max_open"]) == (True, False) and gain["varying"] is False
+    freq = params["frequency"]
+    assert (freq["min"], freq["min_open"], freq["max_open"], freq["varying"]) == (1e-6, False, False, True)
+    for n in nodes.values():
+        for p in n["params"]:
+            if p["kind"] == "number":
+                assert {"min", "max", "min_open", "max_open", "varying"} <= p.keys(), (n["name"], p)
 
 
 # --- bakes equal the CLI ----------------------------------------------------
