@@ -1190,6 +1190,22 @@ impl proctex::Field<DVec3> for Solid {
     }
 }
 
+/// An error's message followed by those of its sources that add something
+/// (a library error wrapping an I/O error names both).
+fn chain(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut m = e.to_string();
+    let mut src = e.source();
+    while let Some(s) = src {
+        let t = s.to_string();
+        if !m.contains(&t) {
+            m.push_str(": ");
+            m.push_str(&t);
+        }
+        src = s.source();
+    }
+    m
+}
+
 #[cfg(test)]
 mod solid_tests {
     use super::*;
@@ -1268,20 +1284,4 @@ input = "p"
             s.0.with_point_scratch(Some(1.0), |_| inner.color(DVec2::new(0.1, 0.2)));
         assert_eq!(v, Vec3::splat(0.25));
     }
-}
-
-/// An error's message followed by those of its sources that add something
-/// (a library error wrapping an I/O error names both).
-fn chain(e: &(dyn std::error::Error + 'static)) -> String {
-    let mut m = e.to_string();
-    let mut src = e.source();
-    while let Some(s) = src {
-        let t = s.to_string();
-        if !m.contains(&t) {
-            m.push_str(": ");
-            m.push_str(&t);
-        }
-        src = s.source();
-    }
-    m
 }

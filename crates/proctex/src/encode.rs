@@ -96,7 +96,10 @@ impl Layout {
     pub fn encode_interleaved(&self, src: &[f32], out: &mut [u8]) {
         let t = Srgb8::get();
         let ch = usize::from(self.channels);
-        assert!(ch > 0 && src.len() % ch == 0, "samples are whole pixels");
+        assert!(
+            ch > 0 && src.len().is_multiple_of(ch),
+            "samples are whole pixels"
+        );
         let alpha = if ch % 2 == 0 { ch - 1 } else { ch };
         let linear = Layout {
             srgb: false,

@@ -319,7 +319,7 @@ fn with_progress(
     bar.set_message(name.to_owned());
     let r = sim(&|done| bar.set_position(u64::from(done)));
     bar.finish_and_clear();
-    Ok(r?)
+    r
 }
 
 fn int_u32(a: &Args, k: &str) -> u32 {
