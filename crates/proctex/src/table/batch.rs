@@ -28,7 +28,7 @@
 //!    through the wrap mode (border colour included) once per axis.
 //!
 //! Bilinear sampling of 4-channel tables at the AVX2 and AVX-512 levels
-//! has its own hand-written kernel (`table/batch/bilinear.rs`): the split
+//! has its own hand-written kernel (`simd/bilinear.rs`): the split
 //! in registers (4 points per f64 register), the offsets computed exactly
 //! in f64, and the two texels of a row blended as one 256-bit vector;
 //! points with a tap outside the table or a non-finite or huge coordinate
