@@ -212,7 +212,14 @@ test('seed, size, scale and tileable change the picture and the command line', a
     await page.fill(id, value);
     await page.locator(id).dispatchEvent('change');
     await waitFrame(page, gen);
-    assert.notEqual((await canvasHash(page)).hash, was.hash, `${id} ${value} changes the picture`);
+    // The frame waited for may be the previous edit's full picture (it
+    // follows its coarse one), so give the new picture up to 10 s to land.
+    let now = await canvasHash(page);
+    for (let i = 0; i < 100 && now.hash === was.hash; i++) {
+      await page.waitForTimeout(100);
+      now = await canvasHash(page);
+    }
+    assert.notEqual(now.hash, was.hash, `${id} ${value} changes the picture`);
   }
   // marble cannot tile (a plane distance grows without bound): checking
   // Tileable gives bake's --tileable problems, at their lines.
