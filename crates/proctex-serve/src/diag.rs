@@ -45,23 +45,9 @@ pub fn utf16_offset(text: &str, b: usize) -> usize {
     text[..b].encode_utf16().count()
 }
 
-/// 1-based line and column (characters) of byte offset `b`.
-#[must_use]
-pub fn line_col(text: &str, b: usize) -> (usize, usize) {
-    let mut b = b.min(text.len());
-    while !text.is_char_boundary(b) {
-        b -= 1;
-    }
-    let before = &text[..b];
-    let line = before.matches('\n').count() + 1;
-    let col = before
-        .rfind('\n')
-        .map_or(before, |i| &before[i + 1..])
-        .chars()
-        .count()
-        + 1;
-    (line, col)
-}
+/// 1-based line and column (characters) of a byte offset: the graph's
+/// own, so the page and `proctex bake` always agree.
+pub use proctex_graph::error::line_col;
 
 impl Diagnostic {
     /// A graph problem; `text` is the text the spans refer to.
