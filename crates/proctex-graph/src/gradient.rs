@@ -24,7 +24,7 @@
 
 use crate::compile::{Args, Builder, Op, Rows};
 use crate::error::BuildError;
-use crate::error::{Diags, ErrorKind, GraphError};
+use crate::error::GraphError;
 use crate::parse::{Arg, Graph, Node, Output};
 use crate::spec::{p, NodeSpec, Tiling, ValueType};
 use glam::Vec3;
@@ -69,45 +69,7 @@ pub static GRADIENT: NodeSpec = NodeSpec {
 /// # Errors
 /// [`GraphError`] when the output is missing or is a colour.
 pub fn add_gradient(graph: &mut Graph, height: Option<&str>) -> Result<String, GraphError> {
-    let mut d = Diags::new(&graph.file, &graph.src);
-    let out = match height {
-        Some(h) => graph.outputs.iter().find(|o| o.name == h),
-        None => graph
-            .outputs
-            .iter()
-            .find(|o| o.name == "height" && o.ty == ValueType::Scalar)
-            .or_else(|| graph.outputs.iter().find(|o| o.ty == ValueType::Scalar)),
-    };
-    let out = match out {
-        Some(o) if o.ty == ValueType::Scalar => o.clone(),
-        Some(o) => {
-            d.push(
-                ErrorKind::WrongType,
-                o.span.clone(),
-                format!(
-                    "output `{}` is a colour; a gradient needs a scalar output",
-                    o.name
-                ),
-                "a colour output",
-                None,
-            );
-            return Err(d.into_error());
-        }
-        None => {
-            let names: Vec<&str> = graph.outputs.iter().map(|o| o.name.as_str()).collect();
-            d.push(
-                ErrorKind::NoOutput,
-                0..0,
-                format!(
-                    "no scalar output{} to take a gradient of",
-                    height.map(|h| format!(" named `{h}`")).unwrap_or_default()
-                ),
-                "outputs are declared under [output]",
-                Some(format!("this file's outputs: {}", names.join(", "))),
-            );
-            return Err(d.into_error());
-        }
-    };
+    let out = graph.scalar_output(height, "a gradient needs a scalar output", "a gradient")?;
     let name = format!("{}.gradient", out.name);
     if graph.outputs.iter().any(|o| o.name == name) {
         return Ok(name);
@@ -184,11 +146,11 @@ mod tests {
         let src = "version = 1\noutput = \"c\"\n[nodes.c]\ntype = \"grey\"\ninput = 0.5\n";
         let mut g = Graph::parse("g.toml", src, &[]).unwrap();
         let e = add_gradient(&mut g, None).unwrap_err();
-        assert!(e.has(ErrorKind::NoOutput), "{}", e.plain());
+        assert!(e.has(crate::ErrorKind::NoOutput), "{}", e.plain());
         let src = "version = 1\n[output]\nn = \"n\"\nc = \"c\"\n[nodes.n]\ntype = \"perlin\"\n[nodes.c]\ntype = \"grey\"\ninput = \"n\"\n";
         let mut g = Graph::parse("g.toml", src, &[]).unwrap();
         let e = add_gradient(&mut g, Some("c")).unwrap_err();
-        assert!(e.has(ErrorKind::WrongType), "{}", e.plain());
+        assert!(e.has(crate::ErrorKind::WrongType), "{}", e.plain());
         assert_eq!(add_gradient(&mut g, None).unwrap(), "n.gradient");
         assert_eq!(add_gradient(&mut g, Some("n")).unwrap(), "n.gradient");
         assert_eq!(g.outputs.len(), 3);

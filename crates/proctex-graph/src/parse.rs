@@ -209,6 +209,57 @@ impl Graph {
         self.nodes.iter().position(|n| n.name == name)
     }
 
+    /// The scalar output `height` (None: `height` if present, else the
+    /// first scalar output) that a derived output is taken of; `needs`
+    /// ("a normal map needs a scalar height") and `of` ("a normal map") word
+    /// the errors.
+    ///
+    /// # Errors
+    /// When there is no such output or it is a colour.
+    pub(crate) fn scalar_output(
+        &self,
+        height: Option<&str>,
+        needs: &str,
+        of: &str,
+    ) -> Result<Output, GraphError> {
+        let mut d = Diags::new(&self.file, &self.src);
+        let out = match height {
+            Some(h) => self.outputs.iter().find(|o| o.name == h),
+            None => self
+                .outputs
+                .iter()
+                .find(|o| o.name == "height" && o.ty == ValueType::Scalar)
+                .or_else(|| self.outputs.iter().find(|o| o.ty == ValueType::Scalar)),
+        };
+        match out {
+            Some(o) if o.ty == ValueType::Scalar => Ok(o.clone()),
+            Some(o) => {
+                d.push(
+                    ErrorKind::WrongType,
+                    o.span.clone(),
+                    format!("output `{}` is a colour; {needs}", o.name),
+                    "a colour output",
+                    None,
+                );
+                Err(d.into_error())
+            }
+            None => {
+                let names: Vec<&str> = self.outputs.iter().map(|o| o.name.as_str()).collect();
+                d.push(
+                    ErrorKind::NoOutput,
+                    0..0,
+                    format!(
+                        "no scalar output{} to take {of} of",
+                        height.map(|h| format!(" named `{h}`")).unwrap_or_default()
+                    ),
+                    "outputs are declared under [output]",
+                    Some(format!("this file's outputs: {}", names.join(", "))),
+                );
+                Err(d.into_error())
+            }
+        }
+    }
+
     /// Adds an output `normal` showing the normal map of scalar output
     /// `height` (None: `height` if present, else the first scalar output),
     /// and returns its name.
@@ -222,44 +273,8 @@ impl Graph {
         opengl: bool,
     ) -> Result<String, GraphError> {
         let mut d = Diags::new(&self.file, &self.src);
-        let out = match height {
-            Some(h) => self.outputs.iter().find(|o| o.name == h),
-            None => self
-                .outputs
-                .iter()
-                .find(|o| o.name == "height" && o.ty == ValueType::Scalar)
-                .or_else(|| self.outputs.iter().find(|o| o.ty == ValueType::Scalar)),
-        };
-        let out = match out {
-            Some(o) if o.ty == ValueType::Scalar => o.clone(),
-            Some(o) => {
-                d.push(
-                    ErrorKind::WrongType,
-                    o.span.clone(),
-                    format!(
-                        "output `{}` is a colour; a normal map needs a scalar height",
-                        o.name
-                    ),
-                    "a colour output",
-                    None,
-                );
-                return Err(d.into_error());
-            }
-            None => {
-                let names: Vec<&str> = self.outputs.iter().map(|o| o.name.as_str()).collect();
-                d.push(
-                    ErrorKind::NoOutput,
-                    0..0,
-                    format!(
-                        "no scalar output{} to take a normal map of",
-                        height.map(|h| format!(" named `{h}`")).unwrap_or_default()
-                    ),
-                    "outputs are declared under [output]",
-                    Some(format!("this file's outputs: {}", names.join(", "))),
-                );
-                return Err(d.into_error());
-            }
-        };
+        let out =
+            self.scalar_output(height, "a normal map needs a scalar height", "a normal map")?;
         if !(strength.is_finite() && (0.0..=1e6).contains(&strength)) {
             d.push(
                 ErrorKind::OutOfRange,
