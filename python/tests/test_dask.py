@@ -1,9 +1,9 @@
 """proctex.dask: lazy bakes over tile-exact windows, to Zarr, on a real
 process-based LocalCluster, surviving a killed worker.
 
-Sizes: CI bakes the big fbm comparison at 4096^2 (chunks 1024); set
-PROCTEX_BIG=1 for the documented 16384^2 run (chunks 4096, a 1 GiB CLI
-.npy in the temporary folder).
+Sizes: the big fbm comparison runs at 4096^2 (chunks 1024) by default and
+at the issue's 16384^2 (chunks 4096, a 1 GiB CLI .npy in the temporary
+folder) with PROCTEX_BIG=1, which CI sets (.ci/run).
 """
 
 from __future__ import annotations
