@@ -189,18 +189,28 @@ impl<N: Field<DVec3>> Wood<N> {
     /// The grain term `g(p)` in `[0, 1]` (1 = darkest fibre).
     #[must_use]
     pub fn grain_at(&self, p: DVec3) -> f32 {
-        let w = &self.params;
-        if w.grain == 0.0 || !p.is_finite() {
+        if self.params.grain == 0.0 || !p.is_finite() {
             return 0.0;
         }
+        Self::grain_shape(self.grain.sample64(self.grain_point(p)))
+    }
+
+    /// Where the grain noise is sampled for `p`: across the fibres at
+    /// `grain_frequency`, along them `grain_stretch` times slower.
+    #[inline]
+    fn grain_point(&self, p: DVec3) -> DVec3 {
+        let w = &self.params;
         let q = p - w.axis.point();
         let dir = w.axis.direction();
         let along = q.dot(dir);
         let across = q - dir * along;
-        let g = self
-            .grain
-            .sample64((across + dir * (along / w.grain_stretch)) * w.grain_frequency);
-        // Keep only the upper part of the noise: sparse dark fibres.
+        (across + dir * (along / w.grain_stretch)) * w.grain_frequency
+    }
+
+    /// The grain noise value to `g`: only the upper part of the noise
+    /// counts (sparse dark fibres), sharpened.
+    #[inline]
+    fn grain_shape(g: f32) -> f32 {
         let t = ((g - 0.1) / 0.4).clamp(0.0, 1.0);
         t * t
     }
@@ -232,18 +242,30 @@ impl<N: Field<DVec3>> ColorField<DVec3> for Wood<N> {
     }
     /// `Noise1` and `Noise2` of the whole line come from the noises' own
     /// lines at their frequencies (SIMD kernels for fractal sums of kernel
-    /// noises); the grain's points are not a line the kernels take, so it
-    /// is sampled per point. Equals [`Wood::color`] bit for bit.
+    /// noises); the grain's points are no line the kernels take, so the
+    /// line's grain points go to the grain noise's point batch. Equals
+    /// [`Wood::color`] bit for bit.
     fn color_line(&self, line: &Line<DVec3>, out: &mut [Vec3]) {
         let n = out.len();
-        let mut buf = vec![0.0f32; 2 * n];
-        let (n1, n2) = buf.split_at_mut(n);
+        let mut buf = vec![0.0f32; 3 * n];
+        let (n1, rest) = buf.split_at_mut(n);
+        let (n2, g) = rest.split_at_mut(n);
         sample_line_scaled(&self.noise1, line, self.params.f1, n1);
         sample_line_scaled(&self.noise2, line, self.params.f2, n2);
+        let grain = self.params.grain != 0.0;
+        if grain {
+            let pts: Vec<DVec3> = (0..n).map(|i| self.grain_point(line.point(i))).collect();
+            self.grain.sample_points(&pts, g);
+        }
         for (i, o) in out.iter_mut().enumerate() {
             let p = line.point(i);
             let c = self.ramp.eval(self.rings_with(p, n1[i], n2[i]));
-            *o = c * (1.0 - self.params.grain * self.grain_at(p));
+            let t = if grain && p.is_finite() {
+                Self::grain_shape(g[i])
+            } else {
+                0.0
+            };
+            *o = c * (1.0 - self.params.grain * t);
         }
     }
 }
