@@ -330,6 +330,13 @@ fn cases() -> Vec<(&'static str, String, Reference, f32)> {
         Box::new(move |p| r(1.0 - 2.0 * x(p) / 3.0)),
         1e-6,
     ));
+    // levels: x in [0, 3] (SCALE) onto [0, 1] with gamma 2, clamped from 0.5.
+    v.push((
+        "levels",
+        un("levels", ", in_min = 0.5, in_max = 3, gamma = 2"),
+        Box::new(move |p| r(((x(p) - 0.5) / 2.5).clamp(0.0, 1.0).sqrt())),
+        1e-6,
+    ));
     v.push((
         "select",
         un(
@@ -512,5 +519,40 @@ fn escape_interiors_take_the_given_colour() {
         // (the Julia set of c = 0 is the unit disc).
         let v = ColorField::<DVec2>::color(&p, DVec2::new(0.5, 0.5));
         assert_eq!(v, Vec3::new(1.0, 0.25, 0.0), "{ty}");
+    }
+}
+
+/// Ramp stops in a space that cannot hold them are an error naming the node
+/// and key (0-255 colours read as linear 0..1 made every stop white).
+#[test]
+fn ramp_stops_must_fit_their_space() {
+    let src = |space: &str, top: u32| {
+        format!(
+            "version = 1\noutput = \"out\"\n[nodes.out]\ntype = \"ramp\"\ninput = 0.5\n{space}stops = [[0, 0, 0, 0], [1, {top}, {top}, {top}]]\n"
+        )
+    };
+    let compile = |s: &str| {
+        let g = Graph::parse("r.toml", s, &[]).unwrap();
+        Program::compile(&g, None, Options::default()).map(|_| ())
+    };
+    for (space, top) in [
+        ("", 255),
+        ("space = \"srgb\"\n", 200),
+        ("space = \"srgb8\"\n", 300),
+    ] {
+        let e = compile(&src(space, top)).unwrap_err().plain();
+        assert!(
+            e.contains("out") && e.contains("stops") && e.contains("srgb8"),
+            "{space:?}: {e}"
+        );
+    }
+    // Declared spaces that hold their values compile: 0-255 in srgb8, HDR
+    // linear values above 1 when `linear` is written out, 0..1 undeclared.
+    for (space, top) in [
+        ("space = \"srgb8\"\n", 255),
+        ("space = \"linear\"\n", 4),
+        ("", 1),
+    ] {
+        compile(&src(space, top)).unwrap_or_else(|e| panic!("{space:?}: {}", e.plain()));
     }
 }

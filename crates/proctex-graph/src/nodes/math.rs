@@ -68,7 +68,7 @@ impl<K: Kernel<N>, const N: usize> Op for NAry<K, N> {
     }
 }
 
-fn nary<K: Kernel<N>, const N: usize>(
+pub(crate) fn nary<K: Kernel<N>, const N: usize>(
     b: &mut Builder,
     a: &Args,
     names: [&str; N],

@@ -4,6 +4,7 @@
 pub mod color;
 pub mod domain;
 pub mod field;
+pub mod levels;
 pub mod mapping;
 pub mod math;
 pub mod noise;
@@ -26,6 +27,7 @@ pub(crate) const GROUPS: &[&[NodeSpec]] = &[
     domain::SPECS,
     mapping::SPECS,
     math::SPECS,
+    levels::SPECS,
     color::SPECS,
     normal::SPECS,
 ];

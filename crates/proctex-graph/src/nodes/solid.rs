@@ -28,12 +28,12 @@ const STOPS: ParamSpec = ParamSpec {
     default: DefaultValue::Absent,
     doc: "ramp stops [[position, r, g, b], ...]; absent: the library's classic ramp",
 };
-const SPACE: ParamSpec = p::choice(
-    "space",
-    &["linear", "srgb", "srgb8"],
-    "linear",
-    "how stop colours are written: linear [0, 1], sRGB-encoded [0, 1], or sRGB 0-255",
-);
+const SPACE: ParamSpec = ParamSpec {
+    name: "space",
+    kind: ParamKind::Choice(&["linear", "srgb", "srgb8"]),
+    default: DefaultValue::Absent,
+    doc: "how stop colours are written: linear [0, 1] (above 1: HDR), sRGB-encoded [0, 1], or sRGB 0-255; absent: linear, but a stop above 1 is then an error (declare the space)",
+};
 const INTERPOLATION: ParamSpec = p::choice(
     "interpolation",
     &["linear", "smooth", "catmull_rom", "constant"],
@@ -47,15 +47,20 @@ fn ramp(a: &Args, classic: fn() -> Ramp) -> Result<Ramp, BuildError> {
     if a.is_absent("stops") {
         return Ok(classic());
     }
-    let space = a.text("space").to_owned();
-    let conv = |c: f32| match space.as_str() {
-        "srgb" => srgb_to_linear(c),
-        "srgb8" if c.fract() == 0.0 && (0.0..=255.0).contains(&c) => srgb8_to_linear(c as u8),
-        "srgb8" => srgb_to_linear(c / 255.0),
+    let space = if a.is_absent("space") {
+        None
+    } else {
+        Some(a.text("space").to_owned())
+    };
+    let raw = a.stops("stops");
+    check_space(space.as_deref(), &raw)?;
+    let conv = |c: f32| match space.as_deref() {
+        Some("srgb") => srgb_to_linear(c),
+        Some("srgb8") if c.fract() == 0.0 && (0.0..=255.0).contains(&c) => srgb8_to_linear(c as u8),
+        Some("srgb8") => srgb_to_linear(c / 255.0),
         _ => c,
     };
-    let stops: Vec<(f32, Vec3)> = a
-        .stops("stops")
+    let stops: Vec<(f32, Vec3)> = raw
         .iter()
         .map(|s| (s[0], Vec3::new(conv(s[1]), conv(s[2]), conv(s[3]))))
         .collect();
@@ -71,6 +76,31 @@ fn ramp(a: &Args, classic: fn() -> Ramp) -> Result<Ramp, BuildError> {
         Ramp::new(stops, interp)
     };
     Ok(r?)
+}
+
+/// Stop colours that cannot be meant in the declared (or undeclared)
+/// space: 0-255 values with no `space`, or in sRGB's 0..1, would turn
+/// every stop white; above 255 in `srgb8` is no 8-bit value.
+fn check_space(space: Option<&str>, stops: &[[f32; 4]]) -> Result<(), BuildError> {
+    let max = stops
+        .iter()
+        .flat_map(|s| s[1..].iter().copied())
+        .fold(f32::NEG_INFINITY, f32::max);
+    let problem = match space {
+        None if max > 1.0 => format!(
+            "`stops` colours go up to {max} but `space` is not given: write space = \"srgb8\" \
+             for 0-255 colours, or space = \"linear\" if these are HDR linear values above 1"
+        ),
+        Some("srgb") if max > 1.0 => format!(
+            "`stops` colours go up to {max}, but space = \"srgb\" means sRGB-encoded 0..1: \
+             write space = \"srgb8\" for 0-255 colours"
+        ),
+        Some("srgb8") if max > 255.0 => {
+            format!("`stops` colours go up to {max}, but space = \"srgb8\" means 0-255")
+        }
+        _ => return Ok(()),
+    };
+    Err(BuildError::Invalid(problem).at("stops"))
 }
 
 struct RampOp {
