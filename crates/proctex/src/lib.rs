@@ -24,7 +24,8 @@
 //! - [`table`]: image (table) textures, wrap modes, interpolation, mipmaps;
 //! - [`mapping`]: inverse mapping functions;
 //! - [`reaction`]: reaction-diffusion tables;
-//! - [`bump`]: Blinn's bump mapping.
+//! - [`bump`]: Blinn's bump mapping;
+//! - [`input`]: bounded reading of input files and decode memory budgets.
 
 #![warn(missing_docs)]
 
@@ -34,6 +35,7 @@ pub mod encode;
 pub mod field;
 pub mod fractal;
 pub mod hash;
+pub mod input;
 pub mod interp;
 pub(crate) mod kernel;
 pub mod lattice;

@@ -19,9 +19,13 @@ use std::path::Path;
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum MeshError {
-    /// The OBJ file could not be read or parsed.
+    /// The OBJ file could not be parsed.
     #[error(transparent)]
     Load(#[from] tobj::LoadError),
+    /// The OBJ file could not be read: missing, not a regular file, or
+    /// larger than [`proctex::input::MESH_CAP`] (the OS cause is kept).
+    #[error(transparent)]
+    Read(std::io::Error),
     /// The mesh data is inconsistent.
     #[error("{0}")]
     Invalid(String),
@@ -94,19 +98,36 @@ impl Mesh {
 
     /// Loads every model of an OBJ file into one mesh (faces triangulated,
     /// attributes re-indexed per vertex). Normals and uv are used when
-    /// present for every vertex.
+    /// present for every vertex. The file is read through
+    /// [`proctex::input::read_capped`] (a regular file of at most
+    /// [`proctex::input::MESH_CAP`] bytes); `mtllib` files are not read
+    /// (materials come from the scene file), so an OBJ naming
+    /// `mtllib /dev/zero` costs nothing.
     ///
     /// # Errors
-    /// [`MeshError::Load`] if the file cannot be read or parsed;
-    /// [`MeshError::Invalid`] as in [`Mesh::try_new`].
+    /// [`MeshError::Read`] if the file cannot be read, [`MeshError::Load`]
+    /// if it cannot be parsed; [`MeshError::Invalid`] as in
+    /// [`Mesh::try_new`].
     pub fn load_obj(path: &Path) -> Result<Self, MeshError> {
+        let bytes = proctex::input::read_capped(path, proctex::input::MESH_CAP, "mesh files")
+            .map_err(MeshError::Read)?;
+        Mesh::from_obj_bytes(&bytes)
+    }
+
+    /// [`Mesh::load_obj`] of an OBJ file's bytes (`mtllib` is not read).
+    ///
+    /// # Errors
+    /// [`MeshError::Load`] if the text cannot be parsed;
+    /// [`MeshError::Invalid`] as in [`Mesh::try_new`].
+    pub fn from_obj_bytes(bytes: &[u8]) -> Result<Self, MeshError> {
         let opts = tobj::LoadOptions {
             single_index: true,
             triangulate: true,
             ignore_points: true,
             ignore_lines: true,
         };
-        let (models, _materials) = tobj::load_obj(path, &opts)?;
+        let no_materials = |_: &Path| -> tobj::MTLLoadResult { Ok(Default::default()) };
+        let (models, _materials) = tobj::load_obj_buf(&mut &bytes[..], &opts, no_materials)?;
         let mut positions = Vec::new();
         let mut normals = Vec::new();
         let mut uvs = Vec::new();
@@ -408,10 +429,29 @@ mod tests {
         let h = hit_towards(&s, DVec3::new(0.7, 0.2, 1.0), DVec3::new(0.7, 0.2, 0.0)).unwrap();
         assert!((h.uv - DVec2::new(0.7, 0.2)).length() < 1e-6);
         assert!((h.dpdu - DVec3::X).length() < 1e-6);
-        assert!(matches!(
-            Mesh::load_obj(&dir.path().join("missing.obj")),
-            Err(MeshError::Load(_))
-        ));
+        // The OS cause is kept.
+        match Mesh::load_obj(&dir.path().join("missing.obj")) {
+            Err(MeshError::Read(e)) => assert_eq!(e.kind(), std::io::ErrorKind::NotFound),
+            other => panic!("{:?}", other.err()),
+        }
+        // `mtllib` is not followed: a device there costs nothing.
+        let mtl = dir.path().join("mtl.obj");
+        std::fs::write(
+            &mtl,
+            "mtllib /dev/zero\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+        )
+        .unwrap();
+        assert_eq!(Mesh::load_obj(&mtl).unwrap().triangle_count(), 1);
+        // A device or folder as the OBJ itself is refused without reading.
+        #[cfg(unix)]
+        for bad in [Path::new("/dev/zero"), dir.path()] {
+            match Mesh::load_obj(bad) {
+                Err(MeshError::Read(e)) => {
+                    assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput, "{e}")
+                }
+                other => panic!("{}: {:?}", bad.display(), other.err()),
+            }
+        }
         std::fs::write(dir.path().join("bad.obj"), "v 0 0 0\nf 1 2 3\n").unwrap();
         assert!(Mesh::load_obj(&dir.path().join("bad.obj")).is_err());
         assert!(Mesh::try_new(vec![DVec3::ZERO], None, None, vec![]).is_err());

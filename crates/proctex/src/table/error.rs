@@ -63,6 +63,31 @@ pub enum TableError {
         /// Largest texel count allowed.
         max_texels: usize,
     },
+    /// Decoding the image would take more memory than the budget allows
+    /// (see [`crate::input::MemoryBudget`]); found from the header, before
+    /// anything is allocated.
+    #[error(
+        "'{}' ({width}x{height}, {channels} channel(s)) needs {} to decode, above the {} memory limit for one image; raise it with {}=SIZE (e.g. {}=8G)",
+        path.display(),
+        crate::input::human_bytes(*needed),
+        crate::input::human_bytes(*budget),
+        crate::input::MemoryBudget::ENV,
+        crate::input::MemoryBudget::ENV
+    )]
+    OverBudget {
+        /// The file.
+        path: PathBuf,
+        /// Width in texels.
+        width: usize,
+        /// Height in texels.
+        height: usize,
+        /// Channels per texel.
+        channels: usize,
+        /// Bytes the decode needs (file, decoder buffer and table).
+        needed: u64,
+        /// Bytes allowed.
+        budget: u64,
+    },
     /// A texel buffer does not match its declared size.
     #[error("texel buffer has {found} values, expected {expected} ({width}x{height}x{channels})")]
     BufferSize {

@@ -74,21 +74,40 @@ pub(super) fn grid_into(
     [sx, sy]: [f64; 2],
     out: &mut [f32],
 ) {
+    grid_rows_into(src, taps, new_w, new_h, [sx, sy], 0, out);
+}
+
+/// Rows `y0..` of [`grid_into`]'s grid (as many as `out` holds), the same
+/// bits as the whole grid's rows: for output computed band by band.
+///
+/// # Panics
+/// If `out` is not whole rows, or the rows pass `new_h`.
+pub(super) fn grid_rows_into(
+    src: &Source<'_>,
+    taps: TapsFn<'_>,
+    new_w: usize,
+    new_h: usize,
+    step: [f64; 2],
+    y0: usize,
+    out: &mut [f32],
+) {
     let band = new_h
         .div_ceil(4 * rayon::current_num_threads())
         .clamp(16, 256);
-    grid_at(
+    grid_at_rows(
         simd::active(),
         band,
         src,
         taps,
         [new_w, new_h],
-        [sx, sy],
+        step,
+        y0,
         out,
     );
 }
 
 /// [`grid_into`] at a given SIMD level and band height (for tests).
+#[cfg(test)]
 fn grid_at(
     level: Level,
     band: usize,
@@ -100,6 +119,27 @@ fn grid_at(
 ) {
     let ch = src.tab.channels();
     assert_eq!(out.len(), size[0] * size[1] * ch, "grid output length");
+    grid_at_rows(level, band, src, taps, size, step, 0, out);
+}
+
+/// [`grid_rows_into`] at a given SIMD level and band height.
+#[allow(clippy::too_many_arguments)]
+fn grid_at_rows(
+    level: Level,
+    band: usize,
+    src: &Source<'_>,
+    taps: TapsFn<'_>,
+    size: [usize; 2],
+    step: [f64; 2],
+    y0: usize,
+    out: &mut [f32],
+) {
+    let ch = src.tab.channels();
+    let line = size[0] * ch;
+    assert!(
+        out.len().is_multiple_of(line.max(1)) && y0 + out.len() / line.max(1) <= size[1],
+        "grid output rows"
+    );
     if out.is_empty() {
         return;
     }
@@ -111,6 +151,7 @@ fn grid_at(
         step,
         level,
         band,
+        y0,
     };
     match (ch, taps(0.5).count) {
         (1, 1) => g.run::<1, 1>(out),
@@ -138,6 +179,8 @@ struct Grid<'a, 'b> {
     step: [f64; 2],
     level: Level,
     band: usize,
+    /// The output row `out` starts at.
+    y0: usize,
 }
 
 impl Grid<'_, '_> {
@@ -186,7 +229,7 @@ impl Grid<'_, '_> {
                     Vec::new()
                 };
                 for (jj, orow) in chunk.chunks_exact_mut(line).enumerate() {
-                    let j = b * band + jj;
+                    let j = self.y0 + b * band + jj;
                     let t = (self.taps)((j as f64 + 0.5) * self.step[1]);
                     debug_assert_eq!(t.count, N);
                     let mut slots = [0usize; N];

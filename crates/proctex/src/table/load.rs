@@ -14,12 +14,24 @@
 //! A missing or unreadable file, an unsupported extension, bytes that do
 //! not decode as the named format (corrupt, truncated, another kind of
 //! file), and sizes outside [`super::texture::check_size`] are all
-//! [`TableError`]s naming the file. Sizes are checked from the header
-//! before any texel memory is allocated.
+//! [`TableError`]s naming the file.
+//!
+//! # Budgets
+//! Files are read through [`crate::input::read_capped`] (regular files
+//! only, at most the memory budget in size). The size and channel count are
+//! read from the header and the whole decode (file bytes, decoder buffer
+//! and the `f32` table: `file + w * h * c * (bytes per sample + 4)`) is
+//! checked against the [`MemoryBudget`] before any texel memory is
+//! allocated, so a small file declaring a huge image is
+//! [`TableError::OverBudget`], not an aborted process. PNG text (`tEXt`,
+//! `zTXt`, `iTXt`) and ICC (`iCCP`) chunks are skipped without inflating
+//! them: a compressed metadata bomb costs nothing. Allocations use
+//! `try_reserve`, so a process memory cap below the budget is an error too.
 
 use super::error::TableError;
-use super::texture::{check_size, Texture, MAX_SIDE, MAX_TEXELS};
+use super::texture::{check_size, Texture, MAX_SIDE};
 use crate::color::srgb::srgb_to_linear;
+use crate::input::{read_capped, MemoryBudget};
 use std::io::Cursor;
 use std::path::Path;
 
@@ -114,7 +126,8 @@ pub struct LoadedImage {
     pub space: ColorSpace,
 }
 
-/// Loads an image file into a linear table.
+/// Loads an image file into a linear table, within the process's
+/// [`MemoryBudget::from_env`].
 ///
 /// `space`: `Some` forces sRGB decoding or linear data, `None` picks
 /// [`ImageFormat::default_space`].
@@ -122,12 +135,25 @@ pub struct LoadedImage {
 /// # Errors
 /// See the module docs: every failure is a [`TableError`] naming `path`.
 pub fn load(path: &Path, space: Option<ColorSpace>) -> Result<LoadedImage, TableError> {
+    load_with(path, space, MemoryBudget::from_env())
+}
+
+/// [`load`] within `budget`.
+///
+/// # Errors
+/// As [`load`].
+pub fn load_with(
+    path: &Path,
+    space: Option<ColorSpace>,
+    budget: MemoryBudget,
+) -> Result<LoadedImage, TableError> {
     let format = ImageFormat::from_path(path)?;
-    let bytes = std::fs::read(path).map_err(|source| TableError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    decode(&bytes, format, space, path)
+    let bytes =
+        read_capped(path, budget.bytes, "image files").map_err(|source| TableError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+    decode_with(&bytes, format, space, path, budget)
 }
 
 /// Decodes an in-memory image of `format`; `path` names it in errors.
@@ -140,42 +166,87 @@ pub fn decode(
     space: Option<ColorSpace>,
     path: &Path,
 ) -> Result<LoadedImage, TableError> {
+    decode_with(bytes, format, space, path, MemoryBudget::from_env())
+}
+
+/// What a decode needs to know about its limits.
+struct Guard<'a> {
+    path: &'a Path,
+    name: String,
+    budget: MemoryBudget,
+    /// Bytes already held (the file).
+    held: u64,
+}
+
+impl Guard<'_> {
+    /// Checks the size, then that `w x h` texels of `ch` channels, decoded
+    /// at `sample_bytes` per sample and converted to `f32`, fit the budget.
+    fn check(&self, w: u64, h: u64, ch: u64, sample_bytes: u64) -> Result<(), TableError> {
+        check_size(&self.name, w as usize, h as usize)?;
+        let samples = w * h * ch;
+        let needed = self
+            .held
+            .saturating_add(samples.saturating_mul(sample_bytes + 4));
+        if needed > self.budget.bytes {
+            return Err(TableError::OverBudget {
+                path: self.path.to_path_buf(),
+                width: w as usize,
+                height: h as usize,
+                channels: ch as usize,
+                needed,
+                budget: self.budget.bytes,
+            });
+        }
+        Ok(())
+    }
+
+    /// The decoder's share of the budget (what the file does not hold).
+    fn decoder_bytes(&self) -> u64 {
+        self.budget.bytes.saturating_sub(self.held)
+    }
+}
+
+/// A zeroed-capacity buffer of `n` values, or an error instead of an abort.
+fn try_vec<T>(n: usize, path: &Path) -> Result<Vec<T>, TableError> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n).map_err(|_| TableError::Read {
+        path: path.to_path_buf(),
+        source: std::io::Error::from(std::io::ErrorKind::OutOfMemory),
+    })?;
+    Ok(v)
+}
+
+/// [`decode`] within `budget` (which also counts `bytes`).
+///
+/// # Errors
+/// As [`load`].
+pub fn decode_with(
+    bytes: &[u8],
+    format: ImageFormat,
+    space: Option<ColorSpace>,
+    path: &Path,
+    budget: MemoryBudget,
+) -> Result<LoadedImage, TableError> {
     // OpenEXR stores linear scene values by definition.
     let space = match format {
         ImageFormat::Exr => ColorSpace::Linear,
         _ => space.unwrap_or(format.default_space()),
     };
-    let name = path.display().to_string();
+    let guard = Guard {
+        path,
+        name: path.display().to_string(),
+        budget,
+        held: bytes.len() as u64,
+    };
     let bad = |message: String| TableError::Decode {
         path: path.to_path_buf(),
         format: format.name(),
         message,
     };
     let (texture, depth) = match format {
-        ImageFormat::Exr => decode_exr(bytes, &name, &bad)?,
-        ImageFormat::Png | ImageFormat::Jpeg => {
-            let fmt = match format {
-                ImageFormat::Png => image::ImageFormat::Png,
-                _ => image::ImageFormat::Jpeg,
-            };
-            let reader = || {
-                let mut r = image::ImageReader::with_format(Cursor::new(bytes), fmt);
-                let mut limits = image::Limits::default();
-                limits.max_image_width = Some(MAX_SIDE as u32);
-                limits.max_image_height = Some(MAX_SIDE as u32);
-                limits.max_alloc = Some(4 * MAX_TEXELS as u64 * 2);
-                r.limits(limits);
-                r
-            };
-            let (w, h) = reader()
-                .into_dimensions()
-                .map_err(|e| too_large_or(e, &name, &bad))?;
-            check_size(&name, w as usize, h as usize)?;
-            let img = reader()
-                .decode()
-                .map_err(|e| too_large_or(e, &name, &bad))?;
-            from_dynamic(img, &name)?
-        }
+        ImageFormat::Exr => decode_exr(bytes, &guard, &bad)?,
+        ImageFormat::Png => decode_png(bytes, &guard, &bad)?,
+        ImageFormat::Jpeg => decode_jpeg(bytes, &guard, &bad)?,
     };
     let texture = if space == ColorSpace::Srgb {
         srgb_decode(texture, depth)
@@ -190,57 +261,167 @@ pub fn decode(
     })
 }
 
+/// PNG through the `png` crate: palettes, low bit depths and `tRNS`
+/// expanded (8 or 16 bits of grey, grey + alpha, RGB or RGBA), metadata
+/// chunks skipped, the pixel buffer checked against the budget first.
+fn decode_png(
+    bytes: &[u8],
+    guard: &Guard,
+    bad: &dyn Fn(String) -> TableError,
+) -> Result<(Texture, BitDepth), TableError> {
+    let limits = png::Limits {
+        bytes: usize::try_from(guard.decoder_bytes()).unwrap_or(usize::MAX),
+    };
+    let mut d = png::Decoder::new_with_limits(Cursor::new(bytes), limits);
+    d.set_ignore_text_chunk(true);
+    d.set_ignore_iccp_chunk(true);
+    d.set_transformations(png::Transformations::EXPAND);
+    let png_err = |e: png::DecodingError| match e {
+        png::DecodingError::LimitsExceeded => bad(format!(
+            "the decoder needs more than the {} memory limit ({})",
+            crate::input::human_bytes(guard.budget.bytes),
+            MemoryBudget::ENV
+        )),
+        other => bad(other.to_string()),
+    };
+    let mut reader = d.read_info().map_err(png_err)?;
+    let (w, h) = (reader.info().width, reader.info().height);
+    let (color, depth) = reader.output_color_type();
+    let ch = color.samples();
+    let wide = depth == png::BitDepth::Sixteen;
+    guard.check(
+        u64::from(w),
+        u64::from(h),
+        ch as u64,
+        if wide { 2 } else { 1 },
+    )?;
+    let len = reader
+        .output_buffer_size()
+        .ok_or_else(|| bad("the image is too large for this platform".into()))?;
+    let mut buf: Vec<u8> = try_vec(len, guard.path)?;
+    buf.resize(len, 0);
+    let info = reader.next_frame(&mut buf).map_err(png_err)?;
+    let (w, h) = (info.width as usize, info.height as usize);
+    let n = w * h * ch;
+    let mut data: Vec<f32> = try_vec(n, guard.path)?;
+    // Rows are `line_size` bytes apart, exactly `w * ch` samples each.
+    for row in buf.chunks_exact(info.line_size).take(h) {
+        if wide {
+            data.extend(
+                row[..w * ch * 2]
+                    .chunks_exact(2)
+                    .map(|b| u16::from_be_bytes([b[0], b[1]]) as f32 / 65535.0),
+            );
+        } else {
+            data.extend(row[..w * ch].iter().map(|&v| v as f32 / 255.0));
+        }
+    }
+    drop(buf);
+    let depth = if wide { BitDepth::U16 } else { BitDepth::U8 };
+    Ok((Texture::new(w, h, ch, data)?, depth))
+}
+
+/// JPEG through the `image` crate, its size read from the header and
+/// checked before decoding.
+fn decode_jpeg(
+    bytes: &[u8],
+    guard: &Guard,
+    bad: &dyn Fn(String) -> TableError,
+) -> Result<(Texture, BitDepth), TableError> {
+    use image::ImageDecoder;
+    let reader = || {
+        let mut r = image::ImageReader::with_format(Cursor::new(bytes), image::ImageFormat::Jpeg);
+        let mut limits = image::Limits::default();
+        limits.max_image_width = Some(MAX_SIDE as u32);
+        limits.max_image_height = Some(MAX_SIDE as u32);
+        limits.max_alloc = Some(guard.decoder_bytes());
+        r.limits(limits);
+        r
+    };
+    let decoder = reader()
+        .into_decoder()
+        .map_err(|e| too_large_or(e, guard, (0, 0), bad))?;
+    let (w, h) = decoder.dimensions();
+    let color = decoder.color_type();
+    drop(decoder);
+    guard.check(
+        u64::from(w),
+        u64::from(h),
+        u64::from(color.channel_count()),
+        u64::from(color.bytes_per_pixel() / color.channel_count().max(1)),
+    )?;
+    let img = reader()
+        .decode()
+        .map_err(|e| too_large_or(e, guard, (w, h), bad))?;
+    from_dynamic(img, guard)
+}
+
 fn too_large_or(
     e: image::ImageError,
-    name: &str,
+    guard: &Guard,
+    (w, h): (u32, u32),
     bad: &dyn Fn(String) -> TableError,
 ) -> TableError {
     match e {
-        image::ImageError::Limits(_) => TableError::TooLarge {
-            name: name.to_owned(),
-            width: 0,
-            height: 0,
-            max_side: MAX_SIDE,
-            max_texels: MAX_TEXELS,
-        },
+        image::ImageError::Limits(l) => bad(format!(
+            "{l}{} (memory limit {}, see {})",
+            if w > 0 {
+                format!(" at {w}x{h}")
+            } else {
+                String::new()
+            },
+            crate::input::human_bytes(guard.budget.bytes),
+            MemoryBudget::ENV
+        )),
         other => bad(other.to_string()),
     }
 }
 
-fn from_dynamic(img: image::DynamicImage, name: &str) -> Result<(Texture, BitDepth), TableError> {
+fn from_dynamic(
+    img: image::DynamicImage,
+    guard: &Guard,
+) -> Result<(Texture, BitDepth), TableError> {
     let (w, h) = (img.width() as usize, img.height() as usize);
-    check_size(name, w, h)?;
+    check_size(&guard.name, w, h)?;
     let ch = img.color().channel_count() as usize;
-    let (data, depth): (Vec<f32>, BitDepth) = if let Some(s) = img.as_flat_samples_u8() {
-        (
-            s.samples.iter().map(|&v| v as f32 / 255.0).collect(),
-            BitDepth::U8,
-        )
+    let n = w * h * ch;
+    let mut data: Vec<f32> = try_vec(n, guard.path)?;
+    let depth = if let Some(s) = img.as_flat_samples_u8() {
+        data.extend(s.samples.iter().map(|&v| v as f32 / 255.0));
+        BitDepth::U8
     } else if let Some(s) = img.as_flat_samples_u16() {
-        (
-            s.samples.iter().map(|&v| v as f32 / 65535.0).collect(),
-            BitDepth::U16,
-        )
+        data.extend(s.samples.iter().map(|&v| v as f32 / 65535.0));
+        BitDepth::U16
     } else if let Some(s) = img.as_flat_samples_f32() {
-        (s.samples.to_vec(), BitDepth::F32)
+        data.extend_from_slice(s.samples);
+        BitDepth::F32
     } else {
         // Any other layout the decoder might produce: go through RGBA f32.
-        (img.to_rgba32f().into_raw(), BitDepth::F32)
+        return Ok((
+            Texture::new(w, h, 4, img.to_rgba32f().into_raw())?,
+            BitDepth::F32,
+        ));
     };
-    let ch = if data.len() == w * h * ch { ch } else { 4 };
+    let ch = if data.len() == n { ch } else { 4 };
     Ok((Texture::new(w, h, ch, data)?, depth))
 }
 
 fn decode_exr(
     bytes: &[u8],
-    name: &str,
+    guard: &Guard,
     bad: &dyn Fn(String) -> TableError,
 ) -> Result<(Texture, BitDepth), TableError> {
     use exr::prelude::*;
     let meta =
         MetaData::read_from_buffered(Cursor::new(bytes), false).map_err(|e| bad(e.to_string()))?;
     let header = meta.headers.first().ok_or_else(|| bad("no layer".into()))?;
-    check_size(name, header.layer_size.width(), header.layer_size.height())?;
+    // Decoded as RGBA f32 (4 bytes a sample), then kept as RGB or RGBA.
+    guard.check(
+        header.layer_size.width() as u64,
+        header.layer_size.height() as u64,
+        4,
+        4,
+    )?;
     let has_alpha = header
         .channels
         .list
@@ -369,5 +550,235 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("/nonexistent/dir/a.png"), "{e}");
+    }
+    /// A PNG built chunk by chunk (for crafted files): signature, IHDR of
+    /// `w x h` with `color` and `depth`, the `extra` chunks, IDAT holding
+    /// `idat` (zlib), IEND.
+    fn png_chunks(
+        w: u32,
+        h: u32,
+        color: u8,
+        depth: u8,
+        extra: &[(&[u8; 4], Vec<u8>)],
+        idat: &[u8],
+    ) -> Vec<u8> {
+        fn crc32(data: &[u8]) -> u32 {
+            let mut c = !0u32;
+            for &b in data {
+                c ^= u32::from(b);
+                for _ in 0..8 {
+                    c = if c & 1 != 0 {
+                        0xEDB8_8320 ^ (c >> 1)
+                    } else {
+                        c >> 1
+                    };
+                }
+            }
+            !c
+        }
+        let mut out = b"\x89PNG\r\n\x1a\n".to_vec();
+        let mut chunk = |kind: &[u8; 4], data: &[u8]| {
+            out.extend((data.len() as u32).to_be_bytes());
+            let mut body = kind.to_vec();
+            body.extend_from_slice(data);
+            out.extend_from_slice(&body);
+            out.extend(crc32(&body).to_be_bytes());
+        };
+        let mut ihdr = w.to_be_bytes().to_vec();
+        ihdr.extend(h.to_be_bytes());
+        ihdr.extend([depth, color, 0, 0, 0]);
+        chunk(b"IHDR", &ihdr);
+        for (kind, data) in extra {
+            chunk(kind, data);
+        }
+        chunk(b"IDAT", idat);
+        chunk(b"IEND", &[]);
+        out
+    }
+
+    #[test]
+    fn a_small_png_declaring_a_huge_image_is_over_budget_before_allocating() {
+        // 16384 x 16384 RGB (inside the size limits): 3 GiB of f32 texels.
+        // The IDAT is a token: the header alone decides.
+        let zeros = fdeflate::compress_to_vec(&[0u8; 1000]);
+        let bomb = png_chunks(16384, 16384, 2, 8, &[], &zeros);
+        assert!(bomb.len() < 2000);
+        let p = Path::new("dir/bomb.png");
+        let e = decode_with(&bomb, ImageFormat::Png, None, p, MemoryBudget::DEFAULT).unwrap_err();
+        let m = e.to_string();
+        assert!(
+            matches!(
+                e,
+                TableError::OverBudget {
+                    width: 16384,
+                    height: 16384,
+                    channels: 3,
+                    ..
+                }
+            ),
+            "{m}"
+        );
+        assert!(
+            m.contains("dir/bomb.png") && m.contains("3.8 GiB") && m.contains("2.0 GiB"),
+            "{m}"
+        );
+        assert!(m.contains(MemoryBudget::ENV), "{m}");
+        // A header that fits the budget reaches the (truncated) data.
+        let fits = png_chunks(2048, 2048, 2, 8, &[], &zeros);
+        let e = decode_with(&fits, ImageFormat::Png, None, p, MemoryBudget::DEFAULT).unwrap_err();
+        assert!(matches!(e, TableError::Decode { .. }), "{e}");
+        // Beyond the size limits: the message states the declared size.
+        let big = MemoryBudget { bytes: 1 << 40 };
+        let huge = png_chunks(60000, 60000, 0, 8, &[], &zeros);
+        let e = decode_with(&huge, ImageFormat::Png, None, p, big)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("60000x60000") && e.contains("too large"), "{e}");
+    }
+
+    #[test]
+    fn png_metadata_bombs_are_not_inflated() {
+        // 64 MiB of zeros compress to ~64 KiB: as iCCP, zTXt and iTXt.
+        let inflated = fdeflate::compress_to_vec(&vec![0u8; 64 << 20]);
+        let mut iccp = b"icc\0\0".to_vec();
+        iccp.extend_from_slice(&inflated);
+        let mut ztxt = b"Comment\0\0".to_vec();
+        ztxt.extend_from_slice(&inflated);
+        let mut itxt = b"Comment\0\x01\0\0\0".to_vec();
+        itxt.extend_from_slice(&inflated);
+        // A 2 x 1 grey image: filter byte 0, then 0 and 255.
+        let idat = fdeflate::compress_to_vec(&[0, 0, 255]);
+        let png = png_chunks(
+            2,
+            1,
+            0,
+            8,
+            &[(b"iCCP", iccp), (b"zTXt", ztxt), (b"iTXt", itxt)],
+            &idat,
+        );
+        // A budget of 1 MiB: inflating any of the chunks would exceed it.
+        let tight = MemoryBudget { bytes: 1 << 20 };
+        let img = decode_with(
+            &png,
+            ImageFormat::Png,
+            Some(ColorSpace::Linear),
+            Path::new("m.png"),
+            tight,
+        )
+        .unwrap();
+        assert_eq!((img.texture.width(), img.texture.height()), (2, 1));
+        assert_eq!(img.texture.texel(0, 0).x, 0.0);
+        assert_eq!(img.texture.texel(1, 0).x, 1.0);
+    }
+
+    #[test]
+    fn png_palettes_and_low_depths_expand_as_before() {
+        use image::ImageEncoder;
+        // 1-bit grey through the `image` encoder's L8 is not available;
+        // a palette image built by hand: 2 x 1, palette (red, blue), tRNS
+        // making blue half transparent.
+        let idat = fdeflate::compress_to_vec(&[0, 0b0100_0000]);
+        let png = png_chunks(
+            2,
+            1,
+            3,
+            1,
+            &[
+                (b"PLTE", vec![255, 0, 0, 0, 0, 255]),
+                (b"tRNS", vec![255, 128]),
+            ],
+            &idat,
+        );
+        let img = decode_with(
+            &png,
+            ImageFormat::Png,
+            Some(ColorSpace::Linear),
+            Path::new("p.png"),
+            MemoryBudget::DEFAULT,
+        )
+        .unwrap();
+        assert_eq!((img.texture.channels(), img.depth), (4, BitDepth::U8));
+        assert_eq!(img.texture.texel(0, 0), glam::Vec4::new(1.0, 0.0, 0.0, 1.0));
+        assert_eq!(
+            img.texture.texel(1, 0),
+            glam::Vec4::new(0.0, 0.0, 1.0, 128.0 / 255.0)
+        );
+        // 16-bit grey+alpha keeps 16 bits.
+        let px: [u16; 2] = [1000, 65535];
+        let bytes: Vec<u8> = px.iter().flat_map(|v| v.to_ne_bytes()).collect();
+        let mut buf = Vec::new();
+        image::codecs::png::PngEncoder::new(&mut buf)
+            .write_image(&bytes, 1, 1, image::ExtendedColorType::La16)
+            .unwrap();
+        let img = decode_with(
+            &buf,
+            ImageFormat::Png,
+            Some(ColorSpace::Linear),
+            Path::new("g.png"),
+            MemoryBudget::DEFAULT,
+        )
+        .unwrap();
+        assert_eq!((img.texture.channels(), img.depth), (2, BitDepth::U16));
+        assert_eq!(img.texture.texel(0, 0).x, 1000.0 / 65535.0);
+    }
+
+    #[test]
+    fn an_exr_declaring_a_huge_image_is_over_budget() {
+        let small = Texture::new(8, 8, 3, vec![0.5; 8 * 8 * 3]).unwrap();
+        let opts = crate::table::SaveOptions {
+            format: ImageFormat::Exr,
+            depth: BitDepth::F32,
+            space: ColorSpace::Linear,
+        };
+        let mut exr = crate::table::encode(&small, opts, Path::new("s.exr")).unwrap();
+        let ok = decode_with(
+            &exr,
+            ImageFormat::Exr,
+            None,
+            Path::new("s.exr"),
+            MemoryBudget::DEFAULT,
+        )
+        .unwrap();
+        assert_eq!(ok.texture.width(), 8);
+        // Patch the data window (box2i: xmin, ymin, xmax, ymax) to 20000^2.
+        let key = b"dataWindow\0box2i\0";
+        let at = exr.windows(key.len()).position(|w| w == key).unwrap() + key.len() + 4;
+        exr[at + 8..at + 12].copy_from_slice(&19_999i32.to_le_bytes());
+        exr[at + 12..at + 16].copy_from_slice(&19_999i32.to_le_bytes());
+        let e = decode_with(
+            &exr,
+            ImageFormat::Exr,
+            None,
+            Path::new("b.exr"),
+            MemoryBudget::DEFAULT,
+        )
+        .unwrap_err();
+        assert!(
+            matches!(
+                e,
+                TableError::OverBudget {
+                    width: 20000,
+                    height: 20000,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn devices_and_folders_are_refused_by_load() {
+        let dir = std::env::temp_dir().join(format!("proctex-dev-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("folder.png")).unwrap();
+        let e = load(&dir.join("folder.png"), None).unwrap_err().to_string();
+        assert!(e.contains("folder.png") && e.contains("a folder"), "{e}");
+        // A device under an image name.
+        let link = dir.join("zero.png");
+        let _ = std::fs::remove_file(&link);
+        std::os::unix::fs::symlink("/dev/zero", &link).unwrap();
+        let e = load(&link, None).unwrap_err().to_string();
+        assert!(e.contains("zero.png") && e.contains("a device"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -42,7 +42,7 @@ pub use error::TableError;
 pub use filter::{Filter, FILTER_NAMES};
 pub use load::{load, BitDepth, ColorSpace, ImageFormat, LoadedImage};
 pub use mipmap::MipMap;
-pub use resample::{resample, resample_into};
+pub use resample::{resample, resample_into, Resampler};
 pub use sampler::{TableTexture, TexelGrad};
 pub use save::{encode, save, SaveOptions};
 pub use texture::Texture;

@@ -15,7 +15,7 @@
 
 use super::error::TableError;
 use super::filter::Filter;
-use super::grid::{grid_into, Source};
+use super::grid::{grid_rows_into, Source};
 use super::prefilter::prefilter;
 use super::texture::{check_size, Texture};
 use super::wrap::WrapMode;
@@ -123,47 +123,127 @@ pub fn resample_into(
     wrap: WrapMode,
     out: &mut Texture,
 ) -> Result<(), TableError> {
-    let (new_w, new_h) = (out.width(), out.height());
     if out.channels() != tex.channels() {
         return Err(TableError::ChannelMismatch {
             expected: tex.channels(),
             got: out.channels(),
         });
     }
-    let (bw, bh) = (new_w.min(tex.width()), new_h.min(tex.height()));
-    let reduced;
-    let base = if (bw, bh) == (tex.width(), tex.height()) {
-        tex
-    } else {
-        reduced = box_downsample(tex, bw, bh)?;
-        &reduced
-    };
-    if (bw, bh) == (new_w, new_h) {
-        out.data_mut().copy_from_slice(base.data());
-        return Ok(());
-    }
-    let (sx, sy) = (bw as f64 / new_w as f64, bh as f64 / new_h as f64);
-    // The filter reads the texels, or their B-spline coefficients.
-    let coef = filter.needs_prefilter().then(|| prefilter(base, wrap));
-    let (tab, pad) = coef.as_ref().map_or((base, [0, 0]), |c| (&c.grid, c.pad));
-    let src = Source {
-        tab,
-        pad,
-        size: [bw, bh],
-        wrap,
-    };
-    // Grid coordinates are finite and below 2^15: `Filter::taps` needs none
-    // of the sampler's range policy, and the result equals one
-    // `TableTexture::interpolate` per output texel, bit for bit.
-    grid_into(
-        &src,
-        &|t| filter.taps(t),
-        new_w,
-        new_h,
-        [sx, sy],
-        out.data_mut(),
-    );
+    Resampler::new(tex, out.width(), out.height(), filter, wrap)?.rows_into(0, out.data_mut());
     Ok(())
+}
+
+/// A resampling prepared once (the box reduction of shrinking axes and the
+/// B-spline coefficients), whose output rows are then computed band by
+/// band with [`Resampler::rows_into`]: what `proctex resample` streams, so
+/// the output image is never held whole. Rows are the same bits as
+/// [`resample`]'s, whatever the bands.
+pub struct Resampler<'a> {
+    base: std::borrow::Cow<'a, Texture>,
+    coef: Option<super::prefilter::Coefficients>,
+    filter: Filter,
+    wrap: WrapMode,
+    size: [usize; 2],
+}
+
+impl<'a> Resampler<'a> {
+    /// Prepares resampling `tex` to `new_w x new_h` (see [`resample`]).
+    /// The output is never allocated here, so it may be larger than a
+    /// table: each side up to [`Resampler::MAX_SIDE`].
+    ///
+    /// # Errors
+    /// [`TableError::ZeroSize`] / [`TableError::TooLarge`] for a bad target
+    /// size.
+    pub fn new(
+        tex: &'a Texture,
+        new_w: usize,
+        new_h: usize,
+        filter: Filter,
+        wrap: WrapMode,
+    ) -> Result<Self, TableError> {
+        let name = "resample target";
+        if new_w == 0 || new_h == 0 {
+            check_size(name, new_w, new_h)?;
+        }
+        if new_w > Self::MAX_SIDE || new_h > Self::MAX_SIDE {
+            return Err(TableError::TooLarge {
+                name: name.to_owned(),
+                width: new_w,
+                height: new_h,
+                max_side: Self::MAX_SIDE,
+                max_texels: Self::MAX_SIDE * Self::MAX_SIDE,
+            });
+        }
+        let (bw, bh) = (new_w.min(tex.width()), new_h.min(tex.height()));
+        let base = if (bw, bh) == (tex.width(), tex.height()) {
+            std::borrow::Cow::Borrowed(tex)
+        } else {
+            std::borrow::Cow::Owned(box_downsample(tex, bw, bh)?)
+        };
+        // The filter reads the texels, or their B-spline coefficients.
+        let magnifies = (bw, bh) != (new_w, new_h);
+        let coef = (magnifies && filter.needs_prefilter()).then(|| prefilter(&base, wrap));
+        Ok(Resampler {
+            base,
+            coef,
+            filter,
+            wrap,
+            size: [new_w, new_h],
+        })
+    }
+
+    /// Largest output side: 65536 (rows are computed band by band, so
+    /// only the input is held whole).
+    pub const MAX_SIDE: usize = 1 << 16;
+
+    /// Output width and height.
+    #[must_use]
+    pub fn size(&self) -> [usize; 2] {
+        self.size
+    }
+
+    /// Channels per texel (the input's).
+    #[must_use]
+    pub fn channels(&self) -> usize {
+        self.base.channels()
+    }
+
+    /// Output rows `y0..` into `out` (as many whole rows as it holds,
+    /// interleaved channels).
+    ///
+    /// # Panics
+    /// If `out` is not whole rows or the rows pass the output height.
+    pub fn rows_into(&self, y0: usize, out: &mut [f32]) {
+        let [new_w, new_h] = self.size;
+        let line = new_w * self.channels();
+        let rows = out.len() / line;
+        assert!(
+            out.len() == rows * line && y0 + rows <= new_h,
+            "rows_into: whole rows inside the output"
+        );
+        let base = &*self.base;
+        let (bw, bh) = (base.width(), base.height());
+        if (bw, bh) == (new_w, new_h) {
+            out.copy_from_slice(&base.data()[y0 * line..(y0 + rows) * line]);
+            return;
+        }
+        let (sx, sy) = (bw as f64 / new_w as f64, bh as f64 / new_h as f64);
+        let (tab, pad) = self
+            .coef
+            .as_ref()
+            .map_or((base, [0, 0]), |c| (&c.grid, c.pad));
+        let src = Source {
+            tab,
+            pad,
+            size: [bw, bh],
+            wrap: self.wrap,
+        };
+        // Grid coordinates are finite and below 2^15: `Filter::taps` needs
+        // none of the sampler's range policy, and the result equals one
+        // `TableTexture::interpolate` per output texel, bit for bit.
+        let filter = self.filter;
+        grid_rows_into(&src, &|t| filter.taps(t), new_w, new_h, [sx, sy], y0, out);
+    }
 }
 
 #[cfg(test)]
@@ -252,6 +332,29 @@ mod tests {
             let v = output_buffer(len);
             assert_eq!(v.len(), len);
             assert!(v.iter().all(|&x| x.to_bits() == 0));
+        }
+    }
+
+    #[test]
+    fn rows_in_any_bands_equal_the_whole_resample() {
+        let t = ramp(9, 7);
+        for f in Filter::ALL {
+            for (w, h) in [(31, 23), (4, 30), (9, 7), (3, 2)] {
+                let want = resample(&t, w, h, f, WrapMode::default()).unwrap();
+                let r = Resampler::new(&t, w, h, f, WrapMode::default()).unwrap();
+                assert_eq!((r.size(), r.channels()), ([w, h], 2));
+                for band in [1, 2, 5, h] {
+                    let mut got = vec![f32::NAN; w * h * 2];
+                    for (k, chunk) in got.chunks_mut(band * w * 2).enumerate() {
+                        r.rows_into(k * band, chunk);
+                    }
+                    let same = got
+                        .iter()
+                        .zip(want.data())
+                        .all(|(a, b)| a.to_bits() == b.to_bits());
+                    assert!(same, "{f} {w}x{h} band {band}");
+                }
+            }
         }
     }
 }

@@ -109,10 +109,11 @@ pub fn load(path: &Path) -> Result<Scene, RenderError> {
 /// # Errors
 /// As [`load`] and [`parse_with`].
 pub fn load_with(path: &Path, overrides: &[String]) -> Result<Scene, RenderError> {
-    let src = std::fs::read_to_string(path).map_err(|source| RenderError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let src = proctex::input::read_text_capped(path, proctex::input::TEXT_CAP, "scene files")
+        .map_err(|source| RenderError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
     parse_with(&src, &path.display().to_string(), &base, overrides)
 }

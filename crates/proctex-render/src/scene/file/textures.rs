@@ -419,17 +419,19 @@ impl Ctx<'_> {
             return Ok((std::borrow::Cow::Borrowed(g), output));
         }
         let path = self.base.join(name);
-        let src = std::fs::read_to_string(&path).map_err(|e| {
-            self.err_caused(
-                span.clone(),
-                format!(
-                    "`{key}`: cannot read texture file '{}': {e}",
-                    path.display()
-                ),
-                Some("description paths are relative to the scene file".into()),
-                Some(e.into()),
-            )
-        })?;
+        let src =
+            proctex::input::read_text_capped(&path, proctex::input::TEXT_CAP, "description files")
+                .map_err(|e| {
+                    self.err_caused(
+                        span.clone(),
+                        format!(
+                            "`{key}`: cannot read texture file '{}': {e}",
+                            path.display()
+                        ),
+                        Some("description paths are relative to the scene file".into()),
+                        Some(e.into()),
+                    )
+                })?;
         self.files.borrow_mut().push(name.to_owned());
         let ovr: Vec<_> = self
             .graph_overrides(name)
