@@ -130,7 +130,7 @@ pub struct Problem {
 /// the report. `Display` gives a one-line summary; the miette report (or
 /// [`GraphError::plain`]) lists every problem with its location.
 #[derive(Debug, thiserror::Error, Diagnostic)]
-#[error("{file}: {} problem(s) found", problems.len())]
+#[error("{file}: {} problem(s) found", problems.len() + omitted)]
 pub struct GraphError {
     /// The file name used in locations.
     pub file: String,
@@ -139,6 +139,45 @@ pub struct GraphError {
     /// The problems, in source order.
     #[related]
     pub problems: Vec<Problem>,
+    /// Problems found beyond the first [`MAX_PROBLEMS`], counted but not
+    /// kept.
+    pub omitted: usize,
+}
+
+/// Problems kept and reported per description: the first 50 found; the
+/// rest are counted ("and N more"), so a file with 60,000 bad keys is
+/// reported in linear time and a few kilobytes.
+pub const MAX_PROBLEMS: usize = 50;
+
+/// Source lines longer than this (in bytes) are not echoed whole: the
+/// report shows [`EXCERPT`] characters either side of the problem.
+pub const MAX_ECHO: usize = 400;
+/// Characters shown either side of a problem on a long line.
+pub const EXCERPT: usize = 60;
+
+/// The line holding byte `offset`, cut to [`EXCERPT`] characters either
+/// side of it (with `…` where cut), and the column of `offset` in it.
+fn excerpt(src: &str, offset: usize) -> (String, usize) {
+    let mut off = offset.min(src.len());
+    while !src.is_char_boundary(off) {
+        off -= 1;
+    }
+    let start = src[..off].rfind('\n').map_or(0, |i| i + 1);
+    let end = src[off..].find('\n').map_or(src.len(), |i| off + i);
+    let before: Vec<char> = src[start..off].chars().rev().take(EXCERPT + 1).collect();
+    let after: String = src[off..end].chars().take(EXCERPT + 1).collect();
+    let mut line = String::new();
+    let mut col = before.len().min(EXCERPT);
+    if before.len() > EXCERPT {
+        line.push('…');
+        col += 1;
+    }
+    line.extend(before.iter().take(EXCERPT).rev());
+    line.extend(after.chars().take(EXCERPT));
+    if after.chars().count() > EXCERPT {
+        line.push('…');
+    }
+    (line, col)
 }
 
 impl GraphError {
@@ -147,8 +186,8 @@ impl GraphError {
     pub fn summary(&self) -> String {
         match self.problems.as_slice() {
             [] => format!("{}: invalid description", self.file),
-            [p] => p.to_string(),
-            [p, rest @ ..] => format!("{p} (and {} more problem(s))", rest.len()),
+            [p] if self.omitted == 0 => p.to_string(),
+            [p, rest @ ..] => format!("{p} (and {} more problem(s))", rest.len() + self.omitted),
         }
     }
 
@@ -165,6 +204,37 @@ impl GraphError {
             }
             s.push('\n');
         }
+        s.push_str(&self.omitted_line());
+        s
+    }
+
+    /// `... and N more problem(s)` (empty when none were omitted).
+    fn omitted_line(&self) -> String {
+        if self.omitted == 0 {
+            return String::new();
+        }
+        format!(
+            "... and {} more problem(s) not shown (the first {MAX_PROBLEMS} are listed)\n",
+            self.omitted
+        )
+    }
+
+    /// Every problem with a cut excerpt of its line, for sources with
+    /// lines too long to echo.
+    fn excerpts(&self) -> String {
+        let src = self.src.inner();
+        let mut s = String::new();
+        for p in &self.problems {
+            let (line, col) = excerpt(src, p.span.offset());
+            s.push_str(&format!(
+                "error: {p}\n  | {line}\n  | {}^ {}\n",
+                " ".repeat(col),
+                p.label
+            ));
+            if let Some(h) = &p.help {
+                s.push_str(&format!("  help: {h}\n"));
+            }
+        }
         s
     }
 
@@ -176,10 +246,30 @@ impl GraphError {
         } else {
             miette::GraphicalReportHandler::new_themed(miette::GraphicalTheme::unicode_nocolor())
         };
+        let src = self.src.inner();
+        let long_line = self.problems.iter().any(|p| {
+            let off = p.span.offset().min(src.len());
+            let start = src.as_bytes()[..off]
+                .iter()
+                .rposition(|&b| b == b'\n')
+                .map_or(0, |i| i + 1);
+            let end = src.as_bytes()[off..]
+                .iter()
+                .position(|&b| b == b'\n')
+                .map_or(src.len(), |i| off + i);
+            end - start > MAX_ECHO
+        });
+        if long_line {
+            let mut out = format!("error: {self}\n");
+            out.push_str(&self.excerpts());
+            out.push_str(&self.omitted_line());
+            return out;
+        }
         let mut out = String::new();
         if handler.render_report(&mut out, self).is_err() {
             return self.plain();
         }
+        out.push_str(&self.omitted_line());
         out
     }
 
@@ -196,6 +286,8 @@ pub(crate) struct Diags<'s> {
     pub file: String,
     pub src: &'s str,
     pub problems: Vec<Problem>,
+    /// Problems past [`MAX_PROBLEMS`], counted only.
+    pub omitted: usize,
 }
 
 impl<'s> Diags<'s> {
@@ -204,6 +296,7 @@ impl<'s> Diags<'s> {
             file: file.to_owned(),
             src,
             problems: Vec::new(),
+            omitted: 0,
         }
     }
 
@@ -216,6 +309,12 @@ impl<'s> Diags<'s> {
         label: impl fmt::Display,
         help: Option<String>,
     ) {
+        // Past the cap nothing is located or formatted: linear in the
+        // number of problems, whatever their count.
+        if self.problems.len() >= MAX_PROBLEMS {
+            self.omitted += 1;
+            return;
+        }
         let start = span.start.min(self.src.len());
         let end = span.end.clamp(start, self.src.len());
         let (line, column) = line_col(self.src, start);
@@ -242,6 +341,7 @@ impl<'s> Diags<'s> {
             src: NamedSource::new(self.file.clone(), self.src.to_owned()),
             file: self.file,
             problems: self.problems,
+            omitted: self.omitted,
         }
     }
 }
@@ -273,14 +373,25 @@ pub fn did_you_mean<'a>(
     name: &str,
     candidates: impl IntoIterator<Item = &'a str>,
 ) -> Option<&'a str> {
-    let limit = (name.chars().count() / 3).max(2);
+    // Bounded: a name longer than any plausible misspelling gets no
+    // suggestion, and candidates whose length alone puts them out of reach
+    // are skipped, so the search is linear in the candidates.
+    let len = name.chars().count();
+    if len > MAX_SUGGEST_LEN {
+        return None;
+    }
+    let limit = (len / 3).max(2);
     candidates
         .into_iter()
+        .filter(|c| c.chars().count().abs_diff(len) <= limit && c.len() <= 4 * MAX_SUGGEST_LEN)
         .map(|c| (levenshtein(name, c), c))
         .filter(|(d, _)| *d <= limit)
         .min_by_key(|(d, _)| *d)
         .map(|(_, c)| c)
 }
+
+/// Longest name (in characters) that gets a "did you mean" suggestion.
+pub const MAX_SUGGEST_LEN: usize = 64;
 
 fn levenshtein(a: &str, b: &str) -> usize {
     let b: Vec<char> = b.chars().collect();
@@ -317,5 +428,43 @@ mod tests {
     fn suggestions() {
         assert_eq!(did_you_mean("octavs", ["octaves", "gain"]), Some("octaves"));
         assert_eq!(did_you_mean("zzzzzz", ["octaves", "gain"]), None);
+        // Bounded: a very long name gets none, and a candidate of another
+        // length than the limit allows is not compared.
+        let long = "o".repeat(100_000);
+        assert_eq!(did_you_mean(&long, ["octaves"]), None);
+        assert_eq!(did_you_mean("octaves_and_more", ["octaves"]), None);
+    }
+
+    #[test]
+    fn problems_past_the_cap_are_counted_not_kept() {
+        let src = "x\n".repeat(200);
+        let mut d = Diags::new("f.toml", &src);
+        for i in 0..200 {
+            d.push(ErrorKind::UnknownKey, 2 * i..2 * i + 1, "bad", "here", None);
+        }
+        let e = d.into_error();
+        assert_eq!((e.problems.len(), e.omitted), (MAX_PROBLEMS, 150));
+        assert!(e.to_string().contains("200 problem(s)"), "{e}");
+        let r = e.report(false);
+        assert!(r.contains("and 150 more problem(s)"), "{r}");
+        assert!(e.plain().contains("and 150 more problem(s)"));
+        assert!(e.summary().contains("and 199 more"), "{}", e.summary());
+    }
+
+    #[test]
+    fn long_lines_are_cut_around_the_problem() {
+        let src = format!("{}BAD{}", "a".repeat(100_000), "b".repeat(100_000));
+        let mut d = Diags::new("f.toml", &src);
+        d.push(ErrorKind::Syntax, 100_000..100_003, "bad", "here", None);
+        let r = d.into_error().report(false);
+        assert!(r.len() < 1000, "{} bytes", r.len());
+        assert!(r.contains("f.toml:1:100001"), "{r}");
+        let cut = format!("…{}BAD{}…", "a".repeat(EXCERPT), "b".repeat(EXCERPT - 3));
+        assert!(r.contains(&cut), "{r}");
+        // The caret sits under the problem.
+        let lines: Vec<&str> = r.lines().collect();
+        let i = lines.iter().position(|l| l.contains("BAD")).unwrap();
+        let col = |l: &str, pat: &str| l[..l.find(pat).unwrap()].chars().count();
+        assert_eq!(col(lines[i], "BAD"), col(lines[i + 1], "^"), "{r}");
     }
 }

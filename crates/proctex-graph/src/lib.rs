@@ -31,12 +31,14 @@
 //! [`nodes`] (one file per node category), [`bake`] (parallel row bands),
 //! [`mod@reference`] (the generated node reference), [`error`], [`window`]
 //! (tile-exact windows of a virtual image), [`gradient`] (a scalar output's
-//! gradient as an output).
+//! gradient as an output), [`cost`] (the work estimate checked before a
+//! bake).
 
 #![warn(missing_docs)]
 
 pub mod bake;
 pub mod compile;
+pub mod cost;
 pub mod error;
 pub mod gradient;
 pub mod nodes;

@@ -187,17 +187,19 @@ impl Graph {
     /// read is one problem naming the path and the OS error.
     pub fn parse_file(path: &std::path::Path, overrides: &[String]) -> Result<Graph, GraphError> {
         let file = path.display().to_string();
-        let src = std::fs::read_to_string(path).map_err(|e| {
-            let mut d = Diags::new(&file, "");
-            d.push(
-                ErrorKind::Build,
-                0..0,
-                format!("cannot read '{file}': {e}"),
-                "this file",
-                None,
-            );
-            d.into_error()
-        })?;
+        let src =
+            proctex::input::read_text_capped(path, proctex::input::TEXT_CAP, "description files")
+                .map_err(|e| {
+                let mut d = Diags::new(&file, "");
+                d.push(
+                    ErrorKind::Build,
+                    0..0,
+                    format!("cannot read '{file}': {e}"),
+                    "this file",
+                    None,
+                );
+                d.into_error()
+            })?;
         let mut g = Graph::parse(&file, &src, overrides)?;
         g.base_dir = Some(base_dir_of(path));
         Ok(g)
@@ -384,6 +386,27 @@ fn type_name(v: &DeValue<'_>) -> &'static str {
     }
 }
 
+/// A scalar value as the user wrote it (`2`, `2.5`, `"two"`), else its
+/// type (`an array`), for messages.
+fn toml_text(v: &DeValue<'_>) -> String {
+    match v {
+        DeValue::Integer(i) => cut(i.as_str()),
+        DeValue::Float(f) => cut(f.as_str()),
+        DeValue::String(s) => format!("\"{}\"", cut(s)),
+        DeValue::Boolean(b) => b.to_string(),
+        other => type_name(other).to_owned(),
+    }
+}
+
+/// `s`, cut to 40 characters (with `…`) for messages.
+fn cut(s: &str) -> String {
+    if s.chars().count() <= 40 {
+        s.to_owned()
+    } else {
+        s.chars().take(39).chain(['…']).collect()
+    }
+}
+
 fn as_number(v: &DeValue<'_>) -> Option<f64> {
     match v {
         DeValue::Integer(i) => i64::from_str_radix(i.as_str(), i.radix())
@@ -479,12 +502,7 @@ fn parse_inner(
                 _ => d.push(
                     ErrorKind::Version,
                     v.span(),
-                    format!(
-                        "unsupported version {}",
-                        v.get_ref()
-                            .as_str()
-                            .map_or_else(|| format!("{:?}", as_number(v.get_ref())), str::to_owned)
-                    ),
+                    format!("unsupported version {}", toml_text(v.get_ref())),
                     "this version",
                     Some(format!("this proctex reads `version = {VERSION}`")),
                 ),
@@ -1030,6 +1048,12 @@ fn check_node<'a>(
                 Some(x) if x >= min && x <= max => Some(Arg::Int(x)),
                 Some(x) => {
                     range(d, format!("{x}"), format!("integers in [{min}, {max}]"));
+                    None
+                }
+                // An integer TOML holds but i64 does not: out of range, not
+                // a wrong type.
+                None if matches!(v, DeValue::Integer(_)) => {
+                    range(d, toml_text(v), format!("integers in [{min}, {max}]"));
                     None
                 }
                 None => {

@@ -68,6 +68,22 @@ impl<K: Kernel<N>, const N: usize> Op for NAry<K, N> {
     }
 }
 
+/// `clamp`: constant bounds must be ordered (with varying ones, where
+/// `min > max` the result is `max`: the kernel is `max(x, min).min(max)`).
+fn build_clamp(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
+    if let (Some(lo), Some(hi)) = (a.constant("min"), a.constant("max")) {
+        if lo > hi {
+            return Err(BuildError::Invalid(format!(
+                "{} is greater than `max` = {}; clamp needs min <= max",
+                proctex::param::fmt_num(lo),
+                proctex::param::fmt_num(hi)
+            ))
+            .at("min"));
+        }
+    }
+    nary::<Clamp, 3>(b, a, ["input", "min", "max"])
+}
+
 fn nary<K: Kernel<N>, const N: usize>(
     b: &mut Builder,
     a: &Args,
@@ -316,7 +332,7 @@ pub const SPECS: &[NodeSpec] = &[
         output: ValueType::Scalar,
         params: &[X, p::num("min", Range::closed(f64::NEG_INFINITY, f64::INFINITY), 0.0, "lower bound"), p::num("max", Range::closed(f64::NEG_INFINITY, f64::INFINITY), 1.0, "upper bound")],
         tiling: Tiling::Transparent,
-        build: |b, a| nary::<Clamp, 3>(b, a, ["input", "min", "max"]),
+        build: build_clamp,
     },
     NodeSpec {
         name: "remap",

@@ -284,7 +284,8 @@ pub const SPECS: &[NodeSpec] = &[
         params: &[
             p::DOMAIN,
             p::SEED,
-            p::int("size", 2, 4096, 256, "table side in samples (the library's limits apply)"),
+            // The library's smallest grid; 4096 keeps a table under 200 MB.
+            p::int("size", proctex::spectral::fourier::MIN_GRID as i64, 4096, 256, "table side in samples"),
             p::cnum("tile", Range::closed(1e-6, 1e6), 1.0, "the table's period in domain units"),
             p::choice(
                 "shape",
