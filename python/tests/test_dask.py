@@ -84,7 +84,7 @@ def client():
 def test_cluster_bake_equals_the_cli_chunk_for_chunk(client, cli, tmp_path):
     n, chunk = (16384, 4096) if BIG else (4096, 1024)
     out = tmp_path / "fbm.npy"
-    cli("bake", "fbm", "-o", out, "--size", f"{n}x{n}", "--output", "height", "-q")
+    cli("bake", "fbm", "-o", out, "--size", f"{n}x{n}", "--output-name", "height", "-q")
     expected = np.load(out, mmap_mode="r")
     tex = proctex.Texture.preset("fbm")
     arr = client.persist(proctex.dask.bake(tex, shape=(n, n), chunks=chunk, output="height"))

@@ -54,7 +54,7 @@ def test_nodes_describe_every_node_type(cli):
 # --- bakes equal the CLI ----------------------------------------------------
 
 CASES = [
-    ("fbm", {}, ["--output", "height"], dict(output="height")),
+    ("fbm", {}, ["--output-name", "height"], dict(output="height")),
     ("fbm", {}, ["--seed", "9", "--size", "70x40"], dict(seed=9, width=70, height=40)),
     ("marble", {}, ["--seed", "3"], dict(seed=3)),
     ("wood", {}, ["--scale", "2.5"], dict(scale=2.5)),

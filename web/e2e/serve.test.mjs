@@ -276,11 +276,11 @@ test('an exported PNG equals the file proctex bake writes', async () => {
   await waitFrame(page, gen + 1);
   await page.click('#open-export');
   await page.check('input[name=kind][value=png16]');
-  const want = 'proctex bake marble.toml -o marble-height.png --size 512x512 --seed 5 --output height';
+  const want = 'proctex bake marble.toml -o marble-height.png --size 512x512 --seed 5 --output-name height';
   await page.waitForFunction((w) => document.getElementById('export-cmd').textContent === w, want);
   const [d2] = await Promise.all([page.waitForEvent('download'), page.click('#export-go')]);
   await d2.saveAs(join(dir, 'downloaded16.png'));
-  bake(dir, ['bake', 'marble.toml', '-o', 'baked16.png', '--size', '512x512', '--seed', '5', '--output', 'height', '-q']);
+  bake(dir, ['bake', 'marble.toml', '-o', 'baked16.png', '--size', '512x512', '--seed', '5', '--output-name', 'height', '-q']);
   assert.ok(readFileSync(join(dir, 'downloaded16.png')).equals(readFileSync(join(dir, 'baked16.png'))));
 });
 

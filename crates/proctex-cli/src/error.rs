@@ -43,6 +43,27 @@ pub enum CliError {
     /// a scene file's problem with the offending source.
     #[error(transparent)]
     Render(Box<proctex_render::RenderError>),
+    /// Writing to standard output failed (a closed pipe ends the command
+    /// quietly instead, see [`crate::console`]).
+    #[error("cannot write to standard output: {0}")]
+    Stdout(#[source] std::io::Error),
+    /// A float output (EXR, NPY) would store a NaN or infinite value.
+    #[error(
+        "cannot write '{}': pixel ({x}, {y}) is {value}; EXR and NPY outputs must be finite \
+         (a value overflowed, e.g. `mul` by a huge constant or `sin` of a huge argument); \
+         no file was written. PNG clamps to [0, 1] and stores NaN as 0",
+        path.display()
+    )]
+    NonFinite {
+        /// The output path.
+        path: PathBuf,
+        /// Column of the first such pixel.
+        x: usize,
+        /// Row of the first such pixel (0 at the top).
+        y: usize,
+        /// `NaN`, `inf` or `-inf`.
+        value: String,
+    },
     /// Image encoding failed.
     #[error("cannot encode '{}': {message}", path.display())]
     Encode {
@@ -66,7 +87,22 @@ impl CliError {
             miette::GraphicalTheme::unicode_nocolor()
         };
         match self {
-            CliError::Graph(e) => e.report(color),
+            CliError::Graph(e) => {
+                let mut s = e.report(color);
+                // Problems in a built-in preset point into its source, which
+                // is not a file the user has: say how to get one.
+                if let Some(name) = e
+                    .file
+                    .strip_prefix("built-in preset `")
+                    .and_then(|r| r.strip_suffix('`'))
+                {
+                    s.push_str(&format!(
+                        "note: `{name}` is a built-in preset, not a file; \
+                         `proctex show {name} > {name}.toml` writes its description to edit\n"
+                    ));
+                }
+                s
+            }
             CliError::Render(e) => match e.as_ref() {
                 RenderError::Scene(d) => {
                     // The header is the one-line message (`error: FILE:LINE:COL:

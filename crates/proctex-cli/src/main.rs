@@ -1,17 +1,22 @@
 //! The `proctex` command: list, bake and compare procedural textures.
 //!
-//! Exit codes: 0 success, 2 bad input (unknown preset, bad size, unwritable
-//! output, ...), with a one-line message on stderr. Output files are written
-//! to a temporary file beside the target and renamed into place, so an
-//! interrupted or failed run never leaves a truncated image.
+//! Exit codes: 0 success (also when the reader of standard output closed
+//! the pipe early, as in `proctex list | head -1`), 2 bad input (unknown
+//! preset, bad size, unwritable output, a failed write to standard
+//! output, ...), with a message on stderr; 130, 143 or 129 after SIGINT,
+//! SIGTERM or SIGHUP. Output files are written to a temporary file beside
+//! the target and renamed into place, so an interrupted or failed run never
+//! leaves a truncated image, nor its temporary file.
 
+mod cleanup;
 mod cmd;
+mod console;
 mod error;
 mod output;
 mod stream;
 mod texture;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use std::process::ExitCode;
 
 /// Procedural, solid and table textures.
@@ -44,10 +49,18 @@ enum Command {
     Spectrum(cmd::spectrum::Args),
     /// Edit a description in the browser with a live preview (local web app).
     Serve(cmd::serve::Args),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
+    Completions(cmd::completions::Args),
+    /// Print (or write) the man page, generated from these definitions.
+    Man(cmd::man::Args),
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    cleanup::install();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return clap_exit(&e),
+    };
     let result = match cli.command {
         Command::List(a) => cmd::list::run(a),
         Command::Bake(a) => cmd::bake::run(a),
@@ -59,12 +72,33 @@ fn main() -> ExitCode {
         Command::Render(a) => cmd::render::run(a),
         Command::Spectrum(a) => cmd::spectrum::run(a),
         Command::Serve(a) => cmd::serve::run(a),
+        Command::Completions(a) => cmd::completions::run(a, Cli::command()),
+        Command::Man(a) => cmd::man::run(a, Cli::command()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(error::CliError::Stdout(e)) if console::is_closed_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
-            use std::io::IsTerminal;
-            eprint!("{}", e.report(std::io::stderr().is_terminal()));
+            console::err_text(&e.report(console::color_stderr()));
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Prints clap's help, version or usage error and picks the exit code:
+/// help and version are 0 only if they were written (a closed pipe also
+/// counts as written), a usage error is 2.
+fn clap_exit(e: &clap::Error) -> ExitCode {
+    use std::io::Write;
+    let printed = e.print().and_then(|()| std::io::stdout().flush());
+    if e.exit_code() != 0 {
+        return ExitCode::from(2);
+    }
+    match printed {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if console::is_closed_pipe(&e) => ExitCode::SUCCESS,
+        Err(e) => {
+            console::note!("error: cannot write to standard output: {e}");
             ExitCode::from(2)
         }
     }

@@ -43,7 +43,7 @@ impl SizeLimit {
         max_side: 65_536,
         max_pixels: 1 << 32,
         bytes_per_pixel: 6,
-        reason: "the uncompressed 16-bit RGB data alone",
+        reason: "the uncompressed 16-bit RGB data alone takes",
     };
 }
 
@@ -77,9 +77,9 @@ pub fn parse_size(s: &str, limit: &SizeLimit) -> Result<(u32, u32), CliError> {
     let side = u64::from(limit.max_side);
     let px = w.saturating_mul(h);
     if w > side || h > side || px > limit.max_pixels {
-        let gib = px.saturating_mul(limit.bytes_per_pixel) as f64 / f64::from(1u32 << 30);
+        let need = proctex::input::human_bytes(px.saturating_mul(limit.bytes_per_pixel));
         return Err(bad(format!(
-            "'{s}' is too large: each side at most {} and at most {} pixels in all ({} would need {gib:.1} GiB)",
+            "'{s}' is too large: each side at most {} and at most {} pixels in all ({}: {need} at this size)",
             limit.max_side, limit.max_pixels, limit.reason
         )));
     }
@@ -87,32 +87,36 @@ pub fn parse_size(s: &str, limit: &SizeLimit) -> Result<(u32, u32), CliError> {
     Ok((w as u32, h as u32))
 }
 
-/// An output file written atomically: bytes go to a temporary file beside
-/// the target (`.NAME.PID.tmp`, same folder so the rename cannot cross file
-/// systems) and [`commit`](Self::commit) syncs it and renames it over the
-/// target. Dropping it uncommitted (an error, a panic) removes the
-/// temporary file, so a failed run leaves no partial file under the requested
-/// name and an existing file there untouched.
+/// An output file written atomically: bytes go to a temporary file in the
+/// target's folder (so the rename cannot cross file systems), created by
+/// `tempfile` with an unpredictable name (`.proctex-XXXXXX.tmp`, short
+/// whatever the target's name) and `O_EXCL`, so a file or symlink planted
+/// there is never opened, followed or truncated. [`commit`](Self::commit)
+/// syncs it and renames it over the target (replacing a symlink at the
+/// target, not writing through it; an existing target's permissions are
+/// kept). Dropping it uncommitted (an error, a panic) removes the
+/// temporary file, and so does SIGINT/SIGTERM/SIGHUP ([`crate::cleanup`]),
+/// so a failed or interrupted run leaves no partial file and an existing
+/// file under the requested name untouched.
 ///
 /// Used by every command: streamed bakes write through
 /// [`writer`](Self::writer) band by band, in-memory encoders hand over their
 /// bytes with [`commit_bytes`](Self::commit_bytes).
 pub struct AtomicFile {
     target: PathBuf,
-    /// The temporary file (None for an in-memory output).
-    tmp: Option<PathBuf>,
     /// `Some` until `commit` takes it.
     file: Option<Sink>,
     /// Where an in-memory output's bytes go on commit.
     memory: Option<MemoryOutput>,
-    done: bool,
+    /// The registration of the temporary file with [`crate::cleanup`].
+    pending: Option<u64>,
 }
 
 /// Where the bytes of an [`AtomicFile`] go: its temporary file, or memory
 /// (`proctex serve` exports: the same encoders, no file written).
 pub enum Sink {
-    /// The buffered temporary file.
-    File(BufWriter<std::fs::File>),
+    /// The buffered temporary file (removed when dropped).
+    File(BufWriter<tempfile::NamedTempFile>),
     /// A growing buffer.
     Memory(std::io::Cursor<Vec<u8>>),
 }
@@ -152,36 +156,44 @@ impl MemoryOutput {
     }
 }
 
+/// The folder a target is written in (`.` for a bare file name).
+fn folder_of(target: &Path) -> PathBuf {
+    match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
 impl AtomicFile {
     /// Creates the temporary file for `target`.
     ///
     /// # Errors
-    /// [`CliError::Write`] when `target` has no file name or its folder does
-    /// not exist or is not writable: found before any expensive work.
+    /// [`CliError::Write`] when `target` has no file name, is a folder, or
+    /// its folder does not exist or is not writable: found before any
+    /// expensive work.
     pub fn create(target: &Path) -> Result<Self, CliError> {
-        let dir = match target.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        let name = target.file_name().ok_or_else(|| CliError::Write {
-            path: target.to_path_buf(),
-            source: std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file name"),
-        })?;
-        let tmp = dir.join(format!(
-            ".{}.{}.tmp",
-            name.to_string_lossy(),
-            std::process::id()
-        ));
-        let f = std::fs::File::create(&tmp).map_err(|source| CliError::Write {
+        let fail = |source| CliError::Write {
             path: target.to_path_buf(),
             source,
-        })?;
+        };
+        let invalid = |m: &str| fail(std::io::Error::new(std::io::ErrorKind::InvalidInput, m));
+        if target.file_name().is_none() {
+            return Err(invalid("not a file name"));
+        }
+        if target.is_dir() {
+            return Err(invalid("is a folder"));
+        }
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(".proctex-").suffix(".tmp");
+        #[cfg(unix)]
+        builder.permissions(new_file_permissions(target));
+        let tmp = builder.tempfile_in(folder_of(target)).map_err(fail)?;
+        let pending = Some(crate::cleanup::register(tmp.path().to_path_buf()));
         Ok(AtomicFile {
             target: target.to_path_buf(),
-            tmp: Some(tmp),
-            file: Some(Sink::File(BufWriter::with_capacity(1 << 20, f))),
+            file: Some(Sink::File(BufWriter::with_capacity(1 << 20, tmp))),
             memory: None,
-            done: false,
+            pending,
         })
     }
 
@@ -194,10 +206,9 @@ impl AtomicFile {
         (
             AtomicFile {
                 target: target.to_path_buf(),
-                tmp: None,
                 file: Some(Sink::Memory(std::io::Cursor::new(Vec::new()))),
                 memory: Some(mem.clone()),
-                done: false,
+                pending: None,
             },
             mem,
         )
@@ -232,8 +243,18 @@ impl AtomicFile {
     pub fn commit(mut self) -> Result<(), CliError> {
         match self.file.take() {
             Some(Sink::File(f)) => {
-                let f = f.into_inner().map_err(|e| self.err(e.into_error()))?;
-                f.sync_all().map_err(|e| self.err(e))?;
+                let tmp = f.into_inner().map_err(|e| self.err(e.into_error()))?;
+                tmp.as_file().sync_all().map_err(|e| self.err(e))?;
+                // Under the cleanup lock: a signal either removes the
+                // temporary file or sees it renamed, never half of each.
+                let mut list = crate::cleanup::lock();
+                let persisted = tmp.persist(&self.target);
+                if let Some(id) = self.pending.take() {
+                    crate::cleanup::unregister_locked(&mut list, id);
+                }
+                drop(list);
+                // A failed persist hands the file back; dropping it removes it.
+                persisted.map_err(|e| self.err(e.error))?;
             }
             Some(Sink::Memory(m)) => {
                 if let Some(Ok(mut slot)) = self.memory.as_ref().map(|o| o.0.lock()) {
@@ -242,10 +263,6 @@ impl AtomicFile {
             }
             None => {}
         }
-        if let Some(tmp) = &self.tmp {
-            std::fs::rename(tmp, &self.target).map_err(|e| self.err(e))?;
-        }
-        self.done = true;
         Ok(())
     }
 
@@ -263,14 +280,54 @@ impl AtomicFile {
 
 impl Drop for AtomicFile {
     fn drop(&mut self) {
-        if !self.done {
-            // Close before removing (needed on some platforms).
-            self.file = None;
-            if let Some(tmp) = &self.tmp {
-                let _ = std::fs::remove_file(tmp);
+        // The `NamedTempFile` removes itself when dropped (uncommitted).
+        self.file = None;
+        if let Some(id) = self.pending.take() {
+            crate::cleanup::unregister(id);
+        }
+    }
+}
+
+/// The permissions the output gets: an existing target's (an overwrite
+/// keeps its mode), else those of a new file (`0o666` less the umask).
+#[cfg(unix)]
+fn new_file_permissions(target: &Path) -> std::fs::Permissions {
+    use std::os::unix::fs::PermissionsExt;
+    match std::fs::metadata(target) {
+        Ok(m) if m.is_file() => std::fs::Permissions::from_mode(m.permissions().mode() & 0o7777),
+        // `open` applies the umask to this mode.
+        _ => std::fs::Permissions::from_mode(0o666),
+    }
+}
+
+/// Refuses two outputs of one command that name the same file (after
+/// resolving their folders, so `a.png` and `./a.png` are one file): the
+/// later rename would silently replace the earlier output.
+///
+/// # Errors
+/// [`CliError::Invalid`] naming both options and the path.
+pub fn distinct_outputs(outputs: &[(&'static str, &Path)]) -> Result<(), CliError> {
+    let resolve = |p: &Path| -> PathBuf {
+        match (std::fs::canonicalize(folder_of(p)), p.file_name()) {
+            (Ok(dir), Some(name)) => dir.join(name),
+            _ => p.to_path_buf(),
+        }
+    };
+    for (i, (opt_a, a)) in outputs.iter().enumerate() {
+        for (opt_b, b) in &outputs[..i] {
+            if resolve(a) == resolve(b) {
+                return Err(CliError::Invalid {
+                    option: opt_a,
+                    message: format!(
+                        "'{}' is the same file as {opt_b} '{}'; give each output its own path",
+                        a.display(),
+                        b.display()
+                    ),
+                });
             }
         }
     }
+    Ok(())
 }
 
 /// A linear-RGB image as an 8-bit sRGB PNG in memory (renders, galleries),
@@ -395,13 +452,24 @@ mod tests {
             "18446744073709551615",
         ] {
             let e = parse_size(s, &SizeLimit::STREAMED).unwrap_err().to_string();
-            assert!(e.contains("too large") && e.contains("GiB"), "{s}: {e}");
+            assert!(
+                e.contains("too large") && e.contains("iB at this size"),
+                "{s}: {e}"
+            );
         }
         let e = parse_size("20000x20000", &SizeLimit::IN_MEMORY)
             .unwrap_err()
             .to_string();
         // 4e8 pixels * 12 bytes = 4.47 GiB.
-        assert!(e.contains("4.5 GiB") && e.contains("16384"), "{e}");
+        assert!(
+            e.contains("32-bit float RGB: 4.5 GiB at this size") && e.contains("16384"),
+            "{e}"
+        );
+        // A side over the limit of a small image: its real size, not "0.0 GiB".
+        let e = parse_size("65537x1", &SizeLimit::STREAMED)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("384 KiB at this size"), "{e}");
     }
 
     #[test]
@@ -477,5 +545,137 @@ mod tests {
         let (f, mem) = AtomicFile::in_memory(&target);
         drop(f);
         assert_eq!(mem.take(), None);
+    }
+    #[cfg(unix)]
+    #[test]
+    fn planted_symlinks_are_never_followed() {
+        let dir = tempfile::tempdir().unwrap();
+        let victim = dir.path().join("victim");
+        std::fs::write(&victim, b"precious").unwrap();
+        let target = dir.path().join("a.png");
+        // Every name the old scheme (`.NAME.PID.tmp`) could have used for
+        // nearby process ids, and the new prefix with common suffixes.
+        let me = std::process::id();
+        let mut planted = Vec::new();
+        for pid in me.saturating_sub(50)..me + 50 {
+            planted.push(dir.path().join(format!(".a.png.{pid}.tmp")));
+        }
+        for tail in ["", "000000", "aaaaaa", "XXXXXX"] {
+            planted.push(dir.path().join(format!(".proctex-{tail}.tmp")));
+        }
+        for p in &planted {
+            std::os::unix::fs::symlink(&victim, p).unwrap();
+        }
+        let mut f = AtomicFile::create(&target).unwrap();
+        f.writer().write_all(b"pixels").unwrap();
+        f.commit().unwrap();
+        assert_eq!(std::fs::read(&victim).unwrap(), b"precious");
+        assert_eq!(std::fs::read(&target).unwrap(), b"pixels");
+        for p in &planted {
+            assert!(p.symlink_metadata().unwrap().file_type().is_symlink());
+        }
+        // A symlink at the target is replaced, not written through.
+        let link = dir.path().join("link.png");
+        std::os::unix::fs::symlink(&victim, &link).unwrap();
+        AtomicFile::create(&link)
+            .unwrap()
+            .commit_bytes(b"new")
+            .unwrap();
+        assert_eq!(std::fs::read(&victim).unwrap(), b"precious");
+        assert!(!link.symlink_metadata().unwrap().file_type().is_symlink());
+        assert_eq!(std::fs::read(&link).unwrap(), b"new");
+    }
+
+    #[test]
+    fn a_250_byte_name_works() {
+        let dir = tempfile::tempdir().unwrap();
+        let name = format!("{}.png", "n".repeat(246));
+        assert_eq!(name.len(), 250);
+        let target = dir.path().join(&name);
+        AtomicFile::create(&target)
+            .unwrap()
+            .commit_bytes(b"x")
+            .unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"x");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn pending_temporaries_are_registered_until_commit_or_drop() {
+        let dir = tempfile::tempdir().unwrap();
+        let pending = |d: &Path| {
+            crate::cleanup::lock()
+                .iter()
+                .filter(|(_, p)| p.starts_with(d))
+                .count()
+        };
+        let f = AtomicFile::create(&dir.path().join("a.png")).unwrap();
+        let g = AtomicFile::create(&dir.path().join("b.png")).unwrap();
+        assert_eq!(pending(dir.path()), 2);
+        // The registered path is the temporary file itself.
+        for (_, p) in crate::cleanup::lock().iter() {
+            if p.starts_with(dir.path()) {
+                assert!(p.is_file(), "{}", p.display());
+            }
+        }
+        f.commit_bytes(b"a").unwrap();
+        assert_eq!(pending(dir.path()), 1);
+        drop(g);
+        assert_eq!(pending(dir.path()), 0);
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, ["a.png"]);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn an_overwrite_keeps_the_mode_and_a_new_file_gets_the_default() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let old = dir.path().join("old.png");
+        std::fs::write(&old, b"x").unwrap();
+        std::fs::set_permissions(&old, std::fs::Permissions::from_mode(0o640)).unwrap();
+        AtomicFile::create(&old)
+            .unwrap()
+            .commit_bytes(b"y")
+            .unwrap();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&old), 0o640);
+        // A new file: what `File::create` would give (0o666 less the umask).
+        let plain = dir.path().join("plain");
+        std::fs::File::create(&plain).unwrap();
+        let fresh = dir.path().join("fresh.png");
+        AtomicFile::create(&fresh)
+            .unwrap()
+            .commit_bytes(b"z")
+            .unwrap();
+        assert_eq!(mode(&fresh), mode(&plain));
+    }
+
+    #[test]
+    fn a_folder_is_not_an_output() {
+        let dir = tempfile::tempdir().unwrap();
+        let e = AtomicFile::create(dir.path()).err().unwrap().to_string();
+        assert!(e.contains("folder"), "{e}");
+    }
+
+    #[test]
+    fn two_outputs_naming_one_file_are_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.png");
+        let same = dir.path().join(".").join("a.png");
+        let e = distinct_outputs(&[("-o", &a), ("--csv", &same)])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("--csv") && e.contains("-o") && e.contains("same file"),
+            "{e}"
+        );
+        let b = dir.path().join("b.csv");
+        distinct_outputs(&[("-o", &a), ("--csv", &b)]).unwrap();
+        distinct_outputs(&[("-o", Path::new("x.png")), ("--csv", Path::new("./x.png"))])
+            .unwrap_err();
     }
 }

@@ -127,6 +127,32 @@ impl BandSource for proctex_graph::bake::Bake<'_> {
     }
 }
 
+/// The first non-finite sample of a band of rows starting at `y0`, as
+/// `(x, y, value)`: `per_pixel` samples a pixel, `width` pixels a row.
+fn first_non_finite(
+    samples: impl Iterator<Item = f32>,
+    per_pixel: usize,
+    width: usize,
+    y0: usize,
+) -> Option<(usize, usize, f32)> {
+    samples
+        .enumerate()
+        .find(|(_, v)| !v.is_finite())
+        .map(|(i, v)| {
+            let px = i / per_pixel.max(1);
+            (px % width.max(1), y0 + px / width.max(1), v)
+        })
+}
+
+fn non_finite(path: &Path, (x, y, v): (usize, usize, f32)) -> CliError {
+    CliError::NonFinite {
+        path: path.to_path_buf(),
+        x,
+        y,
+        value: format!("{v}"),
+    }
+}
+
 fn bands(width: usize, height: usize) -> impl Iterator<Item = (usize, usize)> {
     let rows = (BAND_PIXELS / width.max(1)).clamp(1, height.max(1));
     (0..height)
@@ -177,6 +203,10 @@ pub fn write_png(
 
 /// Streams a NumPy `.npy` (version 1.0, `<f4`, C order): shape `(H, W)` for
 /// scalars, `(H, W, 3)` for colours (linear values, unclamped).
+///
+/// # Errors
+/// [`CliError::NonFinite`] at the first band holding a NaN or infinite
+/// value (the caller's [`AtomicFile`] is then dropped: no file).
 pub fn write_npy(
     src: &dyn BandSource,
     enc: Encoding,
@@ -212,10 +242,17 @@ pub fn write_npy(
         if enc == Encoding::Scalar {
             grey.resize(n * w, 0.0);
             src.band_scalar(y0, &mut grey);
+            if let Some(bad) = first_non_finite(grey.iter().copied(), 1, w, y0) {
+                return Err(non_finite(&path, bad));
+            }
             bytes.extend(grey.iter().flat_map(|v| v.to_le_bytes()));
         } else {
             rgb.resize(n * w, Vec3::ZERO);
             src.band_rgb(y0, &mut rgb);
+            let samples = rgb.iter().flat_map(|c| [c.x, c.y, c.z]);
+            if let Some(bad) = first_non_finite(samples, 3, w, y0) {
+                return Err(non_finite(&path, bad));
+            }
             bytes.extend(
                 rgb.iter()
                     .flat_map(|c| [c.x, c.y, c.z])
@@ -234,6 +271,10 @@ pub fn write_npy(
 /// evaluated once when the first tile that needs it is encoded. Memory is
 /// one band of pixels plus the tile offset table (8 bytes a tile), not the
 /// image.
+///
+/// # Errors
+/// [`CliError::NonFinite`] for a NaN or infinite value (found while
+/// encoding, reported once the stream ends: the file is not committed).
 pub fn write_exr(
     src: &dyn BandSource,
     enc: Encoding,
@@ -279,6 +320,7 @@ pub fn write_exr(
     let mut band_n = 0usize;
     let mut rgb: Vec<Vec3> = Vec::new();
     let mut grey: Vec<f32> = Vec::new();
+    let mut bad: Option<(usize, usize, f32)> = None;
     let mut block = |meta_channels: &exr::meta::attribute::ChannelList, index: BlockIndex| {
         let (y0, bh) = (index.pixel_position.y(), index.pixel_size.y());
         if y0 < band_y0 || y0 + bh > band_y0 + band_n {
@@ -288,9 +330,16 @@ pub fn write_exr(
             if scalar {
                 grey.resize(band_n * w, 0.0);
                 src.band_scalar(band_y0, &mut grey);
+                if bad.is_none() {
+                    bad = first_non_finite(grey.iter().copied(), 1, w, band_y0);
+                }
             } else {
                 rgb.resize(band_n * w, Vec3::ZERO);
                 src.band_rgb(band_y0, &mut rgb);
+                if bad.is_none() {
+                    let samples = rgb.iter().flat_map(|c| [c.x, c.y, c.z]);
+                    bad = first_non_finite(samples, 3, w, band_y0);
+                }
             }
             progress(band_n);
         }
@@ -325,5 +374,9 @@ pub fn write_exr(
                 .compress_all_blocks_sequential(&meta, blocks)
         },
     )
-    .map_err(fail)
+    .map_err(fail)?;
+    match bad {
+        Some(b) => Err(non_finite(&path, b)),
+        None => Ok(()),
+    }
 }

@@ -7,15 +7,42 @@ use glam::DVec2;
 use proctex_graph::{Graph, Options, Program};
 use std::path::Path;
 
-/// Whether `name` designates a description file rather than a preset.
+/// Whether `name` designates a description file rather than a preset: it
+/// ends in `.toml`, or a file of that name exists (a file that shadows a
+/// preset of the same name is announced by [`announce_shadowing`]).
 pub fn is_file(name: &str) -> bool {
     name.to_ascii_lowercase().ends_with(".toml") || Path::new(name).is_file()
+}
+
+/// A note on stderr when `name` is both a file and a built-in preset (the
+/// file is used), unless `quiet`.
+pub fn announce_shadowing(name: &str, quiet: bool) {
+    if !quiet
+        && !name.to_ascii_lowercase().ends_with(".toml")
+        && Path::new(name).is_file()
+        && proctex_presets::find(name).is_ok()
+    {
+        crate::console::note!(
+            "note: using the file '{name}', not the built-in preset `{name}` (which has the same name)"
+        );
+    }
+}
+
+/// The name a built-in preset's problems are reported under, in place of
+/// a file name (there is no file): see [`CliError::report`].
+pub fn preset_label(name: &str) -> String {
+    format!("built-in preset `{name}`")
 }
 
 /// Reads and checks a description file; relative paths in it (an `image`
 /// node's `path`) resolve against the file's folder.
 pub fn load_file(path: &str, sets: &[String]) -> Result<Graph, CliError> {
-    let src = std::fs::read_to_string(path).map_err(|source| CliError::Read {
+    let src = proctex::input::read_text_capped(
+        Path::new(path),
+        proctex::input::TEXT_CAP,
+        "description files",
+    )
+    .map_err(|source| CliError::Read {
         path: path.into(),
         source,
     })?;
@@ -29,7 +56,7 @@ pub fn load_file(path: &str, sets: &[String]) -> Result<Graph, CliError> {
 /// reported as an error rather than assumed away.
 pub fn load_preset(name: &str, sets: &[String]) -> Result<Graph, CliError> {
     let (name, src) = preset_source(name)?;
-    Graph::parse(&format!("{name}.toml",), src, sets).map_err(|e| CliError::Graph(Box::new(e)))
+    Graph::parse(&preset_label(name), src, sets).map_err(|e| CliError::Graph(Box::new(e)))
 }
 
 /// A preset's canonical name and description file (TOML source).

@@ -16,9 +16,9 @@ fn bakes_a_file_to_png_exr_npy() {
     std::fs::write(&f, GOOD).unwrap();
     for (out, extra) in [
         ("c.png", vec![]),
-        ("h.png", vec!["--output", "height"]),
+        ("h.png", vec!["--output-name", "height"]),
         ("c16.png", vec!["--depth", "16"]),
-        ("h.exr", vec!["--output", "height"]),
+        ("h.exr", vec!["--output-name", "height"]),
         ("c.npy", vec![]),
     ] {
         let o = dir.path().join(out);
@@ -214,7 +214,7 @@ fn streamed_exr_matches_npy_across_bands_and_partial_tiles() {
             proctex()
                 .arg("bake")
                 .arg(&f)
-                .args(["--size", "1100x1000", "--output", out, "-o"])
+                .args(["--size", "1100x1000", "--output-name", out, "-o"])
                 .arg(o)
                 .assert()
                 .success();

@@ -81,9 +81,9 @@ fn check(name: &str, extra: &[&str], vw: usize, vh: usize) {
 
 #[test]
 fn npy_windows_equal_the_full_bake() {
-    check("fbm", &["--output", "height", "--seed", "5"], 96, 64);
+    check("fbm", &["--output-name", "height", "--seed", "5"], 96, 64);
     check("marble", &[], 75, 41);
-    check("fbm", &["--tileable", "--output", "height"], 64, 32);
+    check("fbm", &["--tileable", "--output-name", "height"], 64, 32);
     check("fbm-tileable", &[], 50, 30);
     check("reaction-spots", &["--tileable", "--scale", "1"], 48, 48);
 }

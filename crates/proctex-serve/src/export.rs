@@ -196,7 +196,7 @@ pub fn command_line(source: &str, out: &str, o: &JobOptions<'_>) -> String {
         a.push("--tileable".into());
     }
     if let Some(out) = o.output {
-        a.push("--output".into());
+        a.push("--output-name".into());
         a.push(shell_quote(out));
     }
     if let Some(n) = o.normal {
@@ -260,7 +260,7 @@ mod tests {
         };
         assert_eq!(
             command_line("my dir/rock.toml", "rock-height-normal.png", &o),
-            "proctex normalmap 'my dir/rock.toml' -o rock-height-normal.png --size 512x256 --seed 7 --scale 0.5 --tileable --output height --strength 2.5 --convention directx --depth 8"
+            "proctex normalmap 'my dir/rock.toml' -o rock-height-normal.png --size 512x256 --seed 7 --scale 0.5 --tileable --output-name height --strength 2.5 --convention directx --depth 8"
         );
         assert_eq!(file_name("rock", &o), "rock-height-normal.png");
     }

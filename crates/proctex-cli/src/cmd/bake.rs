@@ -32,7 +32,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Worker threads (0 = all cores). The output does not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = super::parse_threads)]
     pub threads: usize,
     /// Domain extent shown by the image height (default: the texture's own).
     #[arg(long, allow_hyphen_values = true)]
@@ -44,15 +44,24 @@ pub struct Args {
     /// Override a parameter: --set node.key=value (TOML value; repeatable).
     #[arg(long = "set", value_name = "NODE.KEY=VALUE")]
     pub set: Vec<String>,
-    /// Which named output to bake (default: `color`, else the first).
-    #[arg(long = "output", value_name = "NAME")]
+    /// Which named output of the description to bake (default: `color`,
+    /// else the first). The file is -o/--out.
+    #[arg(long = "output-name", value_name = "NAME")]
     pub output: Option<String>,
+    /// The old name of --output-name: refused with an explanation.
+    #[arg(long = "output", value_name = "NAME", hide = true)]
+    pub renamed_output: Option<String>,
     /// PNG bit depth, 8 or 16 (default: 8 for colour, 16 for scalar/data).
     #[arg(long, value_parser = ["8", "16"])]
     pub depth: Option<String>,
     /// No progress bar.
     #[arg(short, long)]
     pub quiet: bool,
+    /// Most work allowed, in samples (about one noise evaluation each;
+    /// estimated from the description before anything runs, see
+    /// docs/format.md): a positive number or `none`.
+    #[arg(long, default_value = "1e11", value_parser = proctex_graph::cost::parse_budget)]
+    pub budget: f64,
     /// Bake only the pixels X0..X0+W, Y0..Y0+H (row 0 at the top) of the
     /// --virtual-size image, bit-identical to the same pixels of the full
     /// bake (for tiles baked by separate jobs); needs --virtual-size.
@@ -112,6 +121,7 @@ pub fn write(
 
 /// Bakes one texture.
 pub fn run(args: Args) -> Result<(), CliError> {
+    super::renamed_output(args.renamed_output.as_deref())?;
     let format = Format::of(&args.out)?;
     let (w, h) = crate::output::parse_size(&args.size, &format.size_limit())?;
     let depth = args
@@ -125,12 +135,17 @@ pub fn run(args: Args) -> Result<(), CliError> {
         });
     }
     let graph = if texture::is_file(&args.name) {
+        texture::announce_shadowing(&args.name, args.quiet);
         texture::load_file(&args.name, &args.set)?
     } else {
         texture::load_preset(&args.name, &args.set)?
     };
     let scale = check_scale(args.scale.unwrap_or(graph.scale))?;
     let window = window(&args, format)?;
+    let pixels = window.map_or(f64::from(w) * f64::from(h), |(_, _, win)| {
+        f64::from(win.width) * f64::from(win.height)
+    });
+    super::check_budget(&graph, args.output.as_deref(), pixels, 1.0, args.budget)?;
     // A window's frame and tile extent are those of the virtual image.
     let (vw, vh) = window.map_or((w, h), |(vw, vh, _)| (vw, vh));
     let frame = proctex::raster::Frame::of_image(scale, vw, vh);

@@ -10,7 +10,7 @@ use std::path::PathBuf;
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Output folder (created if missing).
-    #[arg(short, long, default_value = "gallery")]
+    #[arg(short = 'o', long = "out", alias = "output", default_value = "gallery")]
     pub output: PathBuf,
     /// Size of each picture, WxH or N.
     #[arg(long, default_value = "256x256", allow_hyphen_values = true)]
@@ -18,8 +18,11 @@ pub struct Args {
     /// Seed for every preset.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// No progress lines.
+    #[arg(short, long)]
+    pub quiet: bool,
     /// Worker threads (0 = all cores).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = super::parse_threads)]
     pub threads: usize,
 }
 
@@ -42,7 +45,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
     for (i, p) in presets.iter().enumerate() {
         let file = format!("{}.png", p.name);
         let path = args.output.join(&file);
-        eprintln!("[{}/{}] {}", i + 1, total, p.name);
+        if !args.quiet {
+            crate::console::note!("[{}/{}] {}", i + 1, total, p.name);
+        }
         let out = AtomicFile::create(&path)?;
         let pixels = with_threads(args.threads, || render_preset(p, args.seed, w, h, None))??;
         out.commit_bytes(&png_srgb8(&path, w, h, &pixels)?)?;
@@ -59,7 +64,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
     // The preview scenes, at twice the preset height and the scene's aspect.
     let scenes = proctex_render::scene::presets::all();
     for (i, sp) in scenes.iter().enumerate() {
-        eprintln!("[scene {}/{}] {}", i + 1, scenes.len(), sp.name);
+        if !args.quiet {
+            crate::console::note!("[scene {}/{}] {}", i + 1, scenes.len(), sp.name);
+        }
         let scene = sp
             .build(proctex::Seed(args.seed))
             .map_err(|e| CliError::Invalid {
@@ -95,11 +102,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
     html.push_str("</div>\n");
     let index = args.output.join("index.html");
     AtomicFile::create(&index)?.commit_bytes(html.as_bytes())?;
-    eprintln!(
-        "wrote {} pictures, {} scenes and {}",
-        total,
-        scenes.len(),
-        index.display()
-    );
+    if !args.quiet {
+        crate::console::note!(
+            "wrote {} pictures, {} scenes and {}",
+            total,
+            scenes.len(),
+            index.display()
+        );
+    }
     Ok(())
 }

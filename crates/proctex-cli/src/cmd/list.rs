@@ -1,6 +1,7 @@
 //! `proctex list`: the built-in presets.
 
 use crate::error::CliError;
+use std::fmt::Write as _;
 
 /// Arguments of `proctex list`.
 #[derive(clap::Args, Debug)]
@@ -14,12 +15,13 @@ pub struct Args {
 pub fn run(args: Args) -> Result<(), CliError> {
     let presets = proctex_presets::all();
     let width = presets.iter().map(|p| p.name.len()).max().unwrap_or(0);
+    let mut text = String::new();
     for p in presets {
         if args.names {
-            println!("{}", p.name);
+            let _ = writeln!(text, "{}", p.name);
         } else {
-            println!("{:width$}  {}", p.name, p.summary);
+            let _ = writeln!(text, "{:width$}  {}", p.name, p.summary);
         }
     }
-    Ok(())
+    crate::console::out(&text)
 }

@@ -15,13 +15,12 @@ pub struct Args {
 /// Prints the node reference.
 pub fn run(args: Args) -> Result<(), CliError> {
     if args.markdown {
-        print!("{}", proctex_graph::reference::markdown());
-        return Ok(());
+        return crate::console::out(&proctex_graph::reference::markdown());
     }
     match args.name {
-        None => print!("{}", proctex_graph::reference::text()),
+        None => crate::console::out(&proctex_graph::reference::text()),
         Some(n) => match proctex_graph::registry::find(&n) {
-            Some(spec) => print!("{}", proctex_graph::reference::text_one(spec)),
+            Some(spec) => crate::console::out(&proctex_graph::reference::text_one(spec)),
             None => {
                 let hint = proctex_graph::error::did_you_mean(
                     &n,
@@ -29,12 +28,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 )
                 .map(|s| format!(" (did you mean '{s}'?)"))
                 .unwrap_or_default();
-                return Err(CliError::Invalid {
+                Err(CliError::Invalid {
                     option: "NAME",
                     message: format!("unknown node type '{n}'{hint}"),
-                });
+                })
             }
         },
     }
-    Ok(())
 }

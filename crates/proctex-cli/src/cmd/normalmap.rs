@@ -19,9 +19,13 @@ pub struct Args {
     /// Output file (.png, .exr or .npy).
     #[arg(short = 'o', long = "out")]
     pub out: PathBuf,
-    /// The height output (default: `height`, else the first scalar output).
-    #[arg(long = "output", value_name = "NAME")]
+    /// The height output of the description (default: `height`, else the
+    /// first scalar output). The file is -o/--out.
+    #[arg(long = "output-name", value_name = "NAME")]
     pub output: Option<String>,
+    /// The old name of --output-name: refused with an explanation.
+    #[arg(long = "output", value_name = "NAME", hide = true)]
+    pub renamed_output: Option<String>,
     /// Bump strength (multiplies the slope).
     #[arg(long, default_value_t = 1.0)]
     pub strength: f64,
@@ -35,7 +39,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Worker threads (0 = all cores).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = super::parse_threads)]
     pub threads: usize,
     /// Domain extent shown by the image height (default: the texture's own).
     #[arg(long)]
@@ -52,13 +56,20 @@ pub struct Args {
     /// No progress bar.
     #[arg(short, long)]
     pub quiet: bool,
+    /// Most work allowed, in samples (as for `proctex bake --budget`; a
+    /// normal map counts its height four times): a positive number or
+    /// `none`.
+    #[arg(long, default_value = "1e11", value_parser = proctex_graph::cost::parse_budget)]
+    pub budget: f64,
 }
 
 /// Bakes the normal map.
 pub fn run(args: Args) -> Result<(), CliError> {
+    super::renamed_output(args.renamed_output.as_deref())?;
     let format = Format::of(&args.out)?;
     let (w, h) = crate::output::parse_size(&args.size, &format.size_limit())?;
     let mut graph = if texture::is_file(&args.name) {
+        texture::announce_shadowing(&args.name, args.quiet);
         texture::load_file(&args.name, &args.set)?
     } else {
         texture::load_preset(&args.name, &args.set)?
@@ -70,6 +81,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
             args.convention == "opengl",
         )
         .map_err(|e| CliError::Graph(Box::new(e)))?;
+    super::check_budget(
+        &graph,
+        Some(&name),
+        f64::from(w) * f64::from(h),
+        4.0,
+        args.budget,
+    )?;
     let scale = check_scale(args.scale.unwrap_or(graph.scale))?;
     let frame = proctex::raster::Frame::of_image(scale, w, h);
     let program = texture::compile(

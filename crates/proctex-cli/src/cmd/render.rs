@@ -13,7 +13,7 @@ pub struct Args {
     /// A scene file (.toml) or a built-in scene: basic, lecture, mappings, aliasing.
     pub scene: String,
     /// Output image (.png, 8-bit sRGB).
-    #[arg(short, long)]
+    #[arg(short = 'o', long = "out", alias = "output")]
     pub output: PathBuf,
     /// Image size as WxH (or N for NxN); default: the scene's own.
     #[arg(long)]
@@ -25,7 +25,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Worker threads (0 = all cores). The output does not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = super::parse_threads)]
     pub threads: usize,
     /// Override a key of the scene file: KEY=VALUE, repeatable, applied in
     /// order (a later one wins). VALUE is TOML, or a bare word taken as a
@@ -54,7 +54,7 @@ pub struct Args {
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
     /// Do not draw a progress bar.
-    #[arg(long)]
+    #[arg(short, long)]
     pub quiet: bool,
 }
 

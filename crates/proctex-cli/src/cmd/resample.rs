@@ -4,7 +4,7 @@ use super::with_threads;
 use crate::error::CliError;
 use crate::output::{parse_size, AtomicFile, SizeLimit};
 use proctex::table::{
-    self, BitDepth, ColorSpace, Filter, ImageFormat, SaveOptions, Wrap, WrapMode,
+    self, BitDepth, ColorSpace, Filter, ImageFormat, Resampler, SaveOptions, Wrap, WrapMode,
 };
 use std::path::PathBuf;
 
@@ -19,9 +19,12 @@ pub struct Args {
     /// Input image (.png 8/16-bit, .jpg/.jpeg, .exr).
     pub input: PathBuf,
     /// Output image (.png, .jpg/.jpeg, .exr).
-    #[arg(short, long)]
+    #[arg(short = 'o', long = "out", alias = "output")]
     pub output: PathBuf,
-    /// Output size as WxH (or N for NxN); each side 1..=16384, at most 2^27 pixels.
+    /// Output size as WxH (or N for NxN). PNG output is resampled and
+    /// written in row bands: each side 1..=65536, at most 2^32 pixels;
+    /// JPEG and EXR output is held in memory: each side 1..=16384, at most
+    /// 2^27 pixels.
     #[arg(long)]
     pub size: String,
     /// Interpolation: nearest, bilinear, bicubic, bspline, bspline-approx.
@@ -38,13 +41,19 @@ pub struct Args {
     #[arg(long)]
     pub linear: bool,
     /// Worker threads (0 = all cores). The output does not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = super::parse_threads)]
     pub threads: usize,
 }
 
 /// Resamples one image.
 pub fn run(args: Args) -> Result<(), CliError> {
-    let (w, h) = parse_size(&args.size, &SizeLimit::IN_MEMORY)?;
+    let out_format = ImageFormat::from_path(&args.output).map_err(|e| invalid("-o", e))?;
+    let limit = if out_format == ImageFormat::Png {
+        SizeLimit::STREAMED
+    } else {
+        SizeLimit::IN_MEMORY
+    };
+    let (w, h) = parse_size(&args.size, &limit)?;
     let filter: Filter = args.filter.parse().map_err(|e| invalid("--filter", e))?;
     let wrap: Wrap = args.wrap.parse().map_err(|e| invalid("--wrap", e))?;
     let depth = match args.depth {
@@ -58,20 +67,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
             })
         }
     };
-    let out_format = ImageFormat::from_path(&args.output).map_err(|e| invalid("-o", e))?;
     let space = args.linear.then_some(ColorSpace::Linear);
     let img = table::load(&args.input, space)?;
     // Create (and so validate) the output path before the expensive work.
-    let file = AtomicFile::create(&args.output)?;
-    let out = with_threads(args.threads, || {
-        table::resample(
-            &img.texture,
-            w as usize,
-            h as usize,
-            filter,
-            WrapMode::uniform(wrap),
-        )
-    })??;
+    let mut file = AtomicFile::create(&args.output)?;
     let opts = SaveOptions {
         format: out_format,
         depth: depth.unwrap_or(match img.depth {
@@ -86,8 +85,61 @@ pub fn run(args: Args) -> Result<(), CliError> {
             img.space
         },
     };
+    let wrap = WrapMode::uniform(wrap);
+    if out_format == ImageFormat::Png {
+        // Streamed: output rows are resampled and compressed band by band,
+        // so the output image is never held whole.
+        with_threads(args.threads, || {
+            let rs = Resampler::new(&img.texture, w as usize, h as usize, filter, wrap)?;
+            write_png_streamed(&rs, opts, &mut file)
+        })??;
+        return file.commit();
+    }
+    let out = with_threads(args.threads, || {
+        table::resample(&img.texture, w as usize, h as usize, filter, wrap)
+    })??;
     let bytes = table::encode(&out, opts, &args.output)?;
     file.commit_bytes(&bytes)
+}
+
+/// The PNG `table::encode` writes for the resampled image, the same bytes,
+/// streamed through [`proctex::encode::write_png`] in bands of rows.
+fn write_png_streamed(
+    rs: &Resampler<'_>,
+    opts: SaveOptions,
+    file: &mut AtomicFile,
+) -> Result<(), CliError> {
+    let [w, h] = rs.size();
+    let ch = rs.channels();
+    let layout = proctex::encode::Layout {
+        channels: ch as u8,
+        depth: if opts.depth == BitDepth::U8 { 8 } else { 16 },
+        srgb: opts.space == ColorSpace::Srgb,
+    };
+    let rows = (crate::stream::BAND_PIXELS / w.max(1)).clamp(1, h.max(1));
+    let fill = |y0: usize, bytes: &mut [u8]| {
+        let n = bytes.len() / (w * layout.bytes_per_pixel());
+        let mut texels = vec![0.0f32; n * w * ch];
+        rs.rows_into(y0, &mut texels);
+        layout.encode_interleaved(&texels, bytes);
+    };
+    let path = file.target().to_path_buf();
+    proctex::encode::write_png(
+        file.writer(),
+        w as u32,
+        h as u32,
+        layout,
+        rows,
+        &fill,
+        &mut |_| {},
+    )
+    .map_err(|e| match e {
+        png::EncodingError::IoError(e) => CliError::Write { path, source: e },
+        other => CliError::Encode {
+            path,
+            message: other.to_string(),
+        },
+    })
 }
 
 fn invalid(option: &'static str, e: table::TableError) -> CliError {

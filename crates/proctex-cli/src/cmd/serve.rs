@@ -12,7 +12,6 @@ use proctex::encode::Layout;
 use proctex_serve::cancel::Token;
 use proctex_serve::export::{ExportError, ExportJob, Exporter};
 use proctex_serve::{Config, Limits, ServeError, Server, Source};
-use std::io::Write;
 use std::net::IpAddr;
 use std::path::Path;
 use std::sync::Arc;
@@ -45,7 +44,7 @@ pub struct Args {
     #[arg(long)]
     pub open: bool,
     /// Render threads (0 = all cores).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = super::parse_threads)]
     pub threads: usize,
     /// Seconds allowed per preview render; a description that takes longer
     /// is cut off with a message (exports get six times as long).
@@ -171,7 +170,7 @@ fn open_browser(url: &str) {
         std::process::Command::new("xdg-open").arg(url).spawn()
     };
     if let Err(e) = cmd {
-        eprintln!("warning: cannot open a browser ({e}); open {url} yourself");
+        crate::console::note!("warning: cannot open a browser ({e}); open {url} yourself");
     }
 }
 
@@ -235,7 +234,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     })?;
     let url = server.url();
     if !host.is_loopback() {
-        eprintln!(
+        crate::console::note!(
             "warning: listening on {}: anyone who can reach this address can use the page{}",
             server.addr(),
             if texture::is_file(&name) {
@@ -245,8 +244,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             }
         );
     }
-    println!("proctex serve: {url} ({name}; Ctrl-C to stop)");
-    let _ = std::io::stdout().flush();
+    crate::console::out(&format!("proctex serve: {url} ({name}; Ctrl-C to stop)\n"))?;
     if args.open {
         open_browser(&url);
     }

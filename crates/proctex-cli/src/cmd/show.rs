@@ -12,6 +12,5 @@ pub struct Args {
 /// Prints the preset's TOML.
 pub fn run(args: Args) -> Result<(), CliError> {
     let (_, src) = crate::texture::preset_source(&args.name)?;
-    print!("{src}");
-    Ok(())
+    crate::console::out(src)
 }

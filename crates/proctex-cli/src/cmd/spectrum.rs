@@ -31,11 +31,12 @@ const SECTORS: usize = 16;
 /// Arguments of `proctex spectrum`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Preset name(s) (see `proctex list`); several give one row each.
+    /// Preset names (see `proctex list`) or description files
+    /// (FILE.toml, as for `proctex bake`); several give one row each.
     #[arg(required = true)]
     pub names: Vec<String>,
     /// Output picture (.png).
-    #[arg(short, long)]
+    #[arg(short = 'o', long = "out", alias = "output")]
     pub output: PathBuf,
     /// Side N of the analysed N x N sample, 16..=2048.
     #[arg(long, default_value_t = 256)]
@@ -49,8 +50,12 @@ pub struct Args {
     /// Domain extent of the sample (default: each preset's own).
     #[arg(long)]
     pub scale: Option<f64>,
+    /// Most work allowed, in samples, over all rows (as for `proctex bake
+    /// --budget`): a positive number or `none`.
+    #[arg(long, default_value = "1e11", value_parser = proctex_graph::cost::parse_budget)]
+    pub budget: f64,
     /// Worker threads (0 = all cores). The output does not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = super::parse_threads)]
     pub threads: usize,
 }
 
@@ -77,18 +82,42 @@ pub fn run(args: Args) -> Result<(), CliError> {
         });
     }
     check_png_path(&args.output)?;
-    let presets = args
+    let subjects = args
         .names
         .iter()
-        .map(|n| proctex_presets::find(n))
+        .map(|n| Subject::load(n))
         .collect::<Result<Vec<_>, _>>()?;
+    // The budget over every row: the sample, plus the scalar and colour
+    // passes (three evaluations a pixel at most).
+    let pixels = f64::from(args.size) * f64::from(args.size);
+    let total: f64 = subjects
+        .iter()
+        .filter_map(|s| proctex_graph::cost::estimate(&s.graph, None, pixels))
+        .map(|c| 3.0 * c.per_pixel * pixels + c.once)
+        .sum();
+    if total > args.budget {
+        return Err(CliError::Invalid {
+            option: "--budget",
+            message: format!(
+                "{} rows of {n}x{n} would take about {} samples, above the budget of {}; \
+                 use fewer names or a smaller --size, or allow it with --budget none",
+                subjects.len(),
+                proctex::param::fmt_num(total),
+                proctex::param::fmt_num(args.budget),
+                n = args.size
+            ),
+        });
+    }
+    if let Some(csv) = &args.csv {
+        crate::output::distinct_outputs(&[("-o", &args.output), ("--csv", csv)])?;
+    }
     let png_file = AtomicFile::create(&args.output)?;
     let csv_file = args.csv.as_deref().map(AtomicFile::create).transpose()?;
     let n = args.size as usize;
     let analyses = with_threads(args.threads, || {
-        presets
+        subjects
             .iter()
-            .map(|p| analyse(p, &args, n))
+            .map(|s| analyse(s, &args, n))
             .collect::<Result<Vec<_>, CliError>>()
     })??;
     let canvas = compose(&analyses, n);
@@ -99,11 +128,65 @@ pub fn run(args: Args) -> Result<(), CliError> {
     png_file.commit_bytes(&png)
 }
 
-fn analyse(preset: &proctex_presets::Preset, args: &Args, n: usize) -> Result<Analysis, CliError> {
-    let built = preset.instantiate(&BuildCtx {
-        seed: proctex::Seed(args.seed),
-    })?;
-    let scale = super::check_scale(args.scale.unwrap_or(preset.scale))?;
+/// What one row analyses: a preset or a description file.
+struct Subject {
+    name: String,
+    graph: proctex_graph::Graph,
+    preset: Option<proctex_presets::Preset>,
+}
+
+impl Subject {
+    fn load(name: &str) -> Result<Subject, CliError> {
+        if crate::texture::is_file(name) {
+            let graph = crate::texture::load_file(name, &[])?;
+            Ok(Subject {
+                name: name.to_owned(),
+                graph,
+                preset: None,
+            })
+        } else {
+            let preset = proctex_presets::find(name)?;
+            Ok(Subject {
+                name: preset.name.to_owned(),
+                graph: preset.graph(),
+                preset: Some(preset),
+            })
+        }
+    }
+
+    /// The colour output and first scalar output: a preset's own
+    /// instantiation, or a file's compiled outputs.
+    fn build(&self, seed: u64) -> Result<proctex_presets::Built, CliError> {
+        if let Some(p) = &self.preset {
+            return Ok(p.instantiate(&BuildCtx {
+                seed: proctex::Seed(seed),
+            })?);
+        }
+        let color = crate::texture::compile(&self.graph, None, seed, None)?;
+        let scalar = match self
+            .graph
+            .outputs
+            .iter()
+            .find(|o| o.ty == proctex_graph::spec::ValueType::Scalar)
+        {
+            Some(o) => Some(crate::texture::compile(
+                &self.graph,
+                Some(&o.name),
+                seed,
+                None,
+            )?),
+            None => None,
+        };
+        Ok(proctex_presets::Built {
+            color: Box::new(color),
+            scalar: scalar.map(|s| Box::new(s) as Box<dyn proctex::Field<glam::DVec2>>),
+        })
+    }
+}
+
+fn analyse(subject: &Subject, args: &Args, n: usize) -> Result<Analysis, CliError> {
+    let built = subject.build(args.seed)?;
+    let scale = super::check_scale(args.scale.unwrap_or(subject.graph.scale))?;
     let frame = proctex::raster::Frame::of_image(scale, n as u32, n as u32);
     let colors = render_color(&*built.color, n, n, frame);
     // The analysed signal: the scalar field, or the colour's luminance.
@@ -132,7 +215,7 @@ fn analyse(preset: &proctex_presets::Preset, args: &Args, n: usize) -> Result<An
         })
         .collect();
     Ok(Analysis {
-        name: preset.name.to_owned(),
+        name: subject.name.clone(),
         scale,
         rgb,
         profile: spectrum.radial_profile(),
