@@ -1,0 +1,10 @@
+//! Fuzz target `scene`: see `fuzz/targets.rs` for what it checks.
+//!
+//! Run: `cargo +nightly fuzz run scene fuzz/corpus/scene -- -max_total_time=60`
+
+#![no_main]
+
+#[path = "../targets.rs"]
+mod targets;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| targets::scene(data));
