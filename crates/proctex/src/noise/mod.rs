@@ -8,6 +8,7 @@
 //! per point (the scalar reference) and over lines and point sets (the SIMD
 //! kernels of `crate::simd`, bit-identical to the reference).
 
+pub mod cellular;
 pub mod gabor;
 pub mod improved;
 pub(crate) mod impulses;
@@ -22,6 +23,10 @@ mod golden;
 pub(crate) mod testutil;
 
 use crate::param::{Range, RangeError};
+pub use cellular::{
+    Cellular, Cellular2, Cellular3, Cellular4, CellularError, CellularParams, CellularReturn,
+    Metric,
+};
 pub use gabor::{GaborNoise2, GaborParams};
 pub use improved::{ImprovedParams, ImprovedPerlin, ImprovedPerlin2, ImprovedPerlin3};
 pub use perlin::{Perlin, Perlin2, Perlin3, PerlinParams};

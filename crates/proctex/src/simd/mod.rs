@@ -34,6 +34,8 @@ pub(crate) mod backend;
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod bilinear;
 pub(crate) mod blocks;
+pub(crate) mod cellular_points;
+pub(crate) mod cellular_rows;
 pub(crate) mod gradient_rows;
 pub(crate) mod lattice;
 pub(crate) mod mem;

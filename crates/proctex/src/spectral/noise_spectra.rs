@@ -11,6 +11,7 @@
 //! random kernels a small sample holds).
 
 use crate::field::Field;
+use crate::noise::cellular::{Cellular2, CellularParams, CellularReturn};
 use crate::noise::gabor::{GaborNoise2, GaborOrientation, GaborParams};
 use crate::noise::perlin::{Perlin2, PerlinParams};
 use crate::noise::sparse::{SparseNoise2, SparseParams};
@@ -42,6 +43,15 @@ fn spectrum<F: Field<DVec2>>(extent: f64, make: impl Fn(Seed) -> F) -> PowerSpec
         })
         .collect();
     PowerSpectrum::average(&v).unwrap()
+}
+
+fn cellular(seed: Seed, output: CellularReturn) -> Cellular2 {
+    Cellular2::new(CellularParams {
+        seed,
+        output,
+        ..Default::default()
+    })
+    .unwrap()
 }
 
 fn white(seed: Seed) -> WhiteNoise2 {
@@ -238,6 +248,13 @@ fn fourier_power_law_slope_within_a_tenth() {
     }
 }
 
+/// The cellular outputs the report measures.
+const CELLULAR: [(&str, CellularReturn); 3] = [
+    ("cellular-f1", CellularReturn::F1),
+    ("cellular-f2-f1", CellularReturn::F2MinusF1),
+    ("cellular-value", CellularReturn::Value),
+];
+
 /// Prints every measure quoted in `docs/spectra.md`
 /// (`cargo test -p proctex --lib spectral_report -- --ignored --nocapture`).
 #[test]
@@ -271,7 +288,13 @@ fn spectral_report() {
             &spectrum(BAND_EXTENT, |s| sparse(s, d)),
         );
     }
+    for (name, out) in CELLULAR {
+        row(name, &spectrum(BAND_EXTENT, |s| cellular(s, out)));
+    }
     println!("-- angle domain ({ANGLE_EXTENT} features)");
+    for (name, out) in CELLULAR {
+        row(name, &spectrum(ANGLE_EXTENT, |s| cellular(s, out)));
+    }
     row("value", &spectrum(ANGLE_EXTENT, value));
     row("perlin", &spectrum(ANGLE_EXTENT, perlin));
     for d in [1.0, 3.0, 10.0, 30.0] {
