@@ -15,7 +15,7 @@
 //! the combinations) is the reference's own function.
 //!
 //! Samples whose `3^D` block may miss a nearer point (the shell bound
-//! fails, about 0.1% at jitter 1), chunks spanning too many cells and the
+//! fails: rare, see `noise::cellular`), chunks spanning too many cells and the
 //! row's tail are flagged and recomputed by the scalar reference. Lines
 //! not along x, 4D, Minkowski, the edge distance, rows beyond `2^30`
 //! cells, non-finite input and `Level::Scalar` take the reference for the

@@ -33,8 +33,9 @@
 //! cells farther out while a shell could still hold a closer point (the
 //! nearest a shell-`r` point can be on some axis is `r - 0.5 - jitter/2 +
 //! min_a min(f_a, 1 - f_a)`): the result equals a brute-force search over
-//! all cells exactly, for every jitter (tested). At jitter 1 about 0.1% of
-//! 2D F2 samples need the second shell.
+//! all cells exactly, for every jitter (tested). The block alone is rarely
+//! wrong: 5 of the tests' 40 000 random 2D samples (all metrics and
+//! jitters) and 1 of 5 000 in 3D had a nearer point beyond it.
 //!
 //! # Output ranges
 //! With `h = (1 + jitter) / 2` and `M(g_1, ..., g_D)` the metric of a
