@@ -110,14 +110,34 @@ pub(crate) fn improved_gradient3(h: u32) -> [f32; 3] {
     }
 }
 
-/// The improved-Perlin gradient of a node hash in `D = 2, 3` dimensions.
+/// The 4D gradient of a node hash (Perlin's 4D set, as in his 2002
+/// reference and Gustavson's 4D noise): the 32 vectors with one zero
+/// component and `±1` in the other three (length `sqrt 3`). Index `i = h >>
+/// 27` in `0..32`: the zero axis is `i >> 3`, the signs of the other three
+/// axes (in axis order) are bits 0, 1 and 2 of `i`.
+#[inline(always)]
+pub(crate) fn improved_gradient4(h: u32) -> [f32; 4] {
+    let i = h >> 27;
+    let zero = (i >> 3) as usize;
+    let mut g = [0.0f32; 4];
+    let mut bit = 0;
+    for (a, x) in g.iter_mut().enumerate() {
+        if a != zero {
+            *x = sign(i & (1 << bit));
+            bit += 1;
+        }
+    }
+    g
+}
+
+/// The improved-Perlin gradient of a node hash in `D = 2, 3, 4` dimensions.
 #[inline(always)]
 pub(crate) fn improved_gradient<const D: usize>(h: u32) -> [f32; D] {
     let mut g = [0.0; D];
-    if D == 2 {
-        g.copy_from_slice(&improved_gradient2(h));
-    } else {
-        g.copy_from_slice(&improved_gradient3(h)[..D]);
+    match D {
+        2 => g.copy_from_slice(&improved_gradient2(h)),
+        3 => g.copy_from_slice(&improved_gradient3(h)),
+        _ => g.copy_from_slice(&improved_gradient4(h)[..D]),
     }
     g
 }

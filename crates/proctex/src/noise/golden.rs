@@ -3,7 +3,7 @@ use crate::field::Field;
 use crate::interp::Interp;
 use crate::noise::{improved::*, perlin::*, value::*, white::*};
 use crate::seed::Seed;
-use glam::{DVec2, DVec3};
+use glam::{DVec2, DVec3, DVec4};
 
 /// Bits of each noise at three points (value, then gradient components),
 /// seed 7, frequency 1.5, default parameters otherwise.
@@ -134,6 +134,60 @@ fn all() -> Vec<(String, Vec<u32>)> {
     push3(
         "improved3".into(),
         &ImprovedPerlin3::new(ImprovedParams {
+            seed: s,
+            frequency: f,
+            ..Default::default()
+        })
+        .unwrap(),
+    );
+    let pts4 = [
+        DVec4::new(0.3, 0.7, 0.2, 0.9),
+        DVec4::new(-12.25, 3.1, 5.5, -2.6),
+        DVec4::new(1e6 + 0.4, -7.9, 2.2, 1e6 - 0.3),
+    ];
+    let mut push4 = |name: String, f: &dyn Field<DVec4>| {
+        let mut v = Vec::new();
+        for p in pts4 {
+            let g = f.sample_grad64(p);
+            v.push(g.value.to_bits());
+            v.extend(g.grad.to_array().map(f32::to_bits));
+        }
+        out.push((name, v));
+    };
+    push4(
+        "white4".into(),
+        &WhiteNoise4::new(WhiteParams {
+            seed: s,
+            frequency: f,
+            ..Default::default()
+        })
+        .unwrap(),
+    );
+    for k in Interp::ALL {
+        push4(
+            format!("value4 {}", k.name()),
+            &ValueNoise4::new(ValueParams {
+                seed: s,
+                frequency: f,
+                interp: k,
+                ..Default::default()
+            })
+            .unwrap(),
+        );
+    }
+    push4(
+        "perlin4".into(),
+        &Perlin4::new(PerlinParams {
+            seed: s,
+            frequency: f,
+            value_amplitude: 0.5,
+            ..Default::default()
+        })
+        .unwrap(),
+    );
+    push4(
+        "improved4".into(),
+        &ImprovedPerlin4::new(ImprovedParams {
             seed: s,
             frequency: f,
             ..Default::default()

@@ -1,4 +1,4 @@
-//! Improved Perlin noise (Perlin 2002, "Improving Noise"), 2D and 3D: the
+//! Improved Perlin noise (Perlin 2002, "Improving Noise"), 2D, 3D and 4D: the
 //! second gradient noise, for comparison with the lecture's form
 //! ([`super::perlin`]).
 //!
@@ -11,6 +11,8 @@
 //!   `(0, ±1, ±1)` (length `sqrt 2`), chosen uniformly from the node hash
 //!   (`((h >> 8) * 12) >> 24`); in 2D the 8 unit vectors at multiples of 45°
 //!   `(±1, 0)`, `(0, ±1)`, `(±1, ±1) / sqrt 2`, chosen by the hash's top 3 bits;
+//!   in 4D Perlin's 32 vectors with one zero component and `±1` elsewhere
+//!   (length `sqrt 3`), chosen by the hash's top 5 bits;
 //! - no node value: the noise is exactly 0 at every lattice node.
 //!
 //! Perlin's reference implementation indexes a 256-entry permutation table;
@@ -25,7 +27,8 @@
 //! non-negative), attained when every corner picks its best gradient. A grid
 //! search with local refinement (see the tests) gives `sqrt(2)/2` in 2D (at
 //! the cell centre) and `1.036353811` in 3D (off centre, e.g. at
-//! `(0.3553, 0.5185, 0.5)`); the output is divided by these. Random fields
+//! `(0.3553, 0.5185, 0.5)`) and `1.536582334` in 4D (e.g. at `(0.3564,
+//! 0.5184, 0.5081, 0.5)`); the output is divided by these. Random fields
 //! get within 10% of the bound in both dimensions (tested; observed max over
 //! 10^6 grid samples of seed 1: 0.9999 in 2D, 0.961 in 3D).
 //!
@@ -42,6 +45,10 @@ pub const RAW_BOUND_2D: f32 = std::f32::consts::FRAC_1_SQRT_2;
 /// Maximum of the raw 3D sum, `1.036353811...` (the f32 literal rounds it up
 /// to `1.0363538265`).
 pub const RAW_BOUND_3D: f32 = 1.036_353_8;
+
+/// Maximum of the raw 4D sum, `1.536582334...` (the f32 literal rounds it
+/// up to `1.5365823507`).
+pub const RAW_BOUND_4D: f32 = 1.536_582_4;
 
 /// Parameters of [`ImprovedPerlin`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -85,6 +92,8 @@ pub struct ImprovedPerlin<const D: usize> {
 pub type ImprovedPerlin2 = ImprovedPerlin<2>;
 /// 3D improved Perlin noise.
 pub type ImprovedPerlin3 = ImprovedPerlin<3>;
+/// 4D improved Perlin noise (3D plus time, or seamless loops).
+pub type ImprovedPerlin4 = ImprovedPerlin<4>;
 
 impl<const D: usize> ImprovedPerlin<D> {
     /// An improved Perlin noise with the given parameters.
@@ -97,7 +106,11 @@ impl<const D: usize> ImprovedPerlin<D> {
     }
 
     fn build(params: ImprovedParams<D>) -> Self {
-        let raw = if D == 2 { RAW_BOUND_2D } else { RAW_BOUND_3D };
+        let raw = match D {
+            2 => RAW_BOUND_2D,
+            3 => RAW_BOUND_3D,
+            _ => RAW_BOUND_4D,
+        };
         let kernel = Lattice {
             kind: Kind::Improved,
             seed: params.seed.hash32(),

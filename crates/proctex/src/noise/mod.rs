@@ -17,20 +17,24 @@ pub mod value;
 pub mod white;
 
 #[cfg(test)]
+mod dim4;
+#[cfg(test)]
 mod golden;
 #[cfg(test)]
 pub(crate) mod testutil;
 
 use crate::param::{Range, RangeError};
 pub use gabor::{GaborNoise2, GaborParams};
-pub use improved::{ImprovedParams, ImprovedPerlin, ImprovedPerlin2, ImprovedPerlin3};
-pub use perlin::{Perlin, Perlin2, Perlin3, PerlinParams};
+pub use improved::{
+    ImprovedParams, ImprovedPerlin, ImprovedPerlin2, ImprovedPerlin3, ImprovedPerlin4,
+};
+pub use perlin::{Perlin, Perlin2, Perlin3, Perlin4, PerlinParams};
 pub use sparse::{KernelEval, RadialKernel, SparseNoise2, SparseNoise3, SparseParams};
-pub use value::{ValueNoise, ValueNoise2, ValueNoise3, ValueParams};
+pub use value::{ValueNoise, ValueNoise2, ValueNoise3, ValueNoise4, ValueParams};
 
 pub use white::{
     TableWhiteNoise, TableWhiteNoise2, TableWhiteNoise3, WhiteNoise, WhiteNoise2, WhiteNoise3,
-    WhiteParams,
+    WhiteNoise4, WhiteParams,
 };
 
 /// An invalid noise parameter.
@@ -40,6 +44,15 @@ pub enum NoiseError {
     /// A numeric parameter is outside its allowed range.
     #[error(transparent)]
     Range(#[from] RangeError),
+    /// The noise has no form in this many dimensions (the lecture's table
+    /// white noise is 2D and 3D only).
+    #[error("{noise} has no {dims}D form")]
+    Dimension {
+        /// The noise's name.
+        noise: &'static str,
+        /// The dimension asked for.
+        dims: usize,
+    },
 }
 
 /// The frequency range of every lattice noise (lattice cells per field

@@ -1,4 +1,4 @@
-//! Perlin gradient noise in the lecture's form (lecture 8.4), 2D and 3D.
+//! Perlin gradient noise in the lecture's form (lecture 8.4), 2D, 3D and 4D.
 //!
 //! Every lattice node `n` carries a random unit gradient `g` and a value `d`,
 //! both drawn from a [`CellRng`] seeded with the node's hash: `g` by
@@ -105,6 +105,8 @@ pub struct Perlin<const D: usize> {
 pub type Perlin2 = Perlin<2>;
 /// 3D lecture Perlin noise.
 pub type Perlin3 = Perlin<3>;
+/// 4D lecture Perlin noise (3D plus time, or seamless loops).
+pub type Perlin4 = Perlin<4>;
 
 impl<const D: usize> Perlin<D> {
     /// A lecture Perlin noise with the given parameters.

@@ -84,6 +84,8 @@ pub struct ValueNoise<const D: usize> {
 pub type ValueNoise2 = ValueNoise<2>;
 /// 3D lattice value noise.
 pub type ValueNoise3 = ValueNoise<3>;
+/// 4D value noise (3D plus time, or seamless loops).
+pub type ValueNoise4 = ValueNoise<4>;
 
 impl<const D: usize> ValueNoise<D> {
     /// A value noise with the given parameters.

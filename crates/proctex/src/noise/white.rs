@@ -86,6 +86,8 @@ pub struct WhiteNoise<const D: usize> {
 pub type WhiteNoise2 = WhiteNoise<2>;
 /// 3D integer-hash white noise.
 pub type WhiteNoise3 = WhiteNoise<3>;
+/// 4D hash white noise.
+pub type WhiteNoise4 = WhiteNoise<4>;
 
 impl<const D: usize> WhiteNoise<D> {
     /// A white noise with the given parameters.
@@ -146,8 +148,16 @@ impl<const D: usize> TableWhiteNoise<D> {
     /// A table white noise; the tables are drawn from `params.seed`.
     ///
     /// # Errors
-    /// [`NoiseError::Range`] when `frequency` is outside its range.
+    /// [`NoiseError::Range`] when `frequency` is outside its range;
+    /// [`NoiseError::Dimension`] for `D = 4` (the lecture's table hash has
+    /// multipliers for three axes).
     pub fn new(params: WhiteParams<D>) -> Result<Self, NoiseError> {
+        if D > TABLE_HASH_MUL.len() {
+            return Err(NoiseError::Dimension {
+                noise: "table white noise",
+                dims: D,
+            });
+        }
         check_frequency(params.frequency)?;
         Ok(Self::build(params))
     }
