@@ -24,7 +24,8 @@
 //! - [`table`]: image (table) textures, wrap modes, interpolation, mipmaps;
 //! - [`mapping`]: inverse mapping functions;
 //! - [`reaction`]: reaction-diffusion tables;
-//! - [`bump`]: Blinn's bump mapping.
+//! - [`bump`]: Blinn's bump mapping;
+//! - [`warp`]: domain warping (gradient, fractal and nested warps).
 
 #![warn(missing_docs)]
 
@@ -48,6 +49,7 @@ pub mod simd;
 pub mod solid;
 pub mod spectral;
 pub mod table;
+pub mod warp;
 
 pub use field::{ColorField, Field, Grad, Grad2, Grad3, Grad4, Line, Point, Reseed};
 pub use glam;

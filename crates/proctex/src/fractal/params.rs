@@ -18,6 +18,11 @@ pub enum FractalKind {
     Turbulence,
     /// Musgrave's ridged multifractal. Range `[0, 1]`.
     Ridged,
+    /// FastNoise2's ping-pong fractal: each octave folds `(n + 1) s`
+    /// (`s` = [`FractalParams::ping_pong_strength`]) back and forth into
+    /// `[0, 1]` by a triangle wave and contributes it remapped to
+    /// `[-1, 1]`: banded, terraced contours. Range `[-1, 1]`.
+    PingPong,
 }
 
 /// Per-octave shifts of the octave coordinates.
@@ -41,7 +46,7 @@ pub enum Offsets {
 /// Parameters of a fractal sum.
 ///
 /// Defaults: fBm, 6 octaves, base frequency 1, lacunarity 2, gain 0.5,
-/// random offsets, ridge offset 1, ridge weight 2.
+/// random offsets, ridge offset 1, ridge weight 2, ping-pong strength 2.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FractalParams {
     /// fBm, turbulence or ridged.
@@ -67,6 +72,10 @@ pub struct FractalParams {
     /// Ridged only: Musgrave's gain `g` feeding each octave's signal into the
     /// next octave's weight, in `[0, 8]`; 2 is his suggestion.
     pub ridge_weight: f32,
+    /// Ping-pong only: the strength `s` scaling `n + 1` before the fold,
+    /// in `(0, 16]`; FastNoise2's default 2 gives two bands per unit of
+    /// noise, larger values more.
+    pub ping_pong_strength: f32,
 }
 
 impl FractalParams {
@@ -81,6 +90,7 @@ impl FractalParams {
         offsets: Offsets::Random,
         ridge_offset: 1.0,
         ridge_weight: 2.0,
+        ping_pong_strength: 2.0,
     };
 }
 
@@ -159,6 +169,8 @@ impl FractalParams {
     pub const RIDGE_OFFSET: Range = Range::closed(0.1, 2.0);
     /// The range of [`FractalParams::ridge_weight`]: `[0, 8]`.
     pub const RIDGE_WEIGHT: Range = Range::closed(0.0, 8.0);
+    /// The range of [`FractalParams::ping_pong_strength`]: `(0, 16]`.
+    pub const PING_PONG_STRENGTH: Range = Range::open_closed(0.0, 16.0);
 
     /// Checks every parameter against its documented range.
     ///
@@ -171,6 +183,7 @@ impl FractalParams {
         Self::GAIN.check("gain", f64::from(self.gain))?;
         Self::RIDGE_OFFSET.check("ridge_offset", f64::from(self.ridge_offset))?;
         Self::RIDGE_WEIGHT.check("ridge_weight", f64::from(self.ridge_weight))?;
+        Self::PING_PONG_STRENGTH.check("ping_pong_strength", f64::from(self.ping_pong_strength))?;
         if let Offsets::Custom(v) = &self.offsets {
             if v.len() < self.octaves as usize {
                 return Err(FractalError::TooFewOffsets {

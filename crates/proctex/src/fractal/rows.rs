@@ -4,7 +4,7 @@
 //! equals `sample64` / `sample_grad64` at each point bit for bit.
 
 use super::params::FractalKind;
-use super::sum::{Acc, Fractal, Octave};
+use super::sum::{ping_pong, Acc, Fractal, Octave};
 use crate::field::{Grad, GradVec, Line, Point};
 
 impl<N> Fractal<N> {
@@ -172,6 +172,14 @@ impl<N> Fractal<N> {
                         let sig = w * term;
                         *s += oct.amp * sig;
                         *ps = sig;
+                    }
+                }
+                FractalKind::PingPong => {
+                    let st = self.params.ping_pong_strength;
+                    for (s, &n) in out.iter_mut().zip(&*row) {
+                        let (t, _) = ping_pong((n + 1.0) * st);
+                        let term = w_real * ((t - 0.5) * 2.0) + (1.0 - w_real) * mean_term;
+                        *s += oct.amp * term;
                     }
                 }
             }

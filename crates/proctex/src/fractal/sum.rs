@@ -101,6 +101,26 @@ pub struct Fractal<N> {
     mean_term: OnceLock<f32>,
 }
 
+/// The [`Offsets::Random`] shift of octave `i > 0`: per axis a multiple of
+/// 1/256 in `[0, 256)` hashed from the seed.
+fn random_offset(seed: Seed, i: u32) -> DVec4 {
+    let s = seed.derive(1000 + u64::from(i)).hash32();
+    let c = |k: u32| f64::from(hash32(s ^ k.wrapping_mul(0x9E37_79B9)) >> 16) / 256.0;
+    DVec4::new(c(1), c(2), c(3), c(4))
+}
+
+/// FastNoise2's ping-pong fold of `x`: a triangle wave of period 2 in
+/// `[0, 1]`, with its slope (`1` rising, `-1` falling).
+#[inline]
+pub(super) fn ping_pong(x: f32) -> (f32, f32) {
+    let t = x - 2.0 * (x * 0.5).floor();
+    if t < 1.0 {
+        (t, 1.0)
+    } else {
+        (2.0 - t, -1.0)
+    }
+}
+
 #[inline]
 fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
     let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
@@ -122,12 +142,7 @@ impl<N: Reseed> Fractal<N> {
             let offset = match &params.offsets {
                 Offsets::Zero => DVec4::ZERO,
                 Offsets::Random if i == 0 => DVec4::ZERO,
-                Offsets::Random => {
-                    let s = seed.derive(1000 + u64::from(i)).hash32();
-                    let c =
-                        |k: u32| f64::from(hash32(s ^ k.wrapping_mul(0x9E37_79B9)) >> 16) / 256.0;
-                    DVec4::new(c(1), c(2), c(3), c(4))
-                }
+                Offsets::Random => random_offset(seed, i),
                 Offsets::Custom(v) => v[i as usize].extend(0.0),
             };
             octaves.push(Octave {
@@ -294,6 +309,13 @@ impl<N> Fractal<N> {
                 acc.prev_s = s;
                 acc.prev_ds = ds;
             }
+            FractalKind::PingPong => {
+                let st = self.params.ping_pong_strength;
+                let (t, dt) = ping_pong((n + 1.0) * st);
+                let term = w_real * ((t - 0.5) * 2.0) + (1.0 - w_real) * mean_term;
+                acc.sum += oct.amp * term;
+                acc.grad = acc.grad + dn * (oct.amp * w_real * 2.0 * st * dt);
+            }
         }
     }
 }
@@ -335,10 +357,13 @@ impl<N> Fractal<N> {
         let mut acc = 0.0f64;
         for k in 0..MEAN_PROBES {
             let n = sample(noise, mean_probe(k));
-            let n = if n.is_finite() { n.abs() } else { 0.0 };
+            let n = if n.is_finite() { n } else { 0.0 };
             acc += f64::from(match self.params.kind {
-                FractalKind::Ridged => (o - n).max(0.0).powi(2),
-                _ => n,
+                FractalKind::Ridged => (o - n.abs()).max(0.0).powi(2),
+                FractalKind::PingPong => {
+                    (ping_pong((n + 1.0) * self.params.ping_pong_strength).0 - 0.5) * 2.0
+                }
+                _ => n.abs(),
             });
         }
         (acc / f64::from(MEAN_PROBES)) as f32
@@ -574,10 +599,11 @@ mod tests {
         })
     }
 
-    const KINDS: [FractalKind; 3] = [
+    const KINDS: [FractalKind; 4] = [
         FractalKind::Fbm,
         FractalKind::Turbulence,
         FractalKind::Ridged,
+        FractalKind::PingPong,
     ];
 
     #[test]
@@ -673,7 +699,7 @@ mod tests {
                 hi = hi.max(v);
             }
             match kind {
-                FractalKind::Fbm => assert!(
+                FractalKind::Fbm | FractalKind::PingPong => assert!(
                     lo >= -1.0 && hi <= 1.0 && hi > 0.5 && lo < -0.5,
                     "{kind:?} {lo} {hi}"
                 ),
@@ -885,7 +911,7 @@ mod tests {
                 let p = DVec2::new(x, y);
                 for v in [Field::<DVec2>::sample64(&f, p), f.sample_filtered(p, width)] {
                     match kind {
-                        FractalKind::Fbm => proptest::prop_assert!((-1.0..=1.0).contains(&v), "{kind:?} {v}"),
+                        FractalKind::Fbm | FractalKind::PingPong => proptest::prop_assert!((-1.0..=1.0).contains(&v), "{kind:?} {v}"),
                         _ => proptest::prop_assert!((0.0..=1.0 + 1e-6).contains(&v), "{kind:?} {v}"),
                     }
                 }
@@ -947,7 +973,7 @@ mod tests {
                     hi = hi.max(v);
                 }
                 match kind {
-                    FractalKind::Fbm => {
+                    FractalKind::Fbm | FractalKind::PingPong => {
                         assert!(lo >= -1.0 && hi <= 1.0 && hi - lo > 0.8, "{lo} {hi}")
                     }
                     _ => assert!(lo >= 0.0 && hi <= 1.0 && hi > 0.5, "{kind:?} {lo} {hi}"),
@@ -968,6 +994,37 @@ mod tests {
                         assert_eq!(a.grad, b.grad);
                     }
                 }
+            }
+        }
+
+        /// Ping-pong is FastNoise2's sum: `(fold((n + 1) s) - 1/2) 2`
+        /// per octave, weighted by the amplitudes and normalised.
+        #[test]
+        fn ping_pong_is_the_documented_sum() {
+            assert_eq!(ping_pong(0.25), (0.25, 1.0));
+            assert_eq!(ping_pong(1.5), (0.5, -1.0));
+            assert_eq!(ping_pong(2.0), (0.0, 1.0));
+            assert_eq!(ping_pong(3.75), (0.25, -1.0));
+            let mut params = FractalParams::new(FractalKind::PingPong, 4).with_gain(0.6);
+            params.ping_pong_strength = 1.7;
+            let f = presets::perlin2(Seed(4), params).unwrap();
+            for p in points2(200, 30.0) {
+                let (mut want, mut amps) = (0.0f64, 0.0f64);
+                for o in &f.octaves {
+                    let n = Field::<DVec2>::sample64(
+                        &o.noise,
+                        p * o.freq + o.offset.truncate().truncate(),
+                    );
+                    let t = ping_pong((n + 1.0) * 1.7).0;
+                    want += f64::from(o.amp) * f64::from((t - 0.5) * 2.0);
+                    amps += f64::from(o.amp);
+                }
+                let got = Field::<DVec2>::sample64(&f, p);
+                assert!(
+                    (f64::from(got) - want / amps).abs() < 1e-5,
+                    "{got} {}",
+                    want / amps
+                );
             }
         }
 
@@ -1137,7 +1194,7 @@ mod tests {
         /// offsets with negative zeros) and ridge setting.
         fn params() -> impl Strategy<Value = FractalParams> {
             (
-                0usize..3,
+                0usize..4,
                 1u32..7,
                 prop_oneof![Just(1.0f64), Just(0.37), 0.01f64..4.0],
                 prop_oneof![Just(2.0f64), 1.5f64..3.0],
@@ -1149,8 +1206,9 @@ mod tests {
                 ),
                 0.5f32..1.2,
                 prop_oneof![Just(2.0f32), 0.0f32..8.0],
+                prop_oneof![Just(2.0f32), 0.1f32..8.0],
             )
-                .prop_map(|(k, oct, f, lac, gain, om, c, ro, rw)| {
+                .prop_map(|(k, oct, f, lac, gain, om, c, ro, rw, pp)| {
                     let offsets = match om {
                         0 => Offsets::Zero,
                         1 => Offsets::Random,
@@ -1161,6 +1219,7 @@ mod tests {
                     FractalParams {
                         ridge_offset: ro,
                         ridge_weight: rw,
+                        ping_pong_strength: pp,
                         ..FractalParams::new(KINDS[k], oct)
                             .with_frequency(f)
                             .with_lacunarity(lac)
