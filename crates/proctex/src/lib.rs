@@ -25,7 +25,8 @@
 //! - [`mapping`]: inverse mapping functions;
 //! - [`reaction`]: reaction-diffusion tables;
 //! - [`bump`]: Blinn's bump mapping;
-//! - [`input`]: bounded reading of input files and decode memory budgets.
+//! - [`input`]: bounded reading of input files and decode memory budgets;
+//! - [`warp`]: domain warping (gradient, fractal and nested warps).
 
 #![warn(missing_docs)]
 
@@ -50,6 +51,7 @@ pub mod simd;
 pub mod solid;
 pub mod spectral;
 pub mod table;
+pub mod warp;
 
 pub use field::{ColorField, Field, Grad, Grad2, Grad3, Grad4, Line, Point, Reseed};
 pub use glam;
