@@ -11,7 +11,8 @@ use std::path::Path;
 /// The description parser, checker and compiler: any input parses or fails
 /// with located problems; a compiled program evaluates a small image.
 pub fn parse(data: &[u8]) {
-    use proctex_graph::bake::{frame, Bake};
+    use proctex::raster::Frame;
+    use proctex_graph::bake::Bake;
     use proctex_graph::{Graph, Options, Program};
     let Ok(src) = std::str::from_utf8(data) else {
         return;
@@ -28,7 +29,7 @@ pub fn parse(data: &[u8]) {
             }
             for o in &g.outputs {
                 if let Ok(p) = Program::compile(&g, Some(&o.name), Options::default()) {
-                    let _ = Bake::new(&p, 3, 2, frame(g.scale, 3, 2)).image_rgb();
+                    let _ = Bake::new(&p, 3, 2, Frame::of_image(g.scale, 3, 2)).image_rgb();
                 }
             }
         }
