@@ -32,10 +32,12 @@
 //! thread count.
 
 mod adapt;
+mod fd;
 mod line;
 mod point;
 
 pub use adapt::{Extend, FnField, Grey, Slice};
+pub use fd::central_difference_points;
 pub use line::Line;
 pub(crate) use line::LineD;
 pub(crate) use point::{arr, arr32};

@@ -9,7 +9,7 @@ use crate::hash::CellRng;
 
 /// Rejection draws before giving up on a gradient (probability of reaching it
 /// is below 1e-40; then the gradient is the x axis).
-const MAX_TRIES: usize = 64;
+pub(crate) const MAX_TRIES: usize = 64;
 
 /// The maximum over the cell of `sum_n W_n(q) |q - n|` for the lecture's
 /// weights: `sqrt(D) / 2` (see `noise::perlin`'s range docs).

@@ -113,7 +113,9 @@ impl<const D: usize> Lattice<D> {
         (v, g.map(|x| x * self.freq32))
     }
 
-    /// The value at an f32 point.
+    /// The value at an f32 point (the reference of the f32 entry; the
+    /// noises run `simd::points::one32`).
+    #[cfg(test)]
     #[inline(always)]
     pub(crate) fn sample32(&self, p: [f32; D]) -> f32 {
         self.grad32(p).0

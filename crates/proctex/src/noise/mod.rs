@@ -54,8 +54,9 @@ pub(crate) fn check_frequency(frequency: f64) -> Result<(), NoiseError> {
 
 /// Implements `Field<PointOf<D>>` for a lattice noise `$t<D>` (every
 /// dimension at once) from its field `kernel: Lattice<D>`: the per-point
-/// entries go to the kernel's scalar reference, the batch entries to the
-/// SIMD layer (`crate::simd::lattice`).
+/// entries go to the one-lane point kernel (`crate::simd::points`, equal to
+/// the kernel's scalar reference bit for bit), the batch entries to the
+/// SIMD layer (`crate::simd::lattice`, `crate::simd::points`).
 macro_rules! lattice_field {
     ($t:ident) => {
         impl<const D: usize> $crate::field::Field<$crate::field::PointOf<D>> for $t<D>
@@ -64,18 +65,19 @@ macro_rules! lattice_field {
         {
             #[inline]
             fn sample(&self, p: <$crate::field::PointOf<D> as $crate::field::Point>::F32) -> f32 {
-                self.kernel.sample32($crate::field::arr32(p))
+                $crate::simd::points::one32::<D, false>(&self.kernel, $crate::field::arr32(p)).0
             }
             #[inline]
             fn sample64(&self, p: $crate::field::PointOf<D>) -> f32 {
-                self.kernel.sample64($crate::field::arr(p))
+                $crate::simd::points::one64::<D, false>(&self.kernel, $crate::field::arr(p)).0
             }
             #[inline]
             fn sample_grad(
                 &self,
                 p: <$crate::field::PointOf<D> as $crate::field::Point>::F32,
             ) -> $crate::field::Grad<<$crate::field::PointOf<D> as $crate::field::Point>::G> {
-                let (v, g) = self.kernel.grad32($crate::field::arr32(p));
+                let (v, g) =
+                    $crate::simd::points::one32::<D, true>(&self.kernel, $crate::field::arr32(p));
                 $crate::field::Grad::new(v, $crate::field::GradVec::from_fn(|a| g[a]))
             }
             #[inline]
@@ -83,7 +85,8 @@ macro_rules! lattice_field {
                 &self,
                 p: $crate::field::PointOf<D>,
             ) -> $crate::field::Grad<<$crate::field::PointOf<D> as $crate::field::Point>::G> {
-                let (v, g) = self.kernel.grad64($crate::field::arr(p));
+                let (v, g) =
+                    $crate::simd::points::one64::<D, true>(&self.kernel, $crate::field::arr(p));
                 $crate::field::Grad::new(v, $crate::field::GradVec::from_fn(|a| g[a]))
             }
             fn has_analytic_gradient(&self) -> bool {

@@ -42,23 +42,19 @@ pub(crate) fn line_grad<const D: usize, G: GradVec>(
     line_grad_at(k, active(), line, out);
 }
 
-/// Values at arbitrary points (`out[i] = k.sample64(points[i])`).
+/// Values at arbitrary points (`out[i] = k.sample64(points[i])`): the
+/// point kernels of [`super::points`].
 pub(crate) fn points<const D: usize, P: Point>(k: &Lattice<D>, points: &[P], out: &mut [f32]) {
-    for (o, p) in out.iter_mut().zip(points) {
-        *o = k.sample64(std::array::from_fn(|a| p.axis(a)));
-    }
+    super::points::values(k, points, out);
 }
 
-/// Values and gradients at arbitrary points.
+/// Values and gradients at arbitrary points (`out[i] = k.grad64(points[i])`).
 pub(crate) fn points_grad<const D: usize, P: Point>(
     k: &Lattice<D>,
     points: &[P],
     out: &mut [Grad<P::G>],
 ) {
-    for (o, p) in out.iter_mut().zip(points) {
-        let (v, g) = k.grad64(std::array::from_fn(|a| p.axis(a)));
-        *o = Grad::new(v, P::G::from_fn(|a| g[a]));
-    }
+    super::points::grads(k, points, out);
 }
 
 /// [`line`] at `level`.
