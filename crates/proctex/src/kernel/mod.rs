@@ -19,6 +19,8 @@
 //! gradient times the frequency).
 
 pub(crate) mod gradient;
+pub(crate) mod simplex;
+pub(crate) mod simplex_grads;
 pub(crate) mod value;
 
 use crate::hash::{hash_cell, to_signed_unit};

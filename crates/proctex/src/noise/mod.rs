@@ -11,7 +11,9 @@
 pub mod gabor;
 pub mod improved;
 pub(crate) mod impulses;
+pub mod opensimplex2;
 pub mod perlin;
+pub mod simplex;
 pub mod sparse;
 pub mod value;
 pub mod white;
@@ -24,7 +26,9 @@ pub(crate) mod testutil;
 use crate::param::{Range, RangeError};
 pub use gabor::{GaborNoise2, GaborParams};
 pub use improved::{ImprovedParams, ImprovedPerlin, ImprovedPerlin2, ImprovedPerlin3};
+pub use opensimplex2::{OpenSimplex2, OpenSimplex2S};
 pub use perlin::{Perlin, Perlin2, Perlin3, PerlinParams};
+pub use simplex::{Simplex, Simplex2, Simplex3, Simplex4, SimplexParams};
 pub use sparse::{KernelEval, RadialKernel, SparseNoise2, SparseNoise3, SparseParams};
 pub use value::{ValueNoise, ValueNoise2, ValueNoise3, ValueParams};
 
@@ -40,6 +44,15 @@ pub enum NoiseError {
     /// A numeric parameter is outside its allowed range.
     #[error(transparent)]
     Range(#[from] RangeError),
+    /// A period the noise's lattice does not allow (simplex-lattice noises
+    /// are periodic only in 3D, with periods that are multiples of 3).
+    #[error("{noise} {reason}")]
+    Period {
+        /// The noise, e.g. "2D simplex noise".
+        noise: String,
+        /// Why, e.g. "has no periodic variant ...".
+        reason: String,
+    },
 }
 
 /// The frequency range of every lattice noise (lattice cells per field

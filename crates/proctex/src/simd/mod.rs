@@ -38,6 +38,7 @@ pub(crate) mod gradient_rows;
 pub(crate) mod lattice;
 pub(crate) mod mem;
 pub(crate) mod plan;
+pub(crate) mod simplex_rows;
 pub(crate) mod taps;
 pub(crate) mod texels;
 pub(crate) mod value_rows;

@@ -16,3 +16,5 @@ pub use error::SpectralError;
 
 #[cfg(test)]
 mod noise_spectra;
+#[cfg(test)]
+mod simplex_spectra;
