@@ -280,6 +280,25 @@ impl GraphError {
     }
 }
 
+/// `s` shortened to at most [`MAX_ECHO`] bytes (a message quoting a
+/// 200 kB key must not echo it): the start and the end are kept, at char
+/// boundaries, around an ellipsis.
+fn cut(s: String) -> String {
+    if s.len() <= MAX_ECHO {
+        return s;
+    }
+    let half = MAX_ECHO / 2;
+    let mut a = half;
+    while !s.is_char_boundary(a) {
+        a -= 1;
+    }
+    let mut b = s.len() - half;
+    while !s.is_char_boundary(b) {
+        b += 1;
+    }
+    format!("{} … {}", &s[..a], &s[b..])
+}
+
 /// Collects problems against one source text.
 #[derive(Debug)]
 pub(crate) struct Diags<'s> {
@@ -321,10 +340,10 @@ impl<'s> Diags<'s> {
         self.problems.push(Problem {
             kind,
             location: format!("{}:{line}:{column}", self.file),
-            message: message.to_string(),
+            message: cut(message.to_string()),
             span: (start, end - start).into(),
-            label: label.to_string(),
-            help,
+            label: cut(label.to_string()),
+            help: help.map(cut),
             line,
             column,
         });

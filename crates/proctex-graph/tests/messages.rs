@@ -105,7 +105,7 @@ fn clamp_with_min_above_max_is_refused_at_min() {
         .expect("min > max is an error");
     let text = e.plain();
     assert!(
-        text.contains("`min`: 2 is greater than `max` = 1"),
+        text.contains("`min` = 2 is greater than `max` = 1"),
         "{text}"
     );
     assert!(text.contains("t.toml:6:"), "{text}");

@@ -74,7 +74,7 @@ fn build_clamp(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     if let (Some(lo), Some(hi)) = (a.constant("min"), a.constant("max")) {
         if lo > hi {
             return Err(BuildError::Invalid(format!(
-                "{} is greater than `max` = {}; clamp needs min <= max",
+                "`min` = {} is greater than `max` = {}; clamp needs min <= max",
                 proctex::param::fmt_num(lo),
                 proctex::param::fmt_num(hi)
             ))

@@ -740,11 +740,12 @@ mod tests {
         )
         .unwrap();
         assert_eq!(ok.texture.width(), 8);
-        // Patch the data window (box2i: xmin, ymin, xmax, ymax) to 20000^2.
+        // Patch the data window (box2i: xmin, ymin, xmax, ymax) to 16000^2:
+        // inside the size limits (256M texels), over the 2 GiB budget.
         let key = b"dataWindow\0box2i\0";
         let at = exr.windows(key.len()).position(|w| w == key).unwrap() + key.len() + 4;
-        exr[at + 8..at + 12].copy_from_slice(&19_999i32.to_le_bytes());
-        exr[at + 12..at + 16].copy_from_slice(&19_999i32.to_le_bytes());
+        exr[at + 8..at + 12].copy_from_slice(&15_999i32.to_le_bytes());
+        exr[at + 12..at + 16].copy_from_slice(&15_999i32.to_le_bytes());
         let e = decode_with(
             &exr,
             ImageFormat::Exr,
@@ -757,8 +758,8 @@ mod tests {
             matches!(
                 e,
                 TableError::OverBudget {
-                    width: 20000,
-                    height: 20000,
+                    width: 16000,
+                    height: 16000,
                     ..
                 }
             ),

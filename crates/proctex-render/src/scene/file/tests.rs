@@ -392,7 +392,7 @@ fn causes_are_typed_sources() {
     };
     assert!(path.ends_with("missing.obj"), "{path:?}");
     assert!(
-        matches!(source, crate::shape::MeshError::Load(_)),
+        matches!(source, crate::shape::MeshError::Read(_)),
         "{source}"
     );
     // An invalid value keeps the library's own error.

@@ -360,6 +360,7 @@ impl<const D: usize> Cellular<D> {
     }
 
     /// The kernel description (the SIMD layer and tests read it).
+    #[allow(dead_code)] // for the graph node's lookup (wip/cellular.patch)
     pub(crate) fn kernel(&self) -> &CellKernel<D> {
         &self.kernel
     }
