@@ -11,6 +11,9 @@
 //! file, line and column; bad arguments `ValueError`; a panic inside the
 //! library (a bug) is caught and raised as `RuntimeError`, never unwound
 //! into Python.
+// proctex_graph::GraphError is large and returned on the cold error path
+// only (see proctex-graph's crate root).
+#![allow(clippy::result_large_err)]
 
 mod noise;
 mod pool;

@@ -35,6 +35,10 @@
 //! bake).
 
 #![warn(missing_docs)]
+// `GraphError` (source text, every problem, the count of omitted ones) is
+// 128+ bytes and returned only on the cold error path; boxing it is a
+// follow-up of issue 13's error redesign.
+#![allow(clippy::result_large_err)]
 
 pub mod bake;
 pub mod compile;

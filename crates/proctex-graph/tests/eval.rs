@@ -1,6 +1,7 @@
 //! Evaluation properties: analytic gradients against central differences,
 //! `--tileable` seams, thread-count independence, and a mutation fuzz of
 //! the parser (no panics on any input).
+#![allow(clippy::result_large_err)] // GraphError: see the crate root
 
 use glam::{DVec2, Vec3};
 use proctex::raster::Frame;

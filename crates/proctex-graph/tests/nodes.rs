@@ -1,6 +1,7 @@
 //! Round trip of every node type: parse a small description, evaluate it,
 //! and compare with the library (or the formula) called directly at the
 //! same points. A final check makes sure no node type is left out.
+#![allow(clippy::result_large_err)] // GraphError: see the crate root
 
 use glam::Vec4;
 use glam::{DMat3, DVec2, DVec3, Vec3};

@@ -2,6 +2,7 @@
 //! `--tileable`, image load errors pointing at the `path` value, relative
 //! paths against the description's folder, and analytic gradients through
 //! mappings and tables.
+#![allow(clippy::result_large_err)] // GraphError: see the crate root
 
 use glam::{DVec2, Vec3};
 use proctex::raster::Frame;

@@ -22,6 +22,10 @@
 //! ```
 
 #![warn(missing_docs)]
+// `GraphError` (source text, every problem, the count of omitted ones) is
+// 128+ bytes and returned only on the cold error path; boxing it is a
+// follow-up of issue 13's error redesign.
+#![allow(clippy::result_large_err)]
 // `!(x > 0.0)` is used on purpose: it is true for NaN, which must be rejected.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 

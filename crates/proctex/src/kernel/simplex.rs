@@ -34,8 +34,9 @@
 //! sums them all, masked by the falloff: no branches, so the same code runs
 //! one point at a time (the reference) and 16 lanes at a time (the rows),
 //! giving the same bits. Counts: 3/4/5 nodes for simplex noise (the
-//! simplex's vertices, `r^2 = 1/2`), 3/8/10 for OpenSimplex2 (`r^2 = 1/2,
-//! 3/5, 3/5`), 6/16/30 for OpenSimplex2S (`r^2 = 2/3, 3/4, 4/5`), in 2D/3D/4D.
+//! simplex's vertices, `r^2 = 1/2`), 3/8/10 for OpenSimplex2
+//! (`r^2 = 1/2, 3/5, 3/5`), 6/16/30 for OpenSimplex2S
+//! (`r^2 = 2/3, 3/4, 4/5`), in 2D/3D/4D.
 //! Nodes at distance exactly `r` contribute 0 and are left out.
 //!
 //! # Periodic variants

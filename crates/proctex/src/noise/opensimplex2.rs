@@ -63,11 +63,11 @@ pub const RAW_BOUND_3D: f32 = 0.024_143_493;
 /// Maximum of the raw OpenSimplex2 4D sum.
 pub const RAW_BOUND_4D: f32 = 0.021_990_673;
 /// Maximum of the raw OpenSimplex2S 2D sum.
-pub const RAW_BOUND_2S: f32 = 0.054_824_157;
+pub const RAW_BOUND_2S: f32 = 0.054_824_16;
 /// Maximum of the raw OpenSimplex2S 3D sum.
 pub const RAW_BOUND_3S: f32 = 0.084_274_487;
 /// Maximum of the raw OpenSimplex2S 4D sum.
-pub const RAW_BOUND_4S: f32 = 0.111_285_156;
+pub const RAW_BOUND_4S: f32 = 0.111_285_16;
 
 /// OpenSimplex2 ("fast"), `D = 2, 3, 4`. Range `[-1, 1]`. See the
 /// [module docs](self).
@@ -205,15 +205,15 @@ mod tests {
     fn periodic_3d_tiles_and_others_are_refused() {
         periodic(
             Variant::Fast,
-            |p| OpenSimplex2::<3>::new(p),
-            |p| OpenSimplex2::<2>::new(p),
-            |p| OpenSimplex2::<4>::new(p),
+            OpenSimplex2::<3>::new,
+            OpenSimplex2::<2>::new,
+            OpenSimplex2::<4>::new,
         );
         periodic(
             Variant::Smooth,
-            |p| OpenSimplex2S::<3>::new(p),
-            |p| OpenSimplex2S::<2>::new(p),
-            |p| OpenSimplex2S::<4>::new(p),
+            OpenSimplex2S::<3>::new,
+            OpenSimplex2S::<2>::new,
+            OpenSimplex2S::<4>::new,
         );
     }
 

@@ -355,9 +355,9 @@ mod tests {
     fn periodic_3d_tiles_and_others_are_refused() {
         periodic(
             Variant::Simplex,
-            |p| Simplex::<3>::new(p),
-            |p| Simplex::<2>::new(p),
-            |p| Simplex::<4>::new(p),
+            Simplex::<3>::new,
+            Simplex::<2>::new,
+            Simplex::<4>::new,
         );
     }
 }

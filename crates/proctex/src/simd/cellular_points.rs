@@ -12,6 +12,7 @@
 //! (the shell bound), non-finite or beyond `2^30` cells are recomputed by
 //! the scalar reference. 4D, Minkowski, the edge distance and
 //! `Level::Scalar` take the reference for every point.
+#![allow(clippy::needless_range_loop)] // lane and axis loops index several arrays at once
 
 use super::backend::{split_q, Backend};
 use super::{active, Level};
@@ -118,7 +119,7 @@ pub(crate) fn points_at<const D: usize, P: Point>(
         }
         // SAFETY: every array of the chunk holds CHUNK values and the
         // kernel reads and writes whole vectors below CHUNK.
-        unsafe { chunk_entry(level, &prm, &mut *c) };
+        unsafe { chunk_entry(level, &prm, &mut c) };
         for (i, (o, p)) in o.iter_mut().zip(pts).enumerate() {
             *o = if c.flag[i] != 0.0 {
                 k.sample64(std::array::from_fn(|a| p.axis(a)))

@@ -13,6 +13,7 @@
 //! no f64 lanes for the skew. Since the per-point reference runs the same
 //! body with one lane and Rust never contracts to FMA, every level gives
 //! the reference's bits (tested at every level the CPU has).
+#![allow(clippy::needless_range_loop)] // lane and axis loops index several arrays at once
 
 use super::Level;
 use crate::field::LineD;

@@ -393,6 +393,7 @@ where
 }
 
 #[cfg(test)]
+#[allow(clippy::needless_range_loop)] // Jacobian entries indexed by axis
 pub(super) mod tests {
     use super::*;
     use crate::noise::perlin::{Perlin, PerlinParams};

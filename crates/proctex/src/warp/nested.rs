@@ -135,6 +135,7 @@ where
 }
 
 #[cfg(test)]
+#[allow(clippy::needless_range_loop)] // Jacobian entries indexed by axis
 mod tests {
     use super::super::fractal::gradient_basis;
     use super::super::fractal::tests::{edge_points2, perlin, points2, points3};
