@@ -153,30 +153,15 @@ pub const SPECS: &[NodeSpec] = &[NodeSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn fd<K: Kernel<6>>(x: [f32; 6]) {
-        let d = K::d(x);
-        for k in 0..6 {
-            let h = 1e-3;
-            let (mut a, mut b) = (x, x);
-            a[k] += h;
-            b[k] -= h;
-            let n = (K::f(a) - K::f(b)) / (2.0 * h);
-            assert!(
-                (n - d[k]).abs() < 2e-2 * (1.0 + n.abs()),
-                "arg {k}: analytic {} vs fd {n} at {x:?}",
-                d[k]
-            );
-        }
-    }
+    use crate::nodes::math::tests::fd;
 
     #[test]
     fn gradients_match_finite_differences() {
-        fd::<Levels>([0.1, -0.6, 0.6, 1.0, 0.0, 1.0]);
-        fd::<Levels>([0.3, -0.6, 0.6, 2.2, 0.0, 1.0]);
-        fd::<Levels>([-0.2, -0.6, 0.6, 0.5, 0.2, 0.9]);
-        fd::<LevelsOpen>([0.9, -0.6, 0.6, 1.8, 0.0, 1.0]);
-        fd::<LevelsOpen>([-0.9, -0.6, 0.6, 1.8, 0.0, 1.0]);
+        fd::<Levels, 6>([0.1, -0.6, 0.6, 1.0, 0.0, 1.0]);
+        fd::<Levels, 6>([0.3, -0.6, 0.6, 2.2, 0.0, 1.0]);
+        fd::<Levels, 6>([-0.2, -0.6, 0.6, 0.5, 0.2, 0.9]);
+        fd::<LevelsOpen, 6>([0.9, -0.6, 0.6, 1.8, 0.0, 1.0]);
+        fd::<LevelsOpen, 6>([-0.9, -0.6, 0.6, 1.8, 0.0, 1.0]);
         // Clamped outside the range: flat.
         assert_eq!(Levels::d([2.0, 0.0, 1.0, 1.0, 0.0, 1.0])[0], 0.0);
     }

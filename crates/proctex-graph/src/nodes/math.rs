@@ -376,10 +376,11 @@ pub const SPECS: &[NodeSpec] = &[
 ];
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn fd<K: Kernel<N>, const N: usize>(x: [f32; N]) {
+    /// Asserts that `K`'s derivatives match central differences at `x`.
+    pub(crate) fn fd<K: Kernel<N>, const N: usize>(x: [f32; N]) {
         let d = K::d(x);
         for k in 0..N {
             let h = 1e-3;
