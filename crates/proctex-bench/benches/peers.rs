@@ -22,6 +22,9 @@ use std::hint::black_box;
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
+#[path = "peers/simplex.rs"]
+mod simplex;
+
 /// Best observed nanoseconds per sample, per (kernel, contender).
 static RESULTS: Mutex<BTreeMap<(String, String), f64>> = Mutex::new(BTreeMap::new());
 
@@ -364,5 +367,5 @@ fn targets(_: &mut Criterion) {
     }
 }
 
-criterion_group!(peers, benches, summary, targets);
+criterion_group!(peers, benches, simplex::benches, summary, targets);
 criterion_main!(peers);

@@ -163,6 +163,88 @@ fn main() {
         "table-bilinear" | "table-bicubic" | "table-bilinear-batch" | "table-bicubic-batch" => {
             table(kernel, rows);
         }
+        // Simplex-lattice noises: `simplex2d`, `opensimplex2_3d`,
+        // `opensimplex2s_4d`, ... (2D: 2048-sample rows; 3D and 4D: rows
+        // of 256 samples in one slice).
+        k if k.starts_with("simplex") || k.starts_with("opensimplex2") => {
+            use proctex::glam::DVec4;
+            use proctex::noise::{OpenSimplex2, OpenSimplex2S, Simplex, SimplexParams};
+            fn p<const D: usize>() -> SimplexParams<D> {
+                SimplexParams {
+                    frequency: FREQ,
+                    ..Default::default()
+                }
+            }
+            let (name, dim) = k.split_at(k.len() - 2);
+            let name = name.trim_end_matches('_');
+            let o3 = &mut out[..w3 * rows];
+            match (name, dim) {
+                ("simplex", "2d") => Simplex::<2>::new(p()).unwrap().fill_grid(
+                    DVec2::ZERO,
+                    DVec2::X,
+                    DVec2::Y,
+                    GRID2,
+                    &mut out,
+                ),
+                ("opensimplex2", "2d") => OpenSimplex2::<2>::new(p()).unwrap().fill_grid(
+                    DVec2::ZERO,
+                    DVec2::X,
+                    DVec2::Y,
+                    GRID2,
+                    &mut out,
+                ),
+                ("opensimplex2s", "2d") => OpenSimplex2S::<2>::new(p()).unwrap().fill_grid(
+                    DVec2::ZERO,
+                    DVec2::X,
+                    DVec2::Y,
+                    GRID2,
+                    &mut out,
+                ),
+                ("simplex", "3d") => Simplex::<3>::new(p()).unwrap().fill_grid(
+                    DVec3::new(0.0, 0.0, 3.0),
+                    DVec3::X,
+                    DVec3::Y,
+                    w3,
+                    o3,
+                ),
+                ("opensimplex2", "3d") => OpenSimplex2::<3>::new(p()).unwrap().fill_grid(
+                    DVec3::new(0.0, 0.0, 3.0),
+                    DVec3::X,
+                    DVec3::Y,
+                    w3,
+                    o3,
+                ),
+                ("opensimplex2s", "3d") => OpenSimplex2S::<3>::new(p()).unwrap().fill_grid(
+                    DVec3::new(0.0, 0.0, 3.0),
+                    DVec3::X,
+                    DVec3::Y,
+                    w3,
+                    o3,
+                ),
+                ("simplex", "4d") => Simplex::<4>::new(p()).unwrap().fill_grid(
+                    DVec4::new(0.0, 0.0, 3.0, 5.0),
+                    DVec4::X,
+                    DVec4::Y,
+                    w3,
+                    o3,
+                ),
+                ("opensimplex2", "4d") => OpenSimplex2::<4>::new(p()).unwrap().fill_grid(
+                    DVec4::new(0.0, 0.0, 3.0, 5.0),
+                    DVec4::X,
+                    DVec4::Y,
+                    w3,
+                    o3,
+                ),
+                ("opensimplex2s", "4d") => OpenSimplex2S::<4>::new(p()).unwrap().fill_grid(
+                    DVec4::new(0.0, 0.0, 3.0, 5.0),
+                    DVec4::X,
+                    DVec4::Y,
+                    w3,
+                    o3,
+                ),
+                _ => panic!("unknown kernel {k}"),
+            }
+        }
         other => panic!("unknown kernel {other}"),
     }
     black_box(&out);

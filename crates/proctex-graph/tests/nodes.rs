@@ -131,6 +131,39 @@ fn cases() -> Vec<(&'static str, String, Reference, f32)> {
     })
     .unwrap();
     v.push(("improved", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"improved\", frequency = 3, seed = 5, dims = 3 }".into(), Box::new(move |p| s(im.sample64(p))), 0.0));
+    // Simplex-lattice noises (2D, 3D, a periodic 3D one, and as a fractal basis).
+    {
+        use proctex::noise::{OpenSimplex2, OpenSimplex2S, Simplex, SimplexParams};
+        let sp = |period| SimplexParams::<3> {
+            seed,
+            frequency: 3.0,
+            period,
+        };
+        let s2 = Simplex::<2>::new(SimplexParams {
+            seed,
+            frequency: 3.0,
+            ..Default::default()
+        })
+        .unwrap();
+        v.push((
+            "simplex",
+            "[nodes.out]\ntype = \"grey\"\ninput = { type = \"simplex\", frequency = 3, seed = 5 }"
+                .into(),
+            Box::new(move |p| s(s2.sample64(xy(p)))),
+            0.0,
+        ));
+        let f3 = OpenSimplex2::<3>::new(sp(proctex::Period::NONE)).unwrap();
+        v.push(("opensimplex2", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"opensimplex2\", frequency = 3, seed = 5, dims = 3 }".into(), Box::new(move |p| s(f3.sample64(p))), 0.0));
+        let m3 = OpenSimplex2S::<3>::new(sp(proctex::Period::splat(6))).unwrap();
+        v.push(("opensimplex2s", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"opensimplex2s\", frequency = 3, seed = 5, dims = 3, period = 6 }".into(), Box::new(move |p| s(m3.sample64(p))), 0.0));
+        let fb = Fractal::new(
+            Simplex::<2>::new(SimplexParams::default()).unwrap(),
+            seed,
+            FractalParams::fbm(4).with_frequency(2.0),
+        )
+        .unwrap();
+        v.push(("fbm", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"fbm\", basis = \"simplex\", frequency = 2, seed = 5, octaves = 4 }".into(), Box::new(move |p| s(fb.sample64(xy(p)))), 0.0));
+    }
     // Fractal sums.
     for (name, kind) in [
         ("fbm", FractalParams::fbm(4)),

@@ -35,6 +35,8 @@ sources!(
     "perlin-3d",
     "improved-perlin",
     "improved-perlin-3d",
+    "simplex",
+    "opensimplex2",
     "fbm",
     "turbulence",
     "ridged",

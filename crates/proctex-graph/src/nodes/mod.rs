@@ -10,6 +10,7 @@ pub mod math;
 pub mod noise;
 pub mod normal;
 pub mod pattern;
+pub mod simplex;
 pub mod solid;
 pub mod spectral;
 pub mod table;
@@ -19,6 +20,7 @@ use crate::spec::NodeSpec;
 /// Every category's specs, in reference order.
 pub(crate) const GROUPS: &[&[NodeSpec]] = &[
     noise::SPECS,
+    simplex::SPECS,
     noise::FRACTAL_SPECS,
     spectral::SPECS,
     table::SPECS,

@@ -35,6 +35,12 @@ pub enum Basis<const D: usize> {
     White(WhiteNoise<D>),
     /// The lecture's table white noise.
     Table(TableWhiteNoise<D>),
+    /// Simplex noise (`nodes/simplex.rs`).
+    Simplex(proctex::noise::Simplex<D>),
+    /// OpenSimplex2 (fast).
+    OpenSimplex2(proctex::noise::OpenSimplex2<D>),
+    /// OpenSimplex2S (smooth).
+    OpenSimplex2S(proctex::noise::OpenSimplex2S<D>),
 }
 
 macro_rules! each {
@@ -45,6 +51,9 @@ macro_rules! each {
             Basis::Value($n) => $e,
             Basis::White($n) => $e,
             Basis::Table($n) => $e,
+            Basis::Simplex($n) => $e,
+            Basis::OpenSimplex2($n) => $e,
+            Basis::OpenSimplex2S($n) => $e,
         }
     };
 }
@@ -57,6 +66,9 @@ impl<const D: usize> Reseed for Basis<D> {
             Basis::Value(n) => Basis::Value(n.reseed(seed)),
             Basis::White(n) => Basis::White(n.reseed(seed)),
             Basis::Table(n) => Basis::Table(n.reseed(seed)),
+            Basis::Simplex(n) => Basis::Simplex(n.reseed(seed)),
+            Basis::OpenSimplex2(n) => Basis::OpenSimplex2(n.reseed(seed)),
+            Basis::OpenSimplex2S(n) => Basis::OpenSimplex2S(n.reseed(seed)),
         }
     }
 }
@@ -114,7 +126,16 @@ pub const INTERPS: &[&str] = &[
     "bspline",
 ];
 /// The basis names accepted by fractal sums.
-pub const BASES: &[&str] = &["perlin", "improved", "value", "white", "white_table"];
+pub const BASES: &[&str] = &[
+    "perlin",
+    "improved",
+    "value",
+    "white",
+    "white_table",
+    "simplex",
+    "opensimplex2",
+    "opensimplex2s",
+];
 
 fn interp(s: &str) -> Interp {
     match s {
@@ -153,6 +174,9 @@ fn basis<const D: usize>(
             period,
             interp: interp(a.text("interp")),
         })?),
+        k if super::simplex::BASES.contains(&k) => {
+            super::simplex::basis(k, seed, frequency, period, a.int("period") != 0)?
+        }
         "white" => Basis::White(WhiteNoise::new(WhiteParams {
             seed,
             frequency,
@@ -168,7 +192,7 @@ fn basis<const D: usize>(
 
 /// Common build of a noise or fractal node: a constant frequency goes to
 /// the library, a varying one scales the points.
-fn sampled(
+pub(crate) fn sampled(
     b: &mut Builder,
     a: &Args,
     make2: &dyn Fn(f64, Period<2>) -> Result<Box<dyn Field<DVec2>>, BuildError>,
