@@ -3,6 +3,10 @@
 //! (2048x2048 2D, 256x256x64 3D, frequency 0.01, single thread, output into
 //! a reused f32 buffer), printing throughput and ratios at the end.
 //!
+//! Cellular noise rows (`cellular2d`, `cellular3d`, `cellular_value2d`)
+//! compare F1 Euclidean and the cell value with noise-rs's `Worley` and
+//! fastnoise-lite's cellular noise.
+//!
 //! Run: `cargo bench -p proctex-bench --bench peers` (set `PROCTEX_SIMD` to
 //! force a level; a filter such as `-- perlin3d` runs one group). Each
 //! contender runs 10 samples of about one second, so the whole suite takes a
@@ -307,6 +311,90 @@ fn benches(c: &mut Criterion) {
     });
 }
 
+/// Cellular noise rows: F1 Euclidean 2D and 3D, the cell value 2D (jitter 1
+/// in proctex, each peer's default jitter; the search work is the same
+/// 3^D block).
+fn cellular(c: &mut Criterion) {
+    use noise::core::worley::ReturnType;
+    use noise::NoiseFn;
+    use proctex::noise::cellular::{Cellular2, Cellular3, CellularParams, CellularReturn};
+    let n2 = GRID2 * GRID2;
+    let n3 = GRID3.iter().product::<usize>();
+    let mut out = vec![0.0f32; n2];
+    let f32q = FREQ as f32;
+    for (kernel, ret, fl_ret, nr_ret) in [
+        (
+            "cellular2d",
+            CellularReturn::F1,
+            fastnoise_lite::CellularReturnType::Distance,
+            ReturnType::Distance,
+        ),
+        (
+            "cellular_value2d",
+            CellularReturn::Value,
+            fastnoise_lite::CellularReturnType::CellValue,
+            ReturnType::Value,
+        ),
+    ] {
+        let ours = Cellular2::new(CellularParams {
+            frequency: FREQ,
+            output: ret,
+            ..Default::default()
+        })
+        .unwrap();
+        run(c, kernel, "proctex", n2, || {
+            ours.fill_grid(DVec2::ZERO, DVec2::X, DVec2::Y, GRID2, &mut out);
+            black_box(&out);
+        });
+        let nr = noise::Worley::new(1)
+            .set_frequency(FREQ)
+            .set_return_type(nr_ret);
+        run(c, kernel, "noise", n2, || {
+            grid2(&mut out, |x, y| nr.get([x, y]) as f32);
+            black_box(&out);
+        });
+        let mut fl = fastnoise_lite::FastNoiseLite::with_seed(1);
+        fl.set_noise_type(Some(fastnoise_lite::NoiseType::Cellular));
+        fl.set_cellular_distance_function(Some(
+            fastnoise_lite::CellularDistanceFunction::Euclidean,
+        ));
+        fl.set_cellular_return_type(Some(fl_ret));
+        fl.set_frequency(Some(f32q));
+        run(c, kernel, "fastnoise-lite", n2, || {
+            grid2(&mut out, |x, y| fl.get_noise_2d(x as f32, y as f32));
+            black_box(&out);
+        });
+    }
+    let mut out = vec![0.0f32; n3];
+    let ours = Cellular3::new(CellularParams {
+        frequency: FREQ,
+        ..Default::default()
+    })
+    .unwrap();
+    run(c, "cellular3d", "proctex", n3, || {
+        ours_grid3(&ours, &mut out);
+        black_box(&out);
+    });
+    let nr = noise::Worley::new(1)
+        .set_frequency(FREQ)
+        .set_return_type(ReturnType::Distance);
+    run(c, "cellular3d", "noise", n3, || {
+        grid3(&mut out, |x, y, z| nr.get([x, y, z]) as f32);
+        black_box(&out);
+    });
+    let mut fl = fastnoise_lite::FastNoiseLite::with_seed(1);
+    fl.set_noise_type(Some(fastnoise_lite::NoiseType::Cellular));
+    fl.set_cellular_distance_function(Some(fastnoise_lite::CellularDistanceFunction::Euclidean));
+    fl.set_cellular_return_type(Some(fastnoise_lite::CellularReturnType::Distance));
+    fl.set_frequency(Some(f32q));
+    run(c, "cellular3d", "fastnoise-lite", n3, || {
+        grid3(&mut out, |x, y, z| {
+            fl.get_noise_3d(x as f32, y as f32, z as f32)
+        });
+        black_box(&out);
+    });
+}
+
 /// The targets: minimum proctex speedup over noise-rs per kernel.
 const TARGETS: [(&str, f64); 4] = [
     ("perlin2d", 10.0),
@@ -367,5 +455,5 @@ fn targets(_: &mut Criterion) {
     }
 }
 
-criterion_group!(peers, benches, simplex::benches, summary, targets);
+criterion_group!(peers, benches, simplex::benches, cellular, summary, targets);
 criterion_main!(peers);

@@ -12,6 +12,10 @@
 //! per-sample cost without start-up. Valgrind does not run AVX-512, so under
 //! callgrind the AVX2 path runs (16-lane counts are about half).
 //!
+//! `cellular2d`, `cellular-value2d`, `cellular3d` are F1 Euclidean and the
+//! cell value at jitter 1; `cellular-points2d` samples the 2D grid's points
+//! through `sample_points`.
+//!
 //! `fbm-grad` fills `rows` gradient rows (`fill_row_grad`, value and
 //! analytic gradient: the normal-map case) of the fBm-5 of `fbm2d`.
 //!
@@ -114,6 +118,38 @@ fn main() {
                 .unwrap();
                 f.fill_grid(a, b.0, b.1, w3, o);
             }
+        }
+        "cellular2d" | "cellular-value2d" | "cellular-points2d" => {
+            use proctex::noise::cellular::{Cellular2, CellularParams, CellularReturn};
+            let f = Cellular2::new(CellularParams {
+                frequency: FREQ,
+                output: if kernel == "cellular-value2d" {
+                    CellularReturn::Value
+                } else {
+                    CellularReturn::F1
+                },
+                ..Default::default()
+            })
+            .unwrap();
+            if kernel == "cellular-points2d" {
+                // The grid's points through the point batch.
+                let pts: Vec<DVec2> = (0..GRID2 * rows)
+                    .map(|i| DVec2::new((i % GRID2) as f64, (i / GRID2) as f64))
+                    .collect();
+                f.sample_points(&pts, &mut out);
+            } else {
+                f.fill_grid(DVec2::ZERO, DVec2::X, DVec2::Y, GRID2, &mut out);
+            }
+        }
+        "cellular3d" => {
+            use proctex::noise::cellular::{Cellular3, CellularParams};
+            let f = Cellular3::new(CellularParams {
+                frequency: FREQ,
+                ..Default::default()
+            })
+            .unwrap();
+            let o = &mut out[..w3 * rows];
+            f.fill_grid(DVec3::new(0.0, 0.0, 3.0), DVec3::X, DVec3::Y, w3, o);
         }
         "perlin3d" => {
             let f = Perlin3::new(PerlinParams {

@@ -312,7 +312,11 @@ pub struct Builder<'g> {
 }
 
 /// Inputs that their node compiles itself (via [`Builder::gradient_of`]).
-const LAZY: &[(&str, &str)] = &[("normal_map", "height"), ("gradient", "height")];
+const LAZY: &[(&str, &str)] = &[
+    ("normal_map", "height"),
+    ("gradient", "height"),
+    ("cellular", "lookup"),
+];
 
 /// Deepest reference chain accepted.
 const MAX_DEPTH: usize = 512;
@@ -676,6 +680,75 @@ impl<'g> Builder<'g> {
                 "internal: `{name}` is not a scalar input"
             ))),
         }
+    }
+}
+
+impl Builder<'_> {
+    /// A program of its own for input `name` of the node being built (None
+    /// when the input is absent), for ops that evaluate it at points they
+    /// compute (`cellular`'s lookup at feature points). It is compiled
+    /// without `--tileable`: the caller makes its points periodic.
+    ///
+    /// # Errors
+    /// When the input fails to build (its problems are reported against
+    /// its own nodes).
+    pub fn input_program(
+        &mut self,
+        args: &Args,
+        name: &str,
+    ) -> Result<Option<Program>, BuildError> {
+        let i = args.idx(name, |k| matches!(k, ParamKind::Input(_)));
+        let Some(Arg::Ref(t)) = args.node.args.get(i) else {
+            return Ok(None);
+        };
+        let graph = self.graph;
+        let mut b = Builder {
+            graph,
+            opts: Options {
+                tile: None,
+                ..self.opts
+            },
+            ops: Vec::new(),
+            n_s: 0,
+            n_c: 0,
+            n_p: 0,
+            s_grad: Vec::new(),
+            p_grad: Vec::new(),
+            consts: Vec::new(),
+            const_colors: Vec::new(),
+            memo: HashMap::new(),
+            base: HashMap::new(),
+            variant: Variant::Plain,
+            depth: self.depth,
+            p_extent: Vec::new(),
+            errors: Vec::new(),
+            current: usize::MAX,
+            cache: HashMap::new(),
+        };
+        let r = b.node(*t);
+        if r.is_err() || !b.errors.is_empty() {
+            self.errors.append(&mut b.errors);
+            return Err(BuildError::InputFailed);
+        }
+        let slot = r.unwrap_or(Slot {
+            ty: ValueType::Scalar,
+            idx: 0,
+        });
+        Ok(Some(Program {
+            ops: b.ops,
+            n_s: b.n_s,
+            n_c: b.n_c,
+            n_p: b.n_p,
+            s_grad: b.s_grad,
+            p_grad: b.p_grad,
+            consts: b.consts,
+            const_colors: b.const_colors,
+            output: slot,
+            output_name: graph.nodes[*t].name.clone(),
+            scale: graph.scale,
+            data: false,
+            id: NEXT_PROGRAM_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+        }))
     }
 }
 

@@ -92,6 +92,7 @@ macro_rules! library_errors {
 library_errors!(
     proctex::RangeError,
     proctex::noise::NoiseError,
+    proctex::noise::cellular::CellularError,
     proctex::pattern::PatternError,
     proctex::solid::SolidError,
     proctex::fractal::FractalError,

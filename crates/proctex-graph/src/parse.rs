@@ -1081,10 +1081,8 @@ fn check_node<'a>(
                             options.join(", ")
                         ),
                         "not an allowed choice",
-                        Some(did_you_mean(s, options.iter().copied()).map_or_else(
-                            || format!("allowed: {}", options.join(", ")),
-                            |c| format!("did you mean \"{c}\"?"),
-                        )),
+                        did_you_mean(s, options.iter().copied())
+                            .map(|c| format!("did you mean \"{c}\"?")),
                     );
                     None
                 }

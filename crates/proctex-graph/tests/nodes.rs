@@ -131,6 +131,43 @@ fn cases() -> Vec<(&'static str, String, Reference, f32)> {
     })
     .unwrap();
     v.push(("improved", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"improved\", frequency = 3, seed = 5, dims = 3 }".into(), Box::new(move |p| s(im.sample64(p))), 0.0));
+    // Cellular noise: 2D F1 (the defaults), a periodic 3D F2 - F1 under
+    // another metric and jitter, and the cell value.
+    {
+        use proctex::noise::cellular::{Cellular, CellularParams, CellularReturn, Metric};
+        let c2 = Cellular::<2>::new(CellularParams {
+            seed,
+            frequency: 3.0,
+            ..Default::default()
+        })
+        .unwrap();
+        v.push((
+            "cellular",
+            "[nodes.out]\ntype = \"grey\"\ninput = { type = \"cellular\", frequency = 3, seed = 5 }"
+                .into(),
+            Box::new(move |p| s(c2.sample64(xy(p)))),
+            0.0,
+        ));
+        let c3 = Cellular::<3>::new(CellularParams {
+            seed,
+            frequency: 3.0,
+            period: proctex::Period::splat(6),
+            jitter: 0.5,
+            metric: Metric::Manhattan,
+            output: CellularReturn::F2MinusF1,
+        })
+        .unwrap();
+        v.push(("cellular", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"cellular\", frequency = 3, seed = 5, dims = 3, period = 6, jitter = 0.5, metric = \"manhattan\", return = \"f2_minus_f1\" }".into(), Box::new(move |p| s(c3.sample64(p))), 0.0));
+        let cv = Cellular::<2>::new(CellularParams {
+            seed,
+            frequency: 3.0,
+            metric: Metric::Minkowski(3.0),
+            output: CellularReturn::Value,
+            ..Default::default()
+        })
+        .unwrap();
+        v.push(("cellular", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"cellular\", frequency = 3, seed = 5, metric = \"minkowski\", minkowski_p = 3, return = \"value\" }".into(), Box::new(move |p| s(cv.sample64(xy(p)))), 0.0));
+    }
     // Simplex-lattice noises (2D, 3D, a periodic 3D one, and as a fractal basis).
     {
         use proctex::noise::{OpenSimplex2, OpenSimplex2S, Simplex, SimplexParams};

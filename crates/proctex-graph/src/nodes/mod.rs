@@ -1,6 +1,7 @@
 //! Node types, one file per category. Each file exports `SPECS`, its node
 //! descriptions with their build functions, and the ops they compile to.
 
+pub mod cellular;
 pub mod color;
 pub mod domain;
 pub mod field;
@@ -21,6 +22,7 @@ use crate::spec::NodeSpec;
 pub(crate) const GROUPS: &[&[NodeSpec]] = &[
     noise::SPECS,
     simplex::SPECS,
+    cellular::SPECS,
     noise::FRACTAL_SPECS,
     spectral::SPECS,
     table::SPECS,

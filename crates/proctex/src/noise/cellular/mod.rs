@@ -359,8 +359,8 @@ impl<const D: usize> Cellular<D> {
         &self.params
     }
 
-    /// The kernel description (the SIMD layer and tests read it).
-    #[allow(dead_code)] // for the graph node's lookup (wip/cellular.patch)
+    /// The kernel description (the tests read it).
+    #[cfg(test)]
     pub(crate) fn kernel(&self) -> &CellKernel<D> {
         &self.kernel
     }
