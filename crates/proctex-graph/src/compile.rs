@@ -299,7 +299,8 @@ pub struct Builder<'g> {
     p_grad: Vec<usize>,
     consts: Vec<(usize, f32)>,
     const_colors: Vec<(usize, Vec3)>,
-    memo: HashMap<(usize, Variant), Slot>,
+    /// Built nodes by (node, variant, seed shift).
+    memo: HashMap<(usize, Variant, u64), Slot>,
     base: HashMap<Variant, usize>,
     variant: Variant,
     depth: usize,
@@ -308,7 +309,10 @@ pub struct Builder<'g> {
     errors: Vec<(usize, ErrorKind, BuildError)>,
     current: usize,
     /// Tables computed at compile time, per node (see [`Builder::cached`]).
-    cache: HashMap<usize, Arc<dyn std::any::Any + Send + Sync>>,
+    cache: HashMap<(usize, u64), Arc<dyn std::any::Any + Send + Sync>>,
+    /// Added to every seed while a `seed_offset` node builds its input
+    /// ([`Builder::input_reseeded`]).
+    seed_shift: u64,
 }
 
 /// Inputs that their node compiles itself (via [`Builder::gradient_of`]).
@@ -316,6 +320,7 @@ const LAZY: &[(&str, &str)] = &[
     ("normal_map", "height"),
     ("gradient", "height"),
     ("cellular", "lookup"),
+    ("seed_offset", "input"),
 ];
 
 /// Deepest reference chain accepted.
@@ -449,13 +454,14 @@ impl<'g> Builder<'g> {
         &mut self,
         make: impl FnOnce() -> Result<T, E>,
     ) -> Result<Arc<T>, BuildError> {
-        if let Some(v) = self.cache.get(&self.current) {
+        if let Some(v) = self.cache.get(&(self.current, self.seed_shift)) {
             if let Ok(t) = Arc::clone(v).downcast::<T>() {
                 return Ok(t);
             }
         }
         let t = Arc::new(make().map_err(Into::into)?);
-        self.cache.insert(self.current, t.clone());
+        self.cache
+            .insert((self.current, self.seed_shift), t.clone());
         Ok(t)
     }
 
@@ -493,7 +499,7 @@ impl<'g> Builder<'g> {
     }
 
     fn node(&mut self, n: usize) -> Result<Slot, ()> {
-        if let Some(&s) = self.memo.get(&(n, self.variant)) {
+        if let Some(&s) = self.memo.get(&(n, self.variant, self.seed_shift)) {
             return Ok(s);
         }
         self.depth += 1;
@@ -509,7 +515,7 @@ impl<'g> Builder<'g> {
         let r = self.node_inner(n);
         self.depth -= 1;
         let s = r?;
-        self.memo.insert((n, self.variant), s);
+        self.memo.insert((n, self.variant, self.seed_shift), s);
         Ok(s)
     }
 
@@ -563,7 +569,13 @@ impl<'g> Builder<'g> {
         let args = Args {
             node,
             resolved,
-            seed: Seed(self.opts.seed.0.wrapping_add(node_seed)),
+            seed: Seed(
+                self.opts
+                    .seed
+                    .0
+                    .wrapping_add(self.seed_shift)
+                    .wrapping_add(node_seed),
+            ),
         };
         let prev = self.current;
         self.current = n;
@@ -724,6 +736,7 @@ impl Builder<'_> {
             errors: Vec::new(),
             current: usize::MAX,
             cache: HashMap::new(),
+            seed_shift: self.seed_shift,
         };
         let r = b.node(*t);
         if r.is_err() || !b.errors.is_empty() {
@@ -749,6 +762,40 @@ impl Builder<'_> {
             data: false,
             id: NEXT_PROGRAM_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         }))
+    }
+
+    /// The slot of scalar input `name` built with every seed in its
+    /// subgraph shifted by `offset` (the `seed_offset` node): the input is
+    /// compiled again for each shift, so the same node inside and outside
+    /// the shifted subgraph gives two fields.
+    ///
+    /// # Errors
+    /// When the input fails to build (reported against its node).
+    pub fn input_reseeded(
+        &mut self,
+        args: &Args,
+        name: &str,
+        offset: u64,
+    ) -> Result<usize, BuildError> {
+        let i = args.idx(name, |k| {
+            matches!(
+                k,
+                ParamKind::Number { .. } | ParamKind::Input(ValueType::Scalar)
+            )
+        });
+        match args.node.args.get(i) {
+            Some(Arg::Ref(t)) => {
+                let prev = self.seed_shift;
+                self.seed_shift = prev.wrapping_add(offset);
+                let r = self.node(*t);
+                self.seed_shift = prev;
+                r.map(|s| s.idx).map_err(|()| BuildError::InputFailed)
+            }
+            Some(Arg::Num(x)) => Ok(self.constant(*x as f32)),
+            _ => Err(BuildError::Invalid(format!(
+                "internal: `{name}` is not a scalar input"
+            ))),
+        }
     }
 }
 
@@ -906,6 +953,7 @@ impl Program {
             errors: Vec::new(),
             current: usize::MAX,
             cache: HashMap::new(),
+            seed_shift: 0,
         };
         let r = b.node(out.node);
         if r.is_err() || !b.errors.is_empty() {

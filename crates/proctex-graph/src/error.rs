@@ -100,7 +100,8 @@ library_errors!(
     proctex::reaction::ReactionError,
     proctex::spectral::SpectralError,
     proctex::table::TableError,
-    proctex::color::ramp::RampError
+    proctex::color::ramp::RampError,
+    proctex::warp::WarpError
 );
 
 /// One problem in a description file.

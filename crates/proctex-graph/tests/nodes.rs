@@ -131,6 +131,102 @@ fn cases() -> Vec<(&'static str, String, Reference, f32)> {
     })
     .unwrap();
     v.push(("improved", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"improved\", frequency = 3, seed = 5, dims = 3 }".into(), Box::new(move |p| s(im.sample64(p))), 0.0));
+    // FastNoise2-style nodes of issue 15: warps against the library warps,
+    // shaping nodes against their functions, basic generators against
+    // their formulas, seed_offset against the re-seeded noise.
+    {
+        use proctex::fractal::FractalKind;
+        use proctex::warp::{
+            gradient_basis, FractalWarp, NestedParams, NestedWarp, WarpMode, WarpParams,
+            WarpedField,
+        };
+        use proctex_graph::nodes::shaping::{modulus, smooth_min, terrace};
+        let perlin3 = || {
+            Perlin::<2>::new(PerlinParams {
+                frequency: 3.0,
+                ..Default::default()
+            })
+            .unwrap()
+        };
+        let wn = WarpedField {
+            field: perlin3(),
+            warp: FractalWarp::<_, 2>::new(
+                gradient_basis::<2>(proctex::Period::NONE),
+                Seed(0),
+                WarpParams::single(0.3, 2.0),
+            )
+            .unwrap(),
+        };
+        v.push(("warp_noise", "[nodes.w]\ntype = \"warp_noise\"\nfrequency = 2\namplitude = 0.3\n[nodes.n]\ntype = \"perlin\"\nfrequency = 3\ndomain = \"w\"\n[nodes.out]\ntype = \"grey\"\ninput = \"n\"".into(), Box::new(move |p| s(wn.sample64(xy(p)))), 0.0));
+        let wf = WarpedField {
+            field: perlin3(),
+            warp: FractalWarp::<_, 2>::new(
+                gradient_basis::<2>(proctex::Period::NONE),
+                Seed(0),
+                WarpParams {
+                    mode: WarpMode::Independent,
+                    amplitude: 0.4,
+                    frequency: 1.5,
+                    ..WarpParams::fractal(WarpMode::Independent, 3)
+                },
+            )
+            .unwrap(),
+        };
+        v.push(("warp_fractal", "[nodes.w]\ntype = \"warp_fractal\"\nmode = \"independent\"\nfrequency = 1.5\namplitude = 0.4\noctaves = 3\n[nodes.n]\ntype = \"perlin\"\nfrequency = 3\ndomain = \"w\"\n[nodes.out]\ntype = \"grey\"\ninput = \"n\"".into(), Box::new(move |p| s(wf.sample64(xy(p)))), 0.0));
+        let wq = WarpedField {
+            field: perlin3(),
+            warp: NestedWarp::<_, 2>::new(
+                gradient_basis::<2>(proctex::Period::NONE),
+                Seed(0),
+                NestedParams {
+                    a: 0.5,
+                    b: 0.7,
+                    frequency: 1.0,
+                    ..NestedParams::DEFAULT
+                },
+            )
+            .unwrap(),
+        };
+        v.push(("warp_nested", "[nodes.w]\ntype = \"warp_nested\"\nfrequency = 1\na = 0.5\nb = 0.7\n[nodes.n]\ntype = \"perlin\"\nfrequency = 3\ndomain = \"w\"\n[nodes.out]\ntype = \"grey\"\ninput = \"n\"".into(), Box::new(move |p| s(wq.sample64(xy(p)))), 0.0));
+        let pp = Fractal::new(
+            Perlin::<2>::new(PerlinParams::default()).unwrap(),
+            seed,
+            FractalParams::new(FractalKind::PingPong, 4).with_frequency(2.0),
+        )
+        .unwrap();
+        v.push(("ping_pong", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"ping_pong\", frequency = 2, seed = 5, octaves = 4 }".into(), Box::new(move |p| s(pp.sample64(xy(p)))), 0.0));
+        let pn = |seed| {
+            Perlin::<2>::new(PerlinParams {
+                seed,
+                frequency: 3.0,
+                ..Default::default()
+            })
+            .unwrap()
+        };
+        let n7 = pn(Seed(7));
+        v.push(("seed_offset", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"seed_offset\", offset = 2, input = { type = \"perlin\", frequency = 3, seed = 5 } }".into(), Box::new(move |p| s(n7.sample64(xy(p)))), 0.0));
+        let a5 = pn(seed);
+        v.push(("terrace", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"terrace\", steps = 3, smoothness = 0.4, input = { type = \"perlin\", frequency = 3, seed = 5 } }".into(), Box::new(move |p| s(terrace(a5.sample64(xy(p)), 3.0, 0.4).0)), 0.0));
+        let (b5, b7) = (pn(seed), pn(Seed(7)));
+        v.push(("smooth_min", "[nodes.a]\ntype = \"perlin\"\nfrequency = 3\nseed = 5\n[nodes.b]\ntype = \"perlin\"\nfrequency = 3\nseed = 7\n[nodes.out]\ntype = \"grey\"\ninput = { type = \"smooth_min\", a = \"a\", b = \"b\", k = 0.3 }".into(), Box::new(move |p| s(smooth_min(b5.sample64(xy(p)), b7.sample64(xy(p)), 0.3).0)), 1e-6));
+        // smooth_max(a, b) = -smooth_min(-a, -b).
+        v.push(("smooth_max", "[nodes.a]\ntype = \"perlin\"\nfrequency = 3\nseed = 5\n[nodes.b]\ntype = \"perlin\"\nfrequency = 3\nseed = 7\n[nodes.out]\ntype = \"grey\"\ninput = { type = \"smooth_max\", a = \"a\", b = \"b\", k = 0.3 }".into(), {
+            let (c5, c7) = (pn(seed), pn(Seed(7)));
+            Box::new(move |p| s(-smooth_min(-c5.sample64(xy(p)), -c7.sample64(xy(p)), 0.3).0))
+        }, 1e-6));
+        v.push(("modulus", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"modulus\", a = { type = \"perlin\", frequency = 3, seed = 7 }, b = 0.3 }".into(), {
+            let d7 = pn(Seed(7));
+            Box::new(move |p| s(modulus(d7.sample64(xy(p)), 0.3).0))
+        }, 0.0));
+        v.push(("sine_wave", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"sine_wave\", frequency = 0.7, dims = 3 }".into(), Box::new(|p: DVec3| {
+            let w = |t: f64| (std::f64::consts::TAU * t * 0.7).sin();
+            s((w(p.x) * w(p.y) * w(p.z)) as f32)
+        }), 1e-6));
+        v.push(("distance_to_point", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"distance_to_point\", point = [1, 2, 0.5], metric = \"manhattan\", dims = 3 }".into(), Box::new(|p: DVec3| {
+            let d = p - DVec3::new(1.0, 2.0, 0.5);
+            s((d.x.abs() + d.y.abs() + d.z.abs()) as f32)
+        }), 1e-6));
+    }
     // Cellular noise: 2D F1 (the defaults), a periodic 3D F2 - F1 under
     // another metric and jitter, and the cell value.
     {
@@ -202,13 +298,19 @@ fn cases() -> Vec<(&'static str, String, Reference, f32)> {
         v.push(("fbm", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"fbm\", basis = \"simplex\", frequency = 2, seed = 5, octaves = 4 }".into(), Box::new(move |p| s(fb.sample64(xy(p)))), 0.0));
     }
     // Fractal sums.
-    for (name, kind) in [
-        ("fbm", FractalParams::fbm(4)),
-        ("turbulence", FractalParams::turbulence(4)),
-        ("ridged", FractalParams::ridged(4)),
+    // The ridged node's default basis has node values 0.5 (straight
+    // lattice creases otherwise: tests/creases.rs).
+    for (name, kind, value_amplitude) in [
+        ("fbm", FractalParams::fbm(4), 0.0),
+        ("turbulence", FractalParams::turbulence(4), 0.0),
+        ("ridged", FractalParams::ridged(4), 0.5),
     ] {
         let f = Fractal::new(
-            Perlin::<2>::new(PerlinParams::default()).unwrap(),
+            Perlin::<2>::new(PerlinParams {
+                value_amplitude,
+                ..Default::default()
+            })
+            .unwrap(),
             seed,
             kind.with_frequency(2.0),
         )

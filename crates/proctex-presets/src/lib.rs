@@ -45,6 +45,8 @@ sources!(
     "turbulence",
     "ridged",
     "fbm-tileable",
+    "terrace",
+    "warp-nested",
     "mandelbrot",
     "julia",
     "clouds",

@@ -1,6 +1,7 @@
 //! Node types, one file per category. Each file exports `SPECS`, its node
 //! descriptions with their build functions, and the ops they compile to.
 
+pub mod basic;
 pub mod cellular;
 pub mod color;
 pub mod domain;
@@ -11,10 +12,13 @@ pub mod math;
 pub mod noise;
 pub mod normal;
 pub mod pattern;
+pub mod seed;
+pub mod shaping;
 pub mod simplex;
 pub mod solid;
 pub mod spectral;
 pub mod table;
+pub mod warp;
 
 use crate::spec::NodeSpec;
 
@@ -27,11 +31,15 @@ pub(crate) const GROUPS: &[&[NodeSpec]] = &[
     spectral::SPECS,
     table::SPECS,
     pattern::SPECS,
+    basic::SPECS,
     solid::SPECS,
     domain::SPECS,
+    warp::SPECS,
     mapping::SPECS,
     math::SPECS,
     levels::SPECS,
+    shaping::SPECS,
+    seed::SPECS,
     color::SPECS,
     normal::SPECS,
 ];

@@ -149,7 +149,7 @@ fn interp(s: &str) -> Interp {
 }
 
 /// Builds the basis named `kind` with `seed`, `frequency` and `period`.
-fn basis<const D: usize>(
+pub(crate) fn basis<const D: usize>(
     kind: &str,
     a: &Args,
     seed: Seed,
@@ -267,6 +267,9 @@ fn fractal_params(kind: FractalKind, a: &Args, frequency: f64) -> FractalParams 
     if let Some(w) = a.constant("ridge_weight") {
         fp.ridge_weight = w as f32;
     }
+    if let Some(s) = a.constant("ping_pong_strength") {
+        fp.ping_pong_strength = s as f32;
+    }
     fp
 }
 
@@ -315,11 +318,11 @@ const DIMS: ParamSpec = p::int(
     2,
     "2 samples (x, y); 3 samples the solid noise at (x, y, z)",
 );
-const VALUE_AMPLITUDE: ParamSpec = p::cnum("value_amplitude", PerlinParams::<2>::VALUE_AMPLITUDE,
+pub(crate) const VALUE_AMPLITUDE: ParamSpec = p::cnum("value_amplitude", PerlinParams::<2>::VALUE_AMPLITUDE,
     0.0,
     "perlin basis: scale a of the node values d in [-a, a]; 0 is classic gradient noise (zero at the nodes)",
 );
-const INTERP: ParamSpec = p::choice(
+pub(crate) const INTERP: ParamSpec = p::choice(
     "interp",
     INTERPS,
     "quintic",
@@ -340,8 +343,23 @@ macro_rules! noise_spec {
     };
 }
 
+/// The ridged sum's `value_amplitude`: 0.5 by default, not 0. Ridges sit
+/// on the zero set of the basis, and classic gradient noise (no node
+/// values) has its lowest variance along the lattice lines, where the
+/// corner functions vanish: on an edge whose two gradients are nearly
+/// perpendicular to it the zero set hugs the edge for a whole cell, a
+/// straight, lattice-aligned crease in a normal map. Node values lift the
+/// lattice lines off zero and the ridges curve (tests/creases.rs).
+pub(crate) const RIDGED_VALUE_AMPLITUDE: ParamSpec = p::cnum("value_amplitude", PerlinParams::<2>::VALUE_AMPLITUDE,
+    0.5,
+    "perlin basis: scale a of the node values d in [-a, a]; the default 0.5 keeps ridges off the lattice lines (0 is classic gradient noise, whose ridges show straight lattice-aligned creases)",
+);
+
 macro_rules! fractal_spec {
     ($name:literal, $summary:literal, $kind:expr) => {
+        fractal_spec!($name, $summary, $kind, VALUE_AMPLITUDE)
+    };
+    ($name:literal, $summary:literal, $kind:expr, $va:expr) => {
         NodeSpec {
             name: $name,
             category: "fractal",
@@ -389,7 +407,13 @@ macro_rules! fractal_spec {
                     FractalParams::DEFAULT.ridge_weight as f64,
                     "ridged only: Musgrave's signal feedback gain",
                 ),
-                VALUE_AMPLITUDE,
+                p::cnum(
+                    "ping_pong_strength",
+                    FractalParams::PING_PONG_STRENGTH,
+                    FractalParams::DEFAULT.ping_pong_strength as f64,
+                    "ping_pong only: s in the fold of (n + 1) s; larger gives more bands",
+                ),
+                $va,
                 INTERP,
             ],
             tiling: Tiling::Variant,
@@ -430,6 +454,12 @@ pub const FRACTAL_SPECS: &[NodeSpec] = &[
     fractal_spec!(
         "ridged",
         "Musgrave's ridged multifractal, in [0, 1]",
-        FractalKind::Ridged
+        FractalKind::Ridged,
+        RIDGED_VALUE_AMPLITUDE
+    ),
+    fractal_spec!(
+        "ping_pong",
+        "FastNoise2's ping-pong fractal: each octave's (n + 1) * strength folded into [0, 1] by a triangle wave, summed, in [-1, 1]",
+        FractalKind::PingPong
     ),
 ];

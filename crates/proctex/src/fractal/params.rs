@@ -34,8 +34,10 @@ pub enum Offsets {
     Zero,
     /// Pseudo-random shifts derived from the seed, per axis in `[0, 256)` and
     /// multiples of 1/256 (exact in `f64`, so periodic sums stay bit-exact).
-    /// Octave 0 is never shifted, so the sum's lattice stays aligned with the
-    /// base noise's.
+    /// Every octave is shifted, octave 0 included, so different seeds do
+    /// not share a lattice (whose zeros would correlate turbulence and
+    /// ridged sums of different seeds) and no two octaves share lattice
+    /// lines.
     #[default]
     Random,
     /// Explicit shifts, one per octave (at least [`FractalParams::octaves`]

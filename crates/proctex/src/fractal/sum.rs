@@ -101,8 +101,11 @@ pub struct Fractal<N> {
     mean_term: OnceLock<f32>,
 }
 
-/// The [`Offsets::Random`] shift of octave `i > 0`: per axis a multiple of
-/// 1/256 in `[0, 256)` hashed from the seed.
+/// The [`Offsets::Random`] shift of octave `i`: per axis a multiple of
+/// 1/256 in `[0, 256)` hashed from the seed. Octave 0 is shifted too: with
+/// it unshifted every seed shared the base lattice, whose zeros (gradient
+/// noise vanishes at lattice nodes) correlated turbulence and ridged sums
+/// of different seeds at 0.06-0.08.
 fn random_offset(seed: Seed, i: u32) -> DVec4 {
     let s = seed.derive(1000 + u64::from(i)).hash32();
     let c = |k: u32| f64::from(hash32(s ^ k.wrapping_mul(0x9E37_79B9)) >> 16) / 256.0;
@@ -141,7 +144,6 @@ impl<N: Reseed> Fractal<N> {
         for i in 0..params.octaves {
             let offset = match &params.offsets {
                 Offsets::Zero => DVec4::ZERO,
-                Offsets::Random if i == 0 => DVec4::ZERO,
                 Offsets::Random => random_offset(seed, i),
                 Offsets::Custom(v) => v[i as usize].extend(0.0),
             };
@@ -648,9 +650,25 @@ mod tests {
     fn one_octave_fbm_is_the_base_noise() {
         let f = Fractal::new(sines(0), Seed(5), FractalParams::fbm(1)).unwrap();
         let base = sines(0).reseed(Seed(5).derive(0));
+        // Octave 0 is shifted too (by a seed-derived multiple of 1/256).
+        let o = f.octaves[0].offset.truncate().truncate();
+        assert_ne!(o, DVec2::ZERO);
+        assert_eq!(o * 256.0, (o * 256.0).round());
         for p in points2(200, 20.0) {
             assert_eq!(
                 Field::<DVec2>::sample64(&f, p),
+                Field::<DVec2>::sample64(&base, p + o)
+            );
+        }
+        let z = Fractal::new(
+            sines(0),
+            Seed(5),
+            FractalParams::fbm(1).with_offsets(Offsets::Zero),
+        )
+        .unwrap();
+        for p in points2(50, 20.0) {
+            assert_eq!(
+                Field::<DVec2>::sample64(&z, p),
                 Field::<DVec2>::sample64(&base, p)
             );
         }
@@ -994,6 +1012,62 @@ mod tests {
                         assert_eq!(a.grad, b.grad);
                     }
                 }
+            }
+        }
+
+        /// Seeds 1..8 give pairwise uncorrelated fBm (|r| < 0.05, the
+        /// README's promise), and seeds 1 and 2 every sum. With octave 0
+        /// unshifted every seed shared the base lattice, where gradient
+        /// noise vanishes, so turbulence and ridged of *every* pair of seeds
+        /// correlated at 0.06-0.08.
+        ///
+        /// What remains for the folded sums is structural: `|n|` of a
+        /// lattice gradient noise has a lattice-periodic variance (0 at
+        /// every node), so two seeds whose octave-0 shifts are close modulo
+        /// one cell share that pattern. Over seeds 1..8 the worst pairs are
+        /// 0.085 (ridged) and 0.079 (turbulence, seeds 3 and 6; 0.076 with
+        /// a 16x larger sample, so it is not sampling noise); the bound
+        /// asserted is 0.1. Removing it needs a per-octave domain rotation,
+        /// which would take the sums off the axis-aligned row kernels.
+        #[test]
+        fn seeds_1_to_8_are_pairwise_uncorrelated() {
+            use crate::noise::testutil::{grid2, pearson};
+            for kind in [
+                FractalKind::Fbm,
+                FractalKind::Turbulence,
+                FractalKind::Ridged,
+                FractalKind::PingPong,
+            ] {
+                let mut params = FractalParams::new(kind, 6);
+                params.ridge_offset = 0.7;
+                let grids: Vec<Vec<f32>> = (1..=8)
+                    .map(|s| {
+                        grid2(
+                            &presets::perlin2(Seed(s), params.clone()).unwrap(),
+                            256,
+                            0.37,
+                        )
+                    })
+                    .collect();
+                let bound = if kind == FractalKind::Fbm { 0.05 } else { 0.1 };
+                let mut worst = 0.0f64;
+                for a in 0..8 {
+                    for b in a + 1..8 {
+                        let r = pearson(&grids[a], &grids[b]);
+                        assert!(
+                            r.abs() < bound,
+                            "{kind:?} seeds {} and {}: r = {r}",
+                            a + 1,
+                            b + 1
+                        );
+                        worst = worst.max(r.abs());
+                    }
+                }
+                let r12 = pearson(&grids[0], &grids[1]);
+                assert!(r12.abs() < 0.05, "{kind:?} seeds 1 and 2: r = {r12}");
+                eprintln!(
+                    "{kind:?}: worst pairwise seed correlation {worst:.4}, seeds 1/2 {r12:.4}"
+                );
             }
         }
 
