@@ -16,10 +16,10 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use proctex::field::Field;
 use proctex::fractal::FractalParams;
-use proctex::glam::{DVec2, DVec3};
-use proctex::noise::improved::{ImprovedParams, ImprovedPerlin2, ImprovedPerlin3};
-use proctex::noise::perlin::{Perlin2, Perlin3, PerlinParams};
-use proctex::noise::value::{ValueNoise2, ValueNoise3, ValueParams};
+use proctex::glam::{DVec2, DVec3, DVec4};
+use proctex::noise::improved::{ImprovedParams, ImprovedPerlin2, ImprovedPerlin3, ImprovedPerlin4};
+use proctex::noise::perlin::{Perlin2, Perlin3, Perlin4, PerlinParams};
+use proctex::noise::value::{ValueNoise2, ValueNoise3, ValueNoise4, ValueParams};
 use proctex_bench::{fractal2, FREQ, GRID2, GRID3, OCTAVES};
 use std::collections::BTreeMap;
 use std::hint::black_box;
@@ -309,6 +309,78 @@ fn benches(c: &mut Criterion) {
         grid2(&mut out, |x, y| flr.get_noise_2d(x as f32, y as f32));
         black_box(&out);
     });
+
+    // ---- 4D (animation's `w = time`): GRID4 points, rows along x; noise-rs
+    // is the only peer crate with 4D Perlin (fastnoise-lite and
+    // bracket-noise stop at 3D)
+    let n4 = GRID4.iter().product::<usize>();
+    let o4 = &mut out[..n4];
+    let p4 = Perlin4::new(PerlinParams {
+        frequency: FREQ,
+        ..Default::default()
+    })
+    .unwrap();
+    run(c, "perlin4d", "proctex", n4, || {
+        ours_grid4(&p4, o4);
+        black_box(&o4);
+    });
+    run(c, "perlin4d", "noise", n4, || {
+        grid4(o4, |x, y, z, w| {
+            nr.get([x * FREQ, y * FREQ, z * FREQ, w * FREQ]) as f32
+        });
+        black_box(&o4);
+    });
+    let i4 = ImprovedPerlin4::new(ImprovedParams {
+        frequency: FREQ,
+        ..Default::default()
+    })
+    .unwrap();
+    run(c, "improved4d", "proctex", n4, || {
+        ours_grid4(&i4, o4);
+        black_box(&o4);
+    });
+    run(c, "improved4d", "noise", n4, || {
+        grid4(o4, |x, y, z, w| {
+            nr.get([x * FREQ, y * FREQ, z * FREQ, w * FREQ]) as f32
+        });
+        black_box(&o4);
+    });
+    let v4 = ValueNoise4::new(ValueParams {
+        frequency: FREQ,
+        ..Default::default()
+    })
+    .unwrap();
+    run(c, "value4d", "proctex", n4, || {
+        ours_grid4(&v4, o4);
+        black_box(&o4);
+    });
+    run(c, "value4d", "noise", n4, || {
+        grid4(o4, |x, y, z, w| {
+            nv.get([x * FREQ, y * FREQ, z * FREQ, w * FREQ]) as f32
+        });
+        black_box(&o4);
+    });
+}
+
+/// The 4D grid: `x, y, z, w` sizes (1M samples, rows of 256 along x).
+const GRID4: [usize; 4] = [256, 64, 8, 8];
+
+fn grid4(out: &mut [f32], mut f: impl FnMut(f64, f64, f64, f64) -> f32) {
+    let [w, h, d, _] = GRID4;
+    for (i, row) in out.chunks_mut(w).enumerate() {
+        let (y, z, t) = (i % h, i / h % d, i / (h * d));
+        for (x, o) in row.iter_mut().enumerate() {
+            *o = f(x as f64, y as f64, z as f64, t as f64);
+        }
+    }
+}
+
+fn ours_grid4(f: &impl Field<DVec4>, out: &mut [f32]) {
+    let [w, h, d, _] = GRID4;
+    for (k, slab) in out.chunks_mut(w * h).enumerate() {
+        let origin = DVec4::new(0.0, 0.0, (k % d) as f64, (k / d) as f64);
+        f.fill_grid(origin, DVec4::X, DVec4::Y, w, slab);
+    }
 }
 
 /// Cellular noise rows: F1 Euclidean 2D and 3D, the cell value 2D (jitter 1

@@ -8,6 +8,7 @@
 //! the target and renamed into place, so an interrupted or failed run never
 //! leaves a truncated image, nor its temporary file.
 
+mod anim;
 mod cleanup;
 mod cmd;
 mod console;
@@ -15,6 +16,7 @@ mod error;
 mod output;
 mod stream;
 mod texture;
+mod volume;
 
 use clap::{CommandFactory, Parser, Subcommand};
 use std::process::ExitCode;

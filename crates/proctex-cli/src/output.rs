@@ -278,6 +278,83 @@ impl AtomicFile {
     }
 }
 
+/// A finished temporary file waiting to be renamed over its target
+/// ([`AtomicFile::into_pending`]): a set of outputs (the frames of an
+/// animation) is written in full, each closed, before any appears. Dropped
+/// without [`rename`](Self::rename), the temporary file is removed.
+pub struct PendingFile {
+    target: PathBuf,
+    /// The closed, synced temporary file (removed when dropped).
+    tmp: Option<tempfile::NamedTempFile>,
+    /// Its registration with [`crate::cleanup`].
+    pending: Option<u64>,
+}
+
+impl PendingFile {
+    /// The final path.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
+    /// Renames the temporary file over the target.
+    ///
+    /// # Errors
+    /// [`CliError::Write`] if renaming fails (the temporary file is then
+    /// removed).
+    pub fn rename(mut self) -> Result<(), CliError> {
+        if let Some(tmp) = self.tmp.take() {
+            // As in `AtomicFile::commit`: under the cleanup lock.
+            let mut list = crate::cleanup::lock();
+            let persisted = tmp.persist(&self.target);
+            if let Some(id) = self.pending.take() {
+                crate::cleanup::unregister_locked(&mut list, id);
+            }
+            drop(list);
+            persisted.map_err(|e| CliError::Write {
+                path: self.target.clone(),
+                source: e.error,
+            })?;
+        }
+        Ok(())
+    }
+}
+
+impl Drop for PendingFile {
+    fn drop(&mut self) {
+        // The `NamedTempFile` removes itself when dropped.
+        self.tmp = None;
+        if let Some(id) = self.pending.take() {
+            crate::cleanup::unregister(id);
+        }
+    }
+}
+
+impl AtomicFile {
+    /// Flushes, syncs and closes the temporary file without renaming it
+    /// (a file of a set; see [`PendingFile`]).
+    ///
+    /// # Errors
+    /// [`CliError::Write`] if flushing or syncing fails (the temporary file
+    /// is then removed), or for an in-memory output (never part of a set).
+    pub fn into_pending(mut self) -> Result<PendingFile, CliError> {
+        match self.file.take() {
+            Some(Sink::File(f)) => {
+                let tmp = f.into_inner().map_err(|e| self.err(e.into_error()))?;
+                tmp.as_file().sync_all().map_err(|e| self.err(e))?;
+                Ok(PendingFile {
+                    target: self.target.clone(),
+                    tmp: Some(tmp),
+                    pending: self.pending.take(),
+                })
+            }
+            _ => Err(self.err(std::io::Error::new(
+                std::io::ErrorKind::Unsupported,
+                "an in-memory output cannot be one of a set of files",
+            ))),
+        }
+    }
+}
+
 impl Drop for AtomicFile {
     fn drop(&mut self) {
         // The `NamedTempFile` removes itself when dropped (uncommitted).

@@ -87,6 +87,11 @@ pub trait BandSource: Sync {
     fn band_rgb(&self, y0: usize, out: &mut [Vec3]);
     /// Scalar value of rows `y0..`.
     fn band_scalar(&self, y0: usize, out: &mut [f32]);
+    /// Slices of a volume stacked along the rows (1 for an image): NPY
+    /// files get the shape `(slices, height / slices, width)`.
+    fn slices(&self) -> usize {
+        1
+    }
     /// Stored bytes of rows `y0..` in `layout` (one channel: the scalar;
     /// three: the colour), converted in parallel.
     fn band_bytes(&self, y0: usize, layout: Layout, out: &mut [u8]) {
@@ -202,7 +207,8 @@ pub fn write_png(
 }
 
 /// Streams a NumPy `.npy` (version 1.0, `<f4`, C order): shape `(H, W)` for
-/// scalars, `(H, W, 3)` for colours (linear values, unclamped).
+/// scalars, `(H, W, 3)` for colours (linear values, unclamped); a volume of
+/// `D` slices ([`BandSource::slices`]) `(D, H, W)` or `(D, H, W, 3)`.
 ///
 /// # Errors
 /// [`CliError::NonFinite`] at the first band holding a NaN or infinite
@@ -214,10 +220,16 @@ pub fn write_npy(
     progress: &dyn Fn(usize),
 ) -> Result<(), CliError> {
     let (w, h) = (src.width(), src.height());
-    let shape = if enc == Encoding::Scalar {
-        format!("({h}, {w})")
+    let d = src.slices().max(1);
+    let lead = if d > 1 {
+        format!("{d}, {}", h / d)
     } else {
-        format!("({h}, {w}, 3)")
+        format!("{h}")
+    };
+    let shape = if enc == Encoding::Scalar {
+        format!("({lead}, {w})")
+    } else {
+        format!("({lead}, {w}, 3)")
     };
     let mut header = format!("{{'descr': '<f4', 'fortran_order': False, 'shape': {shape}, }}");
     // Magic (6) + version (2) + length (2) + header + '\n' is a multiple of 64.

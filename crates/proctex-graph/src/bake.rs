@@ -9,6 +9,7 @@
 //! position, so the output is bit-identical for any thread count.
 
 use crate::compile::{Program, Rows};
+use crate::time::Time;
 use crate::window::{Window, WindowError};
 use glam::{DVec3, Vec3};
 use proctex::encode::Layout;
@@ -22,13 +23,16 @@ struct Scratch {
 }
 
 /// A program bound to an image size, or to a window of a virtual image
-/// (see [`crate::window`]).
+/// (see [`crate::window`]), at a time ([`Bake::at_time`]).
+#[derive(Clone, Copy)]
 pub struct Bake<'p> {
     program: &'p Program,
     virtual_width: u32,
     virtual_height: u32,
     frame: Frame,
     window: Window,
+    time: Time,
+    z: Option<f64>,
 }
 
 impl<'p> Bake<'p> {
@@ -41,7 +45,25 @@ impl<'p> Bake<'p> {
             virtual_height: height,
             frame,
             window: Window::full(width, height),
+            time: Time::ZERO,
+            z: None,
         }
+    }
+
+    /// The same bake at `time` (what `time` nodes and `w = "time"` read;
+    /// [`Time::ZERO`] by default).
+    #[must_use]
+    pub fn at_time(mut self, time: Time) -> Self {
+        self.time = time;
+        self
+    }
+
+    /// The same bake on the plane `z` instead of the description's `z`
+    /// (one slice of a volume).
+    #[must_use]
+    pub fn at_depth(mut self, z: f64) -> Self {
+        self.z = Some(z);
+        self
     }
 
     /// Bakes `window` of the `virtual_width x virtual_height` image of
@@ -64,6 +86,8 @@ impl<'p> Bake<'p> {
             virtual_height,
             frame,
             window,
+            time: Time::ZERO,
+            z: None,
         })
     }
 
@@ -107,10 +131,15 @@ impl<'p> Bake<'p> {
             self.window.y0 as usize + y0,
             out,
             stride,
-            || Scratch {
-                rows: self.program.scratch(w),
-                rgb: Vec::new(),
-                grey: Vec::new(),
+            || {
+                let mut rows = self.program.scratch(w);
+                rows.time = self.time;
+                rows.z = self.z;
+                Scratch {
+                    rows,
+                    rgb: Vec::new(),
+                    grey: Vec::new(),
+                }
             },
             |s, o, dx, line| {
                 if whole_rows {
@@ -120,9 +149,10 @@ impl<'p> Bake<'p> {
                     // column i (not `first + k * dx`, which rounds
                     // differently).
                     s.rows.base.clear();
-                    s.rows
-                        .base
-                        .extend((x0..x0 + w).map(|i| DVec3::new(o.x + i as f64 * dx, o.y, 0.0)));
+                    s.rows.base.extend(
+                        (x0..x0 + w)
+                            .map(|i| DVec3::new(o.x + i as f64 * dx, o.y, self.z.unwrap_or(0.0))),
+                    );
                     row(s, 0.0, dx, o.y, line);
                     s.rows.base.clear();
                 }

@@ -13,6 +13,7 @@ use crate::error::BuildError;
 use crate::error::{Diags, ErrorKind, GraphError};
 use crate::parse::{Arg, Graph, Node};
 use crate::spec::{ParamKind, ValueType};
+use crate::time::Time;
 use glam::{DVec2, DVec3, Vec2, Vec3};
 use proctex::field::Line;
 use proctex::{Period, Seed};
@@ -57,6 +58,8 @@ pub struct Rows {
     /// sample `i` is at `base[i]` instead of `(x0 + i dx, y)`, its `z`
     /// taken from the point when `z` is `Some` (solids).
     pub base: Vec<DVec3>,
+    /// The time the row is evaluated at (`time` nodes, 4D `w = "time"`).
+    pub time: Time,
 }
 
 impl Rows {
@@ -177,6 +180,18 @@ impl Args<'_> {
     #[must_use]
     pub fn name(&self) -> &str {
         &self.node.name
+    }
+    /// The node's type name.
+    #[must_use]
+    pub fn type_name(&self) -> &'static str {
+        self.node.spec.name
+    }
+    /// Whether the file (or a `--set`) gives parameter `name` (false when
+    /// it takes its default).
+    #[must_use]
+    pub fn is_given(&self, name: &str) -> bool {
+        let i = self.idx(name, |_| true);
+        self.node.arg_spans.get(i).is_some_and(Option::is_some)
     }
     /// Whether a parameter was left absent.
     #[must_use]
@@ -313,6 +328,8 @@ pub struct Builder<'g> {
     /// Added to every seed while a `seed_offset` node builds its input
     /// ([`Builder::input_reseeded`]).
     seed_shift: u64,
+    /// The z extent that must tile (a tileable volume), if any.
+    tile_depth: Option<f64>,
 }
 
 /// Inputs that their node compiles itself (via [`Builder::gradient_of`]).
@@ -411,28 +428,50 @@ impl<'g> Builder<'g> {
                 "its frequency varies in space, so it cannot be periodic".into(),
             ));
         };
-        let mut out = [0u32; 2];
-        for (k, e) in [ext.x, ext.y].into_iter().enumerate() {
-            let cells = f * e;
-            let r = cells.round();
-            if (cells - r).abs() > 1e-6 * r.max(1.0) || !(1.0..=f64::from(u32::MAX)).contains(&r) {
-                return Err(BuildError::NotTileable(format!(
-                    "frequency {f} x domain extent {e} = {cells} lattice cells is not a whole number; choose a frequency that makes it one"
-                )));
-            }
-            out[k] = r as u32;
-        }
-        Ok(Period(out))
+        Ok(Period([whole_cells(f, ext.x)?, whole_cells(f, ext.y)?]))
     }
 
-    /// Like [`Builder::period2`] for 3D lattices (z is not periodic: the
-    /// image is the plane z = const).
+    /// Like [`Builder::period2`] for 3D lattices: z is periodic only in a
+    /// tileable volume ([`Program::compile_volume`]), with the volume's
+    /// depth as its extent; an image is the plane z = const.
     ///
     /// # Errors
-    /// As [`Builder::period2`].
+    /// As [`Builder::period2`]; in a tileable volume also when the node's
+    /// domain is not the volume's own coordinates (its z extent is then
+    /// unknown).
     pub fn period3(&self, args: &Args, p: usize) -> Result<Period<3>, BuildError> {
         let p2 = self.period2(args, p)?;
-        Ok(Period([p2.0[0], p2.0[1], 0]))
+        Ok(Period([p2.0[0], p2.0[1], self.period_z(args, p)?]))
+    }
+
+    /// The z period of a lattice node in a tileable volume (0 otherwise).
+    ///
+    /// # Errors
+    /// As [`Builder::period3`].
+    pub fn period_z(&self, args: &Args, p: usize) -> Result<u32, BuildError> {
+        let (Some(depth), true) = (self.tile_depth, self.tiling()) else {
+            return Ok(0);
+        };
+        if !self.base.values().any(|&b| b == p) {
+            return Err(BuildError::NotTileable(
+                "a tileable volume repeats in z only for nodes that read the volume's own coordinates (its domain is transformed)".into(),
+            ));
+        }
+        let f = args.constant("frequency").ok_or_else(|| {
+            BuildError::NotTileable(
+                "its frequency varies in space, so it cannot be periodic".into(),
+            )
+        })?;
+        whole_cells(f, depth)
+    }
+
+    /// Whether parameter `name` of the node being built is the bake's time
+    /// (a reference to a `time` node), which a 4D node reads as the circle
+    /// of a seamless loop ([`crate::time`]).
+    #[must_use]
+    pub fn reads_time(&self, args: &Args, name: &str) -> bool {
+        let i = args.idx(name, |_| true);
+        matches!(args.node.args.get(i), Some(Arg::Ref(t)) if self.graph.nodes[*t].spec.name == crate::time::NODE)
     }
 
     /// The folder relative paths are resolved against ([`Graph::base_dir`]).
@@ -737,6 +776,7 @@ impl Builder<'_> {
             current: usize::MAX,
             cache: HashMap::new(),
             seed_shift: self.seed_shift,
+            tile_depth: None,
         };
         let r = b.node(*t);
         if r.is_err() || !b.errors.is_empty() {
@@ -797,6 +837,19 @@ impl Builder<'_> {
             ))),
         }
     }
+}
+
+/// `f * e` lattice cells as a whole number (the period of a lattice node at
+/// frequency `f` over a tile extent `e`).
+fn whole_cells(f: f64, e: f64) -> Result<u32, BuildError> {
+    let cells = f * e;
+    let r = cells.round();
+    if (cells - r).abs() > 1e-6 * r.max(1.0) || !(1.0..=f64::from(u32::MAX)).contains(&r) {
+        return Err(BuildError::NotTileable(format!(
+            "frequency {f} x domain extent {e} = {cells} lattice cells is not a whole number; choose a frequency that makes it one"
+        )));
+    }
+    Ok(r as u32)
 }
 
 struct BaseOp {
@@ -914,6 +967,23 @@ impl Program {
         output: Option<&str>,
         opts: Options,
     ) -> Result<Program, GraphError> {
+        Program::compile_volume(graph, output, opts, None)
+    }
+
+    /// [`Program::compile`] for a volume bake whose z extent `depth` must
+    /// tile as well under `--tileable` (`opts.tile`): 3D and 4D lattice
+    /// nodes reading the base coordinates get the z period `frequency x
+    /// depth` (a whole number of cells, or an error naming the node).
+    /// `depth` None (or no `opts.tile`) is [`Program::compile`].
+    ///
+    /// # Errors
+    /// As [`Program::compile`].
+    pub fn compile_volume(
+        graph: &Graph,
+        output: Option<&str>,
+        opts: Options,
+        depth: Option<f64>,
+    ) -> Result<Program, GraphError> {
         let mut d = Diags::new(&graph.file, &graph.src);
         let out = match output {
             Some(name) => graph.outputs.iter().find(|o| o.name == name),
@@ -954,6 +1024,7 @@ impl Program {
             current: usize::MAX,
             cache: HashMap::new(),
             seed_shift: 0,
+            tile_depth: depth,
         };
         let r = b.node(out.node);
         if r.is_err() || !b.errors.is_empty() {
@@ -1029,6 +1100,7 @@ impl Program {
             y: 0.0,
             z: None,
             base: Vec::new(),
+            time: Time::ZERO,
         };
         for &i in &self.s_grad {
             r.sg[i] = vec![Vec2::ZERO; len];

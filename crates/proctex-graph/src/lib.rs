@@ -32,7 +32,7 @@
 //! [`mod@reference`] (the generated node reference), [`error`], [`window`]
 //! (tile-exact windows of a virtual image), [`gradient`] (a scalar output's
 //! gradient as an output), [`cost`] (the work estimate checked before a
-//! bake).
+//! bake), [`time`] (the bake's time, animation frames and seamless loops).
 
 #![warn(missing_docs)]
 // `GraphError` (source text, every problem, the count of omitted ones) is
@@ -50,6 +50,7 @@ pub mod parse;
 pub mod reference;
 pub mod registry;
 pub mod spec;
+pub mod time;
 pub mod window;
 
 pub use compile::{Options, Program, Solid};

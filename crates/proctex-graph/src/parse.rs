@@ -689,6 +689,9 @@ fn parse_inner(
         .enumerate()
         .map(|(i, r)| (r.name.as_str(), i))
         .collect();
+    // `time` names the bake's time without a declaration (one implicit
+    // node shared by every reference), unless a node has that name.
+    let mut implicit_time: Option<usize> = None;
     for p in &pending {
         let Pending::Ref {
             node,
@@ -697,8 +700,16 @@ fn parse_inner(
             span,
             want,
         } = p;
-        match index.get(target.as_str()) {
-            Some(&t) => {
+        let found = match index.get(target.as_str()) {
+            Some(&t) => Some(t),
+            None if target == crate::time::NODE => Some(*implicit_time.get_or_insert_with(|| {
+                nodes.push(Some(implicit_time_node(span.clone())));
+                nodes.len() - 1
+            })),
+            None => None,
+        };
+        match found {
+            Some(t) => {
                 let target_spec = nodes[t].as_ref().map(|tn| tn.spec);
                 if let (Some(tspec), Some(n)) = (target_spec, nodes[*node].as_mut()) {
                     if tspec.output != *want {
@@ -795,6 +806,17 @@ fn parse_inner(
         base_dir: None,
         outputs,
     })
+}
+
+/// The node `w = "time"` refers to when the file declares none.
+fn implicit_time_node(span: Range<usize>) -> Node {
+    Node {
+        name: crate::time::NODE.to_owned(),
+        spec: registry::find(crate::time::NODE).expect("the time node type is registered"),
+        args: Vec::new(),
+        span,
+        arg_spans: Vec::new(),
+    }
 }
 
 fn find_cycles(d: &mut Diags<'_>, nodes: &[&Node], pending: &[Pending]) {

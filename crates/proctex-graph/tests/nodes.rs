@@ -227,6 +227,35 @@ fn cases() -> Vec<(&'static str, String, Reference, f32)> {
             s((d.x.abs() + d.y.abs() + d.z.abs()) as f32)
         }), 1e-6));
     }
+    // 4D: `w` (a constant here) is the fourth coordinate of the 4D noises;
+    // the bake's time is 0 outside an animation.
+    {
+        use glam::DVec4;
+        use proctex::noise::cellular::{Cellular, CellularParams};
+        use proctex::noise::{Simplex, SimplexParams};
+        let p4 = Perlin::<4>::new(PerlinParams {
+            seed,
+            frequency: 3.0,
+            ..Default::default()
+        })
+        .unwrap();
+        v.push(("perlin", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"perlin\", frequency = 3, seed = 5, w = 0.37 }".into(), Box::new(move |p| s(p4.sample64(p.extend(0.37)))), 0.0));
+        let s4 = Simplex::<4>::new(SimplexParams {
+            seed,
+            frequency: 3.0,
+            ..Default::default()
+        })
+        .unwrap();
+        v.push(("simplex", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"simplex\", frequency = 3, seed = 5, dims = 4, w = -1.5 }".into(), Box::new(move |p| s(s4.sample64(p.extend(-1.5)))), 0.0));
+        let c4 = Cellular::<4>::new(CellularParams {
+            seed,
+            frequency: 3.0,
+            ..Default::default()
+        })
+        .unwrap();
+        v.push(("cellular", "[nodes.out]\ntype = \"grey\"\ninput = { type = \"cellular\", frequency = 3, seed = 5, w = 2.25 }".into(), Box::new(move |p: DVec3| s(c4.sample64(DVec4::new(p.x, p.y, p.z, 2.25)))), 0.0));
+        v.push(("time", "[nodes.t]\ntype = \"time\"\n[nodes.out]\ntype = \"grey\"\ninput = { type = \"add\", a = \"t\", b = 0.25 }".into(), Box::new(|_| s(0.25)), 0.0));
+    }
     // Cellular noise: 2D F1 (the defaults), a periodic 3D F2 - F1 under
     // another metric and jitter, and the cell value.
     {

@@ -47,6 +47,7 @@ sources!(
     "fbm-tileable",
     "terrace",
     "warp-nested",
+    "fbm-loop",
     "mandelbrot",
     "julia",
     "clouds",

@@ -317,6 +317,47 @@ fn png_header<W: Write>(
     height: u32,
     layout: Layout,
 ) -> Result<png::Writer<W>, png::EncodingError> {
+    png_encoder(writer, width, height, layout).write_header()
+}
+
+/// An animated PNG (APNG) of `frames` frames shown `delay = (num, den)`
+/// seconds each, looping forever: `fill(i, samples)` writes frame `i`'s
+/// stored samples (`width * height * layout.bytes_per_pixel()` bytes, as
+/// [`Layout`]'s encoders write them). Frame 0 is also the still image a
+/// viewer without APNG support shows. Frames are compressed one after the
+/// other (the `png` crate's `Compression::Fast`), holding one frame.
+///
+/// # Errors
+/// The encoder's error (I/O errors as [`png::EncodingError::IoError`]);
+/// `frames == 0` or a zero `delay.1` is a parameter error.
+pub fn write_apng<W: Write>(
+    writer: W,
+    width: u32,
+    height: u32,
+    layout: Layout,
+    frames: u32,
+    delay: (u16, u16),
+    fill: &mut dyn FnMut(u32, &mut [u8]),
+) -> Result<(), png::EncodingError> {
+    let mut e = png_encoder(writer, width, height, layout);
+    e.set_animated(frames, 0)?;
+    e.set_frame_delay(delay.0, delay.1)?;
+    let mut w = e.write_header()?;
+    let mut data = vec![0u8; width as usize * height as usize * layout.bytes_per_pixel()];
+    for i in 0..frames {
+        fill(i, &mut data);
+        w.write_image_data(&data)?;
+    }
+    w.finish()
+}
+
+/// A PNG encoder set up for `layout` (colour type, depth, sRGB chunk).
+fn png_encoder<W: Write>(
+    writer: W,
+    width: u32,
+    height: u32,
+    layout: Layout,
+) -> png::Encoder<'static, W> {
     let mut e = png::Encoder::new(writer, width, height);
     e.set_color(match layout.channels {
         1 => png::ColorType::Grayscale,
@@ -333,7 +374,7 @@ fn png_header<W: Write>(
     if layout.srgb {
         e.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
     }
-    e.write_header()
+    e
 }
 
 /// The `(first row, rows)` bands of a `height`-row image.

@@ -76,6 +76,29 @@ pub struct Args {
         conflicts_with = "size"
     )]
     pub virtual_size: Option<String>,
+    /// Bake N frames over --time (default 0..1), frame i at T0 + i (T1 -
+    /// T0) / N (the end excluded): into files named by a template in -o
+    /// (`frame_{:04}.png`, `{}` for the bare number) or, for -o NAME.png
+    /// without one, an animated PNG. All files appear only once every
+    /// frame is written.
+    #[arg(long, value_name = "N")]
+    pub frames: Option<u32>,
+    /// The time the description's `time` input reads (`w = "time"`): T for
+    /// one frame, T0..T1 for --frames.
+    #[arg(long, value_name = "T0..T1", allow_hyphen_values = true)]
+    pub time: Option<String>,
+    /// Seamless loop: time goes round a circle of period T1 - T0 through
+    /// (z, w) of the 4D noise, so the frame after the last is the first.
+    #[arg(long = "loop")]
+    pub looped: bool,
+    /// Frames per second of an animated PNG (default 30).
+    #[arg(long)]
+    pub fps: Option<f64>,
+    /// Bake a volume of D slices (cubic voxels, z from the description's
+    /// `z` down the pixel step) into .npy of shape (D, H, W) or .exr D x H
+    /// rows high; with --tileable it tiles in z too.
+    #[arg(long, value_name = "D", conflicts_with_all = ["window", "frames"])]
+    pub slices: Option<u32>,
 }
 
 /// A progress bar over image rows (hidden when stderr is not a terminal).
@@ -105,23 +128,48 @@ pub fn write(
     quiet: bool,
 ) -> Result<(), CliError> {
     let mut out = out;
+    write_into(src, enc, format, depth, &mut out, quiet)?;
+    out.commit()
+}
+
+/// Writes `src` to `out` in `format`, leaving the commit to the caller.
+pub fn write_into(
+    src: &dyn BandSource,
+    enc: Encoding,
+    format: Format,
+    depth: Option<u8>,
+    out: &mut AtomicFile,
+    quiet: bool,
+) -> Result<(), CliError> {
     let bar = progress(src.height() as u64, quiet);
     let tick = |n: usize| bar.inc(n as u64);
     match format {
         Format::Png => {
             let depth = depth.unwrap_or(if enc == Encoding::Color { 8 } else { 16 });
-            stream::write_png(src, enc, depth, &mut out, &tick)?;
+            stream::write_png(src, enc, depth, out, &tick)?;
         }
-        Format::Npy => stream::write_npy(src, enc, &mut out, &tick)?,
-        Format::Exr => stream::write_exr(src, enc, &mut out, &tick)?,
+        Format::Npy => stream::write_npy(src, enc, out, &tick)?,
+        Format::Exr => stream::write_exr(src, enc, out, &tick)?,
     }
     bar.finish_and_clear();
-    out.commit()
+    Ok(())
 }
 
 /// Bakes one texture.
 pub fn run(args: Args) -> Result<(), CliError> {
     super::renamed_output(args.renamed_output.as_deref())?;
+    let anim = crate::anim::Options {
+        frames: args.frames,
+        time: args.time.as_deref(),
+        looped: args.looped,
+        fps: args.fps,
+    };
+    if let Some(d) = args.slices {
+        return crate::cmd::bake_volume::run(&args, &anim, d);
+    }
+    if anim.any() {
+        return crate::cmd::bake_anim::run(&args, &anim);
+    }
     let format = Format::of(&args.out)?;
     let (w, h) = crate::output::parse_size(&args.size, &format.size_limit())?;
     let depth = args
@@ -169,7 +217,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
 /// `--window X0,Y0,W,H` of `--virtual-size WxH`: the virtual size and the
 /// window, checked (the window lies inside and fits the format like a
 /// `--size`).
-fn window(
+pub(crate) fn window(
     args: &Args,
     format: Format,
 ) -> Result<Option<(u32, u32, proctex_graph::window::Window)>, CliError> {

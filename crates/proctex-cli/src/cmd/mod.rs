@@ -1,6 +1,8 @@
 //! One file per subcommand.
 
 pub mod bake;
+pub mod bake_anim;
+pub mod bake_volume;
 pub mod completions;
 pub mod gallery;
 pub mod list;

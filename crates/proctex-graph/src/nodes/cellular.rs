@@ -130,7 +130,15 @@ fn build(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
             a,
             &|f, per| Ok(Box::new(make::<2>(a, seed, f, per, output)?)),
             &|f, per| Ok(Box::new(make::<3>(a, seed, f, per, output)?)),
+            Some(&|f, per| Ok(Box::new(make::<4>(a, seed, f, per, output)?))),
         );
+    }
+    if a.int("dims") == 4 || !a.is_absent("w") {
+        let key = if a.is_absent("w") { "dims" } else { "w" };
+        return Err(BuildError::Invalid(
+            "return = \"lookup\" has no 4D form (the looked-up node is sampled at 3D feature points); use dims = 2 or 3".into(),
+        )
+        .at(key));
     }
     let Some(prog) = b.input_program(a, "lookup")? else {
         return Err(BuildError::Invalid(
@@ -197,13 +205,8 @@ pub const SPECS: &[NodeSpec] = &[NodeSpec {
         p::DOMAIN,
         p::FREQUENCY,
         p::SEED,
-        p::int(
-            "dims",
-            2,
-            3,
-            2,
-            "2 samples (x, y); 3 samples the solid noise at (x, y, z)",
-        ),
+        super::noise::DIMS,
+        super::noise::W,
         p::int(
             "period",
             0,

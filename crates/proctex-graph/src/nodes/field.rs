@@ -373,6 +373,7 @@ mod tests {
             y: 0.0,
             z: None,
             base: Vec::new(),
+            time: crate::time::Time::ZERO,
         };
         Sample2 {
             field: Box::new(f2),
@@ -453,6 +454,7 @@ mod tests {
             y: 0.0,
             z: None,
             base: Vec::new(),
+            time: crate::time::Time::ZERO,
         }
     }
 

@@ -12,12 +12,14 @@ pub mod math;
 pub mod noise;
 pub mod normal;
 pub mod pattern;
+pub mod sample4;
 pub mod seed;
 pub mod shaping;
 pub mod simplex;
 pub mod solid;
 pub mod spectral;
 pub mod table;
+pub mod time;
 pub mod warp;
 
 use crate::spec::NodeSpec;
@@ -42,4 +44,5 @@ pub(crate) const GROUPS: &[&[NodeSpec]] = &[
     seed::SPECS,
     color::SPECS,
     normal::SPECS,
+    time::SPECS,
 ];

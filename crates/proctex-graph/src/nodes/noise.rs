@@ -4,15 +4,18 @@
 //! times `frequency`. A constant frequency is handed to the library noise
 //! (bit-identical to calling it directly); a frequency driven by a node
 //! scales the points instead (chain rule for the gradient). `dims = 3`
-//! samples the solid noise at `(x, y, z)`; `dims = 2` ignores `z`. Under
-//! `--tileable` the lattice gets the period `frequency x image extent`,
-//! which must be a whole number of cells.
+//! samples the solid noise at `(x, y, z)`; `dims = 2` ignores `z`; `dims =
+//! 4` samples the 4D noise at `(x, y, z, w)` with `w` a constant, a scalar
+//! node or the bake's time (`w = "time"`, see [`crate::time`]); giving `w`
+//! implies `dims = 4`. Under `--tileable` the lattice gets the period
+//! `frequency x image extent` on x and y (z and w are not periodic), which
+//! must be a whole number of cells.
 
 use super::field::{Sample2, Sample3};
+use super::sample4::{Sample4, WSource};
 use crate::compile::{Args, Builder};
 use crate::error::BuildError;
-use crate::spec::{p, NodeSpec, ParamSpec, Tiling, ValueType};
-use glam::{DVec2, DVec3};
+use crate::spec::{p, DefaultValue, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
 use proctex::field::{Dim, Dims, Line, Point, PointOf};
 use proctex::fractal::{Fractal, FractalKind, FractalParams, Offsets};
 use proctex::interp::Interp;
@@ -156,6 +159,11 @@ pub(crate) fn basis<const D: usize>(
     frequency: f64,
     period: Period<D>,
 ) -> Result<Basis<D>, BuildError> {
+    if D == 4 && kind == "white_table" {
+        return Err(BuildError::Invalid(
+            "the lecture's table white noise has no 4D form (its table hash has three axes); use `white`, or dims = 2 or 3".into(),
+        ));
+    }
     Ok(match kind {
         "perlin" => Basis::Perlin(Perlin::new(PerlinParams {
             seed,
@@ -190,14 +198,48 @@ pub(crate) fn basis<const D: usize>(
     })
 }
 
+/// Builds a node's field of dimension `D` from its constant frequency
+/// (1 when a node drives it) and lattice period.
+pub type Make<'a, const D: usize> =
+    &'a dyn Fn(f64, Period<D>) -> Result<Box<dyn Field<PointOf<D>>>, BuildError>;
+
 /// Common build of a noise or fractal node: a constant frequency goes to
-/// the library, a varying one scales the points.
-pub(crate) fn sampled(
+/// the library, a varying one scales the points. `make4` is the node's 4D
+/// form (None: `dims = 4` and `w` are refused, naming the key).
+///
+/// A noise node of another file takes `w` with its spec listing [`DIMS`]
+/// and [`W`] and its build passing its 4D constructor as `make4`.
+///
+/// # Errors
+/// The constructors' errors; `--tileable` problems; `w` with `dims` 2 or
+/// 3; a 4D request without a 4D form.
+pub fn sampled(
     b: &mut Builder,
     a: &Args,
-    make2: &dyn Fn(f64, Period<2>) -> Result<Box<dyn Field<DVec2>>, BuildError>,
-    make3: &dyn Fn(f64, Period<3>) -> Result<Box<dyn Field<DVec3>>, BuildError>,
+    make2: Make<2>,
+    make3: Make<3>,
+    make4: Option<Make<4>>,
 ) -> Result<usize, BuildError> {
+    let w_given = !a.is_absent("w");
+    let dims = if w_given && !a.is_given("dims") {
+        4
+    } else {
+        a.int("dims")
+    };
+    if w_given && dims != 4 {
+        return Err(BuildError::Invalid(format!(
+            "`w` is the fourth coordinate, but dims = {dims}; set dims = 4 or leave dims out"
+        ))
+        .at("w"));
+    }
+    let key = if a.is_given("dims") { "dims" } else { "w" };
+    if dims == 4 && make4.is_none() {
+        return Err(BuildError::Invalid(format!(
+            "`{}` has no 4D form; use dims = 2 or 3",
+            a.type_name()
+        ))
+        .at(key));
+    }
     let pts = a.slot("domain")?;
     let (freq, scale_slot) = match a.constant("frequency") {
         Some(f) => (f, None),
@@ -209,7 +251,31 @@ pub(crate) fn sampled(
     if fixed != 0 && b.tiling() {
         return Err(BuildError::NotTileable("this node has a fixed `period`; remove it (--tileable chooses the period) or bake without --tileable".into()));
     }
-    if a.int("dims") == 3 {
+    if let (4, Some(make4)) = (dims, make4) {
+        let per = if fixed != 0 {
+            Period::splat(fixed)
+        } else {
+            let p3 = b.period3(a, pts)?;
+            Period([p3.0[0], p3.0[1], p3.0[2], 0])
+        };
+        let w = if let Some(c) = a.constant("w") {
+            WSource::Const(c)
+        } else if w_given && b.reads_time(a, "w") {
+            WSource::Time
+        } else if w_given {
+            WSource::Slot(a.slot("w")?)
+        } else {
+            WSource::Const(0.0)
+        };
+        let field = make4(freq, per)?;
+        b.push(Sample4 {
+            field,
+            pts,
+            w,
+            freq: scale_slot,
+            out,
+        });
+    } else if dims == 3 {
         let per = if fixed != 0 {
             Period::splat(fixed)
         } else {
@@ -242,11 +308,13 @@ pub(crate) fn sampled(
 fn build_noise(kind: &'static str) -> impl Fn(&mut Builder, &Args) -> Result<usize, BuildError> {
     move |b, a| {
         let seed = a.seed();
+        let make4: Make<4> = &|f, per| Ok(Box::new(basis::<4>(kind, a, seed, f, per)?));
         sampled(
             b,
             a,
             &|f, per| Ok(Box::new(basis::<2>(kind, a, seed, f, per)?)),
             &|f, per| Ok(Box::new(basis::<3>(kind, a, seed, f, per)?)),
+            (kind != "white_table").then_some(make4),
         )
     }
 }
@@ -300,6 +368,14 @@ fn build_fractal(kind: FractalKind) -> impl Fn(&mut Builder, &Args) -> Result<us
                     fractal_params(kind, a, f),
                 )?))
             },
+            Some(&|f, per| {
+                let base = basis::<4>(&name, a, seed, 1.0, per).map_err(|e| e.at("basis"))?;
+                Ok(Box::new(Fractal::new(
+                    base,
+                    seed,
+                    fractal_params(kind, a, f),
+                )?))
+            }),
         )
     }
 }
@@ -311,13 +387,27 @@ const PERIOD: ParamSpec = p::int(
     0,
     "lattice period in cells on every axis (0: none); the field repeats every period / frequency domain units",
 );
-const DIMS: ParamSpec = p::int(
+/// The `dims` key of the noise and fractal nodes.
+pub const DIMS: ParamSpec = p::int(
     "dims",
     2,
-    3,
+    4,
     2,
-    "2 samples (x, y); 3 samples the solid noise at (x, y, z)",
+    "2 samples (x, y); 3 samples the solid noise at (x, y, z); 4 samples the 4D noise at (x, y, z, w) (implied by `w`)",
 );
+/// The `w` key of the noise and fractal nodes: the fourth coordinate.
+pub const W: ParamSpec = ParamSpec {
+    name: "w",
+    kind: ParamKind::Number {
+        range: W_RANGE,
+        varying: true,
+    },
+    default: DefaultValue::Absent,
+    doc: "the fourth coordinate (dims = 4, implied): a number, a scalar node, or \"time\" (the bake's --time; under --loop a circle through (z, w)); absent: 0",
+};
+/// The constants `w` accepts (the lattice wraps beyond, so the noise stays
+/// defined, but f64 keeps cell detail only up to about 1e9 cells).
+const W_RANGE: proctex::Range = proctex::Range::closed(-1e12, 1e12);
 pub(crate) const VALUE_AMPLITUDE: ParamSpec = p::cnum("value_amplitude", PerlinParams::<2>::VALUE_AMPLITUDE,
     0.0,
     "perlin basis: scale a of the node values d in [-a, a]; 0 is classic gradient noise (zero at the nodes)",
@@ -336,7 +426,7 @@ macro_rules! noise_spec {
             category: "noise",
             summary: $summary,
             output: ValueType::Scalar,
-            params: &[p::DOMAIN, p::FREQUENCY, p::SEED, DIMS, PERIOD, $($extra),*],
+            params: &[p::DOMAIN, p::FREQUENCY, p::SEED, DIMS, W, PERIOD, $($extra),*],
             tiling: Tiling::Variant,
             build: |b, a| build_noise($name)(b, a),
         }
@@ -370,6 +460,7 @@ macro_rules! fractal_spec {
                 p::FREQUENCY,
                 p::SEED,
                 DIMS,
+                W,
                 PERIOD,
                 p::choice("basis", BASES, "perlin", "the noise summed over octaves"),
                 p::int_in(

@@ -74,6 +74,7 @@ fn build(kind: &'static str) -> impl Fn(&mut Builder, &Args) -> Result<usize, Bu
             a,
             &|f, per| Ok(Box::new(basis::<2>(kind, seed, f, per, fixed)?)),
             &|f, per| Ok(Box::new(basis::<3>(kind, seed, f, per, fixed)?)),
+            Some(&|f, per| Ok(Box::new(basis::<4>(kind, seed, f, per, fixed)?))),
         )
     }
 }
@@ -83,14 +84,7 @@ const PERIOD: ParamSpec = p::int(
     0,
     1 << 30,
     0,
-    "dims = 3 only: lattice period in lattice units on every axis, a multiple of 3 (0: none); 2D simplex lattices have no period",
-);
-const DIMS: ParamSpec = p::int(
-    "dims",
-    2,
-    3,
-    2,
-    "2 samples (x, y); 3 samples the solid noise at (x, y, z)",
+    "dims = 3 only: lattice period in lattice units on every axis, a multiple of 3 (0: none); 2D and 4D simplex lattices have no period",
 );
 
 macro_rules! spec {
@@ -100,7 +94,14 @@ macro_rules! spec {
             category: "noise",
             summary: $summary,
             output: ValueType::Scalar,
-            params: &[p::DOMAIN, p::FREQUENCY, p::SEED, DIMS, PERIOD],
+            params: &[
+                p::DOMAIN,
+                p::FREQUENCY,
+                p::SEED,
+                super::noise::DIMS,
+                super::noise::W,
+                PERIOD,
+            ],
             tiling: Tiling::Variant,
             build: |b, a| build($name)(b, a),
         }

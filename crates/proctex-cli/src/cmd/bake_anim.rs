@@ -1,0 +1,108 @@
+//! `proctex bake` with `--frames`, `--time`, `--loop` or `--fps`: the frames
+//! of an animation into one file, a file sequence or an animated PNG (see
+//! [`crate::anim`]). The program is compiled once; each frame is the same
+//! bake at its time.
+
+use super::bake::{progress, window, write, write_into, Args};
+use super::{check_scale, with_threads};
+use crate::anim::{self, Output};
+use crate::error::CliError;
+use crate::stream::{AtomicFile, Encoding, Format};
+use crate::texture;
+use proctex::encode::Layout;
+use proctex_graph::bake::Bake;
+
+/// Bakes the frames `anim` asks for.
+pub fn run(args: &Args, anim: &anim::Options) -> Result<(), CliError> {
+    let graph = if texture::is_file(&args.name) {
+        texture::load_file(&args.name, &args.set)?
+    } else {
+        texture::load_preset(&args.name, &args.set)?
+    };
+    let plan = anim::plan(anim, &args.out, &graph)?;
+    let format = match &plan.output {
+        Output::Single(p) => Format::of(p)?,
+        Output::Sequence(t) => Format::of(&t.path(0))?,
+        Output::Apng(..) => Format::Png,
+    };
+    let (w, h) = crate::output::parse_size(&args.size, &format.size_limit())?;
+    let depth = args
+        .depth
+        .as_deref()
+        .map(|d| if d == "16" { 16 } else { 8 });
+    if depth.is_some() && format != Format::Png {
+        return Err(CliError::Invalid {
+            option: "--depth",
+            message: "only PNG output has a bit depth (EXR and NPY are 32-bit float)".into(),
+        });
+    }
+    let scale = check_scale(args.scale.unwrap_or(graph.scale))?;
+    let window = window(args, format)?;
+    let (vw, vh) = window.map_or((w, h), |(vw, vh, _)| (vw, vh));
+    let frame = proctex::raster::Frame::of_image(scale, vw, vh);
+    let tile = args.tileable.then_some(frame.size);
+    let program = texture::compile(&graph, args.output.as_deref(), args.seed, tile)?;
+    let bake = match window {
+        Some((vw, vh, win)) => {
+            Bake::window(&program, vw, vh, frame, win).map_err(|e| CliError::Invalid {
+                option: "--window",
+                message: e.to_string(),
+            })?
+        }
+        None => Bake::new(&program, w, h, frame),
+    };
+    let enc = texture::encoding(&program);
+    let frames = plan.frames;
+    let at = |i: u32| bake.at_time(frames.time(i));
+    let quiet = args.quiet;
+    match plan.output {
+        Output::Single(path) => {
+            let out = AtomicFile::create(&path)?;
+            with_threads(args.threads, || {
+                write(&at(0), enc, format, depth, out, quiet)
+            })?
+        }
+        Output::Sequence(template) => with_threads(args.threads, || {
+            anim::write_sequence(&template, frames.count, |i, out| {
+                write_into(&at(i), enc, format, depth, out, quiet)
+            })
+            .map(drop)
+        })?,
+        Output::Apng(path, delay) => {
+            let mut out = AtomicFile::create(&path)?;
+            let layout = Layout {
+                channels: if enc == Encoding::Scalar { 1 } else { 3 },
+                depth: depth.unwrap_or(if enc == Encoding::Color { 8 } else { 16 }),
+                srgb: enc == Encoding::Color,
+            };
+            let bar = progress(u64::from(frames.count), quiet);
+            let (bw, bh) = (bake.width() as u32, bake.height() as u32);
+            let r = with_threads(args.threads, || {
+                proctex::encode::write_apng(
+                    out.writer(),
+                    bw,
+                    bh,
+                    layout,
+                    frames.count,
+                    delay,
+                    &mut |i, data| {
+                        at(i).band_bytes(0, layout, data);
+                        bar.inc(1);
+                    },
+                )
+            })?;
+            bar.finish_and_clear();
+            r.map_err(|e| match e {
+                png::EncodingError::IoError(source) => CliError::Write {
+                    path: path.clone(),
+                    source,
+                },
+                other => CliError::Encode {
+                    path: path.clone(),
+                    message: other.to_string(),
+                },
+            })?;
+            out.commit()
+        }
+    }
+}
