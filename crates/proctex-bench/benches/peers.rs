@@ -304,6 +304,149 @@ fn benches(c: &mut Criterion) {
     });
 }
 
+/// Arbitrary points (issue 15): 2^20 random points in `[0, 1000)^3` (their
+/// `(x, y)` for 2D) at frequency 0.01, one thread. `proctex` is the batch
+/// entry (`sample_points`, the SIMD point kernels); `proctex-sample64` and
+/// `proctex-sample-f32` call `sample64` / `sample` once per point (as a
+/// renderer or a game does); the peers are called once per point.
+/// FastNoise2 (`GenPositionArray2D/3D`) is not in this bench (C++, no Rust
+/// binding here).
+fn points(c: &mut Criterion) {
+    use noise::{MultiFractal, NoiseFn};
+    use proctex::fractal::{Fractal, Offsets};
+    use proctex_bench::{random_points3, POINTS};
+    let n = POINTS;
+    let p3 = random_points3(n);
+    let p2: Vec<DVec2> = p3.iter().map(|p| p.truncate()).collect();
+    let mut out = vec![0.0f32; n];
+    let f32q = FREQ as f32;
+
+    macro_rules! ours {
+        ($group:expr, $f:expr, $pts:expr, $f32:ident) => {{
+            let f = &$f;
+            let pts = $pts.as_slice();
+            run(c, $group, "proctex", n, || {
+                f.sample_points(pts, &mut out);
+                black_box(&out);
+            });
+            run(c, $group, "proctex-sample64", n, || {
+                for (o, p) in out.iter_mut().zip(pts.iter()) {
+                    *o = f.sample64(*p);
+                }
+                black_box(&out);
+            });
+            run(c, $group, "proctex-sample-f32", n, || {
+                for (o, p) in out.iter_mut().zip(pts.iter()) {
+                    *o = f.sample(p.$f32());
+                }
+                black_box(&out);
+            });
+        }};
+    }
+
+    let nr = noise::Perlin::new(1);
+    let mut fl = fastnoise_lite::FastNoiseLite::with_seed(1);
+    fl.set_noise_type(Some(fastnoise_lite::NoiseType::Perlin));
+    fl.set_frequency(Some(f32q));
+    let mut flf = fastnoise_lite::FastNoiseLite::with_seed(1);
+    flf.set_noise_type(Some(fastnoise_lite::NoiseType::Perlin));
+    flf.set_fractal_type(Some(fastnoise_lite::FractalType::FBm));
+    flf.set_fractal_octaves(Some(OCTAVES as i32));
+    flf.set_frequency(Some(f32q));
+    let nf = noise::Fbm::<noise::Perlin>::new(1)
+        .set_octaves(OCTAVES as usize)
+        .set_frequency(1.0);
+    let peers3 = |c: &mut Criterion, group: &str, out: &mut [f32], fbm: bool| {
+        run(c, group, "noise", n, || {
+            for (o, p) in out.iter_mut().zip(&p3) {
+                let q = [p.x * FREQ, p.y * FREQ, p.z * FREQ];
+                *o = if fbm { nf.get(q) } else { nr.get(q) } as f32;
+            }
+            black_box(&out);
+        });
+        let fl = if fbm { &flf } else { &fl };
+        run(c, group, "fastnoise-lite", n, || {
+            for (o, p) in out.iter_mut().zip(&p3) {
+                *o = fl.get_noise_3d(p.x as f32, p.y as f32, p.z as f32);
+            }
+            black_box(&out);
+        });
+    };
+    let peers2 = |c: &mut Criterion, group: &str, out: &mut [f32], fbm: bool| {
+        run(c, group, "noise", n, || {
+            for (o, p) in out.iter_mut().zip(&p2) {
+                let q = [p.x * FREQ, p.y * FREQ];
+                *o = if fbm { nf.get(q) } else { nr.get(q) } as f32;
+            }
+            black_box(&out);
+        });
+        let fl = if fbm { &flf } else { &fl };
+        run(c, group, "fastnoise-lite", n, || {
+            for (o, p) in out.iter_mut().zip(&p2) {
+                *o = fl.get_noise_2d(p.x as f32, p.y as f32);
+            }
+            black_box(&out);
+        });
+    };
+
+    fn fbm<N: proctex::field::Reseed>(base: N) -> Fractal<N> {
+        let params = FractalParams::fbm(OCTAVES)
+            .with_frequency(FREQ)
+            .with_offsets(Offsets::Random);
+        Fractal::new(base, proctex::Seed(1), params).expect("valid constant parameters")
+    }
+    fn perlin<const D: usize>() -> PerlinParams<D> {
+        PerlinParams {
+            frequency: FREQ,
+            ..Default::default()
+        }
+    }
+    fn improved<const D: usize>() -> ImprovedParams<D> {
+        ImprovedParams {
+            frequency: FREQ,
+            ..Default::default()
+        }
+    }
+
+    ours!(
+        "points_perlin3d",
+        Perlin3::new(perlin()).unwrap(),
+        p3,
+        as_vec3
+    );
+    peers3(c, "points_perlin3d", &mut out, false);
+    ours!(
+        "points_improved3d",
+        ImprovedPerlin3::new(improved()).unwrap(),
+        p3,
+        as_vec3
+    );
+    peers3(c, "points_improved3d", &mut out, false);
+    let f3 = fbm(Perlin3::new(PerlinParams::default()).unwrap());
+    ours!("points_fbm5_perlin3d", f3, p3, as_vec3);
+    peers3(c, "points_fbm5_perlin3d", &mut out, true);
+    let f3i = fbm(ImprovedPerlin3::new(ImprovedParams::default()).unwrap());
+    ours!("points_fbm5_improved3d", f3i, p3, as_vec3);
+
+    ours!(
+        "points_perlin2d",
+        Perlin2::new(perlin()).unwrap(),
+        p2,
+        as_vec2
+    );
+    peers2(c, "points_perlin2d", &mut out, false);
+    ours!(
+        "points_improved2d",
+        ImprovedPerlin2::new(improved()).unwrap(),
+        p2,
+        as_vec2
+    );
+    peers2(c, "points_improved2d", &mut out, false);
+    let f2 = fbm(Perlin2::new(PerlinParams::default()).unwrap());
+    ours!("points_fbm5_perlin2d", f2, p2, as_vec2);
+    peers2(c, "points_fbm5_perlin2d", &mut out, true);
+}
+
 /// The issue's targets: minimum proctex speedup over noise-rs per kernel.
 const TARGETS: [(&str, f64); 4] = [
     ("perlin2d", 10.0),
@@ -364,5 +507,5 @@ fn targets(_: &mut Criterion) {
     }
 }
 
-criterion_group!(peers, benches, summary, targets);
+criterion_group!(peers, benches, points, summary, targets);
 criterion_main!(peers);

@@ -15,6 +15,10 @@
 //! `fbm-grad` fills `rows` gradient rows (`fill_row_grad`, value and
 //! analytic gradient: the normal-map case) of the fBm-5 of `fbm2d`.
 //!
+//! `points-NAME` / `one-NAME` (NAME: `perlin3d`, `improved3d`, `fbm3d`,
+//! `perlin2d`, `improved2d`, `fbm2d`) sample `rows x 2048` of the `peers`
+//! bench's random points through `sample_points` / one `sample64` per point.
+//!
 //! `table-bilinear`, `table-bicubic` (per point) and `table-*-batch`
 //! (`interpolate_many`) sample a 256 x 256 RGBA f32 table (clamp) at the
 //! same 2048 random points `rows` times (the benchmark's case).
@@ -163,9 +167,77 @@ fn main() {
         "table-bilinear" | "table-bicubic" | "table-bilinear-batch" | "table-bicubic-batch" => {
             table(kernel, rows);
         }
+        k if k.starts_with("points-") || k.starts_with("one-") => points(k, rows),
         other => panic!("unknown kernel {other}"),
     }
     black_box(&out);
+}
+
+/// `points-NAME` samples the `peers` bench's random points (2048 per row)
+/// through the batch entry `sample_points`, `one-NAME` one `sample64` call
+/// per point; NAME is `perlin3d`, `improved3d`, `fbm3d` (fBm-5 of Perlin
+/// 3D), `perlin2d`, `improved2d` or `fbm2d`. Each row evaluates new points.
+fn points(kernel: &str, rows: usize) {
+    use proctex::fractal::{Fractal, Offsets};
+    let (mode, name) = kernel.split_once('-').expect("a dash");
+    let p3 = proctex_bench::random_points3(GRID2 * rows.max(1));
+    let p2: Vec<DVec2> = p3.iter().map(|p| p.truncate()).collect();
+    let mut out = vec![0.0f32; p3.len()];
+    fn run<P: proctex::Point, F: Field<P>>(f: &F, one: bool, p: &[P], out: &mut [f32]) {
+        for (p, o) in p.chunks(GRID2).zip(out.chunks_mut(GRID2)) {
+            if one {
+                for (o, p) in o.iter_mut().zip(p) {
+                    *o = f.sample64(*p);
+                }
+            } else {
+                f.sample_points(p, o);
+            }
+            black_box(&o);
+        }
+    }
+    let one = mode == "one";
+    fn perlin<const D: usize>() -> PerlinParams<D> {
+        PerlinParams {
+            frequency: FREQ,
+            ..Default::default()
+        }
+    }
+    fn improved<const D: usize>() -> ImprovedParams<D> {
+        ImprovedParams {
+            frequency: FREQ,
+            ..Default::default()
+        }
+    }
+    let fbm = FractalParams::fbm(5)
+        .with_frequency(FREQ)
+        .with_offsets(Offsets::Random);
+    match name {
+        "perlin3d" => run(&Perlin3::new(perlin()).unwrap(), one, &p3, &mut out),
+        "improved3d" => run(
+            &ImprovedPerlin3::new(improved()).unwrap(),
+            one,
+            &p3,
+            &mut out,
+        ),
+        "fbm3d" => {
+            let base = Perlin3::new(PerlinParams::default()).unwrap();
+            let f = Fractal::new(base, proctex::Seed(1), fbm).unwrap();
+            run(&f, one, &p3, &mut out);
+        }
+        "perlin2d" => run(&Perlin2::new(perlin()).unwrap(), one, &p2, &mut out),
+        "improved2d" => run(
+            &ImprovedPerlin2::new(improved()).unwrap(),
+            one,
+            &p2,
+            &mut out,
+        ),
+        "fbm2d" => {
+            let base = Perlin2::new(PerlinParams::default()).unwrap();
+            let f = Fractal::new(base, proctex::Seed(1), fbm).unwrap();
+            run(&f, one, &p2, &mut out);
+        }
+        other => panic!("unknown point kernel {other}"),
+    }
 }
 
 /// Samples a 256 x 256 RGBA table at 2048 fixed random points, `rows` times.

@@ -67,3 +67,21 @@ pub fn cpu_seconds() -> f64 {
     // Fields 14 and 15 of stat (utime, stime), in clock ticks (100 Hz).
     (f.get(11).copied().unwrap_or(0.0) + f.get(12).copied().unwrap_or(0.0)) / 100.0
 }
+
+/// Number of points of the random-point benchmarks (2^20).
+pub const POINTS: usize = 1 << 20;
+
+/// `n` pseudo-random 3D points uniform in `[0, 1000)^3` (coordinate `a` of
+/// point `i` from `lowbias32(4 i + a + 0x5EED)`, so another program can
+/// generate the same ones), the points of the `points_*` groups of the
+/// `peers` bench and of `kcount points-*`.
+#[must_use]
+pub fn random_points3(n: usize) -> Vec<proctex::glam::DVec3> {
+    let c = |i: usize, a: u32| {
+        let h = proctex::hash::lowbias32((i as u32).wrapping_mul(4).wrapping_add(a + 0x5EED));
+        f64::from(h >> 8) / 16_777_216.0 * 1000.0
+    };
+    (0..n)
+        .map(|i| proctex::glam::DVec3::new(c(i, 0), c(i, 1), c(i, 2)))
+        .collect()
+}

@@ -1133,6 +1133,10 @@ impl proctex::Field<DVec2> for Program {
         let n = out.len().min(pts.len());
         self.points_scalar(&pts[..n], false, &mut out[..n]);
     }
+    /// The default central difference, over the point batch.
+    fn sample_points_grad(&self, points: &[DVec2], out: &mut [proctex::Grad2]) {
+        proctex::field::central_difference_points(self, points, out);
+    }
 }
 
 /// A compiled program used as a solid (3D) texture: the base coordinates
@@ -1187,6 +1191,10 @@ impl proctex::Field<DVec3> for Solid {
     fn sample_points(&self, points: &[DVec3], out: &mut [f32]) {
         let n = out.len().min(points.len());
         self.0.points_scalar(&points[..n], true, &mut out[..n]);
+    }
+    /// The default central difference, over the point batch.
+    fn sample_points_grad(&self, points: &[DVec3], out: &mut [proctex::Grad3]) {
+        proctex::field::central_difference_points(self, points, out);
     }
 }
 

@@ -245,3 +245,87 @@ fn docs_examples_compile() {
     }
     assert!(n >= 2);
 }
+
+/// Compiled programs' point batches equal their one-point entries bit for
+/// bit, as planar fields (`(x, y)`) and as solids (3D points): values,
+/// colours, and gradients (central differences over the batch, the
+/// default `sample_grad64` point by point). On every preset's description,
+/// the docs examples and `HEIGHT`, every output, at 37 points (not a
+/// multiple of the 16-lane point kernels) including negative and large
+/// coordinates.
+#[test]
+fn point_batches_equal_one_point_calls() {
+    use glam::DVec3;
+    use proctex::{ColorField, Field, Grad2, Grad3};
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let mut sources = vec![("HEIGHT".to_owned(), HEIGHT.to_owned())];
+    for dir in ["crates/proctex-presets/presets", "docs/examples"] {
+        let mut paths: Vec<_> = std::fs::read_dir(format!("{root}/{dir}"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+            .collect();
+        paths.sort();
+        for path in paths {
+            let src = std::fs::read_to_string(&path).unwrap();
+            if !src.lines().any(|l| l.trim() == "[camera]") {
+                sources.push((path.display().to_string(), src));
+            }
+        }
+    }
+    assert!(sources.len() > 20, "{}", sources.len());
+    let p3: Vec<DVec3> = (0..37)
+        .map(|i| {
+            let t = f64::from(i);
+            DVec3::new(t * 0.173 - 3.1, (t * 0.61).sin() * 2.5, t * -0.047 + 0.4)
+                * if i % 9 == 4 { 4093.5 } else { 1.0 }
+        })
+        .collect();
+    let p2: Vec<DVec2> = p3.iter().map(|p| p.truncate()).collect();
+    let b2 = |g: &Grad2| [g.value, g.grad.x, g.grad.y].map(f32::to_bits);
+    let b3 = |g: &Grad3| [g.value, g.grad.x, g.grad.y, g.grad.z].map(f32::to_bits);
+    let bc = |c: &Vec3| [c.x, c.y, c.z].map(f32::to_bits);
+    for (file, src) in &sources {
+        let g = Graph::parse(file, src, &[]).unwrap_or_else(|e| panic!("{}", e.plain()));
+        for o in &g.outputs {
+            let what = format!("{file} output {}", o.name);
+            let opts = Options {
+                seed: Seed(5),
+                tile: None,
+            };
+            let prog = Program::compile(&g, Some(&o.name), opts).unwrap();
+            let mut v = vec![0.0f32; p2.len()];
+            Field::<DVec2>::sample_points(&prog, &p2, &mut v);
+            let mut gr = vec![Grad2::default(); p2.len()];
+            Field::<DVec2>::sample_points_grad(&prog, &p2, &mut gr);
+            let mut c = vec![Vec3::ZERO; p2.len()];
+            ColorField::<DVec2>::color_points(&prog, &p2, &mut c);
+            for (i, &p) in p2.iter().enumerate() {
+                let one = Field::<DVec2>::sample64(&prog, p);
+                assert_eq!(v[i].to_bits(), one.to_bits(), "{what}: value at {p}");
+                let want = Field::<DVec2>::sample_grad64(&prog, p);
+                assert_eq!(b2(&gr[i]), b2(&want), "{what}: gradient at {p}");
+                let want = ColorField::<DVec2>::color(&prog, p);
+                assert_eq!(bc(&c[i]), bc(&want), "{what}: colour at {p}");
+            }
+            let solid = proctex_graph::Solid(prog);
+            let mut v = vec![0.0f32; p3.len()];
+            solid.sample_points(&p3, &mut v);
+            let mut gr = vec![Grad3::default(); p3.len()];
+            solid.sample_points_grad(&p3, &mut gr);
+            let mut c = vec![Vec3::ZERO; p3.len()];
+            solid.color_points(&p3, &mut c);
+            for (i, &p) in p3.iter().enumerate() {
+                let one = solid.sample64(p);
+                assert_eq!(v[i].to_bits(), one.to_bits(), "{what}: solid value at {p}");
+                let want = solid.sample_grad64(p);
+                assert_eq!(b3(&gr[i]), b3(&want), "{what}: solid gradient at {p}");
+                assert_eq!(
+                    bc(&c[i]),
+                    bc(&solid.color(p)),
+                    "{what}: solid colour at {p}"
+                );
+            }
+        }
+    }
+}

@@ -8,6 +8,7 @@
 //! the point's magnitude): no self-intersection "acne", no light leaking.
 
 use crate::geom::{Ray, RayDiff};
+use crate::material::Evaluated;
 use crate::scene::{Fog, Scene, SceneHit};
 use crate::texture::TexCtx;
 use glam::{DVec2, DVec3, Vec3};
@@ -67,12 +68,26 @@ fn reflect(d: DVec3, n: DVec3) -> DVec3 {
     d - n * (2.0 * d.dot(n))
 }
 
-fn shade(scene: &Scene, rd: &RayDiff, hit: &SceneHit, depth: u32, jitter: f64) -> Vec3 {
+/// The geometry of a hit that shading needs besides its material: the world
+/// point and geometric normal, the footprint's world offsets, and what the
+/// textures see.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Prepared {
+    p: DVec3,
+    ng: DVec3,
+    dpdx_w: DVec3,
+    dpdy_w: DVec3,
+    /// The texture context of the hit (object space).
+    pub ctx: TexCtx,
+}
+
+/// The [`Prepared`] geometry of `hit` on the ray `rd`.
+pub(crate) fn prepare(scene: &Scene, rd: &RayDiff, hit: &SceneHit) -> Prepared {
     let obj = &scene.objects[hit.object];
     let tr = &obj.transform;
     let lh = &hit.local;
     let p = tr.point_to_world(lh.p);
-    let mut ng = tr.normal_to_world(lh.ng);
+    let ng = tr.normal_to_world(lh.ng);
     // Footprint on the tangent plane, then in object space and in (u, v).
     let dpdx_w = differential(&rd.rx, p, ng);
     let dpdy_w = differential(&rd.ry, p, ng);
@@ -89,7 +104,62 @@ fn shade(scene: &Scene, rd: &RayDiff, hit: &SceneHit, depth: u32, jitter: f64) -
         duvdx: solve_uv(lh.dpdu, lh.dpdv, dpdx),
         duvdy: solve_uv(lh.dpdu, lh.dpdv, dpdy),
     };
-    let m = obj.material.eval(&ctx, lh.ns);
+    Prepared {
+        p,
+        ng,
+        dpdx_w,
+        dpdy_w,
+        ctx,
+    }
+}
+
+fn shade(scene: &Scene, rd: &RayDiff, hit: &SceneHit, depth: u32, jitter: f64) -> Vec3 {
+    let prep = prepare(scene, rd, hit);
+    let m = scene.objects[hit.object]
+        .material
+        .eval(&prep.ctx, hit.local.ns);
+    shade_with(scene, rd, hit, &prep, &m, depth, jitter)
+}
+
+/// Radiance of a camera sample from its hit (or miss) and, for a hit, its
+/// prepared geometry and evaluated material: [`radiance`] with the
+/// material evaluated elsewhere (the image loop batches a row's hits).
+pub(crate) fn radiance_with(
+    scene: &Scene,
+    rd: &RayDiff,
+    hit: Option<(&SceneHit, &Prepared, &Evaluated)>,
+    jitter: f64,
+) -> Vec3 {
+    let (l, t_hit) = match hit {
+        Some((h, prep, m)) => (shade_with(scene, rd, h, prep, m, 0, jitter), h.local.t),
+        None => (scene.background.eval(rd.ray.dir.normalize()), f64::INFINITY),
+    };
+    match &scene.fog {
+        Some(f) => apply_fog(f, &rd.ray, t_hit, l, jitter),
+        None => l,
+    }
+}
+
+/// Direct light, shadows and the mirror bounce at a prepared hit with its
+/// evaluated material `m`.
+fn shade_with(
+    scene: &Scene,
+    rd: &RayDiff,
+    hit: &SceneHit,
+    prep: &Prepared,
+    m: &Evaluated,
+    depth: u32,
+    jitter: f64,
+) -> Vec3 {
+    let obj = &scene.objects[hit.object];
+    let tr = &obj.transform;
+    let Prepared {
+        p,
+        mut ng,
+        dpdx_w,
+        dpdy_w,
+        ..
+    } = *prep;
     let mut n = tr.normal_to_world(m.normal);
     let dir = rd.ray.dir.normalize();
     let wo = -dir;

@@ -108,4 +108,261 @@ impl Material {
             normal: n,
         }
     }
+
+    /// [`Material::eval`] at every context (`ns[i]` the unperturbed normal
+    /// at `ctxs[i]`), each parameter's texture evaluated as one batch (its
+    /// point kernels); the same values as evaluating each context alone.
+    #[must_use]
+    pub fn eval_batch(&self, ctxs: &[TexCtx], ns: &[DVec3]) -> Vec<Evaluated> {
+        let k = ctxs.len().min(ns.len());
+        let ctxs = &ctxs[..k];
+        let mut n = ns[..k].to_vec();
+        if let Some(b) = &self.bump {
+            b.apply_batch(ctxs, &mut n);
+        }
+        if let Some(m) = &self.normal_map {
+            m.apply_batch(ctxs, &mut n);
+        }
+        let mut c = vec![Vec3::ZERO; k];
+        self.color.eval_batch(ctxs, &mut c);
+        let scalar = |p: &ScalarParam| {
+            let mut v = vec![0.0; k];
+            p.eval_batch(ctxs, &mut v);
+            v
+        };
+        let (kd, ks) = (scalar(&self.kd), scalar(&self.ks));
+        let (shininess, mirror) = (scalar(&self.shininess), scalar(&self.mirror));
+        (0..k)
+            .map(|i| Evaluated {
+                color: Vec3::new(
+                    clamp_or(c[i].x, 0.0, 1e4),
+                    clamp_or(c[i].y, 0.0, 1e4),
+                    clamp_or(c[i].z, 0.0, 1e4),
+                ),
+                kd: clamp_or(kd[i], 0.0, 1.0),
+                ks: clamp_or(ks[i], 0.0, 1.0),
+                shininess: clamp_or(shininess[i], 1.0, 1e4),
+                mirror: clamp_or(mirror[i], 0.0, 1.0),
+                normal: n[i],
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::texture::library::{lookup_2d, lookup_3d, names_2d, solid_names};
+    use crate::texture::{Mapping, MappingKind};
+    use glam::{DAffine3, DVec2};
+    use proctex::hash::{hash3, to_unit};
+    use proctex::Seed;
+
+    /// `n` shading contexts spread over `[-3, 3]^3` with varied normals,
+    /// uv, tangents (some degenerate) and footprints (some zero).
+    fn contexts(n: usize) -> Vec<TexCtx> {
+        let r = |i: usize, k: i32| f64::from(to_unit(hash3(0x51DE, i as i32, k, 0))) * 2.0 - 1.0;
+        let v = |i: usize, k: i32| DVec3::new(r(i, k), r(i, k + 1), r(i, k + 2));
+        (0..n)
+            .map(|i| {
+                let (footprint, tangents) = (i % 5 != 0, i % 11 != 3);
+                TexCtx {
+                    p: v(i, 0) * 3.0,
+                    n: v(i, 3).normalize_or(DVec3::Y),
+                    uv: DVec2::new(r(i, 6), r(i, 7)) * 0.5 + 0.5,
+                    dpdu: if tangents { v(i, 8) } else { DVec3::ZERO },
+                    dpdv: v(i, 11),
+                    dpdx: v(i, 14) * 0.01 * f64::from(u8::from(footprint)),
+                    dpdy: v(i, 17) * 0.01 * f64::from(u8::from(footprint)),
+                    duvdx: DVec2::new(r(i, 20), r(i, 21)) * 0.01,
+                    duvdy: DVec2::new(r(i, 22), r(i, 23)) * 0.01,
+                }
+            })
+            .collect()
+    }
+
+    fn bits_v3(v: Vec3) -> [u32; 3] {
+        [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()]
+    }
+
+    fn bits_d3(v: DVec3) -> [u64; 3] {
+        [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()]
+    }
+
+    fn bits_eval(e: &Evaluated) -> ([u32; 3], [u32; 4], [u64; 3]) {
+        (
+            bits_v3(e.color),
+            [e.kd, e.ks, e.shininess, e.mirror].map(f32::to_bits),
+            bits_d3(e.normal),
+        )
+    }
+
+    /// Every batch entry of the parameters, bump and normal map equals its
+    /// per-context entry bit for bit.
+    fn check_params(
+        what: &str,
+        color: &crate::texture::ColorParam,
+        scalar: &ScalarParam,
+        normal_map: Option<&NormalMap>,
+        ctxs: &[TexCtx],
+    ) {
+        let ns: Vec<DVec3> = ctxs.iter().map(|c| c.n).collect();
+        let mut c = vec![Vec3::ZERO; ctxs.len()];
+        color.eval_batch(ctxs, &mut c);
+        let mut v = vec![0.0f32; ctxs.len()];
+        scalar.eval_batch(ctxs, &mut v);
+        let mut d = vec![(0.0, DVec2::ZERO); ctxs.len()];
+        scalar.eval_duv_batch(ctxs, &mut d);
+        let bump = Bump {
+            height: scalar.clone(),
+            strength: 0.05,
+        };
+        let mut bumped = ns.clone();
+        bump.apply_batch(ctxs, &mut bumped);
+        let mut mapped = ns.clone();
+        if let Some(m) = normal_map {
+            m.apply_batch(ctxs, &mut mapped);
+        }
+        for (i, ctx) in ctxs.iter().enumerate() {
+            assert_eq!(
+                bits_v3(c[i]),
+                bits_v3(color.eval(ctx)),
+                "{what}: colour {i}"
+            );
+            assert_eq!(
+                v[i].to_bits(),
+                scalar.eval(ctx).to_bits(),
+                "{what}: scalar {i}"
+            );
+            let (h, g) = scalar.eval_duv(ctx);
+            assert_eq!(
+                [d[i].0, d[i].1.x, d[i].1.y].map(f64::to_bits),
+                [h, g.x, g.y].map(f64::to_bits),
+                "{what}: duv {i}"
+            );
+            assert_eq!(
+                bits_d3(bumped[i]),
+                bits_d3(bump.apply(ctx, ns[i])),
+                "{what}: bump {i}"
+            );
+            if let Some(m) = normal_map {
+                assert_eq!(
+                    bits_d3(mapped[i]),
+                    bits_d3(m.apply(ctx, ns[i])),
+                    "{what}: normal map {i}"
+                );
+            }
+        }
+    }
+
+    /// The batch paths of parameters, bump and normal maps and whole
+    /// materials give the per-context values bit for bit, for every 2D
+    /// texture name (the renderer's own, every preset: core fields, graph
+    /// programs, luminance of colour-only ones) through three mappings and
+    /// every solid name (filtered fractals, clouds, programs at 3D points,
+    /// luminance solids), at 67 contexts (not a multiple of the point
+    /// kernels' 16 lanes).
+    #[test]
+    fn batches_equal_per_context_evaluation_for_every_texture() {
+        let ctxs = contexts(67);
+        let ns: Vec<DVec3> = ctxs.iter().map(|c| c.n).collect();
+        let placement = DAffine3::from_scale_rotation_translation(
+            DVec3::new(1.5, 0.7, 2.0),
+            glam::DQuat::from_rotation_y(0.4),
+            DVec3::new(0.3, -1.0, 0.2),
+        );
+        let uv_grid = lookup_2d("uv-grid", Seed(0)).unwrap();
+        let names = names_2d();
+        assert!(names.len() > 10, "{names:?}");
+        for name in names {
+            let t = lookup_2d(name, Seed(7)).unwrap();
+            for kind in [MappingKind::Uv, MappingKind::Spherical, MappingKind::Box] {
+                let mapping = Mapping::new(kind)
+                    .with_transform(placement)
+                    .with_st(DVec2::new(3.0, 2.0), DVec2::new(0.25, -0.5));
+                let color = crate::texture::ColorParam::Mapped {
+                    mapping: mapping.clone(),
+                    tex: t.color.clone(),
+                };
+                let scalar = ScalarParam::Mapped {
+                    mapping: mapping.clone(),
+                    tex: t.scalar.clone(),
+                    range: (0.2, 1.7),
+                };
+                let normal_map = NormalMap {
+                    mapping: mapping.clone(),
+                    tex: t.color.clone(),
+                    strength: 0.8,
+                };
+                let what = format!("{name} ({})", mapping.name());
+                check_params(&what, &color, &scalar, Some(&normal_map), &ctxs);
+                let m = Material {
+                    color,
+                    kd: scalar.clone(),
+                    ks: ScalarParam::Mapped {
+                        mapping: mapping.clone(),
+                        tex: t.scalar.clone(),
+                        range: (1.0, -0.5),
+                    },
+                    shininess: ScalarParam::Mapped {
+                        mapping: mapping.clone(),
+                        tex: t.scalar.clone(),
+                        range: (-5.0, 200.0),
+                    },
+                    mirror: scalar.clone(),
+                    bump: Some(Bump {
+                        height: scalar,
+                        strength: 0.02,
+                    }),
+                    normal_map: Some(normal_map),
+                    ..Material::default()
+                };
+                let batch = m.eval_batch(&ctxs, &ns);
+                assert_eq!(batch.len(), ctxs.len());
+                for (i, (b, ctx)) in batch.iter().zip(&ctxs).enumerate() {
+                    assert_eq!(bits_eval(b), bits_eval(&m.eval(ctx, ns[i])), "{what}: {i}");
+                }
+            }
+        }
+        let names = solid_names();
+        assert!(names.len() > 3, "{names:?}");
+        for name in names {
+            let t = lookup_3d(name, Seed(7)).unwrap();
+            let color = crate::texture::ColorParam::Solid {
+                texture_from_object: placement,
+                tex: t.color.clone(),
+            };
+            let scalar = ScalarParam::Solid {
+                texture_from_object: placement,
+                tex: t.scalar.clone(),
+                range: (0.2, 1.7),
+            };
+            check_params(name, &color, &scalar, None, &ctxs);
+            let m = Material {
+                color,
+                kd: scalar.clone(),
+                ks: ScalarParam::Const(0.3),
+                shininess: ScalarParam::Solid {
+                    texture_from_object: placement,
+                    tex: t.scalar.clone(),
+                    range: (1.0, 90.0),
+                },
+                mirror: ScalarParam::Const(0.1),
+                bump: Some(Bump {
+                    height: scalar,
+                    strength: 0.02,
+                }),
+                normal_map: Some(NormalMap {
+                    mapping: Mapping::new(MappingKind::Spherical),
+                    tex: uv_grid.color.clone(),
+                    strength: 1.0,
+                }),
+                ..Material::default()
+            };
+            let batch = m.eval_batch(&ctxs, &ns);
+            for (i, (b, ctx)) in batch.iter().zip(&ctxs).enumerate() {
+                assert_eq!(bits_eval(b), bits_eval(&m.eval(ctx, ns[i])), "{name}: {i}");
+            }
+        }
+    }
 }

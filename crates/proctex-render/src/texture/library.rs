@@ -244,6 +244,9 @@ impl<T: ColorTex2 + ?Sized> ColorTex2 for ArcColor<T> {
     fn color(&self, tc: &super::TexCoord2) -> Vec3 {
         self.0.color(tc)
     }
+    fn color_batch(&self, tcs: &[super::TexCoord2], out: &mut [Vec3]) {
+        self.0.color_batch(tcs, out);
+    }
 }
 
 #[cfg(test)]

@@ -125,12 +125,27 @@ impl TexCoord3 {
 pub trait ColorTex2: Send + Sync {
     /// Linear RGB at `tc`.
     fn color(&self, tc: &TexCoord2) -> Vec3;
+    /// `out[i] = self.color(&tcs[i])` (up to the shorter length): the
+    /// renderer evaluates a row's hits at once. Textures over a proctex
+    /// field override it with the field's point batch (its SIMD kernels),
+    /// which gives the same bits.
+    fn color_batch(&self, tcs: &[TexCoord2], out: &mut [Vec3]) {
+        for (o, tc) in out.iter_mut().zip(tcs) {
+            *o = self.color(tc);
+        }
+    }
 }
 
 /// A solid colour texture that may use the footprint.
 pub trait ColorTex3: Send + Sync {
     /// Linear RGB at `tc`.
     fn color(&self, tc: &TexCoord3) -> Vec3;
+    /// `out[i] = self.color(&tcs[i])`, as [`ColorTex2::color_batch`].
+    fn color_batch(&self, tcs: &[TexCoord3], out: &mut [Vec3]) {
+        for (o, tc) in out.iter_mut().zip(tcs) {
+            *o = self.color(tc);
+        }
+    }
 }
 
 /// A 2D scalar texture (a height, a reflectance) that may use the footprint.
@@ -140,6 +155,18 @@ pub trait ScalarTex2: Send + Sync {
     /// The value and its gradient with respect to `st` (analytic when the
     /// underlying field has one, else a finite difference).
     fn grad(&self, tc: &TexCoord2) -> Grad2;
+    /// `out[i] = self.value(&tcs[i])`, as [`ColorTex2::color_batch`].
+    fn value_batch(&self, tcs: &[TexCoord2], out: &mut [f32]) {
+        for (o, tc) in out.iter_mut().zip(tcs) {
+            *o = self.value(tc);
+        }
+    }
+    /// `out[i] = self.grad(&tcs[i])`, as [`ColorTex2::color_batch`].
+    fn grad_batch(&self, tcs: &[TexCoord2], out: &mut [Grad2]) {
+        for (o, tc) in out.iter_mut().zip(tcs) {
+            *o = self.grad(tc);
+        }
+    }
 }
 
 /// A solid scalar texture.
@@ -148,6 +175,18 @@ pub trait ScalarTex3: Send + Sync {
     fn value(&self, tc: &TexCoord3) -> f32;
     /// The value and its gradient with respect to the point.
     fn grad(&self, tc: &TexCoord3) -> Grad3;
+    /// `out[i] = self.value(&tcs[i])`, as [`ColorTex2::color_batch`].
+    fn value_batch(&self, tcs: &[TexCoord3], out: &mut [f32]) {
+        for (o, tc) in out.iter_mut().zip(tcs) {
+            *o = self.value(tc);
+        }
+    }
+    /// `out[i] = self.grad(&tcs[i])`, as [`ColorTex2::color_batch`].
+    fn grad_batch(&self, tcs: &[TexCoord3], out: &mut [Grad3]) {
+        for (o, tc) in out.iter_mut().zip(tcs) {
+            *o = self.grad(tc);
+        }
+    }
 }
 
 /// A plain proctex field used as a surface texture, sampled at the centre of
@@ -159,11 +198,21 @@ impl<F: ColorField<DVec2>> ColorTex2 for PointSampled<F> {
     fn color(&self, tc: &TexCoord2) -> Vec3 {
         self.0.color(tc.st)
     }
+    fn color_batch(&self, tcs: &[TexCoord2], out: &mut [Vec3]) {
+        let st: Vec<DVec2> = tcs.iter().map(|t| t.st).collect();
+        let n = st.len().min(out.len());
+        self.0.color_points(&st[..n], &mut out[..n]);
+    }
 }
 
 impl<F: ColorField<DVec3>> ColorTex3 for PointSampled<F> {
     fn color(&self, tc: &TexCoord3) -> Vec3 {
         self.0.color(tc.p)
+    }
+    fn color_batch(&self, tcs: &[TexCoord3], out: &mut [Vec3]) {
+        let p: Vec<DVec3> = tcs.iter().map(|t| t.p).collect();
+        let n = p.len().min(out.len());
+        self.0.color_points(&p[..n], &mut out[..n]);
     }
 }
 
@@ -174,6 +223,16 @@ impl<F: Field<DVec2>> ScalarTex2 for PointSampled<F> {
     fn grad(&self, tc: &TexCoord2) -> Grad2 {
         self.0.sample_grad64(tc.st)
     }
+    fn value_batch(&self, tcs: &[TexCoord2], out: &mut [f32]) {
+        let st: Vec<DVec2> = tcs.iter().map(|t| t.st).collect();
+        let n = st.len().min(out.len());
+        self.0.sample_points(&st[..n], &mut out[..n]);
+    }
+    fn grad_batch(&self, tcs: &[TexCoord2], out: &mut [Grad2]) {
+        let st: Vec<DVec2> = tcs.iter().map(|t| t.st).collect();
+        let n = st.len().min(out.len());
+        self.0.sample_points_grad(&st[..n], &mut out[..n]);
+    }
 }
 
 impl<F: Field<DVec3>> ScalarTex3 for PointSampled<F> {
@@ -183,26 +242,84 @@ impl<F: Field<DVec3>> ScalarTex3 for PointSampled<F> {
     fn grad(&self, tc: &TexCoord3) -> Grad3 {
         self.0.sample_grad64(tc.p)
     }
+    fn value_batch(&self, tcs: &[TexCoord3], out: &mut [f32]) {
+        let p: Vec<DVec3> = tcs.iter().map(|t| t.p).collect();
+        let n = p.len().min(out.len());
+        self.0.sample_points(&p[..n], &mut out[..n]);
+    }
+    fn grad_batch(&self, tcs: &[TexCoord3], out: &mut [Grad3]) {
+        let p: Vec<DVec3> = tcs.iter().map(|t| t.p).collect();
+        let n = p.len().min(out.len());
+        self.0.sample_points_grad(&p[..n], &mut out[..n]);
+    }
 }
 
 /// A colour texture read as a scalar: its Rec. 709 luminance.
 #[derive(Clone, Debug)]
 pub struct Luminance<T>(pub T);
 
+/// The four st shifts of [`Luminance`]'s central difference: +x, -x, +y, -y.
+fn lum_shifts() -> [DVec2; 4] {
+    let h = proctex::field::FD_STEP;
+    [
+        DVec2::new(h, 0.0),
+        DVec2::new(-h, 0.0),
+        DVec2::new(0.0, h),
+        DVec2::new(0.0, -h),
+    ]
+}
+
+/// [`Luminance`]'s gradient from the value and the luminances at the four
+/// [`lum_shifts`].
+fn lum_grad(v: f32, at: [f64; 4]) -> Grad2 {
+    let h = proctex::field::FD_STEP;
+    let gx = (at[0] - at[1]) / (2.0 * h);
+    let gy = (at[2] - at[3]) / (2.0 * h);
+    Grad2::new(v, glam::Vec2::new(gx as f32, gy as f32))
+}
+
 impl<T: ColorTex2> ScalarTex2 for Luminance<T> {
     fn value(&self, tc: &TexCoord2) -> f32 {
         luminance(self.0.color(tc))
     }
     fn grad(&self, tc: &TexCoord2) -> Grad2 {
-        let h = proctex::field::FD_STEP;
-        let at = |d: DVec2| {
+        let at = lum_shifts().map(|d| {
             let mut c = *tc;
             c.st += d;
             luminance(self.0.color(&c)) as f64
-        };
-        let gx = (at(DVec2::new(h, 0.0)) - at(DVec2::new(-h, 0.0))) / (2.0 * h);
-        let gy = (at(DVec2::new(0.0, h)) - at(DVec2::new(0.0, -h))) / (2.0 * h);
-        Grad2::new(self.value(tc), glam::Vec2::new(gx as f32, gy as f32))
+        });
+        lum_grad(self.value(tc), at)
+    }
+    fn value_batch(&self, tcs: &[TexCoord2], out: &mut [f32]) {
+        let mut c = vec![Vec3::ZERO; tcs.len().min(out.len())];
+        self.0.color_batch(tcs, &mut c);
+        for (o, c) in out.iter_mut().zip(&c) {
+            *o = luminance(*c);
+        }
+    }
+    fn grad_batch(&self, tcs: &[TexCoord2], out: &mut [Grad2]) {
+        let n = tcs.len().min(out.len());
+        let mut v = vec![0.0; n];
+        self.value_batch(&tcs[..n], &mut v);
+        let mut at = vec![[0.0f64; 4]; n];
+        let mut c = vec![Vec3::ZERO; n];
+        for (k, d) in lum_shifts().into_iter().enumerate() {
+            let shifted: Vec<TexCoord2> = tcs[..n]
+                .iter()
+                .map(|tc| {
+                    let mut t = *tc;
+                    t.st += d;
+                    t
+                })
+                .collect();
+            self.0.color_batch(&shifted, &mut c);
+            for (a, c) in at.iter_mut().zip(&c) {
+                a[k] = luminance(*c) as f64;
+            }
+        }
+        for ((o, &v), at) in out.iter_mut().zip(&v).zip(&at) {
+            *o = lum_grad(v, *at);
+        }
     }
 }
 

@@ -2,9 +2,13 @@
 //! modulates the colour, changes the lighting model's parameters, or
 //! modifies the normal).
 
-use super::{solid_coord, ColorTex2, ColorTex3, Mapping, ScalarTex2, ScalarTex3, TexCtx};
+use super::{
+    solid_coord, ColorTex2, ColorTex3, Mapping, ScalarTex2, ScalarTex3, TexCoord2, TexCoord3,
+    TexCtx,
+};
 use glam::{DAffine3, DVec2, DVec3, Vec3};
 use proctex::bump::{apply_normal_map, blinn_normal_with, decode_normal_rgb};
+use proctex::field::{Grad2, Grad3};
 use std::sync::Arc;
 
 /// A colour: constant, a 2D texture through a mapping, or a solid texture at
@@ -50,6 +54,28 @@ impl ColorParam {
                 texture_from_object,
                 tex,
             } => tex.color(&solid_coord(texture_from_object, ctx)),
+        }
+    }
+
+    /// [`ColorParam::eval`] at every context (`out[i]` for `ctxs[i]`), the
+    /// texture evaluated as one batch; the same values.
+    pub fn eval_batch(&self, ctxs: &[TexCtx], out: &mut [Vec3]) {
+        match self {
+            ColorParam::Const(c) => out.fill(*c),
+            ColorParam::Mapped { mapping, tex } => {
+                let tcs: Vec<TexCoord2> = ctxs.iter().map(|c| mapping.map(c)).collect();
+                tex.color_batch(&tcs, out);
+            }
+            ColorParam::Solid {
+                texture_from_object,
+                tex,
+            } => {
+                let tcs: Vec<TexCoord3> = ctxs
+                    .iter()
+                    .map(|c| solid_coord(texture_from_object, c))
+                    .collect();
+                tex.color_batch(&tcs, out);
+            }
         }
     }
 }
@@ -123,13 +149,7 @@ impl ScalarParam {
                 range,
             } => {
                 let tc = mapping.map(ctx);
-                let g = tex.grad(&tc);
-                let k = (range.1 - range.0) as f64;
-                let gst = g.grad.as_dvec2();
-                (
-                    range.0 as f64 + k * g.value as f64,
-                    DVec2::new(gst.dot(tc.dstdu), gst.dot(tc.dstdv)) * k,
-                )
+                duv_mapped(*range, &tc, tex.grad(&tc))
             }
             ScalarParam::Solid {
                 texture_from_object,
@@ -137,17 +157,106 @@ impl ScalarParam {
                 range,
             } => {
                 let tc = solid_coord(texture_from_object, ctx);
-                let g = tex.grad(&tc);
-                let k = (range.1 - range.0) as f64;
-                let l = texture_from_object.matrix3;
-                let gp = g.grad.as_dvec3();
-                (
-                    range.0 as f64 + k * g.value as f64,
-                    DVec2::new(gp.dot(l * ctx.dpdu), gp.dot(l * ctx.dpdv)) * k,
-                )
+                duv_solid(*range, texture_from_object, ctx, tex.grad(&tc))
             }
         }
     }
+
+    /// [`ScalarParam::eval`] at every context, the texture evaluated as one
+    /// batch; the same values.
+    pub fn eval_batch(&self, ctxs: &[TexCtx], out: &mut [f32]) {
+        let (tex_out, range) = match self {
+            ScalarParam::Const(c) => return out.fill(*c),
+            ScalarParam::Mapped {
+                mapping,
+                tex,
+                range,
+            } => {
+                let tcs: Vec<TexCoord2> = ctxs.iter().map(|c| mapping.map(c)).collect();
+                tex.value_batch(&tcs, out);
+                (out, range)
+            }
+            ScalarParam::Solid {
+                texture_from_object,
+                tex,
+                range,
+            } => {
+                let tcs: Vec<TexCoord3> = ctxs
+                    .iter()
+                    .map(|c| solid_coord(texture_from_object, c))
+                    .collect();
+                tex.value_batch(&tcs, out);
+                (out, range)
+            }
+        };
+        for v in tex_out.iter_mut() {
+            *v = range.0 + (range.1 - range.0) * *v;
+        }
+    }
+
+    /// [`ScalarParam::eval_duv`] at every context, the texture's gradients
+    /// evaluated as one batch; the same values.
+    pub fn eval_duv_batch(&self, ctxs: &[TexCtx], out: &mut [(f64, DVec2)]) {
+        let n = ctxs.len().min(out.len());
+        match self {
+            ScalarParam::Const(c) => out.fill((*c as f64, DVec2::ZERO)),
+            ScalarParam::Mapped {
+                mapping,
+                tex,
+                range,
+            } => {
+                let tcs: Vec<TexCoord2> = ctxs[..n].iter().map(|c| mapping.map(c)).collect();
+                let mut g = vec![Grad2::default(); n];
+                tex.grad_batch(&tcs, &mut g);
+                for ((o, tc), g) in out.iter_mut().zip(&tcs).zip(g) {
+                    *o = duv_mapped(*range, tc, g);
+                }
+            }
+            ScalarParam::Solid {
+                texture_from_object,
+                tex,
+                range,
+            } => {
+                let tcs: Vec<TexCoord3> = ctxs[..n]
+                    .iter()
+                    .map(|c| solid_coord(texture_from_object, c))
+                    .collect();
+                let mut g = vec![Grad3::default(); n];
+                tex.grad_batch(&tcs, &mut g);
+                for ((o, ctx), g) in out.iter_mut().zip(ctxs).zip(g) {
+                    *o = duv_solid(*range, texture_from_object, ctx, g);
+                }
+            }
+        }
+    }
+}
+
+/// A mapped height's remapped value and `(d/du, d/dv)` from its gradient
+/// in `st`.
+fn duv_mapped(range: (f32, f32), tc: &TexCoord2, g: Grad2) -> (f64, DVec2) {
+    let k = (range.1 - range.0) as f64;
+    let gst = g.grad.as_dvec2();
+    (
+        range.0 as f64 + k * g.value as f64,
+        DVec2::new(gst.dot(tc.dstdu), gst.dot(tc.dstdv)) * k,
+    )
+}
+
+/// A solid height's remapped value and `(d/du, d/dv)` from its gradient in
+/// texture space.
+fn duv_solid(
+    range: (f32, f32),
+    texture_from_object: &DAffine3,
+    ctx: &TexCtx,
+    g: Grad3,
+) -> (f64, DVec2) {
+    let k = (range.1 - range.0) as f64;
+    let l = texture_from_object.matrix3;
+    let gp = g.grad.as_dvec3();
+    (
+        range.0 as f64 + k * g.value as f64,
+        DVec2::new(gp.dot(l * ctx.dpdu), gp.dot(l * ctx.dpdv)) * k,
+    )
 }
 
 /// A bump map (lecture 7): the height `B = strength * height` (object-space
@@ -167,6 +276,21 @@ impl Bump {
     #[must_use]
     pub fn apply(&self, ctx: &TexCtx, ns: DVec3) -> DVec3 {
         let (_, d) = self.height.eval_duv(ctx);
+        self.apply_duv(ctx, ns, d)
+    }
+
+    /// [`Bump::apply`] at every context, `ns[i]` replaced by its bumped
+    /// normal; the height's gradients evaluated as one batch.
+    pub fn apply_batch(&self, ctxs: &[TexCtx], ns: &mut [DVec3]) {
+        let mut d = vec![(0.0, DVec2::ZERO); ctxs.len().min(ns.len())];
+        self.height.eval_duv_batch(ctxs, &mut d);
+        for ((n, ctx), (_, d)) in ns.iter_mut().zip(ctxs).zip(d) {
+            *n = self.apply_duv(ctx, *n, d);
+        }
+    }
+
+    /// The bumped normal from the height's `(d/du, d/dv)`.
+    fn apply_duv(&self, ctx: &TexCtx, ns: DVec3, d: DVec2) -> DVec3 {
         let (bu, bv) = (d.x * self.strength, d.y * self.strength);
         let len = ctx.dpdu.cross(ctx.dpdv).length();
         if !(len > 0.0) || !bu.is_finite() || !bv.is_finite() {
@@ -205,11 +329,28 @@ impl NormalMap {
     #[must_use]
     pub fn apply(&self, ctx: &TexCtx, ns: DVec3) -> DVec3 {
         let tc = self.mapping.map(ctx);
-        let t = decode_normal_rgb(self.tex.color(&tc).as_dvec3());
+        self.apply_texel(ctx, &tc, self.tex.color(&tc), ns)
+    }
+
+    /// [`NormalMap::apply`] at every context, the map's texels read as one
+    /// batch.
+    pub fn apply_batch(&self, ctxs: &[TexCtx], ns: &mut [DVec3]) {
+        let n = ctxs.len().min(ns.len());
+        let tcs: Vec<TexCoord2> = ctxs[..n].iter().map(|c| self.mapping.map(c)).collect();
+        let mut rgb = vec![Vec3::ZERO; n];
+        self.tex.color_batch(&tcs, &mut rgb);
+        for (((n, ctx), tc), c) in ns.iter_mut().zip(ctxs).zip(&tcs).zip(rgb) {
+            *n = self.apply_texel(ctx, tc, c, *n);
+        }
+    }
+
+    /// The mapped normal from the texel `rgb` at `tc`.
+    fn apply_texel(&self, ctx: &TexCtx, tc: &TexCoord2, rgb: Vec3, ns: DVec3) -> DVec3 {
+        let t = decode_normal_rgb(rgb.as_dvec3());
         let t = DVec3::new(t.x * self.strength, t.y * self.strength, t.z);
         // The map's tangent frame follows the texture's s and -t (image up)
         // directions on the surface: dP/ds and -dP/dt from the mapping.
-        let (ds, dt) = surface_from_st(&tc, ctx);
+        let (ds, dt) = surface_from_st(tc, ctx);
         apply_normal_map(ns, ds, -dt, t)
     }
 }

@@ -66,6 +66,47 @@ impl<T: ColorTex3 + ?Sized> ScalarTex3 for LuminanceSolid<T> {
             Vec3::new(d(glam::DVec3::X), d(glam::DVec3::Y), d(glam::DVec3::Z)),
         )
     }
+    fn value_batch(&self, tcs: &[TexCoord3], out: &mut [f32]) {
+        let mut c = vec![Vec3::ZERO; tcs.len().min(out.len())];
+        self.0.color_batch(tcs, &mut c);
+        for (o, c) in out.iter_mut().zip(&c) {
+            *o = luminance(*c);
+        }
+    }
+    /// [`ScalarTex3::grad`] with each of the six shifted point sets as one
+    /// colour batch (the same points and formula, so the same bits).
+    fn grad_batch(&self, tcs: &[TexCoord3], out: &mut [Grad3]) {
+        let n = tcs.len().min(out.len());
+        let h = proctex::field::FD_STEP;
+        let mut v = vec![0.0; n];
+        self.value_batch(&tcs[..n], &mut v);
+        let mut c = vec![Vec3::ZERO; n];
+        let mut lum = |shift: &dyn Fn(glam::DVec3) -> glam::DVec3| -> Vec<f64> {
+            let shifted: Vec<TexCoord3> = tcs[..n]
+                .iter()
+                .map(|tc| TexCoord3 {
+                    p: shift(tc.p),
+                    ..*tc
+                })
+                .collect();
+            self.0.color_batch(&shifted, &mut c);
+            c.iter().map(|c| luminance(*c) as f64).collect()
+        };
+        let mut axes: Vec<Vec<f32>> = Vec::with_capacity(3);
+        for e in [glam::DVec3::X, glam::DVec3::Y, glam::DVec3::Z] {
+            let plus = lum(&|p| p + e * h);
+            let minus = lum(&|p| p - e * h);
+            axes.push(
+                plus.iter()
+                    .zip(&minus)
+                    .map(|(a, b)| ((a - b) / (2.0 * h)) as f32)
+                    .collect(),
+            );
+        }
+        for (k, o) in out[..n].iter_mut().enumerate() {
+            *o = Grad3::new(v[k], Vec3::new(axes[0][k], axes[1][k], axes[2][k]));
+        }
+    }
 }
 
 /// A colour-only solid field as a texture; its scalar is the luminance.
