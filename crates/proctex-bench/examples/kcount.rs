@@ -17,7 +17,9 @@
 //!
 //! `points-NAME` / `one-NAME` (NAME: `perlin3d`, `improved3d`, `fbm3d`,
 //! `perlin2d`, `improved2d`, `fbm2d`) sample `rows x 2048` of the `peers`
-//! bench's random points through `sample_points` / one `sample64` per point.
+//! bench's random points through `sample_points` / one `sample64` per point;
+//! `points-none` only generates them (subtract its count: the points are
+//! generated per row too).
 //!
 //! `table-bilinear`, `table-bicubic` (per point) and `table-*-batch`
 //! (`interpolate_many`) sample a 256 x 256 RGBA f32 table (clamp) at the
@@ -236,6 +238,7 @@ fn points(kernel: &str, rows: usize) {
             let f = Fractal::new(base, proctex::Seed(1), fbm).unwrap();
             run(&f, one, &p2, &mut out);
         }
+        "none" => {}
         other => panic!("unknown point kernel {other}"),
     }
 }
