@@ -670,5 +670,13 @@ fn targets(_: &mut Criterion) {
     }
 }
 
-criterion_group!(peers, benches, simplex::benches, cellular, points, summary, targets);
+criterion_group!(
+    peers,
+    benches,
+    simplex::benches,
+    cellular,
+    points,
+    summary,
+    targets
+);
 criterion_main!(peers);

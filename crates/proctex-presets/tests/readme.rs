@@ -9,7 +9,9 @@ fn the_readme_gallery_shows_every_preset_in_order() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
     let start = readme.find("## Gallery").expect("a Gallery section");
-    let end = readme[start..].find("\nScenes").map_or(readme.len(), |e| start + e);
+    let end = readme[start..]
+        .find("\nScenes")
+        .map_or(readme.len(), |e| start + e);
     let gallery = &readme[start..end];
     let shown: Vec<&str> = gallery
         .split("<img src=\"docs/gallery/")
