@@ -61,7 +61,9 @@ class Noise:
     ``period`` (lattice period in cells on every axis, 0 = none: the field
     repeats every ``period / frequency`` units). Perlin noise (and a Perlin
     basis): ``value_amplitude`` (the lecture's node values d; 0 = classic
-    gradient noise). Value noise (and a value basis): ``interp`` (one of
+    gradient noise; default 0, except 0.5 for ``ridged``, as the description
+    node: classic gradient noise gives ridged sums straight lattice-aligned
+    creases). Value noise (and a value basis): ``interp`` (one of
     :data:`INTERPS`). Fractal sums (``fbm``, ``turbulence``, ``ridged``):
     ``basis`` (one of :data:`BASES`), ``octaves`` (1-16), ``lacunarity``,
     ``gain``, ``offsets`` (per-octave shifts), ``ridge_offset`` and
@@ -77,7 +79,7 @@ class Noise:
         frequency: float = 1.0,
         seed: int = 0,
         period: int = 0,
-        value_amplitude: float = 0.0,
+        value_amplitude: Optional[float] = None,
         interp: str = "quintic",
         basis: str = "perlin",
         octaves: int = 6,
@@ -89,6 +91,8 @@ class Noise:
     ) -> None:
         if kind not in KINDS:
             raise ValueError(f"unknown noise {kind!r}: one of {KINDS}")
+        if value_amplitude is None:
+            value_amplitude = 0.5 if kind == "ridged" else 0.0
         period = _count("period", period)
         if period > 1 << 30:
             raise ValueError(f"period = {period} is not in [0, 2**30]")
@@ -239,9 +243,10 @@ def turbulence(points: Any, *, frequency: float = 1.0, seed: int = 0, octaves: i
 def ridged(points: Any, *, frequency: float = 1.0, seed: int = 0, octaves: int = 6,
            lacunarity: float = 2.0, gain: float = 0.5, basis: str = "perlin",
            offsets: bool = True, ridge_offset: float = 1.0, ridge_weight: float = 2.0,
-           period: int = 0, value_amplitude: float = 0.0, interp: str = "quintic",
+           period: int = 0, value_amplitude: float = 0.5, interp: str = "quintic",
            threads: Optional[int] = None) -> np.ndarray:
-    """Musgrave's ridged multifractal, in [0, 1]."""
+    """Musgrave's ridged multifractal, in [0, 1]. Its Perlin basis has node
+    values (``value_amplitude``) 0.5 by default, as the description node."""
     return _fractal("ridged", points, threads, frequency=frequency, seed=seed, octaves=octaves,
                     lacunarity=lacunarity, gain=gain, basis=basis, offsets=offsets,
                     ridge_offset=ridge_offset, ridge_weight=ridge_weight, period=period,
