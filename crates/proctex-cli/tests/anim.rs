@@ -227,6 +227,15 @@ fn bad_animation_input_is_exit_2_with_no_file() {
             &["s.toml", "--loop", "--frames", "2", "-o", "f{}.png"],
             "`g` reads the time at `input`",
         ),
+        // One --depth check serves still and animated bakes.
+        (
+            &["t.toml", "--depth", "16", "-o", "a.exr"],
+            "only PNG output has a bit depth",
+        ),
+        (
+            &["t.toml", "--frames", "2", "--depth", "8", "-o", "f{}.exr"],
+            "only PNG output has a bit depth",
+        ),
     ];
     for (args, msg) in cases {
         bake(d.path(), args)

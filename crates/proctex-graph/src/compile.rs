@@ -734,6 +734,61 @@ impl<'g> Builder<'g> {
     }
 }
 
+impl<'g> Builder<'g> {
+    /// An empty builder for `graph`: `depth` is the input nesting it starts
+    /// at, `seed_shift` the `seed_offset` shift in force, `tile_depth` the z
+    /// extent that must tile.
+    fn new(
+        graph: &'g Graph,
+        opts: Options,
+        depth: usize,
+        seed_shift: u64,
+        tile_depth: Option<f64>,
+    ) -> Self {
+        Builder {
+            graph,
+            opts,
+            ops: Vec::new(),
+            n_s: 0,
+            n_c: 0,
+            n_p: 0,
+            s_grad: Vec::new(),
+            p_grad: Vec::new(),
+            consts: Vec::new(),
+            const_colors: Vec::new(),
+            memo: HashMap::new(),
+            base: HashMap::new(),
+            variant: Variant::Plain,
+            depth,
+            p_extent: Vec::new(),
+            errors: Vec::new(),
+            current: usize::MAX,
+            cache: HashMap::new(),
+            seed_shift,
+            tile_depth,
+        }
+    }
+
+    /// The program of the ops built so far, with `output` as its result.
+    fn into_program(self, output: Slot, output_name: String, data: bool) -> Program {
+        Program {
+            ops: self.ops,
+            n_s: self.n_s,
+            n_c: self.n_c,
+            n_p: self.n_p,
+            s_grad: self.s_grad,
+            p_grad: self.p_grad,
+            consts: self.consts,
+            const_colors: self.const_colors,
+            output,
+            output_name,
+            scale: self.graph.scale,
+            data,
+            id: NEXT_PROGRAM_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+        }
+    }
+}
+
 impl Builder<'_> {
     /// A program of its own for input `name` of the node being built (None
     /// when the input is absent), for ops that evaluate it at points they
@@ -753,31 +808,16 @@ impl Builder<'_> {
             return Ok(None);
         };
         let graph = self.graph;
-        let mut b = Builder {
+        let mut b = Builder::new(
             graph,
-            opts: Options {
+            Options {
                 tile: None,
                 ..self.opts
             },
-            ops: Vec::new(),
-            n_s: 0,
-            n_c: 0,
-            n_p: 0,
-            s_grad: Vec::new(),
-            p_grad: Vec::new(),
-            consts: Vec::new(),
-            const_colors: Vec::new(),
-            memo: HashMap::new(),
-            base: HashMap::new(),
-            variant: Variant::Plain,
-            depth: self.depth,
-            p_extent: Vec::new(),
-            errors: Vec::new(),
-            current: usize::MAX,
-            cache: HashMap::new(),
-            seed_shift: self.seed_shift,
-            tile_depth: None,
-        };
+            self.depth,
+            self.seed_shift,
+            None,
+        );
         let r = b.node(*t);
         if r.is_err() || !b.errors.is_empty() {
             self.errors.append(&mut b.errors);
@@ -787,21 +827,11 @@ impl Builder<'_> {
             ty: ValueType::Scalar,
             idx: 0,
         });
-        Ok(Some(Program {
-            ops: b.ops,
-            n_s: b.n_s,
-            n_c: b.n_c,
-            n_p: b.n_p,
-            s_grad: b.s_grad,
-            p_grad: b.p_grad,
-            consts: b.consts,
-            const_colors: b.const_colors,
-            output: slot,
-            output_name: graph.nodes[*t].name.clone(),
-            scale: graph.scale,
-            data: false,
-            id: NEXT_PROGRAM_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
-        }))
+        Ok(Some(b.into_program(
+            slot,
+            graph.nodes[*t].name.clone(),
+            false,
+        )))
     }
 
     /// The slot of scalar input `name` built with every seed in its
@@ -1004,28 +1034,7 @@ impl Program {
             );
             return Err(d.into_error());
         };
-        let mut b = Builder {
-            graph,
-            opts,
-            ops: Vec::new(),
-            n_s: 0,
-            n_c: 0,
-            n_p: 0,
-            s_grad: Vec::new(),
-            p_grad: Vec::new(),
-            consts: Vec::new(),
-            const_colors: Vec::new(),
-            memo: HashMap::new(),
-            base: HashMap::new(),
-            variant: Variant::Plain,
-            depth: 0,
-            p_extent: Vec::new(),
-            errors: Vec::new(),
-            current: usize::MAX,
-            cache: HashMap::new(),
-            seed_shift: 0,
-            tile_depth: depth,
-        };
+        let mut b = Builder::new(graph, opts, 0, 0, depth);
         let r = b.node(out.node);
         if r.is_err() || !b.errors.is_empty() {
             let mut seen = std::collections::HashSet::new();
@@ -1068,21 +1077,8 @@ impl Program {
             ty: ValueType::Scalar,
             idx: 0,
         });
-        Ok(Program {
-            ops: b.ops,
-            n_s: b.n_s,
-            n_c: b.n_c,
-            n_p: b.n_p,
-            s_grad: b.s_grad,
-            p_grad: b.p_grad,
-            consts: b.consts,
-            const_colors: b.const_colors,
-            output: slot,
-            output_name: out.name.clone(),
-            scale: graph.scale,
-            data: graph.nodes[out.node].spec.name == "normal_map",
-            id: NEXT_PROGRAM_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
-        })
+        let data = graph.nodes[out.node].spec.name == "normal_map";
+        Ok(b.into_program(slot, out.name.clone(), data))
     }
 
     /// Scratch buffers for rows of `len` samples.

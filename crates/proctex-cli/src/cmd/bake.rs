@@ -118,6 +118,27 @@ pub fn progress(rows: u64, quiet: bool) -> indicatif::ProgressBar {
     bar
 }
 
+/// The PNG bit depth `--depth` asks for (`"8"` or `"16"`; clap allows
+/// only those).
+pub(crate) fn depth_bits(depth: Option<&str>) -> Option<u8> {
+    depth.map(|d| if d == "16" { 16 } else { 8 })
+}
+
+/// [`depth_bits`] for an output in `format`.
+///
+/// # Errors
+/// A depth for an EXR or NPY output (always 32-bit float).
+pub(crate) fn png_depth(depth: Option<&str>, format: Format) -> Result<Option<u8>, CliError> {
+    let bits = depth_bits(depth);
+    if bits.is_some() && format != Format::Png {
+        return Err(CliError::Invalid {
+            option: "--depth",
+            message: "only PNG output has a bit depth (EXR and NPY are 32-bit float)".into(),
+        });
+    }
+    Ok(bits)
+}
+
 /// Writes `src` to `out` in `format`.
 pub fn write(
     src: &dyn BandSource,
@@ -172,16 +193,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     let format = Format::of(&args.out)?;
     let (w, h) = crate::output::parse_size(&args.size, &format.size_limit())?;
-    let depth = args
-        .depth
-        .as_deref()
-        .map(|d| if d == "16" { 16 } else { 8 });
-    if depth.is_some() && format != Format::Png {
-        return Err(CliError::Invalid {
-            option: "--depth",
-            message: "only PNG output has a bit depth (EXR and NPY are 32-bit float)".into(),
-        });
-    }
+    let depth = png_depth(args.depth.as_deref(), format)?;
     let graph = if texture::is_file(&args.name) {
         texture::announce_shadowing(&args.name, args.quiet);
         texture::load_file(&args.name, &args.set)?

@@ -26,16 +26,7 @@ pub fn run(args: &Args, anim: &anim::Options) -> Result<(), CliError> {
         Output::Apng(..) => Format::Png,
     };
     let (w, h) = crate::output::parse_size(&args.size, &format.size_limit())?;
-    let depth = args
-        .depth
-        .as_deref()
-        .map(|d| if d == "16" { 16 } else { 8 });
-    if depth.is_some() && format != Format::Png {
-        return Err(CliError::Invalid {
-            option: "--depth",
-            message: "only PNG output has a bit depth (EXR and NPY are 32-bit float)".into(),
-        });
-    }
+    let depth = super::bake::png_depth(args.depth.as_deref(), format)?;
     let scale = check_scale(args.scale.unwrap_or(graph.scale))?;
     let window = window(args, format)?;
     let (vw, vh) = window.map_or((w, h), |(vw, vh, _)| (vw, vh));

@@ -98,10 +98,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     )?;
     let out = AtomicFile::create(&args.out)?;
     let bake = proctex_graph::bake::Bake::new(&program, w, h, frame);
-    let depth = args
-        .depth
-        .as_deref()
-        .map(|d| if d == "16" { 16 } else { 8 });
+    let depth = super::bake::depth_bits(args.depth.as_deref());
     with_threads(args.threads, || {
         super::bake::write(
             &bake,

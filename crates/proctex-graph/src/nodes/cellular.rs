@@ -27,18 +27,16 @@ use proctex::noise::cellular::{Cellular, CellularParams, CellularReturn, Metric}
 use proctex::{Period, Seed};
 
 /// The `return` names: the library's return types plus `lookup`.
-pub const RETURNS: &[&str] = &[
-    "f1",
-    "f2",
-    "f2_minus_f1",
-    "f1_plus_f2",
-    "f1_times_f2",
-    "f1_div_f2",
-    "f2_div_f1",
-    "value",
-    "edge",
-    "lookup",
-];
+pub const RETURNS: &[&str] = &{
+    const N: usize = CellularReturn::NAMES.len();
+    let mut all = ["lookup"; N + 1];
+    let mut i = 0;
+    while i < N {
+        all[i] = CellularReturn::NAMES[i];
+        i += 1;
+    }
+    all
+};
 
 fn metric(a: &Args) -> Metric {
     match a.text("metric") {

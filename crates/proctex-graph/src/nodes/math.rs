@@ -381,8 +381,14 @@ pub(crate) mod tests {
 
     /// Asserts that `K`'s derivatives match central differences at `x`.
     pub(crate) fn fd<K: Kernel<N>, const N: usize>(x: [f32; N]) {
+        fd_args::<K, N>(x, &(0..N).collect::<Vec<_>>());
+    }
+
+    /// As [`fd`], for the arguments `which` only (the others may have no
+    /// derivative there).
+    pub(crate) fn fd_args<K: Kernel<N>, const N: usize>(x: [f32; N], which: &[usize]) {
         let d = K::d(x);
-        for k in 0..N {
+        for &k in which {
             let h = 1e-3;
             let (mut a, mut b) = (x, x);
             a[k] += h;

@@ -214,21 +214,20 @@ mod tests {
                     out: 0,
                 };
                 assert!(op.analytic());
+                // The 4D point sample i is taken at.
+                let point = |i: usize, q: &DVec3| match ws {
+                    WSource::Const(c) => q.extend(c),
+                    WSource::Slot(_) => q.extend(f64::from(w[i])),
+                    WSource::Time => {
+                        let (z, w) = time.zw(q.z);
+                        DVec4::new(q.x, q.y, z, w)
+                    }
+                };
                 op.run(&mut r);
                 let want: Vec<u32> = p
                     .iter()
                     .enumerate()
-                    .map(|(i, q)| {
-                        let pt = match ws {
-                            WSource::Const(c) => q.extend(c),
-                            WSource::Slot(_) => q.extend(f64::from(w[i])),
-                            WSource::Time => {
-                                let (z, w) = time.zw(q.z);
-                                DVec4::new(q.x, q.y, z, w)
-                            }
-                        };
-                        f.sample64(pt).to_bits()
-                    })
+                    .map(|(i, q)| f.sample64(point(i, q)).to_bits())
                     .collect();
                 let got: Vec<u32> = r.s[0].iter().map(|v| v.to_bits()).collect();
                 assert_eq!(got, want, "{ws:?} {time:?}");
@@ -238,15 +237,7 @@ mod tests {
                 let got: Vec<u32> = r.s[0].iter().map(|v| v.to_bits()).collect();
                 assert_eq!(got, want, "grad values {ws:?}");
                 for (i, q) in p.iter().enumerate() {
-                    let pt = match ws {
-                        WSource::Const(c) => q.extend(c),
-                        WSource::Slot(_) => q.extend(f64::from(w[i])),
-                        WSource::Time => {
-                            let (z, w) = time.zw(q.z);
-                            DVec4::new(q.x, q.y, z, w)
-                        }
-                    };
-                    let g = f.sample_grad64(pt).grad;
+                    let g = f.sample_grad64(point(i, q)).grad;
                     let dw = if ws == WSource::Slot(1) {
                         Vec2::new(0.5, -2.0)
                     } else {

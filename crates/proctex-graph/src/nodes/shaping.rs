@@ -4,25 +4,9 @@
 //! whenever their inputs are; each has analytic partial derivatives
 //! (tested against finite differences).
 
-use super::math::{Kernel, NAry};
-use crate::compile::{Args, Builder};
-use crate::error::BuildError;
+use super::math::{nary, Kernel};
 use crate::spec::{p, NodeSpec, Tiling, ValueType};
 use proctex::Range;
-
-fn nary<K: Kernel<N>, const N: usize>(
-    b: &mut Builder,
-    a: &Args,
-    names: [&str; N],
-) -> Result<usize, BuildError> {
-    let mut inputs = [0; N];
-    for (i, n) in names.iter().enumerate() {
-        inputs[i] = a.slot(n)?;
-    }
-    let out = b.scalar();
-    b.push(NAry::<K, N>::new(inputs, out));
-    Ok(out)
-}
 
 /// The terrace of `v` with `n` steps per unit and ramp width `w` (a
 /// fraction of a step), and its derivative by `v`.
@@ -197,21 +181,7 @@ pub const SPECS: &[NodeSpec] = &[
 mod tests {
     use super::*;
 
-    fn fd<K: Kernel<N>, const N: usize>(x: [f32; N], which: &[usize]) {
-        let d = K::d(x);
-        for &k in which {
-            let h = 1e-3;
-            let (mut a, mut b) = (x, x);
-            a[k] += h;
-            b[k] -= h;
-            let n = (K::f(a) - K::f(b)) / (2.0 * h);
-            assert!(
-                (n - d[k]).abs() < 2e-2 * (1.0 + n.abs()),
-                "arg {k}: analytic {} vs fd {n} at {x:?}",
-                d[k]
-            );
-        }
-    }
+    use crate::nodes::math::tests::fd_args as fd;
 
     #[test]
     fn partials_match_finite_differences() {
