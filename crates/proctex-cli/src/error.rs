@@ -72,6 +72,24 @@ pub enum CliError {
         /// The cause.
         message: String,
     },
+    /// An 8/16-bit map clipped more than 0.1 % of its pixels (an error
+    /// under `--strict`, else printed as a warning).
+    #[error(
+        "output `{output}` ('{}'): {percent}% of the pixels lie outside [0, 1] (range {range}) \
+         and are clipped in the PNG; remap them with --normalize or a `levels` node, or write \
+         EXR or NPY (32-bit float)",
+        path.display()
+    )]
+    Clipped {
+        /// The output's name.
+        output: String,
+        /// Its file.
+        path: PathBuf,
+        /// The share of pixels clipped, in percent (one decimal).
+        percent: String,
+        /// The range of its values.
+        range: String,
+    },
 }
 
 impl CliError {

@@ -355,6 +355,17 @@ impl AtomicFile {
     }
 }
 
+/// Writing into the temporary file (for encoders that own their writer,
+/// such as [`proctex::encode::PngStream`] over a `&mut AtomicFile`).
+impl Write for AtomicFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.writer().write(buf)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.writer().flush()
+    }
+}
+
 impl Drop for AtomicFile {
     fn drop(&mut self) {
         // The `NamedTempFile` removes itself when dropped (uncommitted).

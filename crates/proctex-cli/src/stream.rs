@@ -59,6 +59,15 @@ impl Format {
         }
     }
 
+    /// The file extension of this format.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Format::Png => "png",
+            Format::Exr => "exr",
+            Format::Npy => "npy",
+        }
+    }
+
     /// The size limit of this format: every format streams in row bands,
     /// so [`SizeLimit::STREAMED`].
     pub fn size_limit(self) -> SizeLimit {
@@ -220,61 +229,121 @@ pub fn write_npy(
     progress: &dyn Fn(usize),
 ) -> Result<(), CliError> {
     let (w, h) = (src.width(), src.height());
-    let d = src.slices().max(1);
-    let lead = if d > 1 {
-        format!("{d}, {}", h / d)
-    } else {
-        format!("{h}")
-    };
-    let shape = if enc == Encoding::Scalar {
-        format!("({lead}, {w})")
-    } else {
-        format!("({lead}, {w}, 3)")
-    };
-    let mut header = format!("{{'descr': '<f4', 'fortran_order': False, 'shape': {shape}, }}");
-    // Magic (6) + version (2) + length (2) + header + '\n' is a multiple of 64.
-    let total = 10 + header.len() + 1;
-    header.push_str(&" ".repeat(total.next_multiple_of(64) - total));
-    header.push('\n');
-    let path = out.target().to_path_buf();
-    let io = |e| CliError::Write {
-        path: path.clone(),
-        source: e,
-    };
-    let wr = out.writer();
-    wr.write_all(b"\x93NUMPY\x01\x00").map_err(io)?;
-    wr.write_all(&(header.len() as u16).to_le_bytes())
-        .map_err(io)?;
-    wr.write_all(header.as_bytes()).map_err(io)?;
+    let mut npy = NpyStream::new(out, enc, w, h, src.slices())?;
     let mut rgb = Vec::new();
     let mut grey = Vec::new();
-    let mut bytes = Vec::new();
     for (y0, n) in bands(w, h) {
-        bytes.clear();
         if enc == Encoding::Scalar {
             grey.resize(n * w, 0.0);
             src.band_scalar(y0, &mut grey);
-            if let Some(bad) = first_non_finite(grey.iter().copied(), 1, w, y0) {
-                return Err(non_finite(&path, bad));
-            }
-            bytes.extend(grey.iter().flat_map(|v| v.to_le_bytes()));
+            npy.push_scalar(&grey)?;
         } else {
             rgb.resize(n * w, Vec3::ZERO);
             src.band_rgb(y0, &mut rgb);
-            let samples = rgb.iter().flat_map(|c| [c.x, c.y, c.z]);
-            if let Some(bad) = first_non_finite(samples, 3, w, y0) {
-                return Err(non_finite(&path, bad));
-            }
-            bytes.extend(
-                rgb.iter()
-                    .flat_map(|c| [c.x, c.y, c.z])
-                    .flat_map(f32::to_le_bytes),
-            );
+            npy.push_rgb(&rgb)?;
         }
-        out.writer().write_all(&bytes).map_err(io)?;
         progress(n);
     }
     Ok(())
+}
+
+/// A `.npy` written by pushing its rows in order ([`write_npy`]'s format):
+/// the header first, then each band's samples, refusing a NaN or infinite
+/// value ([`CliError::NonFinite`], naming the pixel).
+pub struct NpyStream<'a> {
+    out: &'a mut AtomicFile,
+    width: usize,
+    /// Rows pushed so far.
+    y: usize,
+    bytes: Vec<u8>,
+}
+
+impl<'a> NpyStream<'a> {
+    /// Writes the header of a `width x height` array (`(H, W)` for a
+    /// scalar, `(H, W, 3)` for colours; `slices > 1` stacks a volume of
+    /// `height / slices`-row slices).
+    ///
+    /// # Errors
+    /// [`CliError::Write`] when writing fails.
+    pub fn new(
+        out: &'a mut AtomicFile,
+        enc: Encoding,
+        width: usize,
+        height: usize,
+        slices: usize,
+    ) -> Result<Self, CliError> {
+        let d = slices.max(1);
+        let lead = if d > 1 {
+            format!("{d}, {}", height / d)
+        } else {
+            format!("{height}")
+        };
+        let shape = if enc == Encoding::Scalar {
+            format!("({lead}, {width})")
+        } else {
+            format!("({lead}, {width}, 3)")
+        };
+        let mut header = format!("{{'descr': '<f4', 'fortran_order': False, 'shape': {shape}, }}");
+        // Magic (6) + version (2) + length (2) + header + '\n' is a multiple of 64.
+        let total = 10 + header.len() + 1;
+        header.push_str(&" ".repeat(total.next_multiple_of(64) - total));
+        header.push('\n');
+        let mut bytes = b"\x93NUMPY\x01\x00".to_vec();
+        bytes.extend_from_slice(&(header.len() as u16).to_le_bytes());
+        bytes.extend_from_slice(header.as_bytes());
+        let mut s = NpyStream {
+            out,
+            width,
+            y: 0,
+            bytes,
+        };
+        s.flush()?;
+        Ok(s)
+    }
+
+    fn flush(&mut self) -> Result<(), CliError> {
+        let r = self.out.writer().write_all(&self.bytes);
+        self.bytes.clear();
+        r.map_err(|e| self.out.err(e))
+    }
+
+    /// Appends rows of a scalar array.
+    ///
+    /// # Errors
+    /// [`CliError::NonFinite`] or [`CliError::Write`].
+    pub fn push_scalar(&mut self, rows: &[f32]) -> Result<(), CliError> {
+        if let Some(bad) = first_non_finite(rows.iter().copied(), 1, self.width, self.y) {
+            return Err(non_finite(self.out.target(), bad));
+        }
+        self.bytes.extend(rows.iter().flat_map(|v| v.to_le_bytes()));
+        self.y += rows.len() / self.width.max(1);
+        self.flush()
+    }
+
+    /// Appends rows of a colour array.
+    ///
+    /// # Errors
+    /// [`CliError::NonFinite`] or [`CliError::Write`].
+    pub fn push_rgb(&mut self, rows: &[Vec3]) -> Result<(), CliError> {
+        let samples = rows.iter().flat_map(|c| [c.x, c.y, c.z]);
+        if let Some(bad) = first_non_finite(samples, 3, self.width, self.y) {
+            return Err(non_finite(self.out.target(), bad));
+        }
+        self.bytes.extend(
+            rows.iter()
+                .flat_map(|c| [c.x, c.y, c.z])
+                .flat_map(f32::to_le_bytes),
+        );
+        self.y += rows.len() / self.width.max(1);
+        self.flush()
+    }
+}
+
+/// Rows per band of a streamed EXR of width `w`: a whole number of tile
+/// rows, about [`BAND_PIXELS`] pixels (a map set bakes all its maps in
+/// these bands, see [`crate::set`]).
+pub fn exr_band_rows(w: usize) -> usize {
+    (BAND_PIXELS / w.max(1)).max(1).next_multiple_of(EXR_TILE)
 }
 
 /// Streams a 32-bit float OpenEXR (RGB, or one `Y` channel for scalars),
@@ -326,8 +395,7 @@ pub fn write_exr(
         }),
         LineOrder::Increasing,
     );
-    // Rows per band: a whole number of tile rows, about BAND_PIXELS pixels.
-    let band_rows = (BAND_PIXELS / w.max(1)).max(1).next_multiple_of(EXR_TILE);
+    let band_rows = exr_band_rows(w);
     let mut band_y0 = 0usize;
     let mut band_n = 0usize;
     let mut rgb: Vec<Vec3> = Vec::new();

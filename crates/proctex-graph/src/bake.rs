@@ -15,6 +15,37 @@ use glam::{DVec3, Vec3};
 use proctex::encode::Layout;
 use proctex::raster::Frame;
 
+/// One output's rows in a band of a multi-output bake
+/// ([`Bake::band_set`]).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Plane {
+    /// A colour output: linear RGB.
+    Rgb(Vec<Vec3>),
+    /// A scalar output.
+    Scalar(Vec<f32>),
+}
+
+impl Plane {
+    /// An empty plane for output `o` (RGB for a colour, else a scalar).
+    #[must_use]
+    pub fn for_output(o: &crate::compile::ProgramOutput) -> Plane {
+        if o.is_color() {
+            Plane::Rgb(Vec::new())
+        } else {
+            Plane::Scalar(Vec::new())
+        }
+    }
+
+    /// Values per pixel: 3 or 1.
+    #[must_use]
+    pub fn channels(&self) -> usize {
+        match self {
+            Plane::Rgb(_) => 3,
+            Plane::Scalar(_) => 1,
+        }
+    }
+}
+
 /// One worker's buffers.
 struct Scratch {
     rows: Rows,
@@ -199,6 +230,61 @@ impl<'p> Bake<'p> {
                 p.row_rgb(&mut s.rows, x, dx, y, &mut s.rgb);
                 layout.encode_rgb(&s.rgb, line);
             });
+        }
+    }
+
+    /// Fills `planes[k]` with output `k` of the program
+    /// ([`Program::outputs`]) for window rows `y0..y0 + rows`, evaluating
+    /// the program once per pixel for all of them: a node several outputs
+    /// share is computed once. A colour output is read as RGB, a scalar as
+    /// one channel ([`Plane::for_output`] makes planes of the right kind);
+    /// each plane is resized to `rows * width`. Every plane equals the
+    /// single-output bake of its output bit for bit.
+    pub fn band_set(&self, y0: usize, rows: usize, planes: &mut [Plane]) {
+        use rayon::prelude::*;
+        let p = self.program;
+        let w = self.width();
+        let channels: Vec<usize> = planes.iter().map(Plane::channels).collect();
+        let stride = w * channels.iter().sum::<usize>();
+        let mut inter = vec![0f32; rows * stride];
+        self.rows(y0, &mut inter, stride, |s, x, dx, y, line| {
+            p.run_row(&mut s.rows, x, dx, y);
+            let mut off = 0;
+            for (k, &c) in channels.iter().enumerate() {
+                if c == 3 {
+                    s.rgb.resize(w, Vec3::ZERO);
+                    p.row_rgb_of(k, &s.rows, &mut s.rgb);
+                    for (o, v) in line[off..off + 3 * w].chunks_exact_mut(3).zip(&s.rgb) {
+                        o.copy_from_slice(&v.to_array());
+                    }
+                } else {
+                    p.row_scalar_of(k, &s.rows, &mut line[off..off + w]);
+                }
+                off += c * w;
+            }
+        });
+        let mut off = 0;
+        for (plane, &c) in planes.iter_mut().zip(&channels) {
+            let at = off;
+            match plane {
+                Plane::Rgb(v) => {
+                    v.resize(rows * w, Vec3::ZERO);
+                    v.par_chunks_mut(w.max(1))
+                        .zip(inter.par_chunks(stride.max(1)))
+                        .for_each(|(o, line)| {
+                            for (o, c) in o.iter_mut().zip(line[at..at + 3 * w].chunks_exact(3)) {
+                                *o = Vec3::new(c[0], c[1], c[2]);
+                            }
+                        });
+                }
+                Plane::Scalar(v) => {
+                    v.resize(rows * w, 0.0);
+                    v.par_chunks_mut(w.max(1))
+                        .zip(inter.par_chunks(stride.max(1)))
+                        .for_each(|(o, line)| o.copy_from_slice(&line[at..at + w]));
+                }
+            }
+            off += c * w;
         }
     }
 

@@ -780,6 +780,11 @@ impl<'g> Builder<'g> {
             p_grad: self.p_grad,
             consts: self.consts,
             const_colors: self.const_colors,
+            outputs: vec![ProgramOutput {
+                name: output_name.clone(),
+                slot: output,
+                data,
+            }],
             output,
             output_name,
             scale: self.graph.scale,
@@ -957,13 +962,16 @@ pub struct Program {
     p_grad: Vec<usize>,
     consts: Vec<(usize, f32)>,
     const_colors: Vec<(usize, Vec3)>,
-    /// The output's slot.
+    /// The output's slot (the first of [`Program::outputs`]).
     pub output: Slot,
     /// The output's name.
     pub output_name: String,
     /// Domain extent shown by the image height.
     pub scale: f64,
     data: bool,
+    /// Every output this program computes, the first being `output`
+    /// (several for [`Program::compile_set`]).
+    outputs: Vec<ProgramOutput>,
     /// Unique per compilation: keys this program's one-sample scratch in
     /// the per-thread cache of [`Program::with_point_scratch`].
     id: u64,
@@ -1014,7 +1022,6 @@ impl Program {
         opts: Options,
         depth: Option<f64>,
     ) -> Result<Program, GraphError> {
-        let mut d = Diags::new(&graph.file, &graph.src);
         let out = match output {
             Some(name) => graph.outputs.iter().find(|o| o.name == name),
             None => graph
@@ -1024,19 +1031,48 @@ impl Program {
                 .or_else(|| graph.outputs.first()),
         };
         let Some(out) = out else {
-            let names: Vec<&str> = graph.outputs.iter().map(|o| o.name.as_str()).collect();
-            d.push(
-                ErrorKind::NoOutput,
-                0..0,
-                format!("no output named `{}`", output.unwrap_or("")),
-                "outputs are declared under [output]",
-                Some(format!("this file's outputs: {}", names.join(", "))),
-            );
-            return Err(d.into_error());
+            return Err(no_output(graph, output.unwrap_or("")));
         };
+        Program::compile_outputs(graph, &[out], opts, depth)
+    }
+
+    /// Compiles the outputs `names` of `graph` into one program that
+    /// computes all of them in one pass: a node several outputs share is
+    /// evaluated once per sample. Read output `k` (in the order of
+    /// `names`) with [`Program::row_rgb_of`] / [`Program::row_scalar_of`]
+    /// after [`Program::run_row`]; the first is also [`Program::output`].
+    ///
+    /// # Errors
+    /// As [`Program::compile`]; an empty `names` or an unknown name is a
+    /// [`ErrorKind::NoOutput`] error listing the file's outputs.
+    pub fn compile_set(
+        graph: &Graph,
+        names: &[&str],
+        opts: Options,
+    ) -> Result<Program, GraphError> {
+        let mut outs = Vec::with_capacity(names.len());
+        for name in names {
+            match graph.outputs.iter().find(|o| o.name == *name) {
+                Some(o) => outs.push(o),
+                None => return Err(no_output(graph, name)),
+            }
+        }
+        if outs.is_empty() {
+            return Err(no_output(graph, ""));
+        }
+        Program::compile_outputs(graph, &outs, opts, None)
+    }
+
+    fn compile_outputs(
+        graph: &Graph,
+        outs: &[&crate::parse::Output],
+        opts: Options,
+        depth: Option<f64>,
+    ) -> Result<Program, GraphError> {
+        let mut d = Diags::new(&graph.file, &graph.src);
         let mut b = Builder::new(graph, opts, 0, 0, depth);
-        let r = b.node(out.node);
-        if r.is_err() || !b.errors.is_empty() {
+        let results: Vec<_> = outs.iter().map(|o| b.node(o.node)).collect();
+        if results.iter().any(Result::is_err) || !b.errors.is_empty() {
             let mut seen = std::collections::HashSet::new();
             for (n, kind, e) in std::mem::take(&mut b.errors) {
                 let node = &graph.nodes[n];
@@ -1063,9 +1099,14 @@ impl Program {
                 );
             }
             if d.is_empty() {
+                let failed = outs
+                    .iter()
+                    .zip(&results)
+                    .find(|(_, r)| r.is_err())
+                    .map_or(outs[0], |(o, _)| *o);
                 d.push(
                     ErrorKind::Build,
-                    out.span.clone(),
+                    failed.span.clone(),
                     "the output could not be built",
                     "this output",
                     None,
@@ -1073,12 +1114,22 @@ impl Program {
             }
             return Err(d.into_error());
         }
-        let slot = r.unwrap_or(Slot {
-            ty: ValueType::Scalar,
-            idx: 0,
-        });
-        let data = graph.nodes[out.node].spec.name == "normal_map";
-        Ok(b.into_program(slot, out.name.clone(), data))
+        let outputs: Vec<ProgramOutput> = outs
+            .iter()
+            .zip(results)
+            .map(|(o, r)| ProgramOutput {
+                name: o.name.clone(),
+                slot: r.unwrap_or(Slot {
+                    ty: ValueType::Scalar,
+                    idx: 0,
+                }),
+                data: graph.nodes[o.node].spec.name == "normal_map",
+            })
+            .collect();
+        let first = outputs[0].clone();
+        let mut p = b.into_program(first.slot, first.name, first.data);
+        p.outputs = outputs;
+        Ok(p)
     }
 
     /// Scratch buffers for rows of `len` samples.
@@ -1184,25 +1235,36 @@ impl Program {
     }
 
     fn read_rgb(&self, rows: &Rows, out: &mut [Vec3]) {
-        match self.output.ty {
-            ValueType::Color => out.copy_from_slice(&rows.c[self.output.idx][..out.len()]),
-            _ => {
-                for (o, v) in out.iter_mut().zip(&rows.s[self.output.idx]) {
-                    *o = Vec3::splat(*v);
-                }
-            }
-        }
+        read_rgb(self.output, rows, out);
     }
 
     fn read_scalar(&self, rows: &Rows, out: &mut [f32]) {
-        match self.output.ty {
-            ValueType::Color => {
-                for (o, c) in out.iter_mut().zip(&rows.c[self.output.idx]) {
-                    *o = crate::nodes::color::luminance(*c);
-                }
-            }
-            _ => out.copy_from_slice(&rows.s[self.output.idx][..out.len()]),
-        }
+        read_scalar(self.output, rows, out);
+    }
+
+    /// The outputs this program computes, in the order they were asked
+    /// for ([`Program::compile_set`]; one for [`Program::compile`]).
+    #[must_use]
+    pub fn outputs(&self) -> &[ProgramOutput] {
+        &self.outputs
+    }
+
+    /// Output `k` of the row last run ([`Program::run_row`]) as linear RGB
+    /// (scalars as grey).
+    ///
+    /// # Panics
+    /// If `k` is not below `outputs().len()`.
+    pub fn row_rgb_of(&self, k: usize, rows: &Rows, out: &mut [Vec3]) {
+        read_rgb(self.outputs[k].slot, rows, out);
+    }
+
+    /// Output `k` of the row last run as scalars (colours give their
+    /// luminance).
+    ///
+    /// # Panics
+    /// If `k` is not below `outputs().len()`.
+    pub fn row_scalar_of(&self, k: usize, rows: &Rows, out: &mut [f32]) {
+        read_scalar(self.outputs[k].slot, rows, out);
     }
 
     /// Runs `f` on a one-sample scratch of this program with `z` set (see
@@ -1262,6 +1324,62 @@ impl Program {
     #[must_use]
     pub fn is_empty(&self) -> bool {
         self.ops.is_empty()
+    }
+}
+
+/// One output of a [`Program`]: its name, slot and whether it is colour
+/// data (a normal map, stored linearly).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ProgramOutput {
+    /// The output's name in the description.
+    pub name: String,
+    /// Where its values are in a row's scratch.
+    pub slot: Slot,
+    /// Colour data (a normal map) rather than a colour or a scalar.
+    pub data: bool,
+}
+
+impl ProgramOutput {
+    /// Whether the output is a colour (else a scalar).
+    #[must_use]
+    pub fn is_color(&self) -> bool {
+        self.slot.ty == ValueType::Color
+    }
+}
+
+/// The "no output named ..." error, listing the file's outputs.
+fn no_output(graph: &Graph, name: &str) -> GraphError {
+    let mut d = Diags::new(&graph.file, &graph.src);
+    let names: Vec<&str> = graph.outputs.iter().map(|o| o.name.as_str()).collect();
+    d.push(
+        ErrorKind::NoOutput,
+        0..0,
+        format!("no output named `{name}`"),
+        "outputs are declared under [output]",
+        Some(format!("this file's outputs: {}", names.join(", "))),
+    );
+    d.into_error()
+}
+
+fn read_rgb(slot: Slot, rows: &Rows, out: &mut [Vec3]) {
+    match slot.ty {
+        ValueType::Color => out.copy_from_slice(&rows.c[slot.idx][..out.len()]),
+        _ => {
+            for (o, v) in out.iter_mut().zip(&rows.s[slot.idx]) {
+                *o = Vec3::splat(*v);
+            }
+        }
+    }
+}
+
+fn read_scalar(slot: Slot, rows: &Rows, out: &mut [f32]) {
+    match slot.ty {
+        ValueType::Color => {
+            for (o, c) in out.iter_mut().zip(&rows.c[slot.idx]) {
+                *o = crate::nodes::color::luminance(*c);
+            }
+        }
+        _ => out.copy_from_slice(&rows.s[slot.idx][..out.len()]),
     }
 }
 

@@ -253,13 +253,9 @@ pub fn write_png<W: Write + Send>(
 ) -> Result<(), png::EncodingError> {
     let stride = width as usize * layout.bytes_per_pixel();
     let seg_rows = (SEGMENT_BYTES / stride.max(1)).max(1);
-    if deflate::segments_join() {
-        write_png_segmented(
-            writer, width, height, layout, band_rows, seg_rows, fill, progress,
-        )
-    } else {
-        write_png_serial(writer, width, height, layout, band_rows, fill, progress)
-    }
+    write_png_segmented(
+        writer, width, height, layout, band_rows, seg_rows, fill, progress,
+    )
 }
 
 /// A whole PNG in memory from stored samples (`width * height *
@@ -385,7 +381,9 @@ fn bands(height: usize, rows: usize) -> Vec<(usize, usize)> {
         .collect()
 }
 
-/// [`write_png`] with `seg_rows` rows per compressed segment.
+/// [`write_png`] with `seg_rows` rows per compressed segment: the bands
+/// are pushed into a [`PngStream`], band k compressed while band k + 1 is
+/// filled.
 #[allow(clippy::too_many_arguments)]
 fn write_png_segmented<W: Write + Send>(
     writer: W,
@@ -397,75 +395,243 @@ fn write_png_segmented<W: Write + Send>(
     fill: &(dyn Fn(usize, &mut [u8]) + Sync),
     progress: &mut dyn FnMut(usize),
 ) -> Result<(), png::EncodingError> {
-    let mut w = png_header(writer, width, height, layout)?;
-    let bpp = layout.bytes_per_pixel();
-    let stride = width as usize * bpp;
+    let stored = !deflate::segments_join();
+    let mut png = PngStream::segmented(writer, width, height, layout, seg_rows, stored)?;
+    let stride = width as usize * layout.bytes_per_pixel();
     let h = height as usize;
-    // Bands hold whole segments, so segment boundaries (and the file) do
-    // not depend on the band size.
+    // Bands of whole segments: each push compresses all it is given.
     let rows = band_rows.max(1).next_multiple_of(seg_rows).min(h.max(1));
     let bands = bands(h, rows);
     let mut cur = vec![0u8; rows * stride];
     let mut next = vec![0u8; rows * stride];
-    // The row above the band: zeros above the image (PNG's convention).
-    let mut above = vec![0u8; stride];
-    let mut adler = 1u32;
     if let Some(&(y0, n)) = bands.first() {
         fill(y0, &mut cur[..n * stride]);
     }
-    for (k, &(y0, n)) in bands.iter().enumerate() {
+    for (k, &(_, n)) in bands.iter().enumerate() {
         let following = bands.get(k + 1).copied();
-        let (segments, ()) = rayon::join(
-            || {
-                (0..n.div_ceil(seg_rows))
-                    .into_par_iter()
-                    .map(|s| {
-                        let r0 = s * seg_rows;
-                        let r1 = (r0 + seg_rows).min(n);
-                        let prev = if r0 == 0 {
-                            &above[..]
-                        } else {
-                            &cur[(r0 - 1) * stride..r0 * stride]
-                        };
-                        deflate::segment(prev, &cur[r0 * stride..r1 * stride], stride, bpp)
-                    })
-                    .collect::<Result<Vec<_>, _>>()
-            },
+        let (pushed, ()) = rayon::join(
+            || png.push(&cur[..n * stride]),
             || {
                 if let Some((y1, n1)) = following {
                     fill(y1, &mut next[..n1 * stride]);
                 }
             },
         );
-        let mut segments = segments?;
-        let count = segments.len();
-        for (i, seg) in segments.iter_mut().enumerate() {
-            adler = deflate::adler32_combine(adler, seg.adler, seg.raw_len);
-            if following.is_none() && i + 1 == count {
-                seg.bytes.extend_from_slice(&deflate::FINAL_BLOCK);
-                seg.bytes.extend_from_slice(&adler.to_be_bytes());
-            }
-            // Only the image's first segment keeps fdeflate's zlib header.
-            let skip = if y0 == 0 && i == 0 {
-                0
-            } else {
-                deflate::ZLIB_HEADER.len()
-            };
-            w.write_chunk(png::chunk::IDAT, &seg.bytes[skip..])?;
-        }
+        pushed?;
         progress(n);
-        if n > 0 {
-            above.copy_from_slice(&cur[(n - 1) * stride..n * stride]);
-        }
         std::mem::swap(&mut cur, &mut next);
     }
-    if bands.is_empty() {
-        let mut z = deflate::ZLIB_HEADER.to_vec();
-        z.extend_from_slice(&deflate::FINAL_BLOCK);
-        z.extend_from_slice(&adler.to_be_bytes());
-        w.write_chunk(png::chunk::IDAT, &z)?;
+    png.finish()
+}
+
+/// A PNG written by pushing its stored rows in order, in bands of any
+/// size: the push counterpart of [`write_png`], for callers that produce
+/// several images at once (a material's map set, one band of every map at
+/// a time). The bytes equal [`write_png`]'s for the same pixels whatever
+/// the band sizes: rows are cut into the same fixed segments (rows left
+/// over from a push wait for the next one), each compressed in parallel.
+pub struct PngStream<W: Write> {
+    inner: StreamInner<W>,
+}
+
+enum StreamInner<W: Write> {
+    Segmented {
+        w: png::Writer<W>,
+        stride: usize,
+        bpp: usize,
+        seg_rows: usize,
+        /// Rows compressed so far, and rows of the image.
+        done: usize,
+        height: usize,
+        /// Rows pushed but not yet compressed (less than a segment).
+        pending: Vec<u8>,
+        /// The last compressed row (zeros above the image).
+        above: Vec<u8>,
+        adler: u32,
+        /// Stored (uncompressed) deflate blocks: the fallback when the
+        /// installed `fdeflate` does not give joinable segments.
+        stored: bool,
+    },
+}
+
+impl<W: Write + Send> PngStream<W> {
+    /// Writes the header of a `width x height` PNG of `layout`.
+    ///
+    /// # Errors
+    /// The encoder's error.
+    pub fn new(
+        writer: W,
+        width: u32,
+        height: u32,
+        layout: Layout,
+    ) -> Result<Self, png::EncodingError> {
+        let stride = width as usize * layout.bytes_per_pixel();
+        let seg_rows = (SEGMENT_BYTES / stride.max(1)).max(1);
+        Self::segmented(
+            writer,
+            width,
+            height,
+            layout,
+            seg_rows,
+            !deflate::segments_join(),
+        )
     }
-    w.finish()
+
+    fn segmented(
+        writer: W,
+        width: u32,
+        height: u32,
+        layout: Layout,
+        seg_rows: usize,
+        stored: bool,
+    ) -> Result<Self, png::EncodingError> {
+        let bpp = layout.bytes_per_pixel();
+        let stride = width as usize * bpp;
+        Ok(PngStream {
+            inner: StreamInner::Segmented {
+                w: png_header(writer, width, height, layout)?,
+                stride,
+                bpp,
+                seg_rows,
+                done: 0,
+                height: height as usize,
+                pending: Vec::new(),
+                above: vec![0u8; stride],
+                adler: 1,
+                stored,
+            },
+        })
+    }
+
+    /// Appends whole rows (`bytes.len()` a multiple of the row size, as
+    /// [`Layout`]'s encoders write them) and compresses every whole
+    /// segment now available, in parallel.
+    ///
+    /// # Errors
+    /// The encoder's error; more rows than the image has.
+    pub fn push(&mut self, bytes: &[u8]) -> Result<(), png::EncodingError> {
+        match &mut self.inner {
+            StreamInner::Segmented {
+                w,
+                stride,
+                bpp,
+                seg_rows,
+                done,
+                height,
+                pending,
+                above,
+                adler,
+                stored,
+            } => {
+                let (stride, bpp, seg_rows, stored) = (*stride, *bpp, *seg_rows, *stored);
+                let too_many = || {
+                    png::EncodingError::IoError(std::io::Error::new(
+                        std::io::ErrorKind::InvalidInput,
+                        "more rows pushed than the PNG has",
+                    ))
+                };
+                if stride == 0 || !bytes.len().is_multiple_of(stride) {
+                    return Err(png::EncodingError::IoError(std::io::Error::new(
+                        std::io::ErrorKind::InvalidInput,
+                        "a push of part of a row",
+                    )));
+                }
+                let held = pending.len() / stride;
+                let rows = held + bytes.len() / stride;
+                if *done + rows > *height {
+                    return Err(too_many());
+                }
+                // Whole segments, or everything when the image ends here.
+                let last = *done + rows == *height;
+                let take = if last {
+                    rows
+                } else {
+                    rows / seg_rows * seg_rows
+                };
+                if take == 0 {
+                    pending.extend_from_slice(bytes);
+                    return Ok(());
+                }
+                let joined;
+                let all: &[u8] = if held == 0 {
+                    bytes
+                } else {
+                    pending.extend_from_slice(bytes);
+                    joined = std::mem::take(pending);
+                    &joined
+                };
+                let cur = &all[..take * stride];
+                let mut segments = (0..take.div_ceil(seg_rows))
+                    .into_par_iter()
+                    .map(|s| {
+                        let r0 = s * seg_rows;
+                        let r1 = (r0 + seg_rows).min(take);
+                        let prev = if r0 == 0 {
+                            &above[..]
+                        } else {
+                            &cur[(r0 - 1) * stride..r0 * stride]
+                        };
+                        let rows = &cur[r0 * stride..r1 * stride];
+                        if stored {
+                            Ok(deflate::segment_stored(prev, rows, stride, bpp))
+                        } else {
+                            deflate::segment(prev, rows, stride, bpp)
+                        }
+                    })
+                    .collect::<Result<Vec<_>, _>>()?;
+                let count = segments.len();
+                for (i, seg) in segments.iter_mut().enumerate() {
+                    *adler = deflate::adler32_combine(*adler, seg.adler, seg.raw_len);
+                    if last && i + 1 == count {
+                        seg.bytes.extend_from_slice(&deflate::FINAL_BLOCK);
+                        seg.bytes.extend_from_slice(&adler.to_be_bytes());
+                    }
+                    // Only the image's first segment keeps fdeflate's zlib header.
+                    let skip = if *done == 0 && i == 0 {
+                        0
+                    } else {
+                        deflate::ZLIB_HEADER.len()
+                    };
+                    w.write_chunk(png::chunk::IDAT, &seg.bytes[skip..])?;
+                }
+                above.copy_from_slice(&cur[(take - 1) * stride..take * stride]);
+                *done += take;
+                let rest = all[take * stride..].to_vec();
+                *pending = rest;
+                Ok(())
+            }
+        }
+    }
+
+    /// Ends the image.
+    ///
+    /// # Errors
+    /// The encoder's error; fewer rows pushed than the image has.
+    pub fn finish(self) -> Result<(), png::EncodingError> {
+        match self.inner {
+            StreamInner::Segmented {
+                mut w,
+                done,
+                height,
+                adler,
+                ..
+            } => {
+                if done != height {
+                    return Err(png::EncodingError::IoError(std::io::Error::new(
+                        std::io::ErrorKind::InvalidInput,
+                        format!("{done} of the PNG's {height} rows were pushed"),
+                    )));
+                }
+                if height == 0 {
+                    let mut z = deflate::ZLIB_HEADER.to_vec();
+                    z.extend_from_slice(&deflate::FINAL_BLOCK);
+                    z.extend_from_slice(&adler.to_be_bytes());
+                    w.write_chunk(png::chunk::IDAT, &z)?;
+                }
+                w.finish()
+            }
+        }
+    }
 }
 
 /// The serial writer: the `png` crate's stream writer (`Compression::Fast`,
@@ -572,6 +738,56 @@ mod deflate {
             adler,
             raw_len: n * (stride + 1),
         })
+    }
+
+    /// [`segment`] with the filtered rows in stored (uncompressed) deflate
+    /// blocks: always joinable, for an `fdeflate` whose streams
+    /// [`segments_join`] rejects. Starts with the zlib header like
+    /// [`segment`]'s output.
+    pub(super) fn segment_stored(prev: &[u8], band: &[u8], stride: usize, bpp: usize) -> Segment {
+        let n = band.len().checked_div(stride).unwrap_or(0);
+        let mut raw = Vec::with_capacity(n * (stride + 1));
+        let mut best = vec![0u8; stride + 1];
+        let mut trial = vec![0u8; stride + 1];
+        let mut above = prev;
+        for r in 0..n {
+            let row = &band[r * stride..(r + 1) * stride];
+            filter_adaptive(bpp, above, row, &mut best, &mut trial);
+            raw.extend_from_slice(&best);
+            above = row;
+        }
+        if stride == 0 {
+            raw.resize(n, 0);
+        }
+        let mut bytes = ZLIB_HEADER.to_vec();
+        for block in raw.chunks(0xffff) {
+            let len = block.len() as u16;
+            bytes.push(0);
+            bytes.extend_from_slice(&len.to_le_bytes());
+            bytes.extend_from_slice(&(!len).to_le_bytes());
+            bytes.extend_from_slice(block);
+        }
+        Segment {
+            bytes,
+            adler: adler32(&raw),
+            raw_len: raw.len(),
+        }
+    }
+
+    /// Adler-32 of `data` (RFC 1950).
+    pub(super) fn adler32(data: &[u8]) -> u32 {
+        const BASE: u32 = 65521;
+        let (mut a, mut b) = (1u32, 0u32);
+        // 5552 bytes keep the sums below 2^32 between reductions (zlib's NMAX).
+        for chunk in data.chunks(5552) {
+            for &x in chunk {
+                a += u32::from(x);
+                b += a;
+            }
+            a %= BASE;
+            b %= BASE;
+        }
+        (b << 16) | a
     }
 
     /// Turns a complete fdeflate zlib stream into a joinable segment:
@@ -1074,6 +1290,66 @@ mod tests {
                 write_png_serial(&mut serial, w, h, layout, 9, &fill, &mut |_| {}).unwrap();
                 assert_eq!(idat_and_pixels(&serial).1, pixels);
             }
+        }
+    }
+
+    /// A [`PngStream`] fed in pushes of 0 to 13 rows (whole segments
+    /// compressed as they fill, the rest held) writes the same file as
+    /// [`write_png`]; its stored-block fallback is one valid zlib stream
+    /// (Adler-32 checked) of the same pixels; pushing too many or too few
+    /// rows is an error.
+    #[test]
+    fn pushed_png_equals_pulled_png_for_any_pushes() {
+        let (w, h) = (300u32, 2100u32);
+        for layout in [
+            Layout {
+                channels: 1,
+                depth: 16,
+                srgb: false,
+            },
+            Layout::SRGB8,
+        ] {
+            let stride = w as usize * layout.bytes_per_pixel();
+            let pixel = |y: usize, i: usize| ((y * 131 + i * 7) ^ (i >> 3) ^ (y / 5)) as u8;
+            let fill = |y0: usize, out: &mut [u8]| {
+                for (r, line) in out.chunks_mut(stride).enumerate() {
+                    for (i, b) in line.iter_mut().enumerate() {
+                        *b = pixel(y0 + r, i);
+                    }
+                }
+            };
+            let mut pulled = Vec::new();
+            write_png(&mut pulled, w, h, layout, 64, &fill, &mut |_| {}).unwrap();
+            for stored in [false, true] {
+                let mut pushed = Vec::new();
+                let seg_rows = (SEGMENT_BYTES / stride).max(1);
+                let mut png =
+                    PngStream::segmented(&mut pushed, w, h, layout, seg_rows, stored).unwrap();
+                let mut y = 0usize;
+                let mut k = 0usize;
+                while y < h as usize {
+                    let n = (k * 7 % 14).min(h as usize - y);
+                    let mut band = vec![0u8; n * stride];
+                    fill(y, &mut band);
+                    png.push(&band).unwrap();
+                    y += n;
+                    k += 1;
+                }
+                png.finish().unwrap();
+                if stored {
+                    let (idat, pixels) = idat_and_pixels(&pushed);
+                    fdeflate::decompress_to_vec(&idat).expect("valid zlib, adler checked");
+                    assert_eq!(pixels, idat_and_pixels(&pulled).1);
+                } else {
+                    assert!(pushed == pulled, "{layout:?}");
+                }
+            }
+            let mut sink = Vec::new();
+            let mut png = PngStream::new(&mut sink, w, 2, layout).unwrap();
+            assert!(png.push(&vec![0u8; 3 * stride]).is_err());
+            png.push(&vec![0u8; stride]).unwrap();
+            assert!(png.push(&[0u8; 1]).is_err());
+            assert!(png.finish().is_err());
         }
     }
 

@@ -2,8 +2,10 @@
 
 use super::{check_scale, with_threads};
 use crate::error::CliError;
+use crate::set;
 use crate::stream::{self, AtomicFile, BandSource, Encoding, Format};
 use crate::texture;
+use proctex_graph::Program;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -21,9 +23,47 @@ pub struct Args {
     pub name: String,
     /// Output file: .png (8-bit sRGB colour; 16-bit for scalar and data
     /// outputs), .exr (32-bit float, linear) or .npy (f32, shape (H, W) or
-    /// (H, W, 3), linear).
+    /// (H, W, 3), linear). With `{output}` in the name, a map set: every
+    /// output (or those of --outputs) baked in one pass, `{output}`
+    /// replaced by each output's name.
     #[arg(short = 'o', long = "out")]
     pub out: PathBuf,
+    /// Bake these outputs (comma-separated) in one pass into the files -o
+    /// names, `{output}` replaced by each name; nodes they share are
+    /// evaluated once per pixel.
+    #[arg(
+        long,
+        value_name = "NAMES",
+        value_delimiter = ',',
+        conflicts_with_all = ["output", "all_outputs", "frames", "slices"]
+    )]
+    pub outputs: Vec<String>,
+    /// Bake every output of the description in one pass (see --outputs).
+    #[arg(long = "all-outputs", conflicts_with_all = ["output", "frames", "slices"])]
+    pub all_outputs: bool,
+    /// One map's format: NAME=png8|png16|exr|npy (repeatable; the file's
+    /// extension follows). Default: the extension of -o, PNG 8-bit for
+    /// colours and 16-bit for scalars and normal maps.
+    #[arg(long = "map", value_name = "NAME=FORMAT", conflicts_with_all = ["frames", "slices"])]
+    pub map: Vec<String>,
+    /// Map every scalar output's values onto [0, 1]: its own range
+    /// (measured in a first pass), or --normalize=MIN..MAX for a fixed one
+    /// (needed with --window, so that tiles agree). Colours and normal
+    /// maps are left alone.
+    #[arg(
+        long,
+        value_name = "MIN..MAX",
+        num_args = 0..=1,
+        require_equals = true,
+        default_missing_value = "auto",
+        allow_hyphen_values = true,
+        conflicts_with_all = ["frames", "slices"]
+    )]
+    pub normalize: Option<String>,
+    /// Fail (exit 2, no file written) when an 8/16-bit PNG map clips more
+    /// than 0.1% of its pixels, instead of warning.
+    #[arg(long, conflicts_with_all = ["frames", "slices"])]
+    pub strict: bool,
     /// Image size as WxH (or N for NxN). Every format streams in row bands:
     /// each side 1..=65536, at most 2^32 pixels.
     #[arg(long, default_value = "512x512", allow_hyphen_values = true)]
@@ -193,25 +233,53 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     let format = Format::of(&args.out)?;
     let (w, h) = crate::output::parse_size(&args.size, &format.size_limit())?;
-    let depth = png_depth(args.depth.as_deref(), format)?;
     let graph = if texture::is_file(&args.name) {
         texture::announce_shadowing(&args.name, args.quiet);
         texture::load_file(&args.name, &args.set)?
     } else {
         texture::load_preset(&args.name, &args.set)?
     };
+    let names = select_outputs(&args, &graph)?;
     let scale = check_scale(args.scale.unwrap_or(graph.scale))?;
     let window = window(&args, format)?;
+    let normalize = normalize(args.normalize.as_deref(), window.is_some())?;
     let pixels = window.map_or(f64::from(w) * f64::from(h), |(_, _, win)| {
         f64::from(win.width) * f64::from(win.height)
     });
-    super::check_budget(&graph, args.output.as_deref(), pixels, 1.0, args.budget)?;
+    let budget_names: Vec<Option<&str>> = names.iter().map(|n| Some(n.as_str())).collect();
+    super::check_budget_set(&graph, &budget_names, pixels, 1.0, args.budget)?;
     // A window's frame and tile extent are those of the virtual image.
     let (vw, vh) = window.map_or((w, h), |(vw, vh, _)| (vw, vh));
     let frame = proctex::raster::Frame::of_image(scale, vw, vh);
     let tile = args.tileable.then_some(frame.size);
-    let program = texture::compile(&graph, args.output.as_deref(), args.seed, tile)?;
-    let out = AtomicFile::create(&args.out)?;
+    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    let program = Program::compile_set(
+        &graph,
+        &refs,
+        proctex_graph::Options {
+            seed: proctex::Seed(args.seed),
+            tile,
+        },
+    )
+    .map_err(|e| CliError::Graph(Box::new(e)))?;
+    let maps = plan_maps(&args, &program, format)?;
+    if normalize != set::Normalize::Off && !maps.iter().any(|m| m.enc == Encoding::Scalar) {
+        return Err(CliError::Invalid {
+            option: "--normalize",
+            message: format!(
+                "it remaps scalar outputs, and {} has none ({}); a colour's levels are set in the description (a `levels` node before the ramp)",
+                if maps.len() == 1 { "this bake" } else { "this set" },
+                names.join(", ")
+            ),
+        });
+    }
+    let labels: Vec<(&'static str, &std::path::Path)> =
+        maps.iter().map(|m| ("-o", m.path.as_path())).collect();
+    crate::output::distinct_outputs(&labels)?;
+    let files = maps
+        .iter()
+        .map(|m| AtomicFile::create(&m.path))
+        .collect::<Result<Vec<_>, _>>()?;
     let bake = match window {
         Some((vw, vh, win)) => proctex_graph::bake::Bake::window(&program, vw, vh, frame, win)
             .map_err(|e| CliError::Invalid {
@@ -220,10 +288,220 @@ pub fn run(args: Args) -> Result<(), CliError> {
             })?,
         None => proctex_graph::bake::Bake::new(&program, w, h, frame),
     };
-    let enc = texture::encoding(&program);
-    with_threads(args.threads, || {
-        write(&bake, enc, format, depth, out, args.quiet)
-    })?
+    let passes = if normalize == set::Normalize::Measured {
+        2
+    } else {
+        1
+    };
+    let bar = progress(passes * bake.height() as u64, args.quiet);
+    let baked = with_threads(args.threads, || {
+        set::bake(&program, &bake, &maps, files, normalize, &bar)
+    })??;
+    bar.finish_and_clear();
+    if !args.quiet {
+        for &(k, lo, hi) in &baked.normalized {
+            crate::console::note!(
+                "note: output `{}` normalised from {}..{} onto 0..1",
+                maps[k].name,
+                set::short(lo),
+                set::short(hi)
+            );
+        }
+    }
+    set::report_clipping(&maps, &baked.clips, args.strict)?;
+    for f in baked.files {
+        f.rename()?;
+    }
+    Ok(())
+}
+
+/// The outputs a bake writes: with `{output}` in -o, those of --outputs,
+/// else --output-name, else all of them; without, one output (--outputs
+/// or --output-name naming it, else `color`, else the first).
+///
+/// # Errors
+/// An unknown or repeated name (with a suggestion and the file's outputs),
+/// or several outputs for a file name without `{output}`.
+fn select_outputs(args: &Args, graph: &proctex_graph::Graph) -> Result<Vec<String>, CliError> {
+    let all: Vec<&str> = graph.outputs.iter().map(|o| o.name.as_str()).collect();
+    let templated = args.out.to_string_lossy().contains(set::PLACEHOLDER);
+    let names: Vec<String> = if !args.outputs.is_empty() {
+        args.outputs.iter().map(|s| s.trim().to_owned()).collect()
+    } else if let Some(o) = &args.output {
+        vec![o.clone()]
+    } else if args.all_outputs || templated {
+        all.iter().map(|s| (*s).to_owned()).collect()
+    } else {
+        // As Program::compile: `color`, else the first.
+        let first = all
+            .iter()
+            .find(|n| **n == "color")
+            .or(all.first())
+            .copied()
+            .unwrap_or("color");
+        vec![first.to_owned()]
+    };
+    let option = if args.outputs.is_empty() {
+        "--output-name"
+    } else {
+        "--outputs"
+    };
+    for (i, n) in names.iter().enumerate() {
+        if !all.contains(&n.as_str()) {
+            let hint = proctex_graph::error::did_you_mean(n, all.iter().copied())
+                .map(|s| format!(" (did you mean '{s}'?)"))
+                .unwrap_or_default();
+            return Err(CliError::Invalid {
+                option,
+                message: format!(
+                    "no output named '{n}'{hint}; this description's outputs: {}",
+                    all.join(", ")
+                ),
+            });
+        }
+        if names[..i].contains(n) {
+            return Err(CliError::Invalid {
+                option,
+                message: format!("output '{n}' is named twice"),
+            });
+        }
+    }
+    if names.len() > 1 && !templated {
+        return Err(CliError::Invalid {
+            option: "-o",
+            message: format!(
+                "'{}' names one file, but {} outputs are baked ({}); put {} in the name, e.g. -o 'maps/{}_{}.png'",
+                args.out.display(),
+                names.len(),
+                names.join(", "),
+                set::PLACEHOLDER,
+                args.out
+                    .file_stem()
+                    .map_or("texture".into(), |s| s.to_string_lossy()),
+                set::PLACEHOLDER
+            ),
+        });
+    }
+    Ok(names)
+}
+
+/// The maps of a set: each output's file (the -o template filled in, its
+/// extension following a --map format), format, encoding and PNG depth.
+///
+/// # Errors
+/// A malformed or conflicting --map, a --map naming an output not baked,
+/// or a --depth with no PNG map.
+fn plan_maps(args: &Args, program: &Program, format: Format) -> Result<Vec<set::Map>, CliError> {
+    let bad = |message: String| CliError::Invalid {
+        option: "--map",
+        message,
+    };
+    let names: Vec<&str> = program.outputs().iter().map(|o| o.name.as_str()).collect();
+    let mut chosen: Vec<Option<(Format, Option<u8>, &str)>> = vec![None; names.len()];
+    for m in &args.map {
+        let Some((name, spec)) = m.split_once('=') else {
+            return Err(bad(format!(
+                "'{m}' is not NAME=FORMAT (FORMAT: png8, png16, exr, npy)"
+            )));
+        };
+        let (name, spec) = (name.trim(), spec.trim());
+        let f = match spec {
+            "png8" => (Format::Png, Some(8)),
+            "png16" => (Format::Png, Some(16)),
+            "png" => (Format::Png, None),
+            "exr" => (Format::Exr, None),
+            "npy" => (Format::Npy, None),
+            _ => {
+                return Err(bad(format!(
+                    "'{spec}' in '{m}' is not a format; allowed: png8, png16, png, exr, npy"
+                )))
+            }
+        };
+        let Some(k) = names.iter().position(|n| *n == name) else {
+            return Err(bad(format!(
+                "'{m}': output '{name}' is not baked here (baked: {})",
+                names.join(", ")
+            )));
+        };
+        match chosen[k] {
+            Some((pf, pd, prev)) if (pf, pd) != f => {
+                return Err(bad(format!(
+                    "'{m}' conflicts with '{name}={prev}' given before"
+                )))
+            }
+            _ => chosen[k] = Some((f.0, f.1, spec)),
+        }
+    }
+    let global = depth_bits(args.depth.as_deref());
+    let template = args.out.to_string_lossy().into_owned();
+    let maps: Vec<set::Map> = program
+        .outputs()
+        .iter()
+        .zip(&chosen)
+        .map(|(o, c)| {
+            let enc = if !o.is_color() {
+                Encoding::Scalar
+            } else if o.data {
+                Encoding::Data
+            } else {
+                Encoding::Color
+            };
+            let (fmt, depth) = c.map_or((format, None), |(f, d, _)| (f, d));
+            let depth = depth
+                .or(global)
+                .unwrap_or(if enc == Encoding::Color { 8 } else { 16 });
+            let mut path = PathBuf::from(template.replace(set::PLACEHOLDER, &o.name));
+            if fmt != format {
+                path.set_extension(fmt.extension());
+            }
+            set::Map {
+                name: o.name.clone(),
+                path,
+                format: fmt,
+                enc,
+                depth,
+            }
+        })
+        .collect();
+    if global.is_some() && !maps.iter().any(|m| m.format == Format::Png) {
+        return Err(CliError::Invalid {
+            option: "--depth",
+            message: "only PNG output has a bit depth (EXR and NPY are 32-bit float)".into(),
+        });
+    }
+    Ok(maps)
+}
+
+/// `--normalize[=MIN..MAX]`.
+///
+/// # Errors
+/// A malformed range, or the measured form with `--window` (each tile
+/// would get its own range).
+fn normalize(text: Option<&str>, windowed: bool) -> Result<set::Normalize, CliError> {
+    let bad = |message: String| CliError::Invalid {
+        option: "--normalize",
+        message,
+    };
+    match text {
+        None => Ok(set::Normalize::Off),
+        Some("auto") if windowed => Err(bad(
+            "a --window tile would be normalised to its own range, unlike its neighbours; give the range of the whole image: --normalize=MIN..MAX".into(),
+        )),
+        Some("auto") => Ok(set::Normalize::Measured),
+        Some(t) => {
+            let parsed = t
+                .split_once("..")
+                .and_then(|(a, b)| Some((a.trim().parse::<f32>().ok()?, b.trim().parse::<f32>().ok()?)));
+            match parsed {
+                Some((lo, hi)) if lo.is_finite() && hi.is_finite() && lo < hi => {
+                    Ok(set::Normalize::Range(lo, hi))
+                }
+                _ => Err(bad(format!(
+                    "'{t}' is not MIN..MAX with finite MIN < MAX (e.g. --normalize=-1..1), or give no value to measure the range"
+                ))),
+            }
+        }
+    }
 }
 
 /// `--window X0,Y0,W,H` of `--virtual-size WxH`: the virtual size and the

@@ -49,19 +49,43 @@ pub fn check_budget(
     factor: f64,
     budget: f64,
 ) -> Result<(), CliError> {
-    let Some(mut cost) = proctex_graph::cost::estimate(graph, output, pixels) else {
+    check_budget_set(graph, &[output], pixels, factor, budget)
+}
+
+/// [`check_budget`] for a set of outputs baked together: their estimates
+/// add up (an upper bound, since the set computes shared nodes once).
+///
+/// # Errors
+/// As [`check_budget`].
+pub fn check_budget_set(
+    graph: &proctex_graph::Graph,
+    outputs: &[Option<&str>],
+    pixels: f64,
+    factor: f64,
+    budget: f64,
+) -> Result<(), CliError> {
+    let mut total = 0.0;
+    let mut dominant: Option<(f64, String, &'static str)> = None;
+    for output in outputs {
         // No such output: compiling reports it with the file's outputs.
-        return Ok(());
-    };
-    cost.per_pixel *= factor;
-    let total = cost.total(pixels);
+        let Some(mut cost) = proctex_graph::cost::estimate(graph, *output, pixels) else {
+            continue;
+        };
+        cost.per_pixel *= factor;
+        let t = cost.total(pixels);
+        total += t;
+        if let Some((n, ty)) = cost.dominant {
+            if dominant.as_ref().is_none_or(|d| t > d.0) {
+                dominant = Some((t, n, ty));
+            }
+        }
+    }
     if total <= budget {
         return Ok(());
     }
     let fmt = proctex::param::fmt_num;
-    let dominant = cost
-        .dominant
-        .map(|(n, t)| format!(", mostly node `{n}` ({t})"))
+    let dominant = dominant
+        .map(|(_, n, t)| format!(", mostly node `{n}` ({t})"))
         .unwrap_or_default();
     Err(CliError::Invalid {
         option: "--budget",

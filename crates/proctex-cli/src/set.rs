@@ -1,0 +1,498 @@
+//! Map sets: several outputs of one description baked in one pass
+//! (`proctex bake -o 'stone_{output}.png' --outputs albedo,height,normal`).
+//!
+//! The outputs are compiled into one program ([`Program::compile_set`]),
+//! so a node they share (the height under a colour ramp, a normal map and
+//! a roughness remap) is evaluated once per pixel. The image is evaluated
+//! in row bands of every map at once ([`Bake::band_set`]); each band is
+//! pushed to one writer per map while the next band is evaluated:
+//! [`PngStream`] (compressed in parallel segments), [`NpyStream`], or an
+//! EXR writer on a thread of its own fed through a one-band channel (the
+//! `exr` crate pulls its blocks). Memory is two bands of every map, not
+//! the image.
+//!
+//! Every PNG map counts the pixels its 8/16-bit samples clip (a channel
+//! outside [0, 1], or NaN); [`report_clipping`] warns above
+//! [`CLIP_WARN`] of the pixels, or fails under `--strict`. `--normalize`
+//! maps each scalar output's range onto [0, 1] (measured in a first pass,
+//! or given). All files are written to temporaries and renamed only when
+//! every map succeeded: a failed set leaves no file.
+
+use crate::error::CliError;
+use crate::output::AtomicFile;
+use crate::stream::{self, Encoding, Format, NpyStream};
+use glam::Vec3;
+use proctex::encode::{Layout, PngStream};
+use proctex_graph::bake::{Bake, Plane};
+use proctex_graph::Program;
+use rayon::prelude::*;
+use std::path::PathBuf;
+use std::sync::mpsc;
+
+/// What `-o` replaces by each output's name.
+pub const PLACEHOLDER: &str = "{output}";
+
+/// The share of a PNG map's pixels that may clip before a warning (or,
+/// with `--strict`, an error): 0.1 %.
+pub const CLIP_WARN: f64 = 0.001;
+
+/// One map of a set: which output, where, and how it is stored.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Map {
+    /// The output's name in the description.
+    pub name: String,
+    /// The file.
+    pub path: PathBuf,
+    /// Its format.
+    pub format: Format,
+    /// How values become samples.
+    pub enc: Encoding,
+    /// PNG bits per sample (8 or 16; unused for EXR and NPY).
+    pub depth: u8,
+}
+
+/// A linear remap of scalar outputs onto [0, 1] (`--normalize`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Normalize {
+    /// Leave values as they are.
+    Off,
+    /// Each scalar output's own range, measured in a first pass.
+    Measured,
+    /// This range onto [0, 1] for every scalar output (one pass; the same
+    /// for every tile of a windowed bake).
+    Range(f32, f32),
+}
+
+/// What clipped in one PNG map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Clip {
+    /// Pixels with a channel outside [0, 1] or NaN.
+    pub clipped: u64,
+    /// Pixels in the map.
+    pub pixels: u64,
+    /// Smallest and largest finite sample before clipping.
+    pub min: f32,
+    /// See `min`.
+    pub max: f32,
+}
+
+impl Clip {
+    const EMPTY: Clip = Clip {
+        clipped: 0,
+        pixels: 0,
+        min: f32::INFINITY,
+        max: f32::NEG_INFINITY,
+    };
+
+    fn join(self, o: Clip) -> Clip {
+        Clip {
+            clipped: self.clipped + o.clipped,
+            pixels: self.pixels + o.pixels,
+            min: self.min.min(o.min),
+            max: self.max.max(o.max),
+        }
+    }
+
+    /// The share of pixels clipped.
+    #[must_use]
+    pub fn fraction(&self) -> f64 {
+        if self.pixels == 0 {
+            0.0
+        } else {
+            self.clipped as f64 / self.pixels as f64
+        }
+    }
+
+    fn of_pixel(v: &[f32]) -> Clip {
+        let mut c = Clip::EMPTY;
+        c.pixels = 1;
+        let mut out = false;
+        for &x in v {
+            if x.is_finite() {
+                c.min = c.min.min(x);
+                c.max = c.max.max(x);
+            }
+            out |= !(0.0..=1.0).contains(&x);
+        }
+        c.clipped = u64::from(out);
+        c
+    }
+
+    fn of_plane(plane: &Plane) -> Clip {
+        match plane {
+            Plane::Rgb(v) => v
+                .par_iter()
+                .map(|c| Clip::of_pixel(&c.to_array()))
+                .reduce(|| Clip::EMPTY, Clip::join),
+            Plane::Scalar(v) => v
+                .par_iter()
+                .map(|x| Clip::of_pixel(&[*x]))
+                .reduce(|| Clip::EMPTY, Clip::join),
+        }
+    }
+}
+
+/// One map's writer.
+enum Sink<'a> {
+    Png {
+        png: PngStream<&'a mut AtomicFile>,
+        layout: Layout,
+        bytes: Vec<u8>,
+        clip: Clip,
+    },
+    Npy(NpyStream<'a>),
+    /// The sending end of the EXR writer thread's channel (None once the
+    /// thread has stopped).
+    Exr(Option<mpsc::SyncSender<(usize, Plane)>>),
+}
+
+impl Sink<'_> {
+    fn push(&mut self, y0: usize, width: usize, plane: &Plane) -> Result<(), CliError> {
+        match self {
+            Sink::Png {
+                png,
+                layout,
+                bytes,
+                clip,
+            } => {
+                *clip = clip.join(Clip::of_plane(plane));
+                let stride = width * layout.bytes_per_pixel();
+                let rows = match plane {
+                    Plane::Rgb(v) => v.len(),
+                    Plane::Scalar(v) => v.len(),
+                } / width.max(1);
+                bytes.resize(rows * stride, 0);
+                let l = *layout;
+                match plane {
+                    Plane::Rgb(v) => bytes
+                        .par_chunks_mut(stride.max(1))
+                        .zip(v.par_chunks(width.max(1)))
+                        .for_each(|(o, s)| l.encode_rgb(s, o)),
+                    Plane::Scalar(v) => bytes
+                        .par_chunks_mut(stride.max(1))
+                        .zip(v.par_chunks(width.max(1)))
+                        .for_each(|(o, s)| l.encode_scalar(s, o)),
+                }
+                png.push(bytes).map_err(png_error_free)
+            }
+            Sink::Npy(npy) => match plane {
+                Plane::Rgb(v) => npy.push_rgb(v),
+                Plane::Scalar(v) => npy.push_scalar(v),
+            },
+            Sink::Exr(tx) => {
+                // A stopped thread has an error of its own, reported when
+                // it is joined.
+                if let Some(t) = tx {
+                    if t.send((y0, plane.clone())).is_err() {
+                        *tx = None;
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+/// Puts the path into an error made without one.
+fn with_path(e: CliError, path: &std::path::Path) -> CliError {
+    match e {
+        CliError::Write { path: p, source } if p.as_os_str().is_empty() => CliError::Write {
+            path: path.to_path_buf(),
+            source,
+        },
+        CliError::Encode { path: p, message } if p.as_os_str().is_empty() => CliError::Encode {
+            path: path.to_path_buf(),
+            message,
+        },
+        e => e,
+    }
+}
+
+/// An EXR writer's source: the bands the driver sends, in order.
+struct Received {
+    width: usize,
+    height: usize,
+    rx: std::sync::Mutex<mpsc::Receiver<(usize, Plane)>>,
+}
+
+impl Received {
+    fn next(&self, y0: usize) -> Option<Plane> {
+        let rx = self.rx.lock().ok()?;
+        let (y, plane) = rx.recv().ok()?;
+        (y == y0).then_some(plane)
+    }
+}
+
+impl stream::BandSource for Received {
+    fn width(&self) -> usize {
+        self.width
+    }
+    fn height(&self) -> usize {
+        self.height
+    }
+    fn band_rgb(&self, y0: usize, out: &mut [Vec3]) {
+        match self.next(y0) {
+            Some(Plane::Rgb(v)) if v.len() == out.len() => out.copy_from_slice(&v),
+            // The driver stopped (its error is reported): NaN makes the
+            // writer fail too, so the file is never committed.
+            _ => out.fill(Vec3::NAN),
+        }
+    }
+    fn band_scalar(&self, y0: usize, out: &mut [f32]) {
+        match self.next(y0) {
+            Some(Plane::Scalar(v)) if v.len() == out.len() => out.copy_from_slice(&v),
+            _ => out.fill(f32::NAN),
+        }
+    }
+}
+
+/// The result of a set bake: per map, its clip count (PNG maps only).
+pub struct Baked {
+    /// `(map index, clip)` for every PNG map.
+    pub clips: Vec<(usize, Clip)>,
+    /// The files, written and closed, waiting to be renamed.
+    pub files: Vec<crate::output::PendingFile>,
+    /// The range each scalar map was normalised from (`--normalize`).
+    pub normalized: Vec<(usize, f32, f32)>,
+}
+
+/// Bakes every map of `maps` (output `k` of `program` is `maps[k]`) over
+/// `bake`'s image in one pass, into `files` (one per map, in order).
+///
+/// # Errors
+/// The first map's write, encode or non-finite error (every file is then
+/// dropped: nothing is written).
+pub fn bake(
+    program: &Program,
+    bake: &Bake,
+    maps: &[Map],
+    files: Vec<AtomicFile>,
+    normalize: Normalize,
+    progress: &indicatif::ProgressBar,
+) -> Result<Baked, CliError> {
+    let (w, h) = (bake.width(), bake.height());
+    let rows = stream::exr_band_rows(w);
+    let bands: Vec<(usize, usize)> = (0..h)
+        .step_by(rows.max(1))
+        .map(|y| (y, rows.min(h - y)))
+        .collect();
+    let empty: Vec<Plane> = program.outputs().iter().map(Plane::for_output).collect();
+    // --normalize: each scalar map's range.
+    let ranges: Vec<Option<(f32, f32)>> = match normalize {
+        Normalize::Off => vec![None; maps.len()],
+        Normalize::Range(lo, hi) => maps
+            .iter()
+            .map(|m| (m.enc == Encoding::Scalar).then_some((lo, hi)))
+            .collect(),
+        Normalize::Measured => {
+            let mut range = vec![(f32::INFINITY, f32::NEG_INFINITY); maps.len()];
+            let mut planes = empty.clone();
+            for &(y0, n) in &bands {
+                bake.band_set(y0, n, &mut planes);
+                progress.inc(n as u64);
+                for (r, p) in range.iter_mut().zip(&planes) {
+                    if let Plane::Scalar(v) = p {
+                        let c = Clip::of_plane(&Plane::Scalar(v.clone()));
+                        *r = (r.0.min(c.min), r.1.max(c.max));
+                    }
+                }
+            }
+            maps.iter()
+                .zip(range)
+                .map(|(m, r)| (m.enc == Encoding::Scalar && r.0 <= r.1).then_some(r))
+                .collect()
+        }
+    };
+    let mut files = files;
+    let result = std::thread::scope(|scope| -> Result<Vec<Clip>, CliError> {
+        let mut sinks = Vec::with_capacity(maps.len());
+        let mut threads = Vec::new();
+        for (k, (map, file)) in maps.iter().zip(files.iter_mut()).enumerate() {
+            let path = map.path.clone();
+            sinks.push(match map.format {
+                Format::Png => {
+                    let layout = Layout {
+                        channels: if map.enc == Encoding::Scalar { 1 } else { 3 },
+                        depth: map.depth,
+                        srgb: map.enc == Encoding::Color,
+                    };
+                    let png = PngStream::new(file, w as u32, h as u32, layout)
+                        .map_err(|e| with_path(png_error_free(e), &path))?;
+                    Sink::Png {
+                        png,
+                        layout,
+                        bytes: Vec::new(),
+                        clip: Clip::EMPTY,
+                    }
+                }
+                Format::Npy => Sink::Npy(NpyStream::new(file, map.enc, w, h, 1)?),
+                Format::Exr => {
+                    let (tx, rx) = mpsc::sync_channel(1);
+                    let enc = map.enc;
+                    threads.push((
+                        k,
+                        scope.spawn(move || {
+                            let src = Received {
+                                width: w,
+                                height: h,
+                                rx: std::sync::Mutex::new(rx),
+                            };
+                            stream::write_exr(&src, enc, file, &|_| {})
+                        }),
+                    ));
+                    Sink::Exr(Some(tx))
+                }
+            });
+        }
+        // Band k is pushed to every sink while band k + 1 is evaluated.
+        let eval = |y0: usize, n: usize, planes: &mut Vec<Plane>| {
+            bake.band_set(y0, n, planes);
+            for (p, r) in planes.iter_mut().zip(&ranges) {
+                if let (Plane::Scalar(v), Some((lo, hi))) = (p, r) {
+                    let span = hi - lo;
+                    let inv = if span > 0.0 { 1.0 / span } else { 0.0 };
+                    v.par_iter_mut().for_each(|x| *x = (*x - lo) * inv);
+                }
+            }
+        };
+        let mut cur = empty.clone();
+        let mut next = empty.clone();
+        if let Some(&(y0, n)) = bands.first() {
+            eval(y0, n, &mut cur);
+        }
+        let mut failed = None;
+        for (i, &(y0, n)) in bands.iter().enumerate() {
+            let following = bands.get(i + 1).copied();
+            let (pushed, ()) = rayon::join(
+                || -> Result<(), CliError> {
+                    for (k, (sink, plane)) in sinks.iter_mut().zip(&cur).enumerate() {
+                        sink.push(y0, w, plane)
+                            .map_err(|e| with_path(e, &maps[k].path))?;
+                    }
+                    Ok(())
+                },
+                || {
+                    if let Some((y1, n1)) = following {
+                        eval(y1, n1, &mut next);
+                    }
+                },
+            );
+            if let Err(e) = pushed {
+                failed = Some(e);
+                break;
+            }
+            progress.inc(n as u64);
+            std::mem::swap(&mut cur, &mut next);
+        }
+        let mut clips = vec![Clip::EMPTY; maps.len()];
+        for (k, sink) in sinks.into_iter().enumerate() {
+            match sink {
+                Sink::Png { png, clip, .. } => {
+                    clips[k] = clip;
+                    if failed.is_none() {
+                        if let Err(e) = png.finish() {
+                            failed = Some(with_path(png_error_free(e), &maps[k].path));
+                        }
+                    }
+                }
+                Sink::Npy(_) => {}
+                // Dropping the sender ends a thread still waiting.
+                Sink::Exr(tx) => drop(tx),
+            }
+        }
+        for (k, t) in threads {
+            let r = t.join().unwrap_or_else(|_| {
+                Err(CliError::Encode {
+                    path: maps[k].path.clone(),
+                    message: "the EXR writer stopped unexpectedly".into(),
+                })
+            });
+            if let (Err(e), None) = (r, &failed) {
+                failed = Some(e);
+            }
+        }
+        match failed {
+            Some(e) => Err(e),
+            None => Ok(clips),
+        }
+    });
+    let clips = result?;
+    let files = files
+        .into_iter()
+        .map(AtomicFile::into_pending)
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Baked {
+        clips: maps
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| m.format == Format::Png)
+            .map(|(k, _)| (k, clips[k]))
+            .collect(),
+        files,
+        normalized: ranges
+            .iter()
+            .enumerate()
+            .filter_map(|(k, r)| r.map(|(lo, hi)| (k, lo, hi)))
+            .collect(),
+    })
+}
+
+fn png_error_free(e: png::EncodingError) -> CliError {
+    match e {
+        png::EncodingError::IoError(e) => CliError::Write {
+            path: PathBuf::new(),
+            source: e,
+        },
+        other => CliError::Encode {
+            path: PathBuf::new(),
+            message: other.to_string(),
+        },
+    }
+}
+
+/// Warns on stderr about every PNG map that clipped more than
+/// [`CLIP_WARN`] of its pixels, naming the output, the file and the
+/// range; with `strict` that is an error instead.
+///
+/// # Errors
+/// [`CliError::Clipped`] for the first such map under `strict`.
+pub fn report_clipping(
+    maps: &[Map],
+    clips: &[(usize, Clip)],
+    strict: bool,
+) -> Result<(), CliError> {
+    for &(k, c) in clips {
+        if c.fraction() <= CLIP_WARN {
+            continue;
+        }
+        let m = &maps[k];
+        let range = if c.min <= c.max {
+            format!("{}..{}", short(c.min), short(c.max))
+        } else {
+            "no finite value".to_owned()
+        };
+        let e = CliError::Clipped {
+            output: m.name.clone(),
+            path: m.path.clone(),
+            percent: format!("{:.1}", 100.0 * c.fraction()),
+            range,
+        };
+        if strict {
+            return Err(e);
+        }
+        crate::console::note!("warning: {e} (--strict makes this an error)");
+    }
+    Ok(())
+}
+
+/// `v` with three decimals, trailing zeros dropped (`-0.545`, `6.2`, `1`).
+#[must_use]
+pub fn short(v: f32) -> String {
+    let t = format!("{v:.3}");
+    let t = t.trim_end_matches('0').trim_end_matches('.');
+    if t == "-0" {
+        "0".into()
+    } else {
+        t.into()
+    }
+}

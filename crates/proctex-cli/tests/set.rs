@@ -1,0 +1,478 @@
+//! `proctex bake -o 'DIR/NAME_{output}.EXT'`: map sets on the real binary.
+//! A set baked in one pass equals each map baked alone byte for byte (PNG,
+//! EXR and NPY), `--map` picks a map's format, `--normalize` remaps scalar
+//! maps onto [0, 1], clipping PNG maps warn (or fail under `--strict`), and
+//! every bad set is refused with exit code 2 and no file at all.
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+use std::path::Path;
+
+fn proctex() -> Command {
+    Command::cargo_bin("proctex").unwrap()
+}
+
+/// A material: one fbm height shared by a colour, a normal map and a
+/// roughness remap; the height itself spans about [-0.6, 0.6].
+const MATERIAL: &str = r#"
+version = 1
+scale = 2.0
+[output]
+albedo = "albedo"
+height = "h"
+normal = "n"
+roughness = "rough"
+[nodes.h]
+type = "fbm"
+octaves = 5
+frequency = 2.0
+[nodes.albedo]
+type = "ramp"
+input = "h"
+stops = [[-0.5, 0.2, 0.1, 0.05], [0.5, 0.8, 0.7, 0.6]]
+[nodes.n]
+type = "normal_map"
+height = "h"
+strength = 2.0
+[nodes.rough]
+type = "levels"
+input = "h"
+in_min = -0.6
+in_max = 0.6
+"#;
+
+fn material(dir: &Path) -> String {
+    let p = dir.join("stone.toml");
+    std::fs::write(&p, MATERIAL).unwrap();
+    p.to_str().unwrap().to_owned()
+}
+
+fn files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn a_set_equals_its_maps_baked_one_by_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = material(dir.path());
+    let out = dir.path().join("set");
+    std::fs::create_dir(&out).unwrap();
+    let template = out.join("stone_{output}.png");
+    proctex()
+        .args(["bake", &src, "-q", "--size", "97x61", "--seed", "5"])
+        .arg("-o")
+        .arg(&template)
+        .args(["--map", "roughness=npy", "--map", "height=exr"])
+        .assert()
+        .success()
+        .stderr(predicate::str::is_empty());
+    assert_eq!(
+        files(&out),
+        [
+            "stone_albedo.png",
+            "stone_height.exr",
+            "stone_normal.png",
+            "stone_roughness.npy"
+        ]
+    );
+    for (name, file) in [
+        ("albedo", "stone_albedo.png"),
+        ("height", "stone_height.exr"),
+        ("normal", "stone_normal.png"),
+        ("roughness", "stone_roughness.npy"),
+    ] {
+        let one = dir.path().join(file);
+        proctex()
+            .args(["bake", &src, "-q", "--size", "97x61", "--seed", "5"])
+            .args(["--output-name", name, "-o"])
+            .arg(&one)
+            .assert()
+            .success();
+        assert!(
+            std::fs::read(&one).unwrap() == std::fs::read(out.join(file)).unwrap(),
+            "{file} differs from the single bake"
+        );
+    }
+    // Depths: colour 8-bit sRGB, normal map 16-bit (data).
+    let albedo = image::open(out.join("stone_albedo.png")).unwrap();
+    assert_eq!(albedo.color(), image::ColorType::Rgb8);
+    let normal = image::open(out.join("stone_normal.png")).unwrap();
+    assert_eq!(normal.color(), image::ColorType::Rgb16);
+}
+
+#[test]
+fn outputs_and_all_outputs_choose_the_maps() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = material(dir.path());
+    let t = dir.path().join("m_{output}.png");
+    proctex()
+        .args([
+            "bake",
+            &src,
+            "-q",
+            "--size",
+            "16",
+            "--outputs",
+            "height,albedo",
+            "-o",
+        ])
+        .arg(&t)
+        .assert()
+        .success();
+    assert_eq!(
+        files(dir.path()),
+        ["m_albedo.png", "m_height.png", "stone.toml"]
+    );
+    let d2 = dir.path().join("all");
+    std::fs::create_dir(&d2).unwrap();
+    proctex()
+        .args([
+            "bake",
+            &src,
+            "-q",
+            "--size",
+            "16",
+            "--all-outputs",
+            "--depth",
+            "8",
+            "-o",
+        ])
+        .arg(d2.join("{output}.png"))
+        .assert()
+        .success();
+    assert_eq!(
+        files(&d2),
+        ["albedo.png", "height.png", "normal.png", "roughness.png"]
+    );
+    let h = image::open(d2.join("height.png")).unwrap();
+    assert_eq!(h.color(), image::ColorType::L8);
+}
+
+/// 16-bit grey samples of a PNG.
+fn grey16(path: &Path) -> Vec<u16> {
+    image::open(path).unwrap().into_luma16().into_raw()
+}
+
+#[test]
+fn clipping_warns_names_the_map_and_strict_refuses() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = material(dir.path());
+    let h = dir.path().join("h.png");
+    // The signed height clips about half its pixels to 0.
+    proctex()
+        .args([
+            "bake",
+            &src,
+            "--size",
+            "64",
+            "--output-name",
+            "height",
+            "-o",
+        ])
+        .arg(&h)
+        .assert()
+        .success()
+        .stderr(
+            predicate::str::contains("warning: output `height'")
+                .not()
+                .and(predicate::str::contains("output `height`"))
+                .and(predicate::str::contains("outside [0, 1]"))
+                .and(predicate::str::contains("range -0."))
+                .and(predicate::str::contains("--strict")),
+        );
+    std::fs::remove_file(&h).unwrap();
+    proctex()
+        .args([
+            "bake",
+            &src,
+            "--size",
+            "64",
+            "--output-name",
+            "height",
+            "--strict",
+            "-o",
+        ])
+        .arg(&h)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("outside [0, 1]"));
+    assert!(!h.exists(), "--strict left a file");
+    // A set under --strict: no map is written when one clips.
+    proctex()
+        .args(["bake", &src, "--size", "64", "--strict", "-o"])
+        .arg(dir.path().join("s_{output}.png"))
+        .assert()
+        .code(2);
+    assert_eq!(files(dir.path()), ["stone.toml"]);
+    // EXR keeps the values: nothing to warn about.
+    proctex()
+        .args([
+            "bake",
+            &src,
+            "--size",
+            "64",
+            "--output-name",
+            "height",
+            "--strict",
+            "-o",
+        ])
+        .arg(dir.path().join("h.exr"))
+        .assert()
+        .success()
+        .stderr(predicate::str::is_empty());
+    // Levels in range do not warn.
+    proctex()
+        .args([
+            "bake",
+            &src,
+            "--size",
+            "64",
+            "--output-name",
+            "roughness",
+            "--strict",
+            "-o",
+        ])
+        .arg(dir.path().join("r.png"))
+        .assert()
+        .success()
+        .stderr(predicate::str::is_empty());
+}
+
+#[test]
+fn normalize_maps_scalar_outputs_onto_the_unit_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = material(dir.path());
+    let h = dir.path().join("h.png");
+    proctex()
+        .args([
+            "bake",
+            &src,
+            "--size",
+            "64",
+            "--output-name",
+            "height",
+            "--normalize",
+            "--strict",
+            "-o",
+        ])
+        .arg(&h)
+        .assert()
+        .success()
+        .stderr(
+            predicate::str::contains("normalised from -0.")
+                .and(predicate::str::contains("onto 0..1")),
+        );
+    let v = grey16(&h);
+    assert_eq!(*v.iter().min().unwrap(), 0);
+    assert_eq!(*v.iter().max().unwrap(), 65535);
+    // A fixed range: the NPY values are (v - lo) / (hi - lo) of the raw ones.
+    let raw = dir.path().join("raw.npy");
+    let fixed = dir.path().join("fixed.npy");
+    proctex()
+        .args([
+            "bake",
+            &src,
+            "-q",
+            "--size",
+            "32",
+            "--output-name",
+            "height",
+            "-o",
+        ])
+        .arg(&raw)
+        .assert()
+        .success();
+    proctex()
+        .args([
+            "bake",
+            &src,
+            "-q",
+            "--size",
+            "32",
+            "--output-name",
+            "height",
+            "--normalize=-2..2",
+            "-o",
+        ])
+        .arg(&fixed)
+        .assert()
+        .success();
+    let f32s = |p: &Path| -> Vec<f32> {
+        let b = std::fs::read(p).unwrap();
+        b[128..]
+            .chunks_exact(4)
+            .map(|c| f32::from_le_bytes(c.try_into().unwrap()))
+            .collect()
+    };
+    let (a, b) = (f32s(&raw), f32s(&fixed));
+    assert_eq!(a.len(), 32 * 32);
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(*y, (*x - -2.0) * (1.0 / 4.0));
+    }
+    // Colours and normal maps are left alone by --normalize.
+    let c1 = dir.path().join("c1.png");
+    let c2 = dir.path().join("c2.png");
+    proctex()
+        .args([
+            "bake",
+            &src,
+            "-q",
+            "--size",
+            "32",
+            "--outputs",
+            "albedo",
+            "-o",
+        ])
+        .arg(&c1)
+        .assert()
+        .success();
+    proctex()
+        .args([
+            "bake",
+            &src,
+            "-q",
+            "--size",
+            "32",
+            "--outputs",
+            "albedo,height",
+            "--normalize",
+            "-o",
+        ])
+        .arg(dir.path().join("c_{output}.png"))
+        .assert()
+        .success();
+    std::fs::rename(dir.path().join("c_albedo.png"), &c2).unwrap();
+    assert!(std::fs::read(&c1).unwrap() == std::fs::read(&c2).unwrap());
+}
+
+#[test]
+fn bad_sets_are_refused_with_no_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = material(dir.path());
+    let t = dir.path().join("m_{output}.png");
+    let t = t.to_str().unwrap();
+    let one = dir.path().join("m.png");
+    let one = one.to_str().unwrap();
+    let missing = dir.path().join("no/such/dir/m_{output}.png");
+    let missing = missing.to_str().unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["--outputs", "albedo,heigth", "-o", t],
+            "did you mean 'height'?",
+        ),
+        (&["--outputs", "albedo,albedo", "-o", t], "named twice"),
+        (&["--all-outputs", "-o", one], "{output}"),
+        (
+            &["--outputs", "albedo,height", "-o", one],
+            "put {output} in the name",
+        ),
+        (&["--map", "height", "-o", t], "NAME=FORMAT"),
+        (
+            &["--map", "height=tiff", "-o", t],
+            "allowed: png8, png16, png, exr, npy",
+        ),
+        (&["--map", "hieght=exr", "-o", t], "is not baked here"),
+        (
+            &["--map", "height=exr", "--map", "height=npy", "-o", t],
+            "conflicts",
+        ),
+        (
+            &[
+                "--map",
+                "albedo=exr",
+                "--map",
+                "height=exr",
+                "--map",
+                "normal=npy",
+                "--map",
+                "roughness=exr",
+                "--depth",
+                "16",
+                "-o",
+                t,
+            ],
+            "bit depth",
+        ),
+        (
+            &["--outputs", "albedo,normal", "--normalize", "-o", t],
+            "scalar outputs",
+        ),
+        (&["--normalize=1..1", "-o", t], "MIN..MAX"),
+        (&["--normalize=a..b", "-o", t], "MIN..MAX"),
+        (
+            &[
+                "--normalize",
+                "--window",
+                "0,0,8,8",
+                "--virtual-size",
+                "16x16",
+                "-o",
+                t,
+            ],
+            "its own range",
+        ),
+        (
+            &["--outputs", "albedo", "--output-name", "height", "-o", t],
+            "cannot be used with",
+        ),
+        (
+            &["--all-outputs", "--frames", "2", "-o", "f{}.png"],
+            "cannot be used with",
+        ),
+        (&["-o", missing], "no/such/dir"),
+    ];
+    for (args, want) in cases {
+        let size: &[&str] = if args.contains(&"--window") {
+            &[]
+        } else {
+            &["--size", "16"]
+        };
+        proctex()
+            .args(["bake", &src])
+            .args(size)
+            .args(*args)
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(*want));
+        assert_eq!(files(dir.path()), ["stone.toml"], "{args:?} left a file");
+    }
+}
+
+/// One map failing (a NaN in an NPY map) leaves none of the set's files,
+/// though the others were complete.
+#[test]
+fn a_failing_map_leaves_no_file_of_the_set() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = dir.path().join("nan.toml");
+    std::fs::write(
+        &src,
+        r#"
+version = 1
+[output]
+color = "c"
+bad = "s"
+[nodes.c]
+type = "grey"
+input = { type = "perlin" }
+[nodes.s]
+type = "mul"
+a = 1e6
+b = { type = "mul", a = 1e6, b = { type = "mul", a = 1e6, b = { type = "mul", a = 1e6, b = { type = "mul", a = 1e6, b = { type = "mul", a = 1e6, b = 1e6 } } } } }
+"#,
+    )
+    .unwrap();
+    proctex()
+        .arg("bake")
+        .arg(&src)
+        .args(["--size", "16", "--map", "bad=npy", "-o"])
+        .arg(dir.path().join("x_{output}.png"))
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("x_bad.npy").and(predicate::str::contains("inf")));
+    assert_eq!(files(dir.path()), ["nan.toml"]);
+}
