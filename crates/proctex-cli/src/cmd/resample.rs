@@ -16,14 +16,15 @@ use std::path::PathBuf;
 /// 16-bit in a PNG; JPEG is always 8-bit) unless `--depth` says otherwise.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Input image (.png 8/16-bit, .jpg/.jpeg, .exr).
+    /// Input image (.png 8/16-bit, .jpg/.jpeg, .exr RGB(A) or one
+    /// channel, .npy (H, W) or (H, W, C)).
     pub input: PathBuf,
-    /// Output image (.png, .jpg/.jpeg, .exr).
+    /// Output image (.png, .jpg/.jpeg, .exr, .npy).
     #[arg(short = 'o', long = "out", alias = "output")]
     pub output: PathBuf,
     /// Output size as WxH (or N for NxN). PNG output is resampled and
     /// written in row bands: each side 1..=65536, at most 2^32 pixels;
-    /// JPEG and EXR output is held in memory: each side 1..=16384, at most
+    /// JPEG, EXR and NPY output is held in memory: each side 1..=16384, at most
     /// 2^27 pixels.
     #[arg(long)]
     pub size: String,

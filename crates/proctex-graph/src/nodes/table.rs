@@ -414,7 +414,7 @@ pub const SPECS: &[NodeSpec] = &[
                 "space",
                 &["auto", "srgb", "linear"],
                 "auto",
-                "how the file's values are decoded: srgb (colour images), linear (data: heights, normals), auto (PNG/JPEG sRGB, EXR linear)",
+                "how the file's values are decoded: srgb (colour images), linear (data: heights, normals), auto (JPEG sRGB; PNG as its sRGB/gAMA chunk says, else linear for 16-bit or grey and sRGB for 8-bit colour; EXR and NPY linear)",
             ),
         ],
         tiling: Tiling::Variant,

@@ -22,9 +22,11 @@ pub enum Interpolation {
     Linear,
     /// Smoothstep between stops: `t^2 (3 - 2t)`; zero slope at every stop (C1).
     Smooth,
-    /// Uniform Catmull-Rom through the stop colours, with
-    /// the end stops repeated. C1 for evenly spaced stops; may overshoot the
-    /// stop colours slightly (output is clamped to `>= 0`).
+    /// Uniform Catmull-Rom through the stop colours, with the end stops
+    /// repeated. C1 for evenly spaced stops where it does not overshoot;
+    /// each channel is clamped between the segment's two stops, so the ramp
+    /// never leaves the range of its stops (no ringing past white, black or
+    /// a saturated stop; the curve is then flat where it would overshoot).
     CatmullRom,
     /// Each segment takes the colour of its left stop (a step function).
     Constant,
@@ -227,7 +229,7 @@ impl Ramp {
                     + (c0 * 2.0 - a * 5.0 + b * 4.0 - c3) * t2
                     + (a * 3.0 - c0 - b * 3.0 + c3) * t3)
                     * 0.5;
-                v.max(Vec3::ZERO)
+                v.clamp(a.min(b), a.max(b))
             }
         }
     }
@@ -315,6 +317,29 @@ mod tests {
             let x = 1.0 + 2.0 * k as f32 / 40.0; // interior segments
             assert!((r.eval(x).x - x * 0.25).abs() < 1e-6);
         }
+    }
+
+    /// Catmull-Rom stays between the stops of each segment: a spike stop
+    /// between two low ones does not push its neighbours' segments below
+    /// their stops (unclamped, the curve dips to -0.0625 next to it).
+    #[test]
+    fn catmull_rom_does_not_overshoot_its_stops() {
+        let stops = [0.0, 0.0, 1.0, 0.0, 0.0]
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (i as f32, Vec3::splat(*v)));
+        let r = Ramp::new(stops, Interpolation::CatmullRom).unwrap();
+        for k in 0..=400 {
+            let x = k as f32 / 100.0;
+            let v = r.eval(x).x;
+            assert!((0.0..=1.0).contains(&v), "{x}: {v}");
+            if !(1.0..=3.0).contains(&x) {
+                assert_eq!(v, 0.0, "{x}");
+            }
+        }
+        // Still through the stops, and curved between them.
+        assert_eq!(r.eval(2.0).x, 1.0);
+        assert!(r.eval(1.5).x > 0.5);
     }
 
     #[test]

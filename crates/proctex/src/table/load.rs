@@ -1,14 +1,20 @@
-//! Loading image files into texel tables: PNG (8 and 16 bit), JPEG and
-//! OpenEXR; grey, grey+alpha, RGB and RGBA.
+//! Loading image files into texel tables: PNG (8 and 16 bit), JPEG,
+//! OpenEXR (RGB, RGBA, or a single channel such as the `Y` of proctex's
+//! scalar bakes) and NumPy `.npy` arrays (`(H, W)` or `(H, W, C)`, C = 1 to
+//! 4, float32/float64 taken as they are, uint8/uint16 scaled to `[0, 1]`);
+//! grey, grey+alpha, RGB and RGBA. Every file proctex writes reads back.
 //!
 //! # Colour space
 //! Tables hold linear values. [`ColorSpace::Srgb`] decodes the colour
 //! channels with the sRGB transfer function (alpha is always linear);
 //! [`ColorSpace::Linear`] takes the stored values as they are, scaled to
 //! `[0, 1]` (for data textures: height maps, masks, normal maps, which are
-//! not colour). With `None` ("auto") PNG and JPEG are sRGB. OpenEXR is
-//! always linear (its values are scene-referred floats by definition); a
-//! forced space is ignored for it.
+//! not colour). With `None` ("auto") JPEG is sRGB, and PNG is what the
+//! file declares (an `sRGB` chunk or `gAMA`), else linear for 16-bit and
+//! grey images (height maps, masks: every scalar PNG proctex writes) and
+//! sRGB for 8-bit colour. OpenEXR is always linear (its values are
+//! scene-referred floats by definition); a forced space is ignored for it;
+//! NPY is linear unless forced.
 //!
 //! # Errors
 //! A missing or unreadable file, an unsupported extension, bytes that do
@@ -53,10 +59,12 @@ pub enum ImageFormat {
     Jpeg,
     /// OpenEXR, half or float channels.
     Exr,
+    /// NumPy `.npy` (version 1-3, C order; `<f4`, `<f8`, `|u1`, `<u2`).
+    Npy,
 }
 
 /// The file extensions accepted for image files.
-pub const FORMAT_NAMES: &str = ".png, .jpg, .jpeg, .exr";
+pub const FORMAT_NAMES: &str = ".png, .jpg, .jpeg, .exr, .npy";
 
 impl ImageFormat {
     /// The format named by `path`'s extension (case-insensitive).
@@ -72,6 +80,7 @@ impl ImageFormat {
             Some("png") => Ok(ImageFormat::Png),
             Some("jpg" | "jpeg") => Ok(ImageFormat::Jpeg),
             Some("exr") => Ok(ImageFormat::Exr),
+            Some("npy") => Ok(ImageFormat::Npy),
             other => Err(TableError::UnsupportedFormat {
                 path: path.to_path_buf(),
                 found: other.map_or_else(|| "(no extension)".to_owned(), |e| format!("'.{e}'")),
@@ -87,16 +96,17 @@ impl ImageFormat {
             ImageFormat::Png => "PNG",
             ImageFormat::Jpeg => "JPEG",
             ImageFormat::Exr => "OpenEXR",
+            ImageFormat::Npy => "NPY",
         }
     }
 
     /// The colour space "auto" picks: sRGB for PNG and JPEG, linear for
-    /// OpenEXR.
+    /// OpenEXR and NPY.
     #[must_use]
     pub const fn default_space(self) -> ColorSpace {
         match self {
             ImageFormat::Png | ImageFormat::Jpeg => ColorSpace::Srgb,
-            ImageFormat::Exr => ColorSpace::Linear,
+            ImageFormat::Exr | ImageFormat::Npy => ColorSpace::Linear,
         }
     }
 }
@@ -228,9 +238,9 @@ pub fn decode_with(
     budget: MemoryBudget,
 ) -> Result<LoadedImage, TableError> {
     // OpenEXR stores linear scene values by definition.
-    let space = match format {
-        ImageFormat::Exr => ColorSpace::Linear,
-        _ => space.unwrap_or(format.default_space()),
+    let forced = match format {
+        ImageFormat::Exr => Some(ColorSpace::Linear),
+        _ => space,
     };
     let guard = Guard {
         path,
@@ -243,11 +253,18 @@ pub fn decode_with(
         format: format.name(),
         message,
     };
+    let mut auto = format.default_space();
     let (texture, depth) = match format {
         ImageFormat::Exr => decode_exr(bytes, &guard, &bad)?,
-        ImageFormat::Png => decode_png(bytes, &guard, &bad)?,
+        ImageFormat::Png => {
+            let (t, d, space) = decode_png(bytes, &guard, &bad)?;
+            auto = space;
+            (t, d)
+        }
         ImageFormat::Jpeg => decode_jpeg(bytes, &guard, &bad)?,
+        ImageFormat::Npy => decode_npy(bytes, &guard, &bad)?,
     };
+    let space = forced.unwrap_or(auto);
     let texture = if space == ColorSpace::Srgb {
         srgb_decode(texture, depth)
     } else {
@@ -264,11 +281,40 @@ pub fn decode_with(
 /// PNG through the `png` crate: palettes, low bit depths and `tRNS`
 /// expanded (8 or 16 bits of grey, grey + alpha, RGB or RGBA), metadata
 /// chunks skipped, the pixel buffer checked against the budget first.
+/// PNG's "auto" colour space: what the file declares (an `sRGB` chunk, or
+/// `gAMA` of 1/2.2 for sRGB and 1.0 for linear); without a declaration,
+/// linear for 16-bit and grey images (height maps, masks: proctex's scalar
+/// and 16-bit data bakes, which carry no `sRGB` chunk), sRGB for 8-bit
+/// colour (photographs).
+fn png_space(info: &png::Info, color: png::ColorType, wide: bool) -> ColorSpace {
+    if info.srgb.is_some() {
+        return ColorSpace::Srgb;
+    }
+    if let Some(g) = info.source_gamma {
+        let g = g.into_value();
+        if (g - 1.0).abs() < 0.01 {
+            return ColorSpace::Linear;
+        }
+        if (g - 1.0 / 2.2).abs() < 0.01 {
+            return ColorSpace::Srgb;
+        }
+    }
+    let grey = matches!(
+        color,
+        png::ColorType::Grayscale | png::ColorType::GrayscaleAlpha
+    );
+    if wide || grey {
+        ColorSpace::Linear
+    } else {
+        ColorSpace::Srgb
+    }
+}
+
 fn decode_png(
     bytes: &[u8],
     guard: &Guard,
     bad: &dyn Fn(String) -> TableError,
-) -> Result<(Texture, BitDepth), TableError> {
+) -> Result<(Texture, BitDepth, ColorSpace), TableError> {
     let limits = png::Limits {
         bytes: usize::try_from(guard.decoder_bytes()).unwrap_or(usize::MAX),
     };
@@ -300,6 +346,7 @@ fn decode_png(
         .ok_or_else(|| bad("the image is too large for this platform".into()))?;
     let mut buf: Vec<u8> = try_vec(len, guard.path)?;
     buf.resize(len, 0);
+    let space = png_space(reader.info(), color, wide);
     let info = reader.next_frame(&mut buf).map_err(png_err)?;
     let (w, h) = (info.width as usize, info.height as usize);
     let n = w * h * ch;
@@ -318,7 +365,7 @@ fn decode_png(
     }
     drop(buf);
     let depth = if wide { BitDepth::U16 } else { BitDepth::U8 };
-    Ok((Texture::new(w, h, ch, data)?, depth))
+    Ok((Texture::new(w, h, ch, data)?, depth, space))
 }
 
 /// JPEG through the `image` crate, its size read from the header and
@@ -422,11 +469,45 @@ fn decode_exr(
         4,
         4,
     )?;
-    let has_alpha = header
+    let names: Vec<String> = header
         .channels
         .list
         .iter()
-        .any(|c| c.name.eq_case_insensitive("A"));
+        .map(|c| c.name.to_string())
+        .collect();
+    let has = |n: &str| names.iter().any(|c| c.eq_ignore_ascii_case(n));
+    if !(has("R") || has("G") || has("B")) {
+        // One channel (`Y`, `Z`, a height...): a grey table.
+        let [only] = &names[..] else {
+            return Err(bad(format!(
+                "no R, G, B channels and {} others ({}); proctex reads RGB(A) or a single channel",
+                names.len(),
+                names.join(", ")
+            )));
+        };
+        let img = read()
+            .no_deep_data()
+            .largest_resolution_level()
+            .specific_channels()
+            .required(only.as_str())
+            .collect_pixels(
+                |res: Vec2<usize>, _| (res.width(), vec![0.0f32; res.width() * res.height()]),
+                |px: &mut (usize, Vec<f32>), pos: Vec2<usize>, (v,): (f32,)| {
+                    px.1[pos.y() * px.0 + pos.x()] = v;
+                },
+            )
+            .first_valid_layer()
+            .all_attributes()
+            .from_buffered(Cursor::new(bytes))
+            .map_err(|e| bad(e.to_string()))?;
+        let size = img.layer_data.size;
+        let grey = img.layer_data.channel_data.pixels.1;
+        return Ok((
+            Texture::new(size.width(), size.height(), 1, grey)?,
+            BitDepth::F32,
+        ));
+    }
+    let has_alpha = has("A");
     let img = read()
         .no_deep_data()
         .largest_resolution_level()
@@ -458,6 +539,138 @@ fn decode_exr(
     Ok((tex, BitDepth::F32))
 }
 
+/// A NumPy `.npy` array as a table: version 1, 2 or 3 headers, C order,
+/// shape `(H, W)` or `(H, W, C)` with C = 1 to 4; `<f4` and `<f8` values
+/// are taken as they are (f64 rounded to f32), `|u1` and `<u2` scaled to
+/// `[0, 1]` like PNG samples. Non-finite floats are refused (a table must
+/// be finite to be sampled).
+fn decode_npy(
+    bytes: &[u8],
+    guard: &Guard,
+    bad: &dyn Fn(String) -> TableError,
+) -> Result<(Texture, BitDepth), TableError> {
+    if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {
+        return Err(bad("not an .npy file (no \\x93NUMPY magic)".into()));
+    }
+    let (len, start): (usize, usize) = match bytes[6] {
+        1 => (usize::from(u16::from_le_bytes([bytes[8], bytes[9]])), 10),
+        2 | 3 if bytes.len() >= 12 => (
+            u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]) as usize,
+            12,
+        ),
+        v => return Err(bad(format!("unsupported .npy version {v}"))),
+    };
+    let header = bytes
+        .get(start..start.saturating_add(len))
+        .and_then(|h| std::str::from_utf8(h).ok())
+        .ok_or_else(|| bad("truncated or non-text header".into()))?;
+    let field = |key: &str| -> Option<&str> {
+        let at = header.find(&format!("'{key}':"))? + key.len() + 3;
+        Some(header[at..].trim_start())
+    };
+    let descr = field("descr")
+        .and_then(|d| d.strip_prefix('\''))
+        .and_then(|d| d.split('\'').next())
+        .ok_or_else(|| bad("no 'descr' in the header".into()))?;
+    let (size, depth) = match descr {
+        "<f4" => (4, BitDepth::F32),
+        "<f8" => (8, BitDepth::F32),
+        "|u1" | "<u1" => (1, BitDepth::U8),
+        "<u2" => (2, BitDepth::U16),
+        other => {
+            return Err(bad(format!(
+                "dtype '{other}' is not supported; allowed: float32 '<f4', float64 '<f8', uint8 '|u1', uint16 '<u2' (little-endian)"
+            )))
+        }
+    };
+    if field("fortran_order").is_some_and(|f| f.starts_with("True")) {
+        return Err(bad(
+            "Fortran-order arrays are not supported; save with np.ascontiguousarray".into(),
+        ));
+    }
+    let shape: Vec<usize> = field("shape")
+        .and_then(|s| s.strip_prefix('('))
+        .and_then(|s| s.split(')').next())
+        .map(|s| {
+            s.split(',')
+                .map(str::trim)
+                .filter(|t| !t.is_empty())
+                .map(str::parse)
+                .collect::<Result<_, _>>()
+        })
+        .and_then(Result::ok)
+        .ok_or_else(|| bad("no readable 'shape' in the header".into()))?;
+    let (h, w, ch) = match shape[..] {
+        [h, w] => (h, w, 1),
+        [h, w, c] if (1..=4).contains(&c) => (h, w, c),
+        _ => {
+            return Err(bad(format!(
+                "shape {shape:?} is not (H, W) or (H, W, C) with C = 1 to 4"
+            )))
+        }
+    };
+    guard.check(w as u64, h as u64, ch as u64, size as u64)?;
+    let n = w * h * ch;
+    let data = &bytes[start + len..];
+    if data.len() < n * size {
+        return Err(bad(format!(
+            "{} bytes of data for shape {shape:?} of {descr} ({} needed)",
+            data.len(),
+            n * size
+        )));
+    }
+    let mut out: Vec<f32> = try_vec(n, guard.path)?;
+    let data = &data[..n * size];
+    match descr {
+        "<f4" => out.extend(
+            data.chunks_exact(4)
+                .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])),
+        ),
+        "<f8" => {
+            out.extend(data.chunks_exact(8).map(|c| {
+                f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]) as f32
+            }))
+        }
+        "<u2" => out.extend(
+            data.chunks_exact(2)
+                .map(|c| f32::from(u16::from_le_bytes([c[0], c[1]])) / 65535.0),
+        ),
+        _ => out.extend(data.iter().map(|&b| f32::from(b) / 255.0)),
+    }
+    if let Some(i) = out.iter().position(|v| !v.is_finite()) {
+        let px = i / ch;
+        return Err(bad(format!(
+            "element ({}, {}) is {}; a table must be finite",
+            px / w.max(1),
+            px % w.max(1),
+            out[i]
+        )));
+    }
+    Ok((Texture::new(w, h, ch, out)?, depth))
+}
+
+/// The bytes of a `.npy` (version 1.0, `<f4`, C order) of `tex`: shape
+/// `(H, W)` for one channel, `(H, W, C)` otherwise; values as they are.
+#[must_use]
+pub fn npy_bytes(tex: &Texture) -> Vec<u8> {
+    let (w, h, ch) = (tex.width(), tex.height(), tex.channels());
+    let shape = if ch == 1 {
+        format!("({h}, {w})")
+    } else {
+        format!("({h}, {w}, {ch})")
+    };
+    let mut header = format!("{{'descr': '<f4', 'fortran_order': False, 'shape': {shape}, }}");
+    // Magic (6) + version (2) + length (2) + header + '\n': a multiple of 64.
+    let total = 10 + header.len() + 1;
+    header.push_str(&" ".repeat(total.next_multiple_of(64) - total));
+    header.push('\n');
+    let mut b = b"\x93NUMPY\x01\x00".to_vec();
+    b.extend_from_slice(&(header.len() as u16).to_le_bytes());
+    b.extend_from_slice(header.as_bytes());
+    b.extend(tex.data().iter().flat_map(|v| v.to_le_bytes()));
+    b
+}
+
 /// Decodes the colour channels (not alpha) from sRGB.
 fn srgb_decode(mut t: Texture, depth: BitDepth) -> Texture {
     let ch = t.channels();
@@ -487,31 +700,150 @@ mod tests {
         buf
     }
 
+    /// "auto" follows the file: an `sRGB` chunk decodes sRGB; a grey PNG
+    /// without one is data (linear), like every scalar PNG proctex writes.
     #[test]
-    fn png8_grey_srgb_and_linear() {
+    fn png8_grey_auto_follows_the_file() {
         let bytes = png_bytes(2, 1, image::ExtendedColorType::L8, &[0, 188]);
         let p = Path::new("a.png");
-        let s = decode(&bytes, ImageFormat::Png, None, p).unwrap();
+        let l = decode(&bytes, ImageFormat::Png, None, p).unwrap();
         assert_eq!(
-            (s.texture.channels(), s.depth, s.space),
-            (1, BitDepth::U8, ColorSpace::Srgb)
+            (l.texture.channels(), l.depth, l.space),
+            (1, BitDepth::U8, ColorSpace::Linear)
         );
-        assert!((s.texture.texel(1, 0).x - 0.5029).abs() < 1e-3);
-        let l = decode(&bytes, ImageFormat::Png, Some(ColorSpace::Linear), p).unwrap();
         assert!((l.texture.texel(1, 0).x - 188.0 / 255.0).abs() < 1e-6);
+        let s = decode(&bytes, ImageFormat::Png, Some(ColorSpace::Srgb), p).unwrap();
+        assert!((s.texture.texel(1, 0).x - 0.5029).abs() < 1e-3);
+        let layout = crate::encode::Layout {
+            channels: 1,
+            depth: 8,
+            srgb: true,
+        };
+        let tagged = crate::encode::png_bytes(2, 1, layout, &[0, 188]).unwrap();
+        let t = decode(&tagged, ImageFormat::Png, None, p).unwrap();
+        assert_eq!(t.space, ColorSpace::Srgb);
+        assert!((t.texture.texel(1, 0).x - 0.5029).abs() < 1e-3);
+        // 8-bit colour without a chunk: a photograph, sRGB.
+        let rgb = png_bytes(1, 1, image::ExtendedColorType::Rgb8, &[188, 188, 188]);
+        assert_eq!(
+            decode(&rgb, ImageFormat::Png, None, p).unwrap().space,
+            ColorSpace::Srgb
+        );
     }
 
+    /// 16 bits without a colour-space chunk are data: linear, exact to
+    /// 1/65535, alpha linear.
     #[test]
     fn png16_rgba_keeps_depth_and_linear_alpha() {
         let px: [u16; 4] = [65535, 0, 32768, 32768];
         let bytes: Vec<u8> = px.iter().flat_map(|v| v.to_ne_bytes()).collect();
         let png = png_bytes(1, 1, image::ExtendedColorType::Rgba16, &bytes);
         let t = decode(&png, ImageFormat::Png, None, Path::new("b.png")).unwrap();
-        assert_eq!((t.texture.channels(), t.depth), (4, BitDepth::U16));
+        assert_eq!(
+            (t.texture.channels(), t.depth, t.space),
+            (4, BitDepth::U16, ColorSpace::Linear)
+        );
         let v = t.texture.texel(0, 0);
         assert!((v.x - 1.0).abs() < 1e-6 && v.y == 0.0);
-        assert!((v.z - srgb_to_linear(32768.0 / 65535.0)).abs() < 1e-6);
+        assert!((v.z - 32768.0 / 65535.0).abs() < 1e-6);
         assert!((v.w - 32768.0 / 65535.0).abs() < 1e-6, "alpha stays linear");
+        let s = decode(
+            &png,
+            ImageFormat::Png,
+            Some(ColorSpace::Srgb),
+            Path::new("b.png"),
+        )
+        .unwrap();
+        assert!((s.texture.texel(0, 0).z - srgb_to_linear(32768.0 / 65535.0)).abs() < 1e-6);
+    }
+
+    /// NPY arrays of every supported dtype and shape read back; a bad
+    /// header, dtype, shape, short data or a NaN is an error naming it.
+    #[test]
+    fn npy_arrays_read_back_and_bad_ones_are_named() {
+        let npy = |descr: &str, shape: &str, data: &[u8]| -> Vec<u8> {
+            let mut h =
+                format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': {shape}, }}");
+            let total = 10 + h.len() + 1;
+            h.push_str(&" ".repeat(total.next_multiple_of(64) - total));
+            h.push('\n');
+            let mut b = b"\x93NUMPY\x01\x00".to_vec();
+            b.extend_from_slice(&(h.len() as u16).to_le_bytes());
+            b.extend_from_slice(h.as_bytes());
+            b.extend_from_slice(data);
+            b
+        };
+        let p = Path::new("a.npy");
+        let f4: Vec<u8> = [0.25f32, -1.5, 3.0, 7.0, 0.0, 1e-3]
+            .iter()
+            .flat_map(|v| v.to_le_bytes())
+            .collect();
+        let t = decode(&npy("<f4", "(2, 3)", &f4), ImageFormat::Npy, None, p).unwrap();
+        assert_eq!(
+            (t.texture.width(), t.texture.height(), t.texture.channels()),
+            (3, 2, 1)
+        );
+        assert_eq!((t.space, t.depth), (ColorSpace::Linear, BitDepth::F32));
+        assert_eq!(t.texture.texel(1, 0).x, -1.5);
+        assert_eq!(t.texture.texel(0, 1).x, 7.0);
+        // Our own writer's bytes read back exactly.
+        let again = decode(&npy_bytes(&t.texture), ImageFormat::Npy, None, p).unwrap();
+        assert_eq!(again.texture.data(), t.texture.data());
+        let f8: Vec<u8> = [0.5f64, 2.0].iter().flat_map(|v| v.to_le_bytes()).collect();
+        let t = decode(&npy("<f8", "(1, 1, 2)", &f8), ImageFormat::Npy, None, p).unwrap();
+        assert_eq!(t.texture.channels(), 2);
+        assert_eq!(t.texture.data(), &[0.5, 2.0]);
+        let t = decode(&npy("|u1", "(1, 2)", &[0, 255]), ImageFormat::Npy, None, p).unwrap();
+        assert_eq!((t.texture.data(), t.depth), (&[0.0, 1.0][..], BitDepth::U8));
+        let u2: Vec<u8> = [0u16, 65535].iter().flat_map(|v| v.to_le_bytes()).collect();
+        let t = decode(&npy("<u2", "(2, 1)", &u2), ImageFormat::Npy, None, p).unwrap();
+        assert_eq!(t.texture.data(), &[0.0, 1.0]);
+        let nan: Vec<u8> = f32::NAN.to_le_bytes().to_vec();
+        for (bytes, want) in [
+            (b"PK\x03\x04not an npy".to_vec(), "magic"),
+            (npy(">f4", "(1, 1)", &f4[..4]), "'>f4' is not supported"),
+            (npy("<i8", "(1, 1)", &[0; 8]), "'<i8' is not supported"),
+            (npy("<f4", "(2, 2, 5)", &[0; 80]), "C = 1 to 4"),
+            (npy("<f4", "(7,)", &[0; 28]), "(H, W)"),
+            (npy("<f4", "(4, 4)", &f4), "bytes of data"),
+            (npy("<f4", "(1, 1)", &nan), "finite"),
+        ] {
+            let e = decode(&bytes, ImageFormat::Npy, None, p)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(want) && e.contains("a.npy"), "{want}: {e}");
+        }
+    }
+
+    /// A single-channel OpenEXR (proctex's scalar bakes write `Y`) reads
+    /// back as a grey table, exactly.
+    #[test]
+    fn single_channel_exr_reads_back() {
+        use exr::prelude::*;
+        let (w, h) = (5usize, 3usize);
+        let v = |x: usize, y: usize| x as f32 * 0.5 - y as f32;
+        let ch = AnyChannels::sort(SmallVec::from_vec(vec![AnyChannel::new(
+            "Y",
+            FlatSamples::F32((0..h).flat_map(|y| (0..w).map(move |x| v(x, y))).collect()),
+        )]));
+        let img = Image::from_layer(Layer::new(
+            (w, h),
+            LayerAttributes::default(),
+            Encoding::FAST_LOSSLESS,
+            ch,
+        ));
+        let mut cur = Cursor::new(Vec::new());
+        img.write().to_buffered(&mut cur).unwrap();
+        let t = decode(cur.get_ref(), ImageFormat::Exr, None, Path::new("y.exr")).unwrap();
+        assert_eq!(
+            (t.texture.width(), t.texture.height(), t.texture.channels()),
+            (w, h, 1)
+        );
+        for y in 0..h {
+            for x in 0..w {
+                assert_eq!(t.texture.texel(x, y).x, v(x, y));
+            }
+        }
     }
 
     #[test]

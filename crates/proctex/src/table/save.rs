@@ -3,7 +3,8 @@
 //! PNG keeps 1 to 4 channels at 8 or 16 bits (through
 //! [`crate::encode`], the one PNG writer); JPEG is 8-bit grey or RGB
 //! (alpha dropped); OpenEXR stores 32-bit float RGB or RGBA (grey written
-//! as equal RGB, always linear: `space` is ignored). Integer formats clamp to `[0, 1]` (NaN -> 0) after the
+//! as equal RGB, always linear: `space` is ignored); NPY stores the linear
+//! f32 values as they are (`space` ignored, nothing clamped). Integer formats clamp to `[0, 1]` (NaN -> 0) after the
 //! optional sRGB encoding of the colour channels; alpha is never encoded.
 
 use super::error::TableError;
@@ -76,6 +77,7 @@ pub fn encode(tex: &Texture, opts: SaveOptions, path: &Path) -> Result<Vec<u8>, 
                 .write_image(&b, w as u32, h as u32, color)
                 .map_err(|e| err(e.to_string()))?;
         }
+        ImageFormat::Npy => buf = super::load::npy_bytes(tex),
         ImageFormat::Exr => {
             use exr::prelude::*;
             let px = |x: usize, y: usize| {
