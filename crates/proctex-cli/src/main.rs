@@ -14,6 +14,7 @@ mod cmd;
 mod console;
 mod error;
 mod output;
+mod engine;
 mod set;
 mod stream;
 mod texture;

@@ -36,11 +36,34 @@ pub const PLACEHOLDER: &str = "{output}";
 /// with `--strict`, an error): 0.1 %.
 pub const CLIP_WARN: f64 = 0.001;
 
+/// Where a map's pixels come from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Source {
+    /// Output `k` of the program.
+    Output(usize),
+    /// Scalar outputs packed into the channels of one map
+    /// (`--engine`: ORM, mask maps), stored as linear data.
+    Packed(Vec<Pack>),
+}
+
+/// One channel of a packed map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Pack {
+    /// Scalar output `k`.
+    Out(usize),
+    /// One minus scalar output `k`.
+    OneMinus(usize),
+    /// A constant.
+    Const(f32),
+}
+
 /// One map of a set: which output, where, and how it is stored.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Map {
-    /// The output's name in the description.
+    /// The output's name in the description (or the packed map's name).
     pub name: String,
+    /// Its pixels.
+    pub source: Source,
     /// The file.
     pub path: PathBuf,
     /// Its format.
@@ -49,6 +72,56 @@ pub struct Map {
     pub enc: Encoding,
     /// PNG bits per sample (8 or 16; unused for EXR and NPY).
     pub depth: u8,
+}
+
+impl Map {
+    /// Samples per pixel.
+    #[must_use]
+    pub fn channels(&self) -> usize {
+        match (&self.source, self.enc) {
+            (Source::Packed(p), _) => p.len(),
+            (_, Encoding::Scalar) => 1,
+            _ => 3,
+        }
+    }
+}
+
+/// A band of one map: an output's plane, or packed channels interleaved.
+enum Rows<'a> {
+    Plane(&'a Plane),
+    Packed(&'a [f32], usize),
+}
+
+impl Rows<'_> {
+    fn pixels(&self) -> usize {
+        match self {
+            Rows::Plane(Plane::Rgb(v)) => v.len(),
+            Rows::Plane(Plane::Scalar(v)) => v.len(),
+            Rows::Packed(v, c) => v.len() / (*c).max(1),
+        }
+    }
+}
+
+/// The interleaved channels of a packed map from the band's planes.
+fn pack(channels: &[Pack], planes: &[Plane], pixels: usize) -> Vec<f32> {
+    let c = channels.len();
+    let mut out = vec![0f32; pixels * c];
+    let scalar = |k: usize| match &planes[k] {
+        Plane::Scalar(v) => v.as_slice(),
+        Plane::Rgb(_) => &[],
+    };
+    out.par_chunks_mut(c.max(1))
+        .enumerate()
+        .for_each(|(i, px)| {
+            for (o, ch) in px.iter_mut().zip(channels) {
+                *o = match *ch {
+                    Pack::Out(k) => scalar(k).get(i).copied().unwrap_or(0.0),
+                    Pack::OneMinus(k) => 1.0 - scalar(k).get(i).copied().unwrap_or(0.0),
+                    Pack::Const(v) => v,
+                };
+            }
+        });
+    out
 }
 
 /// A linear remap of scalar outputs onto [0, 1] (`--normalize`).
@@ -118,6 +191,16 @@ impl Clip {
         c
     }
 
+    fn of_rows(rows: &Rows) -> Clip {
+        match rows {
+            Rows::Plane(p) => Clip::of_plane(p),
+            Rows::Packed(v, c) => v
+                .par_chunks((*c).max(1))
+                .map(Clip::of_pixel)
+                .reduce(|| Clip::EMPTY, Clip::join),
+        }
+    }
+
     fn of_plane(plane: &Plane) -> Clip {
         match plane {
             Plane::Rgb(v) => v
@@ -147,7 +230,7 @@ enum Sink<'a> {
 }
 
 impl Sink<'_> {
-    fn push(&mut self, y0: usize, width: usize, plane: &Plane) -> Result<(), CliError> {
+    fn push(&mut self, y0: usize, width: usize, rows: &Rows) -> Result<(), CliError> {
         match self {
             Sink::Png {
                 png,
@@ -155,35 +238,38 @@ impl Sink<'_> {
                 bytes,
                 clip,
             } => {
-                *clip = clip.join(Clip::of_plane(plane));
+                *clip = clip.join(Clip::of_rows(rows));
                 let stride = width * layout.bytes_per_pixel();
-                let rows = match plane {
-                    Plane::Rgb(v) => v.len(),
-                    Plane::Scalar(v) => v.len(),
-                } / width.max(1);
-                bytes.resize(rows * stride, 0);
+                let n = rows.pixels() / width.max(1);
+                bytes.resize(n * stride, 0);
                 let l = *layout;
-                match plane {
-                    Plane::Rgb(v) => bytes
-                        .par_chunks_mut(stride.max(1))
+                let out = bytes.par_chunks_mut(stride.max(1));
+                match rows {
+                    Rows::Plane(Plane::Rgb(v)) => out
                         .zip(v.par_chunks(width.max(1)))
                         .for_each(|(o, s)| l.encode_rgb(s, o)),
-                    Plane::Scalar(v) => bytes
-                        .par_chunks_mut(stride.max(1))
+                    Rows::Plane(Plane::Scalar(v)) => out
                         .zip(v.par_chunks(width.max(1)))
                         .for_each(|(o, s)| l.encode_scalar(s, o)),
+                    Rows::Packed(v, c) => out
+                        .zip(v.par_chunks((width * c).max(1)))
+                        .for_each(|(o, s)| l.encode_interleaved(s, o)),
                 }
                 png.push(bytes).map_err(png_error_free)
             }
-            Sink::Npy(npy) => match plane {
-                Plane::Rgb(v) => npy.push_rgb(v),
-                Plane::Scalar(v) => npy.push_scalar(v),
+            Sink::Npy(npy) => match rows {
+                Rows::Plane(Plane::Rgb(v)) => npy.push_rgb(v),
+                Rows::Plane(Plane::Scalar(v)) => npy.push_scalar(v),
+                Rows::Packed(..) => Err(CliError::Encode {
+                    path: PathBuf::new(),
+                    message: "a packed map is PNG only".into(),
+                }),
             },
             Sink::Exr(tx) => {
                 // A stopped thread has an error of its own, reported when
                 // it is joined.
-                if let Some(t) = tx {
-                    if t.send((y0, plane.clone())).is_err() {
+                if let (Some(t), Rows::Plane(p)) = (tx.as_ref(), rows) {
+                    if t.send((y0, (*p).clone())).is_err() {
                         *tx = None;
                     }
                 }
@@ -252,7 +338,8 @@ pub struct Baked {
     pub clips: Vec<(usize, Clip)>,
     /// The files, written and closed, waiting to be renamed.
     pub files: Vec<crate::output::PendingFile>,
-    /// The range each scalar map was normalised from (`--normalize`).
+    /// The range each scalar output (by program output index) was
+    /// normalised from (`--normalize`).
     pub normalized: Vec<(usize, f32, f32)>,
 }
 
@@ -277,29 +364,28 @@ pub fn bake(
         .map(|y| (y, rows.min(h - y)))
         .collect();
     let empty: Vec<Plane> = program.outputs().iter().map(Plane::for_output).collect();
-    // --normalize: each scalar map's range.
+    // --normalize: each scalar output's range.
+    let scalar: Vec<bool> = program.outputs().iter().map(|o| !o.is_color()).collect();
     let ranges: Vec<Option<(f32, f32)>> = match normalize {
-        Normalize::Off => vec![None; maps.len()],
-        Normalize::Range(lo, hi) => maps
-            .iter()
-            .map(|m| (m.enc == Encoding::Scalar).then_some((lo, hi)))
-            .collect(),
+        Normalize::Off => vec![None; scalar.len()],
+        Normalize::Range(lo, hi) => scalar.iter().map(|s| s.then_some((lo, hi))).collect(),
         Normalize::Measured => {
-            let mut range = vec![(f32::INFINITY, f32::NEG_INFINITY); maps.len()];
+            let mut range = vec![(f32::INFINITY, f32::NEG_INFINITY); scalar.len()];
             let mut planes = empty.clone();
             for &(y0, n) in &bands {
                 bake.band_set(y0, n, &mut planes);
                 progress.inc(n as u64);
                 for (r, p) in range.iter_mut().zip(&planes) {
-                    if let Plane::Scalar(v) = p {
-                        let c = Clip::of_plane(&Plane::Scalar(v.clone()));
+                    if let Plane::Scalar(_) = p {
+                        let c = Clip::of_plane(p);
                         *r = (r.0.min(c.min), r.1.max(c.max));
                     }
                 }
             }
-            maps.iter()
+            scalar
+                .iter()
                 .zip(range)
-                .map(|(m, r)| (m.enc == Encoding::Scalar && r.0 <= r.1).then_some(r))
+                .map(|(s, r)| (*s && r.0 <= r.1).then_some(r))
                 .collect()
         }
     };
@@ -312,7 +398,7 @@ pub fn bake(
             sinks.push(match map.format {
                 Format::Png => {
                     let layout = Layout {
-                        channels: if map.enc == Encoding::Scalar { 1 } else { 3 },
+                        channels: map.channels() as u8,
                         depth: map.depth,
                         srgb: map.enc == Encoding::Color,
                     };
@@ -365,8 +451,16 @@ pub fn bake(
             let following = bands.get(i + 1).copied();
             let (pushed, ()) = rayon::join(
                 || -> Result<(), CliError> {
-                    for (k, (sink, plane)) in sinks.iter_mut().zip(&cur).enumerate() {
-                        sink.push(y0, w, plane)
+                    for (k, (sink, map)) in sinks.iter_mut().zip(maps).enumerate() {
+                        let packed;
+                        let rows = match &map.source {
+                            Source::Output(o) => Rows::Plane(&cur[*o]),
+                            Source::Packed(p) => {
+                                packed = pack(p, &cur, n * w);
+                                Rows::Packed(&packed, p.len())
+                            }
+                        };
+                        sink.push(y0, w, &rows)
                             .map_err(|e| with_path(e, &maps[k].path))?;
                     }
                     Ok(())

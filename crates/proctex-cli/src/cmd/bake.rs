@@ -60,6 +60,13 @@ pub struct Args {
         conflicts_with_all = ["frames", "slices"]
     )]
     pub normalize: Option<String>,
+    /// Conventions of a game engine or DCC tool: the normal maps' green
+    /// channel (unreal: DirectX; unity, godot, blender: OpenGL) and, for a
+    /// set, scalar maps packed into one texture (unreal, godot: `orm` =
+    /// occlusion, roughness, metallic; unity: HDRP `mask` = metallic,
+    /// occlusion, detail mask, smoothness). See docs/materials.md.
+    #[arg(long, value_enum, conflicts_with_all = ["frames", "slices"])]
+    pub engine: Option<crate::engine::Engine>,
     /// Fail (exit 2, no file written) when an 8/16-bit PNG map clips more
     /// than 0.1% of its pixels, instead of warning.
     #[arg(long, conflicts_with_all = ["frames", "slices"])]
@@ -233,13 +240,31 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     let format = Format::of(&args.out)?;
     let (w, h) = crate::output::parse_size(&args.size, &format.size_limit())?;
-    let graph = if texture::is_file(&args.name) {
-        texture::announce_shadowing(&args.name, args.quiet);
-        texture::load_file(&args.name, &args.set)?
-    } else {
-        texture::load_preset(&args.name, &args.set)?
+    let load = |sets: &[String]| {
+        if texture::is_file(&args.name) {
+            texture::load_file(&args.name, sets)
+        } else {
+            texture::load_preset(&args.name, sets)
+        }
     };
+    if texture::is_file(&args.name) {
+        texture::announce_shadowing(&args.name, args.quiet);
+    }
+    let mut graph = load(&args.set)?;
+    if let Some(engine) = args.engine {
+        // The engine's conventions first, so the user's --set still wins.
+        let mut sets = engine.overrides(&graph);
+        if !sets.is_empty() {
+            sets.extend(args.set.iter().cloned());
+            graph = load(&sets)?;
+        }
+    }
     let names = select_outputs(&args, &graph)?;
+    let templated = args.out.to_string_lossy().contains(set::PLACEHOLDER);
+    let packing = args
+        .engine
+        .and_then(crate::engine::Engine::packing)
+        .filter(|p| templated && !p.sources(&names).is_empty());
     let scale = check_scale(args.scale.unwrap_or(graph.scale))?;
     let window = window(&args, format)?;
     let normalize = normalize(args.normalize.as_deref(), window.is_some())?;
@@ -262,7 +287,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         },
     )
     .map_err(|e| CliError::Graph(Box::new(e)))?;
-    let maps = plan_maps(&args, &program, format)?;
+    let maps = plan_maps(&args, &program, format, packing)?;
     if normalize != set::Normalize::Off && !maps.iter().any(|m| m.enc == Encoding::Scalar) {
         return Err(CliError::Invalid {
             option: "--normalize",
@@ -302,7 +327,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         for &(k, lo, hi) in &baked.normalized {
             crate::console::note!(
                 "note: output `{}` normalised from {}..{} onto 0..1",
-                maps[k].name,
+                program.outputs()[k].name,
                 set::short(lo),
                 set::short(hi)
             );
@@ -386,18 +411,73 @@ fn select_outputs(args: &Args, graph: &proctex_graph::Graph) -> Result<Vec<Strin
 }
 
 /// The maps of a set: each output's file (the -o template filled in, its
-/// extension following a --map format), format, encoding and PNG depth.
+/// extension following a --map format), format, encoding and PNG depth;
+/// with an engine's `packing`, the outputs it packs become one packed map.
 ///
 /// # Errors
-/// A malformed or conflicting --map, a --map naming an output not baked,
-/// or a --depth with no PNG map.
-fn plan_maps(args: &Args, program: &Program, format: Format) -> Result<Vec<set::Map>, CliError> {
+/// A malformed or conflicting --map, a --map naming a map not baked, a
+/// --depth with no PNG map, a packed map that is not PNG or packs a
+/// colour.
+fn plan_maps(
+    args: &Args,
+    program: &Program,
+    format: Format,
+    packing: Option<crate::engine::Packing>,
+) -> Result<Vec<set::Map>, CliError> {
     let bad = |message: String| CliError::Invalid {
         option: "--map",
         message,
     };
-    let names: Vec<&str> = program.outputs().iter().map(|o| o.name.as_str()).collect();
-    let mut chosen: Vec<Option<(Format, Option<u8>, &str)>> = vec![None; names.len()];
+    let outputs = program.outputs();
+    let names: Vec<String> = outputs.iter().map(|o| o.name.clone()).collect();
+    let packed = packing.map(|p| p.sources(&names)).unwrap_or_default();
+    // (name, source, encoding) of every map written.
+    let mut entries: Vec<(String, set::Source, Encoding)> = outputs
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| !packed.contains(&o.name.as_str()))
+        .map(|(k, o)| {
+            let enc = if !o.is_color() {
+                Encoding::Scalar
+            } else if o.data {
+                Encoding::Data
+            } else {
+                Encoding::Color
+            };
+            (o.name.clone(), set::Source::Output(k), enc)
+        })
+        .collect();
+    if let (Some(p), false) = (packing, packed.is_empty()) {
+        let index = |alias: &[&str]| -> Result<Option<usize>, CliError> {
+            let Some(k) = names.iter().position(|n| alias.contains(&n.as_str())) else {
+                return Ok(None);
+            };
+            if outputs[k].is_color() {
+                return Err(CliError::Invalid {
+                    option: "--engine",
+                    message: format!(
+                        "output `{}` is a colour, but the {} map packs it into one channel; make it a scalar",
+                        names[k], p.name
+                    ),
+                });
+            }
+            Ok(Some(k))
+        };
+        let mut channels = Vec::new();
+        for c in p.channels {
+            channels.push(match *c {
+                crate::engine::Channel::Output(alias, d) => {
+                    index(alias)?.map_or(set::Pack::Const(d), set::Pack::Out)
+                }
+                crate::engine::Channel::OneMinus(alias, d) => {
+                    index(alias)?.map_or(set::Pack::Const(d), set::Pack::OneMinus)
+                }
+                crate::engine::Channel::Const(v) => set::Pack::Const(v),
+            });
+        }
+        entries.push((p.name.to_owned(), set::Source::Packed(channels), Encoding::Data));
+    }
+    let mut chosen: Vec<Option<(Format, Option<u8>, &str)>> = vec![None; entries.len()];
     for m in &args.map {
         let Some((name, spec)) = m.split_once('=') else {
             return Err(bad(format!(
@@ -417,10 +497,16 @@ fn plan_maps(args: &Args, program: &Program, format: Format) -> Result<Vec<set::
                 )))
             }
         };
-        let Some(k) = names.iter().position(|n| *n == name) else {
+        let Some(k) = entries.iter().position(|e| e.0 == name) else {
+            let baked: Vec<&str> = entries.iter().map(|e| e.0.as_str()).collect();
+            let why = if packed.contains(&name) {
+                " (it is packed into the engine's map)"
+            } else {
+                ""
+            };
             return Err(bad(format!(
-                "'{m}': output '{name}' is not baked here (baked: {})",
-                names.join(", ")
+                "'{m}': output '{name}' is not baked here{why} (baked: {})",
+                baked.join(", ")
             )));
         };
         match chosen[k] {
@@ -434,35 +520,31 @@ fn plan_maps(args: &Args, program: &Program, format: Format) -> Result<Vec<set::
     }
     let global = depth_bits(args.depth.as_deref());
     let template = args.out.to_string_lossy().into_owned();
-    let maps: Vec<set::Map> = program
-        .outputs()
-        .iter()
-        .zip(&chosen)
-        .map(|(o, c)| {
-            let enc = if !o.is_color() {
-                Encoding::Scalar
-            } else if o.data {
-                Encoding::Data
-            } else {
-                Encoding::Color
-            };
-            let (fmt, depth) = c.map_or((format, None), |(f, d, _)| (f, d));
-            let depth = depth
-                .or(global)
-                .unwrap_or(if enc == Encoding::Color { 8 } else { 16 });
-            let mut path = PathBuf::from(template.replace(set::PLACEHOLDER, &o.name));
-            if fmt != format {
-                path.set_extension(fmt.extension());
-            }
-            set::Map {
-                name: o.name.clone(),
-                path,
-                format: fmt,
-                enc,
-                depth,
-            }
-        })
-        .collect();
+    let mut maps = Vec::with_capacity(entries.len());
+    for ((name, source, enc), c) in entries.into_iter().zip(&chosen) {
+        let (fmt, depth) = c.map_or((format, None), |(f, d, _)| (f, d));
+        let is_packed = matches!(source, set::Source::Packed(_));
+        if is_packed && fmt != Format::Png {
+            return Err(bad(format!(
+                "the packed map `{name}` is written as PNG (8 or 16-bit linear channels); give it png8 or png16"
+            )));
+        }
+        // Packed maps default to 8 bits, as engines import them.
+        let fallback = if enc == Encoding::Color || is_packed { 8 } else { 16 };
+        let depth = depth.or(global).unwrap_or(fallback);
+        let mut path = PathBuf::from(template.replace(set::PLACEHOLDER, &name));
+        if fmt != format {
+            path.set_extension(fmt.extension());
+        }
+        maps.push(set::Map {
+            name,
+            source,
+            path,
+            format: fmt,
+            enc,
+            depth,
+        });
+    }
     if global.is_some() && !maps.iter().any(|m| m.format == Format::Png) {
         return Err(CliError::Invalid {
             option: "--depth",
