@@ -330,6 +330,9 @@ pub struct Builder<'g> {
     seed_shift: u64,
     /// The z extent that must tile (a tileable volume), if any.
     tile_depth: Option<f64>,
+    /// Input programs built by [`Builder::input_field`], by (node,
+    /// gradient, seed shift): one per compilation, whatever the variant.
+    fields: HashMap<(usize, bool, u64), Arc<Program>>,
 }
 
 /// Inputs that their node compiles itself (via [`Builder::gradient_of`]).
@@ -338,6 +341,11 @@ const LAZY: &[(&str, &str)] = &[
     ("gradient", "height"),
     ("cellular", "lookup"),
     ("seed_offset", "input"),
+    ("slope", "height"),
+    ("curvature", "height"),
+    ("ambient_occlusion", "height"),
+    ("blur", "input"),
+    ("erosion", "height"),
 ];
 
 /// Deepest reference chain accepted.
@@ -766,6 +774,7 @@ impl<'g> Builder<'g> {
             cache: HashMap::new(),
             seed_shift,
             tile_depth,
+            fields: HashMap::new(),
         }
     }
 
@@ -832,6 +841,71 @@ impl Builder<'_> {
             graph.nodes[*t].name.clone(),
             false,
         )))
+    }
+
+    /// A program of its own for scalar input `name` of the node being
+    /// built, for ops that evaluate it at offset points (the derived maps
+    /// of `nodes/derived.rs`). Unlike [`Builder::input_program`] it keeps
+    /// the compilation's options, `--tileable` included, so the offset
+    /// samples come from the periodic input; it shares this compilation's
+    /// table cache and is built once per compilation (every evaluation
+    /// variant of the node gets the same program). With `gradient`, the
+    /// program's output is the colour `(dh/dx, dh/dy, 0)`, analytic where
+    /// the input supports it, else central differences (as
+    /// [`Builder::gradient_of`]). None when the input is absent.
+    ///
+    /// # Errors
+    /// When the input fails to build (its problems are reported against
+    /// its own nodes).
+    pub fn input_field(
+        &mut self,
+        args: &Args,
+        name: &str,
+        gradient: bool,
+    ) -> Result<Option<Arc<Program>>, BuildError> {
+        let i = args.idx(name, |k| matches!(k, ParamKind::Input(_)));
+        let Some(Arg::Ref(t)) = args.node.args.get(i) else {
+            return Ok(None);
+        };
+        let key = (*t, gradient, self.seed_shift);
+        if let Some(p) = self.fields.get(&key) {
+            return Ok(Some(Arc::clone(p)));
+        }
+        let graph = self.graph;
+        let mut b = Builder::new(
+            graph,
+            self.opts,
+            self.depth,
+            self.seed_shift,
+            self.tile_depth,
+        );
+        b.cache = std::mem::take(&mut self.cache);
+        b.fields = std::mem::take(&mut self.fields);
+        let slot = if gradient {
+            b.node_with_gradient(*t).map(|(h, _)| {
+                let out = b.color();
+                b.push(GradientRgb { h, out });
+                Slot {
+                    ty: ValueType::Color,
+                    idx: out,
+                }
+            })
+        } else {
+            b.node(*t)
+        };
+        self.cache = std::mem::take(&mut b.cache);
+        self.fields = std::mem::take(&mut b.fields);
+        if slot.is_err() || !b.errors.is_empty() {
+            self.errors.append(&mut b.errors);
+            return Err(BuildError::InputFailed);
+        }
+        let slot = slot.unwrap_or(Slot {
+            ty: ValueType::Scalar,
+            idx: 0,
+        });
+        let p = Arc::new(b.into_program(slot, graph.nodes[*t].name.clone(), false));
+        self.fields.insert(key, Arc::clone(&p));
+        Ok(Some(p))
     }
 
     /// The slot of scalar input `name` built with every seed in its
@@ -944,6 +1018,23 @@ impl Op for FdOp {
     }
     fn analytic(&self) -> bool {
         true
+    }
+}
+
+/// `(dh/dx, dh/dy, 0)` of a scalar slot with gradients, as a colour (the
+/// output of a gradient [`Builder::input_field`]).
+struct GradientRgb {
+    h: usize,
+    out: usize,
+}
+
+impl Op for GradientRgb {
+    fn run(&self, r: &mut Rows) {
+        let mut o = r.take_c(self.out);
+        for (v, g) in o.iter_mut().zip(&r.sg[self.h]) {
+            *v = Vec3::new(g.x, g.y, 0.0);
+        }
+        r.c[self.out] = o;
     }
 }
 
@@ -1162,6 +1253,50 @@ impl Program {
             |prog, r, o: &mut [f32]| prog.read_scalar(r, o),
             out,
         );
+    }
+
+    /// [`Program::points_rgb`] with `z` taken from every point (as for a
+    /// solid) and the rows evaluated at `time` (an op evaluating an input
+    /// program at points it computes passes its own row's time on).
+    pub fn points_rgb_at(&self, points: &[DVec3], time: Time, out: &mut [Vec3]) {
+        self.points_timed(
+            points,
+            time,
+            |prog, r, o: &mut [Vec3]| prog.read_rgb(r, o),
+            out,
+        );
+    }
+
+    /// [`Program::points_rgb_at`] for a scalar output.
+    pub fn points_scalar_at(&self, points: &[DVec3], time: Time, out: &mut [f32]) {
+        self.points_timed(
+            points,
+            time,
+            |prog, r, o: &mut [f32]| prog.read_scalar(r, o),
+            out,
+        );
+    }
+
+    fn points_timed<T>(
+        &self,
+        points: &[DVec3],
+        time: Time,
+        read: impl Fn(&Program, &Rows, &mut [T]),
+        out: &mut [T],
+    ) {
+        const CHUNK: usize = 256;
+        for (pts, out) in points.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
+            self.with_scratch(pts.len(), Some(0.0), |r| {
+                let before = r.time;
+                r.time = time;
+                r.base.clear();
+                r.base.extend_from_slice(pts);
+                self.run_row(r, 0.0, 0.0, 0.0);
+                read(self, r, out);
+                r.base.clear();
+                r.time = before;
+            });
+        }
     }
 
     fn points_with<T>(

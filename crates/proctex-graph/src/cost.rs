@@ -16,7 +16,16 @@
 //! | `gray_scott`, `turing` | 1 | `steps x width x height` (x 2 for `turing`) |
 //! | `fourier` | 1 | `4 x size^2 x log2(size)` |
 //! | `random_table`, `white_table` | 1 | `size^2` (`white_table`: none) |
+//! | `slope` | 2 x its input | |
+//! | `curvature` | 9 x its input | |
+//! | `ambient_occlusion` | `(1 + directions x steps)` x its input | |
+//! | `blur` | `(2 taps + 1)^2` x its input | |
 //! | any other node | 1 | |
+//!
+//! The derived maps (`nodes/derived.rs`) evaluate their input, compiled as
+//! a program of its own, at that many points per pixel, so the input's
+//! whole per-pixel cost is multiplied (nested derived maps multiply
+//! again); its tables still count once.
 //!
 //! Only the nodes the chosen output reads count. [`DEFAULT_BUDGET`] is
 //! 10^11 samples: minutes on a few cores at worst; a 65536 x 65536 bake of
@@ -73,25 +82,62 @@ pub fn estimate(graph: &Graph, output: Option<&str>, pixels: f64) -> Option<Cost
             .find(|o| o.name == "color")
             .or_else(|| graph.outputs.first()),
     }?;
-    // Every node the output reads, once.
-    let mut seen = vec![false; graph.nodes.len()];
-    let mut stack = vec![out.node];
     let mut cost = Cost {
         per_pixel: 0.0,
         once: 0.0,
         dominant: None,
     };
     let mut worst = -1.0;
+    let mut tables = vec![false; graph.nodes.len()];
+    walk(
+        graph,
+        out.node,
+        1.0,
+        pixels,
+        &mut tables,
+        &mut cost,
+        &mut worst,
+    );
+    Some(cost)
+}
+
+/// Adds the cost of every node `root` reads (each once) to `cost`, per
+/// pixel times `times`; a derived map's input is walked again with its
+/// tap count as the factor. `tables` marks nodes whose once-cost counted.
+fn walk(
+    graph: &Graph,
+    root: usize,
+    times: f64,
+    pixels: f64,
+    tables: &mut [bool],
+    cost: &mut Cost,
+    worst: &mut f64,
+) {
+    let mut seen = vec![false; graph.nodes.len()];
+    let mut stack = vec![root];
     while let Some(i) = stack.pop() {
         if i >= seen.len() || std::mem::replace(&mut seen[i], true) {
             continue;
         }
         let node = &graph.nodes[i];
-        stack.extend(node.args.iter().filter_map(|a| match a {
+        let get = |k: &str| int(graph, i, k).unwrap_or(1.0).max(1.0);
+        let refs = node.args.iter().filter_map(|a| match a {
             Arg::Ref(r) => Some(*r),
             _ => None,
-        }));
-        let get = |k: &str| int(graph, i, k).unwrap_or(1.0).max(1.0);
+        });
+        if let Some(k) = crate::nodes::derived::taps(node.spec.name, get) {
+            // The input (its first parameter) is a program of its own,
+            // evaluated k times per pixel; the domain is read once.
+            for (n, r) in refs.enumerate() {
+                if n == 0 {
+                    walk(graph, r, times * k, pixels, tables, cost, worst);
+                } else {
+                    stack.push(r);
+                }
+            }
+        } else {
+            stack.extend(refs);
+        }
         let (px, once) = match node.spec.name {
             "fbm" | "turbulence" | "ridged" => {
                 let dims = if get("dims") >= 3.0 { 1.5 } else { 1.0 };
@@ -108,15 +154,20 @@ pub fn estimate(graph: &Graph, output: Option<&str>, pixels: f64) -> Option<Cost
             "random_table" => (1.0, get("size") * get("size")),
             _ => (1.0, 0.0),
         };
+        let once = if std::mem::replace(&mut tables[i], true) {
+            0.0
+        } else {
+            once
+        };
+        let px = px * times;
         cost.per_pixel += px;
         cost.once += once;
         let here = px * pixels + once;
-        if here > worst {
-            worst = here;
+        if here > *worst {
+            *worst = here;
             cost.dominant = Some((node.name.clone(), node.spec.name));
         }
     }
-    Some(cost)
 }
 
 /// Parses a `--budget` value: a positive number of samples (`1e12`,

@@ -592,7 +592,87 @@ fn cases() -> Vec<(&'static str, String, Reference, f32)> {
         n * 0.5 + Vec3::splat(0.5)
     }), 1e-5));
     table_cases(&mut v);
+    derived_cases(&mut v);
     v
+}
+
+/// The derived maps, against sums of the library's Perlin noise at the
+/// documented offsets.
+fn derived_cases(v: &mut Vec<(&'static str, String, Reference, f32)>) {
+    let perlin = || {
+        Perlin::new(PerlinParams::<2> {
+            seed: Seed(5),
+            frequency: 2.0,
+            ..Default::default()
+        })
+        .unwrap()
+    };
+    let h = "{ type = \"perlin\", frequency = 2, seed = 5 }";
+    let pn = perlin();
+    v.push((
+        "slope",
+        format!("[nodes.out]\ntype = \"slope\"\nheight = {h}\nscale = 0.5\nmode = \"degrees\""),
+        Box::new(move |p| {
+            let g = pn.sample_grad64(xy(p)).grad;
+            s((0.5 * g.length()).atan().to_degrees())
+        }),
+        1e-5,
+    ));
+    let pn = perlin();
+    v.push((
+        "curvature",
+        format!("[nodes.out]\ntype = \"curvature\"\nheight = {h}\nradius = 0.1\nstrength = 2"),
+        Box::new(move |p| {
+            let q = xy(p);
+            let ring: f64 = (0..8)
+                .map(|k| {
+                    let t = std::f64::consts::TAU * f64::from(k) / 8.0;
+                    f64::from(pn.sample64(q + 0.1 * DVec2::new(t.cos(), t.sin())))
+                })
+                .sum::<f64>()
+                / 8.0;
+            s((2.0 * (f64::from(pn.sample64(q)) - ring)).clamp(-1.0, 1.0) as f32)
+        }),
+        1e-5,
+    ));
+    let pn = perlin();
+    v.push(("ambient_occlusion", format!("[nodes.out]\ntype = \"ambient_occlusion\"\nheight = {h}\nradius = 0.2\ndirections = 4\nsteps = 5\nscale = 0.5\nstrength = 1.5"), Box::new(move |p| {
+        let q = xy(p);
+        let h0 = f64::from(pn.sample64(q));
+        let occ: f64 = (0..4)
+            .map(|j| {
+                let t = std::f64::consts::TAU * (f64::from(j) + 0.5) / 4.0;
+                let m = (1..=5)
+                    .map(|k| {
+                        let d = 0.2 * f64::from(k) / 5.0;
+                        let hk = f64::from(pn.sample64(q + d * DVec2::new(t.cos(), t.sin())));
+                        0.5 * (hk - h0) / d
+                    })
+                    .fold(0.0, f64::max);
+                m / (1.0 + m * m).sqrt()
+            })
+            .sum::<f64>()
+            / 4.0;
+        s((1.0 - 1.5 * occ).clamp(0.0, 1.0) as f32)
+    }), 1e-5));
+    let pn = perlin();
+    v.push((
+        "blur",
+        format!("[nodes.out]\ntype = \"blur\"\ninput = {h}\nradius = 0.05\ntaps = 3"),
+        Box::new(move |p| {
+            let w: Vec<f64> = (-3..=3).map(|i| (-0.5 * f64::from(i * i)).exp()).collect();
+            let sum: f64 = w.iter().sum();
+            let mut acc = 0.0;
+            for (j, wj) in w.iter().enumerate() {
+                for (i, wi) in w.iter().enumerate() {
+                    let d = DVec2::new(i as f64 - 3.0, j as f64 - 3.0) * 0.05;
+                    acc += wi * wj / (sum * sum) * f64::from(pn.sample64(xy(p) + d));
+                }
+            }
+            s(acc as f32)
+        }),
+        1e-5,
+    ));
 }
 
 /// Table nodes (image, random_table, reaction-diffusion) and the inverse

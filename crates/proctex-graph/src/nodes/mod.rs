@@ -4,6 +4,7 @@
 pub mod basic;
 pub mod cellular;
 pub mod color;
+pub mod derived;
 pub mod domain;
 pub mod field;
 pub mod levels;
@@ -44,5 +45,6 @@ pub(crate) const GROUPS: &[&[NodeSpec]] = &[
     seed::SPECS,
     color::SPECS,
     normal::SPECS,
+    derived::SPECS,
     time::SPECS,
 ];
