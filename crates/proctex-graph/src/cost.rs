@@ -16,6 +16,7 @@
 //! | `gray_scott`, `turing` | 1 | `steps x width x height` (x 2 for `turing`) |
 //! | `fourier` | 1 | `4 x size^2 x log2(size)` |
 //! | `random_table`, `white_table` | 1 | `size^2` (`white_table`: none) |
+//! | `erosion` | 1 | `9 size^2 thermal_iterations + droplets lifetime (4 + (2 radius - 1)^2)`, plus its input's per-pixel cost x `size^2` |
 //! | `slope` | 2 x its input | |
 //! | `curvature` | 9 x its input | |
 //! | `ambient_occlusion` | `(1 + directions x steps)` x its input | |
@@ -125,7 +126,23 @@ fn walk(
             Arg::Ref(r) => Some(*r),
             _ => None,
         });
-        if let Some(k) = crate::nodes::derived::taps(node.spec.name, get) {
+        if node.spec.name == "erosion" {
+            // The input is evaluated once per grid texel, at compile time.
+            let mut grid = Cost {
+                per_pixel: 0.0,
+                once: 0.0,
+                dominant: None,
+            };
+            let mut w = -1.0;
+            for (n, r) in refs.enumerate() {
+                if n == 0 {
+                    walk(graph, r, 1.0, pixels, tables, &mut grid, &mut w);
+                } else {
+                    stack.push(r);
+                }
+            }
+            cost.once += grid.per_pixel * get("size") * get("size") + grid.once;
+        } else if let Some(k) = crate::nodes::derived::taps(node.spec.name, get) {
             // The input (its first parameter) is a program of its own,
             // evaluated k times per pixel; the domain is read once.
             for (n, r) in refs.enumerate() {
@@ -152,6 +169,17 @@ fn walk(
                 (1.0, 4.0 * n * n * n.log2().max(1.0))
             }
             "random_table" => (1.0, get("size") * get("size")),
+            "erosion" => {
+                let r = 2.0 * get("radius") - 1.0;
+                let n = get("size");
+                (
+                    1.0,
+                    9.0 * n * n * int(graph, i, "thermal_iterations").unwrap_or(0.0)
+                        + int(graph, i, "droplets").unwrap_or(0.0)
+                            * get("lifetime")
+                            * (4.0 + r * r),
+                )
+            }
             _ => (1.0, 0.0),
         };
         let once = if std::mem::replace(&mut tables[i], true) {

@@ -655,6 +655,30 @@ fn derived_cases(v: &mut Vec<(&'static str, String, Reference, f32)>) {
             / 4.0;
         s((1.0 - 1.5 * occ).clamp(0.0, 1.0) as f32)
     }), 1e-5));
+    // Erosion: the library run on the Perlin grid over [0, 3)^2, bicubic, clamped.
+    let pn = perlin();
+    let n = 16usize;
+    let mut grid: Vec<f32> = (0..n * n)
+        .map(|i| {
+            pn.sample64(DVec2::new(
+                (0.5 + (i % n) as f64) * 3.0 / n as f64,
+                (0.5 + (i / n) as f64) * 3.0 / n as f64,
+            ))
+        })
+        .collect();
+    let e = proctex::erosion::Erosion {
+        droplets: 300,
+        thermal_iterations: 3,
+        talus: 40f64.to_radians().tan() * (3.0 / 16.0) / 0.5,
+        ..Default::default()
+    };
+    e.run(&mut grid, n, false, Seed(9), &|_| {}).unwrap();
+    let et = TableTexture::new(
+        proctex::table::Texture::from_grey(n, n, grid).unwrap(),
+        Filter::Bicubic,
+        WrapMode::uniform(Wrap::Clamp),
+    );
+    v.push(("erosion", format!("[nodes.out]\ntype = \"erosion\"\nheight = {h}\nsize = 16\nextent = 3\nscale = 0.5\ntalus_angle = 40\nthermal_iterations = 3\ndroplets = 300\nseed = 9"), Box::new(move |p| s(Field::<DVec2>::sample64(&et, xy(p) / 3.0))), 1e-6));
     let pn = perlin();
     v.push((
         "blur",

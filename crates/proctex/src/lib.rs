@@ -24,6 +24,7 @@
 //! - [`table`]: image (table) textures, wrap modes, interpolation, mipmaps;
 //! - [`mapping`]: inverse mapping functions;
 //! - [`reaction`]: reaction-diffusion tables;
+//! - [`erosion`]: hydraulic and thermal erosion of a height grid;
 //! - [`bump`]: Blinn's bump mapping;
 //! - [`input`]: bounded reading of input files and decode memory budgets;
 //! - [`warp`]: domain warping (gradient, fractal and nested warps).
@@ -33,6 +34,7 @@
 pub mod bump;
 pub mod color;
 pub mod encode;
+pub mod erosion;
 pub mod field;
 pub mod fractal;
 pub mod hash;

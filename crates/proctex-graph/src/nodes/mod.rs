@@ -6,6 +6,7 @@ pub mod cellular;
 pub mod color;
 pub mod derived;
 pub mod domain;
+pub mod erosion;
 pub mod field;
 pub mod levels;
 pub mod mapping;
@@ -33,6 +34,7 @@ pub(crate) const GROUPS: &[&[NodeSpec]] = &[
     noise::FRACTAL_SPECS,
     spectral::SPECS,
     table::SPECS,
+    erosion::SPECS,
     pattern::SPECS,
     basic::SPECS,
     solid::SPECS,

@@ -384,4 +384,11 @@ fn costs_multiply_the_input() {
     let g = graph("[nodes.t]\ntype = \"gray_scott\"\nsteps = 10\nwidth = 16\nheight = 16\n[nodes.o]\ntype = \"blur\"\ninput = \"t\"\ntaps = 1\n").unwrap();
     let c = crate::cost::estimate(&g, None, 1.0).unwrap();
     assert_eq!((c.per_pixel, c.once), (9.0 + 1.0, 2560.0));
+    // Erosion: its input once per texel, the sweeps and drops once.
+    let g = graph(&format!("{FBM}[nodes.o]\ntype = \"erosion\"\nheight = \"h\"\nsize = 32\ndroplets = 100\nlifetime = 10\nradius = 3\nthermal_iterations = 2\n")).unwrap();
+    let c = crate::cost::estimate(&g, None, 1.0).unwrap();
+    assert_eq!(
+        (c.per_pixel, c.once),
+        (1.0, 9.0 * 1024.0 * 2.0 + 100.0 * 10.0 * 29.0 + 4.0 * 1024.0)
+    );
 }
