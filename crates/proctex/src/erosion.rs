@@ -11,8 +11,10 @@
 //! (bilinear gradient), its capacity is `max(-dh, min_slope) speed water
 //! capacity`; below capacity it erodes `erosion x` the deficit (never more
 //! than the height drop) from a disc of `radius` texels, above it deposits
-//! `deposition x` the excess bilinearly at its cell; then `speed =
-//! sqrt(max(speed^2 + dh gravity, 0))` and `water *= 1 - evaporation`. A
+//! `deposition x` the excess bilinearly at its cell (climbing, it fills the
+//! pit behind it, at most `dh`); then `speed = sqrt(max(speed^2 - dh
+//! gravity, 0))` (faster downhill, as in Beyer; Lague's code adds `dh`,
+//! which slows drops going down) and `water *= 1 - evaporation`. A
 //! drop dies after `lifetime` steps, when it stops, or when it leaves a
 //! non-periodic grid.
 //!
@@ -242,7 +244,7 @@ impl Erosion {
                     }
                 }
             }
-            speed = (speed * speed + dh * self.gravity as f32).max(0.0).sqrt();
+            speed = (speed * speed - dh * self.gravity as f32).max(0.0).sqrt();
             water *= 1.0 - self.evaporation as f32;
             pos = next;
             if water < 1e-4 {
