@@ -363,7 +363,7 @@ const LENGTH: Range = Range::open_closed(0.0, 1e6);
 const SCALE: ParamSpec = p::cnum(
     "scale",
     Range::closed(0.0, 1e9),
-    1.0,
+    0.1,
     "domain units per unit of height: the rise of h = 1 (0.1: a height range of 1 is a tenth of a domain unit tall)",
 );
 
@@ -419,7 +419,7 @@ pub const SPECS: &[NodeSpec] = &[
             p::cnum("radius", LENGTH, 0.05, "how far the horizon is searched, in domain units"),
             p::int("directions", 1, 64, 8, "directions searched (evenly spaced, half a step off the axes)"),
             p::int("steps", 1, 64, 8, "samples per direction, evenly spaced up to `radius`"),
-            ParamSpec { default: crate::spec::DefaultValue::Num(0.1), ..SCALE },
+            SCALE,
             p::cnum("strength", Range::closed(0.0, 1e6), 1.0, "multiplies the occlusion (1 - strength x mean sin(horizon angle)), clamped to [0, 1]"),
         ],
         tiling: Tiling::Transparent,

@@ -208,7 +208,7 @@ pub const SPECS: &[NodeSpec] = &[NodeSpec {
         p::SEED,
         p::int_in("size", Erosion::SIDE, 256, "grid side in texels (cost grows with size^2 x thermal_iterations and with droplets x lifetime)"),
         p::cnum("extent", Range::open_closed(0.0, 1e6), 1.0, "side of the domain square the grid covers, in domain units; under --tileable it must equal the tile"),
-        p::cnum("scale", Range::open_closed(0.0, 1e9), 0.2, "domain units per unit of height, to turn the talus angle into a height step"),
+        p::cnum("scale", Range::open_closed(0.0, 1e9), 0.1, "domain units per unit of height (as for slope and ambient_occlusion), to turn the talus angle into a height step"),
         p::cnum("talus_angle", Range::closed(0.0, 89.0), 30.0, "degrees: steeper slopes crumble in the thermal sweeps"),
         p::int_in("thermal_iterations", Erosion::THERMAL_ITERATIONS, E.thermal_iterations as i64, "thermal sweeps (0: none)"),
         p::int_in("droplets", Erosion::DROPLETS, 50_000, "water drops (0: no hydraulic erosion; about one per texel for visible channels)"),
@@ -275,7 +275,7 @@ mod tests {
         let e = Erosion {
             droplets: 2000,
             thermal_iterations: 5,
-            talus: 30f64.to_radians().tan() / 32.0 / 0.2,
+            talus: 30f64.to_radians().tan() / 32.0 / 0.1,
             ..Erosion::DEFAULT
         };
         e.run(&mut want, n, false, proctex::Seed(2), &|_| {})

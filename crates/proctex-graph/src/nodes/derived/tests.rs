@@ -70,7 +70,7 @@ fn slope_of_a_ramp_is_known() {
     }
     // The bowl: |grad| = 4 r, analytic through the mul/add chain.
     let p = ok(&format!(
-        "{BOWL}[nodes.o]\ntype = \"slope\"\nheight = \"h\"\nmode = \"magnitude\"\n"
+        "{BOWL}[nodes.o]\ntype = \"slope\"\nheight = \"h\"\nscale = 1.0\nmode = \"magnitude\"\n"
     ));
     for q in grid(4, -1.0, 1.0) {
         let v = one(&p, q.x, q.y);
@@ -83,7 +83,7 @@ fn slope_of_a_ramp_is_known() {
 /// differences: the slope of a blurred ramp is still the ramp's.
 #[test]
 fn slope_falls_back_to_central_differences() {
-    let p = ok(&format!("{RAMP}[nodes.b]\ntype = \"blur\"\ninput = \"h\"\nradius = 0.05\n[nodes.o]\ntype = \"slope\"\nheight = \"b\"\nmode = \"magnitude\"\n"));
+    let p = ok(&format!("{RAMP}[nodes.b]\ntype = \"blur\"\ninput = \"h\"\nradius = 0.05\n[nodes.o]\ntype = \"slope\"\nheight = \"b\"\nscale = 1.0\nmode = \"magnitude\"\n"));
     for v in at(&p, &grid(4, 0.0, 1.0)) {
         assert!((v - 0.5).abs() < 1e-3, "{v}");
     }
@@ -391,4 +391,38 @@ fn costs_multiply_the_input() {
         (c.per_pixel, c.once),
         (1.0, 9.0 * 1024.0 * 2.0 + 100.0 * 10.0 * 29.0 + 4.0 * 1024.0)
     );
+}
+
+/// A window of a bake equals the same pixels of the whole bake, and the
+/// input is evaluated at the row's time: at time 0.7 an animated height's
+/// map is that of the height frozen at w = 0.7.
+#[test]
+fn windows_and_time_reach_the_input() {
+    let body = |w: &str| {
+        format!("[nodes.t]\ntype = \"time\"\n[nodes.h]\ntype = \"fbm\"\nfrequency = 3.0\noctaves = 3\nw = {w}\n[nodes.o]\ntype = \"ambient_occlusion\"\nheight = \"h\"\nradius = 0.1\nsteps = 3\ndirections = 4\nscale = 1.0\n")
+    };
+    let p = ok(&body("\"t\""));
+    let n = 24;
+    let fr = Frame::of_image(1.0, n, n);
+    let t = crate::time::Time::at(0.7);
+    let full = Bake::new(&p, n, n, fr).at_time(t).image_rgb();
+    let w = crate::window::Window {
+        x0: 5,
+        y0: 3,
+        width: 11,
+        height: 9,
+    };
+    let win = Bake::window(&p, n, n, fr, w)
+        .unwrap()
+        .at_time(t)
+        .image_rgb();
+    let n = n as usize;
+    for j in 0..9 {
+        for i in 0..11 {
+            assert_eq!(win[j * 11 + i], full[(j + 3) * n + i + 5], "{i} {j}");
+        }
+    }
+    let frozen = ok(&body("0.7"));
+    assert_eq!(Bake::new(&frozen, 24, 24, fr).image_rgb(), full);
+    assert_ne!(Bake::new(&p, 24, 24, fr).image_rgb(), full);
 }
