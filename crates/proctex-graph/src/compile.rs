@@ -60,6 +60,11 @@ pub struct Rows {
     pub base: Vec<DVec3>,
     /// The time the row is evaluated at (`time` nodes, 4D `w = "time"`).
     pub time: Time,
+    /// Added to a row's base coordinates (`(x0 + i dx) + shift.x`, `y +
+    /// shift.y`) before any finite-difference offset: zero except in rows
+    /// an op evaluates at offsets of its own row
+    /// ([`Program::rows_scalar_shifted`]).
+    pub shift: DVec2,
 }
 
 impl Rows {
@@ -966,10 +971,13 @@ impl Op for BaseOp {
     fn run(&self, r: &mut Rows) {
         let mut o = r.take_p(self.out);
         if r.base.is_empty() {
-            let y = r.y + self.off.y;
+            // With `shift` zero these are `(x0 + i dx) + off.x` and `y +
+            // off.y` bit for bit (adding 0.0 only turns -0.0 into 0.0).
+            let y = (r.y + r.shift.y) + self.off.y;
             let z = r.z.unwrap_or(self.z);
             for (i, p) in o.iter_mut().enumerate() {
-                *p = DVec3::new(r.x0 + i as f64 * r.dx + self.off.x, y, z);
+                let x = (r.x0 + i as f64 * r.dx) + r.shift.x;
+                *p = DVec3::new(x + self.off.x, y, z);
             }
         } else {
             // The one-sample row at `q` (`x0 = q.x`, `dx = 0`), point by
@@ -1188,6 +1196,7 @@ impl Program {
             z: None,
             base: Vec::new(),
             time: Time::ZERO,
+            shift: DVec2::ZERO,
         };
         for &i in &self.s_grad {
             r.sg[i] = vec![Vec2::ZERO; len];
@@ -1275,6 +1284,49 @@ impl Program {
             |prog, r, o: &mut [f32]| prog.read_scalar(r, o),
             out,
         );
+    }
+
+    /// Evaluates rows of `n = out.len() / shifts.len()` samples at
+    /// `((x0 + i dx) + shift.x, y + shift.y)` for each shift in turn (row
+    /// `k` into `out[k n..(k + 1) n]`), with `z` and `time`: the same bits
+    /// as [`Program::points_scalar_at`] at the points `p_i + shift` where
+    /// `p_i = ((x0 + i dx) + 0.0, y + 0.0, z)`, through the row kernels.
+    /// For ops that read their input around their own row
+    /// (`nodes/derived.rs`).
+    pub fn rows_scalar_shifted(
+        &self,
+        row: (f64, f64, f64),
+        z: f64,
+        time: Time,
+        shifts: &[DVec2],
+        out: &mut [f32],
+    ) {
+        let n = out.len() / shifts.len().max(1);
+        self.with_scratch(n, Some(z), |r| {
+            let before = r.time;
+            r.time = time;
+            r.base.clear();
+            for (s, o) in shifts.iter().zip(out.chunks_mut(n)) {
+                r.shift = *s;
+                self.run_row(r, row.0, row.1, row.2);
+                self.read_scalar(r, o);
+            }
+            r.shift = DVec2::ZERO;
+            r.time = before;
+        });
+    }
+
+    /// [`Program::rows_scalar_shifted`] for a colour output, one row
+    /// without a shift.
+    pub fn row_rgb_at(&self, row: (f64, f64, f64), z: f64, time: Time, out: &mut [Vec3]) {
+        self.with_scratch(out.len(), Some(z), |r| {
+            let before = r.time;
+            r.time = time;
+            r.base.clear();
+            self.run_row(r, row.0, row.1, row.2);
+            self.read_rgb(r, out);
+            r.time = before;
+        });
     }
 
     fn points_timed<T>(

@@ -10,7 +10,11 @@
 //! tile. The input is compiled as a program of its own
 //! ([`Builder::input_field`]) and evaluated at the offset points with the
 //! row's `z` (from the domain point) and time; a row and the same points
-//! one at a time give the same bits.
+//! one at a time give the same bits. When the domain is the image's own
+//! row, each offset is one shifted row of the input
+//! ([`Program::rows_scalar_shifted`], the SIMD row kernels, the same bits
+//! as its points); any other domain (warped, a finite-difference copy,
+//! arbitrary points) goes through the point batch.
 //!
 //! **Tileable when the input is.** The input program keeps `--tileable`,
 //! so the offset samples come from the periodic input and the map repeats
@@ -61,9 +65,49 @@ struct Neighbourhood<C> {
     c: C,
 }
 
+/// Whether domain points `p` are the plain row `((x0 + i dx) + 0.0, y +
+/// 0.0, p[0].z)` of `r` (the image coordinates, no base points), so that
+/// shifted rows of the input give the same bits as its points.
+fn plain_row(r: &Rows, p: &[DVec3]) -> bool {
+    let y = (r.y + 0.0).to_bits();
+    r.base.is_empty()
+        && r.shift == DVec2::ZERO
+        && p.iter().enumerate().all(|(i, q)| {
+            q.x.to_bits() == ((r.x0 + i as f64 * r.dx) + 0.0).to_bits()
+                && q.y.to_bits() == y
+                && q.z.to_bits() == p[0].z.to_bits()
+        })
+}
+
+impl<C: Combine> Neighbourhood<C> {
+    /// The input as one shifted row per offset (the row kernels); the
+    /// same bits as [`Neighbourhood::run_points`].
+    fn run_rows(&self, r: &Rows, o: &mut [f32]) {
+        let n = o.len();
+        let k = self.offsets.len();
+        let z = r.p[self.pts].first().map_or(0.0, |q| q.z);
+        let mut rows = vec![0.0f32; n * k];
+        self.prog
+            .rows_scalar_shifted((r.x0, r.dx, r.y), z, r.time, &self.offsets, &mut rows);
+        let mut h = vec![0.0f32; k];
+        for (i, o) in o.iter_mut().enumerate() {
+            for (t, v) in h.iter_mut().enumerate() {
+                let x = rows[t * n + i];
+                *v = if x.is_finite() { x } else { 0.0 };
+            }
+            *o = self.c.combine(&h);
+        }
+    }
+}
+
 impl<C: Combine> Op for Neighbourhood<C> {
     fn run(&self, r: &mut Rows) {
         let mut o = r.take_s(self.out);
+        if plain_row(r, &r.p[self.pts]) {
+            self.run_rows(r, &mut o);
+            r.s[self.out] = o;
+            return;
+        }
         let n = self.offsets.len();
         let mut at = Vec::with_capacity(BLOCK * n);
         let mut h = vec![0.0f32; BLOCK * n];
@@ -168,9 +212,14 @@ impl Slope {
 impl Op for Slope {
     fn run(&self, r: &mut Rows) {
         let mut o = r.take_s(self.out);
-        let at = r.p[self.pts].clone();
-        let mut g = vec![Vec3::ZERO; at.len()];
-        self.grad.points_rgb_at(&at, r.time, &mut g);
+        let mut g = vec![Vec3::ZERO; o.len()];
+        if plain_row(r, &r.p[self.pts]) {
+            let z = r.p[self.pts].first().map_or(0.0, |q| q.z);
+            self.grad.row_rgb_at((r.x0, r.dx, r.y), z, r.time, &mut g);
+        } else {
+            let at = r.p[self.pts].clone();
+            self.grad.points_rgb_at(&at, r.time, &mut g);
+        }
         for (o, g) in o.iter_mut().zip(&g) {
             *o = self.value(*g);
         }

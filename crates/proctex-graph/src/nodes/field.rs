@@ -374,6 +374,7 @@ mod tests {
             z: None,
             base: Vec::new(),
             time: crate::time::Time::ZERO,
+            shift: glam::DVec2::ZERO,
         };
         Sample2 {
             field: Box::new(f2),
@@ -455,6 +456,7 @@ mod tests {
             z: None,
             base: Vec::new(),
             time: crate::time::Time::ZERO,
+            shift: glam::DVec2::ZERO,
         }
     }
 

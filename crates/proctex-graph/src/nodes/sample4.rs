@@ -170,6 +170,7 @@ mod tests {
             z: None,
             base: Vec::new(),
             time,
+            shift: glam::DVec2::ZERO,
         }
     }
 
