@@ -59,8 +59,8 @@ pub struct Erosion {
     pub evaporation: f64,
     /// Erosion brush radius in texels (1: the drop's cell only).
     pub radius: u32,
-    /// Heights per texel that count as a drop (`gravity` in the speed
-    /// update, 4: typical).
+    /// How much a fall in height speeds a drop up (`speed^2 - dh
+    /// gravity`; 4: typical; not a node parameter).
     pub gravity: f64,
     /// Thermal sweeps (0 skips thermal erosion).
     pub thermal_iterations: u32,
