@@ -60,6 +60,11 @@ pub struct Rows {
     pub base: Vec<DVec3>,
     /// The time the row is evaluated at (`time` nodes, 4D `w = "time"`).
     pub time: Time,
+    /// Added to a row's base coordinates (`(x0 + i dx) + shift.x`, `y +
+    /// shift.y`) before any finite-difference offset: zero except in rows
+    /// an op evaluates at offsets of its own row
+    /// ([`Program::rows_scalar_shifted`]).
+    pub shift: DVec2,
 }
 
 impl Rows {
@@ -330,6 +335,9 @@ pub struct Builder<'g> {
     seed_shift: u64,
     /// The z extent that must tile (a tileable volume), if any.
     tile_depth: Option<f64>,
+    /// Input programs built by [`Builder::input_field`], by (node,
+    /// gradient, seed shift): one per compilation, whatever the variant.
+    fields: HashMap<(usize, bool, u64), Arc<Program>>,
 }
 
 /// Inputs that their node compiles itself (via [`Builder::gradient_of`]).
@@ -338,6 +346,11 @@ const LAZY: &[(&str, &str)] = &[
     ("gradient", "height"),
     ("cellular", "lookup"),
     ("seed_offset", "input"),
+    ("slope", "height"),
+    ("curvature", "height"),
+    ("ambient_occlusion", "height"),
+    ("blur", "input"),
+    ("erosion", "height"),
 ];
 
 /// Deepest reference chain accepted.
@@ -766,6 +779,7 @@ impl<'g> Builder<'g> {
             cache: HashMap::new(),
             seed_shift,
             tile_depth,
+            fields: HashMap::new(),
         }
     }
 
@@ -839,6 +853,71 @@ impl Builder<'_> {
         )))
     }
 
+    /// A program of its own for scalar input `name` of the node being
+    /// built, for ops that evaluate it at offset points (the derived maps
+    /// of `nodes/derived.rs`). Unlike [`Builder::input_program`] it keeps
+    /// the compilation's options, `--tileable` included, so the offset
+    /// samples come from the periodic input; it shares this compilation's
+    /// table cache and is built once per compilation (every evaluation
+    /// variant of the node gets the same program). With `gradient`, the
+    /// program's output is the colour `(dh/dx, dh/dy, 0)`, analytic where
+    /// the input supports it, else central differences (as
+    /// [`Builder::gradient_of`]). None when the input is absent.
+    ///
+    /// # Errors
+    /// When the input fails to build (its problems are reported against
+    /// its own nodes).
+    pub fn input_field(
+        &mut self,
+        args: &Args,
+        name: &str,
+        gradient: bool,
+    ) -> Result<Option<Arc<Program>>, BuildError> {
+        let i = args.idx(name, |k| matches!(k, ParamKind::Input(_)));
+        let Some(Arg::Ref(t)) = args.node.args.get(i) else {
+            return Ok(None);
+        };
+        let key = (*t, gradient, self.seed_shift);
+        if let Some(p) = self.fields.get(&key) {
+            return Ok(Some(Arc::clone(p)));
+        }
+        let graph = self.graph;
+        let mut b = Builder::new(
+            graph,
+            self.opts,
+            self.depth,
+            self.seed_shift,
+            self.tile_depth,
+        );
+        b.cache = std::mem::take(&mut self.cache);
+        b.fields = std::mem::take(&mut self.fields);
+        let slot = if gradient {
+            b.node_with_gradient(*t).map(|(h, _)| {
+                let out = b.color();
+                b.push(GradientRgb { h, out });
+                Slot {
+                    ty: ValueType::Color,
+                    idx: out,
+                }
+            })
+        } else {
+            b.node(*t)
+        };
+        self.cache = std::mem::take(&mut b.cache);
+        self.fields = std::mem::take(&mut b.fields);
+        if slot.is_err() || !b.errors.is_empty() {
+            self.errors.append(&mut b.errors);
+            return Err(BuildError::InputFailed);
+        }
+        let slot = slot.unwrap_or(Slot {
+            ty: ValueType::Scalar,
+            idx: 0,
+        });
+        let p = Arc::new(b.into_program(slot, graph.nodes[*t].name.clone(), false));
+        self.fields.insert(key, Arc::clone(&p));
+        Ok(Some(p))
+    }
+
     /// The slot of scalar input `name` built with every seed in its
     /// subgraph shifted by `offset` (the `seed_offset` node): the input is
     /// compiled again for each shift, so the same node inside and outside
@@ -897,10 +976,13 @@ impl Op for BaseOp {
     fn run(&self, r: &mut Rows) {
         let mut o = r.take_p(self.out);
         if r.base.is_empty() {
-            let y = r.y + self.off.y;
+            // With `shift` zero these are `(x0 + i dx) + off.x` and `y +
+            // off.y` bit for bit (adding 0.0 only turns -0.0 into 0.0).
+            let y = (r.y + r.shift.y) + self.off.y;
             let z = r.z.unwrap_or(self.z);
             for (i, p) in o.iter_mut().enumerate() {
-                *p = DVec3::new(r.x0 + i as f64 * r.dx + self.off.x, y, z);
+                let x = (r.x0 + i as f64 * r.dx) + r.shift.x;
+                *p = DVec3::new(x + self.off.x, y, z);
             }
         } else {
             // The one-sample row at `q` (`x0 = q.x`, `dx = 0`), point by
@@ -949,6 +1031,23 @@ impl Op for FdOp {
     }
     fn analytic(&self) -> bool {
         true
+    }
+}
+
+/// `(dh/dx, dh/dy, 0)` of a scalar slot with gradients, as a colour (the
+/// output of a gradient [`Builder::input_field`]).
+struct GradientRgb {
+    h: usize,
+    out: usize,
+}
+
+impl Op for GradientRgb {
+    fn run(&self, r: &mut Rows) {
+        let mut o = r.take_c(self.out);
+        for (v, g) in o.iter_mut().zip(&r.sg[self.h]) {
+            *v = Vec3::new(g.x, g.y, 0.0);
+        }
+        r.c[self.out] = o;
     }
 }
 
@@ -1148,6 +1247,7 @@ impl Program {
             z: None,
             base: Vec::new(),
             time: Time::ZERO,
+            shift: DVec2::ZERO,
         };
         for &i in &self.s_grad {
             r.sg[i] = vec![Vec2::ZERO; len];
@@ -1213,6 +1313,93 @@ impl Program {
             |prog, r, o: &mut [f32]| prog.read_scalar(r, o),
             out,
         );
+    }
+
+    /// [`Program::points_rgb`] with `z` taken from every point (as for a
+    /// solid) and the rows evaluated at `time` (an op evaluating an input
+    /// program at points it computes passes its own row's time on).
+    pub fn points_rgb_at(&self, points: &[DVec3], time: Time, out: &mut [Vec3]) {
+        self.points_timed(
+            points,
+            time,
+            |prog, r, o: &mut [Vec3]| prog.read_rgb(r, o),
+            out,
+        );
+    }
+
+    /// [`Program::points_rgb_at`] for a scalar output.
+    pub fn points_scalar_at(&self, points: &[DVec3], time: Time, out: &mut [f32]) {
+        self.points_timed(
+            points,
+            time,
+            |prog, r, o: &mut [f32]| prog.read_scalar(r, o),
+            out,
+        );
+    }
+
+    /// Evaluates rows of `n = out.len() / shifts.len()` samples at
+    /// `((x0 + i dx) + shift.x, y + shift.y)` for each shift in turn (row
+    /// `k` into `out[k n..(k + 1) n]`), with `z` and `time`: the same bits
+    /// as [`Program::points_scalar_at`] at the points `p_i + shift` where
+    /// `p_i = ((x0 + i dx) + 0.0, y + 0.0, z)`, through the row kernels.
+    /// For ops that read their input around their own row
+    /// (`nodes/derived.rs`).
+    pub fn rows_scalar_shifted(
+        &self,
+        row: (f64, f64, f64),
+        z: f64,
+        time: Time,
+        shifts: &[DVec2],
+        out: &mut [f32],
+    ) {
+        let n = out.len() / shifts.len().max(1);
+        self.with_scratch(n, Some(z), |r| {
+            let before = r.time;
+            r.time = time;
+            r.base.clear();
+            for (s, o) in shifts.iter().zip(out.chunks_mut(n)) {
+                r.shift = *s;
+                self.run_row(r, row.0, row.1, row.2);
+                self.read_scalar(r, o);
+            }
+            r.shift = DVec2::ZERO;
+            r.time = before;
+        });
+    }
+
+    /// [`Program::rows_scalar_shifted`] for a colour output, one row
+    /// without a shift.
+    pub fn row_rgb_at(&self, row: (f64, f64, f64), z: f64, time: Time, out: &mut [Vec3]) {
+        self.with_scratch(out.len(), Some(z), |r| {
+            let before = r.time;
+            r.time = time;
+            r.base.clear();
+            self.run_row(r, row.0, row.1, row.2);
+            self.read_rgb(r, out);
+            r.time = before;
+        });
+    }
+
+    fn points_timed<T>(
+        &self,
+        points: &[DVec3],
+        time: Time,
+        read: impl Fn(&Program, &Rows, &mut [T]),
+        out: &mut [T],
+    ) {
+        const CHUNK: usize = 256;
+        for (pts, out) in points.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
+            self.with_scratch(pts.len(), Some(0.0), |r| {
+                let before = r.time;
+                r.time = time;
+                r.base.clear();
+                r.base.extend_from_slice(pts);
+                self.run_row(r, 0.0, 0.0, 0.0);
+                read(self, r, out);
+                r.base.clear();
+                r.time = before;
+            });
+        }
     }
 
     fn points_with<T>(

@@ -592,7 +592,111 @@ fn cases() -> Vec<(&'static str, String, Reference, f32)> {
         n * 0.5 + Vec3::splat(0.5)
     }), 1e-5));
     table_cases(&mut v);
+    derived_cases(&mut v);
     v
+}
+
+/// The derived maps, against sums of the library's Perlin noise at the
+/// documented offsets.
+fn derived_cases(v: &mut Vec<(&'static str, String, Reference, f32)>) {
+    let perlin = || {
+        Perlin::new(PerlinParams::<2> {
+            seed: Seed(5),
+            frequency: 2.0,
+            ..Default::default()
+        })
+        .unwrap()
+    };
+    let h = "{ type = \"perlin\", frequency = 2, seed = 5 }";
+    let pn = perlin();
+    v.push((
+        "slope",
+        format!("[nodes.out]\ntype = \"slope\"\nheight = {h}\nscale = 0.5\nmode = \"degrees\""),
+        Box::new(move |p| {
+            let g = pn.sample_grad64(xy(p)).grad;
+            s((0.5 * g.length()).atan().to_degrees())
+        }),
+        1e-5,
+    ));
+    let pn = perlin();
+    v.push((
+        "curvature",
+        format!("[nodes.out]\ntype = \"curvature\"\nheight = {h}\nradius = 0.1\nstrength = 2"),
+        Box::new(move |p| {
+            let q = xy(p);
+            let ring: f64 = (0..8)
+                .map(|k| {
+                    let t = std::f64::consts::TAU * f64::from(k) / 8.0;
+                    f64::from(pn.sample64(q + 0.1 * DVec2::new(t.cos(), t.sin())))
+                })
+                .sum::<f64>()
+                / 8.0;
+            s((2.0 * (f64::from(pn.sample64(q)) - ring)).clamp(-1.0, 1.0) as f32)
+        }),
+        1e-5,
+    ));
+    let pn = perlin();
+    v.push(("ambient_occlusion", format!("[nodes.out]\ntype = \"ambient_occlusion\"\nheight = {h}\nradius = 0.2\ndirections = 4\nsteps = 5\nscale = 0.5\nstrength = 1.5"), Box::new(move |p| {
+        let q = xy(p);
+        let h0 = f64::from(pn.sample64(q));
+        let occ: f64 = (0..4)
+            .map(|j| {
+                let t = std::f64::consts::TAU * (f64::from(j) + 0.5) / 4.0;
+                let m = (1..=5)
+                    .map(|k| {
+                        let d = 0.2 * f64::from(k) / 5.0;
+                        let hk = f64::from(pn.sample64(q + d * DVec2::new(t.cos(), t.sin())));
+                        0.5 * (hk - h0) / d
+                    })
+                    .fold(0.0, f64::max);
+                m / (1.0 + m * m).sqrt()
+            })
+            .sum::<f64>()
+            / 4.0;
+        s((1.0 - 1.5 * occ).clamp(0.0, 1.0) as f32)
+    }), 1e-5));
+    // Erosion: the library run on the Perlin grid over [0, 3)^2, bicubic, clamped.
+    let pn = perlin();
+    let n = 16usize;
+    let mut grid: Vec<f32> = (0..n * n)
+        .map(|i| {
+            pn.sample64(DVec2::new(
+                (0.5 + (i % n) as f64) * 3.0 / n as f64,
+                (0.5 + (i / n) as f64) * 3.0 / n as f64,
+            ))
+        })
+        .collect();
+    let e = proctex::erosion::Erosion {
+        droplets: 300,
+        thermal_iterations: 3,
+        talus: 40f64.to_radians().tan() * (3.0 / 16.0) / 0.5,
+        ..Default::default()
+    };
+    e.run(&mut grid, n, false, Seed(9), &|_| {}).unwrap();
+    let et = TableTexture::new(
+        proctex::table::Texture::from_grey(n, n, grid).unwrap(),
+        Filter::Bicubic,
+        WrapMode::uniform(Wrap::Clamp),
+    );
+    v.push(("erosion", format!("[nodes.out]\ntype = \"erosion\"\nheight = {h}\nsize = 16\nextent = 3\nscale = 0.5\ntalus_angle = 40\nthermal_iterations = 3\ndroplets = 300\nseed = 9"), Box::new(move |p| s(Field::<DVec2>::sample64(&et, xy(p) / 3.0))), 1e-6));
+    let pn = perlin();
+    v.push((
+        "blur",
+        format!("[nodes.out]\ntype = \"blur\"\ninput = {h}\nradius = 0.05\ntaps = 3"),
+        Box::new(move |p| {
+            let w: Vec<f64> = (-3..=3).map(|i| (-0.5 * f64::from(i * i)).exp()).collect();
+            let sum: f64 = w.iter().sum();
+            let mut acc = 0.0;
+            for (j, wj) in w.iter().enumerate() {
+                for (i, wi) in w.iter().enumerate() {
+                    let d = DVec2::new(i as f64 - 3.0, j as f64 - 3.0) * 0.05;
+                    acc += wi * wj / (sum * sum) * f64::from(pn.sample64(xy(p) + d));
+                }
+            }
+            s(acc as f32)
+        }),
+        1e-5,
+    ));
 }
 
 /// Table nodes (image, random_table, reaction-diffusion) and the inverse

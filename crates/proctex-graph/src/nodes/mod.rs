@@ -4,7 +4,9 @@
 pub mod basic;
 pub mod cellular;
 pub mod color;
+pub mod derived;
 pub mod domain;
+pub mod erosion;
 pub mod field;
 pub mod levels;
 pub mod mapping;
@@ -32,6 +34,7 @@ pub(crate) const GROUPS: &[&[NodeSpec]] = &[
     noise::FRACTAL_SPECS,
     spectral::SPECS,
     table::SPECS,
+    erosion::SPECS,
     pattern::SPECS,
     basic::SPECS,
     solid::SPECS,
@@ -44,5 +47,6 @@ pub(crate) const GROUPS: &[&[NodeSpec]] = &[
     seed::SPECS,
     color::SPECS,
     normal::SPECS,
+    derived::SPECS,
     time::SPECS,
 ];
