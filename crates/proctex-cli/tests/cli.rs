@@ -252,5 +252,35 @@ fn gallery_writes_every_preset_and_an_index() {
             index.contains(&format!("proctex bake {name} ")),
             "{name} missing from index.html"
         );
+        if !name.starts_with("mat-") {
+            continue;
+        }
+        // A material: its 2x2 albedo tile is one half-size bake repeated
+        // (the four quadrants are equal), its sphere picture and the scene
+        // it was rendered from are there.
+        let tile = image::open(dir.path().join(format!("{name}-tile.png")))
+            .unwrap()
+            .to_rgb8();
+        assert_eq!(tile.dimensions(), (16, 16), "{name}");
+        for (x, y) in (0..8).flat_map(|y| (0..8).map(move |x| (x, y))) {
+            let p = tile.get_pixel(x, y);
+            for (dx, dy) in [(8, 0), (0, 8), (8, 8)] {
+                assert_eq!(p, tile.get_pixel(x + dx, y + dy), "{name} tile at {x},{y}");
+            }
+        }
+        assert_eq!(
+            png_size(&dir.path().join(format!("{name}-sphere.png"))),
+            (16, 16),
+            "{name}"
+        );
+        let scene =
+            std::fs::read_to_string(dir.path().join(format!("{name}-sphere.toml"))).unwrap();
+        for map in ["albedo", "roughness", "ao", "normal"] {
+            assert!(
+                scene.contains(&format!("output = \"{map}\"")),
+                "{name}: {map} not in the sphere scene"
+            );
+        }
+        assert!(index.contains(&format!("{name}-sphere.png")), "{name}");
     }
 }

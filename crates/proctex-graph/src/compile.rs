@@ -634,8 +634,14 @@ impl<'g> Builder<'g> {
                 idx,
             }),
             Err(e) => {
-                let kind = match e {
+                // A refusal located at a parameter (`.at(key)`) keeps its kind.
+                let kind = match &e {
                     BuildError::NotTileable(_) => ErrorKind::NotTileable,
+                    BuildError::At { source, .. }
+                        if matches!(**source, BuildError::NotTileable(_)) =>
+                    {
+                        ErrorKind::NotTileable
+                    }
                     _ => ErrorKind::Build,
                 };
                 self.errors.push((n, kind, e));

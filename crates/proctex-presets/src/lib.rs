@@ -6,7 +6,9 @@
 //! and building it compiles the file through [`proctex_graph`], so baking
 //! the file `proctex show NAME` prints gives exactly the preset's pixels.
 //! The catalogue order (that of `proctex list`) is the lecture's: patterns,
-//! noises, fractal sums, solids, spectral noises, tables, reaction-diffusion.
+//! noises, fractal sums, solids, spectral noises, tables, reaction-diffusion,
+//! then the material sets (`mat-*`: `albedo`, `height`, `normal`,
+//! `roughness` and `ao` outputs, tileable).
 
 #![warn(missing_docs)]
 
@@ -68,6 +70,18 @@ sources!(
     "reaction-stripes",
     "reaction-labyrinth",
     "reaction-leopard",
+    "mat-stone",
+    "mat-cobblestone",
+    "mat-cracked-earth",
+    "mat-sand-dunes",
+    "mat-bark",
+    "mat-planks",
+    "mat-rust",
+    "mat-lava",
+    "mat-moss",
+    "mat-marble-tiles",
+    "mat-terrain",
+    "mat-clouds",
 );
 
 /// What building a preset takes.

@@ -177,7 +177,8 @@ fn shade_with(
     let eps = offset_eps(p);
     let origin = p + ng * eps;
     let c = m.color;
-    let mut l = scene.ambient * c * (m.kd * obj.material.ambient) + c * obj.material.emission;
+    let mut l =
+        scene.ambient * c * (m.kd * obj.material.ambient * m.ao) + c * obj.material.emission;
     for light in &scene.lights {
         let inc = light.incident(p);
         if ng.dot(inc.wi) <= 0.0 {

@@ -12,6 +12,12 @@
 //! ambient factor, `e` its emission, `n` the shininess, `m` the mirror
 //! reflectance and `Lr` the radiance along the mirror direction (one level).
 //! All in linear light.
+//!
+//! A material set (a `mat-*` preset's maps) drives the same model: `roughness`
+//! `r` replaces `kD`, `kS` and `n` by [`gloss_from_roughness`], and `ao`
+//! (ambient occlusion, 1 open) multiplies the ambient term, which is the
+//! only term standing for light from the whole hemisphere:
+//! `Lo = ka ao A kD C + ...`.
 
 use crate::texture::{Bump, ColorParam, NormalMap, ScalarParam, TexCtx};
 use glam::{DVec3, Vec3};
@@ -37,6 +43,28 @@ pub struct Material {
     pub bump: Option<Bump>,
     /// Optional tangent-space normal map (applied after the bump).
     pub normal_map: Option<NormalMap>,
+    /// Optional roughness `r` in `[0, 1]` (clamped): when present it sets
+    /// `kd`, `ks` and `shininess` at every point by
+    /// [`gloss_from_roughness`], and those three fields are ignored.
+    pub roughness: Option<ScalarParam>,
+    /// Ambient occlusion in `[0, 1]` (clamped; 1: fully open, the default),
+    /// multiplying the ambient term.
+    pub ao: ScalarParam,
+}
+
+/// Blinn-Phong `(kd, ks, shininess)` for a roughness `r` (clamped to
+/// `[0, 1]`, NaN as 1): the exponent is the usual match of a Beckmann/GGX
+/// lobe of width `alpha = r^2`, `n = 2 / alpha^2 - 2` clamped to
+/// `[1, 10000]`; the specular reflectance falls from 0.5 (polished) to 0.04
+/// (a dielectric's grazing-free minimum), `ks = 0.04 + 0.46 (1 - r)^2`, and
+/// the diffuse takes the rest, `kd = 1 - ks`, so `kd + ks = 1`.
+#[must_use]
+pub fn gloss_from_roughness(r: f32) -> (f32, f32, f32) {
+    let r = if r.is_nan() { 1.0 } else { r.clamp(0.0, 1.0) };
+    let alpha2 = (r * r * r * r).max(1e-8);
+    let shininess = (2.0 / alpha2 - 2.0).clamp(1.0, 1e4);
+    let ks = 0.04 + 0.46 * (1.0 - r) * (1.0 - r);
+    (1.0 - ks, ks, shininess)
 }
 
 impl Default for Material {
@@ -51,6 +79,8 @@ impl Default for Material {
             mirror: ScalarParam::Const(0.0),
             bump: None,
             normal_map: None,
+            roughness: None,
+            ao: ScalarParam::Const(1.0),
         }
     }
 }
@@ -70,6 +100,8 @@ pub struct Evaluated {
     pub mirror: f32,
     /// Unit shading normal (object space) after bump and normal maps.
     pub normal: DVec3,
+    /// Ambient occlusion in `[0, 1]`.
+    pub ao: f32,
 }
 
 fn clamp_or(v: f32, lo: f32, hi: f32) -> f32 {
@@ -99,13 +131,22 @@ impl Material {
             clamp_or(c.y, 0.0, 1e4),
             clamp_or(c.z, 0.0, 1e4),
         );
+        let (kd, ks, shininess) = match &self.roughness {
+            Some(r) => gloss_from_roughness(r.eval(ctx)),
+            None => (
+                clamp_or(self.kd.eval(ctx), 0.0, 1.0),
+                clamp_or(self.ks.eval(ctx), 0.0, 1.0),
+                clamp_or(self.shininess.eval(ctx), 1.0, 1e4),
+            ),
+        };
         Evaluated {
             color: c,
-            kd: clamp_or(self.kd.eval(ctx), 0.0, 1.0),
-            ks: clamp_or(self.ks.eval(ctx), 0.0, 1.0),
-            shininess: clamp_or(self.shininess.eval(ctx), 1.0, 1e4),
+            kd,
+            ks,
+            shininess,
             mirror: clamp_or(self.mirror.eval(ctx), 0.0, 1.0),
             normal: n,
+            ao: clamp_or(self.ao.eval(ctx), 0.0, 1.0),
         }
     }
 
@@ -130,8 +171,23 @@ impl Material {
             p.eval_batch(ctxs, &mut v);
             v
         };
-        let (kd, ks) = (scalar(&self.kd), scalar(&self.ks));
-        let (shininess, mirror) = (scalar(&self.shininess), scalar(&self.mirror));
+        let gloss: Vec<(f32, f32, f32)> = match &self.roughness {
+            Some(r) => scalar(r).into_iter().map(gloss_from_roughness).collect(),
+            None => {
+                let (kd, ks) = (scalar(&self.kd), scalar(&self.ks));
+                let shininess = scalar(&self.shininess);
+                (0..k)
+                    .map(|i| {
+                        (
+                            clamp_or(kd[i], 0.0, 1.0),
+                            clamp_or(ks[i], 0.0, 1.0),
+                            clamp_or(shininess[i], 1.0, 1e4),
+                        )
+                    })
+                    .collect()
+            }
+        };
+        let (mirror, ao) = (scalar(&self.mirror), scalar(&self.ao));
         (0..k)
             .map(|i| Evaluated {
                 color: Vec3::new(
@@ -139,11 +195,12 @@ impl Material {
                     clamp_or(c[i].y, 0.0, 1e4),
                     clamp_or(c[i].z, 0.0, 1e4),
                 ),
-                kd: clamp_or(kd[i], 0.0, 1.0),
-                ks: clamp_or(ks[i], 0.0, 1.0),
-                shininess: clamp_or(shininess[i], 1.0, 1e4),
+                kd: gloss[i].0,
+                ks: gloss[i].1,
+                shininess: gloss[i].2,
                 mirror: clamp_or(mirror[i], 0.0, 1.0),
                 normal: n[i],
+                ao: clamp_or(ao[i], 0.0, 1.0),
             })
             .collect()
     }
@@ -189,10 +246,10 @@ mod tests {
         [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()]
     }
 
-    fn bits_eval(e: &Evaluated) -> ([u32; 3], [u32; 4], [u64; 3]) {
+    fn bits_eval(e: &Evaluated) -> ([u32; 3], [u32; 5], [u64; 3]) {
         (
             bits_v3(e.color),
-            [e.kd, e.ks, e.shininess, e.mirror].map(f32::to_bits),
+            [e.kd, e.ks, e.shininess, e.mirror, e.ao].map(f32::to_bits),
             bits_d3(e.normal),
         )
     }
@@ -364,5 +421,64 @@ mod tests {
                 assert_eq!(bits_eval(b), bits_eval(&m.eval(ctx, ns[i])), "{name}: {i}");
             }
         }
+    }
+
+    #[test]
+    fn roughness_splits_kd_and_ks_and_narrows_the_lobe_as_it_falls() {
+        assert_eq!(gloss_from_roughness(0.0), (0.5, 0.5, 1e4));
+        let (kd, ks, n) = gloss_from_roughness(1.0);
+        assert!((kd - 0.96).abs() < 1e-6 && (ks - 0.04).abs() < 1e-6 && n == 1.0);
+        // Out of range and NaN clamp (NaN reads as fully rough).
+        assert_eq!(gloss_from_roughness(-3.0), gloss_from_roughness(0.0));
+        assert_eq!(gloss_from_roughness(7.0), gloss_from_roughness(1.0));
+        assert_eq!(gloss_from_roughness(f32::NAN), gloss_from_roughness(1.0));
+        // r = 0.5: alpha = 0.25, n = 2 / 0.0625 - 2 = 30.
+        assert!((gloss_from_roughness(0.5).2 - 30.0).abs() < 1e-4);
+        let mut last = gloss_from_roughness(0.0);
+        for i in 1..=100 {
+            let g = gloss_from_roughness(i as f32 / 100.0);
+            assert!((g.0 + g.1 - 1.0).abs() < 1e-6, "kd + ks = 1 at {i}");
+            assert!(g.1 < last.1 && g.2 <= last.2, "ks and n fall with r at {i}");
+            last = g;
+        }
+    }
+
+    /// A material set: roughness and ao read from a description's outputs
+    /// replace kd/ks/shininess and scale the ambient factor, batch equal to
+    /// per-context bit for bit; a constant ao clamps into [0, 1].
+    #[test]
+    fn roughness_and_ao_params_evaluate_in_batches_as_alone() {
+        let ctxs = contexts(37);
+        let ns: Vec<DVec3> = ctxs.iter().map(|c| c.n).collect();
+        // mat-stone's first scalar output, its height in [0, 1].
+        let t = lookup_2d("mat-stone", Seed(2)).unwrap();
+        let mapped = |range| ScalarParam::Mapped {
+            mapping: Mapping::new(MappingKind::Spherical),
+            tex: t.scalar.clone(),
+            range,
+        };
+        let m = Material {
+            roughness: Some(mapped((-0.2, 1.2))),
+            ao: mapped((0.3, 1.1)),
+            ..Material::default()
+        };
+        let batch = m.eval_batch(&ctxs, &ns);
+        let mut spread = (f32::INFINITY, f32::NEG_INFINITY);
+        for (i, (b, ctx)) in batch.iter().zip(&ctxs).enumerate() {
+            let one = m.eval(ctx, ns[i]);
+            assert_eq!(bits_eval(b), bits_eval(&one), "{i}");
+            assert!((b.kd + b.ks - 1.0).abs() < 1e-6 && (0.0..=1.0).contains(&b.ao));
+            spread = (spread.0.min(b.ks), spread.1.max(b.ks));
+        }
+        assert!(
+            spread.1 - spread.0 > 0.05,
+            "ks follows the texture: {spread:?}"
+        );
+        let dark = Material {
+            ao: ScalarParam::Const(-2.0),
+            ..Material::default()
+        };
+        assert_eq!(dark.eval(&ctxs[0], ns[0]).ao, 0.0);
+        assert_eq!(Material::default().eval(&ctxs[0], ns[0]).ao, 1.0);
     }
 }

@@ -219,6 +219,24 @@ impl Ctx<'_> {
         if let Some(v) = &r.mirror {
             out.mirror = self.scalar_param(v, "material.mirror", (0.0, 1.0))?;
         }
+        if let Some(v) = &r.roughness {
+            // Roughness decides kd, ks and the exponent; a second source
+            // for them would be silently ignored, so it is refused.
+            let given = [("kd", &r.kd), ("ks", &r.ks), ("shininess", &r.shininess)];
+            if let Some((k, Some(other))) = given.iter().find(|(_, x)| x.is_some()) {
+                return Err(self.err(
+                    other.span(),
+                    format!(
+                        "`{k}` cannot be given with `roughness`, which sets kd, ks and shininess"
+                    ),
+                    Some("drop one of them".into()),
+                ));
+            }
+            out.roughness = Some(self.scalar_param(v, "material.roughness", (0.0, 1.0))?);
+        }
+        if let Some(v) = &r.ao {
+            out.ao = self.scalar_param(v, "material.ao", (0.0, 1.0))?;
+        }
         for (k, v, dst) in [
             ("ambient", &r.ambient, &mut out.ambient),
             ("emission", &r.emission, &mut out.emission),

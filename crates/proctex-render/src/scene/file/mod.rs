@@ -52,6 +52,23 @@
 //! (or `solid = ...`) adds a bump map; `normal_map = { texture = ..., mapping
 //! = "uv", strength = 1 }` a tangent-space normal map.
 //!
+//! A material set (the `albedo`, `normal`, `roughness`, `ao` outputs of a
+//! `mat-*` preset or any description) drives a material with two more
+//! scalar keys: `roughness` (0 polished .. 1 matte) sets kd, ks and
+//! shininess at every point ([`crate::material::gloss_from_roughness`]; `kd`,
+//! `ks` or `shininess` beside it is an error), and `ao` (ambient occlusion,
+//! 1 open) multiplies the ambient term. A preset used by name takes
+//! `output` like a description does:
+//!
+//! ```toml
+//! [[object]]
+//! shape = { type = "sphere", radius = 1 }
+//! material.color = { texture = "mat-stone", output = "albedo", mapping = "spherical", scale = [4, 2] }
+//! material.roughness = { texture = "mat-stone", output = "roughness", mapping = "spherical", scale = [4, 2] }
+//! material.ao = { texture = "mat-stone", output = "ao", mapping = "spherical", scale = [4, 2] }
+//! material.normal_map = { texture = "mat-stone", output = "normal", mapping = "spherical", scale = [4, 2] }
+//! ```
+//!
 //! An optional `[fog]` table: `min`, `max` (the world-space box), `density`
 //! (a solid texture name), `scale`, `sigma` (extinction at density 1),
 //! `color`, `steps`.

@@ -119,6 +119,8 @@ pub(super) struct RawMaterial {
     pub(super) emission: Option<Spanned<f32>>,
     pub(super) bump: Option<Spanned<toml::Value>>,
     pub(super) normal_map: Option<Spanned<toml::Value>>,
+    pub(super) roughness: Option<Spanned<toml::Value>>,
+    pub(super) ao: Option<Spanned<toml::Value>>,
 }
 
 #[derive(Deserialize)]

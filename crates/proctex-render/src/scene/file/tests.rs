@@ -161,9 +161,57 @@ fn embedded_description_errors_point_into_the_scene() {
         m.contains("heigth") && m.starts_with("test.toml:10:"),
         "{m}"
     );
-    // `output` on a preset texture is an unknown key.
+    // `output` on a preset reads its description file: an output it does
+    // not have is reported with the preset's name.
     let m = message(&EMBEDDED.replace("solid = \"ramp\"", "solid = \"wood\""));
+    assert!(m.contains("wood") && m.contains("height"), "{m}");
+    // `output` on a renderer texture that is no preset stays unknown.
+    let m = message(&EMBEDDED.replace("solid = \"ramp\"", "texture = \"uv-grid\""));
     assert!(m.contains("unknown key `output`"), "{m}");
+}
+
+/// A material set from a preset by name: colour, roughness, ao and the
+/// normal map each read their own output of `mat-stone`, so the ball's
+/// kd/ks follow the roughness map and ao lies in [0, 1] and varies.
+#[test]
+fn material_sets_read_named_outputs_of_presets() {
+    let tex = |out: &str| {
+        format!("{{ texture = \"mat-stone\", output = \"{out}\", mapping = \"spherical\", scale = [2, 1] }}")
+    };
+    let scene = GOOD.replace(
+        "material = { color = { texture = \"uv-grid\", mapping = \"uv\", scale = [2, 1] }, ks = { texture = \"checker\", range = [0.1, 0.9] }, bump = { texture = \"checker\", strength = 0.01 } }",
+        &format!(
+            "material = {{ color = {}, roughness = {}, ao = {}, normal_map = {} }}",
+            tex("albedo"),
+            tex("roughness"),
+            tex("ao"),
+            tex("normal")
+        ),
+    );
+    assert_ne!(scene, GOOD);
+    let s = parse_str(&scene).unwrap();
+    let m = &s.objects[1].material;
+    assert!(m.roughness.is_some() && m.normal_map.is_some());
+    let (mut ks, mut ao) = (Vec::new(), Vec::new());
+    for i in 0..64 {
+        let a = f64::from(i) * 0.7;
+        let p = DVec3::new(a.cos(), (a * 0.31).sin(), a.sin()) * 0.5;
+        let n = p.normalize();
+        let ctx = crate::texture::TexCtx::point(p, n, DVec2::ZERO, DVec3::X, DVec3::Y);
+        let e = m.eval(&ctx, n);
+        assert!((e.kd + e.ks - 1.0).abs() < 1e-6 && (0.0..=1.0).contains(&e.ao));
+        ks.push(e.ks);
+        ao.push(e.ao);
+    }
+    let spread = |v: &[f32]| {
+        v.iter().copied().fold(f32::NEG_INFINITY, f32::max)
+            - v.iter().copied().fold(f32::INFINITY, f32::min)
+    };
+    assert!(spread(&ks) > 0.01 && spread(&ao) > 0.01, "{ks:?} {ao:?}");
+    // `roughness` decides ks: both at once is refused, naming the key.
+    let both = scene.replace("roughness = {", "ks = 0.3, roughness = {");
+    let m = message(&both);
+    assert!(m.contains("`ks` cannot be given with `roughness`"), "{m}");
 }
 
 #[test]

@@ -225,7 +225,7 @@ impl Ctx<'_> {
                 let mapping_name = str_of("mapping")?.unwrap_or("uv");
                 let is_uv = mapping_name == "uv";
                 let is_image = is_image_path(name);
-                let is_graph = self.is_graph(name);
+                let is_graph = self.is_graph(name) || is_preset_output(name, t);
                 let mut allowed: Vec<&str> = vec!["texture", "mapping", "scale", "offset"];
                 if is_image {
                     allowed.extend(["filter", "wrap", "border", "mipmap", "data"]);
@@ -304,7 +304,7 @@ impl Ctx<'_> {
             }
             (None, Some(name)) => {
                 let mut allowed = vec!["solid", "scale", "rotate", "translate"];
-                if self.is_graph(name) {
+                if self.is_graph(name) || is_preset_output(name, t) {
                     allowed.push("output");
                 }
                 allowed.extend_from_slice(extra);
@@ -418,6 +418,11 @@ impl Ctx<'_> {
         if let Some(g) = self.graphs.get(name) {
             return Ok((std::borrow::Cow::Borrowed(g), output));
         }
+        if is_preset_output(name, t) {
+            if let Ok(p) = proctex_presets::find(name) {
+                return Ok((std::borrow::Cow::Owned(p.graph()), output));
+            }
+        }
         let path = self.base.join(name);
         let src =
             proctex::input::read_text_capped(&path, proctex::input::TEXT_CAP, "description files")
@@ -470,7 +475,7 @@ impl Ctx<'_> {
         t: &toml::Table,
         key: &str,
     ) -> Res<Tex3> {
-        if self.is_graph(name) {
+        if self.is_graph(name) || is_preset_output(name, t) {
             let (g, output) = self.graph(span.clone(), name, t, key)?;
             return library::graph_3d(&g, output, self.seed)
                 .map_err(|e| self.graph_err(span, key, name, e));
@@ -483,6 +488,17 @@ impl Ctx<'_> {
 pub(super) const HINT_2D: &str = "`proctex list` shows the 2D textures; a `[texture.NAME]` table or a .toml/.png path also works";
 /// Help line for an unknown solid texture name.
 pub(super) const HINT_3D: &str = "a solid is one of the names above, a `[texture.NAME]` table or a .toml description file evaluated at 3D points";
+
+/// Whether `name` is a preset used with an `output` key: then it is read as
+/// its description file, whose named outputs can be picked (a material
+/// set's `albedo`, `roughness`, ...); without `output` a preset is the
+/// library's texture of that name, as before.
+fn is_preset_output(name: &str, t: &toml::Table) -> bool {
+    t.contains_key("output")
+        && !is_image_path(name)
+        && !name.to_ascii_lowercase().ends_with(".toml")
+        && proctex_presets::source(name).is_some()
+}
 
 pub(super) fn is_image_path(name: &str) -> bool {
     let l = name.to_ascii_lowercase();
