@@ -500,27 +500,45 @@ fn engines_flip_normals_and_pack_maps() {
     let unreal = bake("unreal", &["--engine", "unreal"]);
     let unity = bake("unity", &["--engine", "unity"]);
     let blender = bake("blender", &["--engine", "blender"]);
-    assert_eq!(files(&unreal), ["albedo.png", "height.png", "normal.png", "orm.png"]);
-    assert_eq!(files(&unity), ["albedo.png", "height.png", "mask.png", "normal.png"]);
+    assert_eq!(
+        files(&unreal),
+        ["albedo.png", "height.png", "normal.png", "orm.png"]
+    );
+    assert_eq!(
+        files(&unity),
+        ["albedo.png", "height.png", "mask.png", "normal.png"]
+    );
     assert_eq!(
         files(&blender),
         ["albedo.png", "height.png", "normal.png", "roughness.png"]
     );
     let rgb = |p: &Path| image::open(p).unwrap().into_rgb8().into_raw();
     // The description's normal map is OpenGL by default: unreal flips G.
-    let (a, b) = (rgb(&plain.join("normal.png")), rgb(&unreal.join("normal.png")));
+    let (a, b) = (
+        rgb(&plain.join("normal.png")),
+        rgb(&unreal.join("normal.png")),
+    );
     for (pa, pb) in a.chunks(3).zip(b.chunks(3)) {
         assert_eq!((pa[0], pa[2]), (pb[0], pb[2]));
-        assert!((i32::from(pa[1]) + i32::from(pb[1]) - 255).abs() <= 1, "{pa:?} {pb:?}");
+        assert!(
+            (i32::from(pa[1]) + i32::from(pb[1]) - 255).abs() <= 1,
+            "{pa:?} {pb:?}"
+        );
     }
     assert!(rgb(&plain.join("normal.png")) == rgb(&blender.join("normal.png")));
     // ORM: R = 1 (no ao output), G = roughness, B = 0 (no metallic).
-    let rough = image::open(plain.join("roughness.png")).unwrap().into_luma16().into_raw();
+    let rough = image::open(plain.join("roughness.png"))
+        .unwrap()
+        .into_luma16()
+        .into_raw();
     let orm = image::open(unreal.join("orm.png")).unwrap();
     assert_eq!(orm.color(), image::ColorType::Rgb8);
     for (px, r) in orm.into_rgb8().into_raw().chunks(3).zip(&rough) {
         assert_eq!(px[0], 255);
-        assert_eq!(i32::from(px[1]), (f64::from(*r) / 65535.0 * 255.0).round() as i32);
+        assert_eq!(
+            i32::from(px[1]),
+            (f64::from(*r) / 65535.0 * 255.0).round() as i32
+        );
         assert_eq!(px[2], 0);
     }
     let mask = image::open(unity.join("mask.png")).unwrap();
@@ -532,13 +550,25 @@ fn engines_flip_normals_and_pack_maps() {
     }
     // A packed map is PNG only.
     proctex()
-        .args(["bake", &src, "--size", "8", "--engine", "unreal", "--map", "orm=exr", "-o"])
+        .args([
+            "bake", &src, "--size", "8", "--engine", "unreal", "--map", "orm=exr", "-o",
+        ])
         .arg(dir.path().join("x_{output}.png"))
         .assert()
         .code(2)
         .stderr(predicate::str::contains("packed map `orm`"));
     proctex()
-        .args(["bake", &src, "--size", "8", "--engine", "unreal", "--map", "roughness=exr", "-o"])
+        .args([
+            "bake",
+            &src,
+            "--size",
+            "8",
+            "--engine",
+            "unreal",
+            "--map",
+            "roughness=exr",
+            "-o",
+        ])
         .arg(dir.path().join("x_{output}.png"))
         .assert()
         .code(2)

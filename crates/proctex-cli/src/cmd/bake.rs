@@ -475,7 +475,11 @@ fn plan_maps(
                 crate::engine::Channel::Const(v) => set::Pack::Const(v),
             });
         }
-        entries.push((p.name.to_owned(), set::Source::Packed(channels), Encoding::Data));
+        entries.push((
+            p.name.to_owned(),
+            set::Source::Packed(channels),
+            Encoding::Data,
+        ));
     }
     let mut chosen: Vec<Option<(Format, Option<u8>, &str)>> = vec![None; entries.len()];
     for m in &args.map {
@@ -530,7 +534,11 @@ fn plan_maps(
             )));
         }
         // Packed maps default to 8 bits, as engines import them.
-        let fallback = if enc == Encoding::Color || is_packed { 8 } else { 16 };
+        let fallback = if enc == Encoding::Color || is_packed {
+            8
+        } else {
+            16
+        };
         let depth = depth.or(global).unwrap_or(fallback);
         let mut path = PathBuf::from(template.replace(set::PLACEHOLDER, &name));
         if fmt != format {
