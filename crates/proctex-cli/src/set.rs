@@ -219,6 +219,7 @@ impl Clip {
 enum Sink<'a> {
     Png {
         png: PngStream<&'a mut AtomicFile>,
+        path: PathBuf,
         layout: Layout,
         bytes: Vec<u8>,
         clip: Clip,
@@ -234,6 +235,7 @@ impl Sink<'_> {
         match self {
             Sink::Png {
                 png,
+                path,
                 layout,
                 bytes,
                 clip,
@@ -255,13 +257,13 @@ impl Sink<'_> {
                         .zip(v.par_chunks((width * c).max(1)))
                         .for_each(|(o, s)| l.encode_interleaved(s, o)),
                 }
-                png.push(bytes).map_err(png_error_free)
+                png.push(bytes).map_err(|e| stream::png_error(path, e))
             }
             Sink::Npy(npy) => match rows {
                 Rows::Plane(Plane::Rgb(v)) => npy.push_rgb(v),
                 Rows::Plane(Plane::Scalar(v)) => npy.push_scalar(v),
                 Rows::Packed(..) => Err(CliError::Encode {
-                    path: PathBuf::new(),
+                    path: npy.target().to_path_buf(),
                     message: "a packed map is PNG only".into(),
                 }),
             },
@@ -276,21 +278,6 @@ impl Sink<'_> {
                 Ok(())
             }
         }
-    }
-}
-
-/// Puts the path into an error made without one.
-fn with_path(e: CliError, path: &std::path::Path) -> CliError {
-    match e {
-        CliError::Write { path: p, source } if p.as_os_str().is_empty() => CliError::Write {
-            path: path.to_path_buf(),
-            source,
-        },
-        CliError::Encode { path: p, message } if p.as_os_str().is_empty() => CliError::Encode {
-            path: path.to_path_buf(),
-            message,
-        },
-        e => e,
     }
 }
 
@@ -403,9 +390,10 @@ pub fn bake(
                         srgb: map.enc == Encoding::Color,
                     };
                     let png = PngStream::new(file, w as u32, h as u32, layout)
-                        .map_err(|e| with_path(png_error_free(e), &path))?;
+                        .map_err(|e| stream::png_error(&path, e))?;
                     Sink::Png {
                         png,
+                        path,
                         layout,
                         bytes: Vec::new(),
                         clip: Clip::EMPTY,
@@ -451,7 +439,7 @@ pub fn bake(
             let following = bands.get(i + 1).copied();
             let (pushed, ()) = rayon::join(
                 || -> Result<(), CliError> {
-                    for (k, (sink, map)) in sinks.iter_mut().zip(maps).enumerate() {
+                    for (sink, map) in sinks.iter_mut().zip(maps) {
                         let packed;
                         let rows = match &map.source {
                             Source::Output(o) => Rows::Plane(&cur[*o]),
@@ -460,8 +448,7 @@ pub fn bake(
                                 Rows::Packed(&packed, p.len())
                             }
                         };
-                        sink.push(y0, w, &rows)
-                            .map_err(|e| with_path(e, &maps[k].path))?;
+                        sink.push(y0, w, &rows)?;
                     }
                     Ok(())
                 },
@@ -485,7 +472,7 @@ pub fn bake(
                     clips[k] = clip;
                     if failed.is_none() {
                         if let Err(e) = png.finish() {
-                            failed = Some(with_path(png_error_free(e), &maps[k].path));
+                            failed = Some(stream::png_error(&maps[k].path, e));
                         }
                     }
                 }
@@ -529,19 +516,6 @@ pub fn bake(
             .filter_map(|(k, r)| r.map(|(lo, hi)| (k, lo, hi)))
             .collect(),
     })
-}
-
-fn png_error_free(e: png::EncodingError) -> CliError {
-    match e {
-        png::EncodingError::IoError(e) => CliError::Write {
-            path: PathBuf::new(),
-            source: e,
-        },
-        other => CliError::Encode {
-            path: PathBuf::new(),
-            message: other.to_string(),
-        },
-    }
 }
 
 /// Warns on stderr about every PNG map that clipped more than

@@ -203,16 +203,22 @@ pub fn write_png(
         &|y0, bytes| src.band_bytes(y0, layout, bytes),
         &mut |n| progress(n),
     )
-    .map_err(|e| match e {
+    .map_err(|e| png_error(&path, e))
+}
+
+/// A PNG encoder's error for the file `path`: I/O as [`CliError::Write`],
+/// the rest as [`CliError::Encode`].
+pub fn png_error(path: &Path, e: png::EncodingError) -> CliError {
+    match e {
         png::EncodingError::IoError(e) => CliError::Write {
-            path: path.clone(),
+            path: path.to_path_buf(),
             source: e,
         },
         other => CliError::Encode {
-            path: path.clone(),
+            path: path.to_path_buf(),
             message: other.to_string(),
         },
-    })
+    }
 }
 
 /// Streams a NumPy `.npy` (version 1.0, `<f4`, C order): shape `(H, W)` for
@@ -273,24 +279,15 @@ impl<'a> NpyStream<'a> {
         slices: usize,
     ) -> Result<Self, CliError> {
         let d = slices.max(1);
-        let lead = if d > 1 {
-            format!("{d}, {}", height / d)
+        let mut shape = if d > 1 {
+            vec![d, height / d, width]
         } else {
-            format!("{height}")
+            vec![height, width]
         };
-        let shape = if enc == Encoding::Scalar {
-            format!("({lead}, {width})")
-        } else {
-            format!("({lead}, {width}, 3)")
-        };
-        let mut header = format!("{{'descr': '<f4', 'fortran_order': False, 'shape': {shape}, }}");
-        // Magic (6) + version (2) + length (2) + header + '\n' is a multiple of 64.
-        let total = 10 + header.len() + 1;
-        header.push_str(&" ".repeat(total.next_multiple_of(64) - total));
-        header.push('\n');
-        let mut bytes = b"\x93NUMPY\x01\x00".to_vec();
-        bytes.extend_from_slice(&(header.len() as u16).to_le_bytes());
-        bytes.extend_from_slice(header.as_bytes());
+        if enc != Encoding::Scalar {
+            shape.push(3);
+        }
+        let bytes = proctex::table::load::npy_header(&shape);
         let mut s = NpyStream {
             out,
             width,
@@ -299,6 +296,11 @@ impl<'a> NpyStream<'a> {
         };
         s.flush()?;
         Ok(s)
+    }
+
+    /// The file being written.
+    pub fn target(&self) -> &Path {
+        self.out.target()
     }
 
     fn flush(&mut self) -> Result<(), CliError> {

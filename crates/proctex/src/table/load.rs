@@ -649,15 +649,15 @@ fn decode_npy(
     Ok((Texture::new(w, h, ch, out)?, depth))
 }
 
-/// The bytes of a `.npy` (version 1.0, `<f4`, C order) of `tex`: shape
-/// `(H, W)` for one channel, `(H, W, C)` otherwise; values as they are.
+/// The header of a `.npy` (version 1.0, `<f4`, C order) of `shape`,
+/// padded so the data starts at a multiple of 64 bytes: the one header
+/// every NPY proctex writes has (tables here, bakes in the CLI).
 #[must_use]
-pub fn npy_bytes(tex: &Texture) -> Vec<u8> {
-    let (w, h, ch) = (tex.width(), tex.height(), tex.channels());
-    let shape = if ch == 1 {
-        format!("({h}, {w})")
-    } else {
-        format!("({h}, {w}, {ch})")
+pub fn npy_header(shape: &[usize]) -> Vec<u8> {
+    let dims: Vec<String> = shape.iter().map(usize::to_string).collect();
+    let shape = match dims.len() {
+        1 => format!("({},)", dims[0]),
+        _ => format!("({})", dims.join(", ")),
     };
     let mut header = format!("{{'descr': '<f4', 'fortran_order': False, 'shape': {shape}, }}");
     // Magic (6) + version (2) + length (2) + header + '\n': a multiple of 64.
@@ -667,6 +667,19 @@ pub fn npy_bytes(tex: &Texture) -> Vec<u8> {
     let mut b = b"\x93NUMPY\x01\x00".to_vec();
     b.extend_from_slice(&(header.len() as u16).to_le_bytes());
     b.extend_from_slice(header.as_bytes());
+    b
+}
+
+/// The bytes of a `.npy` of `tex` ([`npy_header`]): shape `(H, W)` for
+/// one channel, `(H, W, C)` otherwise; values as they are.
+#[must_use]
+pub fn npy_bytes(tex: &Texture) -> Vec<u8> {
+    let (w, h, ch) = (tex.width(), tex.height(), tex.channels());
+    let mut b = if ch == 1 {
+        npy_header(&[h, w])
+    } else {
+        npy_header(&[h, w, ch])
+    };
     b.extend(tex.data().iter().flat_map(|v| v.to_le_bytes()));
     b
 }
