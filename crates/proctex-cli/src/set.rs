@@ -215,7 +215,9 @@ impl Clip {
     }
 }
 
-/// One map's writer.
+/// One map's writer (a handful per bake, so the PNG variant's size does
+/// not matter).
+#[allow(clippy::large_enum_variant)]
 enum Sink<'a> {
     Png {
         png: PngStream<&'a mut AtomicFile>,
