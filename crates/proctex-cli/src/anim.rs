@@ -294,6 +294,18 @@ impl Template {
         Ok(Some(t))
     }
 
+    /// The template itself, as given (`out/frame_{:04}.png`), for messages.
+    #[must_use]
+    pub fn path_pattern(&self) -> PathBuf {
+        let spec = if self.width == 0 {
+            String::new()
+        } else {
+            format!(":0{}", self.width)
+        };
+        self.dir
+            .join(format!("{}{{{spec}}}{}", self.before, self.after))
+    }
+
     /// The file of frame `i`.
     #[must_use]
     pub fn path(&self, i: u32) -> PathBuf {
@@ -307,17 +319,19 @@ impl Template {
     }
 }
 
-/// Writes `count` files: `write(i, file)` fills frame `i`'s temporary file;
-/// when every frame succeeded they are renamed into place, else every
-/// temporary file is removed and no target is touched.
+/// Writes `count` files: `write(i, file)` fills frame `i`'s temporary file.
+/// When every frame succeeded, the synced temporaries are returned for the
+/// caller to rename ([`PendingFile::rename`]) once its last checks pass;
+/// on an error (or when the caller drops them) every temporary file is
+/// removed and no target is touched.
 ///
 /// # Errors
-/// The first error of `write` or of creating, syncing or renaming a file.
+/// The first error of `write` or of creating or syncing a file.
 pub fn write_sequence(
     template: &Template,
     count: u32,
     mut write: impl FnMut(u32, &mut AtomicFile) -> Result<(), CliError>,
-) -> Result<Vec<PathBuf>, CliError> {
+) -> Result<Vec<PendingFile>, CliError> {
     // A target that can never be renamed over (a folder) fails before any
     // frame is evaluated, so the renames at the end cannot stop halfway.
     for i in 0..count {
@@ -335,11 +349,7 @@ pub fn write_sequence(
         write(i, &mut f)?;
         done.push(f.into_pending()?);
     }
-    let paths = done.iter().map(|p| p.target().to_path_buf()).collect();
-    for p in done {
-        p.rename()?;
-    }
-    Ok(paths)
+    Ok(done)
 }
 
 #[cfg(test)]
@@ -353,8 +363,10 @@ mod tests {
             .unwrap();
         assert_eq!(t.path(7), Path::new("out/frame_0007.png"));
         assert_eq!(t.path(12345), Path::new("out/frame_12345.png"));
+        assert_eq!(t.path_pattern(), Path::new("out/frame_{:04}.png"));
         let t = Template::parse(Path::new("f{}.exr")).unwrap().unwrap();
         assert_eq!(t.path(3), Path::new("f3.exr"));
+        assert_eq!(t.path_pattern(), Path::new("f{}.exr"));
         assert!(Template::parse(Path::new("anim.png")).unwrap().is_none());
         for bad in [
             "f{x}.png",

@@ -291,11 +291,6 @@ pub struct PendingFile {
 }
 
 impl PendingFile {
-    /// The final path.
-    pub fn target(&self) -> &Path {
-        &self.target
-    }
-
     /// Renames the temporary file over the target.
     ///
     /// # Errors

@@ -20,7 +20,7 @@
 
 use crate::error::CliError;
 use crate::output::AtomicFile;
-use crate::stream::{self, Encoding, Format, NpyStream};
+use crate::stream::{self, BandSource, Encoding, Format, NpyStream};
 use glam::Vec3;
 use proctex::encode::{Layout, PngStream};
 use proctex_graph::bake::{Bake, Plane};
@@ -150,14 +150,17 @@ pub struct Clip {
 }
 
 impl Clip {
-    const EMPTY: Clip = Clip {
+    /// Nothing counted yet.
+    pub const EMPTY: Clip = Clip {
         clipped: 0,
         pixels: 0,
         min: f32::INFINITY,
         max: f32::NEG_INFINITY,
     };
 
-    fn join(self, o: Clip) -> Clip {
+    /// Both counts together.
+    #[must_use]
+    pub fn join(self, o: Clip) -> Clip {
         Clip {
             clipped: self.clipped + o.clipped,
             pixels: self.pixels + o.pixels,
@@ -201,16 +204,26 @@ impl Clip {
         }
     }
 
+    /// What linear RGB values clip.
+    #[must_use]
+    pub fn of_rgb(v: &[Vec3]) -> Clip {
+        v.par_iter()
+            .map(|c| Clip::of_pixel(&c.to_array()))
+            .reduce(|| Clip::EMPTY, Clip::join)
+    }
+
+    /// What scalar values clip.
+    #[must_use]
+    pub fn of_scalars(v: &[f32]) -> Clip {
+        v.par_iter()
+            .map(|x| Clip::of_pixel(&[*x]))
+            .reduce(|| Clip::EMPTY, Clip::join)
+    }
+
     fn of_plane(plane: &Plane) -> Clip {
         match plane {
-            Plane::Rgb(v) => v
-                .par_iter()
-                .map(|c| Clip::of_pixel(&c.to_array()))
-                .reduce(|| Clip::EMPTY, Clip::join),
-            Plane::Scalar(v) => v
-                .par_iter()
-                .map(|x| Clip::of_pixel(&[*x]))
-                .reduce(|| Clip::EMPTY, Clip::join),
+            Plane::Rgb(v) => Clip::of_rgb(v),
+            Plane::Scalar(v) => Clip::of_scalars(v),
         }
     }
 }
@@ -532,27 +545,99 @@ pub fn report_clipping(
     strict: bool,
 ) -> Result<(), CliError> {
     for &(k, c) in clips {
-        if c.fraction() <= CLIP_WARN {
-            continue;
-        }
-        let m = &maps[k];
-        let range = if c.min <= c.max {
-            format!("{}..{}", short(c.min), short(c.max))
-        } else {
-            "no finite value".to_owned()
-        };
-        let e = CliError::Clipped {
-            output: m.name.clone(),
-            path: m.path.clone(),
-            percent: format!("{:.1}", 100.0 * c.fraction()),
-            range,
-        };
-        if strict {
-            return Err(e);
-        }
-        crate::console::note!("warning: {e} (--strict makes this an error)");
+        report_clip(&maps[k].name, &maps[k].path, c, strict)?;
     }
     Ok(())
+}
+
+/// [`report_clipping`] for one map (or, for an animation, all its
+/// frames together) named `output`, written to `path`.
+///
+/// # Errors
+/// [`CliError::Clipped`] when `c` clipped more than [`CLIP_WARN`] of its
+/// pixels under `strict`.
+pub fn report_clip(
+    output: &str,
+    path: &std::path::Path,
+    c: Clip,
+    strict: bool,
+) -> Result<(), CliError> {
+    if c.fraction() <= CLIP_WARN {
+        return Ok(());
+    }
+    let range = if c.min <= c.max {
+        format!("{}..{}", short(c.min), short(c.max))
+    } else {
+        "no finite value".to_owned()
+    };
+    let e = CliError::Clipped {
+        output: output.to_owned(),
+        path: path.to_path_buf(),
+        percent: format!("{:.1}", 100.0 * c.fraction()),
+        range,
+    };
+    if strict {
+        return Err(e);
+    }
+    crate::console::note!("warning: {e} (--strict makes this an error)");
+    Ok(())
+}
+
+/// A band source that counts what its values clip ([`Clip`]) as they are
+/// read: the animation bakes wrap each PNG frame in one. Its bytes are
+/// those of the source (the default [`BandSource::band_bytes`] encodes the
+/// counted values).
+pub struct Counting<'a> {
+    src: &'a dyn BandSource,
+    clip: std::sync::Mutex<Clip>,
+}
+
+impl<'a> Counting<'a> {
+    /// Counts what `src` clips.
+    #[must_use]
+    pub fn new(src: &'a dyn BandSource) -> Self {
+        Counting {
+            src,
+            clip: std::sync::Mutex::new(Clip::EMPTY),
+        }
+    }
+
+    /// What the bands read so far clipped.
+    #[must_use]
+    pub fn clip(&self) -> Clip {
+        *self
+            .clip
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+
+    fn add(&self, c: Clip) {
+        let mut m = self
+            .clip
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        *m = m.join(c);
+    }
+}
+
+impl BandSource for Counting<'_> {
+    fn width(&self) -> usize {
+        self.src.width()
+    }
+    fn height(&self) -> usize {
+        self.src.height()
+    }
+    fn slices(&self) -> usize {
+        self.src.slices()
+    }
+    fn band_rgb(&self, y0: usize, out: &mut [Vec3]) {
+        self.src.band_rgb(y0, out);
+        self.add(Clip::of_rgb(out));
+    }
+    fn band_scalar(&self, y0: usize, out: &mut [f32]) {
+        self.src.band_scalar(y0, out);
+        self.add(Clip::of_scalars(out));
+    }
 }
 
 /// `v` with three decimals, trailing zeros dropped (`-0.545`, `6.2`, `1`).

@@ -28,6 +28,45 @@ pub fn announce_shadowing(name: &str, quiet: bool) {
     }
 }
 
+/// A description file or a preset ([`is_file`] decides), parsed with
+/// `sets` applied.
+///
+/// # Errors
+/// As [`load_file`] and [`load_preset`].
+pub fn load(name: &str, sets: &[String]) -> Result<Graph, CliError> {
+    if is_file(name) {
+        load_file(name, sets)
+    } else {
+        load_preset(name, sets)
+    }
+}
+
+/// What every baking command loads: [`load`], after announcing a file that
+/// shadows a preset ([`announce_shadowing`]), with an `engine`'s
+/// conventions applied as `--set`s before the user's own (which still
+/// win).
+///
+/// # Errors
+/// As [`load`].
+pub fn open(
+    name: &str,
+    sets: &[String],
+    engine: Option<crate::engine::Engine>,
+    quiet: bool,
+) -> Result<Graph, CliError> {
+    announce_shadowing(name, quiet);
+    let graph = load(name, sets)?;
+    let Some(engine) = engine else {
+        return Ok(graph);
+    };
+    let mut first = engine.overrides(&graph);
+    if first.is_empty() {
+        return Ok(graph);
+    }
+    first.extend(sets.iter().cloned());
+    load(name, &first)
+}
+
 /// The name a built-in preset's problems are reported under, in place of
 /// a file name (there is no file): see [`CliError::report`].
 pub fn preset_label(name: &str) -> String {

@@ -364,3 +364,145 @@ fn volumes_stack_slices_and_tile_in_z() {
         assert!(!d.path().join("bad.png").exists() && !d.path().join("bad.npy").exists());
     }
 }
+
+/// A signed 4D noise (about [-0.5, 0.5]): half its pixels clip in a PNG.
+const SIGNED: &str = r#"
+version = 1
+scale = 2.0
+output = "n"
+[nodes.n]
+type = "fbm"
+basis = "improved"
+octaves = 3
+frequency = 2
+w = "time"
+"#;
+
+/// Animation bakes count clipped pixels over all their PNG frames like a
+/// still map: a warning naming the output and the file (or template),
+/// and under `--strict` exit 2 with no frame written, for sequences,
+/// animated PNGs and single timed frames; float formats never clip, and a
+/// description in [0, 1] stays silent.
+#[test]
+fn clipping_animations_warn_and_strict_refuses() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("signed.toml"), SIGNED).unwrap();
+    std::fs::write(dir.path().join("timed.toml"), TIMED).unwrap();
+    let d = dir.path();
+    bake(
+        d,
+        &[
+            "signed.toml",
+            "-q",
+            "--size",
+            "24",
+            "--frames",
+            "3",
+            "-o",
+            "s_{:02}.png",
+        ],
+    )
+    .success()
+    .stderr(
+        predicate::str::contains("warning: output `color` ('s_{:02}.png')")
+            .and(predicate::str::contains("outside [0, 1] (range -0."))
+            .and(predicate::str::contains("--strict makes this an error")),
+    );
+    assert_eq!(
+        names(d),
+        [
+            "s_00.png",
+            "s_01.png",
+            "s_02.png",
+            "signed.toml",
+            "timed.toml"
+        ]
+    );
+    for f in ["s_00.png", "s_01.png", "s_02.png"] {
+        std::fs::remove_file(d.join(f)).unwrap();
+    }
+    for (what, extra) in [
+        ("sequence", &["--frames", "3", "-o", "s_{:02}.png"][..]),
+        ("animated PNG", &["--frames", "3", "-o", "s.png"][..]),
+        ("one timed frame", &["--time", "0.25", "-o", "s.png"][..]),
+    ] {
+        let args = [
+            &["signed.toml", "-q", "--size", "24", "--strict"][..],
+            extra,
+        ]
+        .concat();
+        bake(d, &args).code(2).stderr(
+            predicate::str::contains("output `color`")
+                .and(predicate::str::contains("outside [0, 1]")),
+        );
+        assert_eq!(
+            names(d),
+            ["signed.toml", "timed.toml"],
+            "{what} left a file"
+        );
+    }
+    // EXR frames hold the values as they are: nothing clips, no warning.
+    bake(
+        d,
+        &[
+            "signed.toml",
+            "-q",
+            "--size",
+            "24",
+            "--frames",
+            "2",
+            "--strict",
+            "-o",
+            "s_{}.exr",
+        ],
+    )
+    .success()
+    .stderr(predicate::str::contains("outside").not());
+    // A description in [0, 1] is silent under --strict.
+    bake(
+        d,
+        &[
+            "timed.toml",
+            "-q",
+            "--size",
+            "24",
+            "--frames",
+            "2",
+            "--strict",
+            "-o",
+            "t_{}.png",
+        ],
+    )
+    .success()
+    .stderr(predicate::str::is_empty());
+}
+
+/// A file named like a preset shadows it in animation and volume bakes
+/// too, and says so (the still bake always did).
+#[test]
+fn animation_and_volume_bakes_announce_a_shadowed_preset() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("marble"), TIMED).unwrap();
+    let note = "note: using the file 'marble', not the built-in preset `marble`";
+    bake(
+        d,
+        &["marble", "--size", "8", "--frames", "2", "-o", "f_{}.png"],
+    )
+    .success()
+    .stderr(predicate::str::contains(note));
+    bake(
+        d,
+        &["marble", "--size", "8", "--slices", "2", "-o", "v.npy"],
+    )
+    .success()
+    .stderr(predicate::str::contains(note));
+    bake(
+        d,
+        &[
+            "marble", "-q", "--size", "8", "--frames", "2", "-o", "g_{}.png",
+        ],
+    )
+    .success()
+    .stderr(predicate::str::contains(note).not());
+}

@@ -574,3 +574,56 @@ fn engines_flip_normals_and_pack_maps() {
         .code(2)
         .stderr(predicate::str::contains("packed into the engine's map"));
 }
+
+/// `proctex normalmap --engine`: the engine's green channel (unreal is
+/// DirectX, the others OpenGL), byte for byte what `--convention` gives;
+/// a `--convention` that contradicts the engine is refused.
+#[test]
+fn normalmap_takes_the_engines_convention() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = material(dir.path());
+    let normalmap = |name: &str, extra: &[&str]| {
+        let p = dir.path().join(name);
+        proctex()
+            .args([
+                "normalmap",
+                &src,
+                "-q",
+                "--size",
+                "32",
+                "--output-name",
+                "height",
+            ])
+            .args(extra)
+            .arg("-o")
+            .arg(&p)
+            .assert()
+            .success();
+        std::fs::read(p).unwrap()
+    };
+    let gl = normalmap("gl.png", &[]);
+    let dx = normalmap("dx.png", &["--convention", "directx"]);
+    assert_ne!(gl, dx);
+    assert_eq!(normalmap("unreal.png", &["--engine", "unreal"]), dx);
+    assert_eq!(normalmap("unity.png", &["--engine", "unity"]), gl);
+    assert_eq!(
+        normalmap(
+            "both.png",
+            &["--engine", "unreal", "--convention", "directx"]
+        ),
+        dx
+    );
+    let bad = dir.path().join("bad.png");
+    proctex()
+        .args(["normalmap", &src, "--size", "32", "--output-name", "height"])
+        .args(["--engine", "godot", "--convention", "directx", "-o"])
+        .arg(&bad)
+        .assert()
+        .code(2)
+        .stderr(
+            predicate::str::contains("--convention").and(predicate::str::contains(
+                "directx contradicts --engine godot (whose normal maps are opengl)",
+            )),
+        );
+    assert!(!bad.exists());
+}

@@ -65,11 +65,12 @@ pub struct Args {
     /// set, scalar maps packed into one texture (unreal, godot: `orm` =
     /// occlusion, roughness, metallic; unity: HDRP `mask` = metallic,
     /// occlusion, detail mask, smoothness). See docs/materials.md.
-    #[arg(long, value_enum, conflicts_with_all = ["frames", "slices"])]
+    #[arg(long, value_enum, conflicts_with = "slices")]
     pub engine: Option<crate::engine::Engine>,
     /// Fail (exit 2, no file written) when an 8/16-bit PNG map clips more
-    /// than 0.1% of its pixels, instead of warning.
-    #[arg(long, conflicts_with_all = ["frames", "slices"])]
+    /// than 0.1% of its pixels (of an animation: of all its frames),
+    /// instead of warning.
+    #[arg(long, conflicts_with = "slices")]
     pub strict: bool,
     /// Image size as WxH (or N for NxN). Every format streams in row bands:
     /// each side 1..=65536, at most 2^32 pixels.
@@ -240,25 +241,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     let format = Format::of(&args.out)?;
     let (w, h) = crate::output::parse_size(&args.size, &format.size_limit())?;
-    let load = |sets: &[String]| {
-        if texture::is_file(&args.name) {
-            texture::load_file(&args.name, sets)
-        } else {
-            texture::load_preset(&args.name, sets)
-        }
-    };
-    if texture::is_file(&args.name) {
-        texture::announce_shadowing(&args.name, args.quiet);
-    }
-    let mut graph = load(&args.set)?;
-    if let Some(engine) = args.engine {
-        // The engine's conventions first, so the user's --set still wins.
-        let mut sets = engine.overrides(&graph);
-        if !sets.is_empty() {
-            sets.extend(args.set.iter().cloned());
-            graph = load(&sets)?;
-        }
-    }
+    let graph = texture::open(&args.name, &args.set, args.engine, args.quiet)?;
     let names = select_outputs(&args, &graph)?;
     let templated = args.out.to_string_lossy().contains(set::PLACEHOLDER);
     let packing = args

@@ -3,22 +3,20 @@
 //! [`crate::anim`]). The program is compiled once; each frame is the same
 //! bake at its time.
 
-use super::bake::{progress, window, write, write_into, Args};
+use super::bake::{progress, window, write_into, Args};
 use super::{check_scale, with_threads};
 use crate::anim::{self, Output};
 use crate::error::CliError;
-use crate::stream::{AtomicFile, Encoding, Format};
+use crate::output::PendingFile;
+use crate::set::{report_clip, Clip, Counting};
+use crate::stream::{AtomicFile, BandSource, Encoding, Format};
 use crate::texture;
 use proctex::encode::Layout;
 use proctex_graph::bake::Bake;
 
 /// Bakes the frames `anim` asks for.
 pub fn run(args: &Args, anim: &anim::Options) -> Result<(), CliError> {
-    let graph = if texture::is_file(&args.name) {
-        texture::load_file(&args.name, &args.set)?
-    } else {
-        texture::load_preset(&args.name, &args.set)?
-    };
+    let graph = texture::open(&args.name, &args.set, args.engine, args.quiet)?;
     let plan = anim::plan(anim, &args.out, &graph)?;
     let format = match &plan.output {
         Output::Single(p) => Format::of(p)?,
@@ -46,19 +44,54 @@ pub fn run(args: &Args, anim: &anim::Options) -> Result<(), CliError> {
     let frames = plan.frames;
     let at = |i: u32| bake.at_time(frames.time(i));
     let quiet = args.quiet;
+    // Every PNG frame counts what it clips; the animation is reported as
+    // one map (all frames together) before any file appears.
+    let name = program
+        .outputs()
+        .first()
+        .map_or_else(|| "color".to_owned(), |o| o.name.clone());
+    let total = std::sync::Mutex::new(Clip::EMPTY);
+    let add = |c: Clip| {
+        let mut t = total
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        *t = t.join(c);
+    };
+    let clipped = |path: &std::path::Path| {
+        let c = *total
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        report_clip(&name, path, c, args.strict)
+    };
+    let png = format == Format::Png;
+    // Frame `i` into `out`, counted when it is a PNG.
+    let frame_into = |i: u32, out: &mut AtomicFile| -> Result<(), CliError> {
+        let b = at(i);
+        if png {
+            let counted = Counting::new(&b);
+            write_into(&counted, enc, format, depth, out, quiet)?;
+            add(counted.clip());
+            Ok(())
+        } else {
+            write_into(&b, enc, format, depth, out, quiet)
+        }
+    };
     match plan.output {
         Output::Single(path) => {
-            let out = AtomicFile::create(&path)?;
-            with_threads(args.threads, || {
-                write(&at(0), enc, format, depth, out, quiet)
-            })?
+            let mut out = AtomicFile::create(&path)?;
+            with_threads(args.threads, || frame_into(0, &mut out))??;
+            clipped(&path)?;
+            out.commit()
         }
-        Output::Sequence(template) => with_threads(args.threads, || {
-            anim::write_sequence(&template, frames.count, |i, out| {
-                write_into(&at(i), enc, format, depth, out, quiet)
-            })
-            .map(drop)
-        })?,
+        Output::Sequence(template) => {
+            let pending = with_threads(args.threads, || {
+                anim::write_sequence(&template, frames.count, frame_into)
+            })??;
+            if png {
+                clipped(&template.path_pattern())?;
+            }
+            pending.into_iter().try_for_each(PendingFile::rename)
+        }
         Output::Apng(path, delay) => {
             let mut out = AtomicFile::create(&path)?;
             let layout = Layout {
@@ -77,7 +110,10 @@ pub fn run(args: &Args, anim: &anim::Options) -> Result<(), CliError> {
                     frames.count,
                     delay,
                     &mut |i, data| {
-                        at(i).band_bytes(0, layout, data);
+                        let b = at(i);
+                        let counted = Counting::new(&b);
+                        counted.band_bytes(0, layout, data);
+                        add(counted.clip());
                         bar.inc(1);
                     },
                 )
@@ -93,6 +129,7 @@ pub fn run(args: &Args, anim: &anim::Options) -> Result<(), CliError> {
                     message: other.to_string(),
                 },
             })?;
+            clipped(&path)?;
             out.commit()
         }
     }

@@ -50,11 +50,7 @@ pub fn run(args: &Args, anim: &crate::anim::Options, slices: u32) -> Result<(), 
             "only PNG output has a bit depth (EXR and NPY are 32-bit float)".into(),
         ));
     }
-    let graph = if texture::is_file(&args.name) {
-        texture::load_file(&args.name, &args.set)?
-    } else {
-        texture::load_preset(&args.name, &args.set)?
-    };
+    let graph = texture::open(&args.name, &args.set, None, args.quiet)?;
     let time = match anim.time {
         None => proctex_graph::time::Time::ZERO,
         Some(t) => {

@@ -29,9 +29,14 @@ pub struct Args {
     /// Bump strength (multiplies the slope).
     #[arg(long, default_value_t = 1.0)]
     pub strength: f64,
-    /// Green-channel convention: opengl (+Y up) or directx (-Y).
-    #[arg(long, default_value = "opengl", value_parser = ["opengl", "directx"])]
-    pub convention: String,
+    /// Green-channel convention: opengl (+Y up) or directx (-Y). Default:
+    /// the --engine's, else opengl.
+    #[arg(long, value_parser = ["opengl", "directx"])]
+    pub convention: Option<String>,
+    /// Take the normal-map convention of this engine or DCC tool (unreal:
+    /// directx; unity, godot, blender: opengl; see docs/materials.md).
+    #[arg(long, value_enum)]
+    pub engine: Option<crate::engine::Engine>,
     /// Image size as WxH or N.
     #[arg(long, default_value = "512x512")]
     pub size: String,
@@ -68,17 +73,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
     super::renamed_output(args.renamed_output.as_deref())?;
     let format = Format::of(&args.out)?;
     let (w, h) = crate::output::parse_size(&args.size, &format.size_limit())?;
-    let mut graph = if texture::is_file(&args.name) {
-        texture::announce_shadowing(&args.name, args.quiet);
-        texture::load_file(&args.name, &args.set)?
-    } else {
-        texture::load_preset(&args.name, &args.set)?
-    };
+    let convention = convention(args.convention.as_deref(), args.engine)?;
+    let mut graph = texture::open(&args.name, &args.set, args.engine, args.quiet)?;
     let name = graph
         .add_normal_map(
             args.output.as_deref(),
             args.strength,
-            args.convention == "opengl",
+            convention == "opengl",
         )
         .map_err(|e| CliError::Graph(Box::new(e)))?;
     super::check_budget(
@@ -109,4 +110,29 @@ pub fn run(args: Args) -> Result<(), CliError> {
             args.quiet,
         )
     })?
+}
+
+/// The green-channel convention: `--convention`, else the engine's, else
+/// OpenGL.
+///
+/// # Errors
+/// A `--convention` that contradicts `--engine`.
+fn convention(
+    given: Option<&str>,
+    engine: Option<crate::engine::Engine>,
+) -> Result<&str, CliError> {
+    match (given, engine) {
+        (Some(c), Some(e)) if c != e.normal_convention() => Err(CliError::Invalid {
+            option: "--convention",
+            message: format!(
+                "{c} contradicts --engine {} (whose normal maps are {}); give one of them",
+                clap::ValueEnum::to_possible_value(&e)
+                    .map_or_else(String::new, |v| v.get_name().to_owned()),
+                e.normal_convention()
+            ),
+        }),
+        (Some(c), _) => Ok(c),
+        (None, Some(e)) => Ok(e.normal_convention()),
+        (None, None) => Ok("opengl"),
+    }
 }
