@@ -67,35 +67,32 @@ impl Frame {
 /// `row(scratch, centre, dx, line)` for each row `y0 + k` of `out` (rows of
 /// `stride` elements), where `centre` is the domain point of the row's
 /// first pixel centre in the `width x height` image of `frame` and `dx` the
-/// step between pixel centres. Rows are split into contiguous chunks, a few
-/// per rayon worker (an even split, yet small enough for work stealing to
-/// balance rows of unequal cost), each with one `scratch()`. Every pixel is a
-/// pure function of its position, so `out` is bit-identical for any thread
-/// count.
+/// step between pixel centres. Every row is a task of its own, so work
+/// stealing balances rows of unequal cost and bands of few expensive rows
+/// (a fixed split into a few chunks per worker left one worker idle at the
+/// end of each band while the other finished its last chunk: a map set
+/// with ambient occlusion, 8 chunks of 8 rows per band, ran 10% slower than
+/// its maps baked separately); rayon calls `scratch()` once per piece of
+/// work it splits off, not per row. Every pixel is a pure function of its
+/// position, so `out` is bit-identical for any thread count.
 pub fn par_rows<T: Send, S>(
     frame: Frame,
     (width, height): (usize, usize),
     y0: usize,
     out: &mut [T],
     stride: usize,
-    scratch: impl Fn() -> S + Sync,
+    scratch: impl Fn() -> S + Sync + Send,
     row: impl Fn(&mut S, DVec2, f64, &mut [T]) + Sync,
 ) {
     if width == 0 || stride == 0 || out.is_empty() {
         return;
     }
-    let n = out.len() / stride;
-    let chunks = 4 * rayon::current_num_threads().max(1);
-    let per = n.div_ceil(chunks).max(1);
     let step = frame.step(width, height);
-    out.par_chunks_mut(per * stride)
+    out.par_chunks_mut(stride)
         .enumerate()
-        .for_each(|(c, chunk)| {
-            let mut s = scratch();
-            for (k, line) in chunk.chunks_mut(stride).enumerate() {
-                let o = frame.pixel_center(0, y0 + c * per + k, width, height);
-                row(&mut s, o, step.x, line);
-            }
+        .for_each_init(scratch, |s, (k, line)| {
+            let o = frame.pixel_center(0, y0 + k, width, height);
+            row(s, o, step.x, line);
         });
 }
 
