@@ -61,9 +61,9 @@ pub(crate) const LANES: usize = 16;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Cand {
     /// `off[j] + 1` in byte `j` (so a per-lane shift selects it).
-    packed: u32,
+    pub(crate) packed: u32,
     /// `sum(off)`.
-    sum: f32,
+    pub(crate) sum: f32,
 }
 
 const fn cand(o: [i8; 4]) -> Cand {
@@ -208,10 +208,10 @@ pub(crate) const fn unskew(d: usize) -> f32 {
 
 /// `|x|` below this splits without the saturating float-to-integer
 /// conversion (2^51).
-const FAST_SPLIT: f64 = 2_251_799_813_685_248.0;
+pub(crate) const FAST_SPLIT: f64 = 2_251_799_813_685_248.0;
 /// 1.5 * 2^52: added to an integer-valued f64 in `±2^51`, it leaves the
 /// integer's two's complement in the low mantissa bits.
-const MAGIC: f64 = 6_755_399_441_055_744.0;
+pub(crate) const MAGIC: f64 = 6_755_399_441_055_744.0;
 
 /// [`split64`] for `|x| < 2^51` (`None` otherwise, NaN included), without
 /// branches or the saturating conversion, so a loop of it vectorises; equal

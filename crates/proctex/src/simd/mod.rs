@@ -41,6 +41,8 @@ pub(crate) mod lattice;
 pub(crate) mod mem;
 pub(crate) mod plan;
 pub(crate) mod points;
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod simplex_avx2;
 pub(crate) mod simplex_rows;
 pub(crate) mod taps;
 pub(crate) mod texels;

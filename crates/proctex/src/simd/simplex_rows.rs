@@ -35,6 +35,22 @@ fn chunk<const D: usize, const GRAD: bool>(
     val: &mut [f32; LANES],
     grad: &mut [[f32; LANES]; D],
 ) -> [bool; LANES] {
+    let (cell, frac, ok) = split_chunk(k, line, base, n);
+    k.eval_lanes::<LANES, GRAD>(&cell, &frac, val, grad);
+    ok
+}
+
+/// The split of [`chunk`]: skewed cells and fractions of samples `base ..
+/// base + n` of `line` (lanes from `n` on, and non-finite samples, keep
+/// cell and fraction 0) and which lanes are valid samples.
+#[allow(clippy::type_complexity)]
+#[inline(always)]
+fn split_chunk<const D: usize>(
+    k: &SimplexKernel<D>,
+    line: &LineD<D>,
+    base: usize,
+    n: usize,
+) -> ([[i32; LANES]; D], [[f32; LANES]; D], [bool; LANES]) {
     let mut q = [[0.0f64; LANES]; D];
     for l in 0..n {
         let p = line.point(base + l);
@@ -75,8 +91,7 @@ fn chunk<const D: usize, const GRAD: bool>(
             }
         }
     }
-    k.eval_lanes::<LANES, GRAD>(&cell, &frac, val, grad);
-    ok
+    (cell, frac, ok)
 }
 
 #[inline(always)]
@@ -121,14 +136,50 @@ fn grads<const D: usize, E: FnMut(usize, f32, [f32; D])>(
 
 super::multiversion!(
     /// `out[i] = k.sample64(line.point(i))` at `level`.
-    pub(crate) fn line[const D: usize] = values(k: &SimplexKernel<D>, line: &LineD<D>, out: &mut [f32])
+    fn line_lanes[const D: usize] = values(k: &SimplexKernel<D>, line: &LineD<D>, out: &mut [f32])
 );
 
 super::multiversion!(
     /// `emit(i, value, gradient)` of `k.grad64(line.point(i))` for `i < n`
     /// at `level`.
-    pub(crate) fn line_grad[const D: usize, E: FnMut(usize, f32, [f32; D])] = grads(k: &SimplexKernel<D>, line: &LineD<D>, n: usize, emit: &mut E)
+    fn line_grad_lanes[const D: usize, E: FnMut(usize, f32, [f32; D])] = grads(k: &SimplexKernel<D>, line: &LineD<D>, n: usize, emit: &mut E)
 );
+
+/// `out[i] = k.sample64(line.point(i))` at `level`: the explicit AVX2 body
+/// (`super::simplex_avx2`) from AVX2 up for non-periodic kernels, else the
+/// compiler-vectorised lane body.
+pub(crate) fn line<const D: usize>(
+    level: Level,
+    k: &SimplexKernel<D>,
+    line: &LineD<D>,
+    out: &mut [f32],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if super::simplex_avx2::applies(level, k) {
+        // SAFETY: `applies` checked that the CPU has AVX2.
+        unsafe { super::simplex_avx2::line(k, line, out) };
+        return;
+    }
+    line_lanes(level, k, line, out);
+}
+
+/// `emit(i, value, gradient)` of `k.grad64(line.point(i))` for `i < n` at
+/// `level`, dispatched as [`line`].
+pub(crate) fn line_grad<const D: usize, E: FnMut(usize, f32, [f32; D])>(
+    level: Level,
+    k: &SimplexKernel<D>,
+    line: &LineD<D>,
+    n: usize,
+    emit: &mut E,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if super::simplex_avx2::applies(level, k) {
+        // SAFETY: `applies` checked that the CPU has AVX2.
+        unsafe { super::simplex_avx2::line_grad(k, line, n, emit) };
+        return;
+    }
+    line_grad_lanes(level, k, line, n, emit);
+}
 
 /// The level the line entries use.
 #[inline]
