@@ -64,20 +64,36 @@ pub(crate) struct Cand {
     pub(crate) packed: u32,
     /// `sum(off)`.
     pub(crate) sum: f32,
+    /// `off[j]` as f32 at `j < 4` (8 entries, so a vector permute by rank
+    /// selects it; the AVX2 rows).
+    pub(crate) off_f: [f32; 8],
+    /// `off[j] * AXIS_MUL[a]` (wrapping) at `[a][j]`: axis `a`'s share of
+    /// the node hash, `(b + o) * M = b * M + o * M` (the AVX2 rows).
+    pub(crate) off_mul: [[u32; 8]; 4],
 }
 
 const fn cand(o: [i8; 4]) -> Cand {
     let mut packed = 0u32;
     let mut sum = 0i32;
+    let mut off_f = [0.0f32; 8];
+    let mut off_mul = [[0u32; 8]; 4];
     let mut j = 0;
     while j < 4 {
         packed |= ((o[j] + 1) as u32) << (8 * j);
         sum += o[j] as i32;
+        off_f[j] = o[j] as f32;
+        let mut a = 0;
+        while a < 4 {
+            off_mul[a][j] = (o[j] as i32 as u32).wrapping_mul(AXIS_MUL[a]);
+            a += 1;
+        }
         j += 1;
     }
     Cand {
         packed,
         sum: sum as f32,
+        off_f,
+        off_mul,
     }
 }
 

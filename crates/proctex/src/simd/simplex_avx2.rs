@@ -6,22 +6,31 @@
 //! lanes) leaves most of its work scalar: LLVM does not emit gathers for
 //! the gradient rows under a plain `avx2` target, so every candidate node
 //! went through scalar hashing, indexing and `vinsertps` lane by lane
-//! (callgrind: 101 instructions per sample for 2D simplex, 552 for 3D
-//! OpenSimplex2S). Here each step is one 8-lane instruction:
+//! (callgrind: 96 instructions per sample for 2D simplex, 511 for 3D
+//! OpenSimplex2S, harness loop excluded). Here each step is 8-lane:
+//! - the split: the line's points, the skew and the floor in f64, four
+//!   lanes a vector, with the axes that do not move along the line scaled
+//!   once per line (`LineD::point`'s own operations, so the same bits);
 //! - the rank of each axis: one compare per axis pair, serving both axes
 //!   (`f_b >= f_a` for `b < a` is `!(f_a > f_b)`, fractions are never NaN);
-//! - a candidate's offsets: a per-lane variable shift of its packed bytes;
-//! - the node hash: `vpmulld`/`vpxor` per axis and [`lowbias32`]'s five
-//!   steps; the gradient row `((h >> 8) * n) >> 24`;
+//! - a candidate's offsets: a permute of its offset table by rank
+//!   (`Cand::off_f`); its node hash: the cell's share `b * M` once per
+//!   chunk plus the offset's share `o * M` permuted from `Cand::off_mul`
+//!   (the same wrapping product), [`lowbias32`]'s five steps, and the
+//!   gradient row `((h >> 8) * n) >> 24`;
 //! - the gradient: an in-register permute of the table's columns for
 //!   `n <= 8` (2D simplex), two permutes and a blend for `n <= 16` (3D
-//!   simplex), a gather for the larger OpenSimplex2 tables.
+//!   simplex), a gather for the larger OpenSimplex2 tables;
+//! - OpenSimplex2 and 2S skip a candidate out of range in all 8 lanes
+//!   (exactly: see [`eval8`]); neighbouring samples of a row mostly share
+//!   their candidates, so most of the 6 / 16 / 30 are skipped.
 //!
 //! Every lane performs the reference's IEEE operations in its order and
 //! without FMA, so the bits are the reference's (tested below against the
 //! one-lane body, and by the line tests at every level).
 //!
 //! [`lowbias32`]: crate::hash::lowbias32
+#![allow(clippy::needless_range_loop)] // lane and axis loops index several arrays at once
 
 use super::Level;
 use crate::field::LineD;
@@ -36,21 +45,24 @@ pub(crate) fn applies<const D: usize>(level: Level, k: &SimplexKernel<D>) -> boo
     level.min(super::detected()) >= Level::Avx2 && !k.period.is_periodic()
 }
 
-/// How the gradient of a hashed row is fetched.
-#[derive(Clone, Copy)]
-enum Pick<const D: usize> {
-    /// `n <= 8`: one permute of column `a`.
-    Perm1([__m256; D]),
-    /// `n <= 16`: columns of rows 0..8 and 8..16, permuted and blended.
-    Perm2([__m256; D], [__m256; D]),
-    /// A gather from the table's rows.
-    Gather,
-}
+/// How the gradient of a hashed row is fetched (the `PICK` parameter of
+/// the body): one permute of each column for `n <= 8` gradients, two
+/// permutes and a blend for `n <= 16`, else a gather from the rows.
+const PERM1: u8 = 0;
+/// See [`PERM1`].
+const PERM2: u8 = 1;
+/// See [`PERM1`].
+const GATHER: u8 = 2;
 
 /// The per-kernel constants of the body, in registers.
 #[derive(Clone, Copy)]
 struct Consts<const D: usize> {
-    pick: Pick<D>,
+    pick: u8,
+    /// Gradient columns of rows 0..8 and 8..16 (`PERM1`, `PERM2`).
+    lo: [__m256; D],
+    hi: [__m256; D],
+    /// Whether a candidate out of range in all 8 lanes is skipped.
+    skip: bool,
     seed: __m256i,
     n: __m256i,
     r2: __m256,
@@ -66,16 +78,16 @@ fn consts<const D: usize>(k: &SimplexKernel<D>) -> Consts<D> {
         // SAFETY: `c` holds 8 floats.
         unsafe { _mm256_loadu_ps(c.as_ptr()) }
     };
-    let pick = match k.grads.n {
-        0..=8 => Pick::Perm1(std::array::from_fn(|a| col(a, 0))),
-        9..=16 => Pick::Perm2(
-            std::array::from_fn(|a| col(a, 0)),
-            std::array::from_fn(|a| col(a, 8)),
-        ),
-        _ => Pick::Gather,
-    };
     Consts {
-        pick,
+        pick: match k.grads.n {
+            0..=8 => PERM1,
+            9..=16 => PERM2,
+            _ => GATHER,
+        },
+        lo: std::array::from_fn(|a| col(a, 0)),
+        hi: std::array::from_fn(|a| col(a, 8)),
+        // The simplex's own vertices are nearly always in range.
+        skip: k.cands.len() > D + 1,
         seed: _mm256_set1_epi32(k.seed as i32),
         n: _mm256_set1_epi32(k.grads.n as i32),
         r2: _mm256_set1_ps(k.r2),
@@ -84,77 +96,88 @@ fn consts<const D: usize>(k: &SimplexKernel<D>) -> Consts<D> {
     }
 }
 
-/// `eval_lanes::<8, GRAD>` (non-periodic, before the `norm` scale) of
-/// skewed fractions `f` and cells `cl`: the value and, if `GRAD`, the
-/// lattice-unit gradient.
+/// `eval_lanes::<8, GRAD>` (non-periodic) of skewed fractions `f` and
+/// cells `cl`: the value and, if `GRAD`, the lattice-unit gradient, both
+/// times `norm`. `PICK` must be `c.pick`.
+///
+/// A candidate whose falloff is 0 in all 8 lanes may be skipped: its terms
+/// are then `±0`, and adding `±0` to an accumulator that started at `+0`
+/// changes nothing (round-to-nearest never yields `-0` from `+0 + x`, so
+/// the accumulators are never `-0`, and `x + ±0 = x` for every other `x`).
 #[target_feature(enable = "avx2")]
 #[inline]
-#[allow(clippy::needless_range_loop)] // axis loops index several arrays at once
-fn eval8<const D: usize, const GRAD: bool>(
+fn eval8<const D: usize, const GRAD: bool, const PICK: u8>(
     k: &SimplexKernel<D>,
     c: &Consts<D>,
     f: &[__m256; D],
     cl: &[__m256i; D],
 ) -> (__m256, [__m256; D]) {
-    // Ranks as byte shifts: axis `b < a` comes first iff `f_b >= f_a`,
-    // else `a` comes first (the reference's tie rule, one compare a pair).
-    let eight = _mm256_set1_epi32(8);
-    let mut shift = [_mm256_setzero_si256(); D];
+    // Rank of each axis in the fraction's descending order (ties: lower
+    // axis first). For `b < a`, `f_b >= f_a` puts `b` first (mask -1),
+    // else `a`; `rank[b]` starts at the count of axes above `b`.
+    let mut rank: [__m256i; D] = std::array::from_fn(|b| _mm256_set1_epi32((D - 1 - b) as i32));
     for a in 0..D {
         for b in 0..a {
             let m = _mm256_castps_si256(_mm256_cmp_ps::<_CMP_GE_OQ>(f[b], f[a]));
-            shift[a] = _mm256_add_epi32(shift[a], _mm256_and_si256(m, eight));
-            shift[b] = _mm256_add_epi32(shift[b], _mm256_andnot_si256(m, eight));
+            rank[a] = _mm256_sub_epi32(rank[a], m);
+            rank[b] = _mm256_add_epi32(rank[b], m);
         }
     }
     let mut sumf = f[0];
     for a in 1..D {
         sumf = _mm256_add_ps(sumf, f[a]);
     }
-    let mul: [__m256i; D] = std::array::from_fn(|a| _mm256_set1_epi32(AXIS_MUL[a] as i32));
-    let (one, ff) = (_mm256_set1_epi32(1), _mm256_set1_epi32(0xff));
+    // The cell's share of each node hash, `b * M` (wrapping).
+    let cm: [__m256i; D] =
+        std::array::from_fn(|a| _mm256_mullo_epi32(cl[a], _mm256_set1_epi32(AXIS_MUL[a] as i32)));
     let zero = _mm256_setzero_ps();
     let mut v = zero;
     let mut gr = [zero; D];
     for cand in k.cands {
         let t = _mm256_mul_ps(_mm256_sub_ps(sumf, _mm256_set1_ps(cand.sum)), c.g_un);
-        let packed = _mm256_set1_epi32(cand.packed as i32);
-        let mut hs = c.seed;
+        // SAFETY: `off_f` and each row of `off_mul` hold 8 entries.
+        let off_f = unsafe { _mm256_loadu_ps(cand.off_f.as_ptr()) };
         let mut d = [zero; D];
         for a in 0..D {
-            let o = _mm256_sub_epi32(
-                _mm256_and_si256(_mm256_srlv_epi32(packed, shift[a]), ff),
-                one,
-            );
-            d[a] = _mm256_sub_ps(_mm256_sub_ps(f[a], _mm256_cvtepi32_ps(o)), t);
-            let node = _mm256_add_epi32(cl[a], o);
-            hs = _mm256_xor_si256(hs, _mm256_mullo_epi32(node, mul[a]));
+            let o = _mm256_permutevar8x32_ps(off_f, rank[a]);
+            d[a] = _mm256_sub_ps(_mm256_sub_ps(f[a], o), t);
         }
         let mut dd = _mm256_mul_ps(d[0], d[0]);
         for a in 1..D {
             dd = _mm256_add_ps(dd, _mm256_mul_ps(d[a], d[a]));
         }
         let w = _mm256_max_ps(_mm256_sub_ps(c.r2, dd), zero);
-        // lowbias32, then the gradient row.
+        if c.skip && _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(w, zero)) == 0 {
+            continue;
+        }
+        // The node hash `lowbias32(seed ^ xor_a (b_a + o_a) * M_a)`.
+        let mut hs = c.seed;
+        for a in 0..D {
+            // SAFETY: as above.
+            let om = unsafe { _mm256_loadu_si256(cand.off_mul[a].as_ptr().cast::<__m256i>()) };
+            let part = _mm256_add_epi32(cm[a], _mm256_permutevar8x32_epi32(om, rank[a]));
+            hs = _mm256_xor_si256(hs, part);
+        }
         hs = _mm256_xor_si256(hs, _mm256_srli_epi32::<16>(hs));
         hs = _mm256_mullo_epi32(hs, _mm256_set1_epi32(0x7FEB_352D));
         hs = _mm256_xor_si256(hs, _mm256_srli_epi32::<15>(hs));
         hs = _mm256_mullo_epi32(hs, _mm256_set1_epi32(0x846C_A68B_u32 as i32));
         hs = _mm256_xor_si256(hs, _mm256_srli_epi32::<16>(hs));
+        // The gradient row `((h >> 8) * n) >> 24`.
         let idx = _mm256_srli_epi32::<24>(_mm256_mullo_epi32(_mm256_srli_epi32::<8>(hs), c.n));
-        let g: [__m256; D] = match c.pick {
-            Pick::Perm1(lo) => std::array::from_fn(|a| _mm256_permutevar8x32_ps(lo[a], idx)),
-            Pick::Perm2(lo, hi) => {
+        let g: [__m256; D] = match PICK {
+            PERM1 => std::array::from_fn(|a| _mm256_permutevar8x32_ps(c.lo[a], idx)),
+            PERM2 => {
                 let sel = _mm256_castsi256_ps(_mm256_slli_epi32::<28>(idx));
                 std::array::from_fn(|a| {
                     _mm256_blendv_ps(
-                        _mm256_permutevar8x32_ps(lo[a], idx),
-                        _mm256_permutevar8x32_ps(hi[a], idx),
+                        _mm256_permutevar8x32_ps(c.lo[a], idx),
+                        _mm256_permutevar8x32_ps(c.hi[a], idx),
                         sel,
                     )
                 })
             }
-            Pick::Gather => {
+            _ => {
                 let at = _mm256_slli_epi32::<2>(idx);
                 let base = k.grads.rows.as_ptr().cast::<f32>();
                 // SAFETY: `idx < n <= 256`, so row `idx`, float `a < 4`
@@ -325,10 +348,24 @@ fn split8<const D: usize>(
 #[target_feature(enable = "avx2")]
 pub(crate) fn line<const D: usize>(k: &SimplexKernel<D>, line: &LineD<D>, out: &mut [f32]) {
     let c = consts(k);
+    match c.pick {
+        PERM1 => values::<D, PERM1>(k, &c, line, out),
+        PERM2 => values::<D, PERM2>(k, &c, line, out),
+        _ => values::<D, GATHER>(k, &c, line, out),
+    }
+}
+
+#[target_feature(enable = "avx2")]
+fn values<const D: usize, const PICK: u8>(
+    k: &SimplexKernel<D>,
+    c: &Consts<D>,
+    line: &LineD<D>,
+    out: &mut [f32],
+) {
     let r = row(k, line);
     for (ci, o) in out.chunks_mut(8).enumerate() {
         let (f, cl, valid) = split8(k, &r, line, ci * 8, o.len());
-        let (v, _) = eval8::<D, false>(k, &c, &f, &cl);
+        let (v, _) = eval8::<D, false, PICK>(k, c, &f, &cl);
         if o.len() == 8 && valid == 0xff {
             // SAFETY: `o` holds 8 floats.
             unsafe { _mm256_storeu_ps(o.as_mut_ptr(), v) };
@@ -353,13 +390,28 @@ pub(crate) fn line_grad<const D: usize, E: FnMut(usize, f32, [f32; D])>(
     emit: &mut E,
 ) {
     let c = consts(k);
+    match c.pick {
+        PERM1 => grads::<D, E, PERM1>(k, &c, line, n, emit),
+        PERM2 => grads::<D, E, PERM2>(k, &c, line, n, emit),
+        _ => grads::<D, E, GATHER>(k, &c, line, n, emit),
+    }
+}
+
+#[target_feature(enable = "avx2")]
+fn grads<const D: usize, E: FnMut(usize, f32, [f32; D]), const PICK: u8>(
+    k: &SimplexKernel<D>,
+    c: &Consts<D>,
+    line: &LineD<D>,
+    n: usize,
+    emit: &mut E,
+) {
     let r = row(k, line);
     let freq = _mm256_set1_ps(k.freq32);
     let mut base = 0;
     while base < n {
         let m = 8.min(n - base);
         let (f, cl, valid) = split8(k, &r, line, base, m);
-        let (v, g) = eval8::<D, true>(k, &c, &f, &cl);
+        let (v, g) = eval8::<D, true, PICK>(k, c, &f, &cl);
         let mut va = [0.0f32; 8];
         let mut ga = [[0.0f32; 8]; D];
         // SAFETY: `va` and each row of `ga` hold 8 floats.
@@ -413,7 +465,10 @@ mod tests {
                     } else {
                         r as i32
                     };
-                    frac[a][l] = if r & 0x100 != 0 {
+                    frac[a][l] = if round % 4 == 3 {
+                        // Neighbouring samples: candidates are skipped.
+                        (((a as u32 * 7 + round) % 13) as f32 + l as f32 * 0.01) / 13.5
+                    } else if r & 0x100 != 0 {
                         fr[((r >> 9) % 8) as usize]
                     } else {
                         (next() >> 8) as f32 / 16_777_216.0
@@ -433,10 +488,13 @@ mod tests {
                         let cl = std::array::from_fn(|a| {
                             _mm256_loadu_si256(cell[a][h..].as_ptr().cast::<__m256i>())
                         });
-                        let (v, g) = if grad_too {
-                            eval8::<D, true>(k, &c, &f, &cl)
-                        } else {
-                            eval8::<D, false>(k, &c, &f, &cl)
+                        let (v, g) = match (grad_too, c.pick) {
+                            (true, PERM1) => eval8::<D, true, PERM1>(k, &c, &f, &cl),
+                            (true, PERM2) => eval8::<D, true, PERM2>(k, &c, &f, &cl),
+                            (true, _) => eval8::<D, true, GATHER>(k, &c, &f, &cl),
+                            (false, PERM1) => eval8::<D, false, PERM1>(k, &c, &f, &cl),
+                            (false, PERM2) => eval8::<D, false, PERM2>(k, &c, &f, &cl),
+                            (false, _) => eval8::<D, false, GATHER>(k, &c, &f, &cl),
                         };
                         _mm256_storeu_ps(val[h..].as_mut_ptr(), v);
                         for a in 0..D {
