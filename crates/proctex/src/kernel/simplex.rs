@@ -66,9 +66,11 @@ pub(crate) struct Cand {
     pub(crate) sum: f32,
     /// `off[j]` as f32 at `j < 4` (8 entries, so a vector permute by rank
     /// selects it; the AVX2 rows).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     pub(crate) off_f: [f32; 8],
     /// `off[j] * AXIS_MUL[a]` (wrapping) at `[a][j]`: axis `a`'s share of
     /// the node hash, `(b + o) * M = b * M + o * M` (the AVX2 rows).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     pub(crate) off_mul: [[u32; 8]; 4],
 }
 
