@@ -61,23 +61,41 @@ pub(crate) const LANES: usize = 16;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Cand {
     /// `off[j] + 1` in byte `j` (so a per-lane shift selects it).
-    packed: u32,
+    pub(crate) packed: u32,
     /// `sum(off)`.
-    sum: f32,
+    pub(crate) sum: f32,
+    /// `off[j]` as f32 at `j < 4` (8 entries, so a vector permute by rank
+    /// selects it; the AVX2 rows).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    pub(crate) off_f: [f32; 8],
+    /// `off[j] * AXIS_MUL[a]` (wrapping) at `[a][j]`: axis `a`'s share of
+    /// the node hash, `(b + o) * M = b * M + o * M` (the AVX2 rows).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    pub(crate) off_mul: [[u32; 8]; 4],
 }
 
 const fn cand(o: [i8; 4]) -> Cand {
     let mut packed = 0u32;
     let mut sum = 0i32;
+    let mut off_f = [0.0f32; 8];
+    let mut off_mul = [[0u32; 8]; 4];
     let mut j = 0;
     while j < 4 {
         packed |= ((o[j] + 1) as u32) << (8 * j);
         sum += o[j] as i32;
+        off_f[j] = o[j] as f32;
+        let mut a = 0;
+        while a < 4 {
+            off_mul[a][j] = (o[j] as i32 as u32).wrapping_mul(AXIS_MUL[a]);
+            a += 1;
+        }
         j += 1;
     }
     Cand {
         packed,
         sum: sum as f32,
+        off_f,
+        off_mul,
     }
 }
 
@@ -208,10 +226,10 @@ pub(crate) const fn unskew(d: usize) -> f32 {
 
 /// `|x|` below this splits without the saturating float-to-integer
 /// conversion (2^51).
-const FAST_SPLIT: f64 = 2_251_799_813_685_248.0;
+pub(crate) const FAST_SPLIT: f64 = 2_251_799_813_685_248.0;
 /// 1.5 * 2^52: added to an integer-valued f64 in `±2^51`, it leaves the
 /// integer's two's complement in the low mantissa bits.
-const MAGIC: f64 = 6_755_399_441_055_744.0;
+pub(crate) const MAGIC: f64 = 6_755_399_441_055_744.0;
 
 /// [`split64`] for `|x| < 2^51` (`None` otherwise, NaN included), without
 /// branches or the saturating conversion, so a loop of it vectorises; equal
