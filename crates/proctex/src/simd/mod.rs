@@ -38,6 +38,7 @@ pub(crate) mod cellular_points;
 pub(crate) mod cellular_rows;
 pub(crate) mod gradient_rows;
 pub(crate) mod lattice;
+pub(crate) mod lecture_nodes;
 pub(crate) mod mem;
 pub(crate) mod plan;
 pub(crate) mod points;

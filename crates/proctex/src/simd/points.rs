@@ -28,13 +28,20 @@
 //! cells runs the scalar reference point by point (same bits by
 //! definition).
 //!
-//! Scope: the lecture's Perlin noise (the rejection-sampled gradients run
-//! as masked lane loops: each lane draws until every lane has accepted),
+//! Scope: the lecture's Perlin noise (in 3D batch chunks every
+//! corner's rejection-sampled gradient at once, compacted, by
+//! [`super::lecture_nodes`]; otherwise as masked lane loops: each lane
+//! draws until every lane has accepted),
 //! value noise with every interpolation kernel and white noise in 2D, 3D
 //! and 4D; improved Perlin in 2D and 3D (a 4D improved Perlin runs the
 //! scalar reference until its gradient set gets a lane form here).
 
+// Lane and axis loops index several arrays in lock step, one loop per
+// operation: the shape the compiler vectorises.
+#![allow(clippy::needless_range_loop)]
+
 use super::backend::SPLIT_LIMIT;
+use super::lecture_nodes::{lecture_nodes, Nodes, NODES};
 use super::{active, multiversion, Level};
 use crate::field::{Grad, GradVec, Point};
 use crate::hash::{lowbias32, to_signed_unit, AXIS_MUL};
@@ -192,7 +199,11 @@ fn chunks<const D: usize, const G: bool, P: Point>(
         let s = split(&q);
         let (v, g) = eval::<D, LANES, G>(k, &s);
         for l in 0..chunk.len() {
-            put(base + l, v[l], std::array::from_fn(|a| g[a][l]));
+            let mut gl = [0.0f32; D];
+            for a in 0..D {
+                gl[a] = g[a][l];
+            }
+            put(base + l, v[l], gl);
         }
     }
 }
@@ -228,19 +239,50 @@ fn eval<const D: usize, const L: usize, const G: bool>(
     s: &Split<D, L>,
 ) -> (F<L>, [F<L>; D]) {
     let (v, mut g) = match k.kind {
+        Kind::Perlin { amp } if L == LANES && D == 3 => {
+            // The 3D batch chunk: every corner's node at once, with the
+            // rejection compacted (`lecture_nodes`). In 2D (`pi / 4`
+            // accepted per draw) the masked lane loop wastes less than the
+            // compaction costs.
+            let hx = node_axes(k, s);
+            let mut st = [0u32; NODES];
+            for c in 0..(1usize << D) {
+                let h = corner_hash(k.seed, &hx, corner_offsets(c));
+                st[c * L..(c + 1) * L].copy_from_slice(&h);
+            }
+            let mut corners = NodeCorners {
+                nodes: Nodes::new(),
+            };
+            lecture_nodes::<D>(&st, (1 << D) * L, amp, &mut corners.nodes);
+            gradient_sum::<D, L, G>(&s.frac, lecture_weights, &corners, amp != 0.0, k.norm)
+        }
         Kind::Perlin { amp } => {
-            let corners = LectureCorners { k, amp, s };
+            let corners = LectureCorners {
+                seed: k.seed,
+                amp,
+                hx: node_axes(k, s),
+            };
             gradient_sum::<D, L, G>(&s.frac, lecture_weights, &corners, amp != 0.0, k.norm)
         }
         Kind::Improved => {
-            let corners = ImprovedCorners { k, s };
+            let corners = ImprovedCorners {
+                seed: k.seed,
+                hx: node_axes(k, s),
+            };
             gradient_sum::<D, L, G>(&s.frac, interp::quintic, &corners, false, k.norm)
         }
         Kind::Value(i) => value_sum::<D, L, G>(k, i, s),
         Kind::White => {
-            let hx: [[U<L>; 1]; D] = std::array::from_fn(|a| [node_axis(k, a, &s.cell[a], 0)]);
+            let mut hx = [[[0u32; L]; 1]; D];
+            for a in 0..D {
+                hx[a][0] = node_axis(k, a, &s.cell[a], 0);
+            }
             let h = corner_hash(k.seed, &hx, [0; D]);
-            (h.map(to_signed_unit), [[0.0; L]; D])
+            let mut v = [0.0f32; L];
+            for l in 0..L {
+                v[l] = to_signed_unit(h[l]);
+            }
+            (v, [[0.0; L]; D])
         }
     };
     if G {
@@ -303,7 +345,25 @@ fn corner_hash<const D: usize, const T: usize, const L: usize>(
             h[l] ^= x[l];
         }
     }
-    h.map(lowbias32)
+    for x in h.iter_mut() {
+        *x = lowbias32(*x);
+    }
+    h
+}
+
+/// The hashed node coordinates of a gradient noise's chunk: [`node_axis`]
+/// per axis and node offset 0/1, once per chunk (explicit loops, not
+/// `array::from_fn`: its closures are not always inlined, and an
+/// out-of-line copy runs without the caller's target features).
+#[inline(always)]
+fn node_axes<const D: usize, const L: usize>(k: &Lattice<D>, s: &Split<D, L>) -> [[U<L>; 2]; D] {
+    let mut hx = [[[0u32; L]; 2]; D];
+    for a in 0..D {
+        for o in 0..2 {
+            hx[a][o] = node_axis(k, a, &s.cell[a], o as i32);
+        }
+    }
+    hx
 }
 
 /// Node data of the `2^D` corners of a gradient noise's chunk.
@@ -316,10 +376,40 @@ trait Corners<const D: usize, const L: usize> {
 /// The lecture's nodes (`kernel::gradient::lecture_node` lane by lane): a
 /// unit gradient by rejection from the node's `CellRng` stream, then the
 /// node value.
-struct LectureCorners<'a, const D: usize, const L: usize> {
-    k: &'a Lattice<D>,
+struct LectureCorners<const D: usize, const L: usize> {
+    seed: u32,
     amp: f32,
-    s: &'a Split<D, L>,
+    hx: [[U<L>; 2]; D],
+}
+
+/// The node offsets (0/1 per axis, axis 0 fastest) of corner `c`.
+#[inline(always)]
+fn corner_offsets<const D: usize>(c: usize) -> [usize; D] {
+    let mut o = [0usize; D];
+    for (a, x) in o.iter_mut().enumerate() {
+        *x = (c >> a) & 1;
+    }
+    o
+}
+
+/// A batch chunk's lecture nodes, computed up front: node `c * L + l` of
+/// [`Nodes`] for corner `c` of lane `l`.
+struct NodeCorners<const D: usize> {
+    nodes: Nodes<D>,
+}
+
+impl<const D: usize, const L: usize> Corners<D, L> for NodeCorners<D> {
+    #[inline(always)]
+    fn corner(&self, o: [usize; D], g: &mut [F<L>; D], d: &mut F<L>) {
+        let mut c = 0;
+        for (a, x) in o.iter().enumerate() {
+            c |= x << a;
+        }
+        for a in 0..D {
+            g[a].copy_from_slice(&self.nodes.g[a][c * L..(c + 1) * L]);
+        }
+        d.copy_from_slice(&self.nodes.d[c * L..(c + 1) * L]);
+    }
 }
 
 /// `CellRng::next_signed` of the state `s` (advanced in place).
@@ -329,12 +419,10 @@ fn next_signed(s: &mut u32) -> f32 {
     to_signed_unit(lowbias32(*s))
 }
 
-impl<const D: usize, const L: usize> Corners<D, L> for LectureCorners<'_, D, L> {
+impl<const D: usize, const L: usize> Corners<D, L> for LectureCorners<D, L> {
     #[inline(always)]
     fn corner(&self, o: [usize; D], g: &mut [F<L>; D], d: &mut F<L>) {
-        let hx: [[U<L>; 1]; D] =
-            std::array::from_fn(|a| [node_axis(self.k, a, &self.s.cell[a], o[a] as i32)]);
-        let state = corner_hash(self.k.seed, &hx, [0; D]);
+        let state = corner_hash(self.seed, &self.hx, o);
         lecture_lanes(state, self.amp, g, d);
     }
 }
@@ -395,9 +483,9 @@ fn lecture_lanes<const D: usize, const L: usize>(
 
 /// Improved Perlin's nodes: the fixed gradient sets of
 /// `kernel::gradient::improved_gradient2/3` as selects.
-struct ImprovedCorners<'a, const D: usize, const L: usize> {
-    k: &'a Lattice<D>,
-    s: &'a Split<D, L>,
+struct ImprovedCorners<const D: usize, const L: usize> {
+    seed: u32,
+    hx: [[U<L>; 2]; D],
 }
 
 /// `1.0` or `-1.0` as bit `b` of `i` is clear or set (exact).
@@ -425,12 +513,10 @@ const IMPROVED3: [[f32; 3]; 12] = {
     t
 };
 
-impl<const D: usize, const L: usize> Corners<D, L> for ImprovedCorners<'_, D, L> {
+impl<const D: usize, const L: usize> Corners<D, L> for ImprovedCorners<D, L> {
     #[inline(always)]
     fn corner(&self, o: [usize; D], g: &mut [F<L>; D], _d: &mut F<L>) {
-        let hx: [[U<L>; 1]; D] =
-            std::array::from_fn(|a| [node_axis(self.k, a, &self.s.cell[a], o[a] as i32)]);
-        let h = corner_hash(self.k.seed, &hx, [0; D]);
+        let h = corner_hash(self.seed, &self.hx, o);
         improved_lanes(&h, g);
     }
 }
@@ -523,7 +609,9 @@ fn corner_value_imp<const D: usize>(k: &Lattice<D>, cell: [i32; D], frac: [f32; 
             *x ^= hx[a][pick(c, a)];
         }
     }
-    let h = h.map(lowbias32);
+    for x in h.iter_mut() {
+        *x = lowbias32(*x);
+    }
     let mut g = [[0.0f32; C]; D];
     let mut d = [0.0f32; C];
     let has_d = match k.kind {
@@ -542,7 +630,10 @@ fn corner_value_imp<const D: usize>(k: &Lattice<D>, cell: [i32; D], frac: [f32; 
             *x += g[a][c] * t[a][pick(c, a)];
         }
     }
-    let mut wc: [f32; C] = std::array::from_fn(|c| w[0][pick(c, 0)]);
+    let mut wc = [0.0f32; C];
+    for (c, x) in wc.iter_mut().enumerate() {
+        *x = w[0][pick(c, 0)];
+    }
     for a in 1..D {
         for (c, x) in wc.iter_mut().enumerate() {
             *x *= w[a][pick(c, a)];
@@ -585,7 +676,7 @@ fn gradient_sum<const D: usize, const L: usize, const G: bool>(
     let mut g = [[0.0f32; L]; D];
     let mut d = [0.0f32; L];
     for c in 0..(1usize << D) {
-        let o: [usize; D] = std::array::from_fn(|a| (c >> a) & 1);
+        let o = corner_offsets::<D>(c);
         corners.corner(o, &mut g, &mut d);
         let mut kn = if has_d { d } else { [0.0; L] };
         for a in 0..D {
@@ -687,12 +778,16 @@ fn value_core<const D: usize, const T: usize, const L: usize, const G: bool>(
         }
     }
     // Hashed node coordinates per axis and tap.
-    let hx: [[U<L>; T]; D] = std::array::from_fn(|a| {
-        std::array::from_fn(|t| {
-            let off = first[a].map(|x| x.wrapping_add(t as i32));
-            node_axis_lanes(&k.period, a, &s.cell[a], &off)
-        })
-    });
+    let mut hx = [[[0u32; L]; T]; D];
+    for a in 0..D {
+        for t in 0..T {
+            let mut off = first[a];
+            for x in off.iter_mut() {
+                *x = x.wrapping_add(t as i32);
+            }
+            hx[a][t] = node_axis_lanes(&k.period, a, &s.cell[a], &off);
+        }
+    }
     let mut value = [0.0f32; L];
     let mut grad = [[0.0f32; L]; D];
     for j in 0..T.pow(D as u32) {
@@ -702,7 +797,11 @@ fn value_core<const D: usize, const T: usize, const L: usize, const G: bool>(
             *i = r % T;
             r /= T;
         }
-        let v = corner_hash(k.seed, &hx, idx).map(to_signed_unit);
+        let h = corner_hash(k.seed, &hx, idx);
+        let mut v = [0.0f32; L];
+        for l in 0..L {
+            v[l] = to_signed_unit(h[l]);
+        }
         let mut wc = w[0][idx[0]];
         for a in 1..D {
             for l in 0..L {
