@@ -150,17 +150,14 @@ pub struct Clip {
 }
 
 impl Clip {
-    /// Nothing counted yet.
-    pub const EMPTY: Clip = Clip {
+    const EMPTY: Clip = Clip {
         clipped: 0,
         pixels: 0,
         min: f32::INFINITY,
         max: f32::NEG_INFINITY,
     };
 
-    /// Both counts together.
-    #[must_use]
-    pub fn join(self, o: Clip) -> Clip {
+    fn join(self, o: Clip) -> Clip {
         Clip {
             clipped: self.clipped + o.clipped,
             pixels: self.pixels + o.pixels,
@@ -583,40 +580,49 @@ pub fn report_clip(
     Ok(())
 }
 
-/// A band source that counts what its values clip ([`Clip`]) as they are
-/// read: the animation bakes wrap each PNG frame in one. Its bytes are
-/// those of the source (the default [`BandSource::band_bytes`] encodes the
-/// counted values).
-pub struct Counting<'a> {
-    src: &'a dyn BandSource,
-    clip: std::sync::Mutex<Clip>,
+/// A running [`Clip`] count that several threads (or frames) add to.
+#[derive(Debug)]
+pub struct ClipTotal(std::sync::Mutex<Clip>);
+
+impl Default for ClipTotal {
+    fn default() -> Self {
+        ClipTotal(std::sync::Mutex::new(Clip::EMPTY))
+    }
 }
 
-impl<'a> Counting<'a> {
-    /// Counts what `src` clips.
+impl ClipTotal {
+    /// What was added so far.
     #[must_use]
-    pub fn new(src: &'a dyn BandSource) -> Self {
-        Counting {
-            src,
-            clip: std::sync::Mutex::new(Clip::EMPTY),
-        }
-    }
-
-    /// What the bands read so far clipped.
-    #[must_use]
-    pub fn clip(&self) -> Clip {
+    pub fn get(&self) -> Clip {
         *self
-            .clip
+            .0
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner)
     }
 
     fn add(&self, c: Clip) {
         let mut m = self
-            .clip
+            .0
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner);
         *m = m.join(c);
+    }
+}
+
+/// A band source that adds what its values clip to a [`ClipTotal`] as
+/// they are read: the animation bakes wrap each PNG frame in one, all
+/// frames counting into one total. Its bytes are those of the source (the
+/// default [`BandSource::band_bytes`] encodes the counted values).
+pub struct Counting<'a> {
+    src: &'a dyn BandSource,
+    total: &'a ClipTotal,
+}
+
+impl<'a> Counting<'a> {
+    /// Counts what `src` clips into `total`.
+    #[must_use]
+    pub fn new(src: &'a dyn BandSource, total: &'a ClipTotal) -> Self {
+        Counting { src, total }
     }
 }
 
@@ -632,11 +638,11 @@ impl BandSource for Counting<'_> {
     }
     fn band_rgb(&self, y0: usize, out: &mut [Vec3]) {
         self.src.band_rgb(y0, out);
-        self.add(Clip::of_rgb(out));
+        self.total.add(Clip::of_rgb(out));
     }
     fn band_scalar(&self, y0: usize, out: &mut [f32]) {
         self.src.band_scalar(y0, out);
-        self.add(Clip::of_scalars(out));
+        self.total.add(Clip::of_scalars(out));
     }
 }
 

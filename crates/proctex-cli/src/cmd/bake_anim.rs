@@ -8,7 +8,7 @@ use super::{check_scale, with_threads};
 use crate::anim::{self, Output};
 use crate::error::CliError;
 use crate::output::PendingFile;
-use crate::set::{report_clip, Clip, Counting};
+use crate::set::{report_clip, ClipTotal, Counting};
 use crate::stream::{AtomicFile, BandSource, Encoding, Format};
 use crate::texture;
 use proctex::encode::Layout;
@@ -50,28 +50,14 @@ pub fn run(args: &Args, anim: &anim::Options) -> Result<(), CliError> {
         .outputs()
         .first()
         .map_or_else(|| "color".to_owned(), |o| o.name.clone());
-    let total = std::sync::Mutex::new(Clip::EMPTY);
-    let add = |c: Clip| {
-        let mut t = total
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner);
-        *t = t.join(c);
-    };
-    let clipped = |path: &std::path::Path| {
-        let c = *total
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner);
-        report_clip(&name, path, c, args.strict)
-    };
+    let total = ClipTotal::default();
+    let clipped = |path: &std::path::Path| report_clip(&name, path, total.get(), args.strict);
     let png = format == Format::Png;
     // Frame `i` into `out`, counted when it is a PNG.
     let frame_into = |i: u32, out: &mut AtomicFile| -> Result<(), CliError> {
         let b = at(i);
         if png {
-            let counted = Counting::new(&b);
-            write_into(&counted, enc, format, depth, out, quiet)?;
-            add(counted.clip());
-            Ok(())
+            write_into(&Counting::new(&b, &total), enc, format, depth, out, quiet)
         } else {
             write_into(&b, enc, format, depth, out, quiet)
         }
@@ -110,10 +96,7 @@ pub fn run(args: &Args, anim: &anim::Options) -> Result<(), CliError> {
                     frames.count,
                     delay,
                     &mut |i, data| {
-                        let b = at(i);
-                        let counted = Counting::new(&b);
-                        counted.band_bytes(0, layout, data);
-                        add(counted.clip());
+                        Counting::new(&at(i), &total).band_bytes(0, layout, data);
                         bar.inc(1);
                     },
                 )
