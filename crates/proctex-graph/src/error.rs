@@ -27,6 +27,8 @@ pub enum ErrorKind {
     MissingReference,
     /// The references form a cycle.
     Cycle,
+    /// A declared node has the name an inline node gets (`parent.key`).
+    NameClash,
     /// The file declares no output, or `--output` names none.
     NoOutput,
     /// A node cannot be made periodic for `--tileable`.

@@ -358,6 +358,8 @@ struct Raw<'a> {
     entries: Vec<Entry<'a>>,
     /// For inline nodes: the span offset of their table.
     off: usize,
+    /// An inline node (named `parent.key`), not a declared one.
+    inline: bool,
 }
 
 enum Pending {
@@ -585,6 +587,7 @@ fn parse_inner(
                                 })
                                 .collect(),
                             off: 0,
+                            inline: false,
                         }),
                         other => d.push(
                             ErrorKind::WrongType,
@@ -683,12 +686,34 @@ fn parse_inner(
         );
     }
 
-    // Names of every node (for references and suggestions).
-    let index: HashMap<&str, usize> = raws
-        .iter()
-        .enumerate()
-        .map(|(i, r)| (r.name.as_str(), i))
-        .collect();
+    // Names of every node (for references and suggestions). Declared names
+    // are unique (TOML keys); an inline node's `parent.key` can still equal
+    // a declared name with a dot in it, and references by that name would
+    // be ambiguous (they once reported a false cycle): refuse the clash.
+    let mut index: HashMap<&str, usize> = HashMap::with_capacity(raws.len());
+    for (i, r) in raws.iter().enumerate() {
+        if let Some(&first) = index.get(r.name.as_str()) {
+            let (declared, inline) = if raws[first].inline {
+                (i, first)
+            } else {
+                (first, i)
+            };
+            d.push(
+                ErrorKind::NameClash,
+                raws[declared].span.clone(),
+                format!(
+                    "node `{}` has the name of an inline node: the table at line {} is named `{}` too",
+                    r.name,
+                    crate::error::line_col(d.src, raws[inline].span.start).0,
+                    r.name
+                ),
+                "this name is taken by an inline node",
+                Some("inline nodes are named `parent.key`; rename the declared node (for example without the dot)".into()),
+            );
+            continue;
+        }
+        index.insert(r.name.as_str(), i);
+    }
     // `time` names the bake's time without a declaration (one implicit
     // node shared by every reference), unless a node has that name.
     let mut implicit_time: Option<usize> = None;
@@ -1032,6 +1057,7 @@ fn check_node<'a>(
                                 })
                                 .collect(),
                             off,
+                            inline: true,
                         };
                         apply_sets(&mut r, sets);
                         raws.push(r);
@@ -1376,6 +1402,7 @@ fn numbers(a: &[Spanned<DeValue<'_>>], n: usize) -> Option<Vec<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::error::Problem;
 
     fn err(src: &str) -> GraphError {
         match Graph::parse("t.toml", src, &[]) {
@@ -1386,7 +1413,7 @@ mod tests {
 
     /// The problem of `kind`, checking its message names the file and its
     /// location is `line`.
-    fn problem(e: &GraphError, kind: ErrorKind, line: usize, needle: &str) {
+    fn problem<'e>(e: &'e GraphError, kind: ErrorKind, line: usize, needle: &str) -> &'e Problem {
         let p = e
             .problems
             .iter()
@@ -1398,6 +1425,7 @@ mod tests {
         assert!(text.contains(needle), "{text} should mention {needle}");
         // The fancy report renders without panicking and shows the file.
         assert!(e.report(false).contains("t.toml"));
+        p
     }
 
     const OK: &str = "version = 1\noutput = \"g\"\n[nodes.x]\ntype = \"coordinate\"\n[nodes.g]\ntype = \"grey\"\ninput = \"x\"\n";
@@ -1466,6 +1494,17 @@ mod tests {
             .unwrap();
         assert!(p.message.contains("a -> b -> a"), "{}", p.message);
         assert!(p.line == 5 || p.line == 8, "{}", p.line);
+    }
+
+    #[test]
+    fn a_declared_name_like_an_inline_child_is_a_clash_not_a_cycle() {
+        // `a.input` is both a declared node and the name the inline table
+        // of `a`'s `input` gets: once reported as "cycle: a.input -> a.input".
+        let e = err("version = 1\noutput = \"a\"\n[nodes.\"a.input\"]\ntype = \"fbm\"\n[nodes.a]\ntype = \"grey\"\ninput = { type = \"clamp\", input = \"a.input\", min = 0, max = 1 }\n");
+        assert!(!e.has(ErrorKind::Cycle), "{}", e.plain());
+        let p = problem(&e, ErrorKind::NameClash, 3, "a.input");
+        assert!(p.message.contains("line 7"), "{}", p.message);
+        assert_eq!(e.problems.len(), 1, "{}", e.plain());
     }
 
     #[test]
