@@ -28,6 +28,7 @@ NOT_HERE = {
     "(cd web && npm ci && npm run build)": "rewrites web/dist/; .ci/run runs `npm run check` instead",
     "(cd web && npm run check)": ".ci/run runs it",
     "cargo test -p proctex-cli --no-run": ".ci/run builds the same binary (cargo test --workspace --no-run)",
+    "cd fuzz && cargo +nightly fuzz build -O -s none": ".ci/run builds the same fuzz targets (stage \"fuzz smoke pass\")",
     "(cd web && npm ci && npm test)": ".ci/run runs the browser tests",
 }
 # Files whose blocks are benchmark or fuzzing recipes (hours of CPU, numbers

@@ -59,7 +59,7 @@ fn xorshift(seed: u32) -> impl FnMut() -> f32 {
 fn table(side: usize, seed: u32) -> (Texture, Rgba32FImage) {
     let mut r = xorshift(seed);
     let t = Texture::from_fn(side, side, 4, |_, _| Vec4::new(r(), r(), r(), r())).unwrap();
-    let img = Rgba32FImage::from_raw(side as u32, side as u32, t.data().to_vec()).unwrap();
+    let img = Rgba32FImage::from_raw(side as u32, side as u32, t.data().unwrap().to_vec()).unwrap();
     (t, img)
 }
 
@@ -186,15 +186,20 @@ fn benches(c: &mut Criterion) {
         SRC,
         SRC,
         4,
-        src.data().iter().map(|v| 0.4 + 0.2 * v).collect(),
+        src.data().unwrap().iter().map(|v| 0.4 + 0.2 * v).collect(),
     )
     .unwrap();
-    let src_img = Rgba32FImage::from_raw(SRC as u32, SRC as u32, src.data().to_vec()).unwrap();
+    let src_img =
+        Rgba32FImage::from_raw(SRC as u32, SRC as u32, src.data().unwrap().to_vec()).unwrap();
     let clamp = WrapMode::uniform(Wrap::Clamp);
     let fr_src = fr::images::Image::from_vec_u8(
         SRC as u32,
         SRC as u32,
-        src.data().iter().flat_map(|v| v.to_le_bytes()).collect(),
+        src.data()
+            .unwrap()
+            .iter()
+            .flat_map(|v| v.to_le_bytes())
+            .collect(),
         fr::PixelType::F32x4,
     )
     .unwrap();
@@ -203,6 +208,7 @@ fn benches(c: &mut Criterion) {
         SRC as u32,
         SRC as u32,
         src.data()
+            .unwrap()
             .iter()
             .map(|v| (v * 255.0).round() as u8)
             .collect(),
@@ -233,7 +239,7 @@ fn benches(c: &mut Criterion) {
             });
             util::run(c, &group, &format!("proctex-into-{t}t"), 4, || {
                 pool.install(|| resample_into(&src, filter, clamp, &mut reused).unwrap());
-                black_box(reused.data());
+                black_box(reused.data().unwrap());
             });
         }
         util::run(c, &group, "image-1t", 4, || {
@@ -278,7 +284,7 @@ fn benches(c: &mut Criterion) {
                 for x in margin..DST - margin {
                     for ch in 0..4 {
                         let e = (y * DST + x) * 4 + ch;
-                        m = m.max((ours.data()[e] - other[e]).abs());
+                        m = m.max((ours.data().unwrap()[e] - other[e]).abs());
                     }
                 }
             }

@@ -432,7 +432,8 @@ fn sixty_thousand_unknown_keys_give_a_bounded_report() {
     assert!(err.matches("unknown").count() <= 2 * 50, "{err}");
 }
 
-/// A PNG of `w x h` RGB whose data is a token: only the header is real.
+/// A PNG of `w x h` 16-bit RGBA whose data is a token: only the header is
+/// real (16384 x 16384 needs 4 GiB to decode even at native depth).
 fn png_header_only(w: u32, h: u32) -> Vec<u8> {
     fn crc32(data: &[u8]) -> u32 {
         let mut c = !0u32;
@@ -458,7 +459,7 @@ fn png_header_only(w: u32, h: u32) -> Vec<u8> {
     };
     let mut ihdr = w.to_be_bytes().to_vec();
     ihdr.extend(h.to_be_bytes());
-    ihdr.extend([8, 2, 0, 0, 0]);
+    ihdr.extend([16, 6, 0, 0, 0]);
     chunk(b"IHDR", &ihdr);
     // zlib: a stored empty block (valid stream, no data).
     chunk(

@@ -357,6 +357,13 @@ impl<'s> Diags<'s> {
         self.problems.is_empty()
     }
 
+    /// Whether the next problem would only be counted: callers skip the
+    /// work of a suggestion then (a did-you-mean over every node name for
+    /// each of 60,000 missing references took minutes).
+    pub fn full(&self) -> bool {
+        self.problems.len() >= MAX_PROBLEMS
+    }
+
     /// The collected problems as an error, sorted by position (stable).
     pub fn into_error(mut self) -> GraphError {
         self.problems.sort_by_key(|p| p.span.offset());

@@ -681,7 +681,9 @@ fn parse_inner(
             s.span.clone(),
             format!("--set names no node `{}`", s.node),
             "no such node",
-            did_you_mean(s.node, raws.iter().map(|r| r.name.as_str()))
+            (!d.full())
+                .then(|| did_you_mean(s.node, raws.iter().map(|r| r.name.as_str())))
+                .flatten()
                 .map(|s| format!("did you mean `{s}`?")),
         );
     }
@@ -759,7 +761,9 @@ fn parse_inner(
                     span.clone(),
                     format!("node `{n}`: reference to a missing node `{target}`"),
                     "no node of this name",
-                    did_you_mean(target, raws.iter().map(|r| r.name.as_str()))
+                    (!d.full())
+                        .then(|| did_you_mean(target, raws.iter().map(|r| r.name.as_str())))
+                        .flatten()
                         .map(|s| format!("did you mean `{s}`?")),
                 );
             }
@@ -806,7 +810,9 @@ fn parse_inner(
                 span,
                 format!("output `{oname}`: reference to a missing node `{target}`"),
                 "no node of this name",
-                did_you_mean(target, raws.iter().map(|r| r.name.as_str()))
+                (!d.full())
+                    .then(|| did_you_mean(target, raws.iter().map(|r| r.name.as_str())))
+                    .flatten()
                     .map(|s| format!("did you mean `{s}`?")),
             ),
         }
@@ -954,10 +960,13 @@ fn check_node<'a>(
             format!("node `{name}`: unknown node type `{tname}`"),
             "unknown type",
             Some(
-                did_you_mean(tname, registry::all().iter().map(|s| s.name)).map_or_else(
-                    || "see `proctex nodes` for the node types".to_owned(),
-                    |s| format!("did you mean `{s}`?"),
-                ),
+                (!d.full())
+                    .then(|| did_you_mean(tname, registry::all().iter().map(|s| s.name)))
+                    .flatten()
+                    .map_or_else(
+                        || "see `proctex nodes` for the node types".to_owned(),
+                        |s| format!("did you mean `{s}`?"),
+                    ),
             ),
         );
         return None;

@@ -28,6 +28,38 @@ fn sixty_thousand_unknown_keys_report_fifty_and_a_count() {
     assert!(e.to_string().contains("60000 problem(s)"), "{e}");
 }
 
+/// 60,000 missing references and 60,000 unknown node types: 50 reported,
+/// the rest counted, and no did-you-mean search past the 50th (each search
+/// scans every node name: 60,000^2 comparisons took minutes); the reported
+/// ones still suggest (`n7q` -> `n7`).
+#[test]
+fn sixty_thousand_missing_references_and_unknown_types_are_counted() {
+    let head = "version = 1\noutput = \"g\"\n[nodes.g]\ntype = \"grey\"\ninput = 0.5\n";
+    let mut refs = String::from(head);
+    let mut types = String::from(head);
+    for i in 0..60_000 {
+        refs.push_str(&format!(
+            "[nodes.n{i}]\ntype = \"abs\"\ninput = \"n{i}q\"\n"
+        ));
+        types.push_str(&format!("[nodes.n{i}]\ntype = \"fbmx{i}\"\n"));
+    }
+    for (src, kind) in [
+        (refs, ErrorKind::MissingReference),
+        (types, ErrorKind::UnknownType),
+    ] {
+        let e = err(&src);
+        assert_eq!(e.problems.len(), MAX_PROBLEMS);
+        assert_eq!(e.problems.len() + e.omitted, 60_000, "{kind:?}");
+        assert!(e.problems.iter().all(|p| p.kind == kind), "{kind:?}");
+        // The reported ones still get their suggestion.
+        assert!(
+            e.problems.iter().all(|p| p.help.is_some()),
+            "{kind:?}: {:?}",
+            e.problems[0]
+        );
+    }
+}
+
 #[test]
 fn a_very_long_unknown_name_gets_no_suggestion_search() {
     let name = "q".repeat(200_000);

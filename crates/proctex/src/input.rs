@@ -152,8 +152,9 @@ pub struct MemoryBudget {
 }
 
 impl MemoryBudget {
-    /// 2 GiB: an 8192 x 8192 RGBA image (1 GiB of `f32` texels) or a
-    /// 16384 x 16384 grey one fits; more needs `PROCTEX_MAX_MEMORY`.
+    /// 2 GiB: a 16384 x 16384 8-bit RGB image fits (kept at its native
+    /// depth, see [`crate::table::texture`]), as does a 8192 x 8192 16-bit
+    /// RGBA one; more needs `PROCTEX_MAX_MEMORY`.
     pub const DEFAULT: MemoryBudget = MemoryBudget { bytes: 2 << 30 };
     /// The environment variable that replaces [`MemoryBudget::DEFAULT`].
     pub const ENV: &'static str = "PROCTEX_MAX_MEMORY";

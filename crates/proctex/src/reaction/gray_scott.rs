@@ -290,8 +290,16 @@ mod tests {
         let a = run(1, 3);
         let b = run(3, 3);
         assert_eq!(
-            a.data().iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
-            b.data().iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+            a.data()
+                .unwrap()
+                .iter()
+                .map(|v| v.to_bits())
+                .collect::<Vec<_>>(),
+            b.data()
+                .unwrap()
+                .iter()
+                .map(|v| v.to_bits())
+                .collect::<Vec<_>>()
         );
         assert!(a != run(2, 4), "different seeds gave the same table");
     }
@@ -310,6 +318,7 @@ mod tests {
         let t = normalised(s.width, s.height, &s.b);
         let (lo, hi) = t
             .data()
+            .unwrap()
             .iter()
             .fold((1.0f32, 0.0f32), |(a, b), &v| (a.min(v), b.max(v)));
         assert_eq!((lo, hi), (0.0, 1.0));

@@ -106,13 +106,23 @@ pub(crate) fn many_at(
     scale: [f64; 2],
     out: &mut [Vec4],
 ) {
+    let (tab, _) = t.store();
+    let Some(data) = tab.data() else {
+        // A native-depth (8/16-bit) table: the per-point kernel, which
+        // reads through the lookup tables (the same bits, not the SIMD
+        // loads of `f32` rows).
+        for (p, o) in pts.iter().zip(out.iter_mut()) {
+            *o = t.interpolate(p.x * scale[0], p.y * scale[1]);
+        }
+        return;
+    };
     #[cfg(target_arch = "x86_64")]
     if t.filter() == crate::table::Filter::Bilinear && t.texels().channels() == 4 {
         let (tab, pad) = t.store();
         let [w, h] = t.size();
         let wrap = t.wrap();
         let rgba = simd::bilinear::Rgba {
-            data: tab.data(),
+            data,
             stride: tab.width() * 4,
             pad,
             size: [w, h],
@@ -335,7 +345,9 @@ fn blocks<const C: usize, const K: u8, const N: usize, const ROUND: bool>(
     let (tab, pad) = t.store();
     let [w, h] = t.size();
     let wrap = t.wrap();
-    let data = tab.data();
+    let data = tab
+        .data()
+        .expect("native-depth tables take the per-point path (many_at)");
     let stride = tab.width() * C;
     let ax = Axis {
         scale: scale[0],

@@ -217,13 +217,15 @@ impl Grid<'_, '_> {
         let border_row: Vec<f32> = (0..ext_len).map(|e| border[e % C]).collect();
         let line = new_w * C;
         let stride = stored_w * C;
-        let data = src.tab.data();
+        // `f32` rows are read in place unless a border texel must be
+        // appended; native-depth rows are converted into `ext`.
+        let data = src.tab.data().filter(|_| !any_border);
         let band = self.band.max(1);
         out.par_chunks_mut(band * line)
             .enumerate()
             .for_each(|(b, chunk)| {
                 let mut cache = RowCache::new(N + 2, line);
-                let mut ext = if any_border {
+                let mut ext = if data.is_none() {
                     border_row.clone()
                 } else {
                     Vec::new()
@@ -240,11 +242,11 @@ impl Grid<'_, '_> {
                         *slot = cache.slot(key, j + 1, |dst| {
                             let row: &[f32] = if key == BORDER {
                                 &border_row
-                            } else if any_border {
-                                ext[..stride].copy_from_slice(&data[key * stride..][..stride]);
-                                &ext
-                            } else {
+                            } else if let Some(data) = data {
                                 &data[key * stride..][..stride]
+                            } else {
+                                src.tab.samples_into(key * stride, &mut ext[..stride]);
+                                &ext
                             };
                             filter_row(row, &cols, dst);
                         });

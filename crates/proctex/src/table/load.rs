@@ -35,6 +35,7 @@
 //! `try_reserve`, so a process memory cap below the budget is an error too.
 
 use super::error::TableError;
+use super::texture::Store;
 use super::texture::{check_size, Texture, MAX_SIDE};
 use crate::color::srgb::srgb_to_linear;
 use crate::input::{read_capped, MemoryBudget};
@@ -189,14 +190,29 @@ struct Guard<'a> {
 }
 
 impl Guard<'_> {
+    /// Whether an image of `w x h x ch` integer samples of `sample_bytes`
+    /// each is kept at its native depth: when its `f32` form would take
+    /// more than a quarter of the budget (512 MiB of the default 2 GiB,
+    /// e.g. 8192 x 8192 RGB). Smaller tables are `f32`, which the SIMD
+    /// samplers read fastest; the values are the same either way.
+    fn native(&self, w: u64, h: u64, ch: u64, sample_bytes: u64) -> bool {
+        sample_bytes <= 2 && (w * h * ch).saturating_mul(4) > self.budget.bytes / 4
+    }
+
     /// Checks the size, then that `w x h` texels of `ch` channels, decoded
-    /// at `sample_bytes` per sample and converted to `f32`, fit the budget.
+    /// at `sample_bytes` per sample and stored as `f32` (or at their native
+    /// depth, see [`Guard::native`]), fit the budget.
     fn check(&self, w: u64, h: u64, ch: u64, sample_bytes: u64) -> Result<(), TableError> {
         check_size(&self.name, w as usize, h as usize)?;
         let samples = w * h * ch;
+        let table = if self.native(w, h, ch, sample_bytes) {
+            sample_bytes
+        } else {
+            4
+        };
         let needed = self
             .held
-            .saturating_add(samples.saturating_mul(sample_bytes + 4));
+            .saturating_add(samples.saturating_mul(sample_bytes + table));
         if needed > self.budget.bytes {
             return Err(TableError::OverBudget {
                 path: self.path.to_path_buf(),
@@ -350,6 +366,40 @@ fn decode_png(
     let info = reader.next_frame(&mut buf).map_err(png_err)?;
     let (w, h) = (info.width as usize, info.height as usize);
     let n = w * h * ch;
+    let depth = if wide { BitDepth::U16 } else { BitDepth::U8 };
+    if guard.native(w as u64, h as u64, ch as u64, if wide { 2 } else { 1 }) {
+        let rows = buf.chunks_exact(info.line_size).take(h);
+        let store = if wide {
+            let mut data: Vec<u16> = try_vec(n, guard.path)?;
+            for row in rows {
+                data.extend(
+                    row[..w * ch * 2]
+                        .chunks_exact(2)
+                        .map(|b| u16::from_be_bytes([b[0], b[1]])),
+                );
+            }
+            Store::U16 {
+                data,
+                lut: linear_lut(ch, 65536),
+            }
+        } else if info.line_size == w * ch {
+            buf.truncate(n);
+            Store::U8 {
+                data: buf,
+                lut: linear_lut(ch, 256),
+            }
+        } else {
+            let mut data: Vec<u8> = try_vec(n, guard.path)?;
+            for row in rows {
+                data.extend_from_slice(&row[..w * ch]);
+            }
+            Store::U8 {
+                data,
+                lut: linear_lut(ch, 256),
+            }
+        };
+        return Ok((Texture::native(w, h, ch, store)?, depth, space));
+    }
     let mut data: Vec<f32> = try_vec(n, guard.path)?;
     // Rows are `line_size` bytes apart, exactly `w * ch` samples each.
     for row in buf.chunks_exact(info.line_size).take(h) {
@@ -364,7 +414,6 @@ fn decode_png(
         }
     }
     drop(buf);
-    let depth = if wide { BitDepth::U16 } else { BitDepth::U8 };
     Ok((Texture::new(w, h, ch, data)?, depth, space))
 }
 
@@ -432,6 +481,28 @@ fn from_dynamic(
     check_size(&guard.name, w, h)?;
     let ch = img.color().channel_count() as usize;
     let n = w * h * ch;
+    let bytes = u64::from(img.color().bytes_per_pixel()) / ch as u64;
+    if guard.native(w as u64, h as u64, ch as u64, bytes) {
+        if img
+            .as_flat_samples_u8()
+            .is_some_and(|s| s.samples.len() == n)
+        {
+            let data = img.into_bytes();
+            let lut = linear_lut(ch, 256);
+            return Ok((
+                Texture::native(w, h, ch, Store::U8 { data, lut })?,
+                BitDepth::U8,
+            ));
+        }
+        if let Some(s) = img.as_flat_samples_u16().filter(|s| s.samples.len() == n) {
+            let data = s.samples.to_vec();
+            let lut = linear_lut(ch, 65536);
+            return Ok((
+                Texture::native(w, h, ch, Store::U16 { data, lut })?,
+                BitDepth::U16,
+            ));
+        }
+    }
     let mut data: Vec<f32> = try_vec(n, guard.path)?;
     let depth = if let Some(s) = img.as_flat_samples_u8() {
         data.extend(s.samples.iter().map(|&v| v as f32 / 255.0));
@@ -469,6 +540,24 @@ fn decode_exr(
         4,
         4,
     )?;
+    // The decoder preallocates each block at the size the header implies
+    // (a tile may be declared far larger than the image: a 482-byte file
+    // declaring 64 x 3211328 tiles made it fill 1.9 GB), and decodes
+    // several blocks at once: the largest block must fit a quarter of the
+    // decoder's budget.
+    let block = header.max_block_byte_size() as u64;
+    if block > guard.decoder_bytes() / 4 {
+        return Err(bad(format!(
+            "one block of the file would need {} to decode ({}), more than the memory limit allows ({}, see {})",
+            crate::input::human_bytes(block),
+            match header.blocks {
+                exr::meta::BlockDescription::Tiles(t) => format!("tiles of {} x {}", t.tile_size.width(), t.tile_size.height()),
+                exr::meta::BlockDescription::ScanLines => format!("{} scan lines of {} pixels", header.compression.scan_lines_per_block(), header.layer_size.width()),
+            },
+            crate::input::human_bytes(guard.budget.bytes),
+            MemoryBudget::ENV
+        )));
+    }
     let names: Vec<String> = header
         .channels
         .list
@@ -619,8 +708,29 @@ fn decode_npy(
             n * size
         )));
     }
-    let mut out: Vec<f32> = try_vec(n, guard.path)?;
     let data = &data[..n * size];
+    if guard.native(w as u64, h as u64, ch as u64, size as u64) {
+        let store = if size == 2 {
+            let mut v: Vec<u16> = try_vec(n, guard.path)?;
+            v.extend(
+                data.chunks_exact(2)
+                    .map(|c| u16::from_le_bytes([c[0], c[1]])),
+            );
+            Store::U16 {
+                data: v,
+                lut: linear_lut(ch, 65536),
+            }
+        } else {
+            let mut v: Vec<u8> = try_vec(n, guard.path)?;
+            v.extend_from_slice(data);
+            Store::U8 {
+                data: v,
+                lut: linear_lut(ch, 256),
+            }
+        };
+        return Ok((Texture::native(w, h, ch, store)?, depth));
+    }
+    let mut out: Vec<f32> = try_vec(n, guard.path)?;
     match descr {
         "<f4" => out.extend(
             data.chunks_exact(4)
@@ -680,14 +790,39 @@ pub fn npy_bytes(tex: &Texture) -> Vec<u8> {
     } else {
         npy_header(&[h, w, ch])
     };
-    b.extend(tex.data().iter().flat_map(|v| v.to_le_bytes()));
+    match tex.data() {
+        Some(d) => b.extend(d.iter().flat_map(|v| v.to_le_bytes())),
+        None => {
+            let n = tex.width() * tex.height() * tex.channels();
+            b.extend((0..n).flat_map(|i| tex.sample(i).to_le_bytes()));
+        }
+    }
     b
+}
+
+/// Lookup tables of `ch` channels for `k`-level integers: `v / (k - 1)`,
+/// the value the `f32` decoders compute (`v as f32 / 255.0` or
+/// `/ 65535.0`).
+fn linear_lut(ch: usize, k: usize) -> Vec<f32> {
+    let max = (k - 1) as f32;
+    (0..ch)
+        .flat_map(|_| (0..k).map(move |v| v as f32 / max))
+        .collect()
 }
 
 /// Decodes the colour channels (not alpha) from sRGB.
 fn srgb_decode(mut t: Texture, depth: BitDepth) -> Texture {
     let ch = t.channels();
     let colour = if ch == 2 || ch == 4 { ch - 1 } else { ch };
+    // A native-depth table: decode its lookup tables (the same function of
+    // the same `f32` value as below, so the same bits).
+    if let Store::U8 { lut, .. } | Store::U16 { lut, .. } = t.store_mut() {
+        let k = lut.len() / ch;
+        for v in &mut lut[..colour * k] {
+            *v = srgb_to_linear(*v);
+        }
+        return t;
+    }
     let lut: Vec<f32> = (0..256).map(|c| srgb_to_linear(c as f32 / 255.0)).collect();
     for px in t.data_mut().chunks_exact_mut(ch) {
         for v in &mut px[..colour] {
@@ -805,12 +940,15 @@ mod tests {
         let f8: Vec<u8> = [0.5f64, 2.0].iter().flat_map(|v| v.to_le_bytes()).collect();
         let t = decode(&npy("<f8", "(1, 1, 2)", &f8), ImageFormat::Npy, None, p).unwrap();
         assert_eq!(t.texture.channels(), 2);
-        assert_eq!(t.texture.data(), &[0.5, 2.0]);
+        assert_eq!(t.texture.data().unwrap(), &[0.5, 2.0]);
         let t = decode(&npy("|u1", "(1, 2)", &[0, 255]), ImageFormat::Npy, None, p).unwrap();
-        assert_eq!((t.texture.data(), t.depth), (&[0.0, 1.0][..], BitDepth::U8));
+        assert_eq!(
+            (t.texture.data().unwrap(), t.depth),
+            (&[0.0, 1.0][..], BitDepth::U8)
+        );
         let u2: Vec<u8> = [0u16, 65535].iter().flat_map(|v| v.to_le_bytes()).collect();
         let t = decode(&npy("<u2", "(2, 1)", &u2), ImageFormat::Npy, None, p).unwrap();
-        assert_eq!(t.texture.data(), &[0.0, 1.0]);
+        assert_eq!(t.texture.data().unwrap(), &[0.0, 1.0]);
         let nan: Vec<u8> = f32::NAN.to_le_bytes().to_vec();
         for (bytes, want) in [
             (b"PK\x03\x04not an npy".to_vec(), "magic"),
@@ -941,12 +1079,30 @@ mod tests {
         out
     }
 
+    /// A fuzzing finding: a 482-byte EXR of 4 x 4 pixels declaring tiles of
+    /// 64 x 3211328 made the decoder preallocate and clear 1.9 GB (10 s)
+    /// inside a 64 MiB budget. The block size is checked first now.
+    #[test]
+    fn an_exr_declaring_huge_tiles_is_refused_before_decoding() {
+        let bytes = include_bytes!("../../../../fuzz/corpus/image/exr-huge-tile-declared.exr");
+        let budget = MemoryBudget { bytes: 64 << 20 };
+        let p = Path::new("dir/tiles.exr");
+        let e = decode_with(bytes, ImageFormat::Exr, None, p, budget).unwrap_err();
+        let m = e.to_string();
+        assert!(
+            m.contains("dir/tiles.exr") && m.contains("tiles of 64 x 3211328"),
+            "{m}"
+        );
+        assert!(m.contains("64 MiB") && m.contains(MemoryBudget::ENV), "{m}");
+    }
+
     #[test]
     fn a_small_png_declaring_a_huge_image_is_over_budget_before_allocating() {
-        // 16384 x 16384 RGB (inside the size limits): 3 GiB of f32 texels.
+        // 16384 x 16384 16-bit RGBA (inside the size limits): 2 GiB of
+        // samples even at native depth, 4 GiB with the decoder's buffer.
         // The IDAT is a token: the header alone decides.
         let zeros = fdeflate::compress_to_vec(&[0u8; 1000]);
-        let bomb = png_chunks(16384, 16384, 2, 8, &[], &zeros);
+        let bomb = png_chunks(16384, 16384, 6, 16, &[], &zeros);
         assert!(bomb.len() < 2000);
         let p = Path::new("dir/bomb.png");
         let e = decode_with(&bomb, ImageFormat::Png, None, p, MemoryBudget::DEFAULT).unwrap_err();
@@ -957,14 +1113,14 @@ mod tests {
                 TableError::OverBudget {
                     width: 16384,
                     height: 16384,
-                    channels: 3,
+                    channels: 4,
                     ..
                 }
             ),
             "{m}"
         );
         assert!(
-            m.contains("dir/bomb.png") && m.contains("3.8 GiB") && m.contains("2.0 GiB"),
+            m.contains("dir/bomb.png") && m.contains("4.0 GiB") && m.contains("2.0 GiB"),
             "{m}"
         );
         assert!(m.contains(MemoryBudget::ENV), "{m}");

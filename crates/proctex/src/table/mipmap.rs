@@ -128,8 +128,10 @@ mod tests {
             sizes,
             vec![[37, 10], [18, 5], [9, 2], [4, 1], [2, 1], [1, 1]]
         );
-        let mean =
-            |t: &Texture| t.data().iter().map(|&v| v as f64).sum::<f64>() / t.data().len() as f64;
+        let mean = |t: &Texture| {
+            t.data().unwrap().iter().map(|&v| v as f64).sum::<f64>()
+                / t.data().unwrap().len() as f64
+        };
         for i in 0..m.levels() {
             assert!(
                 (mean(m.level(i).texels()) - mean(&t)).abs() < 1e-3,

@@ -38,6 +38,9 @@ pub mod save;
 pub mod texture;
 pub mod wrap;
 
+#[cfg(test)]
+mod native_tests;
+
 pub use error::TableError;
 pub use filter::{Filter, FILTER_NAMES};
 pub use load::{load, BitDepth, ColorSpace, ImageFormat, LoadedImage};

@@ -89,7 +89,7 @@ pub fn prefilter(tex: &Texture, wrap: WrapMode) -> Coefficients {
     for y in 0..h {
         for c in 0..ch {
             line.clear();
-            let src = |x: usize| tex.data()[(y * w + x) * ch + c] as f64;
+            let src = |x: usize| tex.sample((y * w + x) * ch + c) as f64;
             let edge = |x: usize| match wrap.u {
                 Wrap::Border => border[c] as f64,
                 _ => src(x),
@@ -239,7 +239,7 @@ mod tests {
             let t = Texture::from_fn(n, 1, 1, |_, _| Vec4::splat(0.75)).unwrap();
             for wrap in Wrap::ALL {
                 let c = prefilter(&t, WrapMode::uniform(wrap).with_border(Vec4::splat(0.75)));
-                for v in c.grid.data() {
+                for v in c.grid.data().unwrap() {
                     assert!((v - 0.75).abs() < 1e-6, "{wrap} n={n} {v}");
                 }
             }

@@ -43,8 +43,16 @@ pub fn box_downsample(tex: &Texture, new_w: usize, new_h: usize) -> Result<Textu
     let mut tmp = vec![0.0f32; new_w * tex.height() * ch];
     tmp.par_chunks_mut(new_w * ch)
         .enumerate()
-        .for_each(|(y, row)| {
-            let src = &tex.data()[y * tex.width() * ch..(y + 1) * tex.width() * ch];
+        .for_each_init(Vec::new, |line, (y, row)| {
+            let n = tex.width() * ch;
+            let src: &[f32] = match tex.data() {
+                Some(d) => &d[y * n..(y + 1) * n],
+                None => {
+                    line.resize(n, 0.0);
+                    tex.samples_into(y * n, line);
+                    line
+                }
+            };
             for (j, taps) in wx.iter().enumerate() {
                 for &(i, w) in taps {
                     for c in 0..ch {
@@ -224,7 +232,7 @@ impl<'a> Resampler<'a> {
         let base = &*self.base;
         let (bw, bh) = (base.width(), base.height());
         if (bw, bh) == (new_w, new_h) {
-            out.copy_from_slice(&base.data()[y0 * line..(y0 + rows) * line]);
+            base.samples_into(y0 * line, out);
             return;
         }
         let (sx, sy) = (bw as f64 / new_w as f64, bh as f64 / new_h as f64);
@@ -261,6 +269,7 @@ mod tests {
     fn mean(t: &Texture, c: usize) -> f64 {
         let ch = t.channels();
         t.data()
+            .unwrap()
             .iter()
             .skip(c)
             .step_by(ch)
@@ -350,7 +359,7 @@ mod tests {
                     }
                     let same = got
                         .iter()
-                        .zip(want.data())
+                        .zip(want.data().unwrap())
                         .all(|(a, b)| a.to_bits() == b.to_bits());
                     assert!(same, "{f} {w}x{h} band {band}");
                 }

@@ -15,7 +15,7 @@
 
 use super::filter::{Filter, Taps};
 use super::prefilter::{coefficient, padded_index, prefilter, Coefficients};
-use super::texture::{expand_rgba, Texture};
+use super::texture::{expand_rgba, on_samples, Samples, Texture};
 use super::wrap::WrapMode;
 use crate::field::{ColorField, Field, Grad2};
 use glam::{DVec2, Vec2, Vec3, Vec4};
@@ -146,9 +146,20 @@ impl TableTexture {
     /// texel and texels read straight from the table.
     #[inline(always)]
     fn kernel<const C: usize, const N: usize>(&self, tx: &Taps, ty: &Taps) -> Vec4 {
+        let (tab, _) = self.store();
+        on_samples!(tab, |s| self.kernel_on::<_, C, N>(s, tx, ty))
+    }
+
+    /// [`Self::kernel`] on the samples `data` of the stored table.
+    #[inline(always)]
+    fn kernel_on<S: Samples + ?Sized, const C: usize, const N: usize>(
+        &self,
+        data: &S,
+        tx: &Taps,
+        ty: &Taps,
+    ) -> Vec4 {
         let (tab, pad) = self.store();
         let [w, h] = self.size();
-        let data = tab.data();
         let stride = tab.width() * C;
         let inside = |t: &Taps, n: usize| t.first >= 0 && t.first + N as i64 <= n as i64;
         if inside(tx, w) && inside(ty, h) {
@@ -159,7 +170,7 @@ impl TableTexture {
                 let base = (y0 + j) * stride + x0 * C;
                 let mut row = Vec4::ZERO;
                 for i in 0..N {
-                    row += tx.w[i] * load::<C>(data, base + i * C);
+                    row += tx.w[i] * data.texel::<C>(base + i * C);
                 }
                 acc += ty.w[j] * row;
             }
@@ -173,7 +184,7 @@ impl TableTexture {
             let mut row = Vec4::ZERO;
             for (i, x) in xs.iter().enumerate() {
                 let t = match (x, y) {
-                    (Some(x), Some(y)) => load::<C>(data, y * stride + x * C),
+                    (Some(x), Some(y)) => data.texel::<C>(y * stride + x * C),
                     _ => border,
                 };
                 row += tx.w[i] * t;
@@ -358,15 +369,6 @@ impl Field<DVec2> for TableTexture {
     fn has_analytic_gradient(&self) -> bool {
         true
     }
-}
-
-/// Texel of `C` channels at `data[o..]` as a `Vec4` (unused lanes 0).
-#[inline(always)]
-fn load<const C: usize>(data: &[f32], o: usize) -> Vec4 {
-    let t = &data[o..o + C];
-    let mut v = [0.0f32; 4];
-    v[..C].copy_from_slice(t);
-    Vec4::from_array(v)
 }
 
 #[cfg(test)]

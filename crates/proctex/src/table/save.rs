@@ -37,6 +37,16 @@ pub fn encode(tex: &Texture, opts: SaveOptions, path: &Path) -> Result<Vec<u8>, 
         message,
     };
     let (w, h, ch) = (tex.width(), tex.height(), tex.channels());
+    // A native-depth table is encoded from an `f32` copy (the encoders take
+    // `f32` samples).
+    let converted;
+    let data = match tex.data() {
+        Some(d) => d,
+        None => {
+            converted = tex.clone().to_f32();
+            converted.data().unwrap_or_default()
+        }
+    };
     let colour = if ch == 2 || ch == 4 { ch - 1 } else { ch };
     let enc = |v: f32, c: usize| -> f32 {
         let v = if v.is_nan() { 0.0 } else { v };
@@ -55,7 +65,7 @@ pub fn encode(tex: &Texture, opts: SaveOptions, path: &Path) -> Result<Vec<u8>, 
                 srgb: opts.space == ColorSpace::Srgb,
             };
             let mut bytes = vec![0u8; w * h * layout.bytes_per_pixel()];
-            layout.encode_interleaved(tex.data(), &mut bytes);
+            layout.encode_interleaved(data, &mut bytes);
             buf = crate::encode::png_bytes(w as u32, h as u32, layout, &bytes)
                 .map_err(|e| err(e.to_string()))?;
         }
@@ -63,7 +73,7 @@ pub fn encode(tex: &Texture, opts: SaveOptions, path: &Path) -> Result<Vec<u8>, 
             use image::ImageEncoder;
             let keep = colour;
             let mut b = Vec::with_capacity(w * h * keep);
-            for px in tex.data().chunks_exact(ch) {
+            for px in data.chunks_exact(ch) {
                 for (c, &v) in px[..keep].iter().enumerate() {
                     b.push((enc(v, c) * 255.0 + 0.5) as u8);
                 }
