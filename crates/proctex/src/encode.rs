@@ -381,6 +381,40 @@ fn bands(height: usize, rows: usize) -> Vec<(usize, usize)> {
         .collect()
 }
 
+/// Fills a `height`-row image of `stride`-byte rows in bands of `rows`
+/// rows and hands each band to `write` in order, band k written while
+/// band k + 1 is filled; `progress` hears the rows of each written band.
+fn pipeline_bands<E: Send>(
+    height: usize,
+    rows: usize,
+    stride: usize,
+    fill: &(dyn Fn(usize, &mut [u8]) + Sync),
+    progress: &mut dyn FnMut(usize),
+    mut write: impl FnMut(&[u8]) -> Result<(), E> + Send,
+) -> Result<(), E> {
+    let bands = bands(height, rows);
+    let mut cur = vec![0u8; rows * stride];
+    let mut next = vec![0u8; rows * stride];
+    if let Some(&(y0, n)) = bands.first() {
+        fill(y0, &mut cur[..n * stride]);
+    }
+    for (k, &(_, n)) in bands.iter().enumerate() {
+        let following = bands.get(k + 1).copied();
+        let (written, ()) = rayon::join(
+            || write(&cur[..n * stride]),
+            || {
+                if let Some((y1, n1)) = following {
+                    fill(y1, &mut next[..n1 * stride]);
+                }
+            },
+        );
+        written?;
+        progress(n);
+        std::mem::swap(&mut cur, &mut next);
+    }
+    Ok(())
+}
+
 /// [`write_png`] with `seg_rows` rows per compressed segment: the bands
 /// are pushed into a [`PngStream`], band k compressed while band k + 1 is
 /// filled.
@@ -401,26 +435,7 @@ fn write_png_segmented<W: Write + Send>(
     let h = height as usize;
     // Bands of whole segments: each push compresses all it is given.
     let rows = band_rows.max(1).next_multiple_of(seg_rows).min(h.max(1));
-    let bands = bands(h, rows);
-    let mut cur = vec![0u8; rows * stride];
-    let mut next = vec![0u8; rows * stride];
-    if let Some(&(y0, n)) = bands.first() {
-        fill(y0, &mut cur[..n * stride]);
-    }
-    for (k, &(_, n)) in bands.iter().enumerate() {
-        let following = bands.get(k + 1).copied();
-        let (pushed, ()) = rayon::join(
-            || png.push(&cur[..n * stride]),
-            || {
-                if let Some((y1, n1)) = following {
-                    fill(y1, &mut next[..n1 * stride]);
-                }
-            },
-        );
-        pushed?;
-        progress(n);
-        std::mem::swap(&mut cur, &mut next);
-    }
+    pipeline_bands(h, rows, stride, fill, progress, |band| png.push(band))?;
     png.finish()
 }
 
@@ -658,26 +673,9 @@ pub fn write_png_serial<W: Write + Send>(
         let stride = width as usize * layout.bytes_per_pixel();
         let h = height as usize;
         let rows = band_rows.clamp(1, h.max(1));
-        let bands = bands(h, rows);
-        let mut cur = vec![0u8; rows * stride];
-        let mut next = vec![0u8; rows * stride];
-        if let Some(&(y0, n)) = bands.first() {
-            fill(y0, &mut cur[..n * stride]);
-        }
-        for (k, &(_, n)) in bands.iter().enumerate() {
-            let following = bands.get(k + 1).copied();
-            let (written, ()) = rayon::join(
-                || stream.write_all(&cur[..n * stride]),
-                || {
-                    if let Some((y1, n1)) = following {
-                        fill(y1, &mut next[..n1 * stride]);
-                    }
-                },
-            );
-            written?;
-            progress(n);
-            std::mem::swap(&mut cur, &mut next);
-        }
+        pipeline_bands(h, rows, stride, fill, progress, |band| {
+            stream.write_all(band)
+        })?;
         stream.finish()?;
     }
     w.finish()
