@@ -104,19 +104,9 @@ pub fn render_scalar<F: Field<DVec2> + ?Sized>(
     height: usize,
     frame: Frame,
 ) -> Vec<f32> {
-    let mut out = vec![0.0f32; width * height];
-    par_rows(
-        frame,
-        (width, height),
-        0,
-        &mut out,
-        width,
-        || (),
-        |(), o, dx, row| {
-            field.sample_line(&Line::along_x(o, dx), row);
-        },
-    );
-    out
+    render_lines(width, height, frame, 0.0, |line, row| {
+        field.sample_line(line, row);
+    })
 }
 
 /// Renders a colour field into a row-major `width x height` linear-RGB buffer.
@@ -127,7 +117,21 @@ pub fn render_color<F: ColorField<DVec2> + ?Sized>(
     height: usize,
     frame: Frame,
 ) -> Vec<Vec3> {
-    let mut out = vec![Vec3::ZERO; width * height];
+    render_lines(width, height, frame, Vec3::ZERO, |line, row| {
+        field.color_line(line, row);
+    })
+}
+
+/// A row-major `width x height` buffer (starting as `zero`) whose rows
+/// `fill` writes, each given as its [`Line`] through the pixel centres.
+fn render_lines<T: Copy + Send + Sync>(
+    width: usize,
+    height: usize,
+    frame: Frame,
+    zero: T,
+    fill: impl Fn(&Line<DVec2>, &mut [T]) + Sync,
+) -> Vec<T> {
+    let mut out = vec![zero; width * height];
     par_rows(
         frame,
         (width, height),
@@ -135,9 +139,7 @@ pub fn render_color<F: ColorField<DVec2> + ?Sized>(
         &mut out,
         width,
         || (),
-        |(), o, dx, row| {
-            field.color_line(&Line::along_x(o, dx), row);
-        },
+        |(), o, dx, row| fill(&Line::along_x(o, dx), row),
     );
     out
 }
