@@ -68,17 +68,33 @@ where
     for x in 0..w {
         let xm = if x == 0 { w - 1 } else { x - 1 };
         let xp = if x + 1 == w { 0 } else { x + 1 };
-        let (va, vb) = f(
-            pa[1][x],
-            pb[1][x],
-            lap(pa, xm, x, xp),
-            lap(pb, xm, x, xp),
-            x,
-            y,
-        );
-        ra[x] = va;
-        rb[x] = vb;
+        cell(pa, pb, ra, rb, (xm, x, xp), y, f);
     }
+}
+
+/// Cell `x` of one step, its row neighbours at columns `xm` and `xp`.
+#[inline(always)]
+fn cell<F>(
+    pa: [&[f32]; 3],
+    pb: [&[f32]; 3],
+    ra: &mut [f32],
+    rb: &mut [f32],
+    (xm, x, xp): (usize, usize, usize),
+    y: usize,
+    f: &F,
+) where
+    F: Fn(f32, f32, f32, f32, usize, usize) -> (f32, f32),
+{
+    let (va, vb) = f(
+        pa[1][x],
+        pb[1][x],
+        lap(pa, xm, x, xp),
+        lap(pb, xm, x, xp),
+        x,
+        y,
+    );
+    ra[x] = va;
+    rb[x] = vb;
 }
 
 /// One row of one step: the two wrapped edge columns as in
@@ -95,16 +111,7 @@ where
         return row_wrapped(pa, pb, ra, rb, y, f);
     }
     for (x, xm, xp) in [(0, w - 1, 1), (w - 1, w - 2, 0)] {
-        let (va, vb) = f(
-            pa[1][x],
-            pb[1][x],
-            lap(pa, xm, x, xp),
-            lap(pb, xm, x, xp),
-            x,
-            y,
-        );
-        ra[x] = va;
-        rb[x] = vb;
+        cell(pa, pb, ra, rb, (xm, x, xp), y, f);
     }
     let n = w - 2;
     fn split(r: &[f32], n: usize) -> [&[f32]; 3] {
