@@ -577,7 +577,7 @@ pub(crate) mod test_field {
 mod tests {
     use super::test_field::Sines;
     use super::*;
-    use crate::field::{Grad2, Grad3};
+    use crate::field::Grad2;
     use glam::{DVec2, DVec3, Vec2, Vec3};
 
     fn sines(period: u32) -> Sines {
@@ -1145,17 +1145,11 @@ mod tests {
         use crate::simd::lattice::line_grad_at;
         use proptest::prelude::*;
 
-        fn bits2(g: &Grad2) -> [u32; 3] {
-            [g.value.to_bits(), g.grad.x.to_bits(), g.grad.y.to_bits()]
-        }
-
-        fn bits3(g: &Grad3) -> [u32; 4] {
-            [
-                g.value.to_bits(),
-                g.grad.x.to_bits(),
-                g.grad.y.to_bits(),
-                g.grad.z.to_bits(),
-            ]
+        /// The value's and the gradient's bits.
+        fn bits<G: GradVec>(g: &Grad<G>) -> Vec<u32> {
+            std::iter::once(g.value.to_bits())
+                .chain((0..G::DIM).map(|k| g.grad.axis(k).to_bits()))
+                .collect()
         }
 
         /// Lattice noises whose kernel description the level-forced rows
@@ -1179,62 +1173,53 @@ mod tests {
             }
         }
 
-        /// The line at every level (octave rows forced to that level) and
+        /// `line` at every level (octave rows forced to that level) and
         /// through the public `sample_line_grad` equals `sample_grad64` per
         /// point.
+        fn check<const D: usize, P: Point, N: Kern<D> + Field<P> + Reseed>(
+            f: &Fractal<N>,
+            line: Line<P>,
+            n: usize,
+        ) {
+            let nan = Grad::new(f32::NAN, P::G::from_fn(|_| f32::NAN));
+            let want: Vec<_> = (0..n)
+                .map(|i| bits(&f.sample_grad64(line.point(i))))
+                .collect();
+            let mut out = vec![nan; n];
+            f.sample_line_grad(&line, &mut out);
+            let got: Vec<_> = out.iter().map(bits).collect();
+            assert_eq!(got, want, "sample_line_grad along {line:?}");
+            for level in crate::simd::tested_levels() {
+                out.fill(nan);
+                f.sum_line_grad(
+                    &line,
+                    &mut out,
+                    |nz, l, row| line_grad_at(nz.kern(), level, &l.to_d(), row),
+                    |nz, q, row| nz.sample_points_grad(q, row),
+                );
+                let got: Vec<_> = out.iter().map(bits).collect();
+                assert_eq!(got, want, "{level:?} along {line:?}");
+            }
+        }
+
+        /// [`check`] for 2D lines along x.
         fn check2<N: Kern<2> + Field<DVec2> + Reseed>(
             f: &Fractal<N>,
             origin: DVec2,
             dx: f64,
             n: usize,
         ) {
-            let line = Line::along_x(origin, dx);
-            let want: Vec<[u32; 3]> = (0..n)
-                .map(|i| bits2(&f.sample_grad64(line.point(i))))
-                .collect();
-            let mut out = vec![Grad2::new(f32::NAN, Vec2::NAN); n];
-            f.sample_line_grad(&line, &mut out);
-            let got: Vec<_> = out.iter().map(bits2).collect();
-            assert_eq!(got, want, "sample_line_grad at {origin} dx {dx}");
-            for level in crate::simd::tested_levels() {
-                out.fill(Grad2::new(f32::NAN, Vec2::NAN));
-                f.sum_line_grad(
-                    &line,
-                    &mut out,
-                    |nz, l, row| line_grad_at(nz.kern(), level, &l.to_d(), row),
-                    |nz, q, row| nz.sample_points_grad(q, row),
-                );
-                let got: Vec<_> = out.iter().map(bits2).collect();
-                assert_eq!(got, want, "{level:?} at {origin} dx {dx}");
-            }
+            check(f, Line::along_x(origin, dx), n);
         }
 
-        /// As [`check2`] for 3D lines along `step`.
+        /// [`check`] for 3D lines along `step`.
         fn check3<N: Kern<3> + Field<DVec3> + Reseed>(
             f: &Fractal<N>,
             origin: DVec3,
             step: DVec3,
             n: usize,
         ) {
-            let line = Line::new(origin, step);
-            let want: Vec<[u32; 4]> = (0..n)
-                .map(|i| bits3(&f.sample_grad64(line.point(i))))
-                .collect();
-            let mut out = vec![Grad3::new(f32::NAN, Vec3::NAN); n];
-            f.sample_line_grad(&line, &mut out);
-            let got: Vec<_> = out.iter().map(bits3).collect();
-            assert_eq!(got, want, "sample_line_grad at {origin} step {step}");
-            for level in crate::simd::tested_levels() {
-                out.fill(Grad3::new(f32::NAN, Vec3::NAN));
-                f.sum_line_grad(
-                    &line,
-                    &mut out,
-                    |nz, l, row| line_grad_at(nz.kern(), level, &l.to_d(), row),
-                    |nz, q, row| nz.sample_points_grad(q, row),
-                );
-                let got: Vec<_> = out.iter().map(bits3).collect();
-                assert_eq!(got, want, "{level:?} at {origin} step {step}");
-            }
+            check(f, Line::new(origin, step), n);
         }
 
         /// Ordinary, negative, huge (~1e9), beyond-f32 and non-finite
