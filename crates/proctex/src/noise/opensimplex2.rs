@@ -100,24 +100,13 @@ simplex_field!(OpenSimplex2S, Variant::Smooth);
 mod tests {
     use super::super::simplex::simplex_tests::*;
     use super::*;
-    use crate::seed::Seed;
 
     fn fast<const D: usize>(seed: u64, freq: f64) -> OpenSimplex2<D> {
-        OpenSimplex2::new(SimplexParams {
-            seed: Seed(seed),
-            frequency: freq,
-            ..Default::default()
-        })
-        .unwrap()
+        make(OpenSimplex2::new, seed, freq)
     }
 
     fn smooth<const D: usize>(seed: u64, freq: f64) -> OpenSimplex2S<D> {
-        OpenSimplex2S::new(SimplexParams {
-            seed: Seed(seed),
-            frequency: freq,
-            ..Default::default()
-        })
-        .unwrap()
+        make(OpenSimplex2S::new, seed, freq)
     }
 
     #[test]

@@ -299,12 +299,7 @@ mod tests {
     use super::*;
 
     fn mk<const D: usize>(seed: u64, freq: f64) -> Simplex<D> {
-        Simplex::new(SimplexParams {
-            seed: Seed(seed),
-            frequency: freq,
-            ..Default::default()
-        })
-        .unwrap()
+        make(Simplex::new, seed, freq)
     }
 
     #[test]

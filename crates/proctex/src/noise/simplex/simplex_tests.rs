@@ -35,6 +35,23 @@ macro_rules! noise {
 }
 noise!(Simplex, OpenSimplex2, OpenSimplex2S);
 
+/// The noise `new` makes at `seed` and `frequency`, not periodic.
+pub(crate) fn make<const D: usize, N>(
+    new: fn(SimplexParams<D>) -> Result<N, NoiseError>,
+    seed: u64,
+    frequency: f64,
+) -> N
+where
+    SimplexParams<D>: Default,
+{
+    new(SimplexParams {
+        seed: Seed(seed),
+        frequency,
+        ..Default::default()
+    })
+    .unwrap()
+}
+
 /// The exact unskew factor in f64.
 fn unskew64(d: usize) -> f64 {
     (1.0 - 1.0 / ((d + 1) as f64).sqrt()) / d as f64
