@@ -15,21 +15,30 @@ const METRICS: [Metric; 7] = [
     Metric::Hybrid,
 ];
 
-fn make<const D: usize>(
+/// Parameters at frequency 1, not periodic.
+fn params<const D: usize>(
     seed: u64,
     jitter: f32,
     metric: Metric,
     output: CellularReturn,
-) -> Cellular<D> {
-    Cellular::new(CellularParams {
+) -> CellularParams<D> {
+    CellularParams {
         seed: Seed(seed),
         frequency: 1.0,
         period: Period::NONE,
         jitter,
         metric,
         output,
-    })
-    .unwrap()
+    }
+}
+
+fn make<const D: usize>(
+    seed: u64,
+    jitter: f32,
+    metric: Metric,
+    output: CellularReturn,
+) -> Cellular<D> {
+    Cellular::new(params(seed, jitter, metric, output)).unwrap()
 }
 
 /// A tiny deterministic sequence in `[0, 1)`.
@@ -618,38 +627,21 @@ fn pinned_bits() {
         h ^= u64::from(x.to_bits());
         h = h.wrapping_mul(0x100_0000_01b3);
     };
+    fn pinned<const D: usize>(metric: Metric, output: CellularReturn) -> Cellular<D> {
+        Cellular::new(CellularParams {
+            frequency: 1.5,
+            ..params(7, 0.9, metric, output)
+        })
+        .unwrap()
+    }
     for m in METRICS {
         for out in CellularReturn::ALL {
             if out == CellularReturn::Edge && !m.is_euclidean() {
                 continue;
             }
-            let n2 = Cellular2::new(CellularParams {
-                seed: Seed(7),
-                frequency: 1.5,
-                jitter: 0.9,
-                metric: m,
-                output: out,
-                ..Default::default()
-            })
-            .unwrap();
-            let n3 = Cellular3::new(CellularParams {
-                seed: Seed(7),
-                frequency: 1.5,
-                jitter: 0.9,
-                metric: m,
-                output: out,
-                ..Default::default()
-            })
-            .unwrap();
-            let n4 = Cellular4::new(CellularParams {
-                seed: Seed(7),
-                frequency: 1.5,
-                jitter: 0.9,
-                metric: m,
-                output: out,
-                ..Default::default()
-            })
-            .unwrap();
+            let n2 = pinned::<2>(m, out);
+            let n3 = pinned::<3>(m, out);
+            let n4 = pinned::<4>(m, out);
             for q in [
                 DVec4::new(0.3, 0.7, 0.2, 0.9),
                 DVec4::new(-12.25, 3.1, 5.5, -1.0),
