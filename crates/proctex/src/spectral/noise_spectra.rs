@@ -27,15 +27,15 @@ const N: usize = 256;
 const SEEDS: u64 = 4;
 /// Domain of the band-share tests, in feature sizes (lattice cells, filter
 /// radii).
-const BAND_EXTENT: f64 = 16.0;
+pub(super) const BAND_EXTENT: f64 = 16.0;
 /// Domain of the angular tests (Nyquist: 2 cycles per feature, so the Gabor
 /// noise tested there peaks at 1 cycle per unit, well below it).
-const ANGLE_EXTENT: f64 = 64.0;
+pub(super) const ANGLE_EXTENT: f64 = 64.0;
 /// Sectors of the anisotropy measure.
 const SECTORS: usize = 16;
 
 /// The mean spectrum over `SEEDS` seeds of the `N x N` sample of `[0, extent]^2`.
-fn spectrum<F: Field<DVec2>>(extent: f64, make: impl Fn(Seed) -> F) -> PowerSpectrum {
+pub(super) fn spectrum<F: Field<DVec2>>(extent: f64, make: impl Fn(Seed) -> F) -> PowerSpectrum {
     let v: Vec<_> = (0..SEEDS)
         .map(|s| {
             PowerSpectrum::of_field(&make(Seed(s + 1)), Frame::unit(extent), N, Window::Hann)
@@ -62,7 +62,7 @@ fn white(seed: Seed) -> WhiteNoise2 {
     .unwrap()
 }
 
-fn perlin(seed: Seed) -> Perlin2 {
+pub(super) fn perlin(seed: Seed) -> Perlin2 {
     Perlin2::new(PerlinParams {
         seed,
         ..Default::default()
@@ -110,7 +110,7 @@ fn fourier(seed: Seed, beta: f32) -> FourierTexture2 {
 }
 
 /// Anisotropy in the spectrum's main band.
-fn main_band_anisotropy(ps: &PowerSpectrum) -> f64 {
+pub(super) fn main_band_anisotropy(ps: &PowerSpectrum) -> f64 {
     let (lo, hi) = ps.main_band();
     ps.anisotropy(lo, hi, SECTORS)
 }

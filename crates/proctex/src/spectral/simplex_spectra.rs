@@ -5,31 +5,12 @@
 //! ignored `simplex_spectral_report` prints them); each bound is the
 //! measured value with a stated margin.
 
-use crate::field::Field;
-use crate::noise::perlin::{Perlin2, PerlinParams};
+use super::noise_spectra::{
+    main_band_anisotropy as anisotropy, perlin, spectrum, ANGLE_EXTENT, BAND_EXTENT,
+};
 use crate::noise::{OpenSimplex2, OpenSimplex2S, Simplex, SimplexParams};
-use crate::raster::Frame;
 use crate::seed::Seed;
-use crate::spectral::analysis::{PowerSpectrum, Window};
-use glam::DVec2;
-
-const N: usize = 256;
-const SEEDS: u64 = 4;
-/// Band-share domain, in lattice units (as `noise_spectra.rs`).
-const BAND_EXTENT: f64 = 16.0;
-/// Angular domain, in lattice units.
-const ANGLE_EXTENT: f64 = 64.0;
-const SECTORS: usize = 16;
-
-fn spectrum<F: Field<DVec2>>(extent: f64, make: impl Fn(Seed) -> F) -> PowerSpectrum {
-    let v: Vec<_> = (0..SEEDS)
-        .map(|s| {
-            PowerSpectrum::of_field(&make(Seed(s + 1)), Frame::unit(extent), N, Window::Hann)
-                .unwrap()
-        })
-        .collect();
-    PowerSpectrum::average(&v).unwrap()
-}
+use crate::spectral::analysis::PowerSpectrum;
 
 fn p(seed: Seed) -> SimplexParams<2> {
     SimplexParams {
@@ -46,18 +27,6 @@ fn fast(s: Seed) -> OpenSimplex2<2> {
 }
 fn smooth(s: Seed) -> OpenSimplex2S<2> {
     OpenSimplex2S::new(p(s)).unwrap()
-}
-fn perlin(seed: Seed) -> Perlin2 {
-    Perlin2::new(PerlinParams {
-        seed,
-        ..Default::default()
-    })
-    .unwrap()
-}
-
-fn anisotropy(ps: &PowerSpectrum) -> f64 {
-    let (lo, hi) = ps.main_band();
-    ps.anisotropy(lo, hi, SECTORS)
 }
 
 #[test]
