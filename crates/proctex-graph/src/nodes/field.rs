@@ -237,50 +237,28 @@ fn push<'g, F: Library + ?Sized + 'static>(
     Ok(out)
 }
 
-/// Pushes a [`Sample2`] of `field` at the node's `domain` (no frequency).
+/// Pushes a [`Sample`] of the scalar `field` at the node's `domain` (no
+/// frequency): a [`Sample2`] or [`Sample3`] by the point type `P`.
 ///
 /// # Errors
 /// When the node has no `domain`.
-pub fn sample2(
+pub fn sample<P: Domain>(
     b: &mut Builder,
     a: &Args,
-    field: Box<dyn Field<DVec2>>,
+    field: Box<dyn Field<P>>,
 ) -> Result<usize, BuildError> {
     push(b, a, field, Builder::scalar)
 }
 
-/// Pushes a [`Sample3`] at the node's `domain`.
+/// Pushes a [`SampleColor2`] or [`SampleColor3`] of the colour `field` at
+/// the node's `domain`, as [`sample`].
 ///
 /// # Errors
 /// When the node has no `domain`.
-pub fn sample3(
+pub fn sample_color<P: Domain>(
     b: &mut Builder,
     a: &Args,
-    field: Box<dyn Field<DVec3>>,
-) -> Result<usize, BuildError> {
-    push(b, a, field, Builder::scalar)
-}
-
-/// Pushes a [`SampleColor3`] at the node's `domain`.
-///
-/// # Errors
-/// When the node has no `domain`.
-pub fn sample_color3(
-    b: &mut Builder,
-    a: &Args,
-    field: Box<dyn ColorField<DVec3>>,
-) -> Result<usize, BuildError> {
-    push(b, a, field, Builder::color)
-}
-
-/// Pushes a [`SampleColor2`] at the node's `domain`.
-///
-/// # Errors
-/// When the node has no `domain`.
-pub fn sample_color2(
-    b: &mut Builder,
-    a: &Args,
-    field: Box<dyn ColorField<DVec2>>,
+    field: Box<dyn ColorField<P>>,
 ) -> Result<usize, BuildError> {
     push(b, a, field, Builder::color)
 }

@@ -1,11 +1,11 @@
 //! Pattern nodes (lecture 6): checkerboard, stripes, bricks. Values in
 //! `[0, 1]` (1 inside a cell / stripe / brick).
 
-use super::field::{sample2, sample3};
+use super::field::sample;
 use crate::compile::{Args, Builder};
 use crate::error::BuildError;
 use crate::spec::{p, NodeSpec, Tiling, ValueType};
-use glam::DVec2;
+use glam::{DVec2, DVec3};
 use proctex::pattern::{Bricks, Checker, SquareWave, Stripes};
 use proctex::Range;
 
@@ -34,9 +34,9 @@ fn build_checker(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let c = Checker::new(size, a.num("edge")?)?;
     check_period(b, a, DVec2::splat(2.0 * size))?;
     if a.int("dims") == 3 {
-        sample3(b, a, Box::new(c))
+        sample::<DVec3>(b, a, Box::new(c))
     } else {
-        sample2(b, a, Box::new(c))
+        sample::<DVec2>(b, a, Box::new(c))
     }
 }
 
@@ -60,9 +60,9 @@ fn build_stripes(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
         }
     }
     if a.int("dims") == 3 {
-        sample3(b, a, Box::new(s))
+        sample::<DVec3>(b, a, Box::new(s))
     } else {
-        sample2(b, a, Box::new(s))
+        sample::<DVec2>(b, a, Box::new(s))
     }
 }
 
@@ -70,7 +70,7 @@ fn build_bricks(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let size = DVec2::new(a.num("width")?, a.num("height")?);
     let bricks = Bricks::new(size, a.num("mortar")?, a.num("row_offset")?, a.num("edge")?)?;
     check_period(b, a, DVec2::new(size.x, 2.0 * size.y))?;
-    sample2(b, a, Box::new(bricks))
+    sample::<DVec2>(b, a, Box::new(bricks))
 }
 
 /// The pattern node types.

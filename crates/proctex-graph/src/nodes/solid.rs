@@ -6,7 +6,7 @@
 //! ready-made solids with every parameter exposed (their `stops` default to
 //! the library's own ramps).
 
-use super::field::{sample3, sample_color2, sample_color3};
+use super::field::{sample, sample_color};
 use crate::compile::{Args, Builder, Op, Rows};
 use crate::error::BuildError;
 use crate::spec::{p, DefaultValue, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
@@ -140,13 +140,13 @@ fn build_ramp(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
 fn build_axis(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     b.not_tileable("a distance grows without bound")?;
     let d = AxisDistance::new(a.vec3("point"), a.vec3("direction"))?;
-    sample3(b, a, Box::new(d))
+    sample::<DVec3>(b, a, Box::new(d))
 }
 
 fn build_plane(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     b.not_tileable("a distance grows without bound")?;
     let d = PlaneDistance::new(a.vec3("point"), a.vec3("normal"))?;
-    sample3(b, a, Box::new(d))
+    sample::<DVec3>(b, a, Box::new(d))
 }
 
 fn octaves(a: &Args, key: &str) -> u32 {
@@ -175,7 +175,7 @@ fn build_wood(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
         fbm(3, octaves(a, "grain_octaves")),
         ramp(a, ring_ramp)?,
     )?;
-    sample_color3(b, a, Box::new(w))
+    sample_color::<DVec3>(b, a, Box::new(w))
 }
 
 fn build_marble(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
@@ -191,7 +191,7 @@ fn build_marble(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
         fp::turbulence3(a.seed(), octaves(a, "octaves")),
         ramp(a, vein_ramp)?,
     )?;
-    sample_color3(b, a, Box::new(m))
+    sample_color::<DVec3>(b, a, Box::new(m))
 }
 
 fn build_clouds(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
@@ -212,7 +212,7 @@ fn build_clouds(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     }
     let fbm = fp::perlin2(a.seed(), fpar)?;
     let c = Clouds::new(params, fbm, ramp(a, sky_ramp)?)?;
-    sample_color2(b, a, Box::new(c))
+    sample_color::<DVec2>(b, a, Box::new(c))
 }
 
 fn escape_params(a: &Args) -> Result<EscapeParams, BuildError> {
@@ -229,7 +229,7 @@ fn build_mandelbrot(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let set = Mandelbrot::new(escape_params(a)?)?;
     let interior = a.vec3("interior").as_vec3();
     let c = EscapeColor::new(set, ramp(a, classic_palette)?, interior, a.num("cycle")?)?;
-    sample_color2(b, a, Box::new(c))
+    sample_color::<DVec2>(b, a, Box::new(c))
 }
 
 fn build_julia(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
@@ -238,7 +238,7 @@ fn build_julia(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let set = Julia::new(DVec2::new(k.x, k.y), escape_params(a)?)?;
     let interior = a.vec3("interior").as_vec3();
     let c = EscapeColor::new(set, ramp(a, classic_palette)?, interior, a.num("cycle")?)?;
-    sample_color2(b, a, Box::new(c))
+    sample_color::<DVec2>(b, a, Box::new(c))
 }
 
 const PERIODIC: ParamSpec = p::flag(

@@ -8,10 +8,11 @@
 //! noise, `sqrt(2) / bandwidth` for Gabor noise), which must be a whole
 //! number of cells.
 
-use super::field::{Sample2, Sample3};
+use super::field::sample;
 use crate::compile::{Args, Builder};
 use crate::error::BuildError;
 use crate::spec::{p, NodeSpec, ParamSpec, Tiling, ValueType};
+use glam::{DVec2, DVec3};
 use proctex::noise::gabor::{GaborNoise2, GaborOrientation, GaborParams};
 use proctex::noise::sparse::{KernelEval, RadialKernel, SparseNoise2, SparseNoise3, SparseParams};
 use proctex::spectral::fourier::{FourierParams, FourierTexture2, SpectrumShape, TableFilter};
@@ -66,7 +67,6 @@ fn build_sparse(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let pts = a.slot("domain")?;
     let radius = a.constant("radius").unwrap_or(1.0);
     let per = grid_period(b, a, pts, f64::from(radius as f32))?;
-    let out = b.scalar();
     let base = |period: Period<2>| SparseParams::<2> {
         seed: a.seed(),
         density: a.constant("density").unwrap_or(10.0) as f32,
@@ -89,22 +89,11 @@ fn build_sparse(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
             eval: q.eval,
             period: Period([per.0[0], per.0[1], if b.tiling() { 0 } else { per.0[0] }]),
         })?;
-        b.push(Sample3 {
-            field: Box::new(field),
-            pts,
-            freq: None,
-            out,
-        });
+        sample::<DVec3>(b, a, Box::new(field))
     } else {
         let field = SparseNoise2::new(base(per))?;
-        b.push(Sample2 {
-            field: Box::new(field),
-            pts,
-            freq: None,
-            out,
-        });
+        sample::<DVec2>(b, a, Box::new(field))
     }
-    Ok(out)
 }
 
 fn build_gabor(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
@@ -123,14 +112,7 @@ fn build_gabor(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     };
     params.period = grid_period(b, a, pts, f64::from(params.radius()))?;
     let field = GaborNoise2::new(params)?;
-    let out = b.scalar();
-    b.push(Sample2 {
-        field: Box::new(field),
-        pts,
-        freq: None,
-        out,
-    });
-    Ok(out)
+    sample::<DVec2>(b, a, Box::new(field))
 }
 
 fn build_fourier(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
@@ -181,14 +163,7 @@ fn build_fourier(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     // The inverse FFT runs once per node, not once per compiled variant
     // (value, gradient, colour).
     let field = b.cached(|| FourierTexture2::new(params))?;
-    let out = b.scalar();
-    b.push(Sample2 {
-        field: Box::new(field),
-        pts,
-        freq: None,
-        out,
-    });
-    Ok(out)
+    sample::<DVec2>(b, a, Box::new(field))
 }
 
 const PERIOD: ParamSpec = p::int(
