@@ -414,6 +414,20 @@ impl<'g> Builder<'g> {
     pub fn extent(&self, p: usize) -> Option<DVec2> {
         self.p_extent.get(p).copied().flatten()
     }
+    /// The tile extent of point slot `p` ([`Builder::extent`]) for a node
+    /// that must be periodic.
+    ///
+    /// # Errors
+    /// [`BuildError::NotTileable`] when the domain is not periodic (or
+    /// the compilation is not tiling).
+    pub fn periodic_extent(&self, p: usize) -> Result<DVec2, BuildError> {
+        self.extent(p).ok_or_else(|| {
+            BuildError::NotTileable(
+                "its domain is not periodic (a rotation, matrix or non-periodic warp feeds it)"
+                    .into(),
+            )
+        })
+    }
     /// Whether this compilation is for `--tileable`.
     #[must_use]
     pub fn tiling(&self) -> bool {
@@ -430,12 +444,7 @@ impl<'g> Builder<'g> {
         if !self.tiling() {
             return Ok(Period::NONE);
         }
-        let Some(ext) = self.extent(p) else {
-            return Err(BuildError::NotTileable(
-                "its domain is not periodic (a rotation, matrix or non-periodic warp feeds it)"
-                    .into(),
-            ));
-        };
+        let ext = self.periodic_extent(p)?;
         let Some(f) = args.constant("frequency") else {
             return Err(BuildError::NotTileable(
                 "its frequency varies in space, so it cannot be periodic".into(),

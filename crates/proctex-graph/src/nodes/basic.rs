@@ -156,12 +156,7 @@ fn build_sine(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let pts = a.slot("domain")?;
     let frequency = a.num("frequency")?;
     if b.tiling() {
-        let Some(ext) = b.extent(pts) else {
-            return Err(BuildError::NotTileable(
-                "its domain is not periodic (a rotation, matrix or non-periodic warp feeds it)"
-                    .into(),
-            ));
-        };
+        let ext = b.periodic_extent(pts)?;
         for e in [ext.x, ext.y] {
             let cycles = frequency * e;
             if (cycles - cycles.round()).abs() > 1e-9 * cycles.max(1.0) {

@@ -138,10 +138,8 @@ impl<C: Combine> Op for Neighbourhood<C> {
 /// The node's domain slot, which must be periodic under `--tileable`.
 fn domain(b: &Builder, a: &Args) -> Result<usize, BuildError> {
     let pts = a.slot("domain")?;
-    if b.tiling() && b.extent(pts).is_none() {
-        return Err(BuildError::NotTileable(
-            "its domain is not periodic (a rotation, matrix or non-periodic warp feeds it)".into(),
-        ));
+    if b.tiling() {
+        b.periodic_extent(pts)?;
     }
     Ok(pts)
 }

@@ -152,12 +152,7 @@ fn build(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
             ))
             .at("extent"));
         }
-        if b.extent(pts).is_none() {
-            return Err(BuildError::NotTileable(
-                "its domain is not periodic (a rotation, matrix or non-periodic warp feeds it)"
-                    .into(),
-            ));
-        }
+        b.periodic_extent(pts)?;
     }
     let talus =
         a.num("talus_angle")?.to_radians().tan() * (extent / side as f64) / a.num("scale")?;

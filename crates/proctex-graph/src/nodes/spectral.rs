@@ -44,11 +44,7 @@ fn grid_period(b: &Builder, a: &Args, pts: usize, cell: f64) -> Result<Period<2>
     if fixed != 0 {
         return Err(BuildError::NotTileable("this node has a fixed `period`; remove it (--tileable chooses the period) or bake without --tileable".into()));
     }
-    let Some(ext) = b.extent(pts) else {
-        return Err(BuildError::NotTileable(
-            "its domain is not periodic (a rotation, matrix or non-periodic warp feeds it)".into(),
-        ));
-    };
+    let ext = b.periodic_extent(pts)?;
     let mut out = [0u32; 2];
     for (k, e) in [ext.x, ext.y].into_iter().enumerate() {
         let cells = e / cell;
@@ -134,12 +130,7 @@ fn build_fourier(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let period = a.constant("tile").unwrap_or(1.0);
     if b.tiling() {
         // Periodic by construction; the image must hold whole tiles.
-        let Some(ext) = b.extent(pts) else {
-            return Err(BuildError::NotTileable(
-                "its domain is not periodic (a rotation, matrix or non-periodic warp feeds it)"
-                    .into(),
-            ));
-        };
+        let ext = b.periodic_extent(pts)?;
         for e in [ext.x, ext.y] {
             let t = e / period;
             if (t - t.round()).abs() > 1e-6 * t.round().max(1.0) || t.round() < 1.0 {
