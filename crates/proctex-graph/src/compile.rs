@@ -11,7 +11,7 @@
 
 use crate::error::BuildError;
 use crate::error::{Diags, ErrorKind, GraphError};
-use crate::parse::{Arg, Graph, Node};
+use crate::parse::{Arg, Graph, Node, Output};
 use crate::spec::{ParamKind, ValueType};
 use crate::time::Time;
 use glam::{DVec2, DVec3, Vec2, Vec3};
@@ -1136,15 +1136,7 @@ impl Program {
         opts: Options,
         depth: Option<f64>,
     ) -> Result<Program, GraphError> {
-        let out = match output {
-            Some(name) => graph.outputs.iter().find(|o| o.name == name),
-            None => graph
-                .outputs
-                .iter()
-                .find(|o| o.name == "color")
-                .or_else(|| graph.outputs.first()),
-        };
-        let Some(out) = out else {
+        let Some(out) = find_output(graph, output) else {
             return Err(no_output(graph, output.unwrap_or("")));
         };
         Program::compile_outputs(graph, &[out], opts, depth)
@@ -1582,6 +1574,19 @@ fn read_scalar(slot: Slot, rows: &Rows, out: &mut [f32]) {
             }
         }
         _ => out.copy_from_slice(&rows.s[slot.idx][..out.len()]),
+    }
+}
+
+/// The output `name` of `graph`; without a name its `color` output, else
+/// its first. `None` when there is no such output.
+pub(crate) fn find_output<'g>(graph: &'g Graph, name: Option<&str>) -> Option<&'g Output> {
+    match name {
+        Some(name) => graph.outputs.iter().find(|o| o.name == name),
+        None => graph
+            .outputs
+            .iter()
+            .find(|o| o.name == "color")
+            .or_else(|| graph.outputs.first()),
     }
 }
 

@@ -75,14 +75,7 @@ fn int(graph: &Graph, node: usize, key: &str) -> Option<f64> {
 /// output. `pixels` only decides which node is reported as dominant.
 #[must_use]
 pub fn estimate(graph: &Graph, output: Option<&str>, pixels: f64) -> Option<Cost> {
-    let out = match output {
-        Some(name) => graph.outputs.iter().find(|o| o.name == name),
-        None => graph
-            .outputs
-            .iter()
-            .find(|o| o.name == "color")
-            .or_else(|| graph.outputs.first()),
-    }?;
+    let out = crate::compile::find_output(graph, output)?;
     let mut cost = Cost {
         per_pixel: 0.0,
         once: 0.0,
