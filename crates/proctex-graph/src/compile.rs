@@ -1303,45 +1303,25 @@ impl Program {
     /// and writes linear RGB (scalars as grey). Equals evaluating each point
     /// alone bit for bit.
     pub fn points_rgb(&self, points: &[DVec3], solid: bool, out: &mut [Vec3]) {
-        self.points_with(
-            points,
-            solid,
-            |prog, r, o: &mut [Vec3]| prog.read_rgb(r, o),
-            out,
-        );
+        self.points_with(points, solid, None, Program::read_rgb, out);
     }
 
     /// [`Program::points_rgb`] for a scalar output (colours give their
     /// luminance).
     pub fn points_scalar(&self, points: &[DVec3], solid: bool, out: &mut [f32]) {
-        self.points_with(
-            points,
-            solid,
-            |prog, r, o: &mut [f32]| prog.read_scalar(r, o),
-            out,
-        );
+        self.points_with(points, solid, None, Program::read_scalar, out);
     }
 
     /// [`Program::points_rgb`] with `z` taken from every point (as for a
     /// solid) and the rows evaluated at `time` (an op evaluating an input
     /// program at points it computes passes its own row's time on).
     pub fn points_rgb_at(&self, points: &[DVec3], time: Time, out: &mut [Vec3]) {
-        self.points_timed(
-            points,
-            time,
-            |prog, r, o: &mut [Vec3]| prog.read_rgb(r, o),
-            out,
-        );
+        self.points_with(points, true, Some(time), Program::read_rgb, out);
     }
 
     /// [`Program::points_rgb_at`] for a scalar output.
     pub fn points_scalar_at(&self, points: &[DVec3], time: Time, out: &mut [f32]) {
-        self.points_timed(
-            points,
-            time,
-            |prog, r, o: &mut [f32]| prog.read_scalar(r, o),
-            out,
-        );
+        self.points_with(points, true, Some(time), Program::read_scalar, out);
     }
 
     /// Evaluates rows of `n = out.len() / shifts.len()` samples at
@@ -1387,43 +1367,30 @@ impl Program {
         });
     }
 
-    fn points_timed<T>(
-        &self,
-        points: &[DVec3],
-        time: Time,
-        read: impl Fn(&Program, &Rows, &mut [T]),
-        out: &mut [T],
-    ) {
-        const CHUNK: usize = 256;
-        for (pts, out) in points.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
-            self.with_scratch(pts.len(), Some(0.0), |r| {
-                let before = r.time;
-                r.time = time;
-                r.base.clear();
-                r.base.extend_from_slice(pts);
-                self.run_row(r, 0.0, 0.0, 0.0);
-                read(self, r, out);
-                r.base.clear();
-                r.time = before;
-            });
-        }
-    }
-
+    /// The program at base `points` in chunks through a per-thread
+    /// scratch, `z` from the points when `solid`, at `time` when given (the
+    /// scratch's own time otherwise), read out through `read`.
     fn points_with<T>(
         &self,
         points: &[DVec3],
         solid: bool,
+        time: Option<Time>,
         read: impl Fn(&Program, &Rows, &mut [T]),
         out: &mut [T],
     ) {
         const CHUNK: usize = 256;
         for (pts, out) in points.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
             self.with_scratch(pts.len(), solid.then_some(0.0), |r| {
+                let before = r.time;
+                if let Some(time) = time {
+                    r.time = time;
+                }
                 r.base.clear();
                 r.base.extend_from_slice(pts);
                 self.run_row(r, 0.0, 0.0, 0.0);
                 read(self, r, out);
                 r.base.clear();
+                r.time = before;
             });
         }
     }
@@ -1598,6 +1565,38 @@ fn row_line(line: &Line<DVec2>) -> Option<(f64, f64, f64)> {
         .then_some((line.origin.x, line.step.x, line.origin.y))
 }
 
+impl Program {
+    /// The output along `line` through `read`: one run of the op list when
+    /// the line is a plain row ([`row_line`]), the point batch otherwise.
+    fn line_with<T>(
+        &self,
+        line: &Line<DVec2>,
+        read: impl Fn(&Program, &Rows, &mut [T]),
+        out: &mut [T],
+    ) {
+        if let Some((x0, dx, y)) = row_line(line) {
+            let mut r = self.scratch(out.len());
+            self.run_row(&mut r, x0, dx, y);
+            read(self, &r, out);
+        } else {
+            let pts: Vec<DVec3> = (0..out.len()).map(|i| line.point(i).extend(0.0)).collect();
+            self.points_with(&pts, false, None, read, out);
+        }
+    }
+
+    /// The output at 2D `points` (as many as `out` holds) through `read`.
+    fn points2_with<T>(
+        &self,
+        points: &[DVec2],
+        read: impl Fn(&Program, &Rows, &mut [T]),
+        out: &mut [T],
+    ) {
+        let pts: Vec<DVec3> = points.iter().map(|p| p.extend(0.0)).collect();
+        let n = out.len().min(pts.len());
+        self.points_with(&pts[..n], false, None, read, &mut out[..n]);
+    }
+}
+
 /// A compiled program is a colour field (scalar outputs as grey): rows are
 /// evaluated through the op list, other lines and point sets through the
 /// point batch ([`Program::points_rgb`]).
@@ -1608,18 +1607,10 @@ impl proctex::ColorField<DVec2> for Program {
         out[0]
     }
     fn color_line(&self, line: &Line<DVec2>, out: &mut [Vec3]) {
-        if let Some((x0, dx, y)) = row_line(line) {
-            let mut r = self.scratch(out.len());
-            self.row_rgb(&mut r, x0, dx, y, out);
-        } else {
-            let pts: Vec<DVec3> = (0..out.len()).map(|i| line.point(i).extend(0.0)).collect();
-            self.points_rgb(&pts, false, out);
-        }
+        self.line_with(line, Program::read_rgb, out);
     }
     fn color_points(&self, points: &[DVec2], out: &mut [Vec3]) {
-        let pts: Vec<DVec3> = points.iter().map(|p| p.extend(0.0)).collect();
-        let n = out.len().min(pts.len());
-        self.points_rgb(&pts[..n], false, &mut out[..n]);
+        self.points2_with(points, Program::read_rgb, out);
     }
 }
 
@@ -1634,18 +1625,10 @@ impl proctex::Field<DVec2> for Program {
         out[0]
     }
     fn sample_line(&self, line: &Line<DVec2>, out: &mut [f32]) {
-        if let Some((x0, dx, y)) = row_line(line) {
-            let mut r = self.scratch(out.len());
-            self.row_scalar(&mut r, x0, dx, y, out);
-        } else {
-            let pts: Vec<DVec3> = (0..out.len()).map(|i| line.point(i).extend(0.0)).collect();
-            self.points_scalar(&pts, false, out);
-        }
+        self.line_with(line, Program::read_scalar, out);
     }
     fn sample_points(&self, points: &[DVec2], out: &mut [f32]) {
-        let pts: Vec<DVec3> = points.iter().map(|p| p.extend(0.0)).collect();
-        let n = out.len().min(pts.len());
-        self.points_scalar(&pts[..n], false, &mut out[..n]);
+        self.points2_with(points, Program::read_scalar, out);
     }
     /// The default central difference, over the point batch.
     fn sample_points_grad(&self, points: &[DVec2], out: &mut [proctex::Grad2]) {
