@@ -72,16 +72,7 @@ pub fn text() -> String {
             "{} ({}, -> {}): {}",
             spec.name, spec.category, spec.output, spec.summary
         );
-        for p in spec.params {
-            let _ = writeln!(
-                s,
-                "    {:<12} {} (default {}): {}",
-                p.name,
-                kind(&p.kind),
-                default(&p.default),
-                p.doc
-            );
-        }
+        params_text(&mut s, spec);
     }
     s
 }
@@ -97,6 +88,12 @@ pub fn text_one(spec: &NodeSpec) -> String {
         spec.summary,
         tiling(spec.tiling)
     );
+    params_text(&mut s, spec);
+    s
+}
+
+/// The node's parameters, one indented line each.
+fn params_text(s: &mut String, spec: &NodeSpec) {
     for p in spec.params {
         let _ = writeln!(
             s,
@@ -107,7 +104,6 @@ pub fn text_one(spec: &NodeSpec) -> String {
             p.doc
         );
     }
-    s
 }
 
 /// The Markdown node reference (`docs/nodes.md`).
