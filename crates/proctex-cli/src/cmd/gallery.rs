@@ -13,7 +13,7 @@ use super::{render_preset, with_threads};
 use crate::error::CliError;
 use crate::output::{parse_size, png_srgb8, AtomicFile, SizeLimit};
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `proctex gallery`.
 #[derive(clap::Args, Debug)]
@@ -85,28 +85,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
         let src = material_scene(p, w, h);
         let scene_path = args.output.join(&scene_file);
         AtomicFile::create(&scene_path)?.commit_bytes(src.as_bytes())?;
-        let scene =
-            proctex_render::scene::file::parse(&src, &scene_file, &args.output).map_err(|e| {
-                CliError::Invalid {
-                    option: "SCENE",
-                    message: e.to_string(),
-                }
-            })?;
-        let opts = proctex_render::RenderOptions {
-            width: w,
-            height: h,
-            spp: 4,
-            seed: args.seed,
-        };
+        let scene = proctex_render::scene::file::parse(&src, &scene_file, &args.output)
+            .map_err(scene_error)?;
         let sphere = format!("{}-sphere.png", p.name);
-        let path = args.output.join(&sphere);
-        let out = AtomicFile::create(&path)?;
-        let img = with_threads(args.threads, || proctex_render::render(&scene, &opts, None))?
-            .map_err(|e| CliError::Invalid {
-                option: "SCENE",
-                message: e.to_string(),
-            })?;
-        out.commit_bytes(&png_srgb8(&path, w, h, &img.pixels)?)?;
+        render_png(&scene, &args, (w, h), 4, &args.output.join(&sphere))?;
         let _ = writeln!(
             html,
             "<figure><img src=\"{tile}\" width=\"{tw}\" height=\"{th}\" alt=\"{name} tiled\">\
@@ -127,29 +109,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
         if !args.quiet {
             crate::console::note!("[scene {}/{}] {}", i + 1, scenes.len(), sp.name);
         }
-        let scene = sp
-            .build(proctex::Seed(args.seed))
-            .map_err(|e| CliError::Invalid {
-                option: "SCENE",
-                message: e.to_string(),
-            })?;
+        let scene = sp.build(proctex::Seed(args.seed)).map_err(scene_error)?;
         let sh = (2 * h).max(2);
         let sw = ((sh as u64 * scene.size.0 as u64) / scene.size.1.max(1) as u64).max(1) as u32;
-        let opts = proctex_render::RenderOptions {
-            width: sw,
-            height: sh,
-            spp: 2,
-            seed: args.seed,
-        };
         let file = format!("scene-{}.png", sp.name);
-        let path = args.output.join(&file);
-        let out = AtomicFile::create(&path)?;
-        let img = with_threads(args.threads, || proctex_render::render(&scene, &opts, None))?
-            .map_err(|e| CliError::Invalid {
-                option: "SCENE",
-                message: e.to_string(),
-            })?;
-        out.commit_bytes(&png_srgb8(&path, sw, sh, &img.pixels)?)?;
+        render_png(&scene, &args, (sw, sh), 2, &args.output.join(&file))?;
         let _ = writeln!(
             html,
             "<figure><img src=\"{file}\" width=\"{sw}\" height=\"{sh}\" alt=\"{name}\"><figcaption><b>{name}</b>: {summary}\
@@ -172,6 +136,35 @@ pub fn run(args: Args) -> Result<(), CliError> {
         );
     }
     Ok(())
+}
+
+/// A scene that does not parse, build or render, as the CLI reports it.
+fn scene_error(e: proctex_render::RenderError) -> CliError {
+    CliError::Invalid {
+        option: "SCENE",
+        message: e.to_string(),
+    }
+}
+
+/// Renders `scene` at `size` with `spp` samples a pixel (the gallery's
+/// seed and threads) into the sRGB PNG `path`.
+fn render_png(
+    scene: &proctex_render::Scene,
+    args: &Args,
+    (width, height): (u32, u32),
+    spp: u32,
+    path: &Path,
+) -> Result<(), CliError> {
+    let opts = proctex_render::RenderOptions {
+        width,
+        height,
+        spp,
+        seed: args.seed,
+    };
+    let out = AtomicFile::create(path)?;
+    let img = with_threads(args.threads, || proctex_render::render(scene, &opts, None))?
+        .map_err(scene_error)?;
+    out.commit_bytes(&png_srgb8(path, width, height, &img.pixels)?)
 }
 
 /// Whether `p` is a material set: it has `albedo`, `normal` and
