@@ -80,6 +80,16 @@ fn grid3(out: &mut [f32], mut f: impl FnMut(f64, f64, f64) -> f32) {
     }
 }
 
+/// simdnoise's 3D gradient (simplex) noise at `freq` over the 3D grid.
+fn simdnoise_grid3(out: &mut [f32], freq: f32) {
+    let [w, h, d] = GRID3;
+    let v = simdnoise::NoiseBuilder::gradient_3d(w, h, d)
+        .with_freq(freq)
+        .generate()
+        .0;
+    out.copy_from_slice(&v);
+}
+
 fn ours_grid3(f: &impl Field<DVec3>, out: &mut [f32]) {
     let [w, h, _] = GRID3;
     for (z, slab) in out.chunks_mut(w * h).enumerate() {
@@ -155,13 +165,8 @@ fn benches(c: &mut Criterion) {
         grid3(o3, |x, y, z| br.get_noise3d(x as f32, y as f32, z as f32));
         black_box(&o3);
     });
-    let [w3, h3, d3] = GRID3;
     run(c, "perlin3d", "simdnoise(simplex)", n3, || {
-        let v = simdnoise::NoiseBuilder::gradient_3d(w3, h3, d3)
-            .with_freq(f32q)
-            .generate()
-            .0;
-        o3.copy_from_slice(&v);
+        simdnoise_grid3(o3, f32q);
         black_box(&o3);
     });
 
@@ -321,11 +326,11 @@ fn benches(c: &mut Criterion) {
     })
     .unwrap();
     run(c, "perlin4d", "proctex", n4, || {
-        ours_grid4(&p4, o4);
+        ours_grid4(GRID4, &p4, o4);
         black_box(&o4);
     });
     run(c, "perlin4d", "noise", n4, || {
-        grid4(o4, |x, y, z, w| {
+        grid4(GRID4, o4, |x, y, z, w| {
             nr.get([x * FREQ, y * FREQ, z * FREQ, w * FREQ]) as f32
         });
         black_box(&o4);
@@ -336,11 +341,11 @@ fn benches(c: &mut Criterion) {
     })
     .unwrap();
     run(c, "improved4d", "proctex", n4, || {
-        ours_grid4(&i4, o4);
+        ours_grid4(GRID4, &i4, o4);
         black_box(&o4);
     });
     run(c, "improved4d", "noise", n4, || {
-        grid4(o4, |x, y, z, w| {
+        grid4(GRID4, o4, |x, y, z, w| {
             nr.get([x * FREQ, y * FREQ, z * FREQ, w * FREQ]) as f32
         });
         black_box(&o4);
@@ -351,11 +356,11 @@ fn benches(c: &mut Criterion) {
     })
     .unwrap();
     run(c, "value4d", "proctex", n4, || {
-        ours_grid4(&v4, o4);
+        ours_grid4(GRID4, &v4, o4);
         black_box(&o4);
     });
     run(c, "value4d", "noise", n4, || {
-        grid4(o4, |x, y, z, w| {
+        grid4(GRID4, o4, |x, y, z, w| {
             nv.get([x * FREQ, y * FREQ, z * FREQ, w * FREQ]) as f32
         });
         black_box(&o4);
@@ -365,8 +370,10 @@ fn benches(c: &mut Criterion) {
 /// The 4D grid: `x, y, z, w` sizes (1M samples, rows of 256 along x).
 const GRID4: [usize; 4] = [256, 64, 8, 8];
 
-fn grid4(out: &mut [f32], mut f: impl FnMut(f64, f64, f64, f64) -> f32) {
-    let [w, h, d, _] = GRID4;
+/// Samples `f` over a 4D `grid` (`x, y, z, w` sizes) into `out`, rows
+/// along x.
+fn grid4(grid: [usize; 4], out: &mut [f32], mut f: impl FnMut(f64, f64, f64, f64) -> f32) {
+    let [w, h, d, _] = grid;
     for (i, row) in out.chunks_mut(w).enumerate() {
         let (y, z, t) = (i % h, i / h % d, i / (h * d));
         for (x, o) in row.iter_mut().enumerate() {
@@ -375,8 +382,10 @@ fn grid4(out: &mut [f32], mut f: impl FnMut(f64, f64, f64, f64) -> f32) {
     }
 }
 
-fn ours_grid4(f: &impl Field<DVec4>, out: &mut [f32]) {
-    let [w, h, d, _] = GRID4;
+/// proctex's `fill_grid` over the same 4D `grid`, one `x, y` slice at a
+/// time.
+fn ours_grid4(grid: [usize; 4], f: &impl Field<DVec4>, out: &mut [f32]) {
+    let [w, h, d, _] = grid;
     for (k, slab) in out.chunks_mut(w * h).enumerate() {
         let origin = DVec4::new(0.0, 0.0, (k % d) as f64, (k / d) as f64);
         f.fill_grid(origin, DVec4::X, DVec4::Y, w, slab);

@@ -4,36 +4,16 @@
 //! simdnoise (`gradient`, a simplex noise), on the peers grids plus a 4D
 //! grid of 128x128x8x8 (64 `fill_grid` slices of 128x128).
 
-use super::{grid2, grid3, ours_grid3, run};
+use super::{grid2, grid3, grid4, ours_grid3, ours_grid4, run, simdnoise_grid3};
 use noise::NoiseFn;
 use proctex::field::Field;
-use proctex::glam::{DVec2, DVec4};
+use proctex::glam::DVec2;
 use proctex::noise::{OpenSimplex2, OpenSimplex2S, Simplex, SimplexParams};
 use proctex_bench::{FREQ, GRID2, GRID3};
 use std::hint::black_box;
 
 /// The 4D grid: x, y, z, w sizes.
 const GRID4: [usize; 4] = [128, 128, 8, 8];
-
-fn ours_grid4(f: &impl Field<DVec4>, out: &mut [f32]) {
-    let [w, h, _, _] = GRID4;
-    for (k, slab) in out.chunks_mut(w * h).enumerate() {
-        let (z, t) = ((k % GRID4[2]) as f64, (k / GRID4[2]) as f64);
-        f.fill_grid(DVec4::new(0.0, 0.0, z, t), DVec4::X, DVec4::Y, w, slab);
-    }
-}
-
-fn grid4(out: &mut [f32], mut f: impl FnMut(f64, f64, f64, f64) -> f32) {
-    let [w, h, d, _] = GRID4;
-    for (k, slab) in out.chunks_mut(w * h).enumerate() {
-        let (z, t) = ((k % d) as f64, (k / d) as f64);
-        for (y, row) in slab.chunks_mut(w).enumerate() {
-            for (x, o) in row.iter_mut().enumerate() {
-                *o = f(x as f64, y as f64, z, t);
-            }
-        }
-    }
-}
 
 fn p<const D: usize>() -> SimplexParams<D> {
     SimplexParams {
@@ -113,13 +93,8 @@ pub(super) fn benches(c: &mut criterion::Criterion) {
         grid3(o3, |x, y, z| ns.get([x * FREQ, y * FREQ, z * FREQ]) as f32);
         black_box(&o3);
     });
-    let [w3, h3, d3] = GRID3;
     run(c, "simplex3d", "simdnoise", n3, || {
-        let v = simdnoise::NoiseBuilder::gradient_3d(w3, h3, d3)
-            .with_freq(f32q)
-            .generate()
-            .0;
-        o3.copy_from_slice(&v);
+        simdnoise_grid3(o3, f32q);
         black_box(&o3);
     });
     run(c, "opensimplex2_3d", "proctex", n3, || {
@@ -151,21 +126,21 @@ pub(super) fn benches(c: &mut criterion::Criterion) {
     let m4 = OpenSimplex2S::<4>::new(p()).unwrap();
     let o4 = &mut out[..n4];
     run(c, "simplex4d", "proctex", n4, || {
-        ours_grid4(&s4, o4);
+        ours_grid4(GRID4, &s4, o4);
         black_box(&o4);
     });
     run(c, "simplex4d", "noise", n4, || {
-        grid4(o4, |x, y, z, w| {
+        grid4(GRID4, o4, |x, y, z, w| {
             ns.get([x * FREQ, y * FREQ, z * FREQ, w * FREQ]) as f32
         });
         black_box(&o4);
     });
     run(c, "opensimplex2_4d", "proctex", n4, || {
-        ours_grid4(&f4, o4);
+        ours_grid4(GRID4, &f4, o4);
         black_box(&o4);
     });
     run(c, "opensimplex2s_4d", "proctex", n4, || {
-        ours_grid4(&m4, o4);
+        ours_grid4(GRID4, &m4, o4);
         black_box(&o4);
     });
 }
