@@ -2,22 +2,11 @@
 //! frame sequences, animated PNG, seamless loops, volumes, and their bad
 //! inputs (exit 2, no file, no partial set).
 
-use assert_cmd::Command;
+mod common;
+
+use common::{files, proctex};
 use predicates::prelude::*;
 use std::path::Path;
-
-fn proctex() -> Command {
-    Command::cargo_bin("proctex").unwrap()
-}
-
-fn names(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
 
 fn bake(dir: &Path, args: &[&str]) -> assert_cmd::assert::Assert {
     proctex().current_dir(dir).arg("bake").args(args).assert()
@@ -165,7 +154,7 @@ fn animated_png_holds_every_frame() {
         assert_eq!(buf[..info.buffer_size()], want[..], "frame {i}");
     }
     assert_eq!(
-        names(d.path()),
+        files(d.path()),
         ["anim.png", "f0.png", "f1.png", "f2.png", "t.toml"]
     );
 }
@@ -241,7 +230,7 @@ fn bad_animation_input_is_exit_2_with_no_file() {
         bake(d.path(), args)
             .code(2)
             .stderr(predicate::str::contains(*msg));
-        assert_eq!(names(d.path()), ["s.toml", "t.toml"], "{args:?}");
+        assert_eq!(files(d.path()), ["s.toml", "t.toml"], "{args:?}");
     }
     // A frame whose target cannot be written: nothing of the set appears.
     std::fs::create_dir(d.path().join("f_2.png")).unwrap();
@@ -251,7 +240,7 @@ fn bad_animation_input_is_exit_2_with_no_file() {
     )
     .code(2)
     .stderr(predicate::str::contains("f_2.png"));
-    assert_eq!(names(d.path()), ["f_2.png", "s.toml", "t.toml"]);
+    assert_eq!(files(d.path()), ["f_2.png", "s.toml", "t.toml"]);
 }
 
 /// 4D on a node without a 4D form, or `w` with dims 2/3, is a description
@@ -409,7 +398,7 @@ fn clipping_animations_warn_and_strict_refuses() {
             .and(predicate::str::contains("--strict makes this an error")),
     );
     assert_eq!(
-        names(d),
+        files(d),
         [
             "s_00.png",
             "s_01.png",
@@ -436,7 +425,7 @@ fn clipping_animations_warn_and_strict_refuses() {
                 .and(predicate::str::contains("outside [0, 1]")),
         );
         assert_eq!(
-            names(d),
+            files(d),
             ["signed.toml", "timed.toml"],
             "{what} left a file"
         );

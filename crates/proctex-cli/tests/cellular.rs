@@ -1,7 +1,9 @@
 //! The `cellular` node's bad parameters through the real binary: exit 2,
 //! the file, line and column, the node and key, and no output file.
 
-use assert_cmd::Command;
+mod common;
+
+use common::proctex;
 use predicates::prelude::*;
 
 const HEAD: &str =
@@ -16,8 +18,7 @@ fn refused(body: &str, want: &[&str]) {
     for w in want {
         pred = pred.and(predicate::str::contains(*w)).boxed();
     }
-    Command::cargo_bin("proctex")
-        .unwrap()
+    proctex()
         .arg("bake")
         .arg(&f)
         .arg("-o")
@@ -58,7 +59,7 @@ fn cellular_presets_bake_plain_and_tileable() {
     for name in ["cellular", "cellular-f2-f1", "cracks", "cobblestone"] {
         for tile in [false, true] {
             let o = dir.path().join(format!("{name}{tile}.png"));
-            let mut c = Command::cargo_bin("proctex").unwrap();
+            let mut c = proctex();
             c.args(["bake", name, "-o"]).arg(&o).args(["--size", "32"]);
             if tile {
                 c.arg("--tileable");

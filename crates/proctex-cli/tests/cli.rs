@@ -1,12 +1,10 @@
 //! End-to-end tests of the real `proctex` binary, bad inputs included.
 
-use assert_cmd::Command;
+mod common;
+
+use common::{only_files, proctex};
 use predicates::prelude::*;
 use std::path::Path;
-
-fn proctex() -> Command {
-    Command::cargo_bin("proctex").unwrap()
-}
 
 fn png_size(path: &Path) -> (u32, u32) {
     let bytes = std::fs::read(path).unwrap();
@@ -14,18 +12,6 @@ fn png_size(path: &Path) -> (u32, u32) {
     let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
     let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
     (w, h)
-}
-
-/// No file other than `keep` is left in `dir` (no temporary or partial output).
-fn only_files(dir: &Path, keep: &[&str]) {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    let mut keep: Vec<String> = keep.iter().map(|s| s.to_string()).collect();
-    keep.sort();
-    assert_eq!(names, keep);
 }
 
 #[test]

@@ -1,11 +1,9 @@
 //! End-to-end tests of the description format through the real binary.
 
-use assert_cmd::Command;
-use predicates::prelude::*;
+mod common;
 
-fn proctex() -> Command {
-    Command::cargo_bin("proctex").unwrap()
-}
+use common::proctex;
+use predicates::prelude::*;
 
 const GOOD: &str = "version = 1\nscale = 2.0\n[output]\ncolor = \"c\"\nheight = \"h\"\n[nodes.h]\ntype = \"fbm\"\nfrequency = 2\noctaves = 3\n[nodes.c]\ntype = \"grey\"\ninput = \"h\"\nscale = 0.5\noffset = 0.5\n";
 

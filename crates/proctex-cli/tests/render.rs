@@ -3,12 +3,10 @@
 //! scenes exit with code 2, a message naming the file, line and key, and no
 //! output file.
 
-use assert_cmd::Command;
-use std::path::Path;
+mod common;
 
-fn proctex() -> Command {
-    Command::cargo_bin("proctex").unwrap()
-}
+use common::{files, proctex};
+use std::path::Path;
 
 /// The PNG's size, after checking the signature and the IHDR chunk.
 fn png_size(bytes: &[u8]) -> (u32, u32) {
@@ -17,16 +15,6 @@ fn png_size(bytes: &[u8]) -> (u32, u32) {
     let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
     let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
     (w, h)
-}
-
-/// The files in `dir`, sorted.
-fn files(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
 }
 
 fn render_bytes(dir: &Path, scene: &str, threads: &str) -> Vec<u8> {

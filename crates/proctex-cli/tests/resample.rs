@@ -2,13 +2,23 @@
 //! included: every failure exits 2 with a message naming the file or
 //! option, and leaves no output file.
 
-use assert_cmd::Command;
+mod common;
+
+use common::{only_files, proctex};
 use image::ImageEncoder;
 use predicates::prelude::*;
 use std::path::{Path, PathBuf};
 
-fn proctex() -> Command {
-    Command::cargo_bin("proctex").unwrap()
+/// Runs `proctex resample INP -o OUT ARGS...` and expects success.
+fn resample(inp: &Path, out: &Path, args: &[&str]) {
+    proctex()
+        .arg("resample")
+        .arg(inp)
+        .arg("-o")
+        .arg(out)
+        .args(args)
+        .assert()
+        .success();
 }
 
 fn write_png(path: &Path, w: u32, h: u32, color: image::ExtendedColorType, data: &[u8]) {
@@ -28,18 +38,6 @@ fn grey16(dir: &Path) -> PathBuf {
     p
 }
 
-/// Only the files the test made itself remain (no output, no temp file).
-fn only(dir: &Path, names: &[&str]) {
-    let mut found: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    found.sort();
-    let mut want: Vec<String> = names.iter().map(|s| s.to_string()).collect();
-    want.sort();
-    assert_eq!(found, want);
-}
-
 #[test]
 fn magnifies_16_bit_grey_and_keeps_depth_and_channels() {
     let d = tempfile::tempdir().unwrap();
@@ -52,31 +50,21 @@ fn magnifies_16_bit_grey_and_keeps_depth_and_channels() {
         "bspline",
         "bspline-approx",
     ] {
-        proctex()
-            .args([
-                "resample",
-                inp.to_str().unwrap(),
-                "-o",
-                out.to_str().unwrap(),
-            ])
-            .args(["--size", "12x8", "--filter", filter, "--linear"])
-            .assert()
-            .success();
+        resample(
+            &inp,
+            &out,
+            &["--size", "12x8", "--filter", filter, "--linear"],
+        );
         let img = image::open(&out).unwrap();
         assert_eq!(img.color(), image::ColorType::L16, "{filter}");
         assert_eq!((img.width(), img.height()), (12, 8));
     }
     // Nearest at 3x2: output (3i+1, 2j) reads texel (i, j) exactly.
-    proctex()
-        .args([
-            "resample",
-            inp.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-        ])
-        .args(["--size", "12x8", "--filter", "nearest", "--linear"])
-        .assert()
-        .success();
+    resample(
+        &inp,
+        &out,
+        &["--size", "12x8", "--filter", "nearest", "--linear"],
+    );
     let img = image::open(&out).unwrap().into_luma16();
     assert_eq!(
         img.get_pixel(3 * 2 + 1, 2 * 3).0[0],
@@ -96,16 +84,7 @@ fn minifies_rgb_and_writes_exr_and_jpeg() {
         ("small.exr", "2x2"),
     ] {
         let out = d.path().join(name);
-        proctex()
-            .args([
-                "resample",
-                inp.to_str().unwrap(),
-                "-o",
-                out.to_str().unwrap(),
-            ])
-            .args(["--size", size])
-            .assert()
-            .success();
+        resample(&inp, &out, &["--size", size]);
         assert!(out.exists(), "{name}");
     }
     let img = image::open(d.path().join("small.png")).unwrap();
@@ -203,7 +182,7 @@ fn bad_input_exits_2_names_the_culprit_and_leaves_no_output() {
         .assert()
         .code(2)
         .stderr(predicate::str::contains("out.tiff").and(predicate::str::contains(".exr")));
-    only(
+    only_files(
         dir,
         &[
             "good.png",

@@ -3,12 +3,10 @@
 //! `proctex resample`), gives the baked values back (exactly for EXR and
 //! NPY, to 1/65535 for the PNG).
 
-use assert_cmd::Command;
-use std::path::Path;
+mod common;
 
-fn proctex() -> Command {
-    Command::cargo_bin("proctex").unwrap()
-}
+use common::proctex;
+use std::path::Path;
 
 /// The f32 payload of a proctex `.npy` (64-byte header).
 fn npy(path: &Path) -> Vec<f32> {

@@ -3,17 +3,15 @@
 //! for byte, and so does running the command line the page shows; bad
 //! arguments fail with exit code 2.
 
-use assert_cmd::Command;
+mod common;
+
+use common::proctex;
 use predicates::prelude::*;
 use serde_json::{json, Value};
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::{SocketAddr, TcpStream};
 use std::path::Path;
 use std::process::{Child, Stdio};
-
-fn proctex() -> Command {
-    Command::cargo_bin("proctex").unwrap()
-}
 
 /// A running `proctex serve`, stopped (killed) when dropped.
 struct Serve {

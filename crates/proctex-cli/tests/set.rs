@@ -4,56 +4,34 @@
 //! maps onto [0, 1], clipping PNG maps warn (or fail under `--strict`), and
 //! every bad set is refused with exit code 2 and no file at all.
 
-use assert_cmd::Command;
+mod common;
+
+use assert_cmd::assert::Assert;
+use common::{files, proctex};
 use predicates::prelude::*;
+use std::ffi::OsStr;
 use std::path::Path;
 
-fn proctex() -> Command {
-    Command::cargo_bin("proctex").unwrap()
+/// Runs `proctex bake SRC ARGS... -o OUT` and returns its outcome to check.
+fn bake(src: impl AsRef<OsStr>, args: &[&str], out: impl AsRef<OsStr>) -> Assert {
+    proctex()
+        .arg("bake")
+        .arg(src)
+        .args(args)
+        .arg("-o")
+        .arg(out)
+        .assert()
 }
 
 /// A material: one fbm height shared by a colour, a normal map and a
-/// roughness remap; the height itself spans about [-0.6, 0.6].
-const MATERIAL: &str = r#"
-version = 1
-scale = 2.0
-[output]
-albedo = "albedo"
-height = "h"
-normal = "n"
-roughness = "rough"
-[nodes.h]
-type = "fbm"
-octaves = 5
-frequency = 2.0
-[nodes.albedo]
-type = "ramp"
-input = "h"
-stops = [[-0.5, 0.2, 0.1, 0.05], [0.5, 0.8, 0.7, 0.6]]
-[nodes.n]
-type = "normal_map"
-height = "h"
-strength = 2.0
-[nodes.rough]
-type = "levels"
-input = "h"
-in_min = -0.6
-in_max = 0.6
-"#;
+/// roughness remap; the height itself spans about [-0.6, 0.6]. The graph
+/// crate's set tests read the same file.
+const MATERIAL: &str = include_str!("../../proctex-graph/tests/material.toml");
 
 fn material(dir: &Path) -> String {
     let p = dir.join("stone.toml");
     std::fs::write(&p, MATERIAL).unwrap();
     p.to_str().unwrap().to_owned()
-}
-
-fn files(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
 }
 
 #[test]
@@ -63,12 +41,9 @@ fn a_set_equals_its_maps_baked_one_by_one() {
     let out = dir.path().join("set");
     std::fs::create_dir(&out).unwrap();
     let template = out.join("stone_{output}.png");
-    proctex()
-        .args(["bake", &src, "-q", "--size", "97x61", "--seed", "5"])
-        .arg("-o")
-        .arg(&template)
-        .args(["--map", "roughness=npy", "--map", "height=exr"])
-        .assert()
+    let args = ["-q", "--size", "97x61", "--seed", "5"];
+    let maps = ["--map", "roughness=npy", "--map", "height=exr"];
+    bake(&src, &[&args[..], &maps].concat(), &template)
         .success()
         .stderr(predicate::str::is_empty());
     assert_eq!(
@@ -87,12 +62,7 @@ fn a_set_equals_its_maps_baked_one_by_one() {
         ("roughness", "stone_roughness.npy"),
     ] {
         let one = dir.path().join(file);
-        proctex()
-            .args(["bake", &src, "-q", "--size", "97x61", "--seed", "5"])
-            .args(["--output-name", name, "-o"])
-            .arg(&one)
-            .assert()
-            .success();
+        bake(&src, &[&args[..], &["--output-name", name]].concat(), &one).success();
         assert!(
             std::fs::read(&one).unwrap() == std::fs::read(out.join(file)).unwrap(),
             "{file} differs from the single bake"
@@ -110,41 +80,24 @@ fn outputs_and_all_outputs_choose_the_maps() {
     let dir = tempfile::tempdir().unwrap();
     let src = material(dir.path());
     let t = dir.path().join("m_{output}.png");
-    proctex()
-        .args([
-            "bake",
-            &src,
-            "-q",
-            "--size",
-            "16",
-            "--outputs",
-            "height,albedo",
-            "-o",
-        ])
-        .arg(&t)
-        .assert()
-        .success();
+    bake(
+        &src,
+        &["-q", "--size", "16", "--outputs", "height,albedo"],
+        &t,
+    )
+    .success();
     assert_eq!(
         files(dir.path()),
         ["m_albedo.png", "m_height.png", "stone.toml"]
     );
     let d2 = dir.path().join("all");
     std::fs::create_dir(&d2).unwrap();
-    proctex()
-        .args([
-            "bake",
-            &src,
-            "-q",
-            "--size",
-            "16",
-            "--all-outputs",
-            "--depth",
-            "8",
-            "-o",
-        ])
-        .arg(d2.join("{output}.png"))
-        .assert()
-        .success();
+    bake(
+        &src,
+        &["-q", "--size", "16", "--all-outputs", "--depth", "8"],
+        d2.join("{output}.png"),
+    )
+    .success();
     assert_eq!(
         files(&d2),
         ["albedo.png", "height.png", "normal.png", "roughness.png"]
@@ -164,18 +117,7 @@ fn clipping_warns_names_the_map_and_strict_refuses() {
     let src = material(dir.path());
     let h = dir.path().join("h.png");
     // The signed height clips about half its pixels to 0.
-    proctex()
-        .args([
-            "bake",
-            &src,
-            "--size",
-            "64",
-            "--output-name",
-            "height",
-            "-o",
-        ])
-        .arg(&h)
-        .assert()
+    bake(&src, &["--size", "64", "--output-name", "height"], &h)
         .success()
         .stderr(
             predicate::str::contains("warning: output `height'")
@@ -186,61 +128,38 @@ fn clipping_warns_names_the_map_and_strict_refuses() {
                 .and(predicate::str::contains("--strict")),
         );
     std::fs::remove_file(&h).unwrap();
-    proctex()
-        .args([
-            "bake",
-            &src,
-            "--size",
-            "64",
-            "--output-name",
-            "height",
-            "--strict",
-            "-o",
-        ])
-        .arg(&h)
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains("outside [0, 1]"));
+    bake(
+        &src,
+        &["--size", "64", "--output-name", "height", "--strict"],
+        &h,
+    )
+    .code(2)
+    .stderr(predicate::str::contains("outside [0, 1]"));
     assert!(!h.exists(), "--strict left a file");
     // A set under --strict: no map is written when one clips.
-    proctex()
-        .args(["bake", &src, "--size", "64", "--strict", "-o"])
-        .arg(dir.path().join("s_{output}.png"))
-        .assert()
-        .code(2);
+    bake(
+        &src,
+        &["--size", "64", "--strict"],
+        dir.path().join("s_{output}.png"),
+    )
+    .code(2);
     assert_eq!(files(dir.path()), ["stone.toml"]);
     // EXR keeps the values: nothing to warn about.
-    proctex()
-        .args([
-            "bake",
-            &src,
-            "--size",
-            "64",
-            "--output-name",
-            "height",
-            "--strict",
-            "-o",
-        ])
-        .arg(dir.path().join("h.exr"))
-        .assert()
-        .success()
-        .stderr(predicate::str::is_empty());
+    bake(
+        &src,
+        &["--size", "64", "--output-name", "height", "--strict"],
+        dir.path().join("h.exr"),
+    )
+    .success()
+    .stderr(predicate::str::is_empty());
     // Levels in range do not warn.
-    proctex()
-        .args([
-            "bake",
-            &src,
-            "--size",
-            "64",
-            "--output-name",
-            "roughness",
-            "--strict",
-            "-o",
-        ])
-        .arg(dir.path().join("r.png"))
-        .assert()
-        .success()
-        .stderr(predicate::str::is_empty());
+    bake(
+        &src,
+        &["--size", "64", "--output-name", "roughness", "--strict"],
+        dir.path().join("r.png"),
+    )
+    .success()
+    .stderr(predicate::str::is_empty());
 }
 
 #[test]
@@ -248,60 +167,47 @@ fn normalize_maps_scalar_outputs_onto_the_unit_range() {
     let dir = tempfile::tempdir().unwrap();
     let src = material(dir.path());
     let h = dir.path().join("h.png");
-    proctex()
-        .args([
-            "bake",
-            &src,
+    bake(
+        &src,
+        &[
             "--size",
             "64",
             "--output-name",
             "height",
             "--normalize",
             "--strict",
-            "-o",
-        ])
-        .arg(&h)
-        .assert()
-        .success()
-        .stderr(
-            predicate::str::contains("normalised from -0.")
-                .and(predicate::str::contains("onto 0..1")),
-        );
+        ],
+        &h,
+    )
+    .success()
+    .stderr(
+        predicate::str::contains("normalised from -0.").and(predicate::str::contains("onto 0..1")),
+    );
     let v = grey16(&h);
     assert_eq!(*v.iter().min().unwrap(), 0);
     assert_eq!(*v.iter().max().unwrap(), 65535);
     // A fixed range: the NPY values are (v - lo) / (hi - lo) of the raw ones.
     let raw = dir.path().join("raw.npy");
     let fixed = dir.path().join("fixed.npy");
-    proctex()
-        .args([
-            "bake",
-            &src,
-            "-q",
-            "--size",
-            "32",
-            "--output-name",
-            "height",
-            "-o",
-        ])
-        .arg(&raw)
-        .assert()
-        .success();
-    proctex()
-        .args([
-            "bake",
-            &src,
+    bake(
+        &src,
+        &["-q", "--size", "32", "--output-name", "height"],
+        &raw,
+    )
+    .success();
+    bake(
+        &src,
+        &[
             "-q",
             "--size",
             "32",
             "--output-name",
             "height",
             "--normalize=-2..2",
-            "-o",
-        ])
-        .arg(&fixed)
-        .assert()
-        .success();
+        ],
+        &fixed,
+    )
+    .success();
     let f32s = |p: &Path| -> Vec<f32> {
         let b = std::fs::read(p).unwrap();
         b[128..]
@@ -317,35 +223,20 @@ fn normalize_maps_scalar_outputs_onto_the_unit_range() {
     // Colours and normal maps are left alone by --normalize.
     let c1 = dir.path().join("c1.png");
     let c2 = dir.path().join("c2.png");
-    proctex()
-        .args([
-            "bake",
-            &src,
-            "-q",
-            "--size",
-            "32",
-            "--outputs",
-            "albedo",
-            "-o",
-        ])
-        .arg(&c1)
-        .assert()
-        .success();
-    proctex()
-        .args([
-            "bake",
-            &src,
+    bake(&src, &["-q", "--size", "32", "--outputs", "albedo"], &c1).success();
+    bake(
+        &src,
+        &[
             "-q",
             "--size",
             "32",
             "--outputs",
             "albedo,height",
             "--normalize",
-            "-o",
-        ])
-        .arg(dir.path().join("c_{output}.png"))
-        .assert()
-        .success();
+        ],
+        dir.path().join("c_{output}.png"),
+    )
+    .success();
     std::fs::rename(dir.path().join("c_albedo.png"), &c2).unwrap();
     assert!(std::fs::read(&c1).unwrap() == std::fs::read(&c2).unwrap());
 }
@@ -466,12 +357,8 @@ b = { type = "mul", a = 1e6, b = { type = "mul", a = 1e6, b = { type = "mul", a 
 "#,
     )
     .unwrap();
-    proctex()
-        .arg("bake")
-        .arg(&src)
-        .args(["--size", "16", "--map", "bad=npy", "-o"])
-        .arg(dir.path().join("x_{output}.png"))
-        .assert()
+    let maps = ["--size", "16", "--map", "bad=npy"];
+    bake(&src, &maps, dir.path().join("x_{output}.png"))
         .code(2)
         .stderr(predicate::str::contains("x_bad.npy").and(predicate::str::contains("inf")));
     assert_eq!(files(dir.path()), ["nan.toml"]);
@@ -484,22 +371,17 @@ b = { type = "mul", a = 1e6, b = { type = "mul", a = 1e6, b = { type = "mul", a 
 fn engines_flip_normals_and_pack_maps() {
     let dir = tempfile::tempdir().unwrap();
     let src = material(dir.path());
-    let bake = |sub: &str, extra: &[&str]| {
+    let bake_set = |sub: &str, extra: &[&str]| {
         let d = dir.path().join(sub);
         std::fs::create_dir(&d).unwrap();
-        proctex()
-            .args(["bake", &src, "-q", "--size", "32", "--map", "normal=png8"])
-            .args(extra)
-            .arg("-o")
-            .arg(d.join("{output}.png"))
-            .assert()
-            .success();
+        let args = ["-q", "--size", "32", "--map", "normal=png8"];
+        bake(&src, &[&args[..], extra].concat(), d.join("{output}.png")).success();
         d
     };
-    let plain = bake("plain", &[]);
-    let unreal = bake("unreal", &["--engine", "unreal"]);
-    let unity = bake("unity", &["--engine", "unity"]);
-    let blender = bake("blender", &["--engine", "blender"]);
+    let plain = bake_set("plain", &[]);
+    let unreal = bake_set("unreal", &["--engine", "unreal"]);
+    let unity = bake_set("unity", &["--engine", "unity"]);
+    let blender = bake_set("blender", &["--engine", "blender"]);
     assert_eq!(
         files(&unreal),
         ["albedo.png", "height.png", "normal.png", "orm.png"]
@@ -549,30 +431,27 @@ fn engines_flip_normals_and_pack_maps() {
         assert!((f64::from(px[3]) - smooth * 255.0).abs() <= 1.0);
     }
     // A packed map is PNG only.
-    proctex()
-        .args([
-            "bake", &src, "--size", "8", "--engine", "unreal", "--map", "orm=exr", "-o",
-        ])
-        .arg(dir.path().join("x_{output}.png"))
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains("packed map `orm`"));
-    proctex()
-        .args([
-            "bake",
-            &src,
+    bake(
+        &src,
+        &["--size", "8", "--engine", "unreal", "--map", "orm=exr"],
+        dir.path().join("x_{output}.png"),
+    )
+    .code(2)
+    .stderr(predicate::str::contains("packed map `orm`"));
+    bake(
+        &src,
+        &[
             "--size",
             "8",
             "--engine",
             "unreal",
             "--map",
             "roughness=exr",
-            "-o",
-        ])
-        .arg(dir.path().join("x_{output}.png"))
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains("packed into the engine's map"));
+        ],
+        dir.path().join("x_{output}.png"),
+    )
+    .code(2)
+    .stderr(predicate::str::contains("packed into the engine's map"));
 }
 
 /// `proctex normalmap --engine`: the engine's green channel (unreal is

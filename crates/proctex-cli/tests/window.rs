@@ -3,13 +3,11 @@
 //! floats and PNG rows), tileable and colour outputs included; bad windows
 //! are refused with exit code 2 and no output file.
 
-use assert_cmd::Command;
+mod common;
+
+use common::proctex;
 use predicates::prelude::*;
 use std::path::Path;
-
-fn proctex() -> Command {
-    Command::cargo_bin("proctex").unwrap()
-}
 
 /// The shape and the raw little-endian f32 payload of an `.npy` file.
 fn npy(path: &Path) -> (Vec<usize>, Vec<u8>) {

@@ -9,34 +9,9 @@ use proctex::Seed;
 use proctex_graph::bake::{Bake, Plane};
 use proctex_graph::{ErrorKind, Graph, Options, Program};
 
-/// A material: a shared height feeds a colour, a normal map and two
-/// scalar remaps.
-const MATERIAL: &str = r#"
-version = 1
-scale = 2.0
-[output]
-albedo = "albedo"
-height = "h"
-normal = "n"
-roughness = "rough"
-[nodes.h]
-type = "fbm"
-octaves = 5
-frequency = 2.0
-[nodes.albedo]
-type = "ramp"
-input = "h"
-stops = [[-0.5, 0.2, 0.1, 0.05], [0.5, 0.8, 0.7, 0.6]]
-[nodes.n]
-type = "normal_map"
-height = "h"
-strength = 2.0
-[nodes.rough]
-type = "levels"
-input = "h"
-in_min = -0.5
-in_max = 0.5
-"#;
+/// A material: a shared height feeds a colour, a normal map and a scalar
+/// remap (the CLI's set tests bake the same file).
+const MATERIAL: &str = include_str!("material.toml");
 
 fn opts() -> Options {
     Options {
