@@ -6,7 +6,7 @@
 //! On a mismatch the actual image is written to
 //! `target/golden-failures/<name>.png` and its path printed.
 
-use proctex::color::linear_to_srgb8;
+use proctex::color::linear_rgb_to_srgb8;
 use proctex::raster::{render_color, Frame};
 use proctex_presets::{all, BuildCtx};
 use sha2::{Digest, Sha256};
@@ -26,16 +26,7 @@ fn presets_match_their_golden_hashes() {
     for p in all() {
         let built = p.instantiate(&BuildCtx::default()).unwrap();
         let px = render_color(&*built.color, SIZE, SIZE, Frame::unit(p.scale));
-        let bytes: Vec<u8> = px
-            .iter()
-            .flat_map(|c| {
-                [
-                    linear_to_srgb8(c.x),
-                    linear_to_srgb8(c.y),
-                    linear_to_srgb8(c.z),
-                ]
-            })
-            .collect();
+        let bytes = linear_rgb_to_srgb8(&px);
         let hash: String = Sha256::digest(&bytes)
             .iter()
             .map(|b| format!("{b:02x}"))

@@ -49,17 +49,7 @@ impl Image {
     /// 8-bit sRGB bytes, RGBRGB... (values clamped to `[0, 1]`, NaN to 0).
     #[must_use]
     pub fn to_srgb8(&self) -> Vec<u8> {
-        use proctex::color::linear_to_srgb8;
-        self.pixels
-            .iter()
-            .flat_map(|p| {
-                [
-                    linear_to_srgb8(p.x),
-                    linear_to_srgb8(p.y),
-                    linear_to_srgb8(p.z),
-                ]
-            })
-            .collect()
+        proctex::color::linear_rgb_to_srgb8(&self.pixels)
     }
 }
 

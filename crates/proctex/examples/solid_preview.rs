@@ -4,7 +4,7 @@
 //! `cargo run --release -p proctex --example solid_preview [DIR]`
 
 use glam::DVec2;
-use proctex::color::linear_to_srgb8;
+use proctex::color::linear_rgb_to_srgb8;
 use proctex::field::{ColorField, Grey, Slice};
 use proctex::fractal::escape::EscapeColor;
 use proctex::pattern::{Bricks, Checker, Stripes};
@@ -13,14 +13,7 @@ use std::path::Path;
 
 fn save(dir: &Path, name: &str, field: &dyn ColorField<DVec2>, scale: f64, size: usize) {
     let px = render_color(field, size, size, Frame::unit(scale));
-    let mut buf = Vec::with_capacity(size * size * 3);
-    for c in px {
-        buf.extend([
-            linear_to_srgb8(c.x),
-            linear_to_srgb8(c.y),
-            linear_to_srgb8(c.z),
-        ]);
-    }
+    let buf = linear_rgb_to_srgb8(&px);
     let path = dir.join(format!("{name}.png"));
     image::save_buffer(
         &path,

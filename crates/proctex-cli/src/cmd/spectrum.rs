@@ -16,7 +16,7 @@
 use super::with_threads;
 use crate::error::CliError;
 use crate::output::{check_png_path, AtomicFile};
-use proctex::color::linear_to_srgb8;
+use proctex::color::linear_rgb_to_srgb8;
 use proctex::raster::{render_color, render_scalar};
 use proctex::spectral::analysis::{PowerSpectrum, RadialBin, Window};
 use proctex_presets::BuildCtx;
@@ -204,16 +204,7 @@ fn analyse(subject: &Subject, args: &Args, n: usize) -> Result<Analysis, CliErro
         })?;
     let band = spectrum.main_band();
     let anisotropy = spectrum.anisotropy(band.0, band.1, SECTORS);
-    let rgb = colors
-        .iter()
-        .flat_map(|c| {
-            [
-                linear_to_srgb8(c.x),
-                linear_to_srgb8(c.y),
-                linear_to_srgb8(c.z),
-            ]
-        })
-        .collect();
+    let rgb = linear_rgb_to_srgb8(&colors);
     Ok(Analysis {
         name: subject.name.clone(),
         scale,

@@ -6,7 +6,9 @@
 pub mod ramp;
 pub mod srgb;
 
-pub use srgb::{linear_to_srgb, linear_to_srgb8, srgb8_to_linear, srgb_to_linear};
+pub use srgb::{
+    linear_rgb_to_srgb8, linear_to_srgb, linear_to_srgb8, srgb8_to_linear, srgb_to_linear,
+};
 
 use glam::Vec3;
 

@@ -30,6 +30,22 @@ pub fn linear_to_srgb8(x: f32) -> u8 {
     (linear_to_srgb(x) * 255.0 + 0.5) as u8
 }
 
+/// Encodes linear RGB pixels as 8-bit sRGB bytes, `RGBRGB...` (each channel
+/// as [`linear_to_srgb8`]: clamped to `[0, 1]`, NaN to 0).
+#[must_use]
+pub fn linear_rgb_to_srgb8(pixels: &[glam::Vec3]) -> Vec<u8> {
+    pixels
+        .iter()
+        .flat_map(|c| {
+            [
+                linear_to_srgb8(c.x),
+                linear_to_srgb8(c.y),
+                linear_to_srgb8(c.z),
+            ]
+        })
+        .collect()
+}
+
 /// Decodes an 8-bit sRGB code to linear.
 #[must_use]
 pub fn srgb8_to_linear(c: u8) -> f32 {
