@@ -68,6 +68,26 @@ pub struct Rows {
 }
 
 impl Rows {
+    /// A row over the point slot 0 = `p` with base step `dx`, no other
+    /// slot, at time zero (tests fill in the slots they need).
+    #[cfg(test)]
+    pub(crate) fn at_points(p: Vec<DVec3>, dx: f64) -> Rows {
+        Rows {
+            len: p.len(),
+            s: vec![],
+            c: vec![],
+            p: vec![p],
+            sg: vec![],
+            pj: vec![],
+            x0: 0.0,
+            dx,
+            y: 0.0,
+            z: None,
+            base: Vec::new(),
+            time: Time::ZERO,
+            shift: DVec2::ZERO,
+        }
+    }
     /// Takes scalar slot `i` out (to write it while reading others).
     #[inline]
     pub fn take_s(&mut self, i: usize) -> Vec<f32> {

@@ -340,19 +340,10 @@ mod tests {
         let want2: Vec<f32> = p.iter().map(|q| f2.sample64(q.truncate())).collect();
         let want3: Vec<f32> = p.iter().map(|q| f3.sample64(*q)).collect();
         let mut r = Rows {
-            len: n,
             s: vec![vec![0.0; n], vec![0.0; n]],
-            c: vec![],
-            p: vec![p],
             sg: vec![vec![], vec![]],
             pj: vec![vec![]],
-            x0: 0.0,
-            dx,
-            y: 0.0,
-            z: None,
-            base: Vec::new(),
-            time: crate::time::Time::ZERO,
-            shift: glam::DVec2::ZERO,
+            ..Rows::at_points(p, dx)
         };
         Sample2 {
             field: Box::new(f2),
@@ -422,19 +413,11 @@ mod tests {
     fn rows_for(p: Vec<DVec3>, dx: f64) -> Rows {
         let n = p.len();
         Rows {
-            len: n,
             s: vec![vec![0.0; n]],
             c: vec![vec![Vec3::ZERO; n]],
             sg: vec![vec![Vec2::ZERO; n]],
             pj: vec![vec![[DVec3::X, DVec3::Y]; n]],
-            p: vec![p],
-            x0: 0.0,
-            dx,
-            y: 0.0,
-            z: None,
-            base: Vec::new(),
-            time: crate::time::Time::ZERO,
-            shift: glam::DVec2::ZERO,
+            ..Rows::at_points(p, dx)
         }
     }
 

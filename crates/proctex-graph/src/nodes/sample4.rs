@@ -158,19 +158,11 @@ mod tests {
     fn rows(p: Vec<DVec3>, dx: f64, w: Vec<f32>, time: Time) -> Rows {
         let n = p.len();
         Rows {
-            len: n,
             s: vec![vec![0.0; n], w],
-            c: vec![],
             sg: vec![vec![Vec2::ZERO; n], vec![Vec2::new(0.5, -2.0); n]],
             pj: vec![vec![[DVec3::X, DVec3::Y]; n]],
-            p: vec![p],
-            x0: 0.0,
-            dx,
-            y: 0.0,
-            z: None,
-            base: Vec::new(),
             time,
-            shift: glam::DVec2::ZERO,
+            ..Rows::at_points(p, dx)
         }
     }
 
