@@ -138,19 +138,24 @@ mod tests {
     use super::*;
     use crate::mapping::test_util::*;
 
-    #[test]
-    fn faces_and_corners() {
-        let m = BoxMapping::new();
-        let uv = |p: DVec3, n: DVec3| m.map(p, n).uv;
-        // Face centres map to the image centre.
-        for n in [
+    /// The outward normals of the six faces.
+    fn face_normals() -> [DVec3; 6] {
+        [
             DVec3::X,
             -DVec3::X,
             DVec3::Y,
             -DVec3::Y,
             DVec3::Z,
             -DVec3::Z,
-        ] {
+        ]
+    }
+
+    #[test]
+    fn faces_and_corners() {
+        let m = BoxMapping::new();
+        let uv = |p: DVec3, n: DVec3| m.map(p, n).uv;
+        // Face centres map to the image centre.
+        for n in face_normals() {
             assert_eq!(uv(n, n), DVec2::splat(0.5));
         }
         // +x face: top-left corner of the image at (1, -1, 1).
@@ -166,14 +171,7 @@ mod tests {
         // Seen from outside, +u x +v (as 3D tangents) points into the face:
         // du_dp x dv_dp is anti-parallel to the outward normal.
         let m = BoxMapping::new();
-        for n in [
-            DVec3::X,
-            -DVec3::X,
-            DVec3::Y,
-            -DVec3::Y,
-            DVec3::Z,
-            -DVec3::Z,
-        ] {
+        for n in face_normals() {
             let t = m.map(n, n);
             assert!(t.du_dp.cross(t.dv_dp).dot(n) < 0.0, "{n}");
         }
