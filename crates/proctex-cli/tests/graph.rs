@@ -4,6 +4,7 @@ mod common;
 
 use common::proctex;
 use predicates::prelude::*;
+use std::path::Path;
 
 const GOOD: &str = "version = 1\nscale = 2.0\n[output]\ncolor = \"c\"\nheight = \"h\"\n[nodes.h]\ntype = \"fbm\"\nfrequency = 2\noctaves = 3\n[nodes.c]\ntype = \"grey\"\ninput = \"h\"\nscale = 0.5\noffset = 0.5\n";
 
@@ -264,13 +265,16 @@ fn image_paths_are_relative_to_the_description_file() {
         "version = 1\noutput = \"i\"\n[nodes.i]\ntype = \"image\"\npath = \"tex/a.png\"\nfilter = \"nearest\"\n",
     )
     .unwrap();
+    // Baked from the folder above the description, as a relative path.
+    let bake = |out: &Path| {
+        proctex()
+            .current_dir(dir.path())
+            .args(["bake", "desc/t.toml", "--size", "4", "-o"])
+            .arg(out)
+            .assert()
+    };
     let out = dir.path().join("o.png");
-    proctex()
-        .current_dir(dir.path())
-        .args(["bake", "desc/t.toml", "--size", "4", "-o"])
-        .arg(&out)
-        .assert()
-        .success();
+    bake(&out).success();
     let baked = image::open(&out).unwrap().to_rgb8();
     assert_eq!(baked, img, "nearest at texel centres reproduces the image");
     std::fs::write(
@@ -279,14 +283,8 @@ fn image_paths_are_relative_to_the_description_file() {
     )
     .unwrap();
     let out2 = dir.path().join("o2.png");
-    proctex()
-        .current_dir(dir.path())
-        .args(["bake", "desc/t.toml", "--size", "4", "-o"])
-        .arg(&out2)
-        .assert()
-        .code(2)
-        .stderr(
-            predicate::str::contains("desc/t.toml:5:8").and(predicate::str::contains("nope.png")),
-        );
+    bake(&out2).code(2).stderr(
+        predicate::str::contains("desc/t.toml:5:8").and(predicate::str::contains("nope.png")),
+    );
     assert!(!out2.exists());
 }
