@@ -11,7 +11,7 @@
 
 use crate::error::BuildError;
 use crate::error::{Diags, ErrorKind, GraphError};
-use crate::parse::{Arg, Graph, Node};
+use crate::parse::{Arg, Graph, Node, Output};
 use crate::spec::{ParamKind, ValueType};
 use crate::time::Time;
 use glam::{DVec2, DVec3, Vec2, Vec3};
@@ -68,6 +68,26 @@ pub struct Rows {
 }
 
 impl Rows {
+    /// A row over the point slot 0 = `p` with base step `dx`, no other
+    /// slot, at time zero (tests fill in the slots they need).
+    #[cfg(test)]
+    pub(crate) fn at_points(p: Vec<DVec3>, dx: f64) -> Rows {
+        Rows {
+            len: p.len(),
+            s: vec![],
+            c: vec![],
+            p: vec![p],
+            sg: vec![],
+            pj: vec![],
+            x0: 0.0,
+            dx,
+            y: 0.0,
+            z: None,
+            base: Vec::new(),
+            time: Time::ZERO,
+            shift: DVec2::ZERO,
+        }
+    }
     /// Takes scalar slot `i` out (to write it while reading others).
     #[inline]
     pub fn take_s(&mut self, i: usize) -> Vec<f32> {
@@ -414,6 +434,20 @@ impl<'g> Builder<'g> {
     pub fn extent(&self, p: usize) -> Option<DVec2> {
         self.p_extent.get(p).copied().flatten()
     }
+    /// The tile extent of point slot `p` ([`Builder::extent`]) for a node
+    /// that must be periodic.
+    ///
+    /// # Errors
+    /// [`BuildError::NotTileable`] when the domain is not periodic (or
+    /// the compilation is not tiling).
+    pub fn periodic_extent(&self, p: usize) -> Result<DVec2, BuildError> {
+        self.extent(p).ok_or_else(|| {
+            BuildError::NotTileable(
+                "its domain is not periodic (a rotation, matrix or non-periodic warp feeds it)"
+                    .into(),
+            )
+        })
+    }
     /// Whether this compilation is for `--tileable`.
     #[must_use]
     pub fn tiling(&self) -> bool {
@@ -430,12 +464,7 @@ impl<'g> Builder<'g> {
         if !self.tiling() {
             return Ok(Period::NONE);
         }
-        let Some(ext) = self.extent(p) else {
-            return Err(BuildError::NotTileable(
-                "its domain is not periodic (a rotation, matrix or non-periodic warp feeds it)"
-                    .into(),
-            ));
-        };
+        let ext = self.periodic_extent(p)?;
         let Some(f) = args.constant("frequency") else {
             return Err(BuildError::NotTileable(
                 "its frequency varies in space, so it cannot be periodic".into(),
@@ -1127,15 +1156,7 @@ impl Program {
         opts: Options,
         depth: Option<f64>,
     ) -> Result<Program, GraphError> {
-        let out = match output {
-            Some(name) => graph.outputs.iter().find(|o| o.name == name),
-            None => graph
-                .outputs
-                .iter()
-                .find(|o| o.name == "color")
-                .or_else(|| graph.outputs.first()),
-        };
-        let Some(out) = out else {
+        let Some(out) = find_output(graph, output) else {
             return Err(no_output(graph, output.unwrap_or("")));
         };
         Program::compile_outputs(graph, &[out], opts, depth)
@@ -1302,45 +1323,25 @@ impl Program {
     /// and writes linear RGB (scalars as grey). Equals evaluating each point
     /// alone bit for bit.
     pub fn points_rgb(&self, points: &[DVec3], solid: bool, out: &mut [Vec3]) {
-        self.points_with(
-            points,
-            solid,
-            |prog, r, o: &mut [Vec3]| prog.read_rgb(r, o),
-            out,
-        );
+        self.points_with(points, solid, None, Program::read_rgb, out);
     }
 
     /// [`Program::points_rgb`] for a scalar output (colours give their
     /// luminance).
     pub fn points_scalar(&self, points: &[DVec3], solid: bool, out: &mut [f32]) {
-        self.points_with(
-            points,
-            solid,
-            |prog, r, o: &mut [f32]| prog.read_scalar(r, o),
-            out,
-        );
+        self.points_with(points, solid, None, Program::read_scalar, out);
     }
 
     /// [`Program::points_rgb`] with `z` taken from every point (as for a
     /// solid) and the rows evaluated at `time` (an op evaluating an input
     /// program at points it computes passes its own row's time on).
     pub fn points_rgb_at(&self, points: &[DVec3], time: Time, out: &mut [Vec3]) {
-        self.points_timed(
-            points,
-            time,
-            |prog, r, o: &mut [Vec3]| prog.read_rgb(r, o),
-            out,
-        );
+        self.points_with(points, true, Some(time), Program::read_rgb, out);
     }
 
     /// [`Program::points_rgb_at`] for a scalar output.
     pub fn points_scalar_at(&self, points: &[DVec3], time: Time, out: &mut [f32]) {
-        self.points_timed(
-            points,
-            time,
-            |prog, r, o: &mut [f32]| prog.read_scalar(r, o),
-            out,
-        );
+        self.points_with(points, true, Some(time), Program::read_scalar, out);
     }
 
     /// Evaluates rows of `n = out.len() / shifts.len()` samples at
@@ -1386,43 +1387,30 @@ impl Program {
         });
     }
 
-    fn points_timed<T>(
-        &self,
-        points: &[DVec3],
-        time: Time,
-        read: impl Fn(&Program, &Rows, &mut [T]),
-        out: &mut [T],
-    ) {
-        const CHUNK: usize = 256;
-        for (pts, out) in points.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
-            self.with_scratch(pts.len(), Some(0.0), |r| {
-                let before = r.time;
-                r.time = time;
-                r.base.clear();
-                r.base.extend_from_slice(pts);
-                self.run_row(r, 0.0, 0.0, 0.0);
-                read(self, r, out);
-                r.base.clear();
-                r.time = before;
-            });
-        }
-    }
-
+    /// The program at base `points` in chunks through a per-thread
+    /// scratch, `z` from the points when `solid`, at `time` when given (the
+    /// scratch's own time otherwise), read out through `read`.
     fn points_with<T>(
         &self,
         points: &[DVec3],
         solid: bool,
+        time: Option<Time>,
         read: impl Fn(&Program, &Rows, &mut [T]),
         out: &mut [T],
     ) {
         const CHUNK: usize = 256;
         for (pts, out) in points.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
             self.with_scratch(pts.len(), solid.then_some(0.0), |r| {
+                let before = r.time;
+                if let Some(time) = time {
+                    r.time = time;
+                }
                 r.base.clear();
                 r.base.extend_from_slice(pts);
                 self.run_row(r, 0.0, 0.0, 0.0);
                 read(self, r, out);
                 r.base.clear();
+                r.time = before;
             });
         }
     }
@@ -1576,12 +1564,57 @@ fn read_scalar(slot: Slot, rows: &Rows, out: &mut [f32]) {
     }
 }
 
+/// The output `name` of `graph`; without a name its `color` output, else
+/// its first. `None` when there is no such output.
+pub(crate) fn find_output<'g>(graph: &'g Graph, name: Option<&str>) -> Option<&'g Output> {
+    match name {
+        Some(name) => graph.outputs.iter().find(|o| o.name == name),
+        None => graph
+            .outputs
+            .iter()
+            .find(|o| o.name == "color")
+            .or_else(|| graph.outputs.first()),
+    }
+}
+
 /// A line the program's rows take exactly: along x with no scale or
 /// offset (the row formula `(x0 + i dx) + 0.0` equals the per-point
 /// `(p.x + 0.0) + 0.0` of its points bit for bit).
 fn row_line(line: &Line<DVec2>) -> Option<(f64, f64, f64)> {
     (line.is_along_x() && line.pre == 1.0 && line.scale == 1.0 && line.offset_is_none())
         .then_some((line.origin.x, line.step.x, line.origin.y))
+}
+
+impl Program {
+    /// The output along `line` through `read`: one run of the op list when
+    /// the line is a plain row ([`row_line`]), the point batch otherwise.
+    fn line_with<T>(
+        &self,
+        line: &Line<DVec2>,
+        read: impl Fn(&Program, &Rows, &mut [T]),
+        out: &mut [T],
+    ) {
+        if let Some((x0, dx, y)) = row_line(line) {
+            let mut r = self.scratch(out.len());
+            self.run_row(&mut r, x0, dx, y);
+            read(self, &r, out);
+        } else {
+            let pts: Vec<DVec3> = (0..out.len()).map(|i| line.point(i).extend(0.0)).collect();
+            self.points_with(&pts, false, None, read, out);
+        }
+    }
+
+    /// The output at 2D `points` (as many as `out` holds) through `read`.
+    fn points2_with<T>(
+        &self,
+        points: &[DVec2],
+        read: impl Fn(&Program, &Rows, &mut [T]),
+        out: &mut [T],
+    ) {
+        let pts: Vec<DVec3> = points.iter().map(|p| p.extend(0.0)).collect();
+        let n = out.len().min(pts.len());
+        self.points_with(&pts[..n], false, None, read, &mut out[..n]);
+    }
 }
 
 /// A compiled program is a colour field (scalar outputs as grey): rows are
@@ -1594,18 +1627,10 @@ impl proctex::ColorField<DVec2> for Program {
         out[0]
     }
     fn color_line(&self, line: &Line<DVec2>, out: &mut [Vec3]) {
-        if let Some((x0, dx, y)) = row_line(line) {
-            let mut r = self.scratch(out.len());
-            self.row_rgb(&mut r, x0, dx, y, out);
-        } else {
-            let pts: Vec<DVec3> = (0..out.len()).map(|i| line.point(i).extend(0.0)).collect();
-            self.points_rgb(&pts, false, out);
-        }
+        self.line_with(line, Program::read_rgb, out);
     }
     fn color_points(&self, points: &[DVec2], out: &mut [Vec3]) {
-        let pts: Vec<DVec3> = points.iter().map(|p| p.extend(0.0)).collect();
-        let n = out.len().min(pts.len());
-        self.points_rgb(&pts[..n], false, &mut out[..n]);
+        self.points2_with(points, Program::read_rgb, out);
     }
 }
 
@@ -1620,18 +1645,10 @@ impl proctex::Field<DVec2> for Program {
         out[0]
     }
     fn sample_line(&self, line: &Line<DVec2>, out: &mut [f32]) {
-        if let Some((x0, dx, y)) = row_line(line) {
-            let mut r = self.scratch(out.len());
-            self.row_scalar(&mut r, x0, dx, y, out);
-        } else {
-            let pts: Vec<DVec3> = (0..out.len()).map(|i| line.point(i).extend(0.0)).collect();
-            self.points_scalar(&pts, false, out);
-        }
+        self.line_with(line, Program::read_scalar, out);
     }
     fn sample_points(&self, points: &[DVec2], out: &mut [f32]) {
-        let pts: Vec<DVec3> = points.iter().map(|p| p.extend(0.0)).collect();
-        let n = out.len().min(pts.len());
-        self.points_scalar(&pts[..n], false, &mut out[..n]);
+        self.points2_with(points, Program::read_scalar, out);
     }
     /// The default central difference, over the point batch.
     fn sample_points_grad(&self, points: &[DVec2], out: &mut [proctex::Grad2]) {

@@ -237,50 +237,28 @@ fn push<'g, F: Library + ?Sized + 'static>(
     Ok(out)
 }
 
-/// Pushes a [`Sample2`] of `field` at the node's `domain` (no frequency).
+/// Pushes a [`Sample`] of the scalar `field` at the node's `domain` (no
+/// frequency): a [`Sample2`] or [`Sample3`] by the point type `P`.
 ///
 /// # Errors
 /// When the node has no `domain`.
-pub fn sample2(
+pub fn sample<P: Domain>(
     b: &mut Builder,
     a: &Args,
-    field: Box<dyn Field<DVec2>>,
+    field: Box<dyn Field<P>>,
 ) -> Result<usize, BuildError> {
     push(b, a, field, Builder::scalar)
 }
 
-/// Pushes a [`Sample3`] at the node's `domain`.
+/// Pushes a [`SampleColor2`] or [`SampleColor3`] of the colour `field` at
+/// the node's `domain`, as [`sample`].
 ///
 /// # Errors
 /// When the node has no `domain`.
-pub fn sample3(
+pub fn sample_color<P: Domain>(
     b: &mut Builder,
     a: &Args,
-    field: Box<dyn Field<DVec3>>,
-) -> Result<usize, BuildError> {
-    push(b, a, field, Builder::scalar)
-}
-
-/// Pushes a [`SampleColor3`] at the node's `domain`.
-///
-/// # Errors
-/// When the node has no `domain`.
-pub fn sample_color3(
-    b: &mut Builder,
-    a: &Args,
-    field: Box<dyn ColorField<DVec3>>,
-) -> Result<usize, BuildError> {
-    push(b, a, field, Builder::color)
-}
-
-/// Pushes a [`SampleColor2`] at the node's `domain`.
-///
-/// # Errors
-/// When the node has no `domain`.
-pub fn sample_color2(
-    b: &mut Builder,
-    a: &Args,
-    field: Box<dyn ColorField<DVec2>>,
+    field: Box<dyn ColorField<P>>,
 ) -> Result<usize, BuildError> {
     push(b, a, field, Builder::color)
 }
@@ -362,19 +340,10 @@ mod tests {
         let want2: Vec<f32> = p.iter().map(|q| f2.sample64(q.truncate())).collect();
         let want3: Vec<f32> = p.iter().map(|q| f3.sample64(*q)).collect();
         let mut r = Rows {
-            len: n,
             s: vec![vec![0.0; n], vec![0.0; n]],
-            c: vec![],
-            p: vec![p],
             sg: vec![vec![], vec![]],
             pj: vec![vec![]],
-            x0: 0.0,
-            dx,
-            y: 0.0,
-            z: None,
-            base: Vec::new(),
-            time: crate::time::Time::ZERO,
-            shift: glam::DVec2::ZERO,
+            ..Rows::at_points(p, dx)
         };
         Sample2 {
             field: Box::new(f2),
@@ -444,19 +413,11 @@ mod tests {
     fn rows_for(p: Vec<DVec3>, dx: f64) -> Rows {
         let n = p.len();
         Rows {
-            len: n,
             s: vec![vec![0.0; n]],
             c: vec![vec![Vec3::ZERO; n]],
             sg: vec![vec![Vec2::ZERO; n]],
             pj: vec![vec![[DVec3::X, DVec3::Y]; n]],
-            p: vec![p],
-            x0: 0.0,
-            dx,
-            y: 0.0,
-            z: None,
-            base: Vec::new(),
-            time: crate::time::Time::ZERO,
-            shift: glam::DVec2::ZERO,
+            ..Rows::at_points(p, dx)
         }
     }
 
