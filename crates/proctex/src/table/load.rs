@@ -398,7 +398,7 @@ fn decode_png(
                 lut: linear_lut(ch, 256),
             }
         };
-        return Ok((Texture::native(w, h, ch, store)?, depth, space));
+        return Ok((Texture::with_store(w, h, ch, store)?, depth, space));
     }
     let mut data: Vec<f32> = try_vec(n, guard.path)?;
     // Rows are `line_size` bytes apart, exactly `w * ch` samples each.
@@ -490,7 +490,7 @@ fn from_dynamic(
             let data = img.into_bytes();
             let lut = linear_lut(ch, 256);
             return Ok((
-                Texture::native(w, h, ch, Store::U8 { data, lut })?,
+                Texture::with_store(w, h, ch, Store::U8 { data, lut })?,
                 BitDepth::U8,
             ));
         }
@@ -498,7 +498,7 @@ fn from_dynamic(
             let data = s.samples.to_vec();
             let lut = linear_lut(ch, 65536);
             return Ok((
-                Texture::native(w, h, ch, Store::U16 { data, lut })?,
+                Texture::with_store(w, h, ch, Store::U16 { data, lut })?,
                 BitDepth::U16,
             ));
         }
@@ -728,7 +728,7 @@ fn decode_npy(
                 lut: linear_lut(ch, 256),
             }
         };
-        return Ok((Texture::native(w, h, ch, store)?, depth));
+        return Ok((Texture::with_store(w, h, ch, store)?, depth));
     }
     let mut out: Vec<f32> = try_vec(n, guard.path)?;
     match descr {

@@ -88,8 +88,9 @@ impl<T: Copy + Into<usize> + Sync, const K: usize> Samples for Native<'_, T, K> 
 }
 
 impl PartialEq for Texture {
-    /// Same size, channels and sample values (bit for bit as `f32`,
-    /// whatever the storage).
+    /// Same size, channels and sample values (compared as `f32` with `==`,
+    /// like the derived comparison of `f32` tables before, whatever the
+    /// storage).
     fn eq(&self, other: &Self) -> bool {
         (self.width, self.height, self.channels) == (other.width, other.height, other.channels)
             && (0..self.store_len()).all(|i| self.sample(i) == other.sample(i))
@@ -134,32 +135,16 @@ impl Texture {
         channels: usize,
         data: Vec<f32>,
     ) -> Result<Self, TableError> {
-        if !(1..=4).contains(&channels) {
-            return Err(TableError::Channels { channels });
-        }
-        check_size("table", width, height)?;
-        let expected = width * height * channels;
-        if data.len() != expected {
-            return Err(TableError::BufferSize {
-                found: data.len(),
-                expected,
-                width,
-                height,
-                channels,
-            });
-        }
-        Ok(Texture {
-            width,
-            height,
-            channels,
-            store: Store::F32(data),
-        })
+        Texture::with_store(width, height, channels, Store::F32(data))
     }
 
-    /// A table of integer samples ([`Store::U8`] or [`Store::U16`]) read
-    /// through their lookup table: `channels` tables of `2^bits` entries,
-    /// channel after channel.
-    pub(crate) fn native(
+    /// A table of any storage: `f32` samples, or integer samples
+    /// ([`Store::U8`] / [`Store::U16`]) read through their lookup table
+    /// (`channels` tables of `2^bits` entries, channel after channel).
+    ///
+    /// # Errors
+    /// As [`Texture::new`].
+    pub(crate) fn with_store(
         width: usize,
         height: usize,
         channels: usize,
