@@ -59,12 +59,35 @@ enum Command {
     Man(cmd::man::Args),
 }
 
+impl Command {
+    /// Whether the graph's progress bars (reaction-diffusion, erosion)
+    /// stay off: `-q/--quiet`, and always for `serve` (a server's
+    /// concurrent compiles would draw over each other).
+    fn quiet(&self) -> bool {
+        match self {
+            Command::Bake(a) => a.quiet,
+            Command::Normalmap(a) => a.quiet,
+            Command::Gallery(a) => a.quiet,
+            Command::Render(a) => a.quiet,
+            Command::Spectrum(a) => a.quiet,
+            Command::Serve(_) => true,
+            Command::List(_)
+            | Command::Nodes(_)
+            | Command::Show(_)
+            | Command::Resample(_)
+            | Command::Completions(_)
+            | Command::Man(_) => false,
+        }
+    }
+}
+
 fn main() -> ExitCode {
     cleanup::install();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => return clap_exit(&e),
     };
+    proctex_graph::progress::set_shown(!cli.command.quiet());
     let result = match cli.command {
         Command::List(a) => cmd::list::run(a),
         Command::Bake(a) => cmd::bake::run(a),

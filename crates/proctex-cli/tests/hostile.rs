@@ -1,28 +1,13 @@
 //! The binary under hostile conditions: planted symlinks, long names,
 //! signals mid-bake, outputs that collide, closed pipes and full disks.
 
-use assert_cmd::Command;
+mod common;
+
+use common::{bin, files as names, proctex};
 use predicates::prelude::*;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Stdio;
 use std::time::{Duration, Instant};
-
-fn proctex() -> Command {
-    Command::cargo_bin("proctex").unwrap()
-}
-
-fn bin() -> PathBuf {
-    assert_cmd::cargo::cargo_bin("proctex")
-}
-
-fn names(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
 
 #[cfg(unix)]
 #[test]
@@ -406,6 +391,70 @@ fn a_file_named_like_a_preset_is_announced() {
         .assert()
         .success()
         .stderr("");
+    // spectrum reads names the same way, and says so the same way.
+    for (quiet, note) in [(false, true), (true, false)] {
+        let mut cmd = proctex();
+        cmd.current_dir(dir.path())
+            .args(["spectrum", "checker", "--size", "16", "-o", "s.png"]);
+        if quiet {
+            cmd.arg("-q");
+        }
+        let out = cmd.assert().success().get_output().stderr.clone();
+        let text = String::from_utf8_lossy(&out);
+        assert_eq!(text.contains("using the file 'checker'"), note, "{text}");
+    }
+}
+
+/// What a terminal shows while `proctex args` runs in `dir` with its
+/// standard output and error on a pseudo-terminal (util-linux's `script`,
+/// Debian's essential bsdutils package).
+#[cfg(target_os = "linux")]
+fn on_terminal(dir: &Path, args: &[&str]) -> String {
+    let quote = |s: &str| format!("'{}'", s.replace('\'', r"'\''"));
+    let mut line = quote(&bin().to_string_lossy());
+    for a in args {
+        line.push(' ');
+        line.push_str(&quote(a));
+    }
+    let out = std::process::Command::new("script")
+        .args(["-q", "-e", "-c", &line, "/dev/null"])
+        .current_dir(dir)
+        .stdin(Stdio::null())
+        .output()
+        .expect(
+            "util-linux `script` runs the binary on a pseudo-terminal (apt-get install bsdutils)",
+        );
+    assert!(out.status.success(), "{args:?}: {out:?}");
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn table_progress_bars_show_on_a_terminal_unless_quiet() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("rd.toml"),
+        "version = 1\noutput = \"g\"\n[nodes.r]\ntype = \"gray_scott\"\n\
+         width = 96\nheight = 96\nsteps = 4000\n[nodes.g]\ntype = \"grey\"\ninput = \"r\"\n",
+    )
+    .unwrap();
+    let bake = ["bake", "rd.toml", "--size", "8", "-o", "x.png"];
+    let shown = on_terminal(dir.path(), &bake);
+    assert!(
+        shown.contains("steps"),
+        "no reaction-diffusion bar on a terminal: {shown:?}"
+    );
+    let mut quiet = bake.to_vec();
+    quiet.push("-q");
+    let hidden = on_terminal(dir.path(), &quiet);
+    assert!(!hidden.contains("steps"), "-q still drew a bar: {hidden:?}");
+    // spectrum's -q reaches the same bars.
+    let spectrum = ["spectrum", "rd.toml", "--size", "16", "-q", "-o", "s.png"];
+    let hidden = on_terminal(dir.path(), &spectrum);
+    assert!(
+        !hidden.contains("steps"),
+        "spectrum -q drew a bar: {hidden:?}"
+    );
 }
 
 #[test]

@@ -32,7 +32,8 @@
 //! [`mod@reference`] (the generated node reference), [`error`], [`window`]
 //! (tile-exact windows of a virtual image), [`gradient`] (a scalar output's
 //! gradient as an output), [`cost`] (the work estimate checked before a
-//! bake), [`time`] (the bake's time, animation frames and seamless loops).
+//! bake), [`time`] (the bake's time, animation frames and seamless loops),
+//! [`progress`] (the progress bars of long table computations).
 
 #![warn(missing_docs)]
 // `GraphError` (source text, every problem, the count of omitted ones) is
@@ -47,6 +48,7 @@ pub mod error;
 pub mod gradient;
 pub mod nodes;
 pub mod parse;
+pub mod progress;
 pub mod reference;
 pub mod registry;
 pub mod spec;

@@ -57,6 +57,9 @@ pub struct Args {
     /// Worker threads (0 = all cores). The output does not depend on it.
     #[arg(long, default_value_t = 0, value_parser = super::parse_threads)]
     pub threads: usize,
+    /// No progress bars or notes on stderr.
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 /// What one preset's analysis produced.
@@ -85,7 +88,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let subjects = args
         .names
         .iter()
-        .map(|n| Subject::load(n))
+        .map(|n| Subject::load(n, args.quiet))
         .collect::<Result<Vec<_>, _>>()?;
     // The budget over every row: the sample, plus the scalar and colour
     // passes (three evaluations a pixel at most).
@@ -136,7 +139,8 @@ struct Subject {
 }
 
 impl Subject {
-    fn load(name: &str) -> Result<Subject, CliError> {
+    fn load(name: &str, quiet: bool) -> Result<Subject, CliError> {
+        crate::texture::announce_shadowing(name, quiet);
         if crate::texture::is_file(name) {
             let graph = crate::texture::load_file(name, &[])?;
             Ok(Subject {

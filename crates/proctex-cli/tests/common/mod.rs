@@ -10,6 +10,11 @@ pub fn proctex() -> Command {
     Command::cargo_bin("proctex").unwrap()
 }
 
+/// The path of the `proctex` binary under test (for `std::process`).
+pub fn bin() -> std::path::PathBuf {
+    assert_cmd::cargo::cargo_bin("proctex")
+}
+
 /// The names of the files in `dir`, sorted.
 pub fn files(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)

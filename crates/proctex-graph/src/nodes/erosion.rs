@@ -112,7 +112,7 @@ fn grid(prog: &Program, side: usize, extent: f64) -> Vec<f32> {
     h
 }
 
-/// Runs `e` with a progress bar on stderr (drawn only on a terminal).
+/// Runs `e` with a progress bar on stderr (see [`crate::progress`]).
 fn with_progress(
     name: &str,
     e: &Erosion,
@@ -121,18 +121,7 @@ fn with_progress(
     periodic: bool,
     seed: proctex::Seed,
 ) -> Result<(), proctex::RangeError> {
-    use std::io::IsTerminal;
-    let bar = if std::io::stderr().is_terminal() {
-        indicatif::ProgressBar::new(e.work())
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
-    if let Ok(style) =
-        indicatif::ProgressStyle::with_template("{msg} {bar:30} {pos}/{len} drops + sweeps")
-    {
-        bar.set_style(style);
-    }
-    bar.set_message(name.to_owned());
+    let bar = crate::progress::bar(name, e.work(), "drops + sweeps");
     let r = e.run(h, side, periodic, seed, &|d| bar.set_position(d));
     bar.finish_and_clear();
     r

@@ -301,22 +301,13 @@ fn shared(
 }
 
 /// Runs a reaction-diffusion simulation with a progress bar on stderr
-/// (drawn only when stderr is a terminal).
+/// (see [`crate::progress`]).
 fn with_progress(
     name: &str,
     steps: u32,
     sim: impl FnOnce(&(dyn Fn(u32) + Sync)) -> Result<Texture, ReactionError>,
 ) -> Result<Texture, ReactionError> {
-    use std::io::IsTerminal;
-    let bar = if std::io::stderr().is_terminal() {
-        indicatif::ProgressBar::new(u64::from(steps))
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
-    if let Ok(style) = indicatif::ProgressStyle::with_template("{msg} {bar:30} {pos}/{len} steps") {
-        bar.set_style(style);
-    }
-    bar.set_message(name.to_owned());
+    let bar = crate::progress::bar(name, u64::from(steps), "steps");
     let r = sim(&|done| bar.set_position(u64::from(done)));
     bar.finish_and_clear();
     r

@@ -199,20 +199,30 @@ impl Guard<'_> {
         sample_bytes <= 2 && (w * h * ch).saturating_mul(4) > self.budget.bytes / 4
     }
 
-    /// Checks the size, then that `w x h` texels of `ch` channels, decoded
-    /// at `sample_bytes` per sample and stored as `f32` (or at their native
-    /// depth, see [`Guard::native`]), fit the budget.
-    fn check(&self, w: u64, h: u64, ch: u64, sample_bytes: u64) -> Result<(), TableError> {
+    /// Checks the size, then that `w x h` texels of `ch` channels of
+    /// `sample_bytes` each fit the budget: the file, the decoder's buffer
+    /// (none when the samples are read from the file itself, `from_file`;
+    /// none either for an 8-bit table kept native, which takes the
+    /// buffer over) and the table (`f32`, or the native depth, see
+    /// [`Guard::native`]).
+    fn check(
+        &self,
+        (w, h, ch): (u64, u64, u64),
+        sample_bytes: u64,
+        from_file: bool,
+    ) -> Result<(), TableError> {
         check_size(&self.name, w as usize, h as usize)?;
         let samples = w * h * ch;
-        let table = if self.native(w, h, ch, sample_bytes) {
-            sample_bytes
+        let native = self.native(w, h, ch, sample_bytes);
+        let table = if native { sample_bytes } else { 4 };
+        let buffer = if from_file || (native && sample_bytes == 1) {
+            0
         } else {
-            4
+            sample_bytes
         };
         let needed = self
             .held
-            .saturating_add(samples.saturating_mul(sample_bytes + table));
+            .saturating_add(samples.saturating_mul(buffer + table));
         if needed > self.budget.bytes {
             return Err(TableError::OverBudget {
                 path: self.path.to_path_buf(),
@@ -352,10 +362,9 @@ fn decode_png(
     let ch = color.samples();
     let wide = depth == png::BitDepth::Sixteen;
     guard.check(
-        u64::from(w),
-        u64::from(h),
-        ch as u64,
+        (u64::from(w), u64::from(h), ch as u64),
         if wide { 2 } else { 1 },
+        false,
     )?;
     let len = reader
         .output_buffer_size()
@@ -441,10 +450,9 @@ fn decode_jpeg(
     let color = decoder.color_type();
     drop(decoder);
     guard.check(
-        u64::from(w),
-        u64::from(h),
-        u64::from(color.channel_count()),
+        (u64::from(w), u64::from(h), u64::from(color.channel_count())),
         u64::from(color.bytes_per_pixel() / color.channel_count().max(1)),
+        false,
     )?;
     let img = reader()
         .decode()
@@ -535,10 +543,13 @@ fn decode_exr(
     let header = meta.headers.first().ok_or_else(|| bad("no layer".into()))?;
     // Decoded as RGBA f32 (4 bytes a sample), then kept as RGB or RGBA.
     guard.check(
-        header.layer_size.width() as u64,
-        header.layer_size.height() as u64,
+        (
+            header.layer_size.width() as u64,
+            header.layer_size.height() as u64,
+            4,
+        ),
         4,
-        4,
+        false,
     )?;
     // The decoder preallocates each block at the size the header implies
     // (a tile may be declared far larger than the image: a 482-byte file
@@ -698,7 +709,7 @@ fn decode_npy(
             )))
         }
     };
-    guard.check(w as u64, h as u64, ch as u64, size as u64)?;
+    guard.check((w as u64, h as u64, ch as u64), size as u64, true)?;
     let n = w * h * ch;
     let data = &bytes[start + len..];
     if data.len() < n * size {
@@ -1128,6 +1139,25 @@ mod tests {
         let fits = png_chunks(2048, 2048, 2, 8, &[], &zeros);
         let e = decode_with(&fits, ImageFormat::Png, None, p, MemoryBudget::DEFAULT).unwrap_err();
         assert!(matches!(e, TableError::Decode { .. }), "{e}");
+        // An 8-bit table kept native takes the decoder's buffer over: in
+        // 64 MiB, 4096 x 2048 RGBA (32 MiB of samples, counted once)
+        // reaches the data; the same at 16 bits (buffer and table,
+        // 128 MiB) and 4096 x 4096 at 8 bits (64 MiB and the file) are
+        // over the budget.
+        let small = MemoryBudget { bytes: 64 << 20 };
+        let decode = |w, h, depth| {
+            let png = png_chunks(w, h, 6, depth, &[], &zeros);
+            decode_with(&png, ImageFormat::Png, None, p, small).unwrap_err()
+        };
+        let e = decode(4096, 2048, 8);
+        assert!(matches!(e, TableError::Decode { .. }), "{e}");
+        for (w, h, depth) in [(4096, 2048, 16), (4096, 4096, 8)] {
+            let e = decode(w, h, depth);
+            assert!(
+                matches!(e, TableError::OverBudget { .. }),
+                "{w}x{h}x{depth}: {e}"
+            );
+        }
         // Beyond the size limits: the message states the declared size.
         let big = MemoryBudget { bytes: 1 << 40 };
         let huge = png_chunks(60000, 60000, 0, 8, &[], &zeros);

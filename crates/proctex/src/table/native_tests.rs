@@ -300,8 +300,15 @@ fn native_depth_lets_a_large_image_fit_the_budget() {
     let img = decode_with(&bytes, ImageFormat::Png, None, p, tight).unwrap();
     assert_eq!(img.texture.depth(), BitDepth::U8);
     assert_eq!(img.texture.bytes(), n as usize + 4 * 256 * 4);
-    let too_tight = MemoryBudget {
+    // Native 8-bit needs exactly the file plus 1 byte a sample: the
+    // decoder's buffer becomes the table.
+    let exact = MemoryBudget {
         bytes: bytes.len() as u64 + n,
+    };
+    let img = decode_with(&bytes, ImageFormat::Png, None, p, exact).unwrap();
+    assert_eq!(img.texture.depth(), BitDepth::U8);
+    let too_tight = MemoryBudget {
+        bytes: bytes.len() as u64 + n - 1,
     };
     let e = decode_with(&bytes, ImageFormat::Png, None, p, too_tight).unwrap_err();
     assert!(matches!(e, TableError::OverBudget { .. }), "{e}");
