@@ -364,6 +364,20 @@ impl<'s> Diags<'s> {
         self.problems.len() >= MAX_PROBLEMS
     }
 
+    /// [`did_you_mean`] for the next problem, or `None` without searching
+    /// when that problem would only be counted ([`Diags::full`]).
+    pub fn suggest<'a>(
+        &self,
+        name: &str,
+        candidates: impl IntoIterator<Item = &'a str>,
+    ) -> Option<&'a str> {
+        if self.full() {
+            None
+        } else {
+            did_you_mean(name, candidates)
+        }
+    }
+
     /// The collected problems as an error, sorted by position (stable).
     pub fn into_error(mut self) -> GraphError {
         self.problems.sort_by_key(|p| p.span.offset());
