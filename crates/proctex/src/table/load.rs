@@ -532,16 +532,17 @@ fn from_dynamic(
     Ok((Texture::new(w, h, ch, data)?, depth))
 }
 
-fn decode_exr(
-    bytes: &[u8],
+/// Checks that one OpenEXR layer fits the budget: decoded as RGBA f32 (4
+/// bytes a sample, then kept as RGB or RGBA), and its largest block: the
+/// decoder preallocates each block at the size the header implies (a tile
+/// may be declared far larger than the image: a 482-byte file declaring
+/// 64 x 3211328 tiles made it fill 1.9 GB) and decodes several at once,
+/// so the largest must fit a quarter of the decoder's budget.
+fn exr_fits(
+    header: &exr::meta::header::Header,
     guard: &Guard,
     bad: &dyn Fn(String) -> TableError,
-) -> Result<(Texture, BitDepth), TableError> {
-    use exr::prelude::*;
-    let meta =
-        MetaData::read_from_buffered(Cursor::new(bytes), false).map_err(|e| bad(e.to_string()))?;
-    let header = meta.headers.first().ok_or_else(|| bad("no layer".into()))?;
-    // Decoded as RGBA f32 (4 bytes a sample), then kept as RGB or RGBA.
+) -> Result<(), TableError> {
     guard.check(
         (
             header.layer_size.width() as u64,
@@ -551,11 +552,6 @@ fn decode_exr(
         4,
         false,
     )?;
-    // The decoder preallocates each block at the size the header implies
-    // (a tile may be declared far larger than the image: a 482-byte file
-    // declaring 64 x 3211328 tiles made it fill 1.9 GB), and decodes
-    // several blocks at once: the largest block must fit a quarter of the
-    // decoder's budget.
     let block = header.max_block_byte_size() as u64;
     if block > guard.decoder_bytes() / 4 {
         return Err(bad(format!(
@@ -568,6 +564,25 @@ fn decode_exr(
             crate::input::human_bytes(guard.budget.bytes),
             MemoryBudget::ENV
         )));
+    }
+    Ok(())
+}
+
+fn decode_exr(
+    bytes: &[u8],
+    guard: &Guard,
+    bad: &dyn Fn(String) -> TableError,
+) -> Result<(Texture, BitDepth), TableError> {
+    use exr::prelude::*;
+    let meta =
+        MetaData::read_from_buffered(Cursor::new(bytes), false).map_err(|e| bad(e.to_string()))?;
+    let header = meta.headers.first().ok_or_else(|| bad("no layer".into()))?;
+    // Every layer is checked, not only the first: the reader decodes the
+    // first layer holding the channels asked for, which may be any (a
+    // fuzzed 864-byte multi-part file had a small first part and a second
+    // one of 38 G pixels, which aborted on a 618 GB allocation).
+    for h in &meta.headers {
+        exr_fits(h, guard, bad)?;
     }
     let names: Vec<String> = header
         .channels
@@ -1093,6 +1108,23 @@ mod tests {
     /// A fuzzing finding: a 482-byte EXR of 4 x 4 pixels declaring tiles of
     /// 64 x 3211328 made the decoder preallocate and clear 1.9 GB (10 s)
     /// inside a 64 MiB budget. The block size is checked first now.
+    #[test]
+    fn every_part_of_a_multipart_exr_is_checked_against_the_budget() {
+        // Found by the `image` fuzz target: the reader decodes the first
+        // part holding R, G and B, here not the first, and a part of 38 G
+        // pixels aborted the process on a 618 GB allocation.
+        let bytes =
+            include_bytes!("../../../../fuzz/corpus/image/exr-multipart-huge-second-part.exr");
+        let budget = MemoryBudget { bytes: 64 << 20 };
+        let p = Path::new("dir/parts.exr");
+        let e = decode_with(bytes, ImageFormat::Exr, None, p, budget).unwrap_err();
+        let m = e.to_string();
+        assert!(m.contains("dir/parts.exr"), "{m}");
+        // The default budget refuses it too (it is the size, not the limit).
+        let e = decode_with(bytes, ImageFormat::Exr, None, p, MemoryBudget::DEFAULT).unwrap_err();
+        assert!(e.to_string().contains("dir/parts.exr"), "{e}");
+    }
+
     #[test]
     fn an_exr_declaring_huge_tiles_is_refused_before_decoding() {
         let bytes = include_bytes!("../../../../fuzz/corpus/image/exr-huge-tile-declared.exr");
