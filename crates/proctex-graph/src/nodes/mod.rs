@@ -8,17 +8,20 @@ pub mod derived;
 pub mod domain;
 pub mod erosion;
 pub mod field;
+pub mod fractal;
 pub mod levels;
 pub mod mapping;
 pub mod math;
 pub mod noise;
 pub mod normal;
 pub mod pattern;
+pub mod reaction;
 pub mod sample4;
 pub mod seed;
 pub mod shaping;
 pub mod simplex;
 pub mod solid;
+pub mod sparse;
 pub mod spectral;
 pub mod table;
 pub mod time;
@@ -31,13 +34,16 @@ pub(crate) const GROUPS: &[&[NodeSpec]] = &[
     noise::SPECS,
     simplex::SPECS,
     cellular::SPECS,
-    noise::FRACTAL_SPECS,
+    fractal::SPECS,
+    sparse::SPECS,
     spectral::SPECS,
     table::SPECS,
+    reaction::SPECS,
     erosion::SPECS,
     pattern::SPECS,
     basic::SPECS,
     solid::SPECS,
+    fractal::ESCAPE_SPECS,
     domain::SPECS,
     warp::SPECS,
     mapping::SPECS,

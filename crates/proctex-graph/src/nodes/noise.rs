@@ -17,7 +17,6 @@ use crate::compile::{Args, Builder};
 use crate::error::BuildError;
 use crate::spec::{p, DefaultValue, NodeSpec, ParamKind, ParamSpec, Tiling, ValueType};
 use proctex::field::{Dim, Dims, Line, Point, PointOf};
-use proctex::fractal::{Fractal, FractalKind, FractalParams, Offsets};
 use proctex::interp::Interp;
 use proctex::noise::improved::{ImprovedParams, ImprovedPerlin};
 use proctex::noise::perlin::{Perlin, PerlinParams};
@@ -319,68 +318,7 @@ fn build_noise(kind: &'static str) -> impl Fn(&mut Builder, &Args) -> Result<usi
     }
 }
 
-fn fractal_params(kind: FractalKind, a: &Args, frequency: f64) -> FractalParams {
-    let mut fp = FractalParams::new(kind, a.int("octaves") as u32);
-    fp.frequency = frequency;
-    fp.lacunarity = a.constant("lacunarity").unwrap_or(2.0);
-    fp.gain = a.constant("gain").unwrap_or(0.5) as f32;
-    fp.offsets = if a.flag("offsets") {
-        Offsets::Random
-    } else {
-        Offsets::Zero
-    };
-    if let Some(o) = a.constant("ridge_offset") {
-        fp.ridge_offset = o as f32;
-    }
-    if let Some(w) = a.constant("ridge_weight") {
-        fp.ridge_weight = w as f32;
-    }
-    if let Some(s) = a.constant("ping_pong_strength") {
-        fp.ping_pong_strength = s as f32;
-    }
-    fp
-}
-
-fn build_fractal(kind: FractalKind) -> impl Fn(&mut Builder, &Args) -> Result<usize, BuildError> {
-    move |b, a| {
-        let seed = a.seed();
-        let lac = a.constant("lacunarity").unwrap_or(2.0);
-        if b.tiling() && lac.fract() != 0.0 {
-            return Err(BuildError::NotTileable(format!(
-                "lacunarity {lac} is not a whole number, so the octaves cannot share a period"
-            )));
-        }
-        let name = a.text("basis").to_owned();
-        sampled(
-            b,
-            a,
-            &|f, per| {
-                Ok(Box::new(Fractal::new(
-                    basis::<2>(&name, a, seed, 1.0, per)?,
-                    seed,
-                    fractal_params(kind, a, f),
-                )?))
-            },
-            &|f, per| {
-                Ok(Box::new(Fractal::new(
-                    basis::<3>(&name, a, seed, 1.0, per)?,
-                    seed,
-                    fractal_params(kind, a, f),
-                )?))
-            },
-            Some(&|f, per| {
-                let base = basis::<4>(&name, a, seed, 1.0, per).map_err(|e| e.at("basis"))?;
-                Ok(Box::new(Fractal::new(
-                    base,
-                    seed,
-                    fractal_params(kind, a, f),
-                )?))
-            }),
-        )
-    }
-}
-
-const PERIOD: ParamSpec = p::int(
+pub(crate) const PERIOD: ParamSpec = p::int(
     "period",
     0,
     1 << 30,
@@ -433,87 +371,7 @@ macro_rules! noise_spec {
     };
 }
 
-/// The ridged sum's `value_amplitude`: 0.5 by default, not 0. Ridges sit
-/// on the zero set of the basis, and classic gradient noise (no node
-/// values) has its lowest variance along the lattice lines, where the
-/// corner functions vanish: on an edge whose two gradients are nearly
-/// perpendicular to it the zero set hugs the edge for a whole cell, a
-/// straight, lattice-aligned crease in a normal map. Node values lift the
-/// lattice lines off zero and the ridges curve (tests/creases.rs).
-pub(crate) const RIDGED_VALUE_AMPLITUDE: ParamSpec = p::cnum("value_amplitude", PerlinParams::<2>::VALUE_AMPLITUDE,
-    0.5,
-    "perlin basis: scale a of the node values d in [-a, a]; the default 0.5 keeps ridges off the lattice lines (0 is classic gradient noise, whose ridges show straight lattice-aligned creases)",
-);
-
-macro_rules! fractal_spec {
-    ($name:literal, $summary:literal, $kind:expr) => {
-        fractal_spec!($name, $summary, $kind, VALUE_AMPLITUDE)
-    };
-    ($name:literal, $summary:literal, $kind:expr, $va:expr) => {
-        NodeSpec {
-            name: $name,
-            category: "fractal",
-            summary: $summary,
-            output: ValueType::Scalar,
-            params: &[
-                p::DOMAIN,
-                p::FREQUENCY,
-                p::SEED,
-                DIMS,
-                W,
-                PERIOD,
-                p::choice("basis", BASES, "perlin", "the noise summed over octaves"),
-                p::int_in(
-                    "octaves",
-                    FractalParams::OCTAVES,
-                    FractalParams::DEFAULT.octaves as i64,
-                    "number of octaves",
-                ),
-                p::cnum(
-                    "lacunarity",
-                    FractalParams::LACUNARITY,
-                    FractalParams::DEFAULT.lacunarity,
-                    "frequency ratio F between octaves (whole numbers keep --tileable possible)",
-                ),
-                p::cnum(
-                    "gain",
-                    FractalParams::GAIN,
-                    FractalParams::DEFAULT.gain as f64,
-                    "amplitude ratio 1/A between octaves (0.5: classic 1/f)",
-                ),
-                p::flag(
-                    "offsets",
-                    true,
-                    "pseudo-random per-octave shifts (hide the lattice alignment)",
-                ),
-                p::cnum(
-                    "ridge_offset",
-                    FractalParams::RIDGE_OFFSET,
-                    FractalParams::DEFAULT.ridge_offset as f64,
-                    "ridged only: o in max(o - |n|, 0); about 0.7 for Perlin noise",
-                ),
-                p::cnum(
-                    "ridge_weight",
-                    FractalParams::RIDGE_WEIGHT,
-                    FractalParams::DEFAULT.ridge_weight as f64,
-                    "ridged only: Musgrave's signal feedback gain",
-                ),
-                p::cnum(
-                    "ping_pong_strength",
-                    FractalParams::PING_PONG_STRENGTH,
-                    FractalParams::DEFAULT.ping_pong_strength as f64,
-                    "ping_pong only: s in the fold of (n + 1) s; larger gives more bands",
-                ),
-                $va,
-                INTERP,
-            ],
-            tiling: Tiling::Variant,
-            build: |b, a| build_fractal($kind)(b, a),
-        }
-    };
-}
-
-/// The noise and fractal-sum node types.
+/// The lattice noise node types.
 pub const SPECS: &[NodeSpec] = &[
     noise_spec!("white", "white noise from the integer lattice hash: one uncorrelated value per cell, in [-1, 1]", []),
     noise_spec!(
@@ -528,29 +386,4 @@ pub const SPECS: &[NodeSpec] = &[
         [VALUE_AMPLITUDE]
     ),
     noise_spec!("improved", "improved Perlin noise (Perlin 2002: quintic fade, 12 edge gradients), in [-1, 1]", []),
-];
-
-/// The fractal-sum node types.
-pub const FRACTAL_SPECS: &[NodeSpec] = &[
-    fractal_spec!(
-        "fbm",
-        "fractional Brownian motion: signed sum of octaves, in [-1, 1]",
-        FractalKind::Fbm
-    ),
-    fractal_spec!(
-        "turbulence",
-        "Perlin's turbulence: sum of |noise| over octaves, in [0, 1]",
-        FractalKind::Turbulence
-    ),
-    fractal_spec!(
-        "ridged",
-        "Musgrave's ridged multifractal, in [0, 1]",
-        FractalKind::Ridged,
-        RIDGED_VALUE_AMPLITUDE
-    ),
-    fractal_spec!(
-        "ping_pong",
-        "FastNoise2's ping-pong fractal: each octave's (n + 1) * strength folded into [0, 1] by a triangle wave, summed, in [-1, 1]",
-        FractalKind::PingPong
-    ),
 ];

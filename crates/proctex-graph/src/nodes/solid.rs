@@ -13,7 +13,7 @@ use crate::spec::{p, DefaultValue, NodeSpec, ParamKind, ParamSpec, Tiling, Value
 use glam::{DVec2, DVec3, Vec3};
 use proctex::color::ramp::{Interpolation, Ramp};
 use proctex::color::{srgb8_to_linear, srgb_to_linear};
-use proctex::fractal::escape::{classic_palette, EscapeColor, EscapeParams, Julia, Mandelbrot};
+use proctex::fractal::escape::classic_palette;
 use proctex::fractal::presets as fp;
 use proctex::fractal::FractalParams;
 use proctex::solid::clouds::{sky_ramp, CloudParams, Clouds};
@@ -22,19 +22,19 @@ use proctex::solid::wood::{ring_ramp, Wood, WoodParams};
 use proctex::solid::{AxisDistance, PlaneDistance};
 use proctex::Range;
 
-const STOPS: ParamSpec = ParamSpec {
+pub(super) const STOPS: ParamSpec = ParamSpec {
     name: "stops",
     kind: ParamKind::Stops,
     default: DefaultValue::Absent,
     doc: "ramp stops [[position, r, g, b], ...]; absent: the library's classic ramp",
 };
-const SPACE: ParamSpec = ParamSpec {
+pub(super) const SPACE: ParamSpec = ParamSpec {
     name: "space",
     kind: ParamKind::Choice(&["linear", "srgb", "srgb8"]),
     default: DefaultValue::Absent,
     doc: "how stop colours are written: linear [0, 1] (above 1: HDR), sRGB-encoded [0, 1], or sRGB 0-255; absent: linear, but a stop above 1 is then an error (declare the space)",
 };
-const INTERPOLATION: ParamSpec = p::choice(
+pub(super) const INTERPOLATION: ParamSpec = p::choice(
     "interpolation",
     &["linear", "smooth", "catmull_rom", "constant"],
     "linear",
@@ -43,7 +43,7 @@ const INTERPOLATION: ParamSpec = p::choice(
 
 /// The ramp described by `stops`/`space`/`interpolation`/`periodic`, or
 /// `classic` when `stops` is absent.
-fn ramp(a: &Args, classic: fn() -> Ramp) -> Result<Ramp, BuildError> {
+pub(super) fn ramp(a: &Args, classic: fn() -> Ramp) -> Result<Ramp, BuildError> {
     if a.is_absent("stops") {
         return Ok(classic());
     }
@@ -215,130 +215,12 @@ fn build_clouds(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     sample_color::<DVec2>(b, a, Box::new(c))
 }
 
-fn escape_params(a: &Args) -> Result<EscapeParams, BuildError> {
-    let c = a.vec3("center");
-    Ok(EscapeParams {
-        max_iter: a.int("max_iter") as u32,
-        bailout: a.num("bailout")?,
-        plane_from_domain: EscapeParams::unit_square_view(DVec2::new(c.x, c.y), a.num("span")?),
-    })
-}
-
-fn build_mandelbrot(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
-    b.not_tileable("an escape-time fractal is not periodic")?;
-    let set = Mandelbrot::new(escape_params(a)?)?;
-    let interior = a.vec3("interior").as_vec3();
-    let c = EscapeColor::new(set, ramp(a, classic_palette)?, interior, a.num("cycle")?)?;
-    sample_color::<DVec2>(b, a, Box::new(c))
-}
-
-fn build_julia(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
-    b.not_tileable("an escape-time fractal is not periodic")?;
-    let k = a.vec3("c");
-    let set = Julia::new(DVec2::new(k.x, k.y), escape_params(a)?)?;
-    let interior = a.vec3("interior").as_vec3();
-    let c = EscapeColor::new(set, ramp(a, classic_palette)?, interior, a.num("cycle")?)?;
-    sample_color::<DVec2>(b, a, Box::new(c))
-}
-
 const PERIODIC: ParamSpec = p::flag(
     "periodic",
     false,
     "repeat the ramp with period 1 (positions must lie in [0, 1])",
 );
-const INTERIOR: ParamSpec = ParamSpec {
-    name: "interior",
-    kind: ParamKind::Vec3,
-    default: DefaultValue::Vec3([0.0; 3]),
-    doc: "linear colour of points that never escape",
-};
-
-macro_rules! escape_common {
-    () => {
-        [
-            p::int_in(
-                "max_iter",
-                EscapeParams::MAX_ITER,
-                EscapeParams::DEFAULT.max_iter as i64,
-                "iteration limit",
-            ),
-            p::cnum(
-                "bailout",
-                EscapeParams::BAILOUT,
-                256.0,
-                "escape radius (256 gives smooth colouring)",
-            ),
-            p::cnum(
-                "span",
-                Range::closed(1e-300, 1e300),
-                3.0,
-                "side of the complex-plane square shown by the unit square of the domain",
-            ),
-            p::cnum(
-                "cycle",
-                EscapeParams::CYCLE,
-                32.0,
-                "iterations per ramp cycle",
-            ),
-            STOPS,
-            SPACE,
-            INTERPOLATION,
-            p::flag("periodic", true, "repeat the ramp every `cycle` iterations"),
-        ]
-    };
-}
-
-const MANDEL_PARAMS: &[ParamSpec] = &{
-    let e = escape_common!();
-    [
-        p::DOMAIN,
-        p::vec3(
-            "center",
-            [-0.6, 0.0, 0.0],
-            "centre of the view in the complex plane [re, im, 0]",
-        ),
-        e[0],
-        e[1],
-        e[2],
-        e[3],
-        e[4],
-        e[5],
-        e[6],
-        e[7],
-        INTERIOR,
-    ]
-};
-const JULIA_PARAMS: &[ParamSpec] = &{
-    let e = escape_common!();
-    [
-        p::DOMAIN,
-        p::vec3(
-            "center",
-            [0.0, 0.0, 0.0],
-            "centre of the view in the complex plane [re, im, 0]",
-        ),
-        p::vec3("c", [-0.8, 0.156, 0.0], "the Julia constant [re, im, 0]"),
-        ParamSpec {
-            name: "span",
-            kind: ParamKind::Number {
-                range: Range::closed(1e-300, 1e300),
-                varying: false,
-            },
-            default: DefaultValue::Num(3.2),
-            doc: "side of the complex-plane square shown by the unit square of the domain",
-        },
-        e[0],
-        e[1],
-        e[3],
-        e[4],
-        e[5],
-        e[6],
-        e[7],
-        INTERIOR,
-    ]
-};
-
-/// The solid, ramp and escape-time node types.
+/// The solid and ramp node types.
 pub const SPECS: &[NodeSpec] = &[
     NodeSpec {
         name: "ramp",
@@ -440,25 +322,4 @@ pub const SPECS: &[NodeSpec] = &[
         tiling: Tiling::Never,
         build: build_clouds,
     },
-    NodeSpec {
-        name: "mandelbrot",
-        category: "fractal",
-        summary: "the Mandelbrot set with smooth escape-time colouring (the unit square of the domain shows `span` of the plane)",
-        output: ValueType::Color,
-        params: MANDEL_PARAMS,
-        tiling: Tiling::Never,
-        build: build_mandelbrot,
-    },
-    NodeSpec {
-        name: "julia",
-        category: "fractal",
-        summary: "a Julia set with smooth escape-time colouring",
-        output: ValueType::Color,
-        params: JULIA_PARAMS,
-        tiling: Tiling::Never,
-        build: build_julia,
-    },
 ];
-
-#[allow(dead_code)]
-fn _unused(_: DVec3) {}
