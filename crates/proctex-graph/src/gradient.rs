@@ -25,7 +25,7 @@
 use crate::compile::{Args, Builder, Op, Rows};
 use crate::error::BuildError;
 use crate::error::GraphError;
-use crate::parse::{Arg, Graph, Node, Output};
+use crate::parse::{Arg, Graph};
 use crate::spec::{p, NodeSpec, Tiling, ValueType};
 use glam::Vec3;
 
@@ -74,19 +74,7 @@ pub fn add_gradient(graph: &mut Graph, height: Option<&str>) -> Result<String, G
     if graph.outputs.iter().any(|o| o.name == name) {
         return Ok(name);
     }
-    graph.nodes.push(Node {
-        name: name.clone(),
-        spec: &GRADIENT,
-        args: vec![Arg::Ref(out.node)],
-        span: out.span.clone(),
-        arg_spans: vec![None],
-    });
-    graph.outputs.push(Output {
-        name: name.clone(),
-        node: graph.nodes.len() - 1,
-        ty: ValueType::Color,
-        span: out.span,
-    });
+    graph.push_color_output(name.clone(), &GRADIENT, vec![Arg::Ref(out.node)], out.span);
     Ok(name)
 }
 

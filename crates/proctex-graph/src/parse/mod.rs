@@ -302,24 +302,40 @@ impl Graph {
         let spec = registry::find("normal_map")
             .ok_or_else(|| Diags::new(&self.file, &self.src).into_error())?;
         let name = format!("{}.normal", out.name);
+        let args = vec![
+            Arg::Ref(out.node),
+            Arg::Num(strength),
+            Arg::Text(if opengl { "opengl" } else { "directx" }.into()),
+        ];
+        self.push_color_output(name.clone(), spec, args, out.span);
+        Ok(name)
+    }
+
+    /// Appends a node `name` of type `spec` with `args` (no spans of their
+    /// own: they point at `span`, the output it derives from) and an output
+    /// of the same name reading it, as a colour. For outputs the bake adds
+    /// (`--normal-map`, gradients).
+    pub(crate) fn push_color_output(
+        &mut self,
+        name: String,
+        spec: &'static NodeSpec,
+        args: Vec<Arg>,
+        span: Range<usize>,
+    ) {
+        let arg_spans = vec![None; args.len()];
         self.nodes.push(Node {
             name: name.clone(),
             spec,
-            args: vec![
-                Arg::Ref(out.node),
-                Arg::Num(strength),
-                Arg::Text(if opengl { "opengl" } else { "directx" }.into()),
-            ],
-            span: out.span.clone(),
-            arg_spans: vec![None; 3],
+            args,
+            span: span.clone(),
+            arg_spans,
         });
         self.outputs.push(Output {
-            name: name.clone(),
+            name,
             node: self.nodes.len() - 1,
             ty: ValueType::Color,
-            span: out.span,
+            span,
         });
-        Ok(name)
     }
 }
 
