@@ -75,16 +75,7 @@ impl Format {
     }
 }
 
-/// How pixel values become stored samples.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Encoding {
-    /// Colour: linear RGB stored as sRGB (PNG) or linear (EXR, NPY).
-    Color,
-    /// Colour data (normal maps): stored linearly everywhere.
-    Data,
-    /// A scalar (height, mask): one channel, stored linearly.
-    Scalar,
-}
+pub use proctex_graph::Encoding;
 
 /// Something that renders bands of rows.
 pub trait BandSource: Sync {

@@ -2,7 +2,6 @@
 //! preset, compiled into something that renders row bands.
 
 use crate::error::CliError;
-use crate::stream::Encoding;
 use glam::DVec2;
 use proctex_graph::{Graph, Options, Program};
 use std::path::Path;
@@ -127,15 +126,4 @@ pub fn compile(
         },
     )
     .map_err(|e| CliError::Graph(Box::new(e)))
-}
-
-/// The encoding of a compiled output.
-pub fn encoding(p: &Program) -> Encoding {
-    if !p.is_color() {
-        Encoding::Scalar
-    } else if p.is_data() {
-        Encoding::Data
-    } else {
-        Encoding::Color
-    }
 }

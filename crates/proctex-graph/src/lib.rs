@@ -55,7 +55,7 @@ pub mod spec;
 pub mod time;
 pub mod window;
 
-pub use compile::{Options, Program, ProgramOutput, Solid};
+pub use compile::{Encoding, Options, Program, ProgramOutput, Solid};
 pub use error::{BuildError, ErrorKind, GraphError, Problem};
 pub use parse::{Graph, Override};
 pub use spec::{NodeSpec, ParamKind, ParamSpec, ValueType};

@@ -84,42 +84,7 @@ pub struct TexReq {
     pub auto_range: bool,
 }
 
-/// How a compiled output's values are stored (as `proctex bake` stores
-/// them).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Encoding {
-    /// Linear RGB stored as sRGB (8-bit PNG by default).
-    Color,
-    /// Colour data (normal maps) stored linearly (16-bit PNG by default).
-    Data,
-    /// A scalar, one channel, stored linearly (16-bit PNG by default).
-    Scalar,
-}
-
-impl Encoding {
-    /// The encoding `proctex bake` uses for `p`.
-    #[must_use]
-    pub fn of(p: &Program) -> Encoding {
-        if !p.is_color() {
-            Encoding::Scalar
-        } else if p.is_data() {
-            Encoding::Data
-        } else {
-            Encoding::Color
-        }
-    }
-
-    /// The PNG bit depth `proctex bake` writes by default.
-    #[must_use]
-    pub fn default_depth(self) -> u8 {
-        if self == Encoding::Color {
-            8
-        } else {
-            16
-        }
-    }
-}
+pub use proctex_graph::Encoding;
 
 /// A compiled output, ready to render.
 pub struct Compiled {
@@ -368,7 +333,7 @@ pub fn compile(
     )
     .map_err(|e| Failure::Problems(diag::of_graph_error(&e, &req.text)))?;
     Ok(Compiled {
-        encoding: Encoding::of(&program),
+        encoding: program.encoding(),
         graph,
         program,
         scale,

@@ -214,7 +214,7 @@ pub fn write_into(
     let tick = |n: usize| bar.inc(n as u64);
     match format {
         Format::Png => {
-            let depth = depth.unwrap_or(if enc == Encoding::Color { 8 } else { 16 });
+            let depth = depth.unwrap_or(enc.default_depth());
             stream::write_png(src, enc, depth, out, &tick)?;
         }
         Format::Npy => stream::write_npy(src, enc, out, &tick)?,
@@ -419,16 +419,7 @@ fn plan_maps(
         .iter()
         .enumerate()
         .filter(|(_, o)| !packed.contains(&o.name.as_str()))
-        .map(|(k, o)| {
-            let enc = if !o.is_color() {
-                Encoding::Scalar
-            } else if o.data {
-                Encoding::Data
-            } else {
-                Encoding::Color
-            };
-            (o.name.clone(), set::Source::Output(k), enc)
-        })
+        .map(|(k, o)| (o.name.clone(), set::Source::Output(k), o.encoding()))
         .collect();
     if let (Some(p), false) = (packing, packed.is_empty()) {
         let index = |alias: &[&str]| -> Result<Option<usize>, CliError> {

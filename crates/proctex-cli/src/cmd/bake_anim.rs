@@ -40,7 +40,7 @@ pub fn run(args: &Args, anim: &anim::Options) -> Result<(), CliError> {
         }
         None => Bake::new(&program, w, h, frame),
     };
-    let enc = texture::encoding(&program);
+    let enc = program.encoding();
     let frames = plan.frames;
     let at = |i: u32| bake.at_time(frames.time(i));
     let quiet = args.quiet;

@@ -88,7 +88,7 @@ pub fn run(args: &Args, anim: &crate::anim::Options, slices: u32) -> Result<(), 
         z0: graph.z,
         dz,
     };
-    let enc = texture::encoding(&program);
+    let enc = program.encoding();
     with_threads(args.threads, || {
         write(&vol, enc, format, None, out, args.quiet)
     })?

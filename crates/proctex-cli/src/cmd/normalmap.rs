@@ -101,14 +101,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let bake = proctex_graph::bake::Bake::new(&program, w, h, frame);
     let depth = super::bake::depth_bits(args.depth.as_deref());
     with_threads(args.threads, || {
-        super::bake::write(
-            &bake,
-            texture::encoding(&program),
-            format,
-            depth,
-            out,
-            args.quiet,
-        )
+        super::bake::write(&bake, program.encoding(), format, depth, out, args.quiet)
     })?
 }
 

@@ -142,15 +142,8 @@ impl Exporter for CliExporter {
             bake: &bake,
             token: &job.token,
         };
-        super::bake::write(
-            &src,
-            texture::encoding(&program),
-            format,
-            job.depth,
-            out,
-            true,
-        )
-        .map_err(failed)?;
+        super::bake::write(&src, program.encoding(), format, job.depth, out, true)
+            .map_err(failed)?;
         if let Some(stop) = job.token.stop() {
             return Err(ExportError::Stopped(stop));
         }

@@ -22,7 +22,7 @@ mod program;
 pub use args::Args;
 pub use builder::Builder;
 pub(crate) use program::find_output;
-pub use program::{Program, ProgramOutput, Solid};
+pub use program::{Encoding, Program, ProgramOutput, Solid};
 
 /// A typed slot: index into the scalar, colour or point pool.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

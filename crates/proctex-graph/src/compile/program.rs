@@ -421,6 +421,12 @@ impl Program {
         self.output.ty == ValueType::Color
     }
 
+    /// How a file stores the output ([`Program::output`]).
+    #[must_use]
+    pub fn encoding(&self) -> Encoding {
+        Encoding::of(self.is_color(), self.data)
+    }
+
     /// Number of ops (for diagnostics and tests).
     #[must_use]
     pub fn len(&self) -> usize {
@@ -451,6 +457,59 @@ impl ProgramOutput {
     #[must_use]
     pub fn is_color(&self) -> bool {
         self.slot.ty == ValueType::Color
+    }
+
+    /// How a file stores this output.
+    #[must_use]
+    pub fn encoding(&self) -> Encoding {
+        Encoding::of(self.is_color(), self.data)
+    }
+}
+
+/// How an output's values are stored in a file: the one rule `proctex
+/// bake`, its windows, volumes, frames, material sets and the playground's
+/// exports share.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Encoding {
+    /// Linear RGB stored as sRGB (PNG) or linear (EXR, NPY); 8-bit PNG by
+    /// default.
+    Color,
+    /// Colour data (normal maps): stored linearly everywhere; 16-bit PNG
+    /// by default.
+    Data,
+    /// A scalar (height, mask): one channel, stored linearly; 16-bit PNG
+    /// by default.
+    Scalar,
+}
+
+impl Encoding {
+    fn of(color: bool, data: bool) -> Encoding {
+        match (color, data) {
+            (false, _) => Encoding::Scalar,
+            (true, true) => Encoding::Data,
+            (true, false) => Encoding::Color,
+        }
+    }
+
+    /// The lower-case name (`color`, `data`, `scalar`; the playground's
+    /// JSON).
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Encoding::Color => "color",
+            Encoding::Data => "data",
+            Encoding::Scalar => "scalar",
+        }
+    }
+
+    /// The PNG bit depth a bake writes when `--depth` is not given.
+    #[must_use]
+    pub fn default_depth(self) -> u8 {
+        if self == Encoding::Color {
+            8
+        } else {
+            16
+        }
     }
 }
 
