@@ -49,7 +49,7 @@ pub mod gradient;
 pub mod nodes;
 pub mod parse;
 pub mod progress;
-pub mod reference;
+pub mod node_docs;
 pub mod registry;
 pub mod spec;
 pub mod time;

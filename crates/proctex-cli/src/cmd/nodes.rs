@@ -15,12 +15,12 @@ pub struct Args {
 /// Prints the node reference.
 pub fn run(args: Args) -> Result<(), CliError> {
     if args.markdown {
-        return crate::console::out(&proctex_graph::reference::markdown());
+        return crate::console::out(&proctex_graph::node_docs::markdown());
     }
     match args.name {
-        None => crate::console::out(&proctex_graph::reference::text()),
+        None => crate::console::out(&proctex_graph::node_docs::text()),
         Some(n) => match proctex_graph::registry::find(&n) {
-            Some(spec) => crate::console::out(&proctex_graph::reference::text_one(spec)),
+            Some(spec) => crate::console::out(&proctex_graph::node_docs::text_one(spec)),
             None => {
                 let hint = proctex_graph::error::did_you_mean(
                     &n,

@@ -13,7 +13,7 @@ use crate::material::Material;
 use crate::shape::{Cuboid, Cylinder, Mesh, Plane, Shape, Sphere};
 use crate::texture::library::{lookup_2d, lookup_3d, Tex3};
 use crate::texture::{
-    Bump, ColorParam, FilteredChecker, Mapping, MappingKind, NormalMap, ScalarParam, TableTex,
+    Bump, ColorParam, FilteredChecker, Mapping, MappingKind, NormalMap, ScalarParam, ImageTexture,
 };
 use glam::{DAffine3, DMat3, DVec2, DVec3, Vec3, Vec4};
 use proctex::field::Field;
@@ -28,8 +28,8 @@ fn solid(name: &str, seed: Seed) -> Result<Tex3, RenderError> {
     })
 }
 
-fn table(tex: Texture, filter: Filter, wrap: WrapMode, mipmapped: bool) -> Arc<TableTex> {
-    Arc::new(TableTex::new(tex, filter, wrap, mipmapped))
+fn table(tex: Texture, filter: Filter, wrap: WrapMode, mipmapped: bool) -> Arc<ImageTexture> {
+    Arc::new(ImageTexture::new(tex, filter, wrap, mipmapped))
 }
 
 /// Planar mapping of the floor (`st = (x, z)` in object units).

@@ -26,7 +26,7 @@ mod uvgrid;
 pub use checker::FilteredChecker;
 pub use mapping::{Mapping, MappingKind};
 pub use param::{Bump, ColorParam, NormalMap, ScalarParam};
-pub use table::TableTex;
+pub use table::ImageTexture;
 pub use uvgrid::UvGrid;
 
 use glam::{DAffine3, DVec2, DVec3, Vec3};

@@ -11,19 +11,19 @@ use proctex::table::{Filter, MipMap, Texture, WrapMode};
 
 /// An image texture for surfaces.
 #[derive(Clone, Debug)]
-pub struct TableTex {
+pub struct ImageTexture {
     mip: MipMap,
     channels: usize,
     mipmapped: bool,
 }
 
-impl TableTex {
+impl ImageTexture {
     /// A texture over `tex` with `filter` (magnification, and within each
     /// mip level) and `wrap`; `mipmapped` selects footprint filtering.
     #[must_use]
     pub fn new(tex: Texture, filter: Filter, wrap: WrapMode, mipmapped: bool) -> Self {
         let channels = tex.channels();
-        TableTex {
+        ImageTexture {
             mip: MipMap::new(tex, filter, wrap),
             channels,
             mipmapped,
@@ -44,13 +44,13 @@ impl TableTex {
     }
 }
 
-impl ColorTex2 for TableTex {
+impl ColorTex2 for ImageTexture {
     fn color(&self, tc: &TexCoord2) -> Vec3 {
         self.rgba(tc).truncate()
     }
 }
 
-impl ScalarTex2 for TableTex {
+impl ScalarTex2 for ImageTexture {
     /// Channel 0 (grey tables: the value; colour tables: red).
     fn value(&self, tc: &TexCoord2) -> f32 {
         self.rgba(tc).x
@@ -73,8 +73,8 @@ mod tests {
     #[test]
     fn mipmapping_averages_a_minified_checker_and_point_sampling_does_not() {
         let t = Texture::from_fn(16, 16, 1, |x, y| Vec4::splat(((x + y) % 2) as f32)).unwrap();
-        let mm = TableTex::new(t.clone(), Filter::Bilinear, WrapMode::default(), true);
-        let pt = TableTex::new(t, Filter::Nearest, WrapMode::default(), false);
+        let mm = ImageTexture::new(t.clone(), Filter::Bilinear, WrapMode::default(), true);
+        let pt = ImageTexture::new(t, Filter::Nearest, WrapMode::default(), false);
         // A footprint of 4 texture repeats per pixel.
         let tc = TexCoord2 {
             st: DVec2::new(0.3 / 16.0, 0.3 / 16.0),

@@ -376,7 +376,7 @@ impl Ctx<'_> {
                 Some(e.into()),
             )
         })?;
-        let tex = Arc::new(crate::texture::TableTex::new(
+        let tex = Arc::new(crate::texture::ImageTexture::new(
             img.texture,
             filter,
             WrapMode::uniform(wrap).with_border(border.extend(1.0)),
