@@ -15,7 +15,7 @@ use proctex::noise::{
     ImprovedParams, ImprovedPerlin, Perlin, PerlinParams, TableWhiteNoise, ValueNoise, ValueParams,
     WhiteNoise, WhiteParams,
 };
-use proctex::{Field, Grad, Period, Seed};
+use proctex::{Field, ValueGrad, Period, Seed};
 use proctex_graph::nodes::noise::Basis;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -293,7 +293,7 @@ impl NativeNoise {
                                 if d == 2 {
                                     let v: Vec<DVec2> =
                                         p.chunks_exact(2).map(|c| DVec2::new(c[0], c[1])).collect();
-                                    let mut g = vec![Grad::<glam::Vec2>::default(); v.len()];
+                                    let mut g = vec![ValueGrad::<glam::Vec2>::default(); v.len()];
                                     f2.sample_points_grad(&v, &mut g);
                                     for (o, g) in o.chunks_exact_mut(2).zip(&g) {
                                         o.copy_from_slice(&g.grad.to_array());
@@ -303,7 +303,7 @@ impl NativeNoise {
                                         .chunks_exact(3)
                                         .map(|c| DVec3::new(c[0], c[1], c[2]))
                                         .collect();
-                                    let mut g = vec![Grad::<glam::Vec3>::default(); v.len()];
+                                    let mut g = vec![ValueGrad::<glam::Vec3>::default(); v.len()];
                                     f3.sample_points_grad(&v, &mut g);
                                     for (o, g) in o.chunks_exact_mut(3).zip(&g) {
                                         o.copy_from_slice(&g.grad.to_array());

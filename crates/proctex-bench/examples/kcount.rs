@@ -29,7 +29,7 @@
 //! (`interpolate_many`) sample a 256 x 256 RGBA f32 table (clamp) at the
 //! same 2048 random points `rows` times (the benchmark's case).
 
-use proctex::field::{Field, Grad2, Line};
+use proctex::field::{Field, Line, ValueGrad2};
 use proctex::fractal::FractalParams;
 use proctex::glam::{DVec2, DVec3};
 use proctex::noise::gabor::{GaborNoise2, GaborParams};
@@ -74,7 +74,7 @@ fn main() {
         }
         "fbm-grad" => {
             let f = fractal2(FractalParams::fbm);
-            let mut g = vec![Grad2::default(); GRID2];
+            let mut g = vec![ValueGrad2::default(); GRID2];
             for y in 0..rows {
                 f.sample_line_grad(&Line::along_x(DVec2::new(0.0, y as f64), 1.0), &mut g);
                 black_box(&g);

@@ -256,7 +256,7 @@ fn docs_examples_compile() {
 #[test]
 fn point_batches_equal_one_point_calls() {
     use glam::DVec3;
-    use proctex::{ColorField, Field, Grad2, Grad3};
+    use proctex::{ColorField, Field, ValueGrad2, ValueGrad3};
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
     let mut sources = vec![("HEIGHT".to_owned(), HEIGHT.to_owned())];
     for dir in ["crates/proctex-presets/presets", "docs/examples"] {
@@ -282,8 +282,8 @@ fn point_batches_equal_one_point_calls() {
         })
         .collect();
     let p2: Vec<DVec2> = p3.iter().map(|p| p.truncate()).collect();
-    let b2 = |g: &Grad2| [g.value, g.grad.x, g.grad.y].map(f32::to_bits);
-    let b3 = |g: &Grad3| [g.value, g.grad.x, g.grad.y, g.grad.z].map(f32::to_bits);
+    let b2 = |g: &ValueGrad2| [g.value, g.grad.x, g.grad.y].map(f32::to_bits);
+    let b3 = |g: &ValueGrad3| [g.value, g.grad.x, g.grad.y, g.grad.z].map(f32::to_bits);
     let bc = |c: &Vec3| [c.x, c.y, c.z].map(f32::to_bits);
     for (file, src) in &sources {
         let g = Graph::parse(file, src, &[]).unwrap_or_else(|e| panic!("{}", e.plain()));
@@ -296,7 +296,7 @@ fn point_batches_equal_one_point_calls() {
             let prog = Program::compile(&g, Some(&o.name), opts).unwrap();
             let mut v = vec![0.0f32; p2.len()];
             Field::<DVec2>::sample_points(&prog, &p2, &mut v);
-            let mut gr = vec![Grad2::default(); p2.len()];
+            let mut gr = vec![ValueGrad2::default(); p2.len()];
             Field::<DVec2>::sample_points_grad(&prog, &p2, &mut gr);
             let mut c = vec![Vec3::ZERO; p2.len()];
             ColorField::<DVec2>::color_points(&prog, &p2, &mut c);
@@ -311,7 +311,7 @@ fn point_batches_equal_one_point_calls() {
             let solid = proctex_graph::Solid(prog);
             let mut v = vec![0.0f32; p3.len()];
             solid.sample_points(&p3, &mut v);
-            let mut gr = vec![Grad3::default(); p3.len()];
+            let mut gr = vec![ValueGrad3::default(); p3.len()];
             solid.sample_points_grad(&p3, &mut gr);
             let mut c = vec![Vec3::ZERO; p3.len()];
             solid.color_points(&p3, &mut c);

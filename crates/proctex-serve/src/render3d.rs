@@ -11,7 +11,7 @@
 
 use crate::cancel::{Stop, Token};
 use glam::{DAffine3, DVec2, DVec3, Vec3};
-use proctex::field::{Grad2, Grad3};
+use proctex::field::{ValueGrad2, ValueGrad3};
 use proctex_graph::Graph;
 use proctex_render::camera::Camera;
 use proctex_render::geom::Transform;
@@ -146,9 +146,9 @@ impl<T: ScalarTex2 + ?Sized> ScalarTex2 for Stoppable<T> {
         }
         self.inner.value(tc)
     }
-    fn grad(&self, tc: &TexCoord2) -> Grad2 {
+    fn grad(&self, tc: &TexCoord2) -> ValueGrad2 {
         if self.token.stop().is_some() {
-            return Grad2::default();
+            return ValueGrad2::default();
         }
         self.inner.grad(tc)
     }
@@ -170,9 +170,9 @@ impl<T: ScalarTex3 + ?Sized> ScalarTex3 for Stoppable<T> {
         }
         self.inner.value(tc)
     }
-    fn grad(&self, tc: &TexCoord3) -> Grad3 {
+    fn grad(&self, tc: &TexCoord3) -> ValueGrad3 {
         if self.token.stop().is_some() {
-            return Grad3::default();
+            return ValueGrad3::default();
         }
         self.inner.grad(tc)
     }

@@ -55,7 +55,9 @@ pub mod spectral;
 pub mod table;
 pub mod warp;
 
-pub use field::{ColorField, Field, Grad, Grad2, Grad3, Grad4, Line, Point, Reseed};
+pub use field::{
+    ColorField, Field, Line, Point, Reseed, ValueGrad, ValueGrad2, ValueGrad3, ValueGrad4,
+};
 pub use glam;
 pub use lattice::{Cell, Period};
 pub use param::{Range, RangeError};

@@ -636,7 +636,7 @@ impl proctex::Field<DVec2> for Program {
         self.points2_with(points, Program::read_scalar, out);
     }
     /// The default central difference, over the point batch.
-    fn sample_points_grad(&self, points: &[DVec2], out: &mut [proctex::Grad2]) {
+    fn sample_points_grad(&self, points: &[DVec2], out: &mut [proctex::ValueGrad2]) {
         proctex::field::central_difference_points(self, points, out);
     }
 }
@@ -695,7 +695,7 @@ impl proctex::Field<DVec3> for Solid {
         self.0.points_scalar(&points[..n], true, &mut out[..n]);
     }
     /// The default central difference, over the point batch.
-    fn sample_points_grad(&self, points: &[DVec3], out: &mut [proctex::Grad3]) {
+    fn sample_points_grad(&self, points: &[DVec3], out: &mut [proctex::ValueGrad3]) {
         proctex::field::central_difference_points(self, points, out);
     }
 }

@@ -6,7 +6,7 @@ use crate::compile::{Args, Builder, Op, Rows};
 use crate::error::BuildError;
 use glam::{DVec2, DVec3, Vec2, Vec3};
 use proctex::field::{Line, Point};
-use proctex::{ColorField, Field, Grad, Grad3};
+use proctex::{ColorField, Field, ValueGrad, ValueGrad3};
 
 /// Samples a library field (a scalar or colour [`Field`] of 2D or 3D
 /// points, through [`Library`]) at the domain points times the frequency:
@@ -79,7 +79,7 @@ pub trait Library: Send + Sync {
     fn values(&self, p: &[DVec3], dx: f64, out: &mut [Self::V]);
     /// Values and gradients (planar fields: `z` component 0) at `p`; only
     /// called when [`Library::HAS_GRAD`].
-    fn grads(&self, p: &[DVec3], dx: f64, out: &mut [Grad3]) {
+    fn grads(&self, p: &[DVec3], dx: f64, out: &mut [ValueGrad3]) {
         let _ = (p, dx, out);
     }
     /// Whether the field's gradient is analytic (colour fields: never).
@@ -105,14 +105,14 @@ impl<P: Domain> Library for dyn Field<P> {
             None => self.sample_points(&points::<P>(p), out),
         }
     }
-    fn grads(&self, p: &[DVec3], dx: f64, out: &mut [Grad3]) {
-        let mut g = vec![Grad::<P::G>::default(); out.len()];
+    fn grads(&self, p: &[DVec3], dx: f64, out: &mut [ValueGrad3]) {
+        let mut g = vec![ValueGrad::<P::G>::default(); out.len()];
         match exact_line::<P>(p, dx) {
             Some(line) => self.sample_line_grad(&line, &mut g),
             None => self.sample_points_grad(&points::<P>(p), &mut g),
         }
         for (o, g) in out.iter_mut().zip(g) {
-            *o = Grad3::new(g.value, P::grad3(g.grad));
+            *o = ValueGrad3::new(g.value, P::grad3(g.grad));
         }
     }
     fn analytic(&self) -> bool {
@@ -192,7 +192,7 @@ impl<F: Library + ?Sized> Op for Sample<F> {
         let mut o = r.take_s(self.out);
         let mut go = r.take_sg(self.out);
         let (p, j) = (&r.p[self.pts], &r.pj[self.pts]);
-        let mut g = vec![Grad3::default(); o.len()];
+        let mut g = vec![ValueGrad3::default(); o.len()];
         match self.freq {
             // Without a frequency slot the field sees `p * 1.0 == p`.
             None => self.field.grads(p, r.dx, &mut g),
@@ -267,7 +267,7 @@ pub fn sample_color<P: Domain>(
 mod tests {
     use super::*;
     use proctex::noise::perlin::{Perlin2, Perlin3, PerlinParams};
-    use proctex::Grad2;
+    use proctex::ValueGrad2;
 
     fn row(x0: f64, dx: f64, y: f64, n: usize) -> Vec<DVec3> {
         (0..n)
@@ -482,8 +482,8 @@ mod tests {
                 ..Default::default()
             })
             .unwrap();
-            let want2: Vec<Grad2> = p.iter().map(|q| f2.sample_grad64(q.truncate())).collect();
-            let want3: Vec<Grad3> = p.iter().map(|q| f3.sample_grad64(*q)).collect();
+            let want2: Vec<ValueGrad2> = p.iter().map(|q| f2.sample_grad64(q.truncate())).collect();
+            let want3: Vec<ValueGrad3> = p.iter().map(|q| f3.sample_grad64(*q)).collect();
             let mut r = rows_for(p.clone(), dx);
             let op: Sample2 = Sample {
                 field: Box::new(f2),

@@ -22,7 +22,7 @@ use proctex::noise::improved::{ImprovedParams, ImprovedPerlin};
 use proctex::noise::perlin::{Perlin, PerlinParams};
 use proctex::noise::value::{ValueNoise, ValueParams};
 use proctex::noise::white::{TableWhiteNoise, WhiteNoise, WhiteParams};
-use proctex::{Field, Grad, Period, Reseed, Seed};
+use proctex::{Field, Period, Reseed, Seed, ValueGrad};
 
 /// Any lattice noise of dimension `D` (so fractal sums can take any basis).
 #[derive(Clone, Debug)]
@@ -87,10 +87,10 @@ where
     fn sample64(&self, p: PointOf<D>) -> f32 {
         each!(self, n => n.sample64(p))
     }
-    fn sample_grad(&self, p: <PointOf<D> as Point>::F32) -> Grad<<PointOf<D> as Point>::G> {
+    fn sample_grad(&self, p: <PointOf<D> as Point>::F32) -> ValueGrad<<PointOf<D> as Point>::G> {
         each!(self, n => n.sample_grad(p))
     }
-    fn sample_grad64(&self, p: PointOf<D>) -> Grad<<PointOf<D> as Point>::G> {
+    fn sample_grad64(&self, p: PointOf<D>) -> ValueGrad<<PointOf<D> as Point>::G> {
         each!(self, n => n.sample_grad64(p))
     }
     fn has_analytic_gradient(&self) -> bool {
@@ -102,7 +102,7 @@ where
     fn sample_line_grad(
         &self,
         line: &Line<PointOf<D>>,
-        out: &mut [Grad<<PointOf<D> as Point>::G>],
+        out: &mut [ValueGrad<<PointOf<D> as Point>::G>],
     ) {
         each!(self, n => n.sample_line_grad(line, out))
     }
@@ -112,7 +112,7 @@ where
     fn sample_points_grad(
         &self,
         points: &[PointOf<D>],
-        out: &mut [Grad<<PointOf<D> as Point>::G>],
+        out: &mut [ValueGrad<<PointOf<D> as Point>::G>],
     ) {
         each!(self, n => n.sample_points_grad(points, out))
     }

@@ -5,7 +5,7 @@
 use crate::compile::{Op, Rows};
 use glam::{DVec3, DVec4, Vec2};
 use proctex::field::Line;
-use proctex::{Field, Grad, Grad4};
+use proctex::{Field, ValueGrad, ValueGrad4};
 
 /// Where a 4D node's `w` comes from.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -106,7 +106,7 @@ impl Op for Sample4 {
         let mut go = r.take_sg(self.out);
         let q = self.points(r);
         let (pts, dx) = self.field_points(r, &q);
-        let mut g = vec![Grad4::default(); o.len()];
+        let mut g = vec![ValueGrad4::default(); o.len()];
         match exact_line(&pts, dx) {
             Some(line) => self.field.sample_line_grad(&line, &mut g),
             None => self.field.sample_points_grad(&pts, &mut g),
@@ -138,7 +138,7 @@ impl Op for Sample4 {
 /// Chain rule for `v = f(q * s)`, `q = (p, w)`: `dv/dx = s (g_xyz . J_x +
 /// g_w dw/dx) + (g . q) ds/dx`, with `g` the field gradient at `q * s`.
 #[inline]
-fn chain4(g: Grad<glam::Vec4>, s: f64, q: DVec4, j: &[DVec3; 2], ds: Vec2, dw: Vec2) -> Vec2 {
+fn chain4(g: ValueGrad<glam::Vec4>, s: f64, q: DVec4, j: &[DVec3; 2], ds: Vec2, dw: Vec2) -> Vec2 {
     let g = g.grad.as_dvec4();
     let (g3, gw) = (g.truncate(), g.w);
     let gq = g.dot(q);

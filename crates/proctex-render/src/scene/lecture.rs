@@ -13,7 +13,7 @@ use crate::material::Material;
 use crate::shape::{Cuboid, Cylinder, Mesh, Plane, Shape, Sphere};
 use crate::texture::library::{lookup_2d, lookup_3d, Tex3};
 use crate::texture::{
-    Bump, ColorParam, FilteredChecker, Mapping, MappingKind, NormalMap, ScalarParam, ImageTexture,
+    Bump, ColorParam, FilteredChecker, ImageTexture, Mapping, MappingKind, NormalMap, ScalarParam,
 };
 use glam::{DAffine3, DMat3, DVec2, DVec3, Vec3, Vec4};
 use proctex::field::Field;

@@ -6,7 +6,7 @@
 
 use super::{ColorTex2, ScalarTex2, TexCoord2};
 use glam::{DVec2, Vec2, Vec3};
-use proctex::field::Grad2;
+use proctex::field::ValueGrad2;
 use proctex::pattern::Checker;
 
 /// A box-filtered two-colour checkerboard in `st`.
@@ -57,9 +57,9 @@ impl ScalarTex2 for FilteredChecker {
     fn value(&self, tc: &TexCoord2) -> f32 {
         self.weight(tc) as f32
     }
-    fn grad(&self, tc: &TexCoord2) -> Grad2 {
+    fn grad(&self, tc: &TexCoord2) -> ValueGrad2 {
         // Piecewise constant: zero gradient almost everywhere.
-        Grad2::new(self.value(tc), Vec2::ZERO)
+        ValueGrad2::new(self.value(tc), Vec2::ZERO)
     }
 }
 

@@ -31,7 +31,7 @@ pub use uvgrid::UvGrid;
 
 use glam::{DAffine3, DVec2, DVec3, Vec3};
 use proctex::color::luminance;
-use proctex::field::{ColorField, Field, Grad2, Grad3};
+use proctex::field::{ColorField, Field, ValueGrad2, ValueGrad3};
 
 /// What a texture sees of a shading point, all in object space.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -154,7 +154,7 @@ pub trait ScalarTex2: Send + Sync {
     fn value(&self, tc: &TexCoord2) -> f32;
     /// The value and its gradient with respect to `st` (analytic when the
     /// underlying field has one, else a finite difference).
-    fn grad(&self, tc: &TexCoord2) -> Grad2;
+    fn grad(&self, tc: &TexCoord2) -> ValueGrad2;
     /// `out[i] = self.value(&tcs[i])`, as [`ColorTex2::color_batch`].
     fn value_batch(&self, tcs: &[TexCoord2], out: &mut [f32]) {
         for (o, tc) in out.iter_mut().zip(tcs) {
@@ -162,7 +162,7 @@ pub trait ScalarTex2: Send + Sync {
         }
     }
     /// `out[i] = self.grad(&tcs[i])`, as [`ColorTex2::color_batch`].
-    fn grad_batch(&self, tcs: &[TexCoord2], out: &mut [Grad2]) {
+    fn grad_batch(&self, tcs: &[TexCoord2], out: &mut [ValueGrad2]) {
         for (o, tc) in out.iter_mut().zip(tcs) {
             *o = self.grad(tc);
         }
@@ -174,7 +174,7 @@ pub trait ScalarTex3: Send + Sync {
     /// The value at `tc`.
     fn value(&self, tc: &TexCoord3) -> f32;
     /// The value and its gradient with respect to the point.
-    fn grad(&self, tc: &TexCoord3) -> Grad3;
+    fn grad(&self, tc: &TexCoord3) -> ValueGrad3;
     /// `out[i] = self.value(&tcs[i])`, as [`ColorTex2::color_batch`].
     fn value_batch(&self, tcs: &[TexCoord3], out: &mut [f32]) {
         for (o, tc) in out.iter_mut().zip(tcs) {
@@ -182,7 +182,7 @@ pub trait ScalarTex3: Send + Sync {
         }
     }
     /// `out[i] = self.grad(&tcs[i])`, as [`ColorTex2::color_batch`].
-    fn grad_batch(&self, tcs: &[TexCoord3], out: &mut [Grad3]) {
+    fn grad_batch(&self, tcs: &[TexCoord3], out: &mut [ValueGrad3]) {
         for (o, tc) in out.iter_mut().zip(tcs) {
             *o = self.grad(tc);
         }
@@ -220,7 +220,7 @@ impl<F: Field<DVec2>> ScalarTex2 for PointSampled<F> {
     fn value(&self, tc: &TexCoord2) -> f32 {
         self.0.sample64(tc.st)
     }
-    fn grad(&self, tc: &TexCoord2) -> Grad2 {
+    fn grad(&self, tc: &TexCoord2) -> ValueGrad2 {
         self.0.sample_grad64(tc.st)
     }
     fn value_batch(&self, tcs: &[TexCoord2], out: &mut [f32]) {
@@ -228,7 +228,7 @@ impl<F: Field<DVec2>> ScalarTex2 for PointSampled<F> {
         let n = st.len().min(out.len());
         self.0.sample_points(&st[..n], &mut out[..n]);
     }
-    fn grad_batch(&self, tcs: &[TexCoord2], out: &mut [Grad2]) {
+    fn grad_batch(&self, tcs: &[TexCoord2], out: &mut [ValueGrad2]) {
         let st: Vec<DVec2> = tcs.iter().map(|t| t.st).collect();
         let n = st.len().min(out.len());
         self.0.sample_points_grad(&st[..n], &mut out[..n]);
@@ -239,7 +239,7 @@ impl<F: Field<DVec3>> ScalarTex3 for PointSampled<F> {
     fn value(&self, tc: &TexCoord3) -> f32 {
         self.0.sample64(tc.p)
     }
-    fn grad(&self, tc: &TexCoord3) -> Grad3 {
+    fn grad(&self, tc: &TexCoord3) -> ValueGrad3 {
         self.0.sample_grad64(tc.p)
     }
     fn value_batch(&self, tcs: &[TexCoord3], out: &mut [f32]) {
@@ -247,7 +247,7 @@ impl<F: Field<DVec3>> ScalarTex3 for PointSampled<F> {
         let n = p.len().min(out.len());
         self.0.sample_points(&p[..n], &mut out[..n]);
     }
-    fn grad_batch(&self, tcs: &[TexCoord3], out: &mut [Grad3]) {
+    fn grad_batch(&self, tcs: &[TexCoord3], out: &mut [ValueGrad3]) {
         let p: Vec<DVec3> = tcs.iter().map(|t| t.p).collect();
         let n = p.len().min(out.len());
         self.0.sample_points_grad(&p[..n], &mut out[..n]);
@@ -271,18 +271,18 @@ fn lum_shifts() -> [DVec2; 4] {
 
 /// [`Luminance`]'s gradient from the value and the luminances at the four
 /// [`lum_shifts`].
-fn lum_grad(v: f32, at: [f64; 4]) -> Grad2 {
+fn lum_grad(v: f32, at: [f64; 4]) -> ValueGrad2 {
     let h = proctex::field::FD_STEP;
     let gx = (at[0] - at[1]) / (2.0 * h);
     let gy = (at[2] - at[3]) / (2.0 * h);
-    Grad2::new(v, glam::Vec2::new(gx as f32, gy as f32))
+    ValueGrad2::new(v, glam::Vec2::new(gx as f32, gy as f32))
 }
 
 impl<T: ColorTex2> ScalarTex2 for Luminance<T> {
     fn value(&self, tc: &TexCoord2) -> f32 {
         luminance(self.0.color(tc))
     }
-    fn grad(&self, tc: &TexCoord2) -> Grad2 {
+    fn grad(&self, tc: &TexCoord2) -> ValueGrad2 {
         let at = lum_shifts().map(|d| {
             let mut c = *tc;
             c.st += d;
@@ -297,7 +297,7 @@ impl<T: ColorTex2> ScalarTex2 for Luminance<T> {
             *o = luminance(*c);
         }
     }
-    fn grad_batch(&self, tcs: &[TexCoord2], out: &mut [Grad2]) {
+    fn grad_batch(&self, tcs: &[TexCoord2], out: &mut [ValueGrad2]) {
         let n = tcs.len().min(out.len());
         let mut v = vec![0.0; n];
         self.value_batch(&tcs[..n], &mut v);

@@ -8,7 +8,7 @@ use super::{
 };
 use glam::{DAffine3, DVec2, DVec3, Vec3};
 use proctex::bump::{apply_normal_map, blinn_normal_with, decode_normal_rgb};
-use proctex::field::{Grad2, Grad3};
+use proctex::field::{ValueGrad2, ValueGrad3};
 use std::sync::Arc;
 
 /// A colour: constant, a 2D texture through a mapping, or a solid texture at
@@ -206,7 +206,7 @@ impl ScalarParam {
                 range,
             } => {
                 let tcs: Vec<TexCoord2> = ctxs[..n].iter().map(|c| mapping.map(c)).collect();
-                let mut g = vec![Grad2::default(); n];
+                let mut g = vec![ValueGrad2::default(); n];
                 tex.grad_batch(&tcs, &mut g);
                 for ((o, tc), g) in out.iter_mut().zip(&tcs).zip(g) {
                     *o = duv_mapped(*range, tc, g);
@@ -221,7 +221,7 @@ impl ScalarParam {
                     .iter()
                     .map(|c| solid_coord(texture_from_object, c))
                     .collect();
-                let mut g = vec![Grad3::default(); n];
+                let mut g = vec![ValueGrad3::default(); n];
                 tex.grad_batch(&tcs, &mut g);
                 for ((o, ctx), g) in out.iter_mut().zip(ctxs).zip(g) {
                     *o = duv_solid(*range, texture_from_object, ctx, g);
@@ -233,7 +233,7 @@ impl ScalarParam {
 
 /// A mapped height's remapped value and `(d/du, d/dv)` from its gradient
 /// in `st`.
-fn duv_mapped(range: (f32, f32), tc: &TexCoord2, g: Grad2) -> (f64, DVec2) {
+fn duv_mapped(range: (f32, f32), tc: &TexCoord2, g: ValueGrad2) -> (f64, DVec2) {
     let k = (range.1 - range.0) as f64;
     let gst = g.grad.as_dvec2();
     (
@@ -248,7 +248,7 @@ fn duv_solid(
     range: (f32, f32),
     texture_from_object: &DAffine3,
     ctx: &TexCtx,
-    g: Grad3,
+    g: ValueGrad3,
 ) -> (f64, DVec2) {
     let k = (range.1 - range.0) as f64;
     let l = texture_from_object.matrix3;

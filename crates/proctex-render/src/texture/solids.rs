@@ -11,7 +11,7 @@ use super::library::Tex3;
 use super::{ColorTex3, PointSampled, ScalarTex3, TexCoord3};
 use glam::{DVec3, Vec3};
 use proctex::color::luminance;
-use proctex::field::{ColorField, Grad3};
+use proctex::field::{ColorField, ValueGrad3};
 use proctex::fractal::{presets, Fractal};
 use proctex::noise::perlin::Perlin3;
 use proctex::solid::clouds::{sky_ramp, CloudParams, Clouds};
@@ -33,9 +33,9 @@ impl ScalarTex3 for FilteredFractal {
     fn value(&self, tc: &TexCoord3) -> f32 {
         self.f.sample_filtered(tc.p, tc.width()) * self.scale + self.offset
     }
-    fn grad(&self, tc: &TexCoord3) -> Grad3 {
+    fn grad(&self, tc: &TexCoord3) -> ValueGrad3 {
         let g = self.f.sample_grad_filtered(tc.p, tc.width());
-        Grad3::new(g.value * self.scale + self.offset, g.grad * self.scale)
+        ValueGrad3::new(g.value * self.scale + self.offset, g.grad * self.scale)
     }
 }
 
@@ -53,7 +53,7 @@ impl<T: ColorTex3 + ?Sized> ScalarTex3 for LuminanceSolid<T> {
     fn value(&self, tc: &TexCoord3) -> f32 {
         luminance(self.0.color(tc))
     }
-    fn grad(&self, tc: &TexCoord3) -> Grad3 {
+    fn grad(&self, tc: &TexCoord3) -> ValueGrad3 {
         let lum = |p| {
             let mut c = *tc;
             c.p = p;
@@ -61,7 +61,7 @@ impl<T: ColorTex3 + ?Sized> ScalarTex3 for LuminanceSolid<T> {
         };
         let h = proctex::field::FD_STEP;
         let d = |e: glam::DVec3| ((lum(tc.p + e * h) - lum(tc.p - e * h)) / (2.0 * h)) as f32;
-        Grad3::new(
+        ValueGrad3::new(
             self.value(tc),
             Vec3::new(d(glam::DVec3::X), d(glam::DVec3::Y), d(glam::DVec3::Z)),
         )
@@ -75,7 +75,7 @@ impl<T: ColorTex3 + ?Sized> ScalarTex3 for LuminanceSolid<T> {
     }
     /// [`ScalarTex3::grad`] with each of the six shifted point sets as one
     /// colour batch (the same points and formula, so the same bits).
-    fn grad_batch(&self, tcs: &[TexCoord3], out: &mut [Grad3]) {
+    fn grad_batch(&self, tcs: &[TexCoord3], out: &mut [ValueGrad3]) {
         let n = tcs.len().min(out.len());
         let h = proctex::field::FD_STEP;
         let mut v = vec![0.0; n];
@@ -104,7 +104,7 @@ impl<T: ColorTex3 + ?Sized> ScalarTex3 for LuminanceSolid<T> {
             );
         }
         for (k, o) in out[..n].iter_mut().enumerate() {
-            *o = Grad3::new(v[k], Vec3::new(axes[0][k], axes[1][k], axes[2][k]));
+            *o = ValueGrad3::new(v[k], Vec3::new(axes[0][k], axes[1][k], axes[2][k]));
         }
     }
 }

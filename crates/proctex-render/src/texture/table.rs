@@ -5,7 +5,7 @@
 
 use super::{ColorTex2, ScalarTex2, TexCoord2};
 use glam::{Vec2, Vec3, Vec4};
-use proctex::field::Grad2;
+use proctex::field::ValueGrad2;
 use proctex::table::texture::expand_rgba;
 use proctex::table::{Filter, MipMap, Texture, WrapMode};
 
@@ -56,12 +56,12 @@ impl ScalarTex2 for ImageTexture {
         self.rgba(tc).x
     }
     /// Channel 0 and its analytic derivative at full resolution.
-    fn grad(&self, tc: &TexCoord2) -> Grad2 {
+    fn grad(&self, tc: &TexCoord2) -> ValueGrad2 {
         if !tc.st.is_finite() {
-            return Grad2::constant(0.0);
+            return ValueGrad2::constant(0.0);
         }
         let g = self.mip.level(0).sample_grad(tc.st);
-        Grad2::new(self.value(tc), Vec2::new(g.dx.x, g.dy.x))
+        ValueGrad2::new(self.value(tc), Vec2::new(g.dx.x, g.dy.x))
     }
 }
 

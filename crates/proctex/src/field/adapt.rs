@@ -1,7 +1,7 @@
 //! Small adapters between fields: closures, slices of a higher-dimensional
 //! field, scalar fields shown as grey.
 
-use super::{ColorField, Field, Grad, Line, Point};
+use super::{ColorField, Field, Line, Point, ValueGrad};
 use glam::{DVec2, DVec3, DVec4, Vec2, Vec3, Vec4};
 
 /// A scalar field from a closure of an `f64` point (handy in tests and
@@ -101,9 +101,9 @@ impl<L: Extend, F: Field<L::Hi>> Field<L> for Slice<F> {
     fn sample64(&self, p: L) -> f32 {
         self.field.sample64(p.extend_by(self.at))
     }
-    fn sample_grad64(&self, p: L) -> Grad<L::G> {
+    fn sample_grad64(&self, p: L) -> ValueGrad<L::G> {
         let g = self.field.sample_grad64(p.extend_by(self.at));
-        Grad::new(g.value, L::truncate_grad(g.grad))
+        ValueGrad::new(g.value, L::truncate_grad(g.grad))
     }
     fn has_analytic_gradient(&self) -> bool {
         self.field.has_analytic_gradient()
@@ -116,8 +116,8 @@ impl<L: Extend, F: Field<L::Hi>> Field<L> for Slice<F> {
             self.field.sample_points(&pts, out);
         }
     }
-    fn sample_line_grad(&self, line: &Line<L>, out: &mut [Grad<L::G>]) {
-        let mut g = vec![Grad::<<L::Hi as Point>::G>::default(); out.len()];
+    fn sample_line_grad(&self, line: &Line<L>, out: &mut [ValueGrad<L::G>]) {
+        let mut g = vec![ValueGrad::<<L::Hi as Point>::G>::default(); out.len()];
         if let Some(l) = self.lift(line) {
             self.field.sample_line_grad(&l, &mut g);
         } else {
@@ -125,19 +125,19 @@ impl<L: Extend, F: Field<L::Hi>> Field<L> for Slice<F> {
             self.field.sample_points_grad(&pts, &mut g);
         }
         for (o, g) in out.iter_mut().zip(g) {
-            *o = Grad::new(g.value, L::truncate_grad(g.grad));
+            *o = ValueGrad::new(g.value, L::truncate_grad(g.grad));
         }
     }
     fn sample_points(&self, points: &[L], out: &mut [f32]) {
         let pts = self.lift_points(points.iter().copied());
         self.field.sample_points(&pts, out);
     }
-    fn sample_points_grad(&self, points: &[L], out: &mut [Grad<L::G>]) {
+    fn sample_points_grad(&self, points: &[L], out: &mut [ValueGrad<L::G>]) {
         let pts = self.lift_points(points.iter().copied());
-        let mut g = vec![Grad::<<L::Hi as Point>::G>::default(); out.len().min(pts.len())];
+        let mut g = vec![ValueGrad::<<L::Hi as Point>::G>::default(); out.len().min(pts.len())];
         self.field.sample_points_grad(&pts, &mut g);
         for (o, g) in out.iter_mut().zip(g) {
-            *o = Grad::new(g.value, L::truncate_grad(g.grad));
+            *o = ValueGrad::new(g.value, L::truncate_grad(g.grad));
         }
     }
 }

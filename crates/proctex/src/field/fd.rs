@@ -1,7 +1,7 @@
 //! Central differences over a point batch: the default gradient of
 //! [`Field::sample_grad64`] for a whole slice of points at once.
 
-use super::{Field, Grad, GradVec, Point, FD_STEP};
+use super::{Field, GradVec, Point, ValueGrad, FD_STEP};
 
 /// `out[i] = field.sample_grad64(points[i])` for a field that uses the
 /// default central-difference gradient, computed from `2 * DIM + 1` calls of
@@ -16,7 +16,7 @@ use super::{Field, Grad, GradVec, Point, FD_STEP};
 pub fn central_difference_points<P: Point, F: Field<P> + ?Sized>(
     field: &F,
     points: &[P],
-    out: &mut [Grad<P::G>],
+    out: &mut [ValueGrad<P::G>],
 ) {
     let n = points.len().min(out.len());
     let points = &points[..n];
@@ -39,7 +39,7 @@ pub fn central_difference_points<P: Point, F: Field<P> + ?Sized>(
         }
     }
     for ((o, &v), a) in out.iter_mut().zip(&value).zip(&axes) {
-        *o = Grad::new(v, P::G::from_fn(|k| a[k]));
+        *o = ValueGrad::new(v, P::G::from_fn(|k| a[k]));
     }
 }
 
@@ -57,13 +57,13 @@ mod tests {
             .map(|i| DVec2::new(i as f64 * 0.37 - 5.0, -0.0 + i as f64 * 1e3))
             .collect();
         let p3: Vec<DVec3> = p2.iter().map(|p| p.extend(-p.x)).collect();
-        let mut g2 = vec![Grad::default(); p2.len()];
+        let mut g2 = vec![ValueGrad::default(); p2.len()];
         central_difference_points(&f2, &p2, &mut g2);
         for (g, p) in g2.iter().zip(&p2) {
             assert_eq!(*g, f2.sample_grad64(*p));
             assert_eq!(g.value.to_bits(), f2.sample64(*p).to_bits());
         }
-        let mut g3 = vec![Grad::default(); p3.len()];
+        let mut g3 = vec![ValueGrad::default(); p3.len()];
         central_difference_points(&f3, &p3, &mut g3);
         for (g, p) in g3.iter().zip(&p3) {
             let want = f3.sample_grad64(*p);

@@ -54,7 +54,7 @@ pub const FD_STEP: f64 = 1e-3;
 
 /// A field value with its gradient (`G` is [`Vec2`], [`Vec3`] or [`Vec4`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Grad<G> {
+pub struct ValueGrad<G> {
     /// Field value.
     pub value: f32,
     /// Partial derivatives, one per axis.
@@ -62,23 +62,23 @@ pub struct Grad<G> {
 }
 
 /// A value with its gradient in 2D.
-pub type Grad2 = Grad<Vec2>;
+pub type ValueGrad2 = ValueGrad<Vec2>;
 /// A value with its gradient in 3D.
-pub type Grad3 = Grad<Vec3>;
+pub type ValueGrad3 = ValueGrad<Vec3>;
 /// A value with its gradient in 4D.
-pub type Grad4 = Grad<Vec4>;
+pub type ValueGrad4 = ValueGrad<Vec4>;
 
-impl<G: GradVec> Grad<G> {
+impl<G: GradVec> ValueGrad<G> {
     /// A value with the given gradient.
     #[must_use]
     pub const fn new(value: f32, grad: G) -> Self {
-        Grad { value, grad }
+        ValueGrad { value, grad }
     }
 
     /// A value with zero gradient.
     #[must_use]
     pub fn constant(value: f32) -> Self {
-        Grad {
+        ValueGrad {
             value,
             grad: G::default(),
         }
@@ -112,19 +112,19 @@ pub trait Field<P: Point>: Send + Sync {
 
     /// The value and its gradient at an `f32` point (default: the `f64`
     /// entry point).
-    fn sample_grad(&self, p: P::F32) -> Grad<P::G> {
+    fn sample_grad(&self, p: P::F32) -> ValueGrad<P::G> {
         self.sample_grad64(P::from_f32(p))
     }
 
     /// The value and its gradient at an `f64` point. Defaults to a central
     /// finite difference of [`Field::sample64`] with step [`FD_STEP`].
-    fn sample_grad64(&self, p: P) -> Grad<P::G> {
+    fn sample_grad64(&self, p: P) -> ValueGrad<P::G> {
         let h = FD_STEP;
         let g = P::G::from_fn(|k| {
             let e = P::unit(k) * h;
             ((self.sample64(p + e) - self.sample64(p - e)) as f64 / (2.0 * h)) as f32
         });
-        Grad::new(self.sample64(p), g)
+        ValueGrad::new(self.sample64(p), g)
     }
 
     /// True when `sample_grad` is analytic rather than a finite difference.
@@ -141,7 +141,7 @@ pub trait Field<P: Point>: Send + Sync {
 
     /// Fills `out[i] = sample_grad64(line.point(i))`: the gradient is with
     /// respect to the point itself (no factor of the line's scale).
-    fn sample_line_grad(&self, line: &Line<P>, out: &mut [Grad<P::G>]) {
+    fn sample_line_grad(&self, line: &Line<P>, out: &mut [ValueGrad<P::G>]) {
         for (i, o) in out.iter_mut().enumerate() {
             *o = self.sample_grad64(line.point(i));
         }
@@ -155,7 +155,7 @@ pub trait Field<P: Point>: Send + Sync {
     }
 
     /// Fills `out[i] = sample_grad64(points[i])` for `i < min(len)`.
-    fn sample_points_grad(&self, points: &[P], out: &mut [Grad<P::G>]) {
+    fn sample_points_grad(&self, points: &[P], out: &mut [ValueGrad<P::G>]) {
         for (o, &p) in out.iter_mut().zip(points) {
             *o = self.sample_grad64(p);
         }
@@ -246,20 +246,20 @@ macro_rules! forward {
             #[inline]
             fn sample64(&self, p: P) -> f32 { (**self).sample64(p) }
             #[inline]
-            fn sample_grad(&self, p: P::F32) -> Grad<P::G> { (**self).sample_grad(p) }
+            fn sample_grad(&self, p: P::F32) -> ValueGrad<P::G> { (**self).sample_grad(p) }
             #[inline]
-            fn sample_grad64(&self, p: P) -> Grad<P::G> { (**self).sample_grad64(p) }
+            fn sample_grad64(&self, p: P) -> ValueGrad<P::G> { (**self).sample_grad64(p) }
             fn has_analytic_gradient(&self) -> bool { (**self).has_analytic_gradient() }
             fn sample_line(&self, line: &Line<P>, out: &mut [f32]) {
                 (**self).sample_line(line, out)
             }
-            fn sample_line_grad(&self, line: &Line<P>, out: &mut [Grad<P::G>]) {
+            fn sample_line_grad(&self, line: &Line<P>, out: &mut [ValueGrad<P::G>]) {
                 (**self).sample_line_grad(line, out)
             }
             fn sample_points(&self, points: &[P], out: &mut [f32]) {
                 (**self).sample_points(points, out)
             }
-            fn sample_points_grad(&self, points: &[P], out: &mut [Grad<P::G>]) {
+            fn sample_points_grad(&self, points: &[P], out: &mut [ValueGrad<P::G>]) {
                 (**self).sample_points_grad(points, out)
             }
         }
@@ -321,8 +321,8 @@ mod tests {
         let mut out = [0.0; 2];
         f.sample_points(&pts, &mut out);
         assert_eq!(out, [-2.0, -1.5]);
-        let mut g = [Grad3::default(); 2];
-        fn through<F: Field<DVec3>>(f: F, p: &[DVec3], g: &mut [Grad3]) {
+        let mut g = [ValueGrad3::default(); 2];
+        fn through<F: Field<DVec3>>(f: F, p: &[DVec3], g: &mut [ValueGrad3]) {
             f.sample_points_grad(p, g);
         }
         through(&f, &pts, &mut g);

@@ -5,7 +5,7 @@
 
 use super::params::FractalKind;
 use super::sum::{ping_pong, Acc, Fractal, Octave};
-use crate::field::{Grad, GradVec, Line, Point};
+use crate::field::{GradVec, Line, Point, ValueGrad};
 
 impl<N> Fractal<N> {
     /// The octave lines of `line` (`point(i) * f_i + offset_i`), when every
@@ -66,9 +66,9 @@ impl<N> Fractal<N> {
     pub(super) fn sum_line_grad<P: Point>(
         &self,
         line: &Line<P>,
-        out: &mut [Grad<P::G>],
-        by_line: impl Fn(&N, &Line<P>, &mut [Grad<P::G>]),
-        by_points: impl Fn(&N, &[P], &mut [Grad<P::G>]),
+        out: &mut [ValueGrad<P::G>],
+        by_line: impl Fn(&N, &Line<P>, &mut [ValueGrad<P::G>]),
+        by_points: impl Fn(&N, &[P], &mut [ValueGrad<P::G>]),
     ) {
         let Some(lines) = self.octave_lines(line) else {
             let points: Vec<P> = (0..out.len()).map(|i| line.point(i)).collect();
@@ -89,8 +89,8 @@ impl<N> Fractal<N> {
     pub(super) fn sum_points_grad<P: Point>(
         &self,
         points: &[P],
-        out: &mut [Grad<P::G>],
-        by_points: impl Fn(&N, &[P], &mut [Grad<P::G>]),
+        out: &mut [ValueGrad<P::G>],
+        by_points: impl Fn(&N, &[P], &mut [ValueGrad<P::G>]),
     ) {
         let n = out.len().min(points.len());
         let mut q = Vec::with_capacity(n);
@@ -106,7 +106,7 @@ impl<N> Fractal<N> {
         // (Points are not monotone: zero the non-finite ones explicitly.)
         for (o, p) in out.iter_mut().zip(points) {
             if !p.is_finite() {
-                *o = Grad::default();
+                *o = ValueGrad::default();
             }
         }
     }
@@ -203,8 +203,8 @@ impl<N> Fractal<N> {
     /// non-finite row point) are 0 with a zero gradient, as per point.
     fn sum_grad_rows<G: GradVec>(
         &self,
-        out: &mut [Grad<G>],
-        mut octave_row: impl FnMut(&Octave<N>, &mut [Grad<G>]),
+        out: &mut [ValueGrad<G>],
+        mut octave_row: impl FnMut(&Octave<N>, &mut [ValueGrad<G>]),
         finite: impl Fn(usize) -> bool,
     ) {
         // `out` holds each octave's row; the states start at 0 (`combine`)
@@ -214,7 +214,7 @@ impl<N> Fractal<N> {
             octave_row(oct, out);
             // `combine` with every octave kept: weight 1, mean term 0.
             let f = oct.freq as f32;
-            let add = |a: &mut Acc<G>, r: &Grad<G>| {
+            let add = |a: &mut Acc<G>, r: &ValueGrad<G>| {
                 let (n, dn) = (r.value, r.grad);
                 self.add_octave(i, oct, 1.0, 0.0, n, dn * f, a);
             };
@@ -237,9 +237,9 @@ impl<N> Fractal<N> {
         let check = n > 0 && !(finite(0) && finite(n - 1));
         for (k, (o, a)) in out.iter_mut().zip(&acc).enumerate() {
             *o = if !check || finite(k) {
-                Grad::new(a.sum * self.norm, a.grad * self.norm)
+                ValueGrad::new(a.sum * self.norm, a.grad * self.norm)
             } else {
-                Grad::default()
+                ValueGrad::default()
             };
         }
     }

@@ -56,7 +56,7 @@
 
 use super::params::{FractalKind, FractalParams, Offsets};
 use super::FractalError;
-use crate::field::{Field, Grad, GradVec, Line, Point, Reseed};
+use crate::field::{Field, GradVec, Line, Point, Reseed, ValueGrad};
 use crate::hash::lowbias32 as hash32;
 use crate::seed::Seed;
 use glam::DVec4;
@@ -372,12 +372,12 @@ impl<N> Fractal<N> {
     }
 
     /// Value (and gradient when `want_grad`) at `p` with `keep` octaves.
-    fn eval<P: Point>(&self, p: P, keep: f64, want_grad: bool) -> Grad<P::G>
+    fn eval<P: Point>(&self, p: P, keep: f64, want_grad: bool) -> ValueGrad<P::G>
     where
         N: Field<P>,
     {
         if !p.is_finite() {
-            return Grad::constant(0.0);
+            return ValueGrad::constant(0.0);
         }
         let mean = if keep < f64::from(self.params.octaves) {
             *self
@@ -395,7 +395,7 @@ impl<N> Fractal<N> {
                 (o.noise.sample64(q), P::G::default())
             }
         });
-        Grad::new(v, g)
+        ValueGrad::new(v, g)
     }
 
     /// The value at `p`, keeping only the octaves a filter of `width` domain
@@ -412,7 +412,7 @@ impl<N> Fractal<N> {
     /// Value and gradient at `p` with the octave limit of
     /// [`Fractal::sample_filtered`].
     #[must_use]
-    pub fn sample_grad_filtered<P: Point>(&self, p: P, width: f64) -> Grad<P::G>
+    pub fn sample_grad_filtered<P: Point>(&self, p: P, width: f64) -> ValueGrad<P::G>
     where
         N: Field<P>,
     {
@@ -427,10 +427,10 @@ impl<P: Point, N: Field<P> + Reseed> Field<P> for Fractal<N> {
     fn sample64(&self, p: P) -> f32 {
         self.eval(p, f64::from(self.params.octaves), false).value
     }
-    fn sample_grad(&self, p: P::F32) -> Grad<P::G> {
+    fn sample_grad(&self, p: P::F32) -> ValueGrad<P::G> {
         self.sample_grad64(P::from_f32(p))
     }
-    fn sample_grad64(&self, p: P) -> Grad<P::G> {
+    fn sample_grad64(&self, p: P) -> ValueGrad<P::G> {
         self.eval(p, f64::from(self.params.octaves), true)
     }
     fn has_analytic_gradient(&self) -> bool {
@@ -448,7 +448,7 @@ impl<P: Point, N: Field<P> + Reseed> Field<P> for Fractal<N> {
             |n, q, row| n.sample_points(q, row),
         );
     }
-    fn sample_line_grad(&self, line: &Line<P>, out: &mut [Grad<P::G>]) {
+    fn sample_line_grad(&self, line: &Line<P>, out: &mut [ValueGrad<P::G>]) {
         self.sum_line_grad(
             line,
             out,
@@ -459,7 +459,7 @@ impl<P: Point, N: Field<P> + Reseed> Field<P> for Fractal<N> {
     fn sample_points(&self, points: &[P], out: &mut [f32]) {
         self.sum_points(points, out, |n, q, row| n.sample_points(q, row));
     }
-    fn sample_points_grad(&self, points: &[P], out: &mut [Grad<P::G>]) {
+    fn sample_points_grad(&self, points: &[P], out: &mut [ValueGrad<P::G>]) {
         self.sum_points_grad(points, out, |n, q, row| n.sample_points_grad(q, row));
     }
 }
@@ -469,7 +469,7 @@ pub(crate) mod test_field {
     //! A smooth, seedable, optionally periodic test noise in `[-1, 1]`:
     //! a mean of sines of the lattice-wrapped coordinate.
     use super::*;
-    use crate::field::{Field, Grad2, Grad3, Reseed};
+    use crate::field::{Field, Reseed, ValueGrad2, ValueGrad3};
     use crate::lattice::Cell;
     use glam::{DVec2, DVec3, Vec2, Vec3};
     use std::f64::consts::TAU;
@@ -537,14 +537,14 @@ pub(crate) mod test_field {
         fn sample64(&self, p: DVec2) -> f32 {
             Field::<DVec2>::sample_grad64(self, p).value
         }
-        fn sample_grad64(&self, p: DVec2) -> Grad2 {
+        fn sample_grad64(&self, p: DVec2) -> ValueGrad2 {
             let c = Cell::from_f64(p.to_array());
             let (v, g) = self.eval(
                 self.wrap(c.cell[0], c.frac[0]),
                 self.wrap(c.cell[1], c.frac[1]),
                 0.0,
             );
-            Grad2::new(v, g.truncate().as_vec2())
+            ValueGrad2::new(v, g.truncate().as_vec2())
         }
         fn has_analytic_gradient(&self) -> bool {
             true
@@ -558,14 +558,14 @@ pub(crate) mod test_field {
         fn sample64(&self, p: DVec3) -> f32 {
             Field::<DVec3>::sample_grad64(self, p).value
         }
-        fn sample_grad64(&self, p: DVec3) -> Grad3 {
+        fn sample_grad64(&self, p: DVec3) -> ValueGrad3 {
             let c = Cell::from_f64(p.to_array());
             let (v, g) = self.eval(
                 self.wrap(c.cell[0], c.frac[0]),
                 self.wrap(c.cell[1], c.frac[1]),
                 self.wrap(c.cell[2], c.frac[2]),
             );
-            Grad3::new(v, g.as_vec3())
+            ValueGrad3::new(v, g.as_vec3())
         }
         fn has_analytic_gradient(&self) -> bool {
             true
@@ -577,7 +577,7 @@ pub(crate) mod test_field {
 mod tests {
     use super::test_field::Sines;
     use super::*;
-    use crate::field::Grad2;
+    use crate::field::ValueGrad2;
     use glam::{DVec2, DVec3, Vec2, Vec3};
 
     fn sines(period: u32) -> Sines {
@@ -847,7 +847,10 @@ mod tests {
                 DVec2::new(0.0, f64::NEG_INFINITY),
             ] {
                 assert_eq!(Field::<DVec2>::sample64(&f, p), 0.0);
-                assert_eq!(Field::<DVec2>::sample_grad64(&f, p), Grad2::constant(0.0));
+                assert_eq!(
+                    Field::<DVec2>::sample_grad64(&f, p),
+                    ValueGrad2::constant(0.0)
+                );
                 assert_eq!(f.sample_filtered(p, 0.1), 0.0);
             }
             assert_eq!(Field::<DVec3>::sample64(&f, DVec3::NAN), 0.0);
@@ -1146,7 +1149,7 @@ mod tests {
         use proptest::prelude::*;
 
         /// The value's and the gradient's bits.
-        fn bits<G: GradVec>(g: &Grad<G>) -> Vec<u32> {
+        fn bits<G: GradVec>(g: &ValueGrad<G>) -> Vec<u32> {
             std::iter::once(g.value.to_bits())
                 .chain((0..G::DIM).map(|k| g.grad.axis(k).to_bits()))
                 .collect()
@@ -1181,7 +1184,7 @@ mod tests {
             line: Line<P>,
             n: usize,
         ) {
-            let nan = Grad::new(f32::NAN, P::G::from_fn(|_| f32::NAN));
+            let nan = ValueGrad::new(f32::NAN, P::G::from_fn(|_| f32::NAN));
             let want: Vec<_> = (0..n)
                 .map(|i| bits(&f.sample_grad64(line.point(i))))
                 .collect();
@@ -1371,7 +1374,7 @@ mod tests {
             for kind in KINDS {
                 let f = presets::perlin2(Seed(8), FractalParams::new(kind, 4)).unwrap();
                 let (o, dx, n) = (DVec2::new(-2.3, 1.7), 0.021, 300);
-                let mut g = vec![Grad2::default(); n];
+                let mut g = vec![ValueGrad2::default(); n];
                 let step = DVec2::new(dx, 0.0);
                 f.sample_line_grad(&Line::new(o, step), &mut g);
                 let (mut lo, mut hi) = (vec![0.0; n], vec![0.0; n]);

@@ -6,7 +6,7 @@
 use super::perlin::gradient_tests::maximise;
 use super::testutil::{check_continuous_run, check_derivative, check_range, pearson};
 use super::*;
-use crate::field::{Field, Grad, Line, Reseed};
+use crate::field::{Field, Line, Reseed, ValueGrad};
 use crate::fractal::{Fractal, FractalParams};
 use crate::interp::Interp;
 use crate::kernel::gradient::{
@@ -317,7 +317,7 @@ proptest! {
         ];
         for f in &fields {
             let mut v = vec![0.0; pts.len()];
-            let mut g = vec![Grad::<Vec4>::default(); pts.len()];
+            let mut g = vec![ValueGrad::<Vec4>::default(); pts.len()];
             f.sample_points(&pts, &mut v);
             f.sample_points_grad(&pts, &mut g);
             for (i, p) in pts.iter().enumerate() {
@@ -368,7 +368,7 @@ proptest! {
         let line = Line::along_x(DVec4::new(x0, 0.25, -0.5, w), dx);
         let mut out = vec![f32::NAN; n];
         f.sample_line(&line, &mut out);
-        let mut g = vec![Grad::<Vec4>::default(); n];
+        let mut g = vec![ValueGrad::<Vec4>::default(); n];
         f.sample_line_grad(&line, &mut g);
         for i in 0..n {
             let p = line.point(i);

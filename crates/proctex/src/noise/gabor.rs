@@ -31,7 +31,7 @@
 //! [`SPARSE_STD`] = 1/3 for every parameter set. No tight bound; see
 //! [`GaborNoise2::bound`]. Analytic gradient. NaN/infinite input gives 0.
 
-use crate::field::{Field, Grad2, Line, Reseed};
+use crate::field::{Field, Line, Reseed, ValueGrad2};
 use crate::hash::{hash_cell, CellRng};
 use crate::kernel::node;
 use crate::lattice::{Cell, Period};
@@ -305,11 +305,11 @@ impl GaborNoise2 {
 
     /// Values and gradients at `point(i)`, the impulses cached along the
     /// points.
-    fn fill_points_grad(&self, point: impl Fn(usize) -> DVec2, out: &mut [Grad2]) {
+    fn fill_points_grad(&self, point: impl Fn(usize) -> DVec2, out: &mut [ValueGrad2]) {
         let mut src = Cached::new(self.draw());
         for (i, o) in out.iter_mut().enumerate() {
             let (v, g) = self.eval_with::<true>(point(i), &mut src);
-            *o = Grad2::new(v, g * self.inv_radius as f32);
+            *o = ValueGrad2::new(v, g * self.inv_radius as f32);
         }
     }
 }
@@ -352,12 +352,12 @@ impl Field<DVec2> for GaborNoise2 {
     fn sample64(&self, p: DVec2) -> f32 {
         self.eval(p).0
     }
-    fn sample_grad(&self, p: Vec2) -> Grad2 {
+    fn sample_grad(&self, p: Vec2) -> ValueGrad2 {
         self.sample_grad64(p.as_dvec2())
     }
-    fn sample_grad64(&self, p: DVec2) -> Grad2 {
+    fn sample_grad64(&self, p: DVec2) -> ValueGrad2 {
         let (v, g) = self.eval(p);
-        Grad2::new(v, g * self.inv_radius as f32)
+        ValueGrad2::new(v, g * self.inv_radius as f32)
     }
     fn has_analytic_gradient(&self) -> bool {
         true
@@ -365,14 +365,14 @@ impl Field<DVec2> for GaborNoise2 {
     fn sample_line(&self, line: &Line<DVec2>, out: &mut [f32]) {
         self.fill_points(|i| line.point(i), out);
     }
-    fn sample_line_grad(&self, line: &Line<DVec2>, out: &mut [Grad2]) {
+    fn sample_line_grad(&self, line: &Line<DVec2>, out: &mut [ValueGrad2]) {
         self.fill_points_grad(|i| line.point(i), out);
     }
     fn sample_points(&self, points: &[DVec2], out: &mut [f32]) {
         let n = out.len().min(points.len());
         self.fill_points(|i| points[i], &mut out[..n]);
     }
-    fn sample_points_grad(&self, points: &[DVec2], out: &mut [Grad2]) {
+    fn sample_points_grad(&self, points: &[DVec2], out: &mut [ValueGrad2]) {
         let n = out.len().min(points.len());
         self.fill_points_grad(|i| points[i], &mut out[..n]);
     }
@@ -410,7 +410,7 @@ mod tests {
                     let mut aff = vec![0.0; 100];
                     let (k, off) = (2.3, DVec2::new(0.25, -5.0));
                     n.sample_line(&Line::along_x(o, dx).then_affine(k, off).unwrap(), &mut aff);
-                    let mut grad = vec![Grad2::constant(0.0); 100];
+                    let mut grad = vec![ValueGrad2::constant(0.0); 100];
                     n.sample_line_grad(&Line::along_x(o, dx), &mut grad);
                     for i in 0..100 {
                         assert_eq!(

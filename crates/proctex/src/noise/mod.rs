@@ -106,19 +106,21 @@ macro_rules! lattice_field {
             fn sample_grad(
                 &self,
                 p: <$crate::field::PointOf<D> as $crate::field::Point>::F32,
-            ) -> $crate::field::Grad<<$crate::field::PointOf<D> as $crate::field::Point>::G> {
+            ) -> $crate::field::ValueGrad<<$crate::field::PointOf<D> as $crate::field::Point>::G>
+            {
                 let (v, g) =
                     $crate::simd::points::one32::<D, true>(&self.kernel, $crate::field::arr32(p));
-                $crate::field::Grad::new(v, $crate::field::GradVec::from_fn(|a| g[a]))
+                $crate::field::ValueGrad::new(v, $crate::field::GradVec::from_fn(|a| g[a]))
             }
             #[inline]
             fn sample_grad64(
                 &self,
                 p: $crate::field::PointOf<D>,
-            ) -> $crate::field::Grad<<$crate::field::PointOf<D> as $crate::field::Point>::G> {
+            ) -> $crate::field::ValueGrad<<$crate::field::PointOf<D> as $crate::field::Point>::G>
+            {
                 let (v, g) =
                     $crate::simd::points::one64::<D, true>(&self.kernel, $crate::field::arr(p));
-                $crate::field::Grad::new(v, $crate::field::GradVec::from_fn(|a| g[a]))
+                $crate::field::ValueGrad::new(v, $crate::field::GradVec::from_fn(|a| g[a]))
             }
             fn has_analytic_gradient(&self) -> bool {
                 true
@@ -133,7 +135,7 @@ macro_rules! lattice_field {
             fn sample_line_grad(
                 &self,
                 line: &$crate::field::Line<$crate::field::PointOf<D>>,
-                out: &mut [$crate::field::Grad<
+                out: &mut [$crate::field::ValueGrad<
                     <$crate::field::PointOf<D> as $crate::field::Point>::G,
                 >],
             ) {
@@ -145,7 +147,7 @@ macro_rules! lattice_field {
             fn sample_points_grad(
                 &self,
                 points: &[$crate::field::PointOf<D>],
-                out: &mut [$crate::field::Grad<
+                out: &mut [$crate::field::ValueGrad<
                     <$crate::field::PointOf<D> as $crate::field::Point>::G,
                 >],
             ) {

@@ -214,17 +214,19 @@ macro_rules! simplex_field {
             fn sample_grad(
                 &self,
                 p: <$crate::field::PointOf<D> as $crate::field::Point>::F32,
-            ) -> $crate::field::Grad<<$crate::field::PointOf<D> as $crate::field::Point>::G> {
+            ) -> $crate::field::ValueGrad<<$crate::field::PointOf<D> as $crate::field::Point>::G>
+            {
                 let (v, g) = self.kernel.grad32($crate::field::arr32(p));
-                $crate::field::Grad::new(v, $crate::field::GradVec::from_fn(|a| g[a]))
+                $crate::field::ValueGrad::new(v, $crate::field::GradVec::from_fn(|a| g[a]))
             }
             #[inline]
             fn sample_grad64(
                 &self,
                 p: $crate::field::PointOf<D>,
-            ) -> $crate::field::Grad<<$crate::field::PointOf<D> as $crate::field::Point>::G> {
+            ) -> $crate::field::ValueGrad<<$crate::field::PointOf<D> as $crate::field::Point>::G>
+            {
                 let (v, g) = self.kernel.grad64($crate::field::arr(p));
-                $crate::field::Grad::new(v, $crate::field::GradVec::from_fn(|a| g[a]))
+                $crate::field::ValueGrad::new(v, $crate::field::GradVec::from_fn(|a| g[a]))
             }
             fn has_analytic_gradient(&self) -> bool {
                 true
@@ -244,7 +246,7 @@ macro_rules! simplex_field {
             fn sample_line_grad(
                 &self,
                 line: &$crate::field::Line<$crate::field::PointOf<D>>,
-                out: &mut [$crate::field::Grad<
+                out: &mut [$crate::field::ValueGrad<
                     <$crate::field::PointOf<D> as $crate::field::Point>::G,
                 >],
             ) {
@@ -255,8 +257,10 @@ macro_rules! simplex_field {
                     &line.to_d(),
                     n,
                     &mut |i, v, g: [f32; D]| {
-                        out[i] =
-                            $crate::field::Grad::new(v, $crate::field::GradVec::from_fn(|a| g[a]));
+                        out[i] = $crate::field::ValueGrad::new(
+                            v,
+                            $crate::field::GradVec::from_fn(|a| g[a]),
+                        );
                     },
                 );
             }

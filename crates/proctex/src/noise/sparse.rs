@@ -59,7 +59,7 @@
 //! # Non-finite input
 //! A NaN or infinite coordinate gives value 0 and gradient 0.
 
-use crate::field::{arr, Dim, Dims, Field, Grad, GradVec, Line, Point, PointOf, Reseed};
+use crate::field::{arr, Dim, Dims, Field, GradVec, Line, Point, PointOf, Reseed, ValueGrad};
 use crate::hash::{hash_cell, CellRng};
 use crate::kernel::node;
 use crate::lattice::{Cell, Period};
@@ -565,11 +565,15 @@ impl<const D: usize> SparseNoise<D> {
 
     /// `out[i] = (value, gradient) at point(i)`, with the impulses cached
     /// along the points.
-    fn fill_points_grad<G: GradVec>(&self, point: impl Fn(usize) -> [f64; D], out: &mut [Grad<G>]) {
+    fn fill_points_grad<G: GradVec>(
+        &self,
+        point: impl Fn(usize) -> [f64; D],
+        out: &mut [ValueGrad<G>],
+    ) {
         let mut src = Cached::new(self.draw());
         for (i, o) in out.iter_mut().enumerate() {
             let (v, g) = self.grad_with(point(i), &mut src);
-            *o = Grad::new(v, G::from_fn(|a| g[a]));
+            *o = ValueGrad::new(v, G::from_fn(|a| g[a]));
         }
     }
 }
@@ -584,12 +588,12 @@ where
     fn sample64(&self, p: PointOf<D>) -> f32 {
         self.eval_with::<false>(arr(p), &mut self.draw()).0
     }
-    fn sample_grad(&self, p: <PointOf<D> as Point>::F32) -> Grad<<PointOf<D> as Point>::G> {
+    fn sample_grad(&self, p: <PointOf<D> as Point>::F32) -> ValueGrad<<PointOf<D> as Point>::G> {
         self.sample_grad64(PointOf::<D>::from_f32(p))
     }
-    fn sample_grad64(&self, p: PointOf<D>) -> Grad<<PointOf<D> as Point>::G> {
+    fn sample_grad64(&self, p: PointOf<D>) -> ValueGrad<<PointOf<D> as Point>::G> {
         let (v, g) = self.grad_with(arr(p), &mut self.draw());
-        Grad::new(v, GradVec::from_fn(|a| g[a]))
+        ValueGrad::new(v, GradVec::from_fn(|a| g[a]))
     }
     fn has_analytic_gradient(&self) -> bool {
         true
@@ -601,7 +605,7 @@ where
     fn sample_line_grad(
         &self,
         line: &Line<PointOf<D>>,
-        out: &mut [Grad<<PointOf<D> as Point>::G>],
+        out: &mut [ValueGrad<<PointOf<D> as Point>::G>],
     ) {
         let l = line.to_d::<D>();
         self.fill_points_grad(|i| l.point(i), out);
@@ -613,7 +617,7 @@ where
     fn sample_points_grad(
         &self,
         points: &[PointOf<D>],
-        out: &mut [Grad<<PointOf<D> as Point>::G>],
+        out: &mut [ValueGrad<<PointOf<D> as Point>::G>],
     ) {
         let n = out.len().min(points.len());
         self.fill_points_grad(|i| arr(points[i]), &mut out[..n]);
@@ -632,7 +636,7 @@ impl<const D: usize> Reseed for SparseNoise<D> {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::field::{Grad2, Grad3};
+    use crate::field::{ValueGrad2, ValueGrad3};
     use glam::{DVec2, DVec3, Vec2};
 
     fn noise2(density: f32, eval: KernelEval) -> SparseNoise2 {
@@ -873,7 +877,7 @@ pub(crate) mod tests {
                     let mut aff = vec![0.0; 150];
                     let (k, off) = (1.7, DVec2::new(-0.4, 9.1));
                     n.sample_line(&Line::along_x(o, dx).then_affine(k, off).unwrap(), &mut aff);
-                    let mut grad = vec![Grad2::constant(0.0); 150];
+                    let mut grad = vec![ValueGrad2::constant(0.0); 150];
                     n.sample_line_grad(&Line::along_x(o, dx), &mut grad);
                     for i in 0..150 {
                         assert_eq!(
@@ -916,7 +920,7 @@ pub(crate) mod tests {
                     let mut aff = vec![0.0; 120];
                     let (k, off) = (0.6, DVec3::new(3.0, -2.0, 0.5));
                     n.sample_line(&Line::new(o, step).then_affine(k, off).unwrap(), &mut aff);
-                    let mut grad = vec![Grad3::constant(0.0); 120];
+                    let mut grad = vec![ValueGrad3::constant(0.0); 120];
                     n.sample_line_grad(&Line::new(o, step), &mut grad);
                     for i in 0..120 {
                         assert_eq!(row[i].to_bits(), n.sample64(pt(i)).to_bits());
@@ -1012,7 +1016,7 @@ pub(crate) mod tests {
         assert_eq!(n.sample64(DVec2::new(f64::NAN, 1.0)), 0.0);
         assert_eq!(n.sample(Vec2::new(f32::INFINITY, 1.0)), 0.0);
         let g = n.sample_grad64(DVec2::new(1.0, f64::NEG_INFINITY));
-        assert_eq!(g, Grad2::constant(0.0));
+        assert_eq!(g, ValueGrad2::constant(0.0));
         // Full detail at 1e9: small steps change the value continuously.
         let base = DVec2::new(1e9, -1e9);
         let mut prev = n.sample64(base);

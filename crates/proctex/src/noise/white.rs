@@ -30,7 +30,7 @@
 //! Non-finite input (after scaling) returns `0` with zero gradient.
 
 use super::{check_frequency, lattice_field, NoiseError};
-use crate::field::{arr, arr32, Dim, Dims, Field, Grad, GradVec, Point, PointOf, Reseed};
+use crate::field::{arr, arr32, Dim, Dims, Field, GradVec, Point, PointOf, Reseed, ValueGrad};
 use crate::hash::CellRng;
 use crate::kernel::{node, Kind, Lattice};
 use crate::lattice::{Cell, Period};
@@ -243,11 +243,11 @@ where
         }
         self.eval_grad(Cell::from_f64(q).cell, [0.0; D]).0
     }
-    fn sample_grad64(&self, p: PointOf<D>) -> Grad<<PointOf<D> as Point>::G> {
-        Grad::new(self.sample64(p), GradVec::from_fn(|_| 0.0))
+    fn sample_grad64(&self, p: PointOf<D>) -> ValueGrad<<PointOf<D> as Point>::G> {
+        ValueGrad::new(self.sample64(p), GradVec::from_fn(|_| 0.0))
     }
-    fn sample_grad(&self, p: <PointOf<D> as Point>::F32) -> Grad<<PointOf<D> as Point>::G> {
-        Grad::new(self.sample(p), GradVec::from_fn(|_| 0.0))
+    fn sample_grad(&self, p: <PointOf<D> as Point>::F32) -> ValueGrad<<PointOf<D> as Point>::G> {
+        ValueGrad::new(self.sample(p), GradVec::from_fn(|_| 0.0))
     }
     fn has_analytic_gradient(&self) -> bool {
         true

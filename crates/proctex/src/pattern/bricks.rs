@@ -2,7 +2,7 @@
 
 use super::stripes::SquareWave;
 use super::PatternError;
-use crate::field::{Field, Grad2};
+use crate::field::{Field, ValueGrad2};
 use crate::param::{End, Range};
 use glam::{DVec2, Vec2};
 
@@ -76,12 +76,12 @@ impl Field<DVec2> for Bricks {
     fn sample64(&self, p: DVec2) -> f32 {
         self.sample_grad64(p).value
     }
-    fn sample_grad(&self, p: Vec2) -> Grad2 {
+    fn sample_grad(&self, p: Vec2) -> ValueGrad2 {
         self.sample_grad64(p.as_dvec2())
     }
-    fn sample_grad64(&self, p: DVec2) -> Grad2 {
+    fn sample_grad64(&self, p: DVec2) -> ValueGrad2 {
         if !p.is_finite() {
-            return Grad2::constant(0.0);
+            return ValueGrad2::constant(0.0);
         }
         let v = p.y / self.size.y;
         let row = v.floor();
@@ -93,7 +93,7 @@ impl Field<DVec2> for Bricks {
             f64::from(dsx) / self.size.x * f64::from(sy),
             f64::from(sx) * f64::from(dsy) / self.size.y,
         );
-        Grad2::new(sx * sy, g.as_vec2())
+        ValueGrad2::new(sx * sy, g.as_vec2())
     }
     fn has_analytic_gradient(&self) -> bool {
         true

@@ -2,7 +2,7 @@
 
 use super::stripes::SquareWave;
 use super::PatternError;
-use crate::field::{Field, Grad2, Grad3};
+use crate::field::{Field, ValueGrad2, ValueGrad3};
 use crate::param::Range;
 use glam::{DVec2, DVec3, Vec2, Vec3};
 
@@ -132,16 +132,16 @@ impl Field<DVec2> for Checker {
     fn sample64(&self, p: DVec2) -> f32 {
         Field::<DVec2>::sample_grad64(self, p).value
     }
-    fn sample_grad(&self, p: Vec2) -> Grad2 {
+    fn sample_grad(&self, p: Vec2) -> ValueGrad2 {
         Field::<DVec2>::sample_grad64(self, p.as_dvec2())
     }
-    fn sample_grad64(&self, p: DVec2) -> Grad2 {
+    fn sample_grad64(&self, p: DVec2) -> ValueGrad2 {
         if !p.is_finite() {
-            return Grad2::constant(0.0);
+            return ValueGrad2::constant(0.0);
         }
         let (a, b) = (self.odd(p.x), self.odd(p.y));
         let (v, da, db) = xor(a, b);
-        Grad2::new((1.0 - v) as f32, -DVec2::new(da * a.1, db * b.1).as_vec2())
+        ValueGrad2::new((1.0 - v) as f32, -DVec2::new(da * a.1, db * b.1).as_vec2())
     }
     fn has_analytic_gradient(&self) -> bool {
         true
@@ -155,18 +155,18 @@ impl Field<DVec3> for Checker {
     fn sample64(&self, p: DVec3) -> f32 {
         Field::<DVec3>::sample_grad64(self, p).value
     }
-    fn sample_grad(&self, p: Vec3) -> Grad3 {
+    fn sample_grad(&self, p: Vec3) -> ValueGrad3 {
         Field::<DVec3>::sample_grad64(self, p.as_dvec3())
     }
-    fn sample_grad64(&self, p: DVec3) -> Grad3 {
+    fn sample_grad64(&self, p: DVec3) -> ValueGrad3 {
         if !p.is_finite() {
-            return Grad3::constant(0.0);
+            return ValueGrad3::constant(0.0);
         }
         let (a, b, c) = (self.odd(p.x), self.odd(p.y), self.odd(p.z));
         let (ab, dab_a, dab_b) = xor(a, b);
         let (v, dv_ab, dv_c) = xor((ab, 0.0), c);
         let g = DVec3::new(dv_ab * dab_a * a.1, dv_ab * dab_b * b.1, dv_c * c.1);
-        Grad3::new((1.0 - v) as f32, (-g).as_vec3())
+        ValueGrad3::new((1.0 - v) as f32, (-g).as_vec3())
     }
     fn has_analytic_gradient(&self) -> bool {
         true

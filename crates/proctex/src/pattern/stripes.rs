@@ -1,7 +1,7 @@
 //! Regular stripes in 2D and 3D (lecture 6): a square wave along a direction.
 
 use super::PatternError;
-use crate::field::{Field, Grad2, Grad3};
+use crate::field::{Field, ValueGrad2, ValueGrad3};
 use crate::param::Range;
 use glam::{DVec2, DVec3, Vec2, Vec3};
 
@@ -136,12 +136,12 @@ impl Field<DVec3> for Stripes {
     fn sample64(&self, p: DVec3) -> f32 {
         self.eval(p).0
     }
-    fn sample_grad(&self, p: Vec3) -> Grad3 {
+    fn sample_grad(&self, p: Vec3) -> ValueGrad3 {
         Field::<DVec3>::sample_grad64(self, p.as_dvec3())
     }
-    fn sample_grad64(&self, p: DVec3) -> Grad3 {
+    fn sample_grad64(&self, p: DVec3) -> ValueGrad3 {
         let (v, g) = self.eval(p);
-        Grad3::new(v, g.as_vec3())
+        ValueGrad3::new(v, g.as_vec3())
     }
     fn has_analytic_gradient(&self) -> bool {
         true
@@ -155,12 +155,12 @@ impl Field<DVec2> for Stripes {
     fn sample64(&self, p: DVec2) -> f32 {
         self.eval(p.extend(0.0)).0
     }
-    fn sample_grad(&self, p: Vec2) -> Grad2 {
+    fn sample_grad(&self, p: Vec2) -> ValueGrad2 {
         Field::<DVec2>::sample_grad64(self, p.as_dvec2())
     }
-    fn sample_grad64(&self, p: DVec2) -> Grad2 {
+    fn sample_grad64(&self, p: DVec2) -> ValueGrad2 {
         let (v, g) = self.eval(p.extend(0.0));
-        Grad2::new(v, g.truncate().as_vec2())
+        ValueGrad2::new(v, g.truncate().as_vec2())
     }
     fn has_analytic_gradient(&self) -> bool {
         true

@@ -16,7 +16,7 @@ use super::plan::{self, with_scratch, Out, XKind};
 use super::taps::{Fixed, Weights};
 use super::value_rows::{self as vk, VRow};
 use super::{active, Level};
-use crate::field::{Grad, GradVec, LineD, Point};
+use crate::field::{GradVec, LineD, Point, ValueGrad};
 use crate::hash::{hash_cell, to_signed_unit, PY, PZ};
 use crate::interp::{self, Interp};
 use crate::kernel::gradient::{
@@ -37,7 +37,7 @@ pub(crate) fn line<const D: usize>(k: &Lattice<D>, line: &LineD<D>, out: &mut [f
 pub(crate) fn line_grad<const D: usize, G: GradVec>(
     k: &Lattice<D>,
     line: &LineD<D>,
-    out: &mut [Grad<G>],
+    out: &mut [ValueGrad<G>],
 ) {
     line_grad_at(k, active(), line, out);
 }
@@ -52,7 +52,7 @@ pub(crate) fn points<const D: usize, P: Point>(k: &Lattice<D>, points: &[P], out
 pub(crate) fn points_grad<const D: usize, P: Point>(
     k: &Lattice<D>,
     points: &[P],
-    out: &mut [Grad<P::G>],
+    out: &mut [ValueGrad<P::G>],
 ) {
     super::points::grads(k, points, out);
 }
@@ -84,14 +84,14 @@ pub(crate) fn line_grad_at<const D: usize, G: GradVec>(
     k: &Lattice<D>,
     level: Level,
     line: &LineD<D>,
-    out: &mut [Grad<G>],
+    out: &mut [ValueGrad<G>],
 ) {
     if kernels_apply(level, line) && grad_line(k, level, line, out) {
         return;
     }
     for (i, r) in out.iter_mut().enumerate() {
         let (v, g) = k.grad64(line.point(i));
-        *r = Grad::new(v, G::from_fn(|a| g[a]));
+        *r = ValueGrad::new(v, G::from_fn(|a| g[a]));
     }
 }
 
@@ -108,7 +108,7 @@ fn grad_line<const D: usize, G: GradVec>(
     k: &Lattice<D>,
     level: Level,
     line: &LineD<D>,
-    out: &mut [Grad<G>],
+    out: &mut [ValueGrad<G>],
 ) -> bool {
     let n = out.len();
     with_grad_buf((D + 1) * n, |buf| {
@@ -140,11 +140,11 @@ fn grad_line<const D: usize, G: GradVec>(
         let (gy, gz) = rest.split_at(n);
         if D == 2 {
             for (((r, &v), &x), &y) in out.iter_mut().zip(&*v).zip(gx).zip(gy) {
-                *r = Grad::new(v, G::from_fn(|a| if a == 0 { x } else { y }));
+                *r = ValueGrad::new(v, G::from_fn(|a| if a == 0 { x } else { y }));
             }
         } else {
             for ((((r, &v), &x), &y), &z) in out.iter_mut().zip(&*v).zip(gx).zip(gy).zip(gz) {
-                *r = Grad::new(v, G::from_fn(|a| [x, y, z][a]));
+                *r = ValueGrad::new(v, G::from_fn(|a| [x, y, z][a]));
             }
         }
         true
@@ -556,7 +556,7 @@ pub(crate) mod tests {
     use glam::{DVec2, DVec3, Vec2, Vec3};
     use proptest::prelude::*;
 
-    fn bits<G: GradVec>(v: &[Grad<G>]) -> Vec<Vec<u32>> {
+    fn bits<G: GradVec>(v: &[ValueGrad<G>]) -> Vec<Vec<u32>> {
         v.iter()
             .map(|g| {
                 std::iter::once(g.value.to_bits())
@@ -581,17 +581,17 @@ pub(crate) mod tests {
         let reference: Vec<u32> = (0..n)
             .map(|i| k.sample64(line.point(i)).to_bits())
             .collect();
-        let ref_g: Vec<Grad<G>> = (0..n)
+        let ref_g: Vec<ValueGrad<G>> = (0..n)
             .map(|i| {
                 let (v, g) = k.grad64(line.point(i));
-                Grad::new(v, G::from_fn(|a| g[a]))
+                ValueGrad::new(v, G::from_fn(|a| g[a]))
             })
             .collect();
         for level in crate::simd::tested_levels() {
             let mut out = vec![f32::NAN; n];
             line_at(k, level, line, &mut out);
             assert_eq!(fbits(&out), reference, "{level:?} values");
-            let mut g = vec![Grad::<G>::default(); n];
+            let mut g = vec![ValueGrad::<G>::default(); n];
             line_grad_at(k, level, line, &mut g);
             assert_eq!(bits(&g), bits(&ref_g), "{level:?} gradients");
         }
@@ -760,7 +760,7 @@ pub(crate) mod tests {
             f3.sample_line(&l3, &mut out);
             let want: Vec<u32> = (0..n).map(|i| f3.sample64(l3.point(i)).to_bits()).collect();
             prop_assert_eq!(fbits(&out), want);
-            let mut g = vec![Grad::<Vec2>::default(); n];
+            let mut g = vec![ValueGrad::<Vec2>::default(); n];
             f2.sample_line_grad(&l2, &mut g);
             let want: Vec<_> = (0..n).map(|i| f2.sample_grad64(l2.point(i))).collect();
             prop_assert_eq!(bits(&g), bits(&want));

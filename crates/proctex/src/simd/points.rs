@@ -43,7 +43,7 @@
 use super::backend::SPLIT_LIMIT;
 use super::lecture_nodes::{lecture_nodes, Nodes, NODES};
 use super::{active, multiversion, Level};
-use crate::field::{Grad, GradVec, Point};
+use crate::field::{GradVec, Point, ValueGrad};
 use crate::hash::{lowbias32, to_signed_unit, AXIS_MUL};
 use crate::interp::{self, Interp};
 use crate::kernel::gradient::{lecture_weights, MAX_TRIES};
@@ -71,7 +71,7 @@ pub(crate) fn values<const D: usize, P: Point>(k: &Lattice<D>, points: &[P], out
 pub(crate) fn grads<const D: usize, P: Point>(
     k: &Lattice<D>,
     points: &[P],
-    out: &mut [Grad<P::G>],
+    out: &mut [ValueGrad<P::G>],
 ) {
     grads_at(active(), k, points, out);
 }
@@ -83,7 +83,7 @@ multiversion! {
 
 multiversion! {
     /// [`grads`] at `level`.
-    pub(crate) fn grads_at[const D: usize, P: Point] = grads_imp(k: &Lattice<D>, points: &[P], out: &mut [Grad<P::G>])
+    pub(crate) fn grads_at[const D: usize, P: Point] = grads_imp(k: &Lattice<D>, points: &[P], out: &mut [ValueGrad<P::G>])
 }
 
 #[inline(always)]
@@ -92,9 +92,9 @@ fn values_imp<const D: usize, P: Point>(k: &Lattice<D>, points: &[P], out: &mut 
 }
 
 #[inline(always)]
-fn grads_imp<const D: usize, P: Point>(k: &Lattice<D>, points: &[P], out: &mut [Grad<P::G>]) {
+fn grads_imp<const D: usize, P: Point>(k: &Lattice<D>, points: &[P], out: &mut [ValueGrad<P::G>]) {
     chunks::<D, true, P>(k, points, |i, v, g| {
-        out[i] = Grad::new(v, P::G::from_fn(|a| g[a]));
+        out[i] = ValueGrad::new(v, P::G::from_fn(|a| g[a]));
     });
 }
 
@@ -836,7 +836,7 @@ fn value_core<const D: usize, const T: usize, const L: usize, const G: bool>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::field::{Field, Grad};
+    use crate::field::{Field, ValueGrad};
     use crate::fractal::{Fractal, FractalParams};
     use crate::noise::{
         ImprovedParams, ImprovedPerlin, Perlin, PerlinParams, ValueNoise, ValueParams, WhiteNoise,
@@ -847,7 +847,7 @@ mod tests {
     use glam::{DVec2, DVec3, DVec4};
     use proptest::prelude::*;
 
-    fn gbits<G: GradVec>(g: &Grad<G>) -> Vec<u32> {
+    fn gbits<G: GradVec>(g: &ValueGrad<G>) -> Vec<u32> {
         std::iter::once(g.value.to_bits())
             .chain((0..G::DIM).map(|a| g.grad.axis(a).to_bits()))
             .collect()
@@ -862,7 +862,7 @@ mod tests {
             .iter()
             .map(|p| {
                 let (v, g) = k.grad64(arr(p));
-                gbits(&Grad::new(v, P::G::from_fn(|a| g[a])))
+                gbits(&ValueGrad::new(v, P::G::from_fn(|a| g[a])))
             })
             .collect();
         // The one-lane entries (`sample64`, `sample_grad64`, and the f32
@@ -870,7 +870,7 @@ mod tests {
         for (p, (wv, wg)) in pts.iter().zip(want_v.iter().zip(&want_g)) {
             let (v, g) = one64::<D, true>(k, arr(p));
             assert_eq!(
-                gbits(&Grad::new(v, P::G::from_fn(|a| g[a]))),
+                gbits(&ValueGrad::new(v, P::G::from_fn(|a| g[a]))),
                 *wg,
                 "one64 {p:?}"
             );
@@ -912,7 +912,7 @@ mod tests {
             values_at(level, k, pts, &mut out);
             let got: Vec<u32> = out.iter().map(|x| x.to_bits()).collect();
             assert_eq!(got, want_v, "{level:?} values of {:?}", k.kind);
-            let mut g = vec![Grad::<P::G>::default(); pts.len()];
+            let mut g = vec![ValueGrad::<P::G>::default(); pts.len()];
             grads_at(level, k, pts, &mut g);
             let got: Vec<Vec<u32>> = g.iter().map(gbits).collect();
             assert_eq!(got, want_g, "{level:?} gradients of {:?}", k.kind);
@@ -1032,7 +1032,7 @@ mod tests {
             for (o, p) in out.iter().zip(&p3) {
                 prop_assert_eq!(o.to_bits(), f3.sample64(*p).to_bits());
             }
-            let mut g = vec![Grad::default(); raw.len()];
+            let mut g = vec![ValueGrad::default(); raw.len()];
             f2.sample_points_grad(&p2, &mut g);
             for (o, p) in g.iter().zip(&p2) {
                 prop_assert_eq!(gbits(o), gbits(&f2.sample_grad64(*p)));

@@ -3,7 +3,7 @@
 //! plane (marble).
 
 use super::SolidError;
-use crate::field::{Field, Grad3};
+use crate::field::{Field, ValueGrad3};
 use glam::{DVec3, Vec3};
 
 /// Distance from a line (the trunk axis of wood): `D(p) = |p - a - ((p - a) . d) d|`.
@@ -73,12 +73,12 @@ impl Field<DVec3> for AxisDistance {
     fn sample64(&self, p: DVec3) -> f32 {
         self.eval(p).0 as f32
     }
-    fn sample_grad(&self, p: Vec3) -> Grad3 {
+    fn sample_grad(&self, p: Vec3) -> ValueGrad3 {
         self.sample_grad64(p.as_dvec3())
     }
-    fn sample_grad64(&self, p: DVec3) -> Grad3 {
+    fn sample_grad64(&self, p: DVec3) -> ValueGrad3 {
         let (d, g) = self.eval(p);
-        Grad3::new(d as f32, g.as_vec3())
+        ValueGrad3::new(d as f32, g.as_vec3())
     }
     fn has_analytic_gradient(&self) -> bool {
         true
@@ -136,14 +136,14 @@ impl Field<DVec3> for PlaneDistance {
     fn sample64(&self, p: DVec3) -> f32 {
         self.eval(p) as f32
     }
-    fn sample_grad(&self, p: Vec3) -> Grad3 {
+    fn sample_grad(&self, p: Vec3) -> ValueGrad3 {
         self.sample_grad64(p.as_dvec3())
     }
-    fn sample_grad64(&self, p: DVec3) -> Grad3 {
+    fn sample_grad64(&self, p: DVec3) -> ValueGrad3 {
         if !p.is_finite() {
-            return Grad3::constant(0.0);
+            return ValueGrad3::constant(0.0);
         }
-        Grad3::new(self.eval(p) as f32, self.normal.as_vec3())
+        ValueGrad3::new(self.eval(p) as f32, self.normal.as_vec3())
     }
     fn has_analytic_gradient(&self) -> bool {
         true

@@ -33,7 +33,7 @@
 //! [`SpectralError::TooLarge`]. (3D grids are not offered: a 512^3 grid would
 //! need 1.5 GiB.)
 
-use crate::field::{Field, Grad2, Reseed};
+use crate::field::{Field, Reseed, ValueGrad2};
 use crate::hash::{hash2, to_unit};
 use crate::param::Range;
 use crate::seed::Seed;
@@ -265,9 +265,9 @@ impl FourierTexture2 {
     }
 
     /// Value and gradient (in value per field unit).
-    fn eval(&self, p: DVec2) -> Grad2 {
+    fn eval(&self, p: DVec2) -> ValueGrad2 {
         if !p.is_finite() {
-            return Grad2::constant(0.0);
+            return ValueGrad2::constant(0.0);
         }
         let n = self.params.size as f64;
         let scale = n / self.params.period;
@@ -288,7 +288,7 @@ impl FourierTexture2 {
                 let value = top + tv * (bot - top);
                 let gx = (b - a) + tv * ((d - c) - (b - a));
                 let gy = bot - top;
-                Grad2::new(value, Vec2::new(gx, gy) * scale as f32)
+                ValueGrad2::new(value, Vec2::new(gx, gy) * scale as f32)
             }
             TableFilter::BSpline => {
                 let (wu, du) = bspline_weights(tu);
@@ -305,7 +305,7 @@ impl FourierTexture2 {
                     gx += wj * drow;
                     gy += dj * row;
                 }
-                Grad2::new(value, Vec2::new(gx, gy) * scale as f32)
+                ValueGrad2::new(value, Vec2::new(gx, gy) * scale as f32)
             }
         }
     }
@@ -384,10 +384,10 @@ impl Field<DVec2> for FourierTexture2 {
     fn sample64(&self, p: DVec2) -> f32 {
         self.eval(p).value
     }
-    fn sample_grad(&self, p: Vec2) -> Grad2 {
+    fn sample_grad(&self, p: Vec2) -> ValueGrad2 {
         self.eval(p.as_dvec2())
     }
-    fn sample_grad64(&self, p: DVec2) -> Grad2 {
+    fn sample_grad64(&self, p: DVec2) -> ValueGrad2 {
         self.eval(p)
     }
     fn has_analytic_gradient(&self) -> bool {

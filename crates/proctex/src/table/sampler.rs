@@ -17,7 +17,7 @@ use super::filter::{Filter, Taps};
 use super::prefilter::{coefficient, padded_index, prefilter, Coefficients};
 use super::texture::{expand_rgba, on_samples, Samples, Texture};
 use super::wrap::WrapMode;
-use crate::field::{ColorField, Field, Grad2};
+use crate::field::{ColorField, Field, ValueGrad2};
 use glam::{DVec2, Vec2, Vec3, Vec4};
 
 /// Texel coordinates are clamped to `[-LIMIT, LIMIT]` (`2^52`).
@@ -362,9 +362,9 @@ impl Field<DVec2> for TableTexture {
     fn sample64(&self, p: DVec2) -> f32 {
         TableTexture::sample(self, p).x
     }
-    fn sample_grad64(&self, p: DVec2) -> Grad2 {
+    fn sample_grad64(&self, p: DVec2) -> ValueGrad2 {
         let g = TableTexture::sample_grad(self, p);
-        Grad2::new(g.value.x, Vec2::new(g.dx.x, g.dy.x))
+        ValueGrad2::new(g.value.x, Vec2::new(g.dx.x, g.dy.x))
     }
     fn has_analytic_gradient(&self) -> bool {
         true

@@ -3,7 +3,7 @@
 
 use super::params::{WarpMode, WarpParams};
 use super::{compose, identity, DomainWarp, Jacobian, WarpError};
-use crate::field::{Dim, Dims, Field, Grad, GradVec, Point, PointOf, Reseed};
+use crate::field::{Dim, Dims, Field, GradVec, Point, PointOf, Reseed, ValueGrad};
 use crate::hash::lowbias32;
 use crate::interp::Interp;
 use crate::lattice::Period;
@@ -109,7 +109,7 @@ where
     /// Row `k` of the displacement's Jacobian from component `k`'s
     /// gradient.
     #[inline]
-    fn row<G: GradVec>(&self, g: &Grad<G>) -> [f64; D] {
+    fn row<G: GradVec>(&self, g: &ValueGrad<G>) -> [f64; D] {
         std::array::from_fn(|j| self.amp * self.freq * f64::from(g.grad.axis(j)))
     }
 }
@@ -248,7 +248,7 @@ where
     ) {
         let n = at.len();
         let mut q = vec![PointOf::<D>::default(); n];
-        let mut g = vec![Grad::<<PointOf<D> as Point>::G>::default(); n];
+        let mut g = vec![ValueGrad::<<PointOf<D> as Point>::G>::default(); n];
         jac.fill([[0.0; D]; D]);
         for o in &self.octaves {
             for (qj, a) in q.iter_mut().zip(at) {
@@ -366,7 +366,7 @@ where
             }
             _ => {
                 let mut q = vec![PointOf::<D>::default(); n];
-                let mut g = vec![Grad::<<PointOf<D> as Point>::G>::default(); n];
+                let mut g = vec![ValueGrad::<<PointOf<D> as Point>::G>::default(); n];
                 let mut a = vec![[[0.0; D]; D]; n];
                 jac.fill(identity());
                 for o in &self.octaves {
@@ -721,7 +721,7 @@ pub(super) mod tests {
                 for (p, v) in pts.iter().zip(&v) {
                     assert_eq!(f.sample64(*p).to_bits(), v.to_bits());
                 }
-                let mut g = vec![crate::Grad2::default(); pts.len()];
+                let mut g = vec![crate::ValueGrad2::default(); pts.len()];
                 f.sample_points_grad(&pts, &mut g);
                 for (p, g) in pts.iter().zip(&g) {
                     assert_eq!(f.sample_grad64(*p), *g, "{p}");

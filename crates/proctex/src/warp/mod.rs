@@ -71,7 +71,7 @@ pub use fractal::{gradient_basis, FractalWarp};
 pub use nested::NestedWarp;
 pub use params::{NestedParams, WarpMode, WarpParams};
 
-use crate::field::{Dim, Dims, Field, Grad, GradVec, Line, Point, PointOf};
+use crate::field::{Dim, Dims, Field, GradVec, Line, Point, PointOf, ValueGrad};
 
 use crate::param::RangeError;
 
@@ -153,10 +153,10 @@ macro_rules! warped_field {
             fn sample64(&self, p: $p) -> f32 {
                 self.field.sample64(self.warp.warp(p))
             }
-            fn sample_grad(&self, p: <$p as Point>::F32) -> Grad<<$p as Point>::G> {
+            fn sample_grad(&self, p: <$p as Point>::F32) -> ValueGrad<<$p as Point>::G> {
                 self.sample_grad64(<$p as Point>::from_f32(p))
             }
-            fn sample_grad64(&self, p: $p) -> Grad<<$p as Point>::G> {
+            fn sample_grad64(&self, p: $p) -> ValueGrad<<$p as Point>::G> {
                 let (q, j) = self.warp.warp_jacobian(p);
                 chain(self.field.sample_grad64(q), &j)
             }
@@ -167,7 +167,7 @@ macro_rules! warped_field {
                 let pts: Vec<$p> = (0..out.len()).map(|i| line.point(i)).collect();
                 self.sample_points(&pts, out);
             }
-            fn sample_line_grad(&self, line: &Line<$p>, out: &mut [Grad<<$p as Point>::G>]) {
+            fn sample_line_grad(&self, line: &Line<$p>, out: &mut [ValueGrad<<$p as Point>::G>]) {
                 let pts: Vec<$p> = (0..out.len()).map(|i| line.point(i)).collect();
                 self.sample_points_grad(&pts, out);
             }
@@ -177,7 +177,7 @@ macro_rules! warped_field {
                 self.warp.warp_points(&points[..n], &mut q);
                 self.field.sample_points(&q, &mut out[..n]);
             }
-            fn sample_points_grad(&self, points: &[$p], out: &mut [Grad<<$p as Point>::G>]) {
+            fn sample_points_grad(&self, points: &[$p], out: &mut [ValueGrad<<$p as Point>::G>]) {
                 let n = points.len().min(out.len());
                 let mut q = vec![<$p>::default(); n];
                 let mut jac = vec![[[0.0; $d]; $d]; n];
@@ -197,13 +197,13 @@ warped_field!(4, glam::DVec4);
 
 /// `grad (f o W) = J^T grad f`, in f64, rounded once.
 #[inline]
-fn chain<G: GradVec, const D: usize>(g: Grad<G>, j: &Jacobian<D>) -> Grad<G> {
+fn chain<G: GradVec, const D: usize>(g: ValueGrad<G>, j: &Jacobian<D>) -> ValueGrad<G> {
     let grad = G::from_fn(|c| {
         (0..D)
             .map(|k| f64::from(g.grad.axis(k)) * j[k][c])
             .sum::<f64>() as f32
     });
-    Grad::new(g.value, grad)
+    ValueGrad::new(g.value, grad)
 }
 
 /// An invalid warp parameter.

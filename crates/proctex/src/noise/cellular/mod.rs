@@ -82,7 +82,7 @@ mod tests;
 pub(crate) use kernel::{cell_value, finish_value, offset, unit_fields, CellKernel, MARGIN};
 
 use super::{check_frequency, NoiseError};
-use crate::field::{Dim, Dims, Field, Grad, GradVec, Line, Point, PointOf, Reseed};
+use crate::field::{Dim, Dims, Field, GradVec, Line, Point, PointOf, Reseed, ValueGrad};
 use crate::lattice::{Cell, Period};
 use crate::param::Range;
 use crate::seed::Seed;
@@ -451,13 +451,13 @@ where
     fn sample64(&self, p: PointOf<D>) -> f32 {
         self.kernel.sample64(crate::field::arr(p))
     }
-    fn sample_grad(&self, p: <PointOf<D> as Point>::F32) -> Grad<<PointOf<D> as Point>::G> {
+    fn sample_grad(&self, p: <PointOf<D> as Point>::F32) -> ValueGrad<<PointOf<D> as Point>::G> {
         let (v, g) = self.kernel.grad32(crate::field::arr32(p));
-        Grad::new(v, GradVec::from_fn(|a| g[a]))
+        ValueGrad::new(v, GradVec::from_fn(|a| g[a]))
     }
-    fn sample_grad64(&self, p: PointOf<D>) -> Grad<<PointOf<D> as Point>::G> {
+    fn sample_grad64(&self, p: PointOf<D>) -> ValueGrad<<PointOf<D> as Point>::G> {
         let (v, g) = self.kernel.grad64(crate::field::arr(p));
-        Grad::new(v, GradVec::from_fn(|a| g[a]))
+        ValueGrad::new(v, GradVec::from_fn(|a| g[a]))
     }
     fn has_analytic_gradient(&self) -> bool {
         true

@@ -431,7 +431,7 @@ where
     let line = Line::along_x(<PointOf<D> as Point>::splat(0.3), 0.05);
     let mut out = vec![0.0; 33];
     n.sample_line(&line, &mut out);
-    let mut grads = vec![crate::field::Grad::constant(0.0); 33];
+    let mut grads = vec![crate::field::ValueGrad::constant(0.0); 33];
     n.sample_line_grad(&line, &mut grads);
     for i in 0..33 {
         assert_eq!(out[i], n.sample64(line.point(i)));
