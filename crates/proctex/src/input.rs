@@ -276,9 +276,9 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("proctex-fifo-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let fifo = dir.join("f.png");
-        let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
-        // SAFETY: a valid NUL-terminated path.
-        assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+        // coreutils' mkfifo (no `unsafe` outside the kernel layer).
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        assert!(made.is_ok_and(|s| s.success()), "mkfifo failed");
         let e = read_capped(&fifo, 1 << 20, "t").unwrap_err();
         assert!(e.to_string().contains("FIFO"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();

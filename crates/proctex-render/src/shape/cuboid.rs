@@ -15,22 +15,11 @@ pub struct Cuboid {
     bounds: Aabb,
 }
 
-/// The six faces, in the order `+x, -x, +y, -y, +z, -z`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Face {
-    /// The face at `max.x`.
-    PosX,
-    /// The face at `min.x`.
-    NegX,
-    /// The face at `max.y` (top).
-    PosY,
-    /// The face at `min.y` (bottom).
-    NegY,
-    /// The face at `max.z` (front, towards a camera on `+z`).
-    PosZ,
-    /// The face at `min.z`.
-    NegZ,
-}
+/// The six faces (`+x, -x, +y, -y, +z, -z`): the core's cube-mapping
+/// faces, so a box's faces and a box mapping's name the same thing. With
+/// the renderer's y up, `PosY` is the top face and `PosZ` faces a camera
+/// on `+z`.
+pub use proctex::mapping::cube::Face;
 
 impl Cuboid {
     /// The box between corners `min` and `max`.

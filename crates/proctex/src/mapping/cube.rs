@@ -35,9 +35,9 @@ pub enum Face {
     PosY,
     /// -y.
     NegY,
-    /// +z (top).
+    /// +z (the top in a z-up texture space).
     PosZ,
-    /// -z (bottom).
+    /// -z.
     NegZ,
 }
 
