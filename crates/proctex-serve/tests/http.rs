@@ -366,9 +366,17 @@ fn preview_sizes_are_capped() {
         .contains("command line"));
 }
 
-/// Sparse convolution in 3D at the densest setting: about 10 us a sample,
-/// a 2048^2 preview would take minutes on two threads.
-const SLOW: &str = "version = 1\noutput = \"n\"\n[nodes.n]\ntype = \"sparse\"\ndims = 3\ndensity = 300.0\nradius = 0.05\n";
+/// Four sparse-convolution noises in 3D at the densest setting, mixed:
+/// several microseconds a sample each even optimised, so the 256^2
+/// spectrum takes well over the 300 ms limit (one such noise alone came
+/// within it once its rows got faster) and a 2048^2 preview minutes.
+const SLOW: &str = "version = 1\noutput = \"m\"\n\
+[nodes.s1]\ntype = \"sparse\"\ndims = 3\ndensity = 300.0\nradius = 0.05\nseed = 1\n\
+[nodes.s2]\ntype = \"sparse\"\ndims = 3\ndensity = 300.0\nradius = 0.05\nseed = 2\n\
+[nodes.s3]\ntype = \"sparse\"\ndims = 3\ndensity = 300.0\nradius = 0.05\nseed = 3\n\
+[nodes.s4]\ntype = \"sparse\"\ndims = 3\ndensity = 300.0\nradius = 0.05\nseed = 4\n\
+[nodes.ab]\ntype = \"mix\"\na = \"s1\"\nb = \"s2\"\n\
+[nodes.m]\ntype = \"mix\"\na = \"ab\"\nb = \"s3\"\nt = \"s4\"\n";
 
 #[test]
 fn a_render_over_the_time_limit_is_cut_off() {

@@ -27,7 +27,7 @@
 //!
 //! All vectors are `f64` ([`DVec3`]) since the geometry that feeds them is.
 
-use glam::DVec3;
+use glam::{DVec3, Vec2, Vec3};
 
 /// Blinn's perturbed normal from the surface tangents and the height
 /// derivatives: `N' = N + (bu (N x V) - bv (N x U)) / |N|` with `N = U x V`.
@@ -137,10 +137,52 @@ pub fn decode_normal_rgb(rgb: DVec3) -> DVec3 {
     }
 }
 
+/// Encodes the tangent-space normal of a height field with image-plane
+/// gradient `grad = (dh/dx, dh/dy)` (x right, y down the image, domain
+/// units) as a normal-map texel: `n = normalize(-strength dh/dx, s_y
+/// strength dh/dy, 1)`, stored as `0.5 n + 0.5` (linear data, the inverse
+/// of [`decode_normal_rgb`]). `green_up` selects OpenGL's `+Y` (`s_y = 1`)
+/// over DirectX's `-Y` (`s_y = -1`). A non-finite normal encodes as flat
+/// `(0.5, 0.5, 1)`.
+#[must_use]
+#[inline]
+pub fn encode_normal_rgb(grad: Vec2, strength: f32, green_up: bool) -> Vec3 {
+    let sy = if green_up { 1.0 } else { -1.0 };
+    let n = Vec3::new(-strength * grad.x, sy * strength * grad.y, 1.0);
+    let n = if n.is_finite() {
+        n.normalize_or(Vec3::Z)
+    } else {
+        Vec3::Z
+    };
+    n * 0.5 + Vec3::splat(0.5)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::f64::consts::PI;
+
+    #[test]
+    fn normal_encoding_is_the_inverse_of_decoding() {
+        assert_eq!(
+            encode_normal_rgb(Vec2::ZERO, 1.0, true),
+            Vec3::new(0.5, 0.5, 1.0)
+        );
+        assert_eq!(
+            encode_normal_rgb(Vec2::splat(f32::NAN), 1.0, true),
+            Vec3::new(0.5, 0.5, 1.0)
+        );
+        for (g, s) in [(Vec2::new(0.3, -0.7), 1.0), (Vec2::new(-2.0, 0.5), 3.0)] {
+            let gl = encode_normal_rgb(g, s, true);
+            let dx = encode_normal_rgb(g, s, false);
+            // DirectX flips green only.
+            assert_eq!((gl.x, gl.z), (dx.x, dx.z));
+            assert!((gl.y - 0.5 + (dx.y - 0.5)).abs() < 1e-7);
+            let n = decode_normal_rgb(gl.as_dvec3());
+            let want = DVec3::new(-f64::from(s * g.x), f64::from(s * g.y), 1.0).normalize();
+            assert!((n - want).length() < 1e-6, "{n} vs {want}");
+        }
+    }
 
     #[test]
     fn plane_with_b_equal_u_gives_minus_one_zero_one() {

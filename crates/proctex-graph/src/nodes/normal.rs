@@ -2,7 +2,8 @@
 //! (lecture 7: the bump map's modified normal, for a flat surface).
 //!
 //! `n = normalize(-strength * dh/dx, s_y * strength * dh/dy, 1)` encoded as
-//! `0.5 * n + 0.5`, where x runs right and y runs down the image in domain
+//! `0.5 * n + 0.5` ([`proctex::bump::encode_normal_rgb`], beside its
+//! decoder), where x runs right and y runs down the image in domain
 //! units. OpenGL maps (+Y up) have `s_y = +1`; DirectX maps (-Y) have
 //! `s_y = -1`. The gradient is analytic when every node under the height
 //! supports it, else a central difference with step
@@ -12,27 +13,21 @@
 use crate::compile::{Args, Builder, Op, Rows};
 use crate::error::BuildError;
 use crate::spec::{p, NodeSpec, Tiling, ValueType};
-use glam::Vec3;
+use proctex::bump::encode_normal_rgb;
 use proctex::Range;
 
 struct NormalMap {
     h: usize,
     out: usize,
     strength: f32,
-    sy: f32,
+    green_up: bool,
 }
 
 impl Op for NormalMap {
     fn run(&self, r: &mut Rows) {
         let mut o = r.take_c(self.out);
         for (v, g) in o.iter_mut().zip(&r.sg[self.h]) {
-            let n = Vec3::new(-self.strength * g.x, self.sy * self.strength * g.y, 1.0);
-            let n = if n.is_finite() {
-                n.normalize_or(Vec3::Z)
-            } else {
-                Vec3::Z
-            };
-            *v = n * 0.5 + Vec3::splat(0.5);
+            *v = encode_normal_rgb(*g, self.strength, self.green_up);
         }
         r.c[self.out] = o;
     }
@@ -41,17 +36,13 @@ impl Op for NormalMap {
 fn build(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let (h, _analytic) = b.gradient_of(a, "height")?;
     let strength = a.num("strength")? as f32;
-    let sy = if a.text("convention") == "opengl" {
-        1.0
-    } else {
-        -1.0
-    };
+    let green_up = a.text("convention") == "opengl";
     let out = b.color();
     b.push(NormalMap {
         h,
         out,
         strength,
-        sy,
+        green_up,
     });
     Ok(out)
 }

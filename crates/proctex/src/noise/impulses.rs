@@ -194,9 +194,18 @@ pub(crate) fn visit<const D: usize, const S: usize>(
     mut f: impl FnMut([f32; D], f32, &[f32; S]),
 ) {
     let fr = c.frac;
+    // Each axis' three squared gaps once; a neighbour is out of reach when
+    // their sum, last axis first, is at least 1.
+    let gaps: [[f32; 3]; D] =
+        std::array::from_fn(|a| [axis_gap2(fr[a], -1), 0.0, axis_gap2(fr[a], 1)]);
     for k in 0..cells(D) {
         let (cell, off) = neighbour(c.cell, k);
-        if out_of_reach(fr, off) {
+        let mut g = gaps[D - 1][(off[D - 1] + 1) as usize];
+        for a in (0..D - 1).rev() {
+            // (IEEE addition commutes: the same bits as `gap_a + g`.)
+            g += gaps[a][(off[a] + 1) as usize];
+        }
+        if g >= 1.0 {
             continue;
         }
         // Offset of the point from the neighbouring cell's corner.
@@ -226,6 +235,7 @@ pub(crate) fn axis_gap2(f: f32, o: i32) -> f32 {
 }
 
 /// The cells visited around a point: `3^D` (axis 0 fastest).
+#[inline(always)]
 pub(crate) const fn cells(d: usize) -> usize {
     3usize.pow(d as u32)
 }
@@ -233,21 +243,15 @@ pub(crate) const fn cells(d: usize) -> usize {
 /// Neighbour `k` of `cell` (axis 0 fastest) and its offset.
 #[inline(always)]
 pub(crate) fn neighbour<const D: usize>(cell: [i32; D], k: usize) -> ([i32; D], [i32; D]) {
-    let off: [i32; D] = std::array::from_fn(|a| (k / 3usize.pow(a as u32) % 3) as i32 - 1);
-    (std::array::from_fn(|a| cell[a].wrapping_add(off[a])), off)
-}
-
-/// Whether neighbour `off` of the point at fraction `f` lies entirely out of
-/// reach (squared gap to it at least 1), summed from the last axis down:
-/// `gap_0 + (gap_1 + (.. gap_{D-1}))`.
-#[inline(always)]
-pub(crate) fn out_of_reach<const D: usize>(f: [f32; D], off: [i32; D]) -> bool {
-    let mut g = axis_gap2(f[D - 1], off[D - 1]);
-    for a in (0..D - 1).rev() {
-        // (IEEE addition commutes: the same bits as `gap_a + g`.)
-        g += axis_gap2(f[a], off[a]);
+    // Plain loops, not `array::from_fn` (which can stay out of line) or a
+    // power per axis: this runs for every cell of every point visited.
+    let (mut key, mut off, mut r) = (cell, [0i32; D], k);
+    for a in 0..D {
+        off[a] = (r % 3) as i32 - 1;
+        key[a] = cell[a].wrapping_add(off[a]);
+        r /= 3;
     }
-    g >= 1.0
+    (key, off)
 }
 
 /// Calls `f(j)` for every `j` with `dist[j] < 1`, in increasing order: a

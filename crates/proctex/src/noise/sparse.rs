@@ -64,7 +64,7 @@ use crate::hash::{hash_cell, CellRng};
 use crate::kernel::node;
 use crate::lattice::{Cell, Period};
 use crate::noise::impulses::{
-    cells, for_hits, neighbour, out_of_reach, visit, Block, Cached, Impulses,
+    axis_gap2, cells, for_hits, neighbour, visit, Block, Cached, Impulses,
 };
 use crate::noise::NoiseError;
 use crate::param::Range;
@@ -523,11 +523,13 @@ impl<const D: usize> SparseNoise<D> {
     /// and gathered per centre cell into a [`Block`], the distances to all
     /// of them in one vectorised pass, then the hits summed in the per-point
     /// order (so each value equals `sample64` bit for bit).
-    #[allow(clippy::needless_range_loop)] // parallel columns of one block
     fn fill_points(&self, point: impl Fn(usize) -> [f64; D], out: &mut [f32]) {
         let mut src = Cached::new(self.draw());
         let mut blk = Block::<[i32; D], 4, D>::new();
         let mut dist = Vec::new();
+        // The neighbour offsets, once (not per point and neighbour).
+        let nb = cells(D);
+        let offs: [[i32; D]; 27] = std::array::from_fn(|k| neighbour([0; D], k).1);
         for (i, o) in out.iter_mut().enumerate() {
             let p = point(i);
             if !p.iter().all(|x| x.is_finite()) {
@@ -537,20 +539,41 @@ impl<const D: usize> SparseNoise<D> {
             let c = Cell::from_f64(p.map(|x| x * self.core.inv_radius));
             let f = c.frac;
             blk.gather(c.cell, |k| neighbour(c.cell, k), &mut src);
+            // Each axis' three squared gaps once, summed per neighbour as
+            // `visit` sums them (last axis first): the same bits.
+            let gaps: [[f32; 3]; D] = std::array::from_fn(|a| {
+                [axis_gap2(f[a], -1), axis_gap2(f[a], 0), axis_gap2(f[a], 1)]
+            });
+            // `tail[j]`: the gaps of axes 1.. of neighbours 3j..3j + 2 (they
+            // share them; axis 0 runs fastest), summed last axis first.
+            let mut tail = [0.0f32; 9];
+            for (j, t) in tail[..nb / 3].iter_mut().enumerate() {
+                let off = &offs[3 * j];
+                let mut g = gaps[D - 1][(off[D - 1] + 1) as usize];
+                for a in (1..D - 1).rev() {
+                    g += gaps[a][(off[a] + 1) as usize];
+                }
+                *t = g;
+            }
             let mut skip = [false; 27];
-            for (k, sk) in skip.iter_mut().enumerate().take(cells(D)) {
-                *sk = out_of_reach(f, neighbour(c.cell, k).1);
+            for (k, sk) in skip[..nb].iter_mut().enumerate() {
+                *sk = gaps[0][k % 3] + tail[k / 3] >= 1.0;
             }
             let n = blk.len();
             dist.resize(n, 0.0f32);
-            for j in 0..n {
-                let d = (f[0] - blk.off[0][j]) - blk.cols[0][j];
-                let mut s = d * d;
-                for a in 1..D {
-                    let d = (f[a] - blk.off[a][j]) - blk.cols[a][j];
-                    s += d * d;
+            // One pass per axis over sliced columns (no bounds checks, so
+            // it vectorises); the sum runs in axis order as in `visit`.
+            let (off, col) = (&blk.off[0][..n], &blk.cols[0][..n]);
+            for ((s, &o), &x) in dist.iter_mut().zip(off).zip(col) {
+                let d = (f[0] - o) - x;
+                *s = d * d;
+            }
+            for (a, &fa) in f.iter().enumerate().skip(1) {
+                let (off, col) = (&blk.off[a][..n], &blk.cols[a][..n]);
+                for ((s, &o), &x) in dist.iter_mut().zip(off).zip(col) {
+                    let d = (fa - o) - x;
+                    *s += d * d;
                 }
-                dist[j] = s;
             }
             let amp = &blk.cols[D][..n];
             let mut v = 0.0f32;
