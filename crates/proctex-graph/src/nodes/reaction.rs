@@ -12,6 +12,7 @@ use crate::error::BuildError;
 use crate::spec::{p, NodeSpec, ParamSpec, Tiling, ValueType};
 use proctex::reaction::{GrayScott, ReactionError, Turing};
 use proctex::table::Texture;
+use proctex::Seed;
 
 /// The table side parameters of the reaction nodes.
 const fn side(name: &'static str, default: i64) -> ParamSpec {
@@ -76,28 +77,36 @@ fn turing_params(a: &Args) -> Turing {
     }
 }
 
-fn build_gray_scott(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
-    let params = gray_scott_params(a);
-    params.validate()?;
+/// A simulation's `table(params, seed, progress)` ([`GrayScott::table`],
+/// [`Turing::table`]).
+type Run<P> = fn(&P, Seed, &(dyn Fn(u32) + Sync)) -> Result<Texture, ReactionError>;
+
+/// Samples the run of `params` (validated by the caller) with `table`,
+/// shared with every live compilation of the same parameters and seed.
+fn build_run<P: std::fmt::Debug>(
+    b: &mut Builder,
+    a: &Args,
+    params: &P,
+    steps: u32,
+    table: Run<P>,
+) -> Result<usize, BuildError> {
     let (seed, name) = (a.seed(), a.name().to_owned());
     let key = format!("{params:?} {seed:?}");
     sample(b, a, true, Some(key), || {
-        Ok(with_progress(&name, params.steps, |cb| {
-            params.table(seed, cb)
-        })?)
+        Ok(with_progress(&name, steps, |cb| table(params, seed, cb))?)
     })
+}
+
+fn build_gray_scott(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
+    let params = gray_scott_params(a);
+    params.validate()?;
+    build_run(b, a, &params, params.steps, GrayScott::table)
 }
 
 fn build_turing(b: &mut Builder, a: &Args) -> Result<usize, BuildError> {
     let params = turing_params(a);
     params.validate()?;
-    let (seed, name) = (a.seed(), a.name().to_owned());
-    let key = format!("{params:?} {seed:?}");
-    sample(b, a, true, Some(key), || {
-        Ok(with_progress(&name, params.steps, |cb| {
-            params.table(seed, cb)
-        })?)
-    })
+    build_run(b, a, &params, params.steps, Turing::table)
 }
 
 const GS: GrayScott = GrayScott::DEFAULT;
