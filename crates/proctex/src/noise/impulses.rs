@@ -194,20 +194,12 @@ pub(crate) fn visit<const D: usize, const S: usize>(
     mut f: impl FnMut([f32; D], f32, &[f32; S]),
 ) {
     let fr = c.frac;
-    // Each axis' three squared gaps once; a neighbour is out of reach when
-    // their sum, last axis first, is at least 1.
-    let gaps: [[f32; 3]; D] =
-        std::array::from_fn(|a| [axis_gap2(fr[a], -1), 0.0, axis_gap2(fr[a], 1)]);
-    for k in 0..cells(D) {
-        let (cell, off) = neighbour(c.cell, k);
-        let mut g = gaps[D - 1][(off[D - 1] + 1) as usize];
-        for a in (0..D - 1).rev() {
-            // (IEEE addition commutes: the same bits as `gap_a + g`.)
-            g += gaps[a][(off[a] + 1) as usize];
-        }
-        if g >= 1.0 {
+    let skip = out_of_reach(fr);
+    for (k, &far) in skip[..cells(D)].iter().enumerate() {
+        if far {
             continue;
         }
+        let (cell, off) = neighbour(c.cell, k);
         // Offset of the point from the neighbouring cell's corner.
         let base: [f32; D] = std::array::from_fn(|a| fr[a] - off[a] as f32);
         src.each(cell, |imp| {
@@ -252,6 +244,35 @@ pub(crate) fn neighbour<const D: usize>(cell: [i32; D], k: usize) -> ([i32; D], 
         r /= 3;
     }
     (key, off)
+}
+
+/// Which of the `3^D` neighbours (`D` 2 or 3; axis 0 fastest) of a point
+/// at fraction `fr` lie entirely out of reach: squared gaps summed from the
+/// last axis down, `gap_0 + (gap_1 + (.. gap_{D-1}))`, at least 1. Each
+/// axis' three gaps are computed once, and the sum over axes 1.. once per
+/// three neighbours (they share it). Every caller skips the same cells, so
+/// rows, points and gradients agree bit for bit.
+#[inline(always)]
+pub(crate) fn out_of_reach<const D: usize>(fr: [f32; D]) -> [bool; 27] {
+    debug_assert!((2..=3).contains(&D));
+    let gaps: [[f32; 3]; D] =
+        std::array::from_fn(|a| [axis_gap2(fr[a], -1), 0.0, axis_gap2(fr[a], 1)]);
+    let nb = cells(D);
+    let mut tail = [0.0f32; 9];
+    for (j, t) in tail[..nb / 3].iter_mut().enumerate() {
+        let off = neighbour([0; D], 3 * j).1;
+        let mut g = gaps[D - 1][(off[D - 1] + 1) as usize];
+        for a in (1..D - 1).rev() {
+            // (IEEE addition commutes: the same bits as `gap_a + g`.)
+            g += gaps[a][(off[a] + 1) as usize];
+        }
+        *t = g;
+    }
+    let mut skip = [false; 27];
+    for (k, sk) in skip[..nb].iter_mut().enumerate() {
+        *sk = gaps[0][k % 3] + tail[k / 3] >= 1.0;
+    }
+    skip
 }
 
 /// Calls `f(j)` for every `j` with `dist[j] < 1`, in increasing order: a

@@ -64,7 +64,7 @@ use crate::hash::{hash_cell, CellRng};
 use crate::kernel::node;
 use crate::lattice::{Cell, Period};
 use crate::noise::impulses::{
-    axis_gap2, cells, for_hits, neighbour, visit, Block, Cached, Impulses,
+    cells, for_hits, neighbour, out_of_reach, visit, Block, Cached, Impulses,
 };
 use crate::noise::NoiseError;
 use crate::param::Range;
@@ -527,9 +527,6 @@ impl<const D: usize> SparseNoise<D> {
         let mut src = Cached::new(self.draw());
         let mut blk = Block::<[i32; D], 4, D>::new();
         let mut dist = Vec::new();
-        // The neighbour offsets, once (not per point and neighbour).
-        let nb = cells(D);
-        let offs: [[i32; D]; 27] = std::array::from_fn(|k| neighbour([0; D], k).1);
         for (i, o) in out.iter_mut().enumerate() {
             let p = point(i);
             if !p.iter().all(|x| x.is_finite()) {
@@ -539,26 +536,7 @@ impl<const D: usize> SparseNoise<D> {
             let c = Cell::from_f64(p.map(|x| x * self.core.inv_radius));
             let f = c.frac;
             blk.gather(c.cell, |k| neighbour(c.cell, k), &mut src);
-            // Each axis' three squared gaps once, summed per neighbour as
-            // `visit` sums them (last axis first): the same bits.
-            let gaps: [[f32; 3]; D] = std::array::from_fn(|a| {
-                [axis_gap2(f[a], -1), axis_gap2(f[a], 0), axis_gap2(f[a], 1)]
-            });
-            // `tail[j]`: the gaps of axes 1.. of neighbours 3j..3j + 2 (they
-            // share them; axis 0 runs fastest), summed last axis first.
-            let mut tail = [0.0f32; 9];
-            for (j, t) in tail[..nb / 3].iter_mut().enumerate() {
-                let off = &offs[3 * j];
-                let mut g = gaps[D - 1][(off[D - 1] + 1) as usize];
-                for a in (1..D - 1).rev() {
-                    g += gaps[a][(off[a] + 1) as usize];
-                }
-                *t = g;
-            }
-            let mut skip = [false; 27];
-            for (k, sk) in skip[..nb].iter_mut().enumerate() {
-                *sk = gaps[0][k % 3] + tail[k / 3] >= 1.0;
-            }
+            let skip = out_of_reach(f);
             let n = blk.len();
             dist.resize(n, 0.0f32);
             // One pass per axis over sliced columns (no bounds checks, so
