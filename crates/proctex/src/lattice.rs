@@ -56,6 +56,16 @@ pub(crate) fn split64(x: f64) -> (i32, f32) {
     (c as i32, fr)
 }
 
+/// Below this `|q|` (2^51) a split may take the fast integer conversion:
+/// `floor(q) + MAGIC` holds the cell in its low mantissa bits. The SIMD
+/// kernels run the scalar split beyond it (and for non-finite input).
+pub(crate) const FAST_SPLIT: f64 = 2_251_799_813_685_248.0;
+
+/// `1.5 * 2^52`: added to an integer-valued f64 below [`FAST_SPLIT`] in
+/// magnitude, it leaves the integer's two's complement in the low mantissa
+/// bits.
+pub(crate) const MAGIC: f64 = 6_755_399_441_055_744.0;
+
 impl<const D: usize> Cell<D> {
     /// Splits an f32 point (each axis independently; NaN/inf -> 0).
     #[inline(always)]

@@ -50,7 +50,7 @@
 
 use super::simplex_grads::GradTable;
 use crate::hash::{lowbias32, AXIS_MUL};
-use crate::lattice::{split64, Period};
+use crate::lattice::{split64, Period, FAST_SPLIT, MAGIC};
 
 /// Lanes of the row kernels (and the chunk size of a row).
 pub(crate) const LANES: usize = 16;
@@ -223,13 +223,6 @@ pub(crate) const fn unskew(d: usize) -> f32 {
         _ => 0.138_196_6,
     }
 }
-
-/// `|x|` below this splits without the saturating float-to-integer
-/// conversion (2^51).
-pub(crate) const FAST_SPLIT: f64 = 2_251_799_813_685_248.0;
-/// 1.5 * 2^52: added to an integer-valued f64 in `±2^51`, it leaves the
-/// integer's two's complement in the low mantissa bits.
-pub(crate) const MAGIC: f64 = 6_755_399_441_055_744.0;
 
 /// [`split64`] for `|x| < 2^51` (`None` otherwise, NaN included), without
 /// branches or the saturating conversion, so a loop of it vectorises; equal

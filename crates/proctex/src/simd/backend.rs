@@ -77,12 +77,6 @@ pub(crate) trait Backend: Copy {
     unsafe fn split_row(r: &RowX, i0: usize) -> (Self::I, Self::F);
 }
 
-/// The largest |q| the vector split handles; beyond it the scalar path runs.
-pub(crate) const SPLIT_LIMIT: f64 = 2251799813685248.0; // 2^51
-/// 1.5 * 2^52: adding it to an integer-valued f64 in `±2^51` puts the
-/// integer's two's complement in the low mantissa bits.
-const MAGIC: f64 = 6755399441055744.0;
-
 /// The f64 coordinate of a row sample before its split:
 /// `q_i = (((x0 + i * dx) * s) * a + b) * c`. A plain row of a noise with
 /// frequency `f` is `s = 1, a = 1, b = 0, c = f` (adding `+0.0` and
@@ -119,7 +113,7 @@ pub(crate) fn split_one(r: &RowX, i: usize) -> Option<(i32, f32)> {
 /// `|q| < 2^51`.
 #[inline(always)]
 pub(crate) fn split_q(q: f64) -> Option<(i32, f32)> {
-    if q.is_nan() || q.abs() >= SPLIT_LIMIT {
+    if q.is_nan() || q.abs() >= crate::lattice::FAST_SPLIT {
         return None;
     }
     let f = q.floor();
@@ -266,7 +260,8 @@ pub(crate) use x86::{Avx2, Avx512, Sse41};
 
 #[cfg(target_arch = "x86_64")]
 mod x86 {
-    use super::{Backend, RowX, MAGIC};
+    use super::{Backend, RowX};
+    use crate::lattice::MAGIC;
     use std::arch::x86_64::*;
 
     /// SSE4.1: 4 lanes.

@@ -40,6 +40,8 @@ pub(crate) mod gradient_rows;
 pub(crate) mod lattice;
 pub(crate) mod lecture_nodes;
 pub(crate) mod mem;
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod one_avx2;
 pub(crate) mod plan;
 pub(crate) mod points;
 #[cfg(target_arch = "x86_64")]

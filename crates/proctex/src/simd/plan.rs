@@ -17,9 +17,10 @@
 //! [`plan`] computes them once per distinct row line into an [`XPlan`] kept
 //! in a small per-thread cache, and the per-row kernels only load them.
 
-use super::backend::{split_one, Backend, Lane1, RowX, SPLIT_LIMIT};
+use super::backend::{split_one, Backend, Lane1, RowX};
 use super::taps::{weights, Weights};
 use crate::interp;
+use crate::lattice::FAST_SPLIT;
 use std::cell::RefCell;
 use std::rc::Rc;
 
@@ -35,7 +36,7 @@ pub(crate) struct RowRange {
 #[inline]
 fn cell64(r: &RowX, i: usize) -> Option<i64> {
     let q = r.q(i);
-    if q.is_nan() || q.abs() >= SPLIT_LIMIT {
+    if q.is_nan() || q.abs() >= FAST_SPLIT {
         return None;
     }
     let f = q.floor();

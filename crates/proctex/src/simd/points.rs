@@ -40,7 +40,6 @@
 // operation: the shape the compiler vectorises.
 #![allow(clippy::needless_range_loop)]
 
-use super::backend::SPLIT_LIMIT;
 use super::lecture_nodes::{lecture_nodes, Nodes, NODES};
 use super::{active, multiversion, Level};
 use crate::field::{GradVec, Point, ValueGrad};
@@ -48,14 +47,10 @@ use crate::hash::{lowbias32, to_signed_unit, AXIS_MUL};
 use crate::interp::{self, Interp};
 use crate::kernel::gradient::{lecture_weights, MAX_TRIES};
 use crate::kernel::{Kind, Lattice};
-use crate::lattice::{Cell, Period};
+use crate::lattice::{Cell, Period, FAST_SPLIT, MAGIC};
 
 /// Points per chunk of the batch entries.
 pub(crate) const LANES: usize = 16;
-
-/// `1.5 * 2^52`: added to an integer-valued f64 below `2^51` in magnitude,
-/// it leaves the integer's two's complement in the low mantissa bits.
-const MAGIC: f64 = 6755399441055744.0;
 
 type F<const L: usize> = [f32; L];
 type I<const L: usize> = [i32; L];
@@ -102,6 +97,15 @@ fn grads_imp<const D: usize, P: Point>(k: &Lattice<D>, points: &[P], out: &mut [
 /// kernel: the one-point f64 entries of every lattice noise.
 #[inline(always)]
 pub(crate) fn one64<const D: usize, const G: bool>(k: &Lattice<D>, p: [f64; D]) -> (f32, [f32; D]) {
+    #[cfg(target_arch = "x86_64")]
+    if one_avx2_applies::<D, G>(k) {
+        // SAFETY: `one_avx2_applies` checked that the CPU has AVX2.
+        let z = if D > 2 { p[D - 1] } else { 0.0 };
+        return (
+            unsafe { super::one_avx2::improved64(k, p[0], p[1], z) },
+            [0.0; D],
+        );
+    }
     if !lanes_apply(k) {
         return k.grad64(p);
     }
@@ -115,6 +119,15 @@ pub(crate) fn one64<const D: usize, const G: bool>(k: &Lattice<D>, p: [f64; D]) 
 /// `k.grad32(p)` through the one-lane kernel: the f32 entries.
 #[inline(always)]
 pub(crate) fn one32<const D: usize, const G: bool>(k: &Lattice<D>, p: [f32; D]) -> (f32, [f32; D]) {
+    #[cfg(target_arch = "x86_64")]
+    if one_avx2_applies::<D, G>(k) {
+        // SAFETY: `one_avx2_applies` checked that the CPU has AVX2.
+        let z = if D > 2 { p[D - 1] } else { 0.0 };
+        return (
+            unsafe { super::one_avx2::improved32(k, p[0], p[1], z) },
+            [0.0; D],
+        );
+    }
     if !lanes_apply(k) {
         return k.grad32(p);
     }
@@ -139,6 +152,13 @@ fn one_lane<const D: usize, const G: bool>(k: &Lattice<D>, c: Cell<D>) -> (f32, 
     };
     let (v, g) = eval::<D, 1, G>(k, &s);
     (v[0], g.map(|x| x[0]))
+}
+
+/// Whether the one-point AVX2 body ([`super::one_avx2`]) serves a value
+/// of `k`: an improved Perlin noise in 2D or 3D, at the AVX2 level or above.
+#[inline(always)]
+fn one_avx2_applies<const D: usize, const G: bool>(k: &Lattice<D>) -> bool {
+    !G && (D == 2 || D == 3) && matches!(k.kind, Kind::Improved) && active() >= Level::Avx2
 }
 
 /// Whether the lane kernels cover `k` (all but a 4D improved Perlin).
@@ -189,7 +209,7 @@ fn chunks<const D: usize, const G: bool, P: Point>(
                 let x = p.axis(a) * k.freq;
                 qa[l] = x;
                 // False for NaN too.
-                fast &= x.abs() < SPLIT_LIMIT;
+                fast &= x.abs() < FAST_SPLIT;
             }
         }
         if !fast {

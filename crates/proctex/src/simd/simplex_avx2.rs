@@ -35,7 +35,8 @@
 use super::Level;
 use crate::field::LineD;
 use crate::hash::AXIS_MUL;
-use crate::kernel::simplex::{skew, unskew, SimplexKernel, FAST_SPLIT, MAGIC};
+use crate::kernel::simplex::{skew, unskew, SimplexKernel};
+use crate::lattice::{FAST_SPLIT, MAGIC};
 use std::arch::x86_64::*;
 
 /// Whether the AVX2 body serves `k` at `level`: AVX2 present and asked

@@ -49,15 +49,13 @@
 use super::sampler::TableTexture;
 use super::wrap::Wrap;
 use crate::interp;
+use crate::lattice::MAGIC;
 use crate::simd::texels::{blend, blend_block, load, weigh, FAST};
 use crate::simd::{self, Level};
 use glam::{DVec2, Vec4};
 
 /// Points per block of the split stage.
 const BLOCK: usize = 16;
-/// `1.5 * 2^52`: added to an integer-valued f64 within `+-2^51`, leaves its
-/// two's complement in the low mantissa bits.
-const MAGIC: f64 = 6_755_399_441_055_744.0;
 
 /// Filter kinds of the split stage (const generic parameter).
 const NEAREST: u8 = 0;
