@@ -45,6 +45,8 @@ pub(crate) mod one_avx2;
 pub(crate) mod plan;
 pub(crate) mod points;
 #[cfg(target_arch = "x86_64")]
+pub(crate) mod points_avx2;
+#[cfg(target_arch = "x86_64")]
 pub(crate) mod simplex_avx2;
 pub(crate) mod simplex_rows;
 pub(crate) mod taps;

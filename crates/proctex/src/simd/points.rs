@@ -71,9 +71,25 @@ pub(crate) fn grads<const D: usize, P: Point>(
     grads_at(active(), k, points, out);
 }
 
+/// [`values`] at `level`: improved Perlin 2D/3D without a period through
+/// the AVX2 body ([`super::points_avx2`]) from AVX2 up, else the lane body.
+pub(crate) fn values_at<const D: usize, P: Point>(
+    level: Level,
+    k: &Lattice<D>,
+    points: &[P],
+    out: &mut [f32],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if level.min(super::detected()) >= Level::Avx2 && super::points_avx2::applies(k) {
+        // SAFETY: the CPU has AVX2 (the level is at most the detected one).
+        return unsafe { super::points_avx2::improved(k, points, out) };
+    }
+    values_lanes_at(level, k, points, out);
+}
+
 multiversion! {
-    /// [`values`] at `level`.
-    pub(crate) fn values_at[const D: usize, P: Point] = values_imp(k: &Lattice<D>, points: &[P], out: &mut [f32])
+    /// [`values`] at `level` through the lane body.
+    fn values_lanes_at[const D: usize, P: Point] = values_imp(k: &Lattice<D>, points: &[P], out: &mut [f32])
 }
 
 multiversion! {
