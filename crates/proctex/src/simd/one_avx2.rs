@@ -193,10 +193,10 @@ fn pairs_ps(v: [__m128; 2]) -> __m256 {
     _mm256_set_m128(_mm_unpackhi_ps(v[0], v[1]), _mm_unpacklo_ps(v[0], v[1]))
 }
 
-/// [`crate::hash::lowbias32`] of every lane.
+/// [`crate::hash::lowbias32`] of every lane (also the point batches').
 #[target_feature(enable = "avx2")]
 #[inline]
-fn lowbias8(mut h: __m256i) -> __m256i {
+pub(super) fn lowbias8(mut h: __m256i) -> __m256i {
     h = _mm256_xor_si256(h, _mm256_srli_epi32::<16>(h));
     h = _mm256_mullo_epi32(h, _mm256_set1_epi32(0x7FEB_352D));
     h = _mm256_xor_si256(h, _mm256_srli_epi32::<15>(h));

@@ -29,7 +29,7 @@
 
 #![allow(clippy::needless_range_loop)] // axis loops index several per-axis arrays at once
 
-use super::one_avx2;
+use super::one_avx2::{self, lowbias8};
 use crate::field::Point;
 use crate::hash::AXIS_MUL;
 use crate::kernel::{Kind, Lattice};
@@ -128,17 +128,6 @@ fn split(q: [__m256d; 2]) -> (__m256i, __m256) {
         _mm256_sub_epi32(cell, _mm256_castps_si256(up)),
         _mm256_andnot_ps(up, frac),
     )
-}
-
-/// [`crate::hash::lowbias32`] of every lane.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn lowbias8(mut h: __m256i) -> __m256i {
-    h = _mm256_xor_si256(h, _mm256_srli_epi32::<16>(h));
-    h = _mm256_mullo_epi32(h, _mm256_set1_epi32(0x7FEB_352D));
-    h = _mm256_xor_si256(h, _mm256_srli_epi32::<15>(h));
-    h = _mm256_mullo_epi32(h, _mm256_set1_epi32(0x846C_A68B_u32 as i32));
-    _mm256_xor_si256(h, _mm256_srli_epi32::<16>(h))
 }
 
 /// Eight points into `os`; false (nothing written) when a coordinate is out
