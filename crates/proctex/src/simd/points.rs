@@ -71,14 +71,17 @@ pub(crate) fn grads<const D: usize, P: Point>(
     grads_at(active(), k, points, out);
 }
 
-/// [`values`] at `level`: improved Perlin 2D/3D without a period through
-/// the AVX2 body ([`super::points_avx2`]) from AVX2 up, else the lane body.
+/// [`values`] at `level` for the first `min(len)` points (the `Field`
+/// contract): improved Perlin 2D/3D without a period through the AVX2 body
+/// ([`super::points_avx2`]) from AVX2 up, else the lane body.
 pub(crate) fn values_at<const D: usize, P: Point>(
     level: Level,
     k: &Lattice<D>,
     points: &[P],
     out: &mut [f32],
 ) {
+    let n = points.len().min(out.len());
+    let (points, out) = (&points[..n], &mut out[..n]);
     #[cfg(target_arch = "x86_64")]
     if level.min(super::detected()) >= Level::Avx2 && super::points_avx2::applies(k) {
         // SAFETY: the CPU has AVX2 (the level is at most the detected one).
@@ -104,6 +107,7 @@ fn values_imp<const D: usize, P: Point>(k: &Lattice<D>, points: &[P], out: &mut 
 
 #[inline(always)]
 fn grads_imp<const D: usize, P: Point>(k: &Lattice<D>, points: &[P], out: &mut [ValueGrad<P::G>]) {
+    let points = &points[..points.len().min(out.len())];
     chunks::<D, true, P>(k, points, |i, v, g| {
         out[i] = ValueGrad::new(v, P::G::from_fn(|a| g[a]));
     });
@@ -1072,6 +1076,40 @@ mod tests {
             f2.sample_points_grad(&p2, &mut g);
             for (o, p) in g.iter().zip(&p2) {
                 prop_assert_eq!(gbits(o), gbits(&f2.sample_grad64(*p)));
+            }
+        }
+    }
+
+    /// Outputs and points of different lengths: the first `min(len)` are
+    /// filled (the `Field` contract), the rest of `out` is untouched, at
+    /// every level (the lane bodies had indexed `out` by point).
+    #[test]
+    fn lengths_differ() {
+        let p3: Vec<DVec3> = (0..37)
+            .map(|i| DVec3::new(i as f64 * 1.7, 0.3, -(i as f64) * 0.9))
+            .collect();
+        for k in kernels::<3>(5, 0.5, 0) {
+            let want: Vec<u32> = p3
+                .iter()
+                .map(|p| k.sample64(p.to_array()).to_bits())
+                .collect();
+            for level in tested_levels() {
+                let mut short = vec![f32::NAN; 20];
+                values_at(level, &k, &p3, &mut short);
+                let got: Vec<u32> = short.iter().map(|x| x.to_bits()).collect();
+                assert_eq!(got, want[..20], "{level:?} short values of {:?}", k.kind);
+                let mut g = vec![ValueGrad::<<DVec3 as Point>::G>::default(); 20];
+                grads_at(level, &k, &p3, &mut g);
+                let gv: Vec<u32> = g.iter().map(|g| g.value.to_bits()).collect();
+                assert_eq!(gv, want[..20], "{level:?} short gradients of {:?}", k.kind);
+                let mut long = vec![7.0f32; 50];
+                values_at(level, &k, &p3, &mut long);
+                let got: Vec<u32> = long[..37].iter().map(|x| x.to_bits()).collect();
+                assert_eq!(got, want, "{level:?} long values of {:?}", k.kind);
+                assert!(
+                    long[37..].iter().all(|&x| x == 7.0),
+                    "{level:?} wrote past the points"
+                );
             }
         }
     }

@@ -42,12 +42,11 @@ pub(crate) fn applies<const D: usize>(k: &Lattice<D>) -> bool {
     (D == 2 || D == 3) && matches!(k.kind, Kind::Improved) && !k.period.is_periodic()
 }
 
-/// `out[i] = k.sample64(points[i])` for a `k` that [`applies`].
+/// `out[i] = k.sample64(points[i])` for a `k` that [`applies`] (as many
+/// points as outputs).
 #[target_feature(enable = "avx2")]
 pub(crate) fn improved<const D: usize, P: Point>(k: &Lattice<D>, points: &[P], out: &mut [f32]) {
-    debug_assert!(applies(k));
-    let n = points.len().min(out.len());
-    let (points, out) = (&points[..n], &mut out[..n]);
+    debug_assert!(applies(k) && points.len() == out.len());
     let mut chunks = points.chunks_exact(8);
     let mut outs = out.chunks_exact_mut(8);
     for (ps, os) in (&mut chunks).zip(&mut outs) {
